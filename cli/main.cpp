@@ -1,0 +1,323 @@
+// afford: the project's command-line tool. Subcommands: topic list|echo|hz, component list.
+// Later issues add theirs (robot, reachability, perceive, ik, scenario) in their own files.
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <set>
+#include <string>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <afford/core/component.hpp>
+#include <afford/core/exit_codes.hpp>
+#include <afford/core/json_introspection.hpp>
+#include <afford/core/monitor.hpp>
+#include <afford/core/node.hpp>
+#include <afford/core/rate_meter.hpp>
+#include <afford/core/signals.hpp>
+#include <afford/core/type_registry.hpp>
+
+#include "yaml_print.hpp"
+
+namespace {
+
+using namespace std::chrono_literals;
+using afford::EndpointInfo;
+
+std::atomic<bool> g_stop{false};
+
+std::unique_ptr<afford::Node> make_node(int domain) {
+  afford::Node::Options o;
+  o.name = "afford-cli";
+  if (domain >= 0) o.domain_id = domain;
+  return std::make_unique<afford::Node>(o);
+}
+
+// Discovery settles over a moment: wait until the endpoint set is unchanged for `quiet`.
+std::vector<EndpointInfo> settle(afford::Node& node, std::chrono::milliseconds max_wait) {
+  const auto deadline = std::chrono::steady_clock::now() + max_wait;
+  std::size_t last = static_cast<std::size_t>(-1);
+  auto last_change = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() < deadline && !g_stop) {
+    const std::size_t n = node.endpoints().size();
+    if (n != last) {
+      last = n;
+      last_change = std::chrono::steady_clock::now();
+    } else if (n > 0 && std::chrono::steady_clock::now() - last_change > 300ms) {
+      break;
+    }
+    node.wait_for_endpoints([&](const auto& e) { return e.size() != last; }, 50ms);
+  }
+  return node.endpoints();
+}
+
+int topic_list(int domain, double wait_s, bool verbose) {
+  auto node = make_node(domain);
+  const auto eps = settle(*node, std::chrono::milliseconds(static_cast<int>(wait_s * 1000)));
+  struct Row {
+    std::set<std::string> types;
+    int writers = 0, readers = 0;
+  };
+  std::map<std::string, Row> rows;
+  for (const auto& e : eps) {
+    auto& r = rows[e.topic];
+    r.types.insert(e.type);
+    (e.is_writer ? r.writers : r.readers)++;
+  }
+  if (rows.empty()) {
+    std::fprintf(stderr, "no topics found on domain %d within %.1f s\n", node->domain_id(), wait_s);
+    return afford::kExitOk;
+  }
+  for (const auto& [topic, r] : rows) {
+    if (verbose) {
+      std::cout << fmt::format("{}  [{}]  {} publisher(s), {} subscriber(s)\n", topic,
+                               fmt::join(r.types, ", "), r.writers, r.readers);
+    } else {
+      std::cout << topic << "\n";
+    }
+  }
+  return afford::kExitOk;
+}
+
+// Finds a writer of `topic` and returns it (its type and QoS decide the reader's).
+std::optional<EndpointInfo> find_writer(afford::Node& node, const std::string& topic, double wait_s) {
+  std::optional<EndpointInfo> found;
+  node.wait_for_endpoints(
+      [&](const std::vector<EndpointInfo>& eps) {
+        for (const auto& e : eps) {
+          if (e.is_writer && e.topic == topic) {
+            found = e;
+            return true;
+          }
+        }
+        return g_stop.load();
+      },
+      std::chrono::milliseconds(static_cast<int>(wait_s * 1000)));
+  return found;
+}
+
+afford::Qos reader_qos_for(const EndpointInfo& w) {
+  // A reader requesting no more than the writer offers always matches; transient-local is asked
+  // for when offered so that echo shows the last state at once.
+  afford::Qos q = afford::Qos::sensor(100);
+  q.reliability = w.reliability;
+  q.durability = w.durability;
+  return q;
+}
+
+struct Subscribed {
+  std::unique_ptr<afford::Node> node;
+  const afford::TypeSupport* type = nullptr;
+  afford::Subscription sub;
+};
+
+int open_topic(Subscribed& s, int domain, const std::string& topic, double wait_s,
+               const afford::TypeRegistry& registry, afford::ReaderCallbacks cb) {
+  s.node = make_node(domain);
+  const auto w = find_writer(*s.node, topic, wait_s);
+  if (!w) {
+    std::fprintf(stderr, "no publisher of topic '%s' on domain %d within %.1f s\n", topic.c_str(),
+                 s.node->domain_id(), wait_s);
+    return afford::kExitUnavailable;
+  }
+  s.type = registry.find(w->type);
+  if (s.type == nullptr) {
+    std::fprintf(stderr, "topic '%s' has type '%s', which is not one of the project's types\n",
+                 topic.c_str(), w->type.c_str());
+    return afford::kExitUnavailable;
+  }
+  s.sub = s.node->subscribe_any(topic, *s.type, std::move(cb), reader_qos_for(*w));
+  return afford::kExitOk;
+}
+
+int topic_echo(int domain, const std::string& topic, int count, bool json, bool full, double wait_s,
+               const afford::TypeRegistry& registry) {
+  std::mutex mutex;
+  std::condition_variable cv;
+  int printed = 0;
+  const afford::JsonOptions jo{full ? 0u : 16u};
+  afford::ReaderCallbacks cb;
+  Subscribed s;
+  cb.on_sample = [&](const void* sample, const afford::SampleInfo&) {
+    nlohmann::ordered_json j;
+    s.type->to_json(j, sample, jo);
+    std::lock_guard lock(mutex);
+    if (count > 0 && printed >= count) return;
+    if (json) {
+      std::cout << j.dump() << "\n";
+    } else {
+      afford::cli::print_yaml(std::cout, j);
+      std::cout << "---\n";
+    }
+    std::cout.flush();
+    ++printed;
+    cv.notify_all();
+  };
+  if (int rc = open_topic(s, domain, topic, wait_s, registry, std::move(cb)); rc != 0) return rc;
+  std::unique_lock lock(mutex);
+  while (!g_stop && (count <= 0 || printed < count)) cv.wait_for(lock, 100ms);
+  lock.unlock();
+  s.sub.reset();
+  return afford::kExitOk;
+}
+
+int topic_hz(int domain, const std::string& topic, double duration_s, std::size_t window,
+             double wait_s, const afford::TypeRegistry& registry) {
+  std::mutex mutex;
+  afford::RateMeter meter(window);
+  uint64_t total = 0;
+  afford::ReaderCallbacks cb;
+  cb.on_sample = [&](const void*, const afford::SampleInfo&) {
+    std::lock_guard lock(mutex);
+    meter.add(std::chrono::steady_clock::now().time_since_epoch().count());
+    ++total;
+  };
+  Subscribed s;
+  if (int rc = open_topic(s, domain, topic, wait_s, registry, std::move(cb)); rc != 0) return rc;
+  const auto start = std::chrono::steady_clock::now();
+  while (!g_stop) {
+    std::this_thread::sleep_for(1s);  // a report period, not synchronisation
+    std::lock_guard lock(mutex);
+    const auto st = meter.stats();
+    if (st.samples < 2) {
+      std::cout << "no new samples\n";
+    } else {
+      std::cout << fmt::format(
+          "average rate: {:.3f} Hz\n\tmin: {:.4f} s  max: {:.4f} s  std dev: {:.5f} s  window: {}\n",
+          st.rate_hz, st.min_period_s, st.max_period_s, st.stddev_period_s, st.samples);
+    }
+    std::cout.flush();
+    if (duration_s > 0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >= duration_s) {
+      break;
+    }
+  }
+  return afford::kExitOk;
+}
+
+int component_list(int domain, double wait_s, bool json, bool watch) {
+  auto node = make_node(domain);
+  const auto print_entry = [&](const afford::ComponentMonitor::Entry& e) {
+    const auto& s = e.status;
+    if (json) {
+      nlohmann::ordered_json j{{"name", s.name()}, {"kind", s.kind()},
+                       {"host", s.host()}, {"pid", s.pid()},
+                       {"state", afford::to_string(s.state())},
+                       {"liveness", afford::to_string(e.liveness)},
+                       {"uptime_s", s.uptime_s()}, {"last_error", s.last_error()}};
+      std::cout << j.dump() << "\n";
+    } else {
+      std::cout << fmt::format("{:<28} {:<28} {:<14} {:>7} {:<13} {:<8} {:>9.1f}  {}\n", s.name(),
+                               s.kind(), s.host(), s.pid(), afford::to_string(s.state()),
+                               afford::to_string(e.liveness), s.uptime_s(), s.last_error());
+    }
+  };
+  const auto header = [&] {
+    if (!json) {
+      std::cout << fmt::format("{:<28} {:<28} {:<14} {:>7} {:<13} {:<8} {:>9}  {}\n", "NAME", "KIND",
+                               "HOST", "PID", "STATE", "LIVENESS", "UPTIME_S", "LAST_ERROR");
+    }
+  };
+  if (watch) {
+    header();
+    std::mutex m;
+    afford::ComponentMonitor mon(*node, [&](const afford::ComponentMonitor::Entry& e) {
+      std::lock_guard lock(m);
+      print_entry(e);
+      std::cout.flush();
+    });
+    while (!g_stop) std::this_thread::sleep_for(100ms);  // until Ctrl-C
+    return afford::kExitOk;
+  }
+  afford::ComponentMonitor mon(*node);
+  // Once discovery has settled, every heartbeat writer's last sample (transient local) follows.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(static_cast<int>(wait_s * 1000));
+  const auto eps = settle(*node, std::chrono::milliseconds(static_cast<int>(wait_s * 1000)));
+  std::size_t writers = 0;
+  for (const auto& e : eps) writers += e.is_writer && e.topic == afford::kComponentStatusTopic;
+  mon.wait_until([&](const auto& entries) { return entries.size() >= writers; },
+                 std::chrono::duration_cast<std::chrono::milliseconds>(
+                     std::max(deadline - std::chrono::steady_clock::now(), std::chrono::steady_clock::duration(500ms))));
+  const auto entries = mon.snapshot();
+  if (entries.empty()) {
+    std::fprintf(stderr, "no components found on domain %d within %.1f s\n", node->domain_id(), wait_s);
+    return afford::kExitOk;
+  }
+  header();
+  for (const auto& e : entries) print_entry(e);
+  return afford::kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  afford::StopSignals signals([](int) { g_stop = true; });
+  afford::TypeRegistry registry;
+  afford::register_afford_msgs(registry);
+
+  CLI::App app{"afford: whole-body affordance framework tool"};
+  app.require_subcommand(1);
+  int domain = -1;
+  app.add_option("--domain", domain, "DDS domain id (default: AFFORD_DOMAIN, else 0)")
+      ->check(CLI::Range(0, 232));
+
+  auto* topic = app.add_subcommand("topic", "inspect DDS topics");
+  topic->require_subcommand(1);
+  double wait_s = 2.0;
+  bool verbose = false;
+  auto* list = topic->add_subcommand("list", "list the topics on the domain");
+  list->add_option("--wait", wait_s, "seconds to wait for discovery")->capture_default_str();
+  list->add_flag("-v,--verbose", verbose, "show types and endpoint counts");
+
+  std::string topic_name;
+  int count = 0;
+  bool json = false, full = false;
+  double echo_wait_s = 5.0;
+  auto* echo = topic->add_subcommand("echo", "print the samples of a topic");
+  echo->add_option("topic", topic_name, "topic name")->required();
+  echo->add_option("-n,--count", count, "exit after N samples (0: until Ctrl-C)");
+  echo->add_flag("--json", json, "one JSON object per line");
+  echo->add_flag("--full", full, "print long sequences whole (default: first 16 elements)");
+  echo->add_option("--wait", echo_wait_s, "seconds to wait for a publisher")->capture_default_str();
+
+  double duration_s = 0;
+  std::size_t window = 10000;
+  auto* hz = topic->add_subcommand("hz", "measure the publication rate of a topic");
+  hz->add_option("topic", topic_name, "topic name")->required();
+  hz->add_option("--duration", duration_s, "exit after this many seconds (0: until Ctrl-C)");
+  hz->add_option("-w,--window", window, "samples in the statistics window")->capture_default_str();
+  hz->add_option("--wait", echo_wait_s, "seconds to wait for a publisher")->capture_default_str();
+
+  auto* comp = app.add_subcommand("component", "inspect running components");
+  comp->require_subcommand(1);
+  bool watch = false;
+  double comp_wait_s = 1.5;
+  auto* clist = comp->add_subcommand("list", "list components from their heartbeats");
+  clist->add_option("--wait", comp_wait_s, "seconds to wait for discovery")->capture_default_str();
+  clist->add_flag("--json", json, "one JSON object per line");
+  clist->add_flag("--watch", watch, "print every change until Ctrl-C");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? afford::kExitOk : afford::kExitUsage;
+  }
+  try {
+    if (*list) return topic_list(domain, wait_s, verbose);
+    if (*echo) return topic_echo(domain, topic_name, count, json, full, echo_wait_s, registry);
+    if (*hz) return topic_hz(domain, topic_name, duration_s, window, echo_wait_s, registry);
+    if (*clist) return component_list(domain, comp_wait_s, json, watch);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "afford: %s\n", e.what());
+    return afford::kExitConfig;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "afford: %s\n", e.what());
+    return afford::kExitUnavailable;
+  }
+  return afford::kExitUsage;
+}

@@ -1,0 +1,27 @@
+#pragma once
+// Included only by generated *_traits.cpp files: builds a TypeSupport from the fastddsgen types.
+#include <memory>
+#include <string_view>
+
+#include <fastdds/dds/topic/TopicDataType.hpp>
+
+#include <afford/core/json_introspection.hpp>
+#include <afford/core/message_traits.hpp>
+
+namespace afford::detail {
+
+template <class T, class PubSubType>
+TypeSupport make_type_support(std::string_view name, bool keyed) {
+  TypeSupport s;
+  s.name = name;
+  s.keyed = keyed;
+  s.make_topic_type = []() -> std::unique_ptr<eprosima::fastdds::dds::TopicDataType> {
+    return std::make_unique<PubSubType>();
+  };
+  s.to_json = [](nlohmann::ordered_json& j, const void* sample, const JsonOptions& o) {
+    to_json_value(j, *static_cast<const T*>(sample), o);
+  };
+  return s;
+}
+
+}  // namespace afford::detail

@@ -1,0 +1,316 @@
+#include <afford/core/component.hpp>
+
+#include <unistd.h>
+
+#include <atomic>
+#include <condition_variable>
+#include <csignal>
+#include <cstdio>
+#include <mutex>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <afford/core/log.hpp>
+#include <afford/core/signals.hpp>
+#include <afford/msg/system_traits.hpp>
+
+#ifndef AFFORD_VERSION
+#define AFFORD_VERSION "unknown"
+#endif
+
+namespace afford {
+namespace {
+
+std::string host_name() {
+  char buf[256] = {};
+  ::gethostname(buf, sizeof buf - 1);
+  return buf;
+}
+
+void fill_time(msg::Time& t, Stamp s) {
+  t.sec(s.sec);
+  t.nanosec(s.nanosec);
+}
+
+class Context final : public ComponentContext {
+ public:
+  Context(std::string name, Parameters params) : name_(std::move(name)), params_(std::move(params)) {}
+  Node& node() override { return *node_; }
+  Parameters& params() override { return params_; }
+  const std::string& name() const override { return name_; }
+  bool stop_requested() const override { return stop_.load(); }
+  void request_stop() override {
+    {
+      std::lock_guard lock(mutex_);
+      stop_ = true;
+    }
+    cv_.notify_all();
+  }
+  bool wait_for_stop(std::chrono::nanoseconds timeout) override {
+    std::unique_lock lock(mutex_);
+    return cv_.wait_for(lock, timeout, [&] { return stop_.load(); });
+  }
+  void report_error(const std::string& error) override {
+    std::lock_guard lock(mutex_);
+    last_error_ = error;
+  }
+  std::string last_error() {
+    std::lock_guard lock(mutex_);
+    return last_error_;
+  }
+
+  std::unique_ptr<Node> node_;
+
+ private:
+  std::string name_;
+  Parameters params_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::atomic<bool> stop_{false};
+  std::string last_error_;
+};
+
+// Publishes the ComponentStatus heartbeat: immediately on each state change, then periodically.
+class Heartbeat {
+ public:
+  Heartbeat(Context& ctx, std::string_view kind) : ctx_(ctx), start_(std::chrono::steady_clock::now()) {
+    Qos q = Qos::state();
+    q.liveliness_lease_s = kHeartbeatLeaseS;
+    pub_ = ctx.node().publish<msg::ComponentStatus>(kComponentStatusTopic, q);
+    status_.name(ctx.name());
+    status_.kind(std::string(kind));
+    status_.host(host_name());
+    status_.pid(static_cast<int32_t>(::getpid()));
+    status_.version(AFFORD_VERSION);
+    fill_time(status_.started(), now_stamp());
+  }
+  ~Heartbeat() { stop_thread(); }
+
+  void set_state(msg::ComponentState s) {
+    std::lock_guard lock(mutex_);
+    status_.state(s);
+    publish_locked();
+  }
+  void start_thread() {
+    thread_ = std::thread([this] {
+      while (!stopping_.load()) {
+        {
+          std::unique_lock lock(mutex_);
+          if (cv_.wait_for(lock, kHeartbeatPeriod, [&] { return stopping_.load(); })) return;
+          publish_locked();
+        }
+      }
+    });
+  }
+  void stop_thread() {
+    {
+      std::lock_guard lock(mutex_);
+      stopping_ = true;
+    }
+    cv_.notify_all();
+    if (thread_.joinable()) thread_.join();
+  }
+  // The last word of a component: its final state, delivered, then its instance disposed so monitors
+  // tell a clean stop from a crash.
+  void finish(msg::ComponentState final_state) {
+    stop_thread();
+    std::lock_guard lock(mutex_);
+    status_.state(final_state);
+    publish_locked();
+    pub_.flush(std::chrono::milliseconds(500));
+    pub_.dispose(status_);
+    pub_.flush(std::chrono::milliseconds(500));
+  }
+
+ private:
+  void publish_locked() {
+    status_.uptime_s(std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count());
+    status_.heartbeat_seq(seq_++);
+    status_.last_error(ctx_.last_error());
+    pub_.publish(status_);
+  }
+
+  Context& ctx_;
+  std::chrono::steady_clock::time_point start_;
+  Publisher<msg::ComponentStatus> pub_;
+  msg::ComponentStatus status_;
+  uint64_t seq_ = 0;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::atomic<bool> stopping_{false};
+  std::thread thread_;
+};
+
+msg::LogLevel to_msg(log::Level l) {
+  switch (l) {
+    case log::Level::trace: return msg::LOG_TRACE;
+    case log::Level::debug: return msg::LOG_DEBUG;
+    case log::Level::info: return msg::LOG_INFO;
+    case log::Level::warn: return msg::LOG_WARN;
+    case log::Level::error: return msg::LOG_ERROR;
+    default: return msg::LOG_FATAL;
+  }
+}
+
+// Log records on the log topic: best effort so that logging never blocks the component.
+class DdsLogSink final : public log::Sink {
+ public:
+  DdsLogSink(Node& node) : pub_(node.publish<msg::LogRecord>(kLogTopic, Qos::sensor(100))) {
+    rec_.host(host_name());
+    rec_.pid(static_cast<int32_t>(::getpid()));
+  }
+  void write(const log::Record& r) override {
+    const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(r.stamp.time_since_epoch()).count();
+    fill_time(rec_.stamp(), Stamp{static_cast<int32_t>(ns / 1'000'000'000),
+                                  static_cast<uint32_t>(ns % 1'000'000'000)});
+    rec_.level(to_msg(r.level));
+    rec_.component_name(std::string(r.component));
+    rec_.message(std::string(r.message));
+    rec_.file(std::string(r.file));
+    rec_.line(static_cast<uint32_t>(r.line));
+    pub_.publish(rec_);
+  }
+
+ private:
+  Publisher<msg::LogRecord> pub_;
+  msg::LogRecord rec_;  // guarded by the logger's lock
+};
+
+void publish_parameters(Publisher<msg::ParameterSet>& pub, const std::string& name, const Parameters& p) {
+  msg::ParameterSet set;
+  set.component_name(name);
+  set.source_file(p.source_file());
+  for (const auto& e : p.effective()) {
+    msg::Parameter m;
+    m.name(e.name);
+    m.type(e.type);
+    m.value(e.value);
+    m.description(e.description);
+    m.from_default(e.from_default);
+    set.parameters().push_back(std::move(m));
+  }
+  pub.publish(set);
+}
+
+}  // namespace
+
+void ComponentContext::every(std::chrono::nanoseconds period, const std::function<void()>& fn) {
+  auto next = std::chrono::steady_clock::now();
+  while (!stop_requested()) {
+    fn();
+    next += period;
+    const auto now = std::chrono::steady_clock::now();
+    if (next < now) next = now + period - (now - next) % period;  // skip missed periods
+    if (wait_for_stop(next - now)) return;
+  }
+}
+
+int run_component(int argc, char** argv, std::string_view kind, std::string_view description,
+                  const ComponentFactory& factory) {
+  std::string name(kind);
+  std::string params_file;
+  std::vector<std::string> sets;
+  int domain = -1;
+  std::string level = "";
+  CLI::App app{std::string(description), std::string(kind)};
+  app.add_option("--name", name, "component instance name (unique in a scenario)")->capture_default_str();
+  app.add_option("-p,--params", params_file, "YAML parameter file")->check(CLI::ExistingFile);
+  app.add_option("-s,--set", sets, "override a parameter: key=value (value in YAML), repeatable");
+  app.add_option("--domain", domain, "DDS domain id (default: AFFORD_DOMAIN, else 0)")
+      ->check(CLI::Range(0, 232));
+  app.add_option("--log-level", level, "trace, debug, info, warn, error (default: AFFORD_LOG_LEVEL, else info)");
+  app.set_version_flag("--version", AFFORD_VERSION);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? kExitOk : kExitUsage;
+  }
+  log::set_component(name);
+  if (!level.empty()) {
+    try {
+      log::set_level(log::parse_level(level));
+    } catch (const std::invalid_argument& e) {
+      std::fprintf(stderr, "%s: --log-level: %s\n", name.c_str(), e.what());
+      return kExitUsage;
+    }
+  }
+
+  std::atomic<Context*> ctx_ptr{nullptr};
+  std::atomic<int> signals{0};
+  // Before any thread exists (see StopSignals).
+  StopSignals watcher([&](int sig) {
+    if (signals.fetch_add(1) == 0) {
+      AFFORD_LOG_INFO("received {}, shutting down", sig == SIGINT ? "SIGINT" : "SIGTERM");
+    }
+    if (Context* c = ctx_ptr.load()) c->request_stop();
+  });
+
+  std::unique_ptr<Context> ctx;
+  try {
+    ctx = std::make_unique<Context>(name, Parameters::load(params_file, sets));
+    Node::Options no;
+    no.name = name;
+    if (domain >= 0) no.domain_id = domain;
+    ctx->node_ = std::make_unique<Node>(no);
+  } catch (const ParameterError& e) {
+    AFFORD_LOG_ERROR("{}", e.what());
+    return kExitConfig;
+  } catch (const std::invalid_argument& e) {
+    AFFORD_LOG_ERROR("configuration: {}", e.what());
+    return kExitConfig;
+  } catch (const std::exception& e) {
+    AFFORD_LOG_ERROR("DDS: {}", e.what());
+    return kExitUnavailable;
+  }
+  ctx_ptr = ctx.get();
+  if (signals.load() > 0) ctx->request_stop();
+
+  int rc = kExitOk;
+  msg::ComponentState final_state = msg::COMPONENT_FINISHED;
+  {
+    auto log_sink = std::make_shared<DdsLogSink>(ctx->node());
+    log::add_sink(log_sink);
+    Heartbeat heartbeat(*ctx, kind);
+    heartbeat.set_state(msg::COMPONENT_CONFIGURING);
+    std::unique_ptr<Component> component;
+    const auto fail = [&](int code, const std::string& what) {
+      AFFORD_LOG_ERROR("{}", what);
+      ctx->report_error(what);
+      final_state = msg::COMPONENT_FAILED;
+      rc = code;
+    };
+    try {
+      component = factory();
+      component->configure(*ctx);
+      ctx->params().check_unknown();
+      auto params_pub = ctx->node().publish<msg::ParameterSet>(kParametersTopic, Qos::state());
+      publish_parameters(params_pub, name, ctx->params());
+      heartbeat.set_state(msg::COMPONENT_ACTIVE);
+      heartbeat.start_thread();
+      AFFORD_LOG_INFO("active on DDS domain {}", ctx->node().domain_id());
+      component->run(*ctx);
+      heartbeat.set_state(msg::COMPONENT_SHUTTING_DOWN);
+      component->shutdown(*ctx);
+      params_pub.reset();
+    } catch (const ParameterError& e) {
+      fail(kExitConfig, e.what());
+    } catch (const DdsError& e) {
+      fail(kExitUnavailable, fmt::format("DDS: {}", e.what()));
+    } catch (const std::exception& e) {
+      fail(kExitFailure, e.what());
+    } catch (...) {
+      fail(kExitSoftware, "unknown exception");
+    }
+    component.reset();  // its DDS entities go before the node
+    heartbeat.finish(final_state);
+    log::remove_sink(log_sink);
+  }
+  ctx_ptr = nullptr;
+  ctx.reset();  // deletes the participant: no shared-memory segment is left behind
+  return rc;
+}
+
+}  // namespace afford

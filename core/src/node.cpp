@@ -1,0 +1,510 @@
+// Fast DDS behind afford's Node API. See ../shared/notes/fastdds-2.9.md for the measured traps that
+// the choices below avoid.
+#include <afford/core/node.hpp>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <condition_variable>
+#include <map>
+#include <mutex>
+#include <set>
+#include <thread>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+#include <fmt/format.h>
+
+#include <afford/core/log.hpp>
+
+namespace fdds = eprosima::fastdds::dds;
+namespace frtps = eprosima::fastrtps::rtps;
+
+namespace afford {
+namespace {
+
+Guid to_guid(const fdds::InstanceHandle_t& h) {
+  Guid g{};
+  const frtps::octet* v = h.value;
+  std::copy(v, v + 16, g.begin());
+  return g;
+}
+
+Guid to_guid(const frtps::GUID_t& guid) {
+  Guid g{};
+  std::copy(guid.guidPrefix.value, guid.guidPrefix.value + 12, g.begin());
+  std::copy(guid.entityId.value, guid.entityId.value + 4, g.begin() + 12);
+  return g;
+}
+
+int64_t to_ns(const frtps::Time_t& t) { return t.to_ns(); }
+
+// Counts matched endpoints and remembers which, for wait_matched and writer_matched_with.
+class MatchState {
+ public:
+  void update(const fdds::InstanceHandle_t& handle, int change) {
+    {
+      std::lock_guard lock(mutex_);
+      if (change > 0) {
+        peers_.insert(to_guid(handle));
+      } else if (change < 0) {
+        peers_.erase(to_guid(handle));
+      }
+    }
+    cv_.notify_all();
+  }
+  std::size_t count() const {
+    std::lock_guard lock(mutex_);
+    return peers_.size();
+  }
+  bool contains(const Guid& g) const {
+    std::lock_guard lock(mutex_);
+    return peers_.count(g) != 0;
+  }
+  bool wait(std::size_t n, std::chrono::milliseconds timeout) const {
+    std::unique_lock lock(mutex_);
+    return cv_.wait_for(lock, timeout, [&] { return peers_.size() >= n; });
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  mutable std::condition_variable cv_;
+  std::set<Guid> peers_;
+};
+
+void apply_common(const Qos& q, fdds::ReliabilityQosPolicy& rel, fdds::DurabilityQosPolicy& dur,
+                  fdds::HistoryQosPolicy& hist, fdds::ResourceLimitsQosPolicy& res) {
+  rel.kind = q.reliability == Qos::Reliability::reliable ? fdds::RELIABLE_RELIABILITY_QOS
+                                                         : fdds::BEST_EFFORT_RELIABILITY_QOS;
+  dur.kind = q.durability == Qos::Durability::transient_local ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS
+                                                              : fdds::VOLATILE_DURABILITY_QOS;
+  // 0 is unlimited in Fast DDS. Its default of 10 instances would cap keyed topics (one instance per
+  // component), and its per-instance limits made the first write of a keyed sample fail.
+  res.max_instances = 0;
+  if (q.history == Qos::History::keep_all) {
+    hist.kind = fdds::KEEP_ALL_HISTORY_QOS;
+    res.max_samples = q.max_samples;
+    res.max_samples_per_instance = q.max_samples;
+  } else {
+    hist.kind = fdds::KEEP_LAST_HISTORY_QOS;
+    hist.depth = q.depth;
+    res.max_samples = 0;
+    res.max_samples_per_instance = 0;
+  }
+}
+
+// Reliable repairs wait for the writer's heartbeat; Fast DDS's 3 s default turns one dropped
+// fragment of a large sample into a 3 s stall.
+const eprosima::fastrtps::Duration_t kHeartbeatPeriod{0, 50'000'000};
+
+}  // namespace
+
+namespace detail {
+
+// Records what discovery reports, so tools can list topics and match a writer's QoS.
+class DiscoveryListener : public fdds::DomainParticipantListener {
+ public:
+  void on_participant_discovery(fdds::DomainParticipant*, frtps::ParticipantDiscoveryInfo&& info) override {
+    std::lock_guard lock(mutex);
+    const Guid g = to_guid(info.info.m_guid);
+    if (info.status == frtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT ||
+        info.status == frtps::ParticipantDiscoveryInfo::CHANGED_QOS_PARTICIPANT) {
+      participants[g] = info.info.m_participantName.to_string();
+    } else {
+      participants.erase(g);
+      // Endpoints of a participant that is gone are gone too.
+      for (auto it = endpoints.begin(); it != endpoints.end();) {
+        it = std::equal(g.begin(), g.begin() + 12, it->first.begin()) ? endpoints.erase(it) : std::next(it);
+      }
+    }
+    cv.notify_all();
+  }
+  void on_publisher_discovery(fdds::DomainParticipant*, frtps::WriterDiscoveryInfo&& info) override {
+    const auto& d = info.info;
+    update(info.status == frtps::WriterDiscoveryInfo::DISCOVERED_WRITER ||
+               info.status == frtps::WriterDiscoveryInfo::CHANGED_QOS_WRITER,
+           to_guid(d.guid()), d.topicName().to_string(), d.typeName().to_string(), true,
+           d.m_qos.m_reliability.kind == fdds::RELIABLE_RELIABILITY_QOS,
+           d.m_qos.m_durability.kind != fdds::VOLATILE_DURABILITY_QOS);
+  }
+  void on_subscriber_discovery(fdds::DomainParticipant*, frtps::ReaderDiscoveryInfo&& info) override {
+    const auto& d = info.info;
+    update(info.status == frtps::ReaderDiscoveryInfo::DISCOVERED_READER ||
+               info.status == frtps::ReaderDiscoveryInfo::CHANGED_QOS_READER,
+           to_guid(d.guid()), d.topicName().to_string(), d.typeName().to_string(), false,
+           d.m_qos.m_reliability.kind == fdds::RELIABLE_RELIABILITY_QOS,
+           d.m_qos.m_durability.kind != fdds::VOLATILE_DURABILITY_QOS);
+  }
+  void update(bool present, const Guid& g, std::string topic, std::string type, bool writer,
+              bool reliable, bool durable) {
+    {
+      std::lock_guard lock(mutex);
+      if (present) {
+        EndpointInfo e;
+        e.topic = std::move(topic);
+        e.type = std::move(type);
+        e.is_writer = writer;
+        e.guid = g;
+        e.reliability = reliable ? Qos::Reliability::reliable : Qos::Reliability::best_effort;
+        e.durability = durable ? Qos::Durability::transient_local : Qos::Durability::volatile_;
+        endpoints[g] = std::move(e);
+      } else {
+        endpoints.erase(g);
+      }
+    }
+    cv.notify_all();
+  }
+
+  mutable std::mutex mutex;
+  mutable std::condition_variable cv;
+  std::map<Guid, EndpointInfo> endpoints;
+  std::map<Guid, std::string> participants;
+};
+
+class NodeImpl {
+ public:
+  NodeImpl(const Node::Options& options);
+  ~NodeImpl();
+
+  fdds::Topic* acquire_topic(const std::string& name, const TypeSupport& type);
+  void release_topic(const std::string& name);
+
+  std::string name;
+  int domain_id = 0;
+  fdds::DomainParticipant* participant = nullptr;
+  fdds::Publisher* publisher = nullptr;
+  fdds::Subscriber* subscriber = nullptr;
+  DiscoveryListener discovery;
+
+ private:
+  std::mutex mutex_;
+  std::map<std::string, std::pair<fdds::Topic*, int>> topics_;
+};
+
+NodeImpl::NodeImpl(const Node::Options& options) : name(options.name) {
+  domain_id = options.domain_id ? *options.domain_id : domain_id_from_environment();
+  if (domain_id < 0 || domain_id > 232) {
+    throw DdsError(fmt::format("DDS domain id {} is out of range 0..232", domain_id));
+  }
+  const TransportOptions t = options.transport ? *options.transport : TransportOptions::from_environment();
+  if (!t.shm && !t.udp) throw DdsError("no transport enabled (neither shm nor udp)");
+
+  fdds::DomainParticipantQos pq = fdds::PARTICIPANT_QOS_DEFAULT;
+  pq.name(name);
+  pq.transport().use_builtin_transports = false;
+  if (t.shm) {
+    auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
+    shm->segment_size(t.shm_segment_bytes);
+    pq.transport().user_transports.push_back(shm);
+  }
+  if (t.udp) {
+    auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+    udp->interfaceWhiteList = t.interfaces;
+    udp->sendBufferSize = t.udp_buffer_bytes;
+    udp->receiveBufferSize = t.udp_buffer_bytes;
+    pq.transport().user_transports.push_back(udp);
+    pq.transport().send_socket_buffer_size = t.udp_buffer_bytes;
+    pq.transport().listen_socket_buffer_size = t.udp_buffer_bytes;
+    for (const auto& peer : t.peers) {
+      frtps::Locator_t loc;
+      const auto colon = peer.find(':');
+      eprosima::fastrtps::rtps::IPLocator::setIPv4(loc, peer.substr(0, colon));
+      if (colon != std::string::npos) loc.port = static_cast<uint32_t>(std::stoul(peer.substr(colon + 1)));
+      pq.wire_protocol().builtin.initialPeersList.push_back(loc);
+    }
+  }
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  participant = factory->create_participant(domain_id, pq, &discovery, fdds::StatusMask::none());
+  if (participant == nullptr) {
+    throw DdsError(fmt::format("cannot create a DDS participant on domain {} (transport {}{}{})",
+                               domain_id, t.shm ? "shm" : "", t.shm && t.udp ? "+" : "",
+                               t.udp ? "udp" : ""));
+  }
+  publisher = participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  subscriber = participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (publisher == nullptr || subscriber == nullptr) {
+    participant->delete_contained_entities();
+    factory->delete_participant(participant);
+    throw DdsError("cannot create the DDS publisher/subscriber");
+  }
+}
+
+NodeImpl::~NodeImpl() {
+  participant->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(participant);
+}
+
+fdds::Topic* NodeImpl::acquire_topic(const std::string& topic, const TypeSupport& type) {
+  std::lock_guard lock(mutex_);
+  if (auto it = topics_.find(topic); it != topics_.end()) {
+    if (it->second.first->get_type_name() != type.name) {
+      throw DdsError(fmt::format("topic '{}' is already used with type {} in this process, not {}",
+                                 topic, it->second.first->get_type_name(), type.name));
+    }
+    ++it->second.second;
+    return it->second.first;
+  }
+  if (!participant->find_type(std::string(type.name)).empty()) {
+    // already registered
+  } else {
+    fdds::TypeSupport ts(type.make_topic_type().release());
+    if (ts.register_type(participant) != ReturnCode_t::RETCODE_OK) {
+      throw DdsError(fmt::format("cannot register type {}", type.name));
+    }
+  }
+  fdds::Topic* t = participant->create_topic(topic, std::string(type.name), fdds::TOPIC_QOS_DEFAULT);
+  if (t == nullptr) throw DdsError(fmt::format("cannot create topic '{}' of type {}", topic, type.name));
+  topics_[topic] = {t, 1};
+  return t;
+}
+
+void NodeImpl::release_topic(const std::string& topic) {
+  std::lock_guard lock(mutex_);
+  auto it = topics_.find(topic);
+  if (it == topics_.end()) return;
+  if (--it->second.second == 0) {
+    participant->delete_topic(it->second.first);
+    topics_.erase(it);
+  }
+}
+
+class WriterImpl : public fdds::DataWriterListener {
+ public:
+  WriterImpl(std::shared_ptr<NodeImpl> node, std::string topic) : node_(std::move(node)), topic_(std::move(topic)) {}
+  ~WriterImpl() override {
+    if (writer_) {
+      writer_->set_listener(nullptr);
+      node_->publisher->delete_datawriter(writer_);
+    }
+    node_->release_topic(topic_);
+  }
+  void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& s) override {
+    match_.update(s.last_subscription_handle, s.current_count_change);
+  }
+  void on_offered_incompatible_qos(fdds::DataWriter*, const fdds::OfferedIncompatibleQosStatus& s) override {
+    AFFORD_LOG_WARN("topic '{}': a reader requests QoS this writer does not offer (policy id {})", topic_,
+                    s.last_policy_id);
+  }
+
+  std::shared_ptr<NodeImpl> node_;
+  std::string topic_;
+  fdds::DataWriter* writer_ = nullptr;
+  MatchState match_;
+  bool keep_all_ = false;
+  std::atomic<uint64_t> failed_writes_{0};
+};
+
+std::shared_ptr<WriterImpl> make_writer(const std::shared_ptr<NodeImpl>& node, const std::string& topic,
+                                        const TypeSupport& type, const Qos& qos) {
+  fdds::Topic* t = node->acquire_topic(topic, type);
+  auto w = std::make_shared<WriterImpl>(node, topic);
+  fdds::DataWriterQos wq = fdds::DATAWRITER_QOS_DEFAULT;
+  apply_common(qos, wq.reliability(), wq.durability(), wq.history(), wq.resource_limits());
+  wq.reliable_writer_qos().times.heartbeatPeriod = kHeartbeatPeriod;
+  if (qos.liveliness_lease_s > 0) {
+    // MANUAL_BY_TOPIC: every write asserts liveliness. With AUTOMATIC, Fast DDS 2.9 ties a remote
+    // writer's liveliness to its participant's 20 s lease, so a killed process went unnoticed for
+    // that long; this way it is noticed within the lease, and so is a writer thread that hangs.
+    wq.liveliness().kind = fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
+    wq.liveliness().lease_duration = eprosima::fastrtps::Duration_t(qos.liveliness_lease_s);
+  }
+  if (qos.data_sharing) {
+    wq.data_sharing().automatic();
+  } else {
+    // AUTO would enable it silently for bounded types; it needs care (see the notes), so opt in only.
+    wq.data_sharing().off();
+  }
+  // Large samples (point clouds) must be fragmented; the synchronous mode does that in 2.9, and
+  // keeps latency lowest.
+  wq.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
+  w->keep_all_ = qos.history == Qos::History::keep_all;
+  w->writer_ = node->publisher->create_datawriter(t, wq, w.get(), fdds::StatusMask::all());
+  if (w->writer_ == nullptr) {
+    throw DdsError(fmt::format("cannot create a writer on topic '{}' ({})", topic, type.name));
+  }
+  return w;
+}
+
+bool writer_write(WriterImpl& w, const void* sample) {
+  // KEEP_ALL writes sometimes return TIMEOUT at once under full load (notes, trap 3): retry a few times.
+  const int attempts = w.keep_all_ ? 5 : 1;
+  for (int i = 0; i < attempts; ++i) {
+    if (w.writer_->write(const_cast<void*>(sample))) return true;
+  }
+  if (w.failed_writes_.fetch_add(1) % 1000 == 0) {
+    AFFORD_LOG_WARN("topic '{}': DDS refused a sample ({} refused so far)", w.topic_,
+                    w.failed_writes_.load());
+  }
+  return false;
+}
+
+bool writer_dispose(WriterImpl& w, const void* sample) {
+  return w.writer_->dispose(const_cast<void*>(sample), fdds::HANDLE_NIL) == ReturnCode_t::RETCODE_OK;
+}
+std::size_t writer_matched(const WriterImpl& w) { return w.match_.count(); }
+bool writer_wait_matched(const WriterImpl& w, std::size_t n, std::chrono::milliseconds timeout) {
+  return w.match_.wait(n, timeout);
+}
+const std::string& writer_topic(const WriterImpl& w) { return w.topic_; }
+Guid writer_guid(const WriterImpl& w) { return to_guid(w.writer_->guid()); }
+bool writer_matched_with(const WriterImpl& w, const Guid& reader) { return w.match_.contains(reader); }
+bool writer_wait_acknowledged(const WriterImpl& w, std::chrono::milliseconds timeout) {
+  const auto ms = timeout.count();
+  return w.writer_->wait_for_acknowledgments(
+             eprosima::fastrtps::Duration_t(static_cast<int32_t>(ms / 1000), static_cast<uint32_t>(ms % 1000) * 1'000'000)) ==
+         ReturnCode_t::RETCODE_OK;
+}
+
+class ReaderImpl : public fdds::DataReaderListener {
+ public:
+  ReaderImpl(std::shared_ptr<NodeImpl> node, std::string topic, ReaderCallbacks cb)
+      : node_(std::move(node)), topic_(std::move(topic)), cb_(std::move(cb)) {}
+  ~ReaderImpl() override {
+    if (reader_) {
+      reader_->set_listener(nullptr);
+      node_->subscriber->delete_datareader(reader_);
+    }
+    if (sample_) type_->deleteData(sample_);
+    node_->release_topic(topic_);
+  }
+
+  void on_data_available(fdds::DataReader* reader) override {
+    fdds::SampleInfo info;
+    while (reader->take_next_sample(sample_, &info) == ReturnCode_t::RETCODE_OK) {
+      SampleInfo si;
+      si.valid_data = info.valid_data;
+      si.instance_state = info.instance_state == fdds::ALIVE_INSTANCE_STATE
+                              ? SampleInfo::InstanceState::alive
+                          : info.instance_state == fdds::NOT_ALIVE_DISPOSED_INSTANCE_STATE
+                              ? SampleInfo::InstanceState::disposed
+                              : SampleInfo::InstanceState::no_writers;
+      si.source_timestamp_ns = to_ns(info.source_timestamp);
+      si.reception_timestamp_ns = to_ns(info.reception_timestamp);
+      si.publication_guid = to_guid(info.publication_handle);
+      if (info.valid_data) {
+        if (cb_.on_sample) cb_.on_sample(sample_, si);
+      } else if (cb_.on_instance_state) {
+        cb_.on_instance_state(sample_, si);
+      }
+    }
+  }
+  void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& s) override {
+    match_.update(s.last_publication_handle, s.current_count_change);
+    if (cb_.on_matched) cb_.on_matched(s.current_count);
+  }
+  void on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& s) override {
+    if (!cb_.on_liveliness) return;
+    if (s.alive_count_change < 0) cb_.on_liveliness(to_guid(s.last_publication_handle), false);
+    if (s.alive_count_change > 0) cb_.on_liveliness(to_guid(s.last_publication_handle), true);
+  }
+  void on_requested_incompatible_qos(fdds::DataReader*, const fdds::RequestedIncompatibleQosStatus& s) override {
+    AFFORD_LOG_WARN("topic '{}': a writer offers QoS incompatible with this reader (policy id {})", topic_,
+                    s.last_policy_id);
+  }
+
+  std::shared_ptr<NodeImpl> node_;
+  std::string topic_;
+  ReaderCallbacks cb_;
+  fdds::DataReader* reader_ = nullptr;
+  fdds::TypeSupport type_;
+  void* sample_ = nullptr;  // reused for every sample: a cloud's buffers are not reallocated
+  MatchState match_;
+};
+
+std::shared_ptr<ReaderImpl> make_reader(const std::shared_ptr<NodeImpl>& node, const std::string& topic,
+                                        const TypeSupport& type, const Qos& qos, ReaderCallbacks callbacks) {
+  fdds::Topic* t = node->acquire_topic(topic, type);
+  auto r = std::make_shared<ReaderImpl>(node, topic, std::move(callbacks));
+  r->type_ = node->participant->find_type(std::string(type.name));
+  r->sample_ = r->type_->createData();
+  fdds::DataReaderQos rq = fdds::DATAREADER_QOS_DEFAULT;
+  apply_common(qos, rq.reliability(), rq.durability(), rq.history(), rq.resource_limits());
+  if (qos.liveliness_lease_s > 0) {
+    // Fast DDS watches a writer's liveliness only for readers that request a finite lease; a
+    // reader's requested lease must be >= the writer's offered one to match.
+    rq.liveliness().kind = fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
+    rq.liveliness().lease_duration = eprosima::fastrtps::Duration_t(qos.liveliness_lease_s);
+  }
+  if (qos.data_sharing) {
+    rq.data_sharing().automatic();
+  } else {
+    rq.data_sharing().off();
+  }
+  r->reader_ = node->subscriber->create_datareader(t, rq, r.get(), fdds::StatusMask::all());
+  if (r->reader_ == nullptr) {
+    throw DdsError(fmt::format("cannot create a reader on topic '{}' ({})", topic, type.name));
+  }
+  return r;
+}
+
+std::size_t reader_matched(const ReaderImpl& r) { return r.match_.count(); }
+bool reader_wait_matched(const ReaderImpl& r, std::size_t n, std::chrono::milliseconds timeout) {
+  return r.match_.wait(n, timeout);
+}
+Guid reader_guid(const ReaderImpl& r) { return to_guid(r.reader_->guid()); }
+
+}  // namespace detail
+
+Node::Node(const Options& options) : impl_(std::make_shared<detail::NodeImpl>(options)) {}
+Node::~Node() = default;
+std::vector<EndpointInfo> Node::endpoints() const {
+  std::lock_guard lock(impl_->discovery.mutex);
+  std::vector<EndpointInfo> out;
+  for (const auto& [g, e] : impl_->discovery.endpoints) out.push_back(e);
+  return out;
+}
+
+bool Node::wait_for_endpoints(const std::function<bool(const std::vector<EndpointInfo>&)>& pred,
+                              std::chrono::milliseconds timeout) const {
+  auto& d = impl_->discovery;
+  const auto snapshot = [&] {
+    std::vector<EndpointInfo> out;
+    for (const auto& [g, e] : d.endpoints) out.push_back(e);
+    return out;
+  };
+  std::unique_lock lock(d.mutex);
+  return d.cv.wait_for(lock, timeout, [&] { return pred(snapshot()); });
+}
+
+std::vector<std::string> Node::participants() const {
+  std::lock_guard lock(impl_->discovery.mutex);
+  std::vector<std::string> out;
+  for (const auto& [g, n] : impl_->discovery.participants) out.push_back(n);
+  return out;
+}
+
+int Node::domain_id() const { return impl_->domain_id; }
+const std::string& Node::name() const { return impl_->name; }
+Guid Node::guid() const { return to_guid(impl_->participant->guid()); }
+
+Stamp now_stamp() {
+  const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                      std::chrono::system_clock::now().time_since_epoch())
+                      .count();
+  return Stamp{static_cast<int32_t>(ns / 1'000'000'000), static_cast<uint32_t>(ns % 1'000'000'000)};
+}
+
+std::string guid_to_string(const Guid& g) {
+  std::string s;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    s += fmt::format("{:02x}", g[i]);
+    if (i == 11) s += '.';
+  }
+  return s;
+}
+
+}  // namespace afford

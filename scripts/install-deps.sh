@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package afford needs to build, test and run (idempotent: installs only
+# what is missing; run as root). Later issues add their packages to PACKAGES.
+set -euo pipefail
+PACKAGES=(
+  build-essential cmake ninja-build pkg-config git python3
+  # DDS: Fast DDS 2.9 and its code generator (a Java tool); the tools for `fastdds shm clean` etc.
+  libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
+  # Libraries the runtime uses: YAML parameters, CLI, JSON output, formatting (docs/dependencies.md)
+  libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev libeigen3-dev libzstd-dev
+  # Tests and benchmarks
+  libgtest-dev libgmock-dev libbenchmark-dev
+  # Test oracle only: another vendor's DDS to prove that users' own DDS apps can subscribe
+  cyclonedds-dev cyclonedds-tools
+  # Tests that build their own hosts and mounts: network namespaces, private /dev/shm
+  iproute2 util-linux procps
+)
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#PACKAGES[@]} packages are installed"
+  exit 0
+fi
+if [ "$(id -u)" -ne 0 ]; then
+  echo "install-deps: missing packages: ${missing[*]}; run this script as root" >&2
+  exit 1
+fi
+echo "install-deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+apt-get update -qq
+apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,49 @@
+include(GoogleTest)
+
+add_library(afford_test_support STATIC support/test_support.cpp)
+target_include_directories(afford_test_support PUBLIC support)
+target_compile_definitions(afford_test_support PUBLIC AFFORD_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+afford_target_warnings(afford_test_support)
+
+# afford_test(NAME LABEL SOURCES... [LIBS ...]): one gtest binary, registered with CTest under LABEL.
+# DDS test binaries use support/test_main.cpp, which claims a DDS domain of their own.
+function(afford_test name label)
+  cmake_parse_arguments(ARG "DDS" "TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  if(ARG_DDS)
+    target_sources(${name} PRIVATE support/test_main.cpp)
+    target_link_libraries(${name} PRIVATE GTest::gtest)
+  else()
+    target_link_libraries(${name} PRIVATE GTest::gtest_main)
+  endif()
+  target_link_libraries(${name} PRIVATE afford_test_support ${ARG_LIBS})
+  afford_target_warnings(${name})
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 120)
+  endif()
+  add_test(NAME ${name} COMMAND ${name} --gtest_brief=1)
+  set_tests_properties(${name} PROPERTIES LABELS ${label} TIMEOUT ${ARG_TIMEOUT})
+endfunction()
+
+afford_test(params_test unit SOURCES unit/params_test.cpp LIBS afford_util)
+afford_test(introspection_test unit SOURCES unit/introspection_test.cpp LIBS afford_core afford_cli_support)
+afford_test(transport_test unit SOURCES unit/transport_test.cpp LIBS afford_core)
+add_test(NAME idl_introspect_test
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/unit/idl_introspect_test.py
+                 ${PROJECT_SOURCE_DIR}/scripts/idl_introspect.py)
+set_tests_properties(idl_introspect_test PROPERTIES LABELS unit TIMEOUT 60)
+
+afford_test(node_test integration DDS SOURCES integration/node_test.cpp LIBS afford_core)
+afford_test(process_test integration DDS SOURCES integration/process_test.cpp LIBS afford_core
+            TIMEOUT 240)
+
+add_test(NAME shm_cleanup_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/shm_cleanup_test.sh
+                                       ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(shm_cleanup_test PROPERTIES LABELS e2e TIMEOUT 120)
+add_test(NAME localhost_only_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/localhost_only_test.sh
+                                          ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(localhost_only_test PROPERTIES LABELS e2e TIMEOUT 120)
+
+if(AFFORD_BUILD_INTEROP)
+  add_subdirectory(interop)
+endif()

@@ -1,0 +1,59 @@
+#pragma once
+// Helpers for afford's tests: a DDS domain id of one's own, child processes that are always
+// cleaned up, and the paths of the built executables.
+#include <sys/types.h>
+
+#include <chrono>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace afford::testing {
+
+/// Takes a DDS domain id (100..232) no other running test holds (a lock file per id) and exports
+/// it as AFFORD_DOMAIN for this process and its children. Held until the process ends.
+int claim_domain();
+
+/// Path of an executable of the build (bin/ next to the test binaries).
+std::string bin(const std::string& name);
+
+/// A child process. Its stdout and stderr go to files read by output(); the destructor sends
+/// SIGKILL if it still runs, so a failing test never leaves a process behind.
+class Child {
+ public:
+  Child(const std::vector<std::string>& argv, const std::map<std::string, std::string>& env = {});
+  ~Child();
+  Child(const Child&) = delete;
+  Child& operator=(const Child&) = delete;
+
+  pid_t pid() const { return pid_; }
+  bool running();
+  void signal(int sig);
+  /// Waits for exit; returns the exit code, 128+signal if killed, or -1 on timeout.
+  int wait(std::chrono::milliseconds timeout);
+  /// SIGTERM, then SIGKILL after the grace period; returns as wait().
+  int stop(std::chrono::milliseconds grace = std::chrono::milliseconds(5000));
+  std::string stdout_text() const;
+  std::string stderr_text() const;
+
+ private:
+  pid_t pid_ = -1;
+  int status_ = -1;
+  bool exited_ = false;
+  std::string out_path_, err_path_;
+};
+
+/// Runs argv to completion (bounded), returning exit code and output.
+struct RunResult {
+  int exit_code;
+  std::string out;
+  std::string err;
+};
+RunResult run(const std::vector<std::string>& argv, std::chrono::milliseconds timeout,
+              const std::map<std::string, std::string>& env = {});
+
+/// Polls pred every 10 ms until it holds or the timeout passes (for conditions with no event).
+bool eventually(const std::function<bool()>& pred, std::chrono::milliseconds timeout);
+
+}  // namespace afford::testing

@@ -1,0 +1,92 @@
+#include <afford/core/params.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+
+namespace {
+
+using afford::ParameterError;
+using afford::Parameters;
+
+std::string write_file(const std::string& text) {
+  char path[] = "/tmp/afford-params-XXXXXX";
+  const int fd = ::mkstemp(path);
+  ::close(fd);
+  std::ofstream(path) << text;
+  return path;
+}
+
+// Expects `f` to throw a ParameterError whose message contains every one of `parts`.
+template <class F>
+void expect_error(F f, std::initializer_list<std::string> parts) {
+  try {
+    f();
+    FAIL() << "no ParameterError";
+  } catch (const ParameterError& e) {
+    for (const auto& p : parts) EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
+  }
+}
+
+TEST(Parameters, DefaultsFileAndOverrides) {
+  const auto file = write_file("rate_hz: 20\ncamera:\n  width: 320\n  name: front\ngains: [1, 2.5]\n");
+  auto p = Parameters::load(file, {"camera.width=640"});
+  EXPECT_DOUBLE_EQ(p.declare<double>("rate_hz", 10, "rate"), 20);
+  EXPECT_EQ(p.declare<int>("camera.width", 1, "w"), 640);
+  EXPECT_EQ(p.declare<std::string>("camera.name", "x", "n"), "front");
+  EXPECT_EQ(p.declare<std::vector<double>>("gains", {}, "g"), (std::vector<double>{1, 2.5}));
+  EXPECT_TRUE(p.declare<bool>("enabled", true, "e"));
+  EXPECT_NO_THROW(p.check_unknown());
+  EXPECT_EQ(p.get<int>("camera.width"), 640);
+  ASSERT_EQ(p.effective().size(), 5u);
+  EXPECT_FALSE(p.effective()[0].from_default);
+  EXPECT_TRUE(p.effective()[4].from_default);
+  std::remove(file.c_str());
+}
+
+TEST(Parameters, UnknownKeyNamesKeyAndLine) {
+  const auto file = write_file("rate_hz: 20\nrtae_hz: 5\n");
+  auto p = Parameters::load(file, {});
+  p.declare<double>("rate_hz", 10, "rate");
+  expect_error([&] { p.check_unknown(); }, {"rtae_hz", file + ":2", "rate_hz"});
+  std::remove(file.c_str());
+}
+
+TEST(Parameters, WrongTypeNamesOrigin) {
+  auto p = Parameters::load("", {"rate_hz=fast", "n=1.5", "list=3"});
+  expect_error([&] { p.declare<double>("rate_hz", 10, ""); }, {"rate_hz", "--set", "expected double", "fast"});
+  expect_error([&] { p.declare<int>("n", 1, ""); }, {"'n'", "expected int"});
+  expect_error([&] { p.declare<std::vector<double>>("list", {}, ""); }, {"expected a list"});
+}
+
+TEST(Parameters, RangeOneOfAndNonFinite) {
+  auto p = Parameters::load("", {"rate=-1", "mode=fast", "x=.nan", "y=.inf"});
+  expect_error([&] { p.declare<double>("rate", 1, "", {.min = 0}); }, {"below the minimum 0"});
+  expect_error([&] { p.declare<std::string>("mode", "slow", "", {.one_of = {"slow", "medium"}}); },
+               {"not one of [slow, medium]"});
+  expect_error([&] { p.declare<double>("x", 0, ""); }, {"finite"});
+  expect_error([&] { p.declare<double>("y", 0, ""); }, {"finite"});
+}
+
+TEST(Parameters, MalformedInput) {
+  const auto bad = write_file("a: [1, 2\nb: 3\n");
+  expect_error([&] { Parameters::load(bad, {}); }, {bad, "malformed YAML"});
+  const auto list = write_file("- 1\n- 2\n");
+  expect_error([&] { Parameters::load(list, {}); }, {"map of parameters"});
+  const auto dup = write_file("a: 1\na: 2\n");
+  expect_error([&] { Parameters::load(dup, {}); }, {"given twice"});
+  expect_error([&] { Parameters::load("/nonexistent/p.yaml", {}); }, {"cannot read", "/nonexistent/p.yaml"});
+  expect_error([&] { Parameters::load("", {"novalue"}); }, {"key=value"});
+  for (const auto& f : {bad, list, dup}) std::remove(f.c_str());
+}
+
+TEST(Parameters, DeclareTwiceAndUndeclaredGet) {
+  auto p = Parameters::load("", {});
+  p.declare<int>("a", 1, "");
+  expect_error([&] { p.declare<int>("a", 2, ""); }, {"declared twice"});
+  expect_error([&] { p.get<int>("b"); }, {"not declared"});
+  expect_error([&] { p.get<double>("a"); }, {"is a int"});
+}
+
+}  // namespace
