@@ -5,4 +5,5 @@ afford_add_idl(afford_msgs FILES
   afford/msg/system.idl
   afford/msg/rpc.idl
   afford/msg/examples.idl
+  afford/msg/bench.idl
 )
