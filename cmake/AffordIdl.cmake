@@ -4,7 +4,7 @@
 #  - fastddsgen writes the data types and their Fast DDS type support (X.h/.cxx, XPubSubTypes.h/.cxx);
 #  - scripts/idl_introspect.py writes X_traits.hpp/.cpp: afford::MessageTraits<T> (how core/ creates
 #    the DDS type support without its users including Fast DDS), JSON conversion for `afford topic echo`,
-#    and afford::msgs::register_<target>(TypeRegistry&) to register every struct of the target.
+#    and afford::register_<target>(TypeRegistry&) to register every struct of the target.
 # IDL files live below ${PROJECT_SOURCE_DIR}/idl and include each other by their path from there
 # (e.g. #include "afford/msg/common.idl"); users include the generated headers the same way
 # (#include <afford/msg/common.h>, <afford/msg/common_traits.hpp>). Nothing generated is committed.

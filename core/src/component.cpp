@@ -271,9 +271,18 @@ int run_component(int argc, char** argv, std::string_view kind, std::string_view
   int rc = kExitOk;
   msg::ComponentState final_state = msg::COMPONENT_FINISHED;
   {
-    auto log_sink = std::make_shared<DdsLogSink>(ctx->node());
+    std::shared_ptr<DdsLogSink> log_sink;
+    std::unique_ptr<Heartbeat> heartbeat_ptr;
+    try {
+      log_sink = std::make_shared<DdsLogSink>(ctx->node());
+      heartbeat_ptr = std::make_unique<Heartbeat>(*ctx, kind);
+    } catch (const std::exception& e) {
+      AFFORD_LOG_ERROR("DDS: cannot create the system topics: {}", e.what());
+      ctx_ptr = nullptr;
+      return kExitUnavailable;
+    }
     log::add_sink(log_sink);
-    Heartbeat heartbeat(*ctx, kind);
+    Heartbeat& heartbeat = *heartbeat_ptr;
     heartbeat.set_state(msg::COMPONENT_CONFIGURING);
     std::unique_ptr<Component> component;
     const auto fail = [&](int code, const std::string& what) {

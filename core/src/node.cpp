@@ -86,24 +86,41 @@ class MatchState {
   std::set<Guid> peers_;
 };
 
-void apply_common(const Qos& q, fdds::ReliabilityQosPolicy& rel, fdds::DurabilityQosPolicy& dur,
-                  fdds::HistoryQosPolicy& hist, fdds::ResourceLimitsQosPolicy& res) {
-  rel.kind = q.reliability == Qos::Reliability::reliable ? fdds::RELIABLE_RELIABILITY_QOS
-                                                         : fdds::BEST_EFFORT_RELIABILITY_QOS;
-  dur.kind = q.durability == Qos::Durability::transient_local ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS
-                                                              : fdds::VOLATILE_DURABILITY_QOS;
+// The same policies for writers and readers (DataWriterQos and DataReaderQos share these members).
+template <class EndpointQos>
+void apply_common(const Qos& q, EndpointQos& e) {
+  e.reliability().kind = q.reliability == Qos::Reliability::reliable ? fdds::RELIABLE_RELIABILITY_QOS
+                                                                     : fdds::BEST_EFFORT_RELIABILITY_QOS;
+  e.durability().kind = q.durability == Qos::Durability::transient_local
+                            ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS
+                            : fdds::VOLATILE_DURABILITY_QOS;
+  auto& res = e.resource_limits();
   // 0 is unlimited in Fast DDS. Its default of 10 instances would cap keyed topics (one instance per
   // component), and its per-instance limits made the first write of a keyed sample fail.
   res.max_instances = 0;
   if (q.history == Qos::History::keep_all) {
-    hist.kind = fdds::KEEP_ALL_HISTORY_QOS;
+    e.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
     res.max_samples = q.max_samples;
     res.max_samples_per_instance = q.max_samples;
   } else {
-    hist.kind = fdds::KEEP_LAST_HISTORY_QOS;
-    hist.depth = q.depth;
+    e.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+    e.history().depth = q.depth;
     res.max_samples = 0;
     res.max_samples_per_instance = 0;
+  }
+  if (q.liveliness_lease_s > 0) {
+    // MANUAL_BY_TOPIC: every write asserts liveliness. With AUTOMATIC, Fast DDS 2.9 ties a remote
+    // writer's liveliness to its participant's 20 s lease, so a killed process went unnoticed for
+    // that long; this way it is noticed within the lease, and so is a writer thread that hangs.
+    // Fast DDS watches liveliness only for readers that request a finite lease (>= the offered one).
+    e.liveliness().kind = fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
+    e.liveliness().lease_duration = eprosima::fastrtps::Duration_t(q.liveliness_lease_s);
+  }
+  if (q.data_sharing) {
+    e.data_sharing().automatic();
+  } else {
+    // AUTO would enable it silently for bounded types; it needs care (see the notes), so opt in only.
+    e.data_sharing().off();
   }
 }
 
@@ -313,21 +330,8 @@ std::shared_ptr<WriterImpl> make_writer(const std::shared_ptr<NodeImpl>& node, c
   fdds::Topic* t = node->acquire_topic(topic, type);
   auto w = std::make_shared<WriterImpl>(node, topic);
   fdds::DataWriterQos wq = fdds::DATAWRITER_QOS_DEFAULT;
-  apply_common(qos, wq.reliability(), wq.durability(), wq.history(), wq.resource_limits());
+  apply_common(qos, wq);
   wq.reliable_writer_qos().times.heartbeatPeriod = kHeartbeatPeriod;
-  if (qos.liveliness_lease_s > 0) {
-    // MANUAL_BY_TOPIC: every write asserts liveliness. With AUTOMATIC, Fast DDS 2.9 ties a remote
-    // writer's liveliness to its participant's 20 s lease, so a killed process went unnoticed for
-    // that long; this way it is noticed within the lease, and so is a writer thread that hangs.
-    wq.liveliness().kind = fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
-    wq.liveliness().lease_duration = eprosima::fastrtps::Duration_t(qos.liveliness_lease_s);
-  }
-  if (qos.data_sharing) {
-    wq.data_sharing().automatic();
-  } else {
-    // AUTO would enable it silently for bounded types; it needs care (see the notes), so opt in only.
-    wq.data_sharing().off();
-  }
   // Large samples (point clouds) must be fragmented; the synchronous mode does that in 2.9, and
   // keeps latency lowest.
   wq.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
@@ -432,18 +436,7 @@ std::shared_ptr<ReaderImpl> make_reader(const std::shared_ptr<NodeImpl>& node, c
   r->type_ = node->participant->find_type(std::string(type.name));
   r->sample_ = r->type_->createData();
   fdds::DataReaderQos rq = fdds::DATAREADER_QOS_DEFAULT;
-  apply_common(qos, rq.reliability(), rq.durability(), rq.history(), rq.resource_limits());
-  if (qos.liveliness_lease_s > 0) {
-    // Fast DDS watches a writer's liveliness only for readers that request a finite lease; a
-    // reader's requested lease must be >= the writer's offered one to match.
-    rq.liveliness().kind = fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
-    rq.liveliness().lease_duration = eprosima::fastrtps::Duration_t(qos.liveliness_lease_s);
-  }
-  if (qos.data_sharing) {
-    rq.data_sharing().automatic();
-  } else {
-    rq.data_sharing().off();
-  }
+  apply_common(qos, rq);
   r->reader_ = node->subscriber->create_datareader(t, rq, r.get(), fdds::StatusMask::all());
   if (r->reader_ == nullptr) {
     throw DdsError(fmt::format("cannot create a reader on topic '{}' ({})", topic, type.name));

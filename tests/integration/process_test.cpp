@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <afford/core/component.hpp>
 #include <afford/core/exit_codes.hpp>
 #include <afford/core/monitor.hpp>
 #include <afford/core/service.hpp>
@@ -113,6 +114,39 @@ TEST(Processes, KilledProcessIsReportedDeadStoppedOneStopped) {
       [&](const auto& es) { return find(es, "polite")->liveness == Liveness::stopped; }, 10s));
   EXPECT_EQ(find(monitor.snapshot(), "polite")->status.state(), afford::msg::COMPONENT_FINISHED);
   EXPECT_EQ(find(monitor.snapshot(), "victim")->liveness, Liveness::dead);
+}
+
+TEST(Processes, LogRecordsArriveOnTheLogTopic) {
+  afford::Node node(opts("test"));
+  std::mutex m;
+  std::condition_variable cv;
+  std::vector<afford::msg::LogRecord> logs;
+  auto sub = node.subscribe<afford::msg::LogRecord>(
+      afford::kLogTopic,
+      [&](const afford::msg::LogRecord& r) {
+        std::lock_guard l(m);
+        logs.push_back(r);
+        cv.notify_all();
+      },
+      afford::Qos::sensor(100));
+  Child talker({bin("afford-example-talker"), "--name", "logger", "--set", "topic=test/log"});
+  ASSERT_TRUE(sub.wait_for_publications(1, 15s));
+  talker.signal(SIGTERM);  // the talker logs that it got the signal while its log writer still exists
+  std::unique_lock l(m);
+  ASSERT_TRUE(cv.wait_for(l, 10s, [&] {
+    for (const auto& r : logs) {
+      if (r.message().find("received SIGTERM") != std::string::npos) return true;
+    }
+    return false;
+  }));
+  for (const auto& r : logs) {
+    if (r.message().find("received SIGTERM") == std::string::npos) continue;
+    EXPECT_EQ(r.component_name(), "logger");
+    EXPECT_EQ(r.level(), afford::msg::LOG_INFO);
+    EXPECT_EQ(r.pid(), talker.pid());
+  }
+  l.unlock();
+  EXPECT_EQ(talker.wait(10s), afford::kExitOk);
 }
 
 TEST(Processes, BadParametersGiveClearErrorsAndExitCodes) {
