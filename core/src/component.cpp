@@ -154,10 +154,12 @@ msg::LogLevel to_msg(log::Level l) {
   }
 }
 
-// Log records on the log topic: best effort so that logging never blocks the component.
+// Log records on the log topic, with ROS 2's /rosout QoS: reliable keep-last (a full history drops
+// its oldest record rather than blocking the component), transient local so that a tool started
+// later still sees the recent records.
 class DdsLogSink final : public log::Sink {
  public:
-  DdsLogSink(Node& node) : pub_(node.publish<msg::LogRecord>(kLogTopic, Qos::sensor(100))) {
+  DdsLogSink(Node& node) : pub_(node.publish<msg::LogRecord>(kLogTopic, Qos::state(kLogHistory))) {
     rec_.host(host_name());
     rec_.pid(static_cast<int32_t>(::getpid()));
   }
@@ -172,6 +174,7 @@ class DdsLogSink final : public log::Sink {
     rec_.line(static_cast<uint32_t>(r.line));
     pub_.publish(rec_);
   }
+  void flush() { pub_.flush(std::chrono::milliseconds(500)); }
 
  private:
   Publisher<msg::LogRecord> pub_;
@@ -316,6 +319,7 @@ int run_component(int argc, char** argv, std::string_view kind, std::string_view
     component.reset();  // its DDS entities go before the node
     heartbeat.finish(final_state);
     log::remove_sink(log_sink);
+    log_sink->flush();  // the last records (the reason of a stop) reach the readers
   }
   ctx_ptr = nullptr;
   ctx.reset();  // deletes the participant: no shared-memory segment is left behind

@@ -128,17 +128,20 @@ TEST(Processes, LogRecordsArriveOnTheLogTopic) {
         logs.push_back(r);
         cv.notify_all();
       },
-      afford::Qos::sensor(100));
+      afford::Qos::state(afford::kLogHistory));
   Child talker({bin("afford-example-talker"), "--name", "logger", "--set", "topic=test/log"});
-  ASSERT_TRUE(sub.wait_for_publications(1, 15s));
-  talker.signal(SIGTERM);  // the talker logs that it got the signal while its log writer still exists
-  std::unique_lock l(m);
-  ASSERT_TRUE(cv.wait_for(l, 10s, [&] {
+  const auto has = [&](const std::string& text) {
     for (const auto& r : logs) {
-      if (r.message().find("received SIGTERM") != std::string::npos) return true;
+      if (r.message().find(text) != std::string::npos) return true;
     }
     return false;
-  }));
+  };
+  std::unique_lock l(m);
+  // Records logged before we were discovered come from the writer's history (transient local);
+  // their arrival also proves the writer has matched us, so what follows is delivered live.
+  ASSERT_TRUE(cv.wait_for(l, 15s, [&] { return has("active on DDS domain"); })) << talker.stderr_text();
+  talker.signal(SIGTERM);  // the talker logs that it got the signal while its log writer still exists
+  ASSERT_TRUE(cv.wait_for(l, 10s, [&] { return has("received SIGTERM"); }));
   for (const auto& r : logs) {
     if (r.message().find("received SIGTERM") == std::string::npos) continue;
     EXPECT_EQ(r.component_name(), "logger");

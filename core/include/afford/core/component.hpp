@@ -16,6 +16,7 @@
 // stop_requested()), deletes every DDS entity on the way out and returns an exit code of
 // exit_codes.hpp.
 #include <chrono>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
@@ -31,6 +32,8 @@ namespace afford {
 inline constexpr const char* kComponentStatusTopic = "afford/system/component_status";
 inline constexpr const char* kParametersTopic = "afford/system/parameters";
 inline constexpr const char* kLogTopic = "afford/system/log";
+/// Log records a component keeps for late-joining readers of kLogTopic.
+inline constexpr int32_t kLogHistory = 100;
 /// A component that stops asserting liveliness for this long is reported dead.
 inline constexpr double kHeartbeatLeaseS = 1.0;
 /// Heartbeat samples (uptime, state) are published this often.
