@@ -150,18 +150,23 @@ class ServiceServer {
         Req req = std::move(queue.front());
         queue.pop_front();
         lock.unlock();
+        Rep rep{};
         try {
-          Rep rep = handler(req);
+          rep = handler(req);
           rep.rpc().status(rpc::REPLY_OK);
           rep.rpc().error_message("");
-          send(rep, req);
         } catch (const BadRequest& e) {
-          reply_error(req, rpc::REPLY_BAD_REQUEST, e.what());
+          rep = Rep{};
+          rep.rpc().status(rpc::REPLY_BAD_REQUEST);
+          rep.rpc().error_message(e.what());
         } catch (const std::exception& e) {
           AFFORD_LOG_WARN("service '{}': handler failed: {}", name, e.what());
-          reply_error(req, rpc::REPLY_ERROR, e.what());
+          rep = Rep{};
+          rep.rpc().status(rpc::REPLY_ERROR);
+          rep.rpc().error_message(e.what());
         }
-        served.fetch_add(1);
+        served.fetch_add(1);  // before the reply: a client that has its reply sees it counted
+        send(rep, req);
       }
     }
   };
