@@ -20,6 +20,9 @@
 #include <thread>
 #include <vector>
 
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fmt/format.h>
 #include <CLI/CLI.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -32,15 +35,12 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
-#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
-#include <fmt/format.h>
 
+#include <afford/msg/benchPubSubTypes.h>
+#include <afford/msg/sensorsPubSubTypes.h>
 #include <afford/core/node.hpp>
 #include <afford/msg/bench_traits.hpp>
-#include <afford/msg/benchPubSubTypes.h>
 #include <afford/msg/sensors_traits.hpp>
-#include <afford/msg/sensorsPubSubTypes.h>
 
 extern char** environ;
 
@@ -119,7 +119,8 @@ class RawLink final : public Link<T>, fdds::DataReaderListener, fdds::DataWriter
       udp->interfaceWhiteList = {"127.0.0.1"};
       udp->sendBufferSize = udp->receiveBufferSize = t.udp_buffer_bytes;
       pq.transport().user_transports.push_back(udp);
-      pq.transport().send_socket_buffer_size = pq.transport().listen_socket_buffer_size = t.udp_buffer_bytes;
+      pq.transport().send_socket_buffer_size = pq.transport().listen_socket_buffer_size =
+          t.udp_buffer_bytes;
     }
     participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(
         afford::domain_id_from_environment(), pq);
@@ -155,14 +156,17 @@ class RawLink final : public Link<T>, fdds::DataReaderListener, fdds::DataWriter
     std::unique_lock l(m_);
     return cv_.wait_for(l, t, [&] { return w_matched_ > 0 && (!cb_ || r_matched_ > 0); });
   }
-  void flush() override { writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(10, 0)); }
+  void flush() override {
+    writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(10, 0));
+  }
   void on_data_available(fdds::DataReader* r) override {
     fdds::SampleInfo info;
     while (r->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
       if (info.valid_data) cb_(sample_);
     }
   }
-  void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& s) override {
+  void on_subscription_matched(fdds::DataReader*,
+                               const fdds::SubscriptionMatchedStatus& s) override {
     std::lock_guard l(m_);
     r_matched_ = s.current_count;
     cv_.notify_all();
@@ -174,7 +178,8 @@ class RawLink final : public Link<T>, fdds::DataReaderListener, fdds::DataWriter
   }
 
  private:
-  void set(fdds::ReliabilityQosPolicy& rel, fdds::HistoryQosPolicy& h, fdds::ResourceLimitsQosPolicy& r) {
+  void set(fdds::ReliabilityQosPolicy& rel, fdds::HistoryQosPolicy& h,
+           fdds::ResourceLimitsQosPolicy& r) {
     rel.kind = fdds::RELIABLE_RELIABILITY_QOS;
     if (keep_all_) {
       h.kind = fdds::KEEP_ALL_HISTORY_QOS;
@@ -198,8 +203,9 @@ class RawLink final : public Link<T>, fdds::DataReaderListener, fdds::DataWriter
 };
 
 template <class T, class PST>
-std::unique_ptr<Link<T>> make_link(const std::string& api, const std::string& tr, const std::string& out,
-                                   const std::string& in, bool keep_all, typename Link<T>::Callback cb) {
+std::unique_ptr<Link<T>> make_link(const std::string& api, const std::string& tr,
+                                   const std::string& out, const std::string& in, bool keep_all,
+                                   typename Link<T>::Callback cb) {
   if (api == "raw") return std::make_unique<RawLink<T, PST>>(tr, out, in, keep_all, std::move(cb));
   return std::make_unique<AffordLink<T>>(tr, out, in, keep_all, std::move(cb));
 }
@@ -209,21 +215,25 @@ std::atomic<bool> g_term{false};
 // ---- child roles ----
 int run_pong(const std::string& api, const std::string& tr) {
   std::unique_ptr<Link<Payload>> link;
-  link = make_link<Payload, afford::bench::PayloadPubSubType>(api, tr, "bench/pong", "bench/ping", false,
-                                                              [&](const Payload& p) { link->send(p); });
-  while (!g_term) std::this_thread::sleep_for(std::chrono::milliseconds(20));  // until the parent ends it
+  link = make_link<Payload, afford::bench::PayloadPubSubType>(
+      api, tr, "bench/pong", "bench/ping", false, [&](const Payload& p) { link->send(p); });
+  while (!g_term)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));  // until the parent ends it
   return 0;
 }
 
 void fill_cloud(PointCloud& c, uint64_t seq) {
   c.header().seq(seq);
-  for (std::size_t i = 0; i < c.points().size(); i += kCheckStride) c.points()[i] = static_cast<float>(seq + i);
-  for (std::size_t i = 0; i < c.colors().size(); i += kCheckStride) c.colors()[i] = static_cast<uint8_t>(seq + i);
+  for (std::size_t i = 0; i < c.points().size(); i += kCheckStride)
+    c.points()[i] = static_cast<float>(seq + i);
+  for (std::size_t i = 0; i < c.colors().size(); i += kCheckStride)
+    c.colors()[i] = static_cast<uint8_t>(seq + i);
 }
 
 bool check_cloud(const PointCloud& c) {
   const uint64_t seq = c.header().seq();
-  if (c.points().size() != kCloudW * kCloudH * 3 || c.colors().size() != kCloudW * kCloudH * 3) return false;
+  if (c.points().size() != kCloudW * kCloudH * 3 || c.colors().size() != kCloudW * kCloudH * 3)
+    return false;
   for (std::size_t i = 0; i < c.points().size(); i += kCheckStride) {
     if (c.points()[i] != static_cast<float>(seq + i)) return false;
   }
@@ -234,7 +244,8 @@ bool check_cloud(const PointCloud& c) {
 }
 
 int run_send(const std::string& api, const std::string& tr, int count) {
-  auto link = make_link<PointCloud, afford::msg::PointCloudPubSubType>(api, tr, "bench/cloud", "", true, {});
+  auto link = make_link<PointCloud, afford::msg::PointCloudPubSubType>(api, tr, "bench/cloud", "",
+                                                                       true, {});
   if (!link->wait_matched(std::chrono::seconds(20))) return 2;
   PointCloud c;
   c.width(kCloudW);
@@ -281,19 +292,20 @@ Latency ping(const std::string& api, const std::string& tr, std::size_t bytes, i
   std::mutex m;
   std::condition_variable cv;
   uint64_t got = UINT64_MAX;
-  auto link = make_link<Payload, afford::bench::PayloadPubSubType>(api, tr, "bench/ping", "bench/pong", false,
-                                                                   [&](const Payload& p) {
-                                                                     std::lock_guard l(m);
-                                                                     got = p.seq();
-                                                                     cv.notify_all();
-                                                                   });
+  auto link = make_link<Payload, afford::bench::PayloadPubSubType>(
+      api, tr, "bench/ping", "bench/pong", false, [&](const Payload& p) {
+        std::lock_guard l(m);
+        got = p.seq();
+        cv.notify_all();
+      });
   Latency out;
   if (!link->wait_matched(std::chrono::seconds(20))) {
     end_child(child);
     out.lost = rounds;
     return out;
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // let the pong side match its writer too
+  std::this_thread::sleep_for(
+      std::chrono::milliseconds(300));  // let the pong side match its writer too
   Payload p;
   p.data().assign(bytes, 0x5a);
   std::vector<double> us;
@@ -307,7 +319,8 @@ Latency ping(const std::string& api, const std::string& tr, std::size_t bytes, i
       ++out.lost;
       continue;
     }
-    if (i >= warmup) us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+    if (i >= warmup)
+      us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
   }
   link.reset();
   end_child(child);
@@ -343,7 +356,8 @@ Throughput clouds(const std::string& api, const std::string& tr, int count) {
         if (!check_cloud(c)) ++out.corrupted;
         cv.notify_all();
       });
-  const pid_t child = spawn_child({"--role", "send", "--api", api, "--transport", tr, "--clouds", std::to_string(count)});
+  const pid_t child = spawn_child(
+      {"--role", "send", "--api", api, "--transport", tr, "--clouds", std::to_string(count)});
   {
     std::unique_lock l(m);
     cv.wait_for(l, std::chrono::seconds(120), [&] { return next >= count; });
@@ -368,7 +382,8 @@ int main(int argc, char** argv) {
   app.add_option("--transport", tr, "internal: shm or udp");
   app.add_option("--rounds", rounds, "round trips per latency case")->capture_default_str();
   app.add_option("--clouds", count, "point clouds per throughput case")->capture_default_str();
-  app.add_option("--repeat", repeat, "runs of every case (the median is shown)")->capture_default_str();
+  app.add_option("--repeat", repeat, "runs of every case (the median is shown)")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   signal(SIGTERM, [](int) { g_term = true; });
   if (role == "pong") return run_pong(api, tr);
@@ -381,7 +396,9 @@ int main(int argc, char** argv) {
     std::sort(v.begin(), v.end());
     return v.empty() ? 0.0 : v[v.size() / 2];
   };
-  std::printf("| transport | case | raw Fast DDS | afford runtime | afford / raw |\n|---|---|---|---|---|\n");
+  std::printf(
+      "| transport | case | raw Fast DDS | afford runtime | afford / raw "
+      "|\n|---|---|---|---|---|\n");
   for (const std::string t : {"shm", "udp"}) {
     for (const std::size_t bytes : {std::size_t{64}, std::size_t{1} << 20}) {
       const int n = bytes > 1000 ? rounds / 4 : rounds;
@@ -397,10 +414,10 @@ int main(int argc, char** argv) {
         }
       }
       const char* label = bytes > 1000 ? "1 MiB round trip" : "64 B round trip";
-      std::printf("| %s | %s, median | %.0f µs | %.0f µs | %.2f |\n", t.c_str(), label, med(rm), med(am),
-                  med(am) / med(rm));
-      std::printf("| %s | %s, p99 | %.0f µs | %.0f µs | %.2f |\n", t.c_str(), label, med(rp), med(ap),
-                  med(ap) / med(rp));
+      std::printf("| %s | %s, median | %.0f µs | %.0f µs | %.2f |\n", t.c_str(), label, med(rm),
+                  med(am), med(am) / med(rm));
+      std::printf("| %s | %s, p99 | %.0f µs | %.0f µs | %.2f |\n", t.c_str(), label, med(rp),
+                  med(ap), med(ap) / med(rp));
       if (lost) std::printf("| %s | %s, replies lost | %d in all | | |\n", t.c_str(), label, lost);
       std::fflush(stdout);
     }
@@ -415,8 +432,10 @@ int main(int argc, char** argv) {
         corrupted[raw_now ? 0 : 1] += res.corrupted;
       }
     }
-    std::printf("| %s | 4.6 MB clouds/s (lost, corrupted) | %.0f (%d, %d) | %.0f (%d, %d) | %.2f |\n",
-                t.c_str(), med(rr), lost[0], corrupted[0], med(ar), lost[1], corrupted[1], med(ar) / med(rr));
+    std::printf(
+        "| %s | 4.6 MB clouds/s (lost, corrupted) | %.0f (%d, %d) | %.0f (%d, %d) | %.2f |\n",
+        t.c_str(), med(rr), lost[0], corrupted[0], med(ar), lost[1], corrupted[1],
+        med(ar) / med(rr));
     std::fflush(stdout);
   }
   return 0;

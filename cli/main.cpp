@@ -9,8 +9,8 @@
 #include <string>
 #include <thread>
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include <afford/core/component.hpp>
@@ -85,7 +85,8 @@ int topic_list(int domain, double wait_s, bool verbose) {
 }
 
 // Finds a writer of `topic` and returns it (its type and QoS decide the reader's).
-std::optional<EndpointInfo> find_writer(afford::Node& node, const std::string& topic, double wait_s) {
+std::optional<EndpointInfo> find_writer(afford::Node& node, const std::string& topic,
+                                        double wait_s) {
   std::optional<EndpointInfo> found;
   node.wait_for_endpoints(
       [&](const std::vector<EndpointInfo>& eps) {
@@ -188,12 +189,14 @@ int topic_hz(int domain, const std::string& topic, double duration_s, std::size_
       std::cout << "no new samples\n";
     } else {
       std::cout << fmt::format(
-          "average rate: {:.3f} Hz\n\tmin: {:.4f} s  max: {:.4f} s  std dev: {:.5f} s  window: {}\n",
+          "average rate: {:.3f} Hz\n\tmin: {:.4f} s  max: {:.4f} s  std dev: {:.5f} s  window: "
+          "{}\n",
           st.rate_hz, st.min_period_s, st.max_period_s, st.stddev_period_s, st.samples);
     }
     std::cout.flush();
     if (duration_s > 0 &&
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >= duration_s) {
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >=
+            duration_s) {
       break;
     }
   }
@@ -205,11 +208,14 @@ int component_list(int domain, double wait_s, bool json, bool watch) {
   const auto print_entry = [&](const afford::ComponentMonitor::Entry& e) {
     const auto& s = e.status;
     if (json) {
-      nlohmann::ordered_json j{{"name", s.name()}, {"kind", s.kind()},
-                       {"host", s.host()}, {"pid", s.pid()},
-                       {"state", afford::to_string(s.state())},
-                       {"liveness", afford::to_string(e.liveness)},
-                       {"uptime_s", s.uptime_s()}, {"last_error", s.last_error()}};
+      nlohmann::ordered_json j{{"name", s.name()},
+                               {"kind", s.kind()},
+                               {"host", s.host()},
+                               {"pid", s.pid()},
+                               {"state", afford::to_string(s.state())},
+                               {"liveness", afford::to_string(e.liveness)},
+                               {"uptime_s", s.uptime_s()},
+                               {"last_error", s.last_error()}};
       std::cout << j.dump() << "\n";
     } else {
       std::cout << fmt::format("{:<28} {:<28} {:<14} {:>7} {:<13} {:<8} {:>9.1f}  {}\n", s.name(),
@@ -219,8 +225,9 @@ int component_list(int domain, double wait_s, bool json, bool watch) {
   };
   const auto header = [&] {
     if (!json) {
-      std::cout << fmt::format("{:<28} {:<28} {:<14} {:>7} {:<13} {:<8} {:>9}  {}\n", "NAME", "KIND",
-                               "HOST", "PID", "STATE", "LIVENESS", "UPTIME_S", "LAST_ERROR");
+      std::cout << fmt::format("{:<28} {:<28} {:<14} {:>7} {:<13} {:<8} {:>9}  {}\n", "NAME",
+                               "KIND", "HOST", "PID", "STATE", "LIVENESS", "UPTIME_S",
+                               "LAST_ERROR");
     }
   };
   if (watch) {
@@ -236,16 +243,19 @@ int component_list(int domain, double wait_s, bool json, bool watch) {
   }
   afford::ComponentMonitor mon(*node);
   // Once discovery has settled, every heartbeat writer's last sample (transient local) follows.
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(static_cast<int>(wait_s * 1000));
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::milliseconds(static_cast<int>(wait_s * 1000));
   const auto eps = settle(*node, std::chrono::milliseconds(static_cast<int>(wait_s * 1000)));
   std::size_t writers = 0;
   for (const auto& e : eps) writers += e.is_writer && e.topic == afford::kComponentStatusTopic;
   mon.wait_until([&](const auto& entries) { return entries.size() >= writers; },
                  std::chrono::duration_cast<std::chrono::milliseconds>(
-                     std::max(deadline - std::chrono::steady_clock::now(), std::chrono::steady_clock::duration(500ms))));
+                     std::max(deadline - std::chrono::steady_clock::now(),
+                              std::chrono::steady_clock::duration(500ms))));
   const auto entries = mon.snapshot();
   if (entries.empty()) {
-    std::fprintf(stderr, "no components found on domain %d within %.1f s\n", node->domain_id(), wait_s);
+    std::fprintf(stderr, "no components found on domain %d within %.1f s\n", node->domain_id(),
+                 wait_s);
     return afford::kExitOk;
   }
   header();

@@ -7,7 +7,8 @@ namespace afford::cli {
 namespace {
 
 bool is_cut_sequence(const nlohmann::ordered_json& j) {
-  return j.is_object() && j.size() == 2 && j.contains("size") && j.contains("head") && j["head"].is_array();
+  return j.is_object() && j.size() == 2 && j.contains("size") && j.contains("head") &&
+         j["head"].is_array();
 }
 
 bool is_flat_array(const nlohmann::ordered_json& j) {
@@ -22,7 +23,8 @@ std::string scalar(const nlohmann::ordered_json& j) {
     const auto& s = j.get_ref<const std::string&>();
     // Quote what YAML would read as something else (empty, numbers, booleans, special characters).
     if (s.empty() || s.find_first_of(":#{}[],&*?|<>=!%@`'\"\n") != std::string::npos ||
-        s == "true" || s == "false" || s == "null" || s.find_first_not_of("0123456789.-+eE") == std::string::npos) {
+        s == "true" || s == "false" || s == "null" ||
+        s.find_first_not_of("0123456789.-+eE") == std::string::npos) {
       return nlohmann::ordered_json(s).dump();
     }
     return s;

@@ -9,8 +9,8 @@
 #include <mutex>
 #include <thread>
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include <afford/core/log.hpp>
 #include <afford/core/signals.hpp>
@@ -36,7 +36,8 @@ void fill_time(msg::Time& t, Stamp s) {
 
 class Context final : public ComponentContext {
  public:
-  Context(std::string name, Parameters params) : name_(std::move(name)), params_(std::move(params)) {}
+  Context(std::string name, Parameters params)
+      : name_(std::move(name)), params_(std::move(params)) {}
   Node& node() override { return *node_; }
   Parameters& params() override { return params_; }
   const std::string& name() const override { return name_; }
@@ -75,7 +76,8 @@ class Context final : public ComponentContext {
 // Publishes the ComponentStatus heartbeat: immediately on each state change, then periodically.
 class Heartbeat {
  public:
-  Heartbeat(Context& ctx, std::string_view kind) : ctx_(ctx), start_(std::chrono::steady_clock::now()) {
+  Heartbeat(Context& ctx, std::string_view kind)
+      : ctx_(ctx), start_(std::chrono::steady_clock::now()) {
     Qos q = Qos::state();
     q.liveliness_lease_s = kHeartbeatLeaseS;
     pub_ = ctx.node().publish<msg::ComponentStatus>(kComponentStatusTopic, q);
@@ -112,8 +114,8 @@ class Heartbeat {
     cv_.notify_all();
     if (thread_.joinable()) thread_.join();
   }
-  // The last word of a component: its final state, delivered, then its instance disposed so monitors
-  // tell a clean stop from a crash.
+  // The last word of a component: its final state, delivered, then its instance disposed so
+  // monitors tell a clean stop from a crash.
   void finish(msg::ComponentState final_state) {
     stop_thread();
     std::lock_guard lock(mutex_);
@@ -126,7 +128,8 @@ class Heartbeat {
 
  private:
   void publish_locked() {
-    status_.uptime_s(std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count());
+    status_.uptime_s(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count());
     status_.heartbeat_seq(seq_++);
     status_.last_error(ctx_.last_error());
     pub_.publish(status_);
@@ -145,12 +148,18 @@ class Heartbeat {
 
 msg::LogLevel to_msg(log::Level l) {
   switch (l) {
-    case log::Level::trace: return msg::LOG_TRACE;
-    case log::Level::debug: return msg::LOG_DEBUG;
-    case log::Level::info: return msg::LOG_INFO;
-    case log::Level::warn: return msg::LOG_WARN;
-    case log::Level::error: return msg::LOG_ERROR;
-    default: return msg::LOG_FATAL;
+    case log::Level::trace:
+      return msg::LOG_TRACE;
+    case log::Level::debug:
+      return msg::LOG_DEBUG;
+    case log::Level::info:
+      return msg::LOG_INFO;
+    case log::Level::warn:
+      return msg::LOG_WARN;
+    case log::Level::error:
+      return msg::LOG_ERROR;
+    default:
+      return msg::LOG_FATAL;
   }
 }
 
@@ -164,7 +173,8 @@ class DdsLogSink final : public log::Sink {
     rec_.pid(static_cast<int32_t>(::getpid()));
   }
   void write(const log::Record& r) override {
-    const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(r.stamp.time_since_epoch()).count();
+    const auto ns =
+        std::chrono::duration_cast<std::chrono::nanoseconds>(r.stamp.time_since_epoch()).count();
     fill_time(rec_.stamp(), Stamp{static_cast<int32_t>(ns / 1'000'000'000),
                                   static_cast<uint32_t>(ns % 1'000'000'000)});
     rec_.level(to_msg(r.level));
@@ -181,7 +191,8 @@ class DdsLogSink final : public log::Sink {
   msg::LogRecord rec_;  // guarded by the logger's lock
 };
 
-void publish_parameters(Publisher<msg::ParameterSet>& pub, const std::string& name, const Parameters& p) {
+void publish_parameters(Publisher<msg::ParameterSet>& pub, const std::string& name,
+                        const Parameters& p) {
   msg::ParameterSet set;
   set.component_name(name);
   set.source_file(p.source_file());
@@ -218,12 +229,14 @@ int run_component(int argc, char** argv, std::string_view kind, std::string_view
   int domain = -1;
   std::string level = "";
   CLI::App app{std::string(description), std::string(kind)};
-  app.add_option("--name", name, "component instance name (unique in a scenario)")->capture_default_str();
+  app.add_option("--name", name, "component instance name (unique in a scenario)")
+      ->capture_default_str();
   app.add_option("-p,--params", params_file, "YAML parameter file")->check(CLI::ExistingFile);
   app.add_option("-s,--set", sets, "override a parameter: key=value (value in YAML), repeatable");
   app.add_option("--domain", domain, "DDS domain id (default: AFFORD_DOMAIN, else 0)")
       ->check(CLI::Range(0, 232));
-  app.add_option("--log-level", level, "trace, debug, info, warn, error (default: AFFORD_LOG_LEVEL, else info)");
+  app.add_option("--log-level", level,
+                 "trace, debug, info, warn, error (default: AFFORD_LOG_LEVEL, else info)");
   app.set_version_flag("--version", AFFORD_VERSION);
   try {
     app.parse(argc, argv);

@@ -14,7 +14,8 @@ namespace afford::log {
 namespace {
 
 struct State {
-  // Recursive: a sink that publishes may itself log a failure; in_sink below keeps that from looping.
+  // Recursive: a sink that publishes may itself log a failure; in_sink below keeps that from
+  // looping.
   std::recursive_mutex mutex;
   std::string component;
   bool console = true;
@@ -46,7 +47,8 @@ std::atomic<Level>& current_level() {
 }  // namespace
 
 Level parse_level(std::string_view text) {
-  static constexpr std::string_view names[] = {"trace", "debug", "info", "warn", "error", "fatal", "off"};
+  static constexpr std::string_view names[] = {"trace", "debug", "info", "warn",
+                                               "error", "fatal", "off"};
   for (int i = 0; i < 7; ++i) {
     if (text == names[i]) return static_cast<Level>(i);
   }
@@ -56,12 +58,17 @@ Level parse_level(std::string_view text) {
 }
 
 std::string_view level_name(Level level) {
-  static constexpr std::string_view names[] = {"TRACE", "DEBUG", "INFO", "WARN", "ERROR", "FATAL", "OFF"};
+  static constexpr std::string_view names[] = {"TRACE", "DEBUG", "INFO", "WARN",
+                                               "ERROR", "FATAL", "OFF"};
   return names[static_cast<int>(level)];
 }
 
-void set_level(Level l) { current_level().store(l); }
-Level level() { return current_level().load(std::memory_order_relaxed); }
+void set_level(Level l) {
+  current_level().store(l);
+}
+Level level() {
+  return current_level().load(std::memory_order_relaxed);
+}
 
 void set_component(std::string name) {
   std::lock_guard lock(state().mutex);
@@ -93,15 +100,16 @@ void write(Level level, std::string_view file, int line, std::string_view messag
     std::tm tm{};
     localtime_r(&t, &tm);
     const auto ms =
-        std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() % 1000;
+        std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() %
+        1000;
     const char* color = "";
     const char* reset = "";
     if (s.color && level >= Level::warn) {
       color = level >= Level::error ? "\033[31m" : "\033[33m";
       reset = "\033[0m";
     }
-    std::fprintf(stderr, "%02d:%02d:%02d.%03d %s%-5s%s [%s] %.*s\n", tm.tm_hour, tm.tm_min, tm.tm_sec,
-                 static_cast<int>(ms), color, level_name(level).data(), reset,
+    std::fprintf(stderr, "%02d:%02d:%02d.%03d %s%-5s%s [%s] %.*s\n", tm.tm_hour, tm.tm_min,
+                 tm.tm_sec, static_cast<int>(ms), color, level_name(level).data(), reset,
                  s.component.empty() ? "afford" : s.component.c_str(),
                  static_cast<int>(message.size()), message.data());
   }

@@ -34,7 +34,8 @@ struct ComponentMonitor::State {
   }
 };
 
-ComponentMonitor::ComponentMonitor(Node& node, Callback on_change) : state_(std::make_shared<State>()) {
+ComponentMonitor::ComponentMonitor(Node& node, Callback on_change)
+    : state_(std::make_shared<State>()) {
   state_->on_change = std::move(on_change);
   ReaderCallbacks cb;
   cb.on_sample = [s = state_](const void* p, const SampleInfo& info) {
@@ -92,29 +93,42 @@ bool ComponentMonitor::wait_until(const std::function<bool(const std::vector<Ent
 
 const char* to_string(ComponentMonitor::Liveness l) {
   switch (l) {
-    case ComponentMonitor::Liveness::alive: return "alive";
-    case ComponentMonitor::Liveness::stopped: return "stopped";
-    default: return "dead";
+    case ComponentMonitor::Liveness::alive:
+      return "alive";
+    case ComponentMonitor::Liveness::stopped:
+      return "stopped";
+    default:
+      return "dead";
   }
 }
 
 const char* to_string(msg::ComponentState s) {
   switch (s) {
-    case msg::COMPONENT_CONFIGURING: return "configuring";
-    case msg::COMPONENT_ACTIVE: return "active";
-    case msg::COMPONENT_SHUTTING_DOWN: return "shutting-down";
-    case msg::COMPONENT_FINISHED: return "finished";
-    default: return "failed";
+    case msg::COMPONENT_CONFIGURING:
+      return "configuring";
+    case msg::COMPONENT_ACTIVE:
+      return "active";
+    case msg::COMPONENT_SHUTTING_DOWN:
+      return "shutting-down";
+    case msg::COMPONENT_FINISHED:
+      return "finished";
+    default:
+      return "failed";
   }
 }
 
 const char* to_string(CallStatus s) {
   switch (s) {
-    case CallStatus::ok: return "ok";
-    case CallStatus::no_server: return "no server";
-    case CallStatus::timeout: return "timeout";
-    case CallStatus::server_error: return "server error";
-    default: return "bad request";
+    case CallStatus::ok:
+      return "ok";
+    case CallStatus::no_server:
+      return "no server";
+    case CallStatus::timeout:
+      return "timeout";
+    case CallStatus::server_error:
+      return "server error";
+    default:
+      return "bad request";
   }
 }
 

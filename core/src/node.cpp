@@ -11,6 +11,10 @@
 #include <set>
 #include <thread>
 
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+#include <fmt/format.h>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
@@ -24,10 +28,6 @@
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
-#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
-#include <fastrtps/utils/IPLocator.h>
-#include <fmt/format.h>
 
 #include <afford/core/log.hpp>
 
@@ -51,7 +51,9 @@ Guid to_guid(const frtps::GUID_t& guid) {
   return g;
 }
 
-int64_t to_ns(const frtps::Time_t& t) { return t.to_ns(); }
+int64_t to_ns(const frtps::Time_t& t) {
+  return t.to_ns();
+}
 
 // Counts matched endpoints and remembers which, for wait_matched and writer_matched_with.
 class MatchState {
@@ -89,14 +91,15 @@ class MatchState {
 // The same policies for writers and readers (DataWriterQos and DataReaderQos share these members).
 template <class EndpointQos>
 void apply_common(const Qos& q, EndpointQos& e) {
-  e.reliability().kind = q.reliability == Qos::Reliability::reliable ? fdds::RELIABLE_RELIABILITY_QOS
-                                                                     : fdds::BEST_EFFORT_RELIABILITY_QOS;
+  e.reliability().kind = q.reliability == Qos::Reliability::reliable
+                             ? fdds::RELIABLE_RELIABILITY_QOS
+                             : fdds::BEST_EFFORT_RELIABILITY_QOS;
   e.durability().kind = q.durability == Qos::Durability::transient_local
                             ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS
                             : fdds::VOLATILE_DURABILITY_QOS;
   auto& res = e.resource_limits();
-  // 0 is unlimited in Fast DDS. Its default of 10 instances would cap keyed topics (one instance per
-  // component), and its per-instance limits made the first write of a keyed sample fail.
+  // 0 is unlimited in Fast DDS. Its default of 10 instances would cap keyed topics (one instance
+  // per component), and its per-instance limits made the first write of a keyed sample fail.
   res.max_instances = 0;
   if (q.history == Qos::History::keep_all) {
     e.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
@@ -112,14 +115,16 @@ void apply_common(const Qos& q, EndpointQos& e) {
     // MANUAL_BY_TOPIC: every write asserts liveliness. With AUTOMATIC, Fast DDS 2.9 ties a remote
     // writer's liveliness to its participant's 20 s lease, so a killed process went unnoticed for
     // that long; this way it is noticed within the lease, and so is a writer thread that hangs.
-    // Fast DDS watches liveliness only for readers that request a finite lease (>= the offered one).
+    // Fast DDS watches liveliness only for readers that request a finite lease (>= the offered
+    // one).
     e.liveliness().kind = fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
     e.liveliness().lease_duration = eprosima::fastrtps::Duration_t(q.liveliness_lease_s);
   }
   if (q.data_sharing) {
     e.data_sharing().automatic();
   } else {
-    // AUTO would enable it silently for bounded types; it needs care (see the notes), so opt in only.
+    // AUTO would enable it silently for bounded types; it needs care (see the notes), so opt in
+    // only.
     e.data_sharing().off();
   }
 }
@@ -135,7 +140,8 @@ namespace detail {
 // Records what discovery reports, so tools can list topics and match a writer's QoS.
 class DiscoveryListener : public fdds::DomainParticipantListener {
  public:
-  void on_participant_discovery(fdds::DomainParticipant*, frtps::ParticipantDiscoveryInfo&& info) override {
+  void on_participant_discovery(fdds::DomainParticipant*,
+                                frtps::ParticipantDiscoveryInfo&& info) override {
     std::lock_guard lock(mutex);
     const Guid g = to_guid(info.info.m_guid);
     if (info.status == frtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT ||
@@ -145,12 +151,14 @@ class DiscoveryListener : public fdds::DomainParticipantListener {
       participants.erase(g);
       // Endpoints of a participant that is gone are gone too.
       for (auto it = endpoints.begin(); it != endpoints.end();) {
-        it = std::equal(g.begin(), g.begin() + 12, it->first.begin()) ? endpoints.erase(it) : std::next(it);
+        it = std::equal(g.begin(), g.begin() + 12, it->first.begin()) ? endpoints.erase(it)
+                                                                      : std::next(it);
       }
     }
     cv.notify_all();
   }
-  void on_publisher_discovery(fdds::DomainParticipant*, frtps::WriterDiscoveryInfo&& info) override {
+  void on_publisher_discovery(fdds::DomainParticipant*,
+                              frtps::WriterDiscoveryInfo&& info) override {
     const auto& d = info.info;
     update(info.status == frtps::WriterDiscoveryInfo::DISCOVERED_WRITER ||
                info.status == frtps::WriterDiscoveryInfo::CHANGED_QOS_WRITER,
@@ -158,7 +166,8 @@ class DiscoveryListener : public fdds::DomainParticipantListener {
            d.m_qos.m_reliability.kind == fdds::RELIABLE_RELIABILITY_QOS,
            d.m_qos.m_durability.kind != fdds::VOLATILE_DURABILITY_QOS);
   }
-  void on_subscriber_discovery(fdds::DomainParticipant*, frtps::ReaderDiscoveryInfo&& info) override {
+  void on_subscriber_discovery(fdds::DomainParticipant*,
+                               frtps::ReaderDiscoveryInfo&& info) override {
     const auto& d = info.info;
     update(info.status == frtps::ReaderDiscoveryInfo::DISCOVERED_READER ||
                info.status == frtps::ReaderDiscoveryInfo::CHANGED_QOS_READER,
@@ -217,7 +226,8 @@ NodeImpl::NodeImpl(const Node::Options& options) : name(options.name) {
   if (domain_id < 0 || domain_id > 232) {
     throw DdsError(fmt::format("DDS domain id {} is out of range 0..232", domain_id));
   }
-  const TransportOptions t = options.transport ? *options.transport : TransportOptions::from_environment();
+  const TransportOptions t =
+      options.transport ? *options.transport : TransportOptions::from_environment();
   if (!t.shm && !t.udp) throw DdsError("no transport enabled (neither shm nor udp)");
 
   fdds::DomainParticipantQos pq = fdds::PARTICIPANT_QOS_DEFAULT;
@@ -240,7 +250,8 @@ NodeImpl::NodeImpl(const Node::Options& options) : name(options.name) {
       frtps::Locator_t loc;
       const auto colon = peer.find(':');
       eprosima::fastrtps::rtps::IPLocator::setIPv4(loc, peer.substr(0, colon));
-      if (colon != std::string::npos) loc.port = static_cast<uint32_t>(std::stoul(peer.substr(colon + 1)));
+      if (colon != std::string::npos)
+        loc.port = static_cast<uint32_t>(std::stoul(peer.substr(colon + 1)));
       pq.wire_protocol().builtin.initialPeersList.push_back(loc);
     }
   }
@@ -283,8 +294,10 @@ fdds::Topic* NodeImpl::acquire_topic(const std::string& topic, const TypeSupport
       throw DdsError(fmt::format("cannot register type {}", type.name));
     }
   }
-  fdds::Topic* t = participant->create_topic(topic, std::string(type.name), fdds::TOPIC_QOS_DEFAULT);
-  if (t == nullptr) throw DdsError(fmt::format("cannot create topic '{}' of type {}", topic, type.name));
+  fdds::Topic* t =
+      participant->create_topic(topic, std::string(type.name), fdds::TOPIC_QOS_DEFAULT);
+  if (t == nullptr)
+    throw DdsError(fmt::format("cannot create topic '{}' of type {}", topic, type.name));
   topics_[topic] = {t, 1};
   return t;
 }
@@ -301,7 +314,8 @@ void NodeImpl::release_topic(const std::string& topic) {
 
 class WriterImpl : public fdds::DataWriterListener {
  public:
-  WriterImpl(std::shared_ptr<NodeImpl> node, std::string topic) : node_(std::move(node)), topic_(std::move(topic)) {}
+  WriterImpl(std::shared_ptr<NodeImpl> node, std::string topic)
+      : node_(std::move(node)), topic_(std::move(topic)) {}
   ~WriterImpl() override {
     if (writer_) {
       writer_->set_listener(nullptr);
@@ -312,9 +326,10 @@ class WriterImpl : public fdds::DataWriterListener {
   void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& s) override {
     match_.update(s.last_subscription_handle, s.current_count_change);
   }
-  void on_offered_incompatible_qos(fdds::DataWriter*, const fdds::OfferedIncompatibleQosStatus& s) override {
-    AFFORD_LOG_WARN("topic '{}': a reader requests QoS this writer does not offer (policy id {})", topic_,
-                    s.last_policy_id);
+  void on_offered_incompatible_qos(fdds::DataWriter*,
+                                   const fdds::OfferedIncompatibleQosStatus& s) override {
+    AFFORD_LOG_WARN("topic '{}': a reader requests QoS this writer does not offer (policy id {})",
+                    topic_, s.last_policy_id);
   }
 
   std::shared_ptr<NodeImpl> node_;
@@ -325,8 +340,9 @@ class WriterImpl : public fdds::DataWriterListener {
   std::atomic<uint64_t> failed_writes_{0};
 };
 
-std::shared_ptr<WriterImpl> make_writer(const std::shared_ptr<NodeImpl>& node, const std::string& topic,
-                                        const TypeSupport& type, const Qos& qos) {
+std::shared_ptr<WriterImpl> make_writer(const std::shared_ptr<NodeImpl>& node,
+                                        const std::string& topic, const TypeSupport& type,
+                                        const Qos& qos) {
   fdds::Topic* t = node->acquire_topic(topic, type);
   auto w = std::make_shared<WriterImpl>(node, topic);
   fdds::DataWriterQos wq = fdds::DATAWRITER_QOS_DEFAULT;
@@ -344,7 +360,8 @@ std::shared_ptr<WriterImpl> make_writer(const std::shared_ptr<NodeImpl>& node, c
 }
 
 bool writer_write(WriterImpl& w, const void* sample) {
-  // KEEP_ALL writes sometimes return TIMEOUT at once under full load (notes, trap 3): retry a few times.
+  // KEEP_ALL writes sometimes return TIMEOUT at once under full load (notes, trap 3): retry a few
+  // times.
   const int attempts = w.keep_all_ ? 5 : 1;
   for (int i = 0; i < attempts; ++i) {
     if (w.writer_->write(const_cast<void*>(sample))) return true;
@@ -357,19 +374,28 @@ bool writer_write(WriterImpl& w, const void* sample) {
 }
 
 bool writer_dispose(WriterImpl& w, const void* sample) {
-  return w.writer_->dispose(const_cast<void*>(sample), fdds::HANDLE_NIL) == ReturnCode_t::RETCODE_OK;
+  return w.writer_->dispose(const_cast<void*>(sample), fdds::HANDLE_NIL) ==
+         ReturnCode_t::RETCODE_OK;
 }
-std::size_t writer_matched(const WriterImpl& w) { return w.match_.count(); }
+std::size_t writer_matched(const WriterImpl& w) {
+  return w.match_.count();
+}
 bool writer_wait_matched(const WriterImpl& w, std::size_t n, std::chrono::milliseconds timeout) {
   return w.match_.wait(n, timeout);
 }
-const std::string& writer_topic(const WriterImpl& w) { return w.topic_; }
-Guid writer_guid(const WriterImpl& w) { return to_guid(w.writer_->guid()); }
-bool writer_matched_with(const WriterImpl& w, const Guid& reader) { return w.match_.contains(reader); }
+const std::string& writer_topic(const WriterImpl& w) {
+  return w.topic_;
+}
+Guid writer_guid(const WriterImpl& w) {
+  return to_guid(w.writer_->guid());
+}
+bool writer_matched_with(const WriterImpl& w, const Guid& reader) {
+  return w.match_.contains(reader);
+}
 bool writer_wait_acknowledged(const WriterImpl& w, std::chrono::milliseconds timeout) {
   const auto ms = timeout.count();
-  return w.writer_->wait_for_acknowledgments(
-             eprosima::fastrtps::Duration_t(static_cast<int32_t>(ms / 1000), static_cast<uint32_t>(ms % 1000) * 1'000'000)) ==
+  return w.writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(
+             static_cast<int32_t>(ms / 1000), static_cast<uint32_t>(ms % 1000) * 1'000'000)) ==
          ReturnCode_t::RETCODE_OK;
 }
 
@@ -406,7 +432,8 @@ class ReaderImpl : public fdds::DataReaderListener {
       }
     }
   }
-  void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& s) override {
+  void on_subscription_matched(fdds::DataReader*,
+                               const fdds::SubscriptionMatchedStatus& s) override {
     match_.update(s.last_publication_handle, s.current_count_change);
     if (cb_.on_matched) cb_.on_matched(s.current_count);
   }
@@ -415,9 +442,10 @@ class ReaderImpl : public fdds::DataReaderListener {
     if (s.alive_count_change < 0) cb_.on_liveliness(to_guid(s.last_publication_handle), false);
     if (s.alive_count_change > 0) cb_.on_liveliness(to_guid(s.last_publication_handle), true);
   }
-  void on_requested_incompatible_qos(fdds::DataReader*, const fdds::RequestedIncompatibleQosStatus& s) override {
-    AFFORD_LOG_WARN("topic '{}': a writer offers QoS incompatible with this reader (policy id {})", topic_,
-                    s.last_policy_id);
+  void on_requested_incompatible_qos(fdds::DataReader*,
+                                     const fdds::RequestedIncompatibleQosStatus& s) override {
+    AFFORD_LOG_WARN("topic '{}': a writer offers QoS incompatible with this reader (policy id {})",
+                    topic_, s.last_policy_id);
   }
 
   std::shared_ptr<NodeImpl> node_;
@@ -429,8 +457,9 @@ class ReaderImpl : public fdds::DataReaderListener {
   MatchState match_;
 };
 
-std::shared_ptr<ReaderImpl> make_reader(const std::shared_ptr<NodeImpl>& node, const std::string& topic,
-                                        const TypeSupport& type, const Qos& qos, ReaderCallbacks callbacks) {
+std::shared_ptr<ReaderImpl> make_reader(const std::shared_ptr<NodeImpl>& node,
+                                        const std::string& topic, const TypeSupport& type,
+                                        const Qos& qos, ReaderCallbacks callbacks) {
   fdds::Topic* t = node->acquire_topic(topic, type);
   auto r = std::make_shared<ReaderImpl>(node, topic, std::move(callbacks));
   r->type_ = node->participant->find_type(std::string(type.name));
@@ -444,11 +473,15 @@ std::shared_ptr<ReaderImpl> make_reader(const std::shared_ptr<NodeImpl>& node, c
   return r;
 }
 
-std::size_t reader_matched(const ReaderImpl& r) { return r.match_.count(); }
+std::size_t reader_matched(const ReaderImpl& r) {
+  return r.match_.count();
+}
 bool reader_wait_matched(const ReaderImpl& r, std::size_t n, std::chrono::milliseconds timeout) {
   return r.match_.wait(n, timeout);
 }
-Guid reader_guid(const ReaderImpl& r) { return to_guid(r.reader_->guid()); }
+Guid reader_guid(const ReaderImpl& r) {
+  return to_guid(r.reader_->guid());
+}
 
 }  // namespace detail
 
@@ -480,9 +513,15 @@ std::vector<std::string> Node::participants() const {
   return out;
 }
 
-int Node::domain_id() const { return impl_->domain_id; }
-const std::string& Node::name() const { return impl_->name; }
-Guid Node::guid() const { return to_guid(impl_->participant->guid()); }
+int Node::domain_id() const {
+  return impl_->domain_id;
+}
+const std::string& Node::name() const {
+  return impl_->name;
+}
+Guid Node::guid() const {
+  return to_guid(impl_->participant->guid());
+}
 
 Stamp now_stamp() {
   const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(

@@ -21,14 +21,38 @@ std::string dump_flow(const YAML::Node& node) {
 
 template <class T>
 struct TypeName;
-template <> struct TypeName<bool> { static constexpr const char* v = "bool"; };
-template <> struct TypeName<int> { static constexpr const char* v = "int"; };
-template <> struct TypeName<int64_t> { static constexpr const char* v = "int"; };
-template <> struct TypeName<double> { static constexpr const char* v = "double"; };
-template <> struct TypeName<std::string> { static constexpr const char* v = "string"; };
-template <> struct TypeName<std::vector<double>> { static constexpr const char* v = "double_list"; };
-template <> struct TypeName<std::vector<int>> { static constexpr const char* v = "int_list"; };
-template <> struct TypeName<std::vector<std::string>> { static constexpr const char* v = "string_list"; };
+template <>
+struct TypeName<bool> {
+  static constexpr const char* v = "bool";
+};
+template <>
+struct TypeName<int> {
+  static constexpr const char* v = "int";
+};
+template <>
+struct TypeName<int64_t> {
+  static constexpr const char* v = "int";
+};
+template <>
+struct TypeName<double> {
+  static constexpr const char* v = "double";
+};
+template <>
+struct TypeName<std::string> {
+  static constexpr const char* v = "string";
+};
+template <>
+struct TypeName<std::vector<double>> {
+  static constexpr const char* v = "double_list";
+};
+template <>
+struct TypeName<std::vector<int>> {
+  static constexpr const char* v = "int_list";
+};
+template <>
+struct TypeName<std::vector<std::string>> {
+  static constexpr const char* v = "string_list";
+};
 
 // yaml-cpp converts leniently (a string "1" is fine as int, which we want, but so is "1" as a
 // string, which we also want); these checks add what it does not: no lists where scalars are
@@ -36,8 +60,8 @@ template <> struct TypeName<std::vector<std::string>> { static constexpr const c
 template <class T>
 T convert(const YAML::Node& node, const std::string& name, const std::string& origin) {
   const auto fail = [&](const std::string& why) {
-    return ParameterError(fmt::format("parameter '{}' ({}): {}, got '{}'", name, origin, why,
-                                      dump_flow(node)));
+    return ParameterError(
+        fmt::format("parameter '{}' ({}): {}, got '{}'", name, origin, why, dump_flow(node)));
   };
   if constexpr (std::is_same_v<T, std::vector<double>> || std::is_same_v<T, std::vector<int>> ||
                 std::is_same_v<T, std::vector<std::string>>) {
@@ -101,7 +125,8 @@ Parameters Parameters::load(const std::string& file, const std::vector<std::stri
     }
     if (root.IsDefined() && !root.IsNull()) {
       if (!root.IsMap()) {
-        throw ParameterError(fmt::format("{}: expected a map of parameters at the top level", file));
+        throw ParameterError(
+            fmt::format("{}: expected a map of parameters at the top level", file));
       }
       flatten(root, "", file, yaml, origin);
     }
@@ -116,7 +141,8 @@ Parameters Parameters::load(const std::string& file, const std::vector<std::stri
     try {
       (void)YAML::Load(value);
     } catch (const YAML::Exception& e) {
-      throw ParameterError(fmt::format("--set {}: value '{}' is not valid YAML: {}", key, value, e.msg));
+      throw ParameterError(
+          fmt::format("--set {}: value '{}' is not valid YAML: {}", key, value, e.msg));
     }
     yaml[key] = value;
     origin[key] = "--set";
@@ -175,7 +201,8 @@ T Parameters::get(const std::string& name) const {
   for (const auto& e : effective_) {
     if (e.name != name) continue;
     if (e.type != TypeName<T>::v) {
-      throw ParameterError(fmt::format("parameter '{}' is a {}, not a {}", name, e.type, TypeName<T>::v));
+      throw ParameterError(
+          fmt::format("parameter '{}' is a {}, not a {}", name, e.type, TypeName<T>::v));
     }
     return convert<T>(YAML::Load(e.value), name, "effective");
   }
@@ -192,14 +219,15 @@ void Parameters::check_unknown() const {
   if (unknown.empty()) return;
   std::vector<std::string> known;
   for (const auto& e : effective_) known.push_back(e.name);
-  throw ParameterError(fmt::format("unknown parameter{} {}; this component has: {}",
-                                   unknown.size() > 1 ? "s" : "", fmt::join(unknown, ", "),
-                                   known.empty() ? "none" : fmt::format("{}", fmt::join(known, ", "))));
+  throw ParameterError(
+      fmt::format("unknown parameter{} {}; this component has: {}", unknown.size() > 1 ? "s" : "",
+                  fmt::join(unknown, ", "),
+                  known.empty() ? "none" : fmt::format("{}", fmt::join(known, ", "))));
 }
 
-#define AFFORD_PARAM_INSTANTIATE(T)                                                              \
-  template T Parameters::declare<T>(const std::string&, const T&, const std::string&,           \
-                                    const ParamCheck<T>&);                                       \
+#define AFFORD_PARAM_INSTANTIATE(T)                                                   \
+  template T Parameters::declare<T>(const std::string&, const T&, const std::string&, \
+                                    const ParamCheck<T>&);                            \
   template T Parameters::get<T>(const std::string&) const;
 AFFORD_PARAM_INSTANTIATE(bool)
 AFFORD_PARAM_INSTANTIATE(int)

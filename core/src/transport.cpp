@@ -42,8 +42,8 @@ TransportOptions TransportOptions::from_environment() {
       } else if (item == "udp") {
         t.udp = true;
       } else {
-        throw std::invalid_argument(
-            fmt::format("AFFORD_TRANSPORT: unknown transport '{}' (expected shm, udp or shm,udp)", item));
+        throw std::invalid_argument(fmt::format(
+            "AFFORD_TRANSPORT: unknown transport '{}' (expected shm, udp or shm,udp)", item));
       }
     }
     if (!t.shm && !t.udp) throw std::invalid_argument("AFFORD_TRANSPORT: no transport given");
@@ -72,7 +72,8 @@ TransportOptions TransportOptions::from_environment() {
     char* end = nullptr;
     const long mb = std::strtol(v, &end, 10);
     if (*v == '\0' || *end != '\0' || mb < 1 || mb > 1024) {
-      throw std::invalid_argument(fmt::format("AFFORD_SHM_SEGMENT_MB: '{}' is not a size in 1..1024", v));
+      throw std::invalid_argument(
+          fmt::format("AFFORD_SHM_SEGMENT_MB: '{}' is not a size in 1..1024", v));
     }
     t.shm_segment_bytes = static_cast<uint32_t>(mb) << 20;
   }

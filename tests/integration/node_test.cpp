@@ -50,7 +50,8 @@ TEST(Node, LargePointCloudArrivesIntact) {
   afford::Node a(opts("a")), b(opts("b"));
   Inbox<afford::msg::PointCloud> inbox;
   auto sub = b.subscribe<afford::msg::PointCloud>(
-      "test/cloud", [&](const afford::msg::PointCloud& c) { inbox.push(c); }, afford::Qos::reliable_stream());
+      "test/cloud", [&](const afford::msg::PointCloud& c) { inbox.push(c); },
+      afford::Qos::reliable_stream());
   auto pub = a.publish<afford::msg::PointCloud>("test/cloud", afford::Qos::reliable_stream());
   ASSERT_TRUE(pub.wait_for_subscriptions(1, 10s));
   afford::msg::PointCloud c;
@@ -88,7 +89,8 @@ TEST(Node, LateJoinerGetsTransientLocalStatePerInstance) {
   afford::Node b(opts("late"));
   Inbox<afford::msg::ComponentStatus> inbox;
   auto sub = b.subscribe<afford::msg::ComponentStatus>(
-      "test/state", [&](const afford::msg::ComponentStatus& s) { inbox.push(s); }, afford::Qos::state());
+      "test/state", [&](const afford::msg::ComponentStatus& s) { inbox.push(s); },
+      afford::Qos::state());
   ASSERT_TRUE(inbox.wait_for(2, 10s));
   std::lock_guard l(inbox.m);  // the history arrives in one batch: a stale third would be here too
   ASSERT_EQ(inbox.items.size(), 2u);
@@ -178,7 +180,8 @@ TEST(Service, ManyConcurrentRequestsFromManyClients) {
   std::vector<std::unique_ptr<afford::ServiceClient<StatsRequest, StatsReply>>> clients;
   for (int i = 0; i < kClients; ++i) {
     nodes.push_back(std::make_unique<afford::Node>(opts("client" + std::to_string(i))));
-    clients.push_back(std::make_unique<afford::ServiceClient<StatsRequest, StatsReply>>(*nodes.back(), "test/many"));
+    clients.push_back(std::make_unique<afford::ServiceClient<StatsRequest, StatsReply>>(
+        *nodes.back(), "test/many"));
   }
   for (auto& c : clients) ASSERT_TRUE(c->wait_for_server(10s));
   std::atomic<int> ok{0}, wrong{0};
@@ -188,7 +191,8 @@ TEST(Service, ManyConcurrentRequestsFromManyClients) {
       threads.emplace_back([&, ci, t] {
         for (int k = 0; k < kCalls; ++k) {
           StatsRequest req;
-          const std::string note = fmt::format("c{}-t{}-{}", ci, t, std::string(static_cast<std::size_t>(k), 'x'));
+          const std::string note =
+              fmt::format("c{}-t{}-{}", ci, t, std::string(static_cast<std::size_t>(k), 'x'));
           req.note(note);
           auto r = clients[static_cast<std::size_t>(ci)]->call(req, 10s);
           if (r.ok() && r.reply.note() == note && r.reply.received() == note.size()) {

@@ -41,13 +41,14 @@ TEST(Processes, TypedSamplesFromAnotherProcess) {
   std::mutex m;
   std::condition_variable cv;
   std::vector<afford::msg::PoseStamped> got;
-  auto sub = node.subscribe<afford::msg::PoseStamped>("test/pose", [&](const afford::msg::PoseStamped& p) {
-    std::lock_guard l(m);
-    got.push_back(p);
-    cv.notify_all();
-  });
-  Child talker({bin("afford-example-talker"), "--name", "talker1", "--set", "topic=test/pose", "--set",
-                "rate_hz=100", "--set", "height_m=1.5"});
+  auto sub =
+      node.subscribe<afford::msg::PoseStamped>("test/pose", [&](const afford::msg::PoseStamped& p) {
+        std::lock_guard l(m);
+        got.push_back(p);
+        cv.notify_all();
+      });
+  Child talker({bin("afford-example-talker"), "--name", "talker1", "--set", "topic=test/pose",
+                "--set", "rate_hz=100", "--set", "height_m=1.5"});
   std::unique_lock l(m);
   ASSERT_TRUE(cv.wait_for(l, 15s, [&] { return got.size() >= 10; })) << talker.stderr_text();
   for (std::size_t i = 0; i < got.size(); ++i) {
@@ -62,12 +63,13 @@ TEST(Processes, TypedSamplesFromAnotherProcess) {
 }
 
 TEST(Processes, ServiceOfAnotherProcess) {
-  Child listener({bin("afford-example-listener"), "--name", "listener1", "--set", "topic=test/pose2",
-                  "--set", "service=test/stats"});
-  Child talker({bin("afford-example-talker"), "--name", "talker2", "--set", "topic=test/pose2", "--set",
-                "rate_hz=200"});
+  Child listener({bin("afford-example-listener"), "--name", "listener1", "--set",
+                  "topic=test/pose2", "--set", "service=test/stats"});
+  Child talker({bin("afford-example-talker"), "--name", "talker2", "--set", "topic=test/pose2",
+                "--set", "rate_hz=200"});
   afford::Node node(opts("test"));
-  afford::ServiceClient<afford::examples::StatsRequest, afford::examples::StatsReply> client(node, "test/stats");
+  afford::ServiceClient<afford::examples::StatsRequest, afford::examples::StatsReply> client(
+      node, "test/stats");
   ASSERT_TRUE(client.wait_for_server(15s)) << listener.stderr_text();
   afford::examples::StatsRequest req;
   req.note("ping");
@@ -104,8 +106,10 @@ TEST(Processes, KilledProcessIsReportedDeadStoppedOneStopped) {
   victim.signal(SIGKILL);
   ASSERT_TRUE(monitor.wait_until(
       [&](const auto& es) { return find(es, "victim")->liveness == Liveness::dead; }, 10s));
-  const double detect_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_kill).count();
-  // Lease 1 s (kHeartbeatLeaseS) plus discovery's check period; far below the 20 s participant lease.
+  const double detect_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_kill).count();
+  // Lease 1 s (kHeartbeatLeaseS) plus discovery's check period; far below the 20 s participant
+  // lease.
   EXPECT_LT(detect_s, 3.0);
   std::printf("killed process reported dead after %.2f s\n", detect_s);
 
@@ -139,8 +143,10 @@ TEST(Processes, LogRecordsArriveOnTheLogTopic) {
   std::unique_lock l(m);
   // Records logged before we were discovered come from the writer's history (transient local);
   // their arrival also proves the writer has matched us, so what follows is delivered live.
-  ASSERT_TRUE(cv.wait_for(l, 15s, [&] { return has("active on DDS domain"); })) << talker.stderr_text();
-  talker.signal(SIGTERM);  // the talker logs that it got the signal while its log writer still exists
+  ASSERT_TRUE(cv.wait_for(l, 15s, [&] { return has("active on DDS domain"); }))
+      << talker.stderr_text();
+  talker.signal(
+      SIGTERM);  // the talker logs that it got the signal while its log writer still exists
   ASSERT_TRUE(cv.wait_for(l, 10s, [&] { return has("received SIGTERM"); }));
   for (const auto& r : logs) {
     if (r.message().find("received SIGTERM") == std::string::npos) continue;
@@ -155,7 +161,9 @@ TEST(Processes, LogRecordsArriveOnTheLogTopic) {
 TEST(Processes, BadParametersGiveClearErrorsAndExitCodes) {
   auto r = run({bin("afford-example-talker"), "--set", "rate_hz=fast"}, 20s);
   EXPECT_EQ(r.exit_code, afford::kExitConfig);
-  EXPECT_NE(r.err.find("parameter 'rate_hz' (--set): expected double, got 'fast'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("parameter 'rate_hz' (--set): expected double, got 'fast'"),
+            std::string::npos)
+      << r.err;
 
   r = run({bin("afford-example-talker"), "--set", "rate_hz=-5"}, 20s);
   EXPECT_EQ(r.exit_code, afford::kExitConfig);
@@ -179,9 +187,10 @@ TEST(Processes, BadParametersGiveClearErrorsAndExitCodes) {
 }
 
 TEST(Processes, CliEchoListHzAndComponents) {
-  Child talker({bin("afford-example-talker"), "--name", "echoed", "--set", "topic=test/echo", "--set",
-                "height_m=1.25", "--set", "rate_hz=50"});
-  auto r = run({bin("afford"), "topic", "echo", "test/echo", "-n", "2", "--json", "--wait", "15"}, 30s);
+  Child talker({bin("afford-example-talker"), "--name", "echoed", "--set", "topic=test/echo",
+                "--set", "height_m=1.25", "--set", "rate_hz=50"});
+  auto r =
+      run({bin("afford"), "topic", "echo", "test/echo", "-n", "2", "--json", "--wait", "15"}, 30s);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::istringstream lines(r.out);
   std::string line;
@@ -200,13 +209,16 @@ TEST(Processes, CliEchoListHzAndComponents) {
   EXPECT_NE(r.out.find("    z: 1.25\n"), std::string::npos) << r.out;
 
   // State QoS: the last parameters arrive at once although they were published long before.
-  r = run({bin("afford"), "topic", "echo", "afford/system/parameters", "-n", "1", "--json", "--wait", "15"}, 30s);
+  r = run({bin("afford"), "topic", "echo", "afford/system/parameters", "-n", "1", "--json",
+           "--wait", "15"},
+          30s);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(nlohmann::json::parse(r.out)["component_name"], "echoed");
 
   r = run({bin("afford"), "topic", "list", "-v", "--wait", "5"}, 30s);
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("test/echo  [afford::msg::PoseStamped]  1 publisher(s)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("test/echo  [afford::msg::PoseStamped]  1 publisher(s)"), std::string::npos)
+      << r.out;
 
   r = run({bin("afford"), "component", "list", "--json", "--wait", "5"}, 30s);
   ASSERT_EQ(r.exit_code, 0) << r.err;

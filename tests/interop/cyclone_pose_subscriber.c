@@ -22,7 +22,8 @@ int main(int argc, char** argv) {
     fprintf(stderr, "dds_create_participant: %s\n", dds_strretcode(-participant));
     return 2;
   }
-  dds_entity_t topic = dds_create_topic(participant, &afford_msg_PoseStamped_desc, argv[1], NULL, NULL);
+  dds_entity_t topic =
+      dds_create_topic(participant, &afford_msg_PoseStamped_desc, argv[1], NULL, NULL);
   if (topic < 0) {
     fprintf(stderr, "dds_create_topic: %s\n", dds_strretcode(-topic));
     return 2;
@@ -51,7 +52,8 @@ int main(int argc, char** argv) {
         const afford_msg_PoseStamped* p = (const afford_msg_PoseStamped*)samples[0];
         printf("%llu %s %.6f %.6f %.6f %.6f %.6f %.6f %.6f\n", (unsigned long long)p->header.seq,
                p->header.frame_id, p->pose.position.x, p->pose.position.y, p->pose.position.z,
-               p->pose.orientation.x, p->pose.orientation.y, p->pose.orientation.z, p->pose.orientation.w);
+               p->pose.orientation.x, p->pose.orientation.y, p->pose.orientation.z,
+               p->pose.orientation.w);
         fflush(stdout);
         ++got;
       }

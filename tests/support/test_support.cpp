@@ -63,8 +63,10 @@ Child::Child(const std::vector<std::string>& argv, const std::map<std::string, s
     : out_path_(temp_path("out")), err_path_(temp_path("err")) {
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, out_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&fa, STDERR_FILENO, err_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, out_path_.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&fa, STDERR_FILENO, err_path_.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_addopen(&fa, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
   // Children start with default signal handling and no blocked signals (the test may block some).
   posix_spawnattr_t attr;
@@ -138,8 +140,12 @@ int Child::stop(std::chrono::milliseconds grace) {
   return wait(std::chrono::milliseconds(5000));
 }
 
-std::string Child::stdout_text() const { return slurp(out_path_); }
-std::string Child::stderr_text() const { return slurp(err_path_); }
+std::string Child::stdout_text() const {
+  return slurp(out_path_);
+}
+std::string Child::stderr_text() const {
+  return slurp(err_path_);
+}
 
 RunResult run(const std::vector<std::string>& argv, std::chrono::milliseconds timeout,
               const std::map<std::string, std::string>& env) {

@@ -59,9 +59,9 @@ TEST(Introspection, EnumsByNameAndArrays) {
 TEST(Introspection, RegistryKnowsEveryStructAndRendersThroughTypeErasure) {
   afford::TypeRegistry r;
   afford::register_afford_msgs(r);
-  for (const char* n : {"afford::msg::PointCloud", "afford::msg::Imu", "afford::msg::WrenchStamped",
-                        "afford::msg::ComponentStatus", "afford::msg::LogRecord",
-                        "afford::rpc::RequestHeader"}) {
+  for (const char* n :
+       {"afford::msg::PointCloud", "afford::msg::Imu", "afford::msg::WrenchStamped",
+        "afford::msg::ComponentStatus", "afford::msg::LogRecord", "afford::rpc::RequestHeader"}) {
     EXPECT_NE(r.find(n), nullptr) << n;
   }
   EXPECT_EQ(r.find("afford::msg::Nope"), nullptr);

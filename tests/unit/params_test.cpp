@@ -25,12 +25,14 @@ void expect_error(F f, std::initializer_list<std::string> parts) {
     f();
     FAIL() << "no ParameterError";
   } catch (const ParameterError& e) {
-    for (const auto& p : parts) EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
+    for (const auto& p : parts)
+      EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
   }
 }
 
 TEST(Parameters, DefaultsFileAndOverrides) {
-  const auto file = write_file("rate_hz: 20\ncamera:\n  width: 320\n  name: front\ngains: [1, 2.5]\n");
+  const auto file =
+      write_file("rate_hz: 20\ncamera:\n  width: 320\n  name: front\ngains: [1, 2.5]\n");
   auto p = Parameters::load(file, {"camera.width=640"});
   EXPECT_DOUBLE_EQ(p.declare<double>("rate_hz", 10, "rate"), 20);
   EXPECT_EQ(p.declare<int>("camera.width", 1, "w"), 640);
@@ -55,7 +57,8 @@ TEST(Parameters, UnknownKeyNamesKeyAndLine) {
 
 TEST(Parameters, WrongTypeNamesOrigin) {
   auto p = Parameters::load("", {"rate_hz=fast", "n=1.5", "list=3"});
-  expect_error([&] { p.declare<double>("rate_hz", 10, ""); }, {"rate_hz", "--set", "expected double", "fast"});
+  expect_error([&] { p.declare<double>("rate_hz", 10, ""); },
+               {"rate_hz", "--set", "expected double", "fast"});
   expect_error([&] { p.declare<int>("n", 1, ""); }, {"'n'", "expected int"});
   expect_error([&] { p.declare<std::vector<double>>("list", {}, ""); }, {"expected a list"});
 }
@@ -63,8 +66,11 @@ TEST(Parameters, WrongTypeNamesOrigin) {
 TEST(Parameters, RangeOneOfAndNonFinite) {
   auto p = Parameters::load("", {"rate=-1", "mode=fast", "x=.nan", "y=.inf"});
   expect_error([&] { p.declare<double>("rate", 1, "", {.min = 0}); }, {"below the minimum 0"});
-  expect_error([&] { p.declare<std::string>("mode", "slow", "", {.one_of = {"slow", "medium"}}); },
-               {"not one of [slow, medium]"});
+  expect_error(
+      [&] {
+        p.declare<std::string>("mode", "slow", "", {.one_of = {"slow", "medium"}});
+      },
+      {"not one of [slow, medium]"});
   expect_error([&] { p.declare<double>("x", 0, ""); }, {"finite"});
   expect_error([&] { p.declare<double>("y", 0, ""); }, {"finite"});
 }
@@ -76,7 +82,8 @@ TEST(Parameters, MalformedInput) {
   expect_error([&] { Parameters::load(list, {}); }, {"map of parameters"});
   const auto dup = write_file("a: 1\na: 2\n");
   expect_error([&] { Parameters::load(dup, {}); }, {"given twice"});
-  expect_error([&] { Parameters::load("/nonexistent/p.yaml", {}); }, {"cannot read", "/nonexistent/p.yaml"});
+  expect_error([&] { Parameters::load("/nonexistent/p.yaml", {}); },
+               {"cannot read", "/nonexistent/p.yaml"});
   expect_error([&] { Parameters::load("", {"novalue"}); }, {"key=value"});
   for (const auto& f : {bad, list, dup}) std::remove(f.c_str());
 }

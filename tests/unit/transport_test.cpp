@@ -27,7 +27,8 @@ TEST(Transport, DefaultIsLocalhostOnly) {
 }
 
 TEST(Transport, EnvironmentOverridesAndErrors) {
-  EnvGuard g{"AFFORD_TRANSPORT", "AFFORD_INTERFACES", "AFFORD_PEERS", "AFFORD_SHM_SEGMENT_MB", "AFFORD_DOMAIN"};
+  EnvGuard g{"AFFORD_TRANSPORT", "AFFORD_INTERFACES", "AFFORD_PEERS", "AFFORD_SHM_SEGMENT_MB",
+             "AFFORD_DOMAIN"};
   ::setenv("AFFORD_TRANSPORT", "udp", 1);
   ::setenv("AFFORD_INTERFACES", "10.1.0.1, 127.0.0.1", 1);
   ::setenv("AFFORD_PEERS", "10.1.0.2,10.1.0.3:7412", 1);

@@ -19,9 +19,12 @@ class Listener final : public afford::Component {
  public:
   void configure(afford::ComponentContext& ctx) override {
     auto& p = ctx.params();
-    const auto topic = p.declare<std::string>("topic", "afford/examples/pose", "topic to subscribe to");
-    const auto service = p.declare<std::string>("service", "afford/examples/stats", "name of the stats service");
-    const int threads = p.declare<int>("service_threads", 2, "threads answering the service", {.min = 1, .max = 64});
+    const auto topic =
+        p.declare<std::string>("topic", "afford/examples/pose", "topic to subscribe to");
+    const auto service =
+        p.declare<std::string>("service", "afford/examples/stats", "name of the stats service");
+    const int threads = p.declare<int>("service_threads", 2, "threads answering the service",
+                                       {.min = 1, .max = 64});
     sub_ = ctx.node().subscribe<afford::msg::PoseStamped>(
         topic, [this](const afford::msg::PoseStamped& m) {
           std::lock_guard lock(mutex_);
@@ -63,7 +66,8 @@ class Listener final : public afford::Component {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return afford::run_component(argc, argv, "afford-example-listener",
-                               "Counts the talker's poses and serves statistics (example component)",
-                               [] { return std::make_unique<Listener>(); });
+  return afford::run_component(
+      argc, argv, "afford-example-listener",
+      "Counts the talker's poses and serves statistics (example component)",
+      [] { return std::make_unique<Listener>(); });
 }

@@ -13,13 +13,17 @@ class Talker final : public afford::Component {
  public:
   void configure(afford::ComponentContext& ctx) override {
     auto& p = ctx.params();
-    rate_hz_ = p.declare<double>("rate_hz", 10.0, "publication rate (Hz)", {.min = 0.01, .max = 10000});
+    rate_hz_ =
+        p.declare<double>("rate_hz", 10.0, "publication rate (Hz)", {.min = 0.01, .max = 10000});
     radius_m_ = p.declare<double>("radius_m", 0.5, "radius of the circle (m)", {.min = 0});
-    height_m_ = p.declare<double>("height_m", 1.0, "height of the circle above the world origin (m)");
+    height_m_ =
+        p.declare<double>("height_m", 1.0, "height of the circle above the world origin (m)");
     omega_ = p.declare<double>("omega_rad_per_s", 0.5, "angular speed on the circle (rad/s)");
-    count_ = p.declare<int64_t>("count", 0, "stop after this many samples (0: run until stopped)", {.min = 0});
+    count_ = p.declare<int64_t>("count", 0, "stop after this many samples (0: run until stopped)",
+                                {.min = 0});
     frame_ = p.declare<std::string>("frame_id", "world", "frame of the published pose");
-    const auto topic = p.declare<std::string>("topic", "afford/examples/pose", "topic to publish on");
+    const auto topic =
+        p.declare<std::string>("topic", "afford/examples/pose", "topic to publish on");
     pub_ = ctx.node().publish<afford::msg::PoseStamped>(topic, afford::Qos::sensor());
   }
 

@@ -35,7 +35,9 @@ std::string_view level_name(Level level);
 
 void set_level(Level level);
 Level level();
-inline bool enabled(Level l) { return l >= level() && l != Level::off; }
+inline bool enabled(Level l) {
+  return l >= level() && l != Level::off;
+}
 void set_component(std::string name);
 void set_console(bool enabled);
 void add_sink(std::shared_ptr<Sink> sink);
@@ -45,10 +47,10 @@ void write(Level level, std::string_view file, int line, std::string_view messag
 
 }  // namespace afford::log
 
-#define AFFORD_LOG_AT(lvl, ...)                                                       \
-  do {                                                                                \
-    if (::afford::log::enabled(lvl))                                                  \
-      ::afford::log::write(lvl, __FILE__, __LINE__, ::fmt::format(__VA_ARGS__));      \
+#define AFFORD_LOG_AT(lvl, ...)                                                  \
+  do {                                                                           \
+    if (::afford::log::enabled(lvl))                                             \
+      ::afford::log::write(lvl, __FILE__, __LINE__, ::fmt::format(__VA_ARGS__)); \
   } while (false)
 #define AFFORD_LOG_TRACE(...) AFFORD_LOG_AT(::afford::log::Level::trace, __VA_ARGS__)
 #define AFFORD_LOG_DEBUG(...) AFFORD_LOG_AT(::afford::log::Level::debug, __VA_ARGS__)

@@ -27,7 +27,8 @@ struct TypeSupport {
   /// A new Fast DDS type support object (the caller owns it).
   std::unique_ptr<eprosima::fastdds::dds::TopicDataType> (*make_topic_type)() = nullptr;
   /// Renders a sample (pointing to an object of this type) as JSON.
-  void (*to_json)(nlohmann::ordered_json& j, const void* sample, const JsonOptions& options) = nullptr;
+  void (*to_json)(nlohmann::ordered_json& j, const void* sample,
+                  const JsonOptions& options) = nullptr;
 };
 
 template <class T>

@@ -65,8 +65,9 @@ class NodeImpl;
 class WriterImpl;
 class ReaderImpl;
 
-std::shared_ptr<WriterImpl> make_writer(const std::shared_ptr<NodeImpl>& node, const std::string& topic,
-                                        const TypeSupport& type, const Qos& qos);
+std::shared_ptr<WriterImpl> make_writer(const std::shared_ptr<NodeImpl>& node,
+                                        const std::string& topic, const TypeSupport& type,
+                                        const Qos& qos);
 bool writer_write(WriterImpl& w, const void* sample);
 bool writer_dispose(WriterImpl& w, const void* sample);
 std::size_t writer_matched(const WriterImpl& w);
@@ -77,8 +78,9 @@ Guid writer_guid(const WriterImpl& w);
 bool writer_matched_with(const WriterImpl& w, const Guid& reader);
 bool writer_wait_acknowledged(const WriterImpl& w, std::chrono::milliseconds timeout);
 
-std::shared_ptr<ReaderImpl> make_reader(const std::shared_ptr<NodeImpl>& node, const std::string& topic,
-                                        const TypeSupport& type, const Qos& qos, ReaderCallbacks callbacks);
+std::shared_ptr<ReaderImpl> make_reader(const std::shared_ptr<NodeImpl>& node,
+                                        const std::string& topic, const TypeSupport& type,
+                                        const Qos& qos, ReaderCallbacks callbacks);
 std::size_t reader_matched(const ReaderImpl& r);
 bool reader_wait_matched(const ReaderImpl& r, std::size_t n, std::chrono::milliseconds timeout);
 Guid reader_guid(const ReaderImpl& r);
@@ -135,8 +137,8 @@ class Subscription {
 class Node {
  public:
   struct Options {
-    std::string name = "afford";      ///< participant name (the component instance name)
-    std::optional<int> domain_id;     ///< default: AFFORD_DOMAIN, else 0
+    std::string name = "afford";                ///< participant name (the component instance name)
+    std::optional<int> domain_id;               ///< default: AFFORD_DOMAIN, else 0
     std::optional<TransportOptions> transport;  ///< default: TransportOptions::from_environment()
   };
 

@@ -12,12 +12,12 @@ struct Qos {
   Reliability reliability = Reliability::best_effort;
   Durability durability = Durability::volatile_;
   History history = History::keep_last;
-  int32_t depth = 5;             ///< samples kept per instance with keep_last
-  int32_t max_samples = 1000;    ///< bound on samples kept with keep_all (writer and reader)
+  int32_t depth = 5;           ///< samples kept per instance with keep_last
+  int32_t max_samples = 1000;  ///< bound on samples kept with keep_all (writer and reader)
   /// > 0: the writer must publish at least this often (MANUAL_BY_TOPIC liveliness), or its
   /// readers report it not alive; readers with a lease only match writers with a shorter one.
   double liveliness_lease_s = 0;
-  bool data_sharing = false;     ///< Fast DDS zero-copy data-sharing (bounded types only)
+  bool data_sharing = false;  ///< Fast DDS zero-copy data-sharing (bounded types only)
 
   /// Sensor streams (camera, IMU, wrench): newest data matters, old data is useless.
   static Qos sensor(int32_t depth = 5) {

@@ -12,7 +12,7 @@ class RateMeter {
   /// Records an arrival at t_ns (monotonic clock).
   void add(int64_t t_ns);
   struct Stats {
-    double rate_hz = 0;       ///< mean rate over the window
+    double rate_hz = 0;  ///< mean rate over the window
     double min_period_s = 0;
     double max_period_s = 0;
     double stddev_period_s = 0;

@@ -58,14 +58,18 @@ struct CallResult {
 };
 
 struct ServiceOptions {
-  int threads = 1;                ///< handler threads; > 1 needs a thread-safe handler
-  std::size_t queue_limit = 1000; ///< requests waiting beyond this are answered with an error
+  int threads = 1;                 ///< handler threads; > 1 needs a thread-safe handler
+  std::size_t queue_limit = 1000;  ///< requests waiting beyond this are answered with an error
   /// How long the server waits for its reply writer to discover a new client's reader.
   std::chrono::milliseconds reply_match_timeout{2000};
 };
 
-inline std::string service_request_topic(const std::string& name) { return name + "/request"; }
-inline std::string service_reply_topic(const std::string& name) { return name + "/reply"; }
+inline std::string service_request_topic(const std::string& name) {
+  return name + "/request";
+}
+inline std::string service_reply_topic(const std::string& name) {
+  return name + "/reply";
+}
 
 template <ServiceRequest Req, ServiceReply Rep>
 class ServiceServer {
@@ -181,7 +185,8 @@ class ServiceClient {
   ServiceClient(Node& node, const std::string& name) : state_(std::make_shared<State>()) {
     state_->name = name;
     replies_ = node.subscribe<Rep>(
-        service_reply_topic(name), [s = state_](const Rep& rep) { s->on_reply(rep); }, Qos::events());
+        service_reply_topic(name), [s = state_](const Rep& rep) { s->on_reply(rep); },
+        Qos::events());
     state_->client_id = replies_.guid();
     requests_ = node.publish<Req>(service_request_topic(name), Qos::events());
   }
@@ -207,7 +212,8 @@ class ServiceClient {
     return requests_.matched_subscriptions() > 0 && replies_.matched_publications() > 0;
   }
 
-  /// Sends a request and waits for its reply. Thread-safe: calls from many threads run concurrently.
+  /// Sends a request and waits for its reply. Thread-safe: calls from many threads run
+  /// concurrently.
   CallResult<Rep> call(Req request, std::chrono::milliseconds timeout) {
     const auto start = std::chrono::steady_clock::now();
     if (!server_available() && !wait_for_server(timeout)) {
@@ -227,8 +233,8 @@ class ServiceClient {
       if (state_->pending.erase(id) == 0) return future.get();  // arrived meanwhile
     }
     return {CallStatus::timeout,
-            "service '" + state_->name + "' did not reply within " + std::to_string(timeout.count()) +
-                " ms",
+            "service '" + state_->name + "' did not reply within " +
+                std::to_string(timeout.count()) + " ms",
             Rep{}};
   }
 
@@ -264,9 +270,15 @@ class ServiceClient {
       if (it == pending.end()) return;  // timed out already
       CallResult<Rep> r;
       switch (rep.rpc().status()) {
-        case rpc::REPLY_OK: r.status = CallStatus::ok; break;
-        case rpc::REPLY_BAD_REQUEST: r.status = CallStatus::bad_request; break;
-        default: r.status = CallStatus::server_error; break;
+        case rpc::REPLY_OK:
+          r.status = CallStatus::ok;
+          break;
+        case rpc::REPLY_BAD_REQUEST:
+          r.status = CallStatus::bad_request;
+          break;
+        default:
+          r.status = CallStatus::server_error;
+          break;
       }
       r.error = rep.rpc().error_message();
       r.reply = rep;

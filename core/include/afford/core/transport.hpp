@@ -1,8 +1,8 @@
 #pragma once
 // Which transports a node uses. The default keeps all DDS traffic on this machine: shared memory,
-// plus UDPv4 bound to the loopback interface only (Fast DDS's own default multicasts discovery out of
-// every interface). Multi-host deployments opt in by naming interfaces and peers (a scenario sets
-// them through the environment variables below).
+// plus UDPv4 bound to the loopback interface only (Fast DDS's own default multicasts discovery out
+// of every interface). Multi-host deployments opt in by naming interfaces and peers (a scenario
+// sets them through the environment variables below).
 #include <cstdint>
 #include <string>
 #include <vector>
