@@ -47,3 +47,17 @@ set_tests_properties(localhost_only_test PROPERTIES LABELS e2e TIMEOUT 120)
 if(AFFORD_BUILD_INTEROP)
   add_subdirectory(interop)
 endif()
+
+# Robot library: against Orocos KDL (test-only oracle), finite differences and closed forms.
+find_library(OROCOS_KDL_LIB orocos-kdl)
+find_library(KDL_PARSER_LIB kdl_parser)
+if(OROCOS_KDL_LIB AND KDL_PARSER_LIB)
+  afford_test(robot_kinematics_test unit SOURCES robot/kinematics_test.cpp
+              LIBS afford_robot ${OROCOS_KDL_LIB} ${KDL_PARSER_LIB})
+  target_compile_definitions(robot_kinematics_test PRIVATE
+    AFFORD_ROBOT_MODELS_DIR="${AFFORD_ROBOT_MODELS_DIR}"
+    AFFORD_TEST_DESCRIPTIONS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/robot/descriptions"
+    AFFORD_REALDATA_DIR="${PROJECT_SOURCE_DIR}/../shared/realdata")
+else()
+  message(WARNING "Orocos KDL / kdl_parser not found: robot_kinematics_test is not built")
+endif()

@@ -1,0 +1,12 @@
+# The robot library: URDF model, whole-body kinematics, stability, manipulability (no DDS).
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_library(URDFDOM_MODEL_LIB urdfdom_model REQUIRED)
+find_library(CONSOLE_BRIDGE_LIB console_bridge REQUIRED)
+
+add_library(afford_robot STATIC src/model.cpp src/kinematics.cpp src/stability.cpp src/manipulability.cpp
+                                src/description.cpp)
+target_include_directories(afford_robot PUBLIC include)
+target_link_libraries(afford_robot PUBLIC Eigen3::Eigen afford_util PRIVATE ${URDFDOM_MODEL_LIB}
+                                          ${CONSOLE_BRIDGE_LIB} yaml-cpp fmt::fmt)
+afford_target_warnings(afford_robot)
+set(AFFORD_ROBOT_MODELS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/models CACHE INTERNAL "")

@@ -1,0 +1,44 @@
+#include <afford/robot/manipulability.hpp>
+
+#include <cmath>
+
+#include <Eigen/SVD>
+
+namespace afford::robot {
+
+double yoshikawa(const Eigen::MatrixXd& J) {
+  const double d = (J * J.transpose()).determinant();
+  return d > 0 ? std::sqrt(d) : 0.0;
+}
+
+Eigen::VectorXd joint_limit_weights(const std::vector<JointLimits>& limits, const Eigen::VectorXd& q,
+                                    const std::vector<int>& joints) {
+  Eigen::VectorXd w(static_cast<Eigen::Index>(joints.size()));
+  for (std::size_t k = 0; k < joints.size(); ++k) {
+    const auto& l = limits[static_cast<std::size_t>(joints[k])];
+    const double t = q[joints[k]];
+    if (!std::isfinite(l.lower) || !std::isfinite(l.upper) || l.upper <= l.lower) {
+      w[static_cast<Eigen::Index>(k)] = 1.0;
+      continue;
+    }
+    const double a = t - l.lower, b = l.upper - t, range = l.upper - l.lower;
+    if (a <= 0 || b <= 0) {
+      w[static_cast<Eigen::Index>(k)] = 0.0;
+      continue;
+    }
+    // |dH/dq| of H = range^2 / (4 a b): 0 at mid-range, infinite at a limit.
+    const double grad = range * range * std::abs(b - a) / (4.0 * a * a * b * b);
+    w[static_cast<Eigen::Index>(k)] = 1.0 / std::sqrt(1.0 + grad);
+  }
+  return w;
+}
+
+double extended_manipulability(const Eigen::MatrixXd& J, const Eigen::VectorXd& weights) {
+  const Eigen::MatrixXd Jw = J * weights.asDiagonal();
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(Jw);
+  const auto& s = svd.singularValues();
+  if (s.size() == 0 || s[0] <= 0) return 0.0;
+  return s[s.size() - 1] / s[0];
+}
+
+}  // namespace afford::robot

@@ -1,0 +1,365 @@
+// The robot library against independent references: Orocos KDL (FK, Jacobians), finite
+// differences (Jacobians, COG Jacobian), a direct mass-weighted sum (CoM), hand-computed polygons
+// (stability index) and the closed form of a planar 2-link arm (manipulability).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include <kdl/chainfksolverpos_recursive.hpp>
+#include <kdl/chainjnttojacsolver.hpp>
+#include <kdl/tree.hpp>
+#include <kdl_parser/kdl_parser.hpp>
+
+#include <afford/robot/description.hpp>
+#include <afford/robot/kinematics.hpp>
+#include <afford/robot/manipulability.hpp>
+#include <afford/robot/stability.hpp>
+
+namespace {
+
+using namespace afford::robot;
+
+const std::string kModels = AFFORD_ROBOT_MODELS_DIR;
+const std::string kDescriptions = AFFORD_TEST_DESCRIPTIONS_DIR;
+const std::string kRealRobots = AFFORD_REALDATA_DIR "/robots";
+
+std::string bundled_urdf() { return kModels + "/armar4_like/armar4_like.urdf"; }
+
+struct RobotCase {
+  std::string urdf;
+  std::string description;
+  std::vector<std::pair<std::string, std::string>> chains;  // (base, tip) for the KDL comparison
+};
+
+std::vector<RobotCase> cases() {
+  return {
+      {bundled_urdf(), kModels + "/armar4_like/armar4_like.yaml",
+       {{"pelvis", "r_tcp"}, {"pelvis", "l_sole"}, {"pelvis", "head_camera"}, {"l_sole", "r_tcp"}}},
+      {kRealRobots + "/jvrc1.urdf", kDescriptions + "/jvrc1.yaml",
+       {{"base_link", "r_wrist"}, {"base_link", "l_ankle"}, {"l_ankle", "r_wrist"}}},
+      {kRealRobots + "/talos_full_v2.urdf", kDescriptions + "/talos.yaml",
+       {{"base_link", "gripper_left_base_link"}, {"base_link", "right_sole_link"},
+        {"left_sole_link", "gripper_right_base_link"}}},
+      {kRealRobots + "/g1_29dof_rev_1_0.urdf", kDescriptions + "/g1.yaml",
+       {{"pelvis", "left_rubber_hand"}, {"pelvis", "right_ankle_roll_link"},
+        {"left_ankle_roll_link", "right_rubber_hand"}}},
+  };
+}
+
+bool exists(const std::string& p) { return std::filesystem::exists(p); }
+
+Eigen::VectorXd random_q(const RobotModel& m, std::mt19937& rng) {
+  Eigen::VectorXd q(m.dof());
+  for (int i = 0; i < m.dof(); ++i) {
+    const auto& l = m.limits()[static_cast<std::size_t>(i)];
+    const double lo = std::isfinite(l.lower) ? l.lower : -M_PI;
+    const double hi = std::isfinite(l.upper) ? l.upper : M_PI;
+    q[i] = std::uniform_real_distribution<double>(lo, hi)(rng);
+  }
+  return q;
+}
+
+Eigen::Isometry3d from_kdl(const KDL::Frame& f) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) X.linear()(r, c) = f.M(r, c);
+    X.translation()[r] = f.p[r];
+  }
+  return X;
+}
+
+// Joint values of a KDL chain from ours: KDL has no mimic joints, so a mimic gets its computed value.
+KDL::JntArray kdl_q(const KDL::Chain& chain, const RobotModel& m, const Eigen::VectorXd& q,
+                    std::vector<std::pair<int, double>>& column_of) {
+  KDL::JntArray jq(chain.getNrOfJoints());
+  column_of.clear();
+  unsigned k = 0;
+  for (const auto& seg : chain.segments) {
+    if (seg.getJoint().getType() == KDL::Joint::None) continue;
+    const std::string jn = seg.getJoint().getName();
+    int link = -1;
+    for (int i = 0; i < m.num_links(); ++i) {
+      if (m.links()[static_cast<std::size_t>(i)].joint_name == jn) link = i;
+    }
+    EXPECT_GE(link, 0) << jn;
+    const Link& l = m.links()[static_cast<std::size_t>(link)];
+    jq(k++) = joint_value(l, q);
+    column_of.emplace_back(l.q_index, l.is_mimic ? l.mimic_multiplier : 1.0);
+  }
+  return jq;
+}
+
+class AgainstKdl : public ::testing::TestWithParam<int> {};
+
+TEST_P(AgainstKdl, ForwardKinematicsAndJacobians) {
+  const auto c = cases()[static_cast<std::size_t>(GetParam())];
+  if (!exists(c.urdf)) GTEST_SKIP() << c.urdf << " is missing (../shared/realdata beside the clone)";
+  const RobotModel m = RobotModel::from_urdf_file(c.urdf);
+  KDL::Tree tree;
+  ASSERT_TRUE(kdl_parser::treeFromFile(c.urdf, tree));
+  RobotData d(m);
+  std::mt19937 rng(42);
+  for (const auto& [base, tip] : c.chains) {
+    KDL::Chain chain;
+    ASSERT_TRUE(tree.getChain(base, tip, chain)) << base << " -> " << tip;
+    KDL::ChainFkSolverPos_recursive fk(chain);
+    KDL::ChainJntToJacSolver jac(chain);
+    const int b = m.link_index(base), t = m.link_index(tip);
+    for (int trial = 0; trial < 20; ++trial) {
+      const Eigen::VectorXd q = random_q(m, rng);
+      forward_kinematics(m, d, q, Root{b, Eigen::Isometry3d::Identity()});
+      std::vector<std::pair<int, double>> cols;
+      const KDL::JntArray jq = kdl_q(chain, m, q, cols);
+      KDL::Frame f;
+      ASSERT_GE(fk.JntToCart(jq, f), 0);
+      const Eigen::Isometry3d X_ref = from_kdl(f), X = frame_pose(d, t);
+      EXPECT_LT((X.translation() - X_ref.translation()).norm(), 1e-9) << base << "->" << tip;
+      EXPECT_LT((X.linear() - X_ref.linear()).norm(), 1e-9) << base << "->" << tip;
+      KDL::Jacobian Jk(chain.getNrOfJoints());
+      ASSERT_GE(jac.JntToJac(jq, Jk), 0);
+      Eigen::MatrixXd Jref = Eigen::MatrixXd::Zero(6, m.dof());
+      for (std::size_t k = 0; k < cols.size(); ++k) {
+        for (int r = 0; r < 6; ++r) Jref(r, cols[k].first) += cols[k].second * Jk(static_cast<unsigned>(r), static_cast<unsigned>(k));
+      }
+      Jacobian6 J;
+      frame_jacobian(m, d, t, J);
+      EXPECT_LT((J - Jref).norm(), 1e-9) << base << "->" << tip << "\n" << J << "\n\n" << Jref;
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Robots, AgainstKdl, ::testing::Range(0, 4));
+
+// Orientation difference as a rotation vector (small angles).
+Eigen::Vector3d rot_diff(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
+  const Eigen::AngleAxisd aa(a * b.transpose());
+  return aa.angle() * aa.axis();
+}
+
+class FiniteDifferences : public ::testing::TestWithParam<int> {};
+
+TEST_P(FiniteDifferences, FrameAndComJacobiansWithAFootFixed) {
+  const auto c = cases()[static_cast<std::size_t>(GetParam())];
+  if (!exists(c.urdf)) GTEST_SKIP() << c.urdf << " is missing";
+  const Robot robot = Robot::load(c.urdf, c.description);
+  const RobotModel& m = robot.model;
+  const auto& foot = robot.description.end_effector("left_foot");
+  const auto& hand = robot.description.end_effector("right_hand");
+  RobotData d(m), d2(m);
+  std::mt19937 rng(7);
+  Root root{foot.link, Eigen::Isometry3d::Identity()};
+  root.X_WR.translation() = Eigen::Vector3d(0.3, -0.2, 0.1);
+  root.X_WR.linear() = Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const double h = 1e-6;
+  for (int trial = 0; trial < 5; ++trial) {
+    const Eigen::VectorXd q = random_q(m, rng);
+    forward_kinematics(m, d, q, root);
+    Jacobian6 J;
+    const Eigen::Vector3d p_LP(0.01, -0.02, 0.03);
+    frame_jacobian(m, d, hand.link, J, p_LP);
+    Jacobian3 Jc;
+    com_jacobian(m, d, Jc);
+    // The root stays where it was put.
+    EXPECT_LT((frame_pose(d, foot.link).matrix() - root.X_WR.matrix()).norm(), 1e-12);
+    for (int i = 0; i < m.dof(); ++i) {
+      Eigen::VectorXd qp = q, qm = q;
+      qp[i] += h;
+      qm[i] -= h;
+      forward_kinematics(m, d2, qp, root);
+      const Eigen::Isometry3d Xp = frame_pose(d2, hand.link);
+      const Eigen::Vector3d cp = center_of_mass(m, d2);
+      forward_kinematics(m, d2, qm, root);
+      const Eigen::Isometry3d Xm = frame_pose(d2, hand.link);
+      const Eigen::Vector3d cm = center_of_mass(m, d2);
+      const Eigen::Vector3d v = (Xp * p_LP - Xm * p_LP) / (2 * h);
+      const Eigen::Vector3d w = rot_diff(Xp.linear(), Xm.linear()) / (2 * h);
+      EXPECT_LT((J.col(i).head<3>() - v).norm(), 1e-6) << m.joint_names()[static_cast<std::size_t>(i)];
+      EXPECT_LT((J.col(i).tail<3>() - w).norm(), 1e-6) << m.joint_names()[static_cast<std::size_t>(i)];
+      EXPECT_LT((Jc.col(i) - (cp - cm) / (2 * h)).norm(), 1e-6) << m.joint_names()[static_cast<std::size_t>(i)];
+    }
+  }
+}
+
+TEST_P(FiniteDifferences, CenterOfMassIsTheMassWeightedSumOfLinkComs) {
+  const auto c = cases()[static_cast<std::size_t>(GetParam())];
+  if (!exists(c.urdf)) GTEST_SKIP() << c.urdf << " is missing";
+  const RobotModel m = RobotModel::from_urdf_file(c.urdf);
+  RobotData d(m);
+  std::mt19937 rng(3);
+  const Eigen::VectorXd q = random_q(m, rng);
+  forward_kinematics(m, d, q, Root{m.num_links() - 1, Eigen::Isometry3d::Identity()});
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  double mass = 0;
+  for (int i = 0; i < m.num_links(); ++i) {
+    const Link& l = m.links()[static_cast<std::size_t>(i)];
+    sum += l.mass * (frame_pose(d, i) * l.com_L);
+    mass += l.mass;
+  }
+  EXPECT_NEAR(mass, m.total_mass(), 1e-9);
+  EXPECT_LT((center_of_mass(m, d) - sum / mass).norm(), 1e-12);
+}
+
+INSTANTIATE_TEST_SUITE_P(Robots, FiniteDifferences, ::testing::Range(0, 4));
+
+TEST(RobotModels, ThirdPartyHumanoidsLoadWithTheirDescriptions) {
+  struct Expect {
+    int c;
+    double mass;
+    int dof;
+  };
+  // Masses and independent joints from ../shared/realdata/SOURCES.md; kdl_parser drops the root
+  // link's inertia, we keep it.
+  for (const auto& e : {Expect{1, 62.40, 34}, Expect{2, 93.34, 32}, Expect{3, 33.34, 29}}) {
+    const auto c = cases()[static_cast<std::size_t>(e.c)];
+    if (!exists(c.urdf)) GTEST_SKIP() << c.urdf << " is missing";
+    const Robot r = Robot::load(c.urdf, c.description);
+    EXPECT_NEAR(r.model.total_mass(), e.mass, 0.01) << c.urdf;
+    EXPECT_EQ(r.model.dof(), e.dof) << c.urdf;
+    EXPECT_EQ(r.description.end_effectors.size(), 4u);
+  }
+}
+
+TEST(RobotModels, BundledHumanoid) {
+  const Robot r = Robot::load(kModels + "/armar4_like/armar4_like.yaml");
+  EXPECT_EQ(r.model.dof(), 31);
+  EXPECT_NEAR(r.model.total_mass(), 70.4, 0.5);
+  RobotData d(r.model);
+  const auto& lf = r.description.end_effector("left_foot");
+  forward_kinematics(r.model, d, Eigen::VectorXd::Zero(r.model.dof()), Root{lf.link, Eigen::Isometry3d::Identity()});
+  // Standing straight: the head's top is about 1.75 m above the sole; both soles on z = 0.
+  const auto& rf = r.description.end_effector("right_foot");
+  EXPECT_NEAR(frame_pose(d, rf.link).translation().z(), 0.0, 1e-12);
+  EXPECT_NEAR(frame_pose(d, rf.link).translation().y(), -0.2, 1e-12);
+  const double head_top = (frame_pose(d, r.model.link_index("head")) * Eigen::Vector3d(0, 0, 0.2)).z();
+  EXPECT_NEAR(head_top, 1.73, 0.05);
+  // The TCP axes follow Fig. 7: at q = 0 the left palm faces the body (-y), so z_eef = +y, and the
+  // fingers (x_eef) point down.
+  const Eigen::Matrix3d R = frame_pose(d, r.description.end_effector("left_hand").link).linear();
+  EXPECT_LT((R.col(2) - Eigen::Vector3d::UnitY()).norm(), 1e-9);
+  EXPECT_LT((R.col(0) + Eigen::Vector3d::UnitZ()).norm(), 1e-9);
+}
+
+TEST(Stability, HandComputedPolygons) {
+  // Unit square: centroid (0.5, 0.5) at depth 0.5.
+  const auto sq = support_polygon({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0.5, 0.5, 0}});
+  ASSERT_EQ(sq.vertices.size(), 4u);
+  EXPECT_NEAR(sq.area, 1.0, 1e-12);
+  EXPECT_NEAR(sq.centroid_depth, 0.5, 1e-12);
+  EXPECT_NEAR(stability_index(sq, {0.5, 0.5}), 1.0, 1e-12);
+  EXPECT_NEAR(stability_index(sq, {0.25, 0.5}), 0.5, 1e-12);
+  EXPECT_NEAR(stability_index(sq, {0.9, 0.95}), 0.1, 1e-12);
+  EXPECT_EQ(stability_index(sq, {1.2, 0.5}), 0.0);
+  EXPECT_EQ(stability_index(sq, {1.0, 0.5}), 0.0);  // on the border
+  // Right triangle (0,0), (4,0), (0,3): centroid (4/3, 1); its distance to the hypotenuse
+  // 3x + 4y = 12 is |4 + 4 - 12| / 5 = 0.8, to the legs 1 and 4/3: depth 0.8.
+  const auto tri = support_polygon({{0, 0, 0}, {4, 0, 0}, {0, 3, 0}});
+  EXPECT_NEAR(tri.centroid.x(), 4.0 / 3, 1e-12);
+  EXPECT_NEAR(tri.centroid.y(), 1.0, 1e-12);
+  EXPECT_NEAR(tri.centroid_depth, 0.8, 1e-12);
+  EXPECT_NEAR(stability_index(tri, {0.4, 0.4}), 0.4 / 0.8, 1e-12);
+  // Degenerate (two feet points on a line) and shrinking.
+  EXPECT_EQ(stability_index(support_polygon({{0, 0, 0}, {1, 0, 0}}), {0.5, 0}), 0.0);
+  const auto small = shrink(sq, 0.1);
+  EXPECT_NEAR(small.area, 0.64, 1e-9);
+  EXPECT_TRUE(shrink(sq, 0.6).vertices.empty());
+}
+
+TEST(Manipulability, PlanarTwoLinkArmClosedForm) {
+  const double l1 = 0.7, l2 = 0.4;
+  const std::string urdf = R"(<robot name="planar">
+    <link name="base"><inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link>
+    <link name="upper"/><link name="lower"/><link name="tip"/>
+    <joint name="q1" type="revolute"><parent link="base"/><child link="upper"/><axis xyz="0 0 1"/>
+      <limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+    <joint name="q2" type="revolute"><parent link="upper"/><child link="lower"/><origin xyz="0.7 0 0"/>
+      <axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+    <joint name="tip_joint" type="fixed"><parent link="lower"/><child link="tip"/><origin xyz="0.4 0 0"/></joint>
+  </robot>)";
+  const RobotModel m = RobotModel::from_urdf_string(urdf, "planar");
+  RobotData d(m);
+  for (double q2 : {0.0, 0.3, 1.2, M_PI / 2, -2.0}) {
+    forward_kinematics(m, d, Eigen::Vector2d(0.5, q2));
+    Jacobian6 J;
+    frame_jacobian(m, d, m.link_index("tip"), J);
+    const Eigen::MatrixXd Jxy = J.topRows<2>();
+    EXPECT_NEAR(yoshikawa(Jxy), l1 * l2 * std::abs(std::sin(q2)), 1e-12) << q2;
+  }
+  // Extended measure: in [0, 1], 0 at a singularity, lowered near a joint limit.
+  forward_kinematics(m, d, Eigen::Vector2d(0.0, M_PI / 2));
+  Jacobian6 J;
+  frame_jacobian(m, d, m.link_index("tip"), J);
+  const Eigen::MatrixXd Jxy = J.topRows<2>();
+  const double mid = extended_manipulability(Jxy, joint_limit_weights(m.limits(), Eigen::Vector2d(0, M_PI / 2), {0, 1}));
+  const double near = extended_manipulability(Jxy, joint_limit_weights(m.limits(), Eigen::Vector2d(2.95, M_PI / 2), {0, 1}));
+  EXPECT_GT(mid, 0.0);
+  EXPECT_LE(mid, 1.0);
+  EXPECT_LT(near, mid);
+  EXPECT_EQ(joint_limit_weights(m.limits(), Eigen::Vector2d(3.0, 0), {0})[0], 0.0);
+  EXPECT_NEAR(joint_limit_weights(m.limits(), Eigen::Vector2d(0.0, 0), {0})[0], 1.0, 1e-12);
+}
+
+// ---- bad input ----
+
+std::string write(const std::string& name, const std::string& text) {
+  const std::string p = "/tmp/afford-robot-test-" + name;
+  std::ofstream(p) << text;
+  return p;
+}
+
+template <class F>
+void expect_model_error(F f, std::initializer_list<std::string> parts) {
+  try {
+    f();
+    FAIL() << "no ModelError";
+  } catch (const ModelError& e) {
+    for (const auto& p : parts) EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
+  }
+}
+
+TEST(BadInput, UrdfErrorsNameFileAndElement) {
+  const auto broken = write("broken.urdf", "<robot name='x'><link name='a'></robot>");
+  expect_model_error([&] { RobotModel::from_urdf_file(broken); }, {broken, "not a valid URDF"});
+  const auto massless = write("massless.urdf",
+                              "<robot name='x'><link name='a'/><link name='b'/><joint name='j' type='revolute'>"
+                              "<parent link='a'/><child link='b'/><axis xyz='0 0 1'/>"
+                              "<limit lower='-1' upper='1' effort='1' velocity='1'/></joint></robot>");
+  expect_model_error([&] { RobotModel::from_urdf_file(massless); }, {massless, "<inertial>"});
+  const auto nomass = write("nomass.urdf", "<robot name='x'><link name='a'><inertial><origin xyz='0 0 0'/>"
+                                           "<inertia ixx='1' ixy='0' ixz='0' iyy='1' iyz='0' izz='1'/>"
+                                           "</inertial></link></robot>");
+  expect_model_error([&] { RobotModel::from_urdf_file(nomass); }, {nomass});
+  const auto nolimit = write("nolimit.urdf",
+                             "<robot name='x'><link name='a'><inertial><mass value='1'/><inertia ixx='1' ixy='0'"
+                             " ixz='0' iyy='1' iyz='0' izz='1'/></inertial></link><link name='b'/><joint name='j'"
+                             " type='prismatic'><parent link='a'/><child link='b'/><axis xyz='0 0 1'/></joint></robot>");
+  expect_model_error([&] { RobotModel::from_urdf_file(nolimit); }, {nolimit});
+  expect_model_error([&] { RobotModel::from_urdf_file("/nonexistent.urdf"); }, {"/nonexistent.urdf"});
+}
+
+TEST(BadInput, DescriptionErrorsNameFileLineAndElement) {
+  const std::string urdf = bundled_urdf();
+  const auto unknown_link = write("d1.yaml", "robot: armar4_like\nend_effectors:\n  left_hand: {kind: hand, link: l_palm}\n");
+  expect_model_error([&] { Robot::load(urdf, unknown_link); }, {unknown_link + ":3", "no link 'l_palm'", "armar4_like"});
+  const auto unknown_key = write("d2.yaml", "robot: armar4_like\nend_effector: {}\n");
+  expect_model_error([&] { Robot::load(urdf, unknown_key); }, {unknown_key + ":2", "unknown key 'end_effector'"});
+  const auto wrong_robot = write("d3.yaml", "robot: talos\n");
+  expect_model_error([&] { Robot::load(urdf, wrong_robot); }, {"for robot 'talos'", "'armar4_like'"});
+  const auto bad_rest = write("d4.yaml", "robot: armar4_like\nrest_posture:\n  l_knee: -1.0\n");
+  expect_model_error([&] { Robot::load(urdf, bad_rest); }, {bad_rest + ":3", "outside the joint's limits"});
+  const auto bad_joint = write("d5.yaml", "robot: armar4_like\ngroups:\n  arm: [l_elbow, l_wrist]\n");
+  expect_model_error([&] { Robot::load(urdf, bad_joint); }, {bad_joint + ":3", "no independent joint 'l_wrist'"});
+  const auto few_contacts = write("d6.yaml", "robot: armar4_like\nend_effectors:\n  f: {kind: foot, link: l_sole, contacts: [[0,0,0]]}\n");
+  expect_model_error([&] { Robot::load(urdf, few_contacts); }, {few_contacts, "at least 3"});
+  const Robot r = Robot::load(kModels + "/armar4_like/armar4_like.yaml");
+  expect_model_error([&] { r.description.end_effector("tail"); }, {"no end effector 'tail'", "left_hand"});
+  expect_model_error([&] { r.model.link_index("wing"); }, {"no link or frame 'wing'"});
+  RobotData d(r.model);
+  EXPECT_THROW(forward_kinematics(r.model, d, Eigen::VectorXd::Zero(3)), std::invalid_argument);
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(r.model.dof());
+  q[4] = std::nan("");
+  EXPECT_THROW(forward_kinematics(r.model, d, q), std::invalid_argument);
+}
+
+}  // namespace
