@@ -22,6 +22,7 @@
 #include <afford/core/signals.hpp>
 #include <afford/core/type_registry.hpp>
 
+#include "robot_cmd.hpp"
 #include "yaml_print.hpp"
 
 namespace {
@@ -312,11 +313,18 @@ int main(int argc, char** argv) {
   clist->add_flag("--json", json, "one JSON object per line");
   clist->add_flag("--watch", watch, "print every change until Ctrl-C");
 
+  int rc = afford::kExitUsage;
+  afford::cli::add_robot_commands(app, rc);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? afford::kExitOk : afford::kExitUsage;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "afford: %s\n", e.what());
+    return afford::kExitFailure;
   }
+  if (app.got_subcommand("robot")) return rc;
   try {
     if (*list) return topic_list(domain, wait_s, verbose);
     if (*echo) return topic_echo(domain, topic_name, count, json, full, echo_wait_s, registry);

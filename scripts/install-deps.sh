@@ -10,6 +10,8 @@ PACKAGES=(
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev libeigen3-dev libzstd-dev
   # Tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
+  # Robot models: URDF parsing (urdfdom); KDL only as the test oracle of the kinematics
+  liburdfdom-dev liburdfdom-headers-dev libconsole-bridge-dev liborocos-kdl-dev libkdl-parser-dev
   # Test oracle only: another vendor's DDS to prove that users' own DDS apps can subscribe
   cyclonedds-dev cyclonedds-tools
   # Tests that build their own hosts and mounts: network namespaces, private /dev/shm

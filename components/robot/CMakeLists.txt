@@ -9,4 +9,7 @@ target_include_directories(afford_robot PUBLIC include)
 target_link_libraries(afford_robot PUBLIC Eigen3::Eigen afford_util PRIVATE ${URDFDOM_MODEL_LIB}
                                           ${CONSOLE_BRIDGE_LIB} yaml-cpp fmt::fmt)
 afford_target_warnings(afford_robot)
+# Map generation calls the kinematics hundreds of millions of times: optimise it fully in every
+# build type (RelWithDebInfo is -O2).
+target_compile_options(afford_robot PRIVATE -O3)
 set(AFFORD_ROBOT_MODELS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/models CACHE INTERNAL "")

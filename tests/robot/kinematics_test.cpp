@@ -114,7 +114,7 @@ TEST_P(AgainstKdl, ForwardKinematicsAndJacobians) {
       const KDL::JntArray jq = kdl_q(chain, m, q, cols);
       KDL::Frame f;
       ASSERT_GE(fk.JntToCart(jq, f), 0);
-      const Eigen::Isometry3d X_ref = from_kdl(f), X = frame_pose(d, t);
+      const Eigen::Isometry3d X_ref = from_kdl(f), X = frame_pose(m, d, t);
       EXPECT_LT((X.translation() - X_ref.translation()).norm(), 1e-9) << base << "->" << tip;
       EXPECT_LT((X.linear() - X_ref.linear()).norm(), 1e-9) << base << "->" << tip;
       KDL::Jacobian Jk(chain.getNrOfJoints());
@@ -162,16 +162,16 @@ TEST_P(FiniteDifferences, FrameAndComJacobiansWithAFootFixed) {
     Jacobian3 Jc;
     com_jacobian(m, d, Jc);
     // The root stays where it was put.
-    EXPECT_LT((frame_pose(d, foot.link).matrix() - root.X_WR.matrix()).norm(), 1e-12);
+    EXPECT_LT((frame_pose(m, d, foot.link).matrix() - root.X_WR.matrix()).norm(), 1e-12);
     for (int i = 0; i < m.dof(); ++i) {
       Eigen::VectorXd qp = q, qm = q;
       qp[i] += h;
       qm[i] -= h;
       forward_kinematics(m, d2, qp, root);
-      const Eigen::Isometry3d Xp = frame_pose(d2, hand.link);
+      const Eigen::Isometry3d Xp = frame_pose(m, d2, hand.link);
       const Eigen::Vector3d cp = center_of_mass(m, d2);
       forward_kinematics(m, d2, qm, root);
-      const Eigen::Isometry3d Xm = frame_pose(d2, hand.link);
+      const Eigen::Isometry3d Xm = frame_pose(m, d2, hand.link);
       const Eigen::Vector3d cm = center_of_mass(m, d2);
       const Eigen::Vector3d v = (Xp * p_LP - Xm * p_LP) / (2 * h);
       const Eigen::Vector3d w = rot_diff(Xp.linear(), Xm.linear()) / (2 * h);
@@ -194,7 +194,7 @@ TEST_P(FiniteDifferences, CenterOfMassIsTheMassWeightedSumOfLinkComs) {
   double mass = 0;
   for (int i = 0; i < m.num_links(); ++i) {
     const Link& l = m.links()[static_cast<std::size_t>(i)];
-    sum += l.mass * (frame_pose(d, i) * l.com_L);
+    sum += l.mass * (frame_pose(m, d, i) * l.com_L);
     mass += l.mass;
   }
   EXPECT_NEAR(mass, m.total_mass(), 1e-9);
@@ -230,15 +230,32 @@ TEST(RobotModels, BundledHumanoid) {
   forward_kinematics(r.model, d, Eigen::VectorXd::Zero(r.model.dof()), Root{lf.link, Eigen::Isometry3d::Identity()});
   // Standing straight: the head's top is about 1.75 m above the sole; both soles on z = 0.
   const auto& rf = r.description.end_effector("right_foot");
-  EXPECT_NEAR(frame_pose(d, rf.link).translation().z(), 0.0, 1e-12);
-  EXPECT_NEAR(frame_pose(d, rf.link).translation().y(), -0.2, 1e-12);
-  const double head_top = (frame_pose(d, r.model.link_index("head")) * Eigen::Vector3d(0, 0, 0.2)).z();
+  EXPECT_NEAR(frame_pose(r.model, d, rf.link).translation().z(), 0.0, 1e-12);
+  EXPECT_NEAR(frame_pose(r.model, d, rf.link).translation().y(), -0.2, 1e-12);
+  const double head_top = (frame_pose(r.model, d, r.model.link_index("head")) * Eigen::Vector3d(0, 0, 0.2)).z();
   EXPECT_NEAR(head_top, 1.73, 0.05);
   // The TCP axes follow Fig. 7: at q = 0 the left palm faces the body (-y), so z_eef = +y, and the
   // fingers (x_eef) point down.
-  const Eigen::Matrix3d R = frame_pose(d, r.description.end_effector("left_hand").link).linear();
+  const Eigen::Matrix3d R = frame_pose(r.model, d, r.description.end_effector("left_hand").link).linear();
   EXPECT_LT((R.col(2) - Eigen::Vector3d::UnitY()).norm(), 1e-9);
   EXPECT_LT((R.col(0) + Eigen::Vector3d::UnitZ()).norm(), 1e-9);
+}
+
+TEST(Kinematics, FastSinCosMatchesLibm) {
+  std::mt19937 rng(11);
+  double worst = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const double x = std::uniform_real_distribution<double>(-100, 100)(rng);
+    double s, c;
+    detail::fast_sincos(x, s, c);
+    worst = std::max({worst, std::abs(s - std::sin(x)), std::abs(c - std::cos(x))});
+  }
+  for (double x : {0.0, M_PI / 4, M_PI / 2, -M_PI / 2, M_PI, 3 * M_PI / 4, 1e-300}) {
+    double s, c;
+    detail::fast_sincos(x, s, c);
+    worst = std::max({worst, std::abs(s - std::sin(x)), std::abs(c - std::cos(x))});
+  }
+  EXPECT_LT(worst, 4e-16);
 }
 
 TEST(Stability, HandComputedPolygons) {

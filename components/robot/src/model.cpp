@@ -168,6 +168,16 @@ RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::strin
       }
       l.collision.push_back(s);
     }
+    l.R_PJ = l.X_PJ.linear();
+    l.p_PJ = l.X_PJ.translation();
+    l.R_PJ_is_identity = l.R_PJ.isIdentity(1e-15);
+    for (int k = 0; k < 3; ++k) {
+      if (std::abs(std::abs(l.axis_J[k]) - 1.0) < 1e-15) {
+        l.axis_k = k;
+        l.axis_sign = l.axis_J[k] > 0 ? 1.0 : -1.0;
+        l.axis_J = l.axis_sign * Eigen::Vector3d::Unit(k);  // exactly axis-aligned
+      }
+    }
     const int index = static_cast<int>(m.links_.size());
     m.link_index_[l.name] = index;
     m.total_mass_ += l.mass;
@@ -185,6 +195,34 @@ RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::strin
   }
   if (m.total_mass_ <= 0) {
     throw ModelError(fmt::format("{}: no link has an <inertial> with mass: the CoM is undefined", source));
+  }
+  // Which links the tree walk must compute: the root, moving links, and fixed links that have a
+  // moving link below them. The others (fixed leaves) are lazy.
+  std::vector<bool> needed(m.links_.size(), false);
+  needed[0] = true;
+  for (std::size_t i = m.links_.size(); i-- > 1;) {
+    if (m.links_[i].joint_type != JointType::fixed) needed[i] = true;
+    if (needed[i]) needed[static_cast<std::size_t>(m.links_[i].parent)] = true;
+  }
+  for (std::size_t i = 0; i < m.links_.size(); ++i) {
+    const Link& l = m.links_[i];
+    KinematicStep st{l.R_PJ, l.p_PJ, l.axis_J, l.com_L, l.mass, l.axis_sign, l.mimic_multiplier, l.mimic_offset,
+                     l.parent, l.q_index, l.joint_type, l.axis_k, l.R_PJ_is_identity, l.is_mimic,
+                     !needed[i], static_cast<int>(i), Eigen::Isometry3d::Identity()};
+    if (st.lazy) {
+      const KinematicStep& parent = m.steps_[static_cast<std::size_t>(l.parent)];
+      st.anchor = parent.lazy ? parent.anchor : l.parent;
+      st.X_AL = (parent.lazy ? parent.X_AL : Eigen::Isometry3d::Identity()) * l.X_PJ;
+      // Merge the mass into the anchor: combined CoM in the anchor's frame.
+      if (l.mass > 0) {
+        KinematicStep& a = m.steps_[static_cast<std::size_t>(st.anchor)];
+        const Eigen::Vector3d c = st.X_AL * l.com_L;
+        a.com_L = (a.mass * a.com_L + l.mass * c) / (a.mass + l.mass);
+        a.mass += l.mass;
+      }
+      st.mass = 0;
+    }
+    m.steps_.push_back(st);
   }
   const std::size_t n = m.links_.size();
   m.ancestor_.assign(n, std::vector<bool>(n, false));

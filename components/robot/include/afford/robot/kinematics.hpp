@@ -5,7 +5,7 @@
 //   RobotData data(model);                        // one per thread
 //   Root root{model.link_index("l_sole"), X_W_lsole};
 //   forward_kinematics(model, data, q, root);
-//   Eigen::Isometry3d X_WH = frame_pose(data, hand);
+//   Eigen::Isometry3d X_WH = frame_pose(model, data, hand);
 //   Eigen::Vector3d p_WCom = center_of_mass(model, data);
 //
 // Jacobians are geometric: rows (vx, vy, vz, wx, wy, wz) of the frame origin's velocity and the
@@ -36,6 +36,7 @@ struct RobotData {
   std::vector<Eigen::Matrix3d> R_BL;  ///< link orientations in the URDF root frame B
   std::vector<Eigen::Vector3d> p_BL;  ///< link origins in B
   std::vector<Eigen::Vector3d> a_B;   ///< joint axes in B (moving joints)
+  std::vector<double> sin_q, cos_q;   ///< per link, of its revolute joint's angle
   Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
   Root root;
   // Centre-of-mass scratch: per link, mass and mass-weighted CoM position of its subtree, in B.
@@ -51,7 +52,9 @@ void forward_kinematics(const RobotModel& model, RobotData& data, const Eigen::V
                         const Root& root = {});
 
 /// X_WL of a link (frame), after forward_kinematics.
-Eigen::Isometry3d frame_pose(const RobotData& data, int link);
+Eigen::Isometry3d frame_pose(const RobotModel& model, const RobotData& data, int link);
+/// X_BL: the same in the URDF root frame B.
+Eigen::Isometry3d pose_in_root_frame(const RobotModel& model, const RobotData& data, int link);
 
 /// Whole-body centre of mass in the world, after forward_kinematics.
 Eigen::Vector3d center_of_mass(const RobotModel& model, RobotData& data);
@@ -63,6 +66,11 @@ void frame_jacobian(const RobotModel& model, const RobotData& data, int link, Ja
 
 /// COG Jacobian (Eq. 8): d p_WCom / d q with the root frame fixed, 3 x dof.
 void com_jacobian(const RobotModel& model, RobotData& data, Jacobian3& J);
+
+namespace detail {
+/// sin and cos of x together, as exact as std::sin/std::cos for |x| < 1e6 and about 3x faster.
+void fast_sincos(double x, double& s, double& c);
+}  // namespace detail
 
 /// Value of every joint, mimic joints included, indexed like links (0 for fixed joints).
 double joint_value(const Link& link, const Eigen::VectorXd& q);

@@ -50,6 +50,40 @@ struct Link {
   Eigen::Vector3d com_L = Eigen::Vector3d::Zero();           ///< CoM in the link frame, m
   Eigen::Matrix3d inertia_L = Eigen::Matrix3d::Zero();       ///< about the CoM, in the link frame
   std::vector<CollisionShape> collision;
+
+  // Derived at load, for the kinematics' inner loop.
+  Eigen::Matrix3d R_PJ = Eigen::Matrix3d::Identity();  ///< X_PJ's rotation
+  Eigen::Vector3d p_PJ = Eigen::Vector3d::Zero();      ///< X_PJ's translation
+  bool R_PJ_is_identity = true;
+  int axis_k = -1;          ///< 0, 1, 2 when axis_J is +-x, +-y, +-z; -1 otherwise
+  double axis_sign = 1.0;   ///< the sign of that axis
+};
+
+/// The hot part of a link for the kinematics' inner loops, packed (a Link is mostly cold data).
+struct KinematicStep {
+  Eigen::Matrix3d R_PJ;
+  Eigen::Vector3d p_PJ;
+  Eigen::Vector3d axis_J;
+  Eigen::Vector3d com_L;
+  double mass;
+  double axis_sign;
+  double mimic_multiplier;
+  double mimic_offset;
+  int parent;
+  int q_index;
+  JointType joint_type;
+  int axis_k;
+  bool R_PJ_is_identity;
+  bool is_mimic;
+  /// A fixed frame with no moving joint below it (a TCP, a sole, a sensor): not computed by the
+  /// tree walk; its pose is anchor's times X_AL, its mass is merged into the anchor's.
+  bool lazy;
+  int anchor;
+  Eigen::Isometry3d X_AL;
+  bool revolute() const { return joint_type == JointType::revolute || joint_type == JointType::continuous; }
+  double value(const Eigen::VectorXd& q) const {
+    return q_index < 0 ? 0.0 : is_mimic ? mimic_multiplier * q[q_index] + mimic_offset : q[q_index];
+  }
 };
 
 struct JointLimits {
@@ -69,6 +103,8 @@ class RobotModel {
   const std::string& source() const { return source_; }
   /// Links in topological order: a parent comes before its children.
   const std::vector<Link>& links() const { return links_; }
+  /// The same links' kinematic data, packed for speed.
+  const std::vector<KinematicStep>& steps() const { return steps_; }
   int num_links() const { return static_cast<int>(links_.size()); }
   /// Number of independent joints (the size of q).
   int dof() const { return static_cast<int>(joint_names_.size()); }
@@ -90,6 +126,7 @@ class RobotModel {
  private:
   std::string name_, source_;
   std::vector<Link> links_;
+  std::vector<KinematicStep> steps_;
   std::vector<std::string> joint_names_;
   std::vector<JointLimits> limits_;
   std::map<std::string, int> link_index_, joint_index_;
