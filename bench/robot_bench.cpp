@@ -9,6 +9,7 @@
 #include <kdl/tree.hpp>
 #include <kdl_parser/kdl_parser.hpp>
 
+#include <afford/robot/collision.hpp>
 #include <afford/robot/description.hpp>
 #include <afford/robot/kinematics.hpp>
 
@@ -97,6 +98,20 @@ void BM_afford_FK_CoM_CoMJacobian(benchmark::State& st) {
   }
 }
 BENCHMARK(BM_afford_FK_CoM_CoMJacobian);
+
+void BM_afford_FK_SelfCollision(benchmark::State& st) {
+  static const Robot robot = Robot::load(AFFORD_ROBOT_MODELS_DIR "/armar4_like/armar4_like.yaml");
+  static const SelfCollision sc(robot.model, robot.description);
+  auto& f = fixture();
+  RobotData d(robot.model);
+  int c = 0, hits = 0;
+  for (auto _ : st) {
+    forward_kinematics(robot.model, d, f.qs[static_cast<std::size_t>(c++ & (kConfigs - 1))]);
+    hits += sc.in_collision(robot.model, d);
+  }
+  st.counters["colliding_fraction"] = static_cast<double>(hits) / static_cast<double>(c);
+}
+BENCHMARK(BM_afford_FK_SelfCollision);
 
 // KDL has no whole-tree CoM: the natural KDL code walks the tree with Segment::pose.
 void kdl_tree_com(const KDL::SegmentMap::const_iterator& it, const KDL::Frame& X_BP, const std::vector<double>& q,

@@ -12,6 +12,7 @@
 #include <kdl/tree.hpp>
 #include <kdl_parser/kdl_parser.hpp>
 
+#include <afford/robot/collision.hpp>
 #include <afford/robot/description.hpp>
 #include <afford/robot/kinematics.hpp>
 #include <afford/robot/manipulability.hpp>
@@ -315,6 +316,69 @@ TEST(Manipulability, PlanarTwoLinkArmClosedForm) {
   EXPECT_LT(near, mid);
   EXPECT_EQ(joint_limit_weights(m.limits(), Eigen::Vector2d(3.0, 0), {0})[0], 0.0);
   EXPECT_NEAR(joint_limit_weights(m.limits(), Eigen::Vector2d(0.0, 0), {0})[0], 1.0, 1e-12);
+}
+
+PlacedShape box(Eigen::Vector3d p, Eigen::Vector3d size, double yaw = 0) {
+  return {CollisionShape::Kind::box, Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix(), p, size};
+}
+PlacedShape capsule(Eigen::Vector3d p, double r, double len, const Eigen::Matrix3d& R = Eigen::Matrix3d::Identity()) {
+  return {CollisionShape::Kind::capsule, R, p, {r, len, 0}};
+}
+PlacedShape sphere(Eigen::Vector3d p, double r) {
+  return {CollisionShape::Kind::sphere, Eigen::Matrix3d::Identity(), p, {r, 0, 0}};
+}
+
+TEST(Collision, ConvexPairsAgainstClosedForms) {
+  // Spheres: intersect iff the centre distance is below the sum of radii.
+  EXPECT_TRUE(intersect(sphere({0, 0, 0}, 1), sphere({1.99, 0, 0}, 1)));
+  EXPECT_FALSE(intersect(sphere({0, 0, 0}, 1), sphere({2.01, 0, 0}, 1)));
+  // Unit boxes, axis-aligned and rotated by 45 degrees (its corner reaches sqrt(2)/2).
+  EXPECT_TRUE(intersect(box({0, 0, 0}, {1, 1, 1}), box({0.99, 0, 0}, {1, 1, 1})));
+  EXPECT_FALSE(intersect(box({0, 0, 0}, {1, 1, 1}), box({1.01, 0, 0}, {1, 1, 1})));
+  EXPECT_TRUE(intersect(box({0, 0, 0}, {1, 1, 1}), box({0.5 + 0.7, 0, 0}, {1, 1, 1}, M_PI / 4)));
+  EXPECT_FALSE(intersect(box({0, 0, 0}, {1, 1, 1}), box({0.5 + 0.72, 0, 0}, {1, 1, 1}, M_PI / 4)));
+  // Capsules: parallel, 0.2 m radius each, segments 1 m apart along x -> touching at 0.4 apart.
+  EXPECT_TRUE(intersect(capsule({0, 0, 0}, 0.2, 1), capsule({0.39, 0, 0}, 0.2, 1)));
+  EXPECT_FALSE(intersect(capsule({0, 0, 0}, 0.2, 1), capsule({0.41, 0, 0}, 0.2, 1)));
+  // Crossed capsules: one along z, one along x, 0.3 above the first one's top end cap.
+  const Eigen::Matrix3d along_x = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  EXPECT_TRUE(intersect(capsule({0, 0, 0}, 0.1, 1), capsule({0, 0, 0.5 + 0.19}, 0.1, 2, along_x)));
+  EXPECT_FALSE(intersect(capsule({0, 0, 0}, 0.1, 1), capsule({0, 0, 0.5 + 0.21}, 0.1, 2, along_x)));
+  // Sphere against a box face and a box corner.
+  EXPECT_TRUE(intersect(box({0, 0, 0}, {1, 1, 1}), sphere({0.5 + 0.29, 0, 0}, 0.3)));
+  EXPECT_FALSE(intersect(box({0, 0, 0}, {1, 1, 1}), sphere({0.5 + 0.31, 0, 0}, 0.3)));
+  const double corner = 0.5 + 0.3 / std::sqrt(3.0);
+  EXPECT_TRUE(intersect(box({0, 0, 0}, {1, 1, 1}), sphere({corner - 0.01, corner - 0.01, corner - 0.01}, 0.3)));
+  EXPECT_FALSE(intersect(box({0, 0, 0}, {1, 1, 1}), sphere({corner + 0.01, corner + 0.01, corner + 0.01}, 0.3)));
+  // Containment.
+  EXPECT_TRUE(intersect(box({0, 0, 0}, {2, 2, 2}), sphere({0.1, 0.2, 0.3}, 0.1)));
+}
+
+TEST(Collision, BundledRobotRestIsFreeAndAHandInTheChestIsNot) {
+  const Robot r = Robot::load(kModels + "/armar4_like/armar4_like.yaml");
+  const SelfCollision sc(r.model, r.description);
+  EXPECT_GT(sc.checked_pairs().size(), 50u);
+  RobotData d(r.model);
+  forward_kinematics(r.model, d, r.description.rest_posture);
+  std::pair<int, int> hit{-1, -1};
+  EXPECT_FALSE(sc.in_collision(r.model, d, &hit)) << r.model.links()[static_cast<std::size_t>(std::max(hit.first, 0))].name
+                                                  << " / " << r.model.links()[static_cast<std::size_t>(std::max(hit.second, 0))].name;
+  forward_kinematics(r.model, d, Eigen::VectorXd::Zero(r.model.dof()));
+  EXPECT_FALSE(sc.in_collision(r.model, d));
+  // Right arm swung across the body: upper arm forward and inward, forearm bent into the chest.
+  Eigen::VectorXd q = r.description.rest_posture;
+  q[r.model.joint_index("r_shoulder_pitch")] = -0.6;
+  q[r.model.joint_index("r_shoulder_roll")] = 0.2;
+  q[r.model.joint_index("r_shoulder_yaw")] = 1.2;
+  q[r.model.joint_index("r_elbow")] = -2.2;
+  forward_kinematics(r.model, d, q);
+  EXPECT_TRUE(sc.in_collision(r.model, d, &hit));
+  // Knees crossed: the legs collide with each other.
+  q = r.description.rest_posture;
+  q[r.model.joint_index("l_hip_roll")] = -0.4;
+  q[r.model.joint_index("r_hip_roll")] = 0.4;
+  forward_kinematics(r.model, d, q);
+  EXPECT_TRUE(sc.in_collision(r.model, d, &hit));
 }
 
 // ---- bad input ----

@@ -1,0 +1,189 @@
+#include <afford/robot/collision.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+namespace afford::robot {
+namespace {
+
+// Support point of a shape in direction d (world): the point of the shape farthest along d.
+Eigen::Vector3d support(const PlacedShape& s, const Eigen::Vector3d& d) {
+  const Eigen::Vector3d dl = s.R.transpose() * d;  // direction in the shape frame
+  Eigen::Vector3d local;
+  switch (s.kind) {
+    case CollisionShape::Kind::box:
+      local = {std::copysign(s.size.x() / 2, dl.x()), std::copysign(s.size.y() / 2, dl.y()),
+               std::copysign(s.size.z() / 2, dl.z())};
+      break;
+    case CollisionShape::Kind::sphere: {
+      const double n = dl.norm();
+      local = n > 0 ? Eigen::Vector3d(dl * (s.size.x() / n)) : Eigen::Vector3d::Zero();
+      break;
+    }
+    default: {  // capsule (and cylinder, checked as its capsule): segment along z plus radius
+      const double n = dl.norm();
+      local = Eigen::Vector3d(0, 0, std::copysign(s.size.y() / 2, dl.z()));
+      if (n > 0) local += dl * (s.size.x() / n);
+      break;
+    }
+  }
+  return s.R * local + s.p;
+}
+
+Eigen::Vector3d minkowski(const PlacedShape& a, const PlacedShape& b, const Eigen::Vector3d& d) {
+  return support(a, d) - support(b, -d);
+}
+
+bool same_direction(const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return a.dot(b) > 0; }
+
+// The simplex update of GJK's boolean version: keeps the sub-simplex closest to the origin and
+// returns the next search direction; true when the tetrahedron contains the origin.
+bool do_simplex(std::vector<Eigen::Vector3d>& s, Eigen::Vector3d& d) {
+  const Eigen::Vector3d a = s.back();
+  const Eigen::Vector3d ao = -a;
+  if (s.size() == 2) {
+    const Eigen::Vector3d b = s[0];
+    const Eigen::Vector3d ab = b - a;
+    if (same_direction(ab, ao)) {
+      d = ab.cross(ao).cross(ab);
+      if (d.squaredNorm() < 1e-30) return true;  // the origin is on the segment
+    } else {
+      s = {a};
+      d = ao;
+    }
+    return false;
+  }
+  if (s.size() == 3) {
+    const Eigen::Vector3d b = s[1], c = s[0];
+    const Eigen::Vector3d ab = b - a, ac = c - a, abc = ab.cross(ac);
+    if (same_direction(abc.cross(ac), ao)) {
+      if (same_direction(ac, ao)) {
+        s = {c, a};
+        d = ac.cross(ao).cross(ac);
+      } else {
+        s = {b, a};
+        return do_simplex(s, d);
+      }
+    } else if (same_direction(ab.cross(abc), ao)) {
+      s = {b, a};
+      return do_simplex(s, d);
+    } else if (same_direction(abc, ao)) {
+      d = abc;
+    } else {
+      s = {b, c, a};
+      d = -abc;
+    }
+    if (d.squaredNorm() < 1e-30) return true;  // the origin is on the triangle
+    return false;
+  }
+  // Tetrahedron a (newest), b, c, d.
+  const Eigen::Vector3d b = s[2], c = s[1], dd = s[0];
+  const Eigen::Vector3d ab = b - a, ac = c - a, ad = dd - a;
+  const Eigen::Vector3d abc = ab.cross(ac), acd = ac.cross(ad), adb = ad.cross(ab);
+  if (same_direction(abc, ao)) {
+    s = {c, b, a};
+    return do_simplex(s, d);
+  }
+  if (same_direction(acd, ao)) {
+    s = {dd, c, a};
+    return do_simplex(s, d);
+  }
+  if (same_direction(adb, ao)) {
+    s = {b, dd, a};
+    return do_simplex(s, d);
+  }
+  return true;
+}
+
+double bounding_radius(const CollisionShape& s) {
+  switch (s.kind) {
+    case CollisionShape::Kind::box: return 0.5 * s.size.norm();
+    case CollisionShape::Kind::sphere: return s.size.x();
+    default: return s.size.x() + 0.5 * s.size.y();
+  }
+}
+
+}  // namespace
+
+bool intersect(const PlacedShape& a, const PlacedShape& b) {
+  Eigen::Vector3d d = b.p - a.p;
+  if (d.squaredNorm() < 1e-30) d = Eigen::Vector3d::UnitX();
+  std::vector<Eigen::Vector3d> s;
+  s.reserve(4);
+  s.push_back(minkowski(a, b, d));
+  d = -s.back();
+  // Convex shapes: GJK converges in a handful of iterations; the bound only guards degenerate input.
+  for (int iter = 0; iter < 64; ++iter) {
+    if (d.squaredNorm() < 1e-30) return true;
+    const Eigen::Vector3d p = minkowski(a, b, d);
+    if (p.dot(d) < 0) return false;  // a separating direction
+    s.push_back(p);
+    if (do_simplex(s, d)) return true;
+  }
+  return true;  // not separated: report a collision (the safe answer)
+}
+
+SelfCollision::SelfCollision(const RobotModel& model, const RobotDescription& description) {
+  const auto& links = model.links();
+  shapes_of_link_.assign(links.size(), {});
+  for (std::size_t i = 0; i < links.size(); ++i) {
+    for (const auto& c : links[i].collision) {
+      shapes_of_link_[i].push_back(static_cast<int>(shapes_.size()));
+      shapes_.push_back(Shape{static_cast<int>(i), c, c.X_LS.translation(), bounding_radius(c)});
+    }
+  }
+  // The nearest ancestor with shapes: links without shapes are transparent for adjacency.
+  const auto shaped_parent = [&](int l) {
+    for (int p = links[static_cast<std::size_t>(l)].parent; p >= 0; p = links[static_cast<std::size_t>(p)].parent) {
+      if (!shapes_of_link_[static_cast<std::size_t>(p)].empty()) return p;
+    }
+    return -1;
+  };
+  std::set<std::pair<int, int>> skip;
+  for (std::size_t i = 0; i < links.size(); ++i) {
+    if (shapes_of_link_[i].empty()) continue;
+    const int p = shaped_parent(static_cast<int>(i));
+    if (p >= 0) skip.insert(std::minmax(p, static_cast<int>(i)));
+  }
+  for (const auto& [a, b] : description.allowed_collision_pairs) skip.insert(std::minmax(a, b));
+  for (std::size_t i = 0; i < links.size(); ++i) {
+    if (shapes_of_link_[i].empty()) continue;
+    for (std::size_t j = i + 1; j < links.size(); ++j) {
+      if (shapes_of_link_[j].empty()) continue;
+      if (!skip.count({static_cast<int>(i), static_cast<int>(j)})) pairs_.emplace_back(static_cast<int>(i), static_cast<int>(j));
+    }
+  }
+}
+
+bool SelfCollision::in_collision(const RobotModel& model, const RobotData& data, std::pair<int, int>* first) const {
+  // World poses of the links with shapes, once.
+  thread_local std::vector<Eigen::Isometry3d> X;
+  X.resize(shapes_of_link_.size());
+  for (std::size_t i = 0; i < shapes_of_link_.size(); ++i) {
+    if (!shapes_of_link_[i].empty()) X[i] = frame_pose(model, data, static_cast<int>(i));
+  }
+  for (const auto& [la, lb] : pairs_) {
+    for (int ia : shapes_of_link_[static_cast<std::size_t>(la)]) {
+      const Shape& sa = shapes_[static_cast<std::size_t>(ia)];
+      const Eigen::Vector3d ca = X[static_cast<std::size_t>(la)] * sa.center_L;
+      for (int ib : shapes_of_link_[static_cast<std::size_t>(lb)]) {
+        const Shape& sb = shapes_[static_cast<std::size_t>(ib)];
+        const Eigen::Vector3d cb = X[static_cast<std::size_t>(lb)] * sb.center_L;
+        const double r = sa.radius + sb.radius;
+        if ((ca - cb).squaredNorm() > r * r) continue;
+        const Eigen::Isometry3d XA = X[static_cast<std::size_t>(la)] * sa.shape.X_LS;
+        const Eigen::Isometry3d XB = X[static_cast<std::size_t>(lb)] * sb.shape.X_LS;
+        const PlacedShape pa{sa.shape.kind, XA.linear(), XA.translation(), sa.shape.size};
+        const PlacedShape pb{sb.shape.kind, XB.linear(), XB.translation(), sb.shape.size};
+        if (intersect(pa, pb)) {
+          if (first) *first = {la, lb};
+          return true;
+        }
+      }
+    }
+  }
+  return false;
+}
+
+}  // namespace afford::robot
