@@ -12,6 +12,7 @@
 #include <afford/robot/collision.hpp>
 #include <afford/robot/description.hpp>
 #include <afford/robot/kinematics.hpp>
+#include <afford/robot/leg_ik.hpp>
 
 namespace {
 
@@ -112,6 +113,24 @@ void BM_afford_FK_SelfCollision(benchmark::State& st) {
   st.counters["colliding_fraction"] = static_cast<double>(hits) / static_cast<double>(c);
 }
 BENCHMARK(BM_afford_FK_SelfCollision);
+
+// Leg loop closure of double-support sampling: place the right sole 0.2 m right of the left one.
+void BM_afford_LegClosure(benchmark::State& st) {
+  static const Robot robot = Robot::load(AFFORD_ROBOT_MODELS_DIR "/armar4_like/armar4_like.yaml");
+  static const LegIK ik(robot.model, robot.description, "right_foot", "left_foot");
+  auto& f = fixture();
+  RobotData d(robot.model);
+  const Root root{robot.description.end_effector("left_foot").link, Eigen::Isometry3d::Identity()};
+  Eigen::Isometry3d target = Eigen::Isometry3d::Identity();
+  target.translation() = Eigen::Vector3d(0, -0.2, 0);
+  int c = 0, closed = 0;
+  for (auto _ : st) {
+    Eigen::VectorXd q = f.qs[static_cast<std::size_t>(c++ & (kConfigs - 1))];
+    closed += ik.solve(robot.model, d, q, root, target);
+  }
+  st.counters["closed_fraction"] = static_cast<double>(closed) / static_cast<double>(c);
+}
+BENCHMARK(BM_afford_LegClosure);
 
 // KDL has no whole-tree CoM: the natural KDL code walks the tree with Segment::pose.
 void kdl_tree_com(const KDL::SegmentMap::const_iterator& it, const KDL::Frame& X_BP, const std::vector<double>& q,

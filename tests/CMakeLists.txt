@@ -61,3 +61,7 @@ if(OROCOS_KDL_LIB AND KDL_PARSER_LIB)
 else()
   message(WARNING "Orocos KDL / kdl_parser not found: robot_kinematics_test is not built")
 endif()
+add_test(NAME robot_cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/robot/robot_cli_test.sh ${CMAKE_BINARY_DIR}/bin
+                                     ${AFFORD_ROBOT_MODELS_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/robot/descriptions
+                                     ${PROJECT_SOURCE_DIR}/../shared/realdata)
+set_tests_properties(robot_cli_test PROPERTIES LABELS integration TIMEOUT 60)

@@ -15,6 +15,7 @@
 #include <afford/robot/collision.hpp>
 #include <afford/robot/description.hpp>
 #include <afford/robot/kinematics.hpp>
+#include <afford/robot/leg_ik.hpp>
 #include <afford/robot/manipulability.hpp>
 #include <afford/robot/stability.hpp>
 
@@ -379,6 +380,78 @@ TEST(Collision, BundledRobotRestIsFreeAndAHandInTheChestIsNot) {
   q[r.model.joint_index("r_hip_roll")] = 0.4;
   forward_kinematics(r.model, d, q);
   EXPECT_TRUE(sc.in_collision(r.model, d, &hit));
+}
+
+class LegClosure : public ::testing::TestWithParam<int> {};
+
+// Targets made by FK of known leg configurations are reached, by the closed form on the bundled
+// robot and numerically on the others; a target out of reach is refused and q left as it was.
+TEST_P(LegClosure, PlacesTheSwingFootAtFkTargets) {
+  const auto c = cases()[static_cast<std::size_t>(GetParam())];
+  if (!exists(c.urdf)) GTEST_SKIP() << c.urdf << " is missing";
+  const Robot r = Robot::load(c.urdf, c.description);
+  const auto& m = r.model;
+  const LegIK ik(m, r.description, "right_foot", "left_foot");
+  // Closed form where the leg has its structure (the bundled robot, TALOS), numeric otherwise.
+  EXPECT_EQ(ik.closed_form(), GetParam() == 0 || GetParam() == 2);
+  const Root root{r.description.end_effector("left_foot").link, Eigen::Isometry3d::Identity()};
+  const auto& rf = r.description.end_effector("right_foot");
+  RobotData d(m);
+  std::mt19937 rng(5);
+  int solved = 0, trials = 40;
+  for (int t = 0; t < trials; ++t) {
+    Eigen::VectorXd q_true = r.description.rest_posture;
+    for (int j : ik.joints()) {
+      const auto& lim = m.limits()[static_cast<std::size_t>(j)];
+      // The closed form handles the whole range; the numeric fallback starts from the rest posture,
+      // so its targets stay within +-0.4 rad of it.
+      const double lo = GetParam() == 0 ? lim.lower : std::max(lim.lower, q_true[j] - 0.4);
+      const double hi = GetParam() == 0 ? lim.upper : std::min(lim.upper, q_true[j] + 0.4);
+      q_true[j] = std::uniform_real_distribution<double>(lo, hi)(rng);
+    }
+    if (GetParam() == 0) q_true[m.joint_index("r_knee")] = std::max(q_true[m.joint_index("r_knee")], 0.05);
+    forward_kinematics(m, d, q_true, root);
+    const Eigen::Isometry3d target = frame_pose(m, d, rf.link) * rf.X_LE;
+    Eigen::VectorXd q = r.description.rest_posture;
+    if (!ik.solve(m, d, q, root, target)) {
+      ADD_FAILURE_AT(__FILE__, __LINE__) << "unsolved: " << q_true.transpose();
+      continue;
+    }
+    ++solved;
+    forward_kinematics(m, d, q, root);
+    const Eigen::Isometry3d X = frame_pose(m, d, rf.link) * rf.X_LE;
+    EXPECT_LT((X.translation() - target.translation()).norm(), 1e-6);
+    EXPECT_LT(Eigen::AngleAxisd(X.linear() * target.linear().transpose()).angle(), 1e-5);
+    for (int j = 0; j < m.dof(); ++j) {
+      if (std::find(ik.joints().begin(), ik.joints().end(), j) == ik.joints().end()) {
+        EXPECT_EQ(q[j], r.description.rest_posture[j]);  // only the leg moved
+      }
+    }
+  }
+  EXPECT_EQ(solved, trials) << c.urdf;
+  // Out of reach: 2 m to the side.
+  Eigen::VectorXd q = r.description.rest_posture;
+  Eigen::Isometry3d far = Eigen::Isometry3d::Identity();
+  far.translation() = Eigen::Vector3d(0, -2.0, 0);
+  EXPECT_FALSE(ik.solve(m, d, q, root, far));
+  EXPECT_EQ(q, r.description.rest_posture);
+}
+
+INSTANTIATE_TEST_SUITE_P(Robots, LegClosure, ::testing::Range(0, 4));
+
+TEST(LegClosure, StanceOfTheBundledRobot) {
+  // Double support: right sole 0.2 m to the right of the left one, both flat (the stance of the
+  // reachability maps), with the pelvis lowered by a bent left leg.
+  const Robot r = Robot::load(kModels + "/armar4_like/armar4_like.yaml");
+  const LegIK ik(r.model, r.description, "right_foot", "left_foot");
+  const Root root{r.description.end_effector("left_foot").link, Eigen::Isometry3d::Identity()};
+  Eigen::Isometry3d target = Eigen::Isometry3d::Identity();
+  target.translation() = Eigen::Vector3d(0, -0.2, 0);
+  RobotData d(r.model);
+  Eigen::VectorXd q = r.description.rest_posture;
+  ASSERT_TRUE(ik.solve(r.model, d, q, root, target));
+  // Symmetric legs: the right knee bends like the left one.
+  EXPECT_NEAR(q[r.model.joint_index("r_knee")], q[r.model.joint_index("l_knee")], 1e-9);
 }
 
 // ---- bad input ----
