@@ -19,6 +19,8 @@
 #include <afford/robot/manipulability.hpp>
 #include <afford/robot/stability.hpp>
 
+#include "test_support.hpp"
+
 namespace {
 
 using namespace afford::robot;
@@ -457,19 +459,12 @@ TEST(LegClosure, StanceOfTheBundledRobot) {
 // ---- bad input ----
 
 std::string write(const std::string& name, const std::string& text) {
-  const std::string p = "/tmp/afford-robot-test-" + name;
-  std::ofstream(p) << text;
-  return p;
+  return afford::testing::write_temp_file(text, "-" + name);
 }
 
 template <class F>
 void expect_model_error(F f, std::initializer_list<std::string> parts) {
-  try {
-    f();
-    FAIL() << "no ModelError";
-  } catch (const ModelError& e) {
-    for (const auto& p : parts) EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
-  }
+  afford::testing::expect_throw_with<ModelError>(f, parts);
 }
 
 TEST(BadInput, UrdfErrorsNameFileAndElement) {

@@ -44,12 +44,13 @@ std::string bin(const std::string& name) {
 }
 
 namespace {
-std::string temp_path(const char* what) {
-  char tmpl[] = "/tmp/afford-test-XXXXXX";
-  const int fd = ::mkstemp(tmpl);
-  if (fd < 0) throw std::runtime_error("mkstemp failed");
+// A new, empty file /tmp/afford-test-XXXXXX.<what>; the caller removes it.
+std::string temp_path(const std::string& what) {
+  std::string tmpl = "/tmp/afford-test-XXXXXX." + what;
+  const int fd = ::mkstemps(tmpl.data(), static_cast<int>(what.size()) + 1);
+  if (fd < 0) throw std::runtime_error("mkstemps failed");
   ::close(fd);
-  return std::string(tmpl) + "." + what;
+  return tmpl;
 }
 std::string slurp(const std::string& path) {
   std::ifstream in(path);
@@ -58,6 +59,12 @@ std::string slurp(const std::string& path) {
   return ss.str();
 }
 }  // namespace
+
+std::string write_temp_file(const std::string& text, const std::string& suffix) {
+  const std::string path = temp_path("in" + suffix);
+  std::ofstream(path) << text;
+  return path;
+}
 
 Child::Child(const std::vector<std::string>& argv, const std::map<std::string, std::string>& env)
     : out_path_(temp_path("out")), err_path_(temp_path("err")) {

@@ -5,11 +5,28 @@
 
 #include <chrono>
 #include <functional>
+#include <initializer_list>
 #include <map>
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 namespace afford::testing {
+
+/// Expects f() to throw an E whose message contains every one of `parts`.
+template <class E, class F>
+void expect_throw_with(F f, std::initializer_list<std::string> parts) {
+  try {
+    f();
+    ADD_FAILURE() << "no exception thrown";
+  } catch (const E& e) {
+    for (const auto& p : parts) EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
+  }
+}
+
+/// Writes text to a new file under /tmp and returns its path.
+std::string write_temp_file(const std::string& text, const std::string& suffix = "");
 
 /// Takes a DDS domain id (100..232) no other running test holds (a lock file per id) and exports
 /// it as AFFORD_DOMAIN for this process and its children. Held until the process ends.

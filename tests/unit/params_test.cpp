@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_support.hpp"
+
 #include <cstdio>
 #include <fstream>
 
@@ -10,24 +12,11 @@ namespace {
 using afford::ParameterError;
 using afford::Parameters;
 
-std::string write_file(const std::string& text) {
-  char path[] = "/tmp/afford-params-XXXXXX";
-  const int fd = ::mkstemp(path);
-  ::close(fd);
-  std::ofstream(path) << text;
-  return path;
-}
+std::string write_file(const std::string& text) { return afford::testing::write_temp_file(text, ".yaml"); }
 
-// Expects `f` to throw a ParameterError whose message contains every one of `parts`.
 template <class F>
 void expect_error(F f, std::initializer_list<std::string> parts) {
-  try {
-    f();
-    FAIL() << "no ParameterError";
-  } catch (const ParameterError& e) {
-    for (const auto& p : parts)
-      EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
-  }
+  afford::testing::expect_throw_with<ParameterError>(f, parts);
 }
 
 TEST(Parameters, DefaultsFileAndOverrides) {
