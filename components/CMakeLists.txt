@@ -1,2 +1,3 @@
 add_subdirectory(examples)
 add_subdirectory(robot)
+add_subdirectory(reachability)

@@ -65,3 +65,6 @@ add_test(NAME robot_cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/robot/robo
                                      ${AFFORD_ROBOT_MODELS_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/robot/descriptions
                                      ${PROJECT_SOURCE_DIR}/../shared/realdata)
 set_tests_properties(robot_cli_test PROPERTIES LABELS integration TIMEOUT 60)
+
+afford_test(reachability_test unit SOURCES reachability/reachability_test.cpp LIBS afford_reachability TIMEOUT 300)
+target_compile_definitions(reachability_test PRIVATE AFFORD_ROBOT_MODELS_DIR="${AFFORD_ROBOT_MODELS_DIR}")

@@ -104,18 +104,18 @@ LegIK::LegIK(const RobotModel& model, const RobotDescription& description, const
 }
 
 bool LegIK::solve(const RobotModel& model, RobotData& data, Eigen::VectorXd& q, const Root& root,
-                  const Eigen::Isometry3d& X_WE) const {
+                  const Eigen::Isometry3d& X_WE, bool allow_numeric) const {
   if (model.is_ancestor(joint_links_.front(), root.link)) {
     throw ModelError("LegIK: the root frame is on the leg being placed");
   }
   // The closed form takes one branch (knee bent backwards, ankle roll within +-90 degrees); near
   // its edges the numeric solver still finds the other configurations within the limits.
-  if (!closed_form_) return solve_numeric(model, data, q, root, X_WE, q, kNumericIterations);
+  if (!closed_form_) return allow_numeric && solve_numeric(model, data, q, root, X_WE, q, kNumericIterations);
   Eigen::VectorXd seed = q;
   switch (solve_closed_form(model, data, q, root, X_WE, seed)) {
     case ClosedForm::solved: return true;
     case ClosedForm::out_of_reach: return false;  // longer than the stretched leg: no branch helps
-    default: return solve_numeric(model, data, q, root, X_WE, seed, kRefineIterations);
+    default: return allow_numeric && solve_numeric(model, data, q, root, X_WE, seed, kRefineIterations);
   }
 }
 

@@ -31,8 +31,10 @@ class LegIK {
   /// Sets the leg's joints in q (the others untouched) so that the foot's TCP reaches X_WE in the
   /// world of `root` (which must not be on this leg). Returns false, with q unchanged, when no
   /// solution within the joint limits reaches it to 1e-6 m and 1e-5 rad. `data` is scratch.
+  /// allow_numeric = false keeps to the closed form (fast; for sampling, where a miss only drops
+  /// a sample); legs without a closed form then always fail.
   bool solve(const RobotModel& model, RobotData& data, Eigen::VectorXd& q, const Root& root,
-             const Eigen::Isometry3d& X_WE) const;
+             const Eigen::Isometry3d& X_WE, bool allow_numeric = true) const;
 
  private:
   enum class ClosedForm { solved, out_of_reach, other };

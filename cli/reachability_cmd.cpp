@@ -1,0 +1,328 @@
+// afford reachability generate|merge|fuse|info|query
+#include "reachability_cmd.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <sstream>
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <afford/core/exit_codes.hpp>
+#include <afford/reachability/generator.hpp>
+#include <afford/reachability/query.hpp>
+
+namespace afford::cli {
+namespace {
+
+using namespace afford::reachability;
+
+struct GenerateArgs {
+  std::string robot, out, eef = "right_hand", kind = "stability", fill_log;
+  uint64_t seed = 1, samples = 10'000'000;
+  int threads = 1;
+  double minutes = 0, cell_m = 0.05, stance_width_m = 0;
+  int dir_per_face = 5, twist_bins = 18;
+  std::vector<double> min_m{-1.2, -1.3, 0.0}, max_m{1.3, 1.3, 2.2};  // GridSpec's defaults
+  bool resume = false, quiet = false;
+};
+
+std::string human(double v) {
+  if (v >= 1e9) return fmt::format("{:.2f}G", v / 1e9);
+  if (v >= 1e6) return fmt::format("{:.2f}M", v / 1e6);
+  if (v >= 1e3) return fmt::format("{:.1f}k", v / 1e3);
+  return fmt::format("{:.0f}", v);
+}
+
+std::string duration(double s) {
+  if (!std::isfinite(s) || s < 0) return "?";
+  const auto t = static_cast<long long>(s);
+  return t >= 3600 ? fmt::format("{}h{:02}m", t / 3600, t / 60 % 60) : fmt::format("{}m{:02}s", t / 60, t % 60);
+}
+
+int generate(const GenerateArgs& a, const std::atomic<bool>& stop) {
+  const auto robot = robot::Robot::load(a.robot);
+  GenerationOptions o;
+  o.end_effector = a.eef;
+  o.kind = quality_kind_from_string(a.kind);
+  o.seed = a.seed;
+  o.threads = a.threads;
+  o.samples = a.samples;
+  o.max_seconds = a.minutes * 60;
+  o.stance_width_m = a.stance_width_m;
+  if (a.min_m.size() != 3 || a.max_m.size() != 3) throw std::invalid_argument("--min and --max take x,y,z");
+  o.grid.min_m = Eigen::Vector3d(a.min_m[0], a.min_m[1], a.min_m[2]);
+  o.grid.max_m = Eigen::Vector3d(a.max_m[0], a.max_m[1], a.max_m[2]);
+  o.grid.cell_m = a.cell_m;
+  o.grid.dir_per_face = a.dir_per_face;
+  o.grid.twist_bins = a.twist_bins;
+  const Generator gen(robot, o);
+  ReachabilityMap map = [&] {
+    if (a.resume && std::filesystem::exists(a.out)) {
+      auto m = ReachabilityMap::load(a.out);
+      gen.check_resumable(m);
+      std::fprintf(stderr, "resuming %s at sample %llu\n", a.out.c_str(), static_cast<unsigned long long>(m.header().samples));
+      return m;
+    }
+    if (std::filesystem::exists(a.out)) {
+      throw MapError(fmt::format("{} exists: give --resume to continue it, or another --out", a.out));
+    }
+    return gen.make_map();
+  }();
+  const Grid& g = map.grid();
+  const auto dims = g.position_dims();
+  std::fprintf(stderr, "%s: %d x %d x %d positions (%.3f m) x %d orientations = %s cells (%.0f MB), %d thread(s)\n",
+               map.header().note.c_str(), dims[0], dims[1], dims[2], o.grid.cell_m, g.orientation_cells(),
+               human(static_cast<double>(g.size())).c_str(), static_cast<double>(g.size()) / 1e6, o.threads);
+  std::ofstream log;
+  if (!a.fill_log.empty()) {
+    const bool exists = a.resume && std::filesystem::exists(a.fill_log);
+    log.open(a.fill_log, std::ios::app);
+    if (!log) throw std::runtime_error("cannot write " + a.fill_log);
+    if (!exists) log << "elapsed_s,samples,filled,samples_per_s\n";
+  }
+  const bool tty = ::isatty(STDERR_FILENO) != 0;
+  const auto report = [&](const Progress& p) {
+    if (log) log << fmt::format("{:.2f},{},{},{:.0f}\n", p.elapsed_s, p.samples, p.filled, p.samples_per_s) << std::flush;
+    if (a.quiet) return;
+    const double frac = p.target > 0 ? static_cast<double>(p.samples) / static_cast<double>(p.target) : 0;
+    const double eta_s = p.samples_per_s > 0 ? static_cast<double>(p.target - p.samples) / p.samples_per_s : NAN;
+    const double time_left = o.max_seconds > 0 ? std::min(eta_s, o.max_seconds - p.elapsed_s) : eta_s;
+    const int width = 30, bar = static_cast<int>(frac * width);
+    std::fprintf(stderr, "%s[%s%s] %5.1f%%  %s samples  %s/s  %s cells filled  ETA %s   %s", tty ? "\r" : "",
+                 std::string(static_cast<std::size_t>(bar), '#').c_str(),
+                 std::string(static_cast<std::size_t>(width - bar), ' ').c_str(), 100 * frac,
+                 human(static_cast<double>(p.samples)).c_str(), human(p.samples_per_s).c_str(),
+                 human(static_cast<double>(p.filled)).c_str(), duration(time_left).c_str(), tty ? "" : "\n");
+  };
+  const Progress p = gen.run(map, &stop, report);
+  if (tty && !a.quiet) std::fprintf(stderr, "\n");
+  map.save(a.out);
+  std::fprintf(stderr, "%s %s: %llu samples (%llu dropped: leg not closable or self-colliding; %llu unstable), "
+               "%llu cells filled (%.2f%%), %.1f s\n",
+               stop.load() ? "stopped; saved" : "saved", a.out.c_str(), static_cast<unsigned long long>(p.samples),
+               static_cast<unsigned long long>(p.dropped), static_cast<unsigned long long>(p.unstable),
+               static_cast<unsigned long long>(p.filled), 100.0 * static_cast<double>(p.filled) / static_cast<double>(g.size()),
+               p.elapsed_s);
+  return kExitOk;
+}
+
+int info(const std::string& path, bool json) {
+  const auto m = ReachabilityMap::load(path);
+  const auto& h = m.header();
+  const auto dims = m.grid().position_dims();
+  const uint64_t filled = m.filled();
+  const auto hist = m.histogram(10);
+  if (json) {
+    nlohmann::ordered_json j{{"robot", h.robot_name},
+                             {"urdf_hash", fmt::format("{:016x}", h.urdf_hash)},
+                             {"end_effector", h.end_effector},
+                             {"frame", h.frame},
+                             {"kind", to_string(h.kind)},
+                             {"stance_width_m", h.stance_width_m},
+                             {"min_m", {h.grid.min_m.x(), h.grid.min_m.y(), h.grid.min_m.z()}},
+                             {"max_m", {h.grid.max_m.x(), h.grid.max_m.y(), h.grid.max_m.z()}},
+                             {"cell_m", h.grid.cell_m},
+                             {"dir_per_face", h.grid.dir_per_face},
+                             {"twist_bins", h.grid.twist_bins},
+                             {"cells", m.grid().size()},
+                             {"filled", filled},
+                             {"samples", h.samples},
+                             {"seed", h.seed},
+                             {"histogram", hist},
+                             {"note", h.note}};
+    std::cout << j.dump(2) << "\n";
+    return kExitOk;
+  }
+  std::cout << fmt::format("{}: {} map of '{}' for robot {} (URDF {:016x})\n", path, to_string(h.kind), h.end_effector,
+                           h.robot_name, h.urdf_hash);
+  std::cout << fmt::format("  frame {} (soles {:.3f} m apart), seed {}, {} samples\n", h.frame, h.stance_width_m, h.seed,
+                           h.samples);
+  std::cout << fmt::format("  grid: x [{}, {}] y [{}, {}] z [{}, {}] m, cells of {} m: {} x {} x {} positions;\n"
+                           "        {} directions ({} per cube face edge) x {} twists = {} orientations; {} cells\n",
+                           h.grid.min_m.x(), h.grid.max_m.x(), h.grid.min_m.y(), h.grid.max_m.y(), h.grid.min_m.z(),
+                           h.grid.max_m.z(), h.grid.cell_m, dims[0], dims[1], dims[2],
+                           6 * h.grid.dir_per_face * h.grid.dir_per_face, h.grid.dir_per_face, h.grid.twist_bins,
+                           m.grid().orientation_cells(), m.grid().size());
+  // The box of positions with any filled cell: what the grid's bounds must cover.
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = Eigen::Vector3d::Constant(-1e9);
+  const int n_orient = m.grid().orientation_cells();
+  for (uint64_t p = 0; p < m.grid().size() / static_cast<uint64_t>(n_orient); ++p) {
+    const uint8_t* c = m.cells().data() + p * static_cast<uint64_t>(n_orient);
+    if (std::any_of(c, c + n_orient, [](uint8_t v) { return v != 0; })) {
+      const Eigen::Vector3d x = m.grid().position_center(static_cast<int64_t>(p));
+      lo = lo.cwiseMin(x);
+      hi = hi.cwiseMax(x);
+    }
+  }
+  if (filled > 0) {
+    std::cout << fmt::format("  filled positions span x [{:.3f}, {:.3f}] y [{:.3f}, {:.3f}] z [{:.3f}, {:.3f}] m (cell centres)\n",
+                             lo.x(), hi.x(), lo.y(), hi.y(), lo.z(), hi.z());
+  }
+  std::cout << fmt::format("  filled: {} cells ({:.3f}%)\n  quality histogram (0-0.1 ... 0.9-1):", filled,
+                           100.0 * static_cast<double>(filled) / static_cast<double>(m.grid().size()));
+  for (auto c : hist) std::cout << " " << c;
+  std::cout << "\n";
+  return kExitOk;
+}
+
+std::vector<double> parse_list(const std::string& s, std::size_t n, const std::string& what) {
+  std::vector<double> v;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    char* end = nullptr;
+    const double x = std::strtod(item.c_str(), &end);
+    if (item.empty() || *end != '\0' || !std::isfinite(x)) throw std::invalid_argument(fmt::format("{}: '{}' is not a number", what, item));
+    v.push_back(x);
+  }
+  if (v.size() != n) throw std::invalid_argument(fmt::format("{}: expected {} comma-separated numbers", what, n));
+  return v;
+}
+
+struct QueryArgs {
+  std::string map, pose, point, axis = "z", direction = "0,0,1";
+  bool json = false;
+};
+
+int query(const QueryArgs& a) {
+  const auto m = ReachabilityMap::load(a.map);
+  nlohmann::ordered_json j;
+  if (!a.pose.empty()) {
+    const auto v = parse_list(a.pose, 7, "--pose x,y,z,qx,qy,qz,qw");
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
+    X.linear() = Eigen::Quaterniond(v[6], v[3], v[4], v[5]).normalized().toRotationMatrix();
+    j["quality"] = m.quality(X);
+  } else {
+    const auto p = parse_list(a.point, 3, "--point x,y,z");
+    const auto d = parse_list(a.direction, 3, "--direction x,y,z");
+    const int axis = a.axis == "x" ? 0 : a.axis == "y" ? 1 : a.axis == "z" ? 2 : -1;
+    if (axis < 0) throw std::invalid_argument("--axis must be x, y or z");
+    const OrientationSet set(m.grid(), AxisAlignment{axis, Eigen::Vector3d(d[0], d[1], d[2])});
+    int best = -1;
+    j["quality"] = best_quality(m, Eigen::Vector3d(p[0], p[1], p[2]), set, &best);
+    j["orientations_searched"] = set.cells().size();
+    if (best >= 0) {
+      const Eigen::Quaterniond q(set.rotations()[static_cast<std::size_t>(best)]);
+      j["best_orientation_xyzw"] = {q.x(), q.y(), q.z(), q.w()};
+    }
+  }
+  if (a.json) {
+    std::cout << j.dump() << "\n";
+  } else {
+    std::cout << fmt::format("quality {:.4f}\n", j["quality"].get<double>());
+  }
+  return kExitOk;
+}
+
+int guarded(const std::function<int()>& f) {
+  try {
+    return f();
+  } catch (const MapError& e) {
+    std::fprintf(stderr, "afford reachability: %s\n", e.what());
+    return kExitConfig;
+  } catch (const robot::ModelError& e) {
+    std::fprintf(stderr, "afford reachability: %s\n", e.what());
+    return kExitConfig;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "afford reachability: %s\n", e.what());
+    return kExitUsage;
+  }
+}
+
+}  // namespace
+
+void add_reachability_commands(CLI::App& app, int& rc, const std::atomic<bool>& stop) {
+  auto* r = app.add_subcommand("reachability", "extended reachability maps (Sec. 2 of the paper)");
+  r->require_subcommand(1);
+
+  auto g = std::make_shared<GenerateArgs>();
+  auto* gen = r->add_subcommand("generate", "sample whole-body configurations into a map (Ctrl-C saves)");
+  gen->add_option("--robot", g->robot, "robot description YAML (with its urdf)")->required()->check(CLI::ExistingFile);
+  gen->add_option("-o,--out", g->out, "map file to write")->required();
+  gen->add_option("--eef", g->eef, "end effector")->capture_default_str();
+  gen->add_option("--kind", g->kind, "stability or manipulability")->capture_default_str();
+  gen->add_option("--seed", g->seed, "random seed")->capture_default_str();
+  gen->add_option("--samples", g->samples, "total samples the map should have")->capture_default_str();
+  gen->add_option("--minutes", g->minutes, "stop after this many minutes (0: no limit)");
+  gen->add_option("-j,--threads", g->threads, "threads")->capture_default_str();
+  gen->add_option("--cell", g->cell_m, "position cell edge (m)")->capture_default_str();
+  gen->add_option("--dir-per-face", g->dir_per_face, "orientation: cube-map cells per face edge")->capture_default_str();
+  gen->add_option("--twist-bins", g->twist_bins, "orientation: twist bins")->capture_default_str();
+  gen->add_option("--min", g->min_m, "lower position bounds x y z (m)")->expected(3);
+  gen->add_option("--max", g->max_m, "upper position bounds x y z (m)")->expected(3);
+  gen->add_option("--stance-width", g->stance_width_m, "distance between the soles (m; 0: as at rest)");
+  gen->add_option("--fill-log", g->fill_log, "CSV of fill level over time (elapsed_s,samples,filled)");
+  gen->add_flag("--resume", g->resume, "continue the map in --out");
+  gen->add_flag("-q,--quiet", g->quiet, "no progress bar");
+  gen->callback([g, &rc, &stop] { rc = guarded([&] { return generate(*g, stop); }); });
+
+  auto merge_in = std::make_shared<std::vector<std::string>>();
+  auto merge_out = std::make_shared<std::string>();
+  auto* merge = r->add_subcommand("merge", "cell-wise maximum of maps (of one robot, end effector, grid)");
+  merge->add_option("maps", *merge_in, "map files")->required()->check(CLI::ExistingFile);
+  merge->add_option("-o,--out", *merge_out, "result")->required();
+  merge->callback([merge_in, merge_out, &rc] {
+    rc = guarded([&] {
+      ReachabilityMap m = ReachabilityMap::load(merge_in->front());
+      for (std::size_t i = 1; i < merge_in->size(); ++i) m.merge(ReachabilityMap::load((*merge_in)[i]));
+      m.save(*merge_out);
+      std::fprintf(stderr, "merged %zu maps: %llu cells filled\n", merge_in->size(), static_cast<unsigned long long>(m.filled()));
+      return kExitOk;
+    });
+  });
+
+  auto fuse_in = std::make_shared<std::vector<std::string>>();
+  auto fuse_out = std::make_shared<std::string>();
+  auto fuse_op = std::make_shared<std::string>("product");
+  auto fuse_w = std::make_shared<std::vector<double>>();
+  auto* fuse = r->add_subcommand("fuse", "fuse maps: product (Eq. 3), weighted or min");
+  fuse->add_option("maps", *fuse_in, "map files")->required()->check(CLI::ExistingFile);
+  fuse->add_option("-o,--out", *fuse_out, "result")->required();
+  fuse->add_option("--op", *fuse_op, "product, weighted or min")->check(CLI::IsMember({"product", "weighted", "min"}))->capture_default_str();
+  fuse->add_option("--weights", *fuse_w, "weights of --op weighted, one per map");
+  fuse->callback([=, &rc] {
+    rc = guarded([&] {
+      std::vector<ReachabilityMap> maps;
+      for (const auto& f : *fuse_in) maps.push_back(ReachabilityMap::load(f));
+      std::vector<const ReachabilityMap*> ptrs;
+      for (const auto& m : maps) ptrs.push_back(&m);
+      ReachabilityMap out = *fuse_op == "product" ? fuse_product(ptrs)
+                            : *fuse_op == "min"   ? fuse_min(ptrs)
+                                                  : fuse_weighted(ptrs, *fuse_w);
+      out.save(*fuse_out);
+      return kExitOk;
+    });
+  });
+
+  auto info_path = std::make_shared<std::string>();
+  auto info_json = std::make_shared<bool>(false);
+  auto* inf = r->add_subcommand("info", "header, grid, fill and quality histogram of a map");
+  inf->add_option("map", *info_path, "map file")->required();
+  inf->add_flag("--json", *info_json, "JSON output");
+  inf->callback([=, &rc] { rc = guarded([&] { return info(*info_path, *info_json); }); });
+
+  auto q = std::make_shared<QueryArgs>();
+  auto* qry = r->add_subcommand("query", "quality of a pose, or Eq. 5 at a point with an axis along a direction");
+  qry->add_option("map", q->map, "map file")->required();
+  auto* pose = qry->add_option("--pose", q->pose, "x,y,z,qx,qy,qz,qw in the stance frame");
+  auto* point = qry->add_option("--point", q->point, "x,y,z in the stance frame (Eq. 5)");
+  pose->excludes(point);
+  qry->add_option("--axis", q->axis, "TCP axis aligned with --direction: x, y or z")->capture_default_str();
+  qry->add_option("--direction", q->direction, "x,y,z")->capture_default_str();
+  qry->add_flag("--json", q->json, "JSON output");
+  qry->callback([q, &rc] {
+    rc = guarded([&] {
+      if (q->pose.empty() && q->point.empty()) throw std::invalid_argument("give --pose or --point");
+      return query(*q);
+    });
+  });
+}
+
+}  // namespace afford::cli

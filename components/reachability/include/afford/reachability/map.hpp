@@ -1,0 +1,91 @@
+#pragma once
+// An extended reachability map R_e (Eq. 1): for every cell of the grid, the best quality in [0, 1]
+// of the whole-body configurations seen whose end effector e lies in that cell.
+//
+// Storage in memory: one byte per cell, dense (quality q stored as ceil(255 q), 0 = never reached
+// with a quality above 0). Dense because the queries of Eq. 5/6 are random look-ups that must cost
+// a few nanoseconds (a hash or block map costs a multiple), merging is a byte-wise max, and a
+// 40-million-cell map is 40 MB. On disk the payload is zstd-compressed: unreached cells dominate.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <afford/reachability/grid.hpp>
+
+namespace afford::reachability {
+
+enum class QualityKind : uint8_t {
+  stability = 0,        ///< Eq. 2
+  manipulability = 1,   ///< extended manipulability (ref. 19)
+  fused_product = 2,    ///< Eq. 3
+  fused_weighted = 3,   ///< weighted linear combination
+  fused_min = 4,
+};
+const char* to_string(QualityKind k);
+QualityKind quality_kind_from_string(const std::string& s);  ///< throws std::invalid_argument
+
+/// A map file that cannot be used: the message names the file and the problem.
+class MapError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct MapHeader {
+  std::string robot_name;
+  uint64_t urdf_hash = 0;          ///< RobotModel::urdf_hash of the robot it was made for
+  std::string end_effector;        ///< e.g. "right_hand"
+  std::string frame = "stance";    ///< the frame the poses are in
+  double stance_width_m = 0.2;     ///< distance between the soles' centres in the stance
+  QualityKind kind = QualityKind::stability;
+  GridSpec grid;
+  uint64_t seed = 0;               ///< generation seed
+  uint64_t samples = 0;            ///< samples drawn so far (resuming continues from here)
+  uint64_t sample_offset = 0;      ///< first sample index of this map (maps of one seed split across machines)
+  std::string note;                ///< free text: how it was made
+};
+
+class ReachabilityMap {
+ public:
+  ReachabilityMap(MapHeader header);
+
+  const MapHeader& header() const { return header_; }
+  MapHeader& header() { return header_; }
+  const Grid& grid() const { return grid_; }
+  const std::vector<uint8_t>& cells() const { return cells_; }
+  std::vector<uint8_t>& cells() { return cells_; }
+
+  static uint8_t quantize(double q);  ///< [0,1] -> 0..255 with any q > 0 at least 1
+  static double dequantize(uint8_t v) { return v / 255.0; }
+
+  /// Quality at a pose (0 outside the bounds or unreached).
+  double quality(const Eigen::Isometry3d& X_SE) const {
+    const int64_t i = grid_.index(X_SE);
+    return i < 0 ? 0.0 : dequantize(cells_[static_cast<std::size_t>(i)]);
+  }
+  /// Raises a cell to q if q is higher (Eq. 1's max). Thread-safe (atomic per byte).
+  void raise(uint64_t index, uint8_t q);
+
+  uint64_t filled() const;             ///< cells with a quality above 0
+  std::vector<uint64_t> histogram(int bins = 10) const;  ///< of filled cells' qualities
+
+  /// Cell-wise maximum (associative, commutative). Throws MapError if the maps do not match.
+  void merge(const ReachabilityMap& other);
+  void check_compatible(const ReachabilityMap& other, const std::string& what) const;
+
+  /// Writes the versioned file (header, zstd payload, checksum); atomic (temp file + rename).
+  void save(const std::string& path) const;
+  /// Reads a file; throws MapError on a missing, truncated, corrupted or foreign file.
+  static ReachabilityMap load(const std::string& path);
+
+ private:
+  MapHeader header_;
+  Grid grid_;
+  std::vector<uint8_t> cells_;
+};
+
+/// Fusion of maps of one robot, end effector and grid (Eq. 3 and alternatives).
+ReachabilityMap fuse_product(const std::vector<const ReachabilityMap*>& maps);
+ReachabilityMap fuse_weighted(const std::vector<const ReachabilityMap*>& maps, const std::vector<double>& weights);
+ReachabilityMap fuse_min(const std::vector<const ReachabilityMap*>& maps);
+
+}  // namespace afford::reachability

@@ -1,0 +1,251 @@
+#include <afford/reachability/generator.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+
+#include <fmt/format.h>
+
+#include <afford/robot/collision.hpp>
+#include <afford/robot/kinematics.hpp>
+#include <afford/robot/leg_ik.hpp>
+#include <afford/robot/manipulability.hpp>
+#include <afford/robot/stability.hpp>
+
+namespace afford::reachability {
+
+using namespace afford::robot;
+
+namespace {
+
+// SplitMix64 (Steele, Lea, Flood 2014): a counter-based stream, so sample i has its own generator.
+struct SplitMix64 {
+  uint64_t state;
+  uint64_t next() {
+    uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
+  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }  // [0, 1)
+};
+
+constexpr uint64_t kBatch = 256;  // samples a thread claims at a time (a few ms): the stop latency
+
+}  // namespace
+
+struct Generator::Impl {
+  Robot robot;
+  SelfCollision collision;
+  std::optional<LegIK> leg;  // double support: the right leg closed onto its stance pose
+  bool foot_map = false;
+  int eef_link = -1;
+  Eigen::Isometry3d X_LE = Eigen::Isometry3d::Identity();
+  Root root;                        // the standing foot, at its stance pose
+  Eigen::Isometry3d X_S_closed_foot = Eigen::Isometry3d::Identity();
+  std::vector<int> free_joints;     // joints drawn at random (all but the closed leg's)
+  SupportPolygon polygon;
+  double stance_width = 0.2;
+  QualityKind kind;
+  Grid grid;
+
+  Impl(const Robot& r, const GenerationOptions& o)
+      : robot(r), collision(robot.model, robot.description), kind(o.kind), grid(o.grid) {
+    const auto& m = robot.model;
+    const auto& d = robot.description;
+    const auto& eef = d.end_effector(o.end_effector);
+    eef_link = eef.link;
+    X_LE = eef.X_LE;
+    const auto& lf = d.end_effector(o.left_foot);
+    const auto& rf = d.end_effector(o.right_foot);
+    if (lf.kind != EndEffector::Kind::foot || rf.kind != EndEffector::Kind::foot) {
+      throw std::invalid_argument(fmt::format("'{}' and '{}' must be feet", o.left_foot, o.right_foot));
+    }
+    stance_width = o.stance_width_m;
+    if (stance_width <= 0) {  // as at the rest posture
+      RobotData data(m);
+      forward_kinematics(m, data, d.rest_posture, Root{lf.link, lf.X_LE.inverse()});
+      stance_width = std::abs((frame_pose(m, data, rf.link) * rf.X_LE).translation().y());
+    }
+    Eigen::Isometry3d X_SL = Eigen::Isometry3d::Identity(), X_SR = Eigen::Isometry3d::Identity();
+    X_SL.translation() = Eigen::Vector3d(0, stance_width / 2, 0);
+    X_SR.translation() = Eigen::Vector3d(0, -stance_width / 2, 0);
+    foot_map = eef.kind == EndEffector::Kind::foot;
+    const EndEffector& standing = foot_map && o.end_effector == o.left_foot ? rf : lf;
+    const Eigen::Isometry3d X_S_standing = &standing == &rf ? X_SR : X_SL;
+    root = Root{standing.link, X_S_standing * standing.X_LE.inverse()};
+    std::vector<Eigen::Vector3d> contacts;
+    for (const auto& c : standing.contacts_E) contacts.push_back(X_S_standing * c);
+    std::vector<int> closed;
+    if (!foot_map) {
+      leg.emplace(m, d, o.right_foot, o.left_foot);
+      X_S_closed_foot = X_SR;
+      closed = leg->joints();
+      for (const auto& c : rf.contacts_E) contacts.push_back(X_SR * c);
+    }
+    polygon = support_polygon(contacts);
+    for (int j = 0; j < m.dof(); ++j) {
+      if (std::find(closed.begin(), closed.end(), j) == closed.end()) free_joints.push_back(j);
+    }
+  }
+
+  // One sample into `out`, with the caller's scratch.
+  void draw(uint64_t seed, uint64_t i, RobotData& data, Sample& out) const {
+    const auto& m = robot.model;
+    SplitMix64 rng{seed * 0xD1B54A32D192ED03ull ^ (i + 1) * 0x9E3779B97F4A7C15ull};
+    out.q = robot.description.rest_posture;
+    for (int j : free_joints) {
+      const auto& l = m.limits()[static_cast<std::size_t>(j)];
+      const double lo = std::isfinite(l.lower) ? l.lower : -M_PI, hi = std::isfinite(l.upper) ? l.upper : M_PI;
+      out.q[j] = lo + (hi - lo) * rng.uniform();
+    }
+    out.valid = false;
+    out.quality = 0;
+    out.cell = -1;
+    if (leg && !leg->solve(m, data, out.q, root, X_S_closed_foot, /*allow_numeric=*/false)) return;
+    forward_kinematics(m, data, out.q, root);
+    if (collision.in_collision(m, data)) return;
+    out.valid = true;
+    out.X_SE = frame_pose(m, data, eef_link) * X_LE;
+    const double stability = stability_index(polygon, center_of_mass(m, data).head<2>());
+    if (stability <= 0) return;  // not statically stable: stores nothing
+    if (kind == QualityKind::manipulability) {
+      Jacobian6 J;
+      frame_jacobian(m, data, eef_link, J, X_LE.translation());
+      std::vector<int> all(static_cast<std::size_t>(m.dof()));
+      for (int j = 0; j < m.dof(); ++j) all[static_cast<std::size_t>(j)] = j;
+      out.quality = extended_manipulability(J, joint_limit_weights(m.limits(), out.q, all));
+    } else {
+      out.quality = stability;
+    }
+    if (out.quality > 0) out.cell = grid.index(out.X_SE);
+  }
+};
+
+Generator::Generator(const Robot& robot, GenerationOptions options) : options_(std::move(options)) {
+  if (options_.threads < 1 || options_.threads > 256) throw std::invalid_argument("threads must be in 1..256");
+  if (options_.kind != QualityKind::stability && options_.kind != QualityKind::manipulability) {
+    throw std::invalid_argument("maps are generated for stability or manipulability; fuse them for the rest");
+  }
+  options_.grid.validate();
+  impl_ = std::make_shared<const Impl>(robot, options_);
+}
+
+ReachabilityMap Generator::make_map() const {
+  MapHeader h;
+  h.robot_name = impl_->robot.model.name();
+  h.urdf_hash = impl_->robot.model.urdf_hash();
+  h.end_effector = options_.end_effector;
+  h.stance_width_m = impl_->stance_width;
+  h.kind = options_.kind;
+  h.grid = options_.grid;
+  h.seed = options_.seed;
+  h.note = fmt::format("{} map of {} for {}, {} support", to_string(options_.kind), options_.end_effector,
+                       h.robot_name, impl_->foot_map ? "single" : "double");
+  return ReachabilityMap(h);
+}
+
+void Generator::check_resumable(const ReachabilityMap& map) const {
+  const auto& h = map.header();
+  const auto& m = impl_->robot.model;
+  if (h.robot_name != m.name() || h.urdf_hash != m.urdf_hash()) {
+    throw MapError(fmt::format("the map is for robot '{}' (URDF hash {:016x}), not '{}' ({:016x})", h.robot_name,
+                               h.urdf_hash, m.name(), m.urdf_hash()));
+  }
+  if (h.end_effector != options_.end_effector || h.kind != options_.kind || !(h.grid == options_.grid) ||
+      h.seed != options_.seed || std::abs(h.stance_width_m - impl_->stance_width) > 1e-12 || h.sample_offset != 0) {
+    throw MapError("the map was made with another end effector, quality kind, grid, seed or stance");
+  }
+}
+
+Generator::Sample Generator::sample(uint64_t i) const {
+  RobotData data(impl_->robot.model);
+  Sample s;
+  impl_->draw(options_.seed, i, data, s);
+  return s;
+}
+
+Progress Generator::run(ReachabilityMap& map, const std::atomic<bool>* stop,
+                        const std::function<void(const Progress&)>& on_progress,
+                        std::chrono::milliseconds period) const {
+  check_resumable(map);
+  const uint64_t start = map.header().samples;
+  const uint64_t target = std::max(options_.samples, start);
+  std::atomic<uint64_t> next{start}, done{0}, dropped{0}, unstable{0}, newly_filled{0};
+  std::atomic<bool> finished{false};
+  const uint64_t filled_before = map.filled();
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto out_of_time = [&] {
+    return options_.max_seconds > 0 &&
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() >= options_.max_seconds;
+  };
+  const auto worker = [&] {
+    RobotData data(impl_->robot.model);
+    Sample s;
+    for (;;) {
+      if ((stop && stop->load()) || out_of_time()) return;
+      const uint64_t b = next.fetch_add(kBatch);
+      if (b >= target) return;
+      const uint64_t e = std::min(target, b + kBatch);
+      uint64_t d = 0, u = 0, f = 0;
+      for (uint64_t i = b; i < e; ++i) {
+        impl_->draw(options_.seed, i, data, s);
+        if (!s.valid) {
+          ++d;
+          continue;
+        }
+        if (s.quality <= 0) {
+          ++u;
+          continue;
+        }
+        if (s.cell < 0) continue;  // outside the map's bounds
+        const uint8_t q = ReachabilityMap::quantize(s.quality);
+        // Two threads may both see 0 here: the live count is an estimate, the final one is exact.
+        if (std::atomic_ref<uint8_t>(map.cells()[static_cast<std::size_t>(s.cell)]).load(std::memory_order_relaxed) == 0) ++f;
+        map.raise(static_cast<uint64_t>(s.cell), q);
+      }
+      dropped += d;
+      unstable += u;
+      newly_filled += f;
+      done += e - b;
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int t = 0; t < options_.threads; ++t) threads.emplace_back(worker);
+  const auto progress = [&](bool exact) {
+    Progress p;
+    p.samples = start + done.load();
+    p.target = target;
+    p.dropped = dropped.load();
+    p.unstable = unstable.load();
+    p.filled = exact ? map.filled() : filled_before + newly_filled.load();
+    p.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    p.samples_per_s = p.elapsed_s > 0 ? static_cast<double>(done.load()) / p.elapsed_s : 0;
+    return p;
+  };
+  std::thread reporter;
+  std::mutex m;
+  std::condition_variable cv;
+  if (on_progress) {
+    reporter = std::thread([&] {
+      std::unique_lock lock(m);
+      while (!cv.wait_for(lock, period, [&] { return finished.load(); })) on_progress(progress(false));
+    });
+  }
+  for (auto& t : threads) t.join();
+  {
+    std::lock_guard lock(m);
+    finished = true;
+  }
+  cv.notify_all();
+  if (reporter.joinable()) reporter.join();
+  // Every claimed batch was finished, so the samples drawn are exactly [start, start + done).
+  map.header().samples = start + done.load();
+  const Progress p = progress(true);
+  if (on_progress) on_progress(p);
+  return p;
+}
+
+}  // namespace afford::reachability

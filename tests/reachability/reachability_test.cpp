@@ -1,0 +1,312 @@
+// Reachability maps: grid round trips, generation consistent with FK, reproducibility across thread
+// counts, resume, merge order independence, fusion (Eq. 3), Eq. 5 on known content, bad files.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include <afford/reachability/generator.hpp>
+#include <afford/reachability/query.hpp>
+#include <afford/robot/kinematics.hpp>
+
+#include "test_support.hpp"
+
+namespace {
+
+using namespace afford::reachability;
+namespace robot = afford::robot;
+
+const std::string kRobot = AFFORD_ROBOT_MODELS_DIR "/armar4_like/armar4_like.yaml";
+
+GridSpec small_grid() {
+  GridSpec g;
+  g.min_m = {-0.4, -1.0, 0.4};
+  g.max_m = {0.8, 0.4, 1.6};
+  g.cell_m = 0.1;
+  g.dir_per_face = 3;
+  g.twist_bins = 6;
+  return g;
+}
+
+const robot::Robot& bundled() {
+  static const robot::Robot r = robot::Robot::load(kRobot);
+  return r;
+}
+
+GenerationOptions options(uint64_t samples, int threads = 1) {
+  GenerationOptions o;
+  o.grid = small_grid();
+  o.samples = samples;
+  o.threads = threads;
+  o.seed = 7;
+  return o;
+}
+
+std::string tmp(const std::string& name) { return "/tmp/afford-reach-test-" + std::to_string(::getpid()) + "-" + name; }
+
+TEST(Grid, EveryCellCentreMapsBackToItsCell) {
+  const Grid g(small_grid());
+  for (int o = 0; o < g.orientation_cells(); ++o) {
+    const Eigen::Matrix3d R = g.orientation_center(o);
+    EXPECT_LT((R.transpose() * R - Eigen::Matrix3d::Identity()).norm(), 1e-12);
+    EXPECT_NEAR(R.determinant(), 1.0, 1e-12);
+    EXPECT_EQ(g.orientation_index(R), o);
+  }
+  std::mt19937 rng(1);
+  for (int t = 0; t < 1000; ++t) {
+    const uint64_t i = std::uniform_int_distribution<uint64_t>(0, g.size() - 1)(rng);
+    EXPECT_EQ(static_cast<uint64_t>(g.index(g.cell_center(i))), i);
+  }
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(5, 0, 0);
+  EXPECT_EQ(g.index(X), -1);
+  X.translation() = Eigen::Vector3d(std::nan(""), 0, 1);
+  EXPECT_EQ(g.index(X), -1);
+}
+
+TEST(Grid, OrientationCellsAreAtMostTheirNominalWidth) {
+  // Random rotations: the angle to their cell's centre stays within a cell's half-diagonal.
+  GridSpec s = small_grid();
+  s.dir_per_face = 5;
+  s.twist_bins = 18;
+  const Grid g(s);
+  std::mt19937 rng(2);
+  std::normal_distribution<double> n;
+  double worst = 0;
+  for (int t = 0; t < 20000; ++t) {
+    const Eigen::Quaterniond q(n(rng), n(rng), n(rng), n(rng));
+    const Eigen::Matrix3d R = q.normalized().toRotationMatrix();
+    const Eigen::Matrix3d C = g.orientation_center(g.orientation_index(R));
+    worst = std::max(worst, Eigen::AngleAxisd(C.transpose() * R).angle());
+  }
+  // 18-degree direction cells (half-diagonal 12.7 deg) and 20-degree twists (half 10 deg).
+  EXPECT_LT(worst * 180 / M_PI, 12.7 + 10 + 1);
+}
+
+TEST(Generation, EveryStoredCellIsConsistentWithFk) {
+  const Generator gen(bundled(), options(20000));
+  ReachabilityMap map = gen.make_map();
+  gen.run(map);
+  ASSERT_GT(map.filled(), 100u);
+  const auto& m = bundled().model;
+  const auto& d = bundled().description;
+  robot::RobotData data(m);
+  const auto& lf = d.end_effector("left_foot");
+  const auto& rf = d.end_effector("right_foot");
+  const auto& hand = d.end_effector("right_hand");
+  Eigen::Isometry3d X_SL = Eigen::Isometry3d::Identity();
+  X_SL.translation() = Eigen::Vector3d(0, 0.1, 0);
+  std::vector<uint8_t> expect(map.cells().size(), 0);
+  int checked = 0;
+  for (uint64_t i = 0; i < 20000; ++i) {
+    const auto s = gen.sample(i);
+    if (!s.valid || s.quality <= 0) continue;
+    // Independently: FK with the left sole at its stance pose puts the right sole at its own
+    // stance pose and the hand in the recorded cell.
+    robot::forward_kinematics(m, data, s.q, robot::Root{lf.link, X_SL * lf.X_LE.inverse()});
+    const Eigen::Isometry3d X_SR = robot::frame_pose(m, data, rf.link) * rf.X_LE;
+    EXPECT_LT((X_SR.translation() - Eigen::Vector3d(0, -0.1, 0)).norm(), 1e-6);
+    EXPECT_LT(Eigen::AngleAxisd(X_SR.linear()).angle(), 1e-5);
+    const Eigen::Isometry3d X_SH = robot::frame_pose(m, data, hand.link) * hand.X_LE;
+    EXPECT_EQ(map.grid().index(X_SH), s.cell);
+    for (int j = 0; j < m.dof(); ++j) {
+      const auto& l = m.limits()[static_cast<std::size_t>(j)];
+      EXPECT_GE(s.q[j], l.lower - 1e-12);
+      EXPECT_LE(s.q[j], l.upper + 1e-12);
+    }
+    if (s.cell >= 0) {
+      auto& e = expect[static_cast<std::size_t>(s.cell)];
+      e = std::max(e, ReachabilityMap::quantize(s.quality));
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 100);
+  EXPECT_EQ(map.cells(), expect);  // the map is exactly the max over its samples (Eq. 1)
+}
+
+TEST(Generation, SameMapForAnyThreadCountAndAcrossResume) {
+  const Generator one(bundled(), options(30000, 1));
+  ReachabilityMap a = one.make_map();
+  one.run(a);
+  const Generator two(bundled(), options(30000, 2));
+  ReachabilityMap b = two.make_map();
+  two.run(b);
+  EXPECT_EQ(a.cells(), b.cells());
+  // Stop at 10000, save, load, resume to 30000: the same map.
+  const Generator part(bundled(), options(10000, 2));
+  ReachabilityMap c = part.make_map();
+  part.run(c);
+  EXPECT_EQ(c.header().samples, 10000u);
+  const std::string f = tmp("resume.afrm");
+  c.save(f);
+  ReachabilityMap d = ReachabilityMap::load(f);
+  two.run(d);
+  EXPECT_EQ(d.header().samples, 30000u);
+  EXPECT_EQ(d.cells(), a.cells());
+  std::remove(f.c_str());
+}
+
+TEST(Generation, StopFlagEndsEarlyWithContiguousSamples) {
+  const Generator gen(bundled(), options(100'000'000, 2));
+  ReachabilityMap m = gen.make_map();
+  std::atomic<bool> stop{false};
+  int reports = 0;
+  const auto p = gen.run(
+      m, &stop,
+      [&](const Progress& pr) {
+        if (++reports >= 2 || pr.samples > 20000) stop = true;
+      },
+      std::chrono::milliseconds(20));
+  EXPECT_LT(p.samples, 100'000'000u);
+  EXPECT_EQ(m.header().samples % 256, 0u);  // whole batches only: resuming continues exactly
+  // Resuming the stopped map equals generating that many samples in one go.
+  const Generator again(bundled(), options(m.header().samples + 5000, 1));
+  ReachabilityMap fresh = again.make_map();
+  again.run(fresh);
+  again.run(m);
+  EXPECT_EQ(m.cells(), fresh.cells());
+}
+
+TEST(Merge, OrderIndependentAndAssociative) {
+  std::vector<ReachabilityMap> maps;
+  for (uint64_t seed : {1, 2, 3}) {
+    GenerationOptions o = options(8000);
+    o.seed = seed;
+    const Generator g(bundled(), o);
+    maps.push_back(g.make_map());
+    g.run(maps.back());
+    maps.back().header().seed = 7;  // merge accepts maps of one robot, eef and grid
+  }
+  ReachabilityMap ab_c = maps[0];
+  ab_c.merge(maps[1]);
+  ab_c.merge(maps[2]);
+  ReachabilityMap c_ba = maps[2];
+  c_ba.merge(maps[1]);
+  c_ba.merge(maps[0]);
+  ReachabilityMap bc = maps[1];
+  bc.merge(maps[2]);
+  ReachabilityMap a_bc = maps[0];
+  a_bc.merge(bc);
+  EXPECT_EQ(ab_c.cells(), c_ba.cells());
+  EXPECT_EQ(ab_c.cells(), a_bc.cells());
+  EXPECT_EQ(ab_c.header().samples, 24000u);
+  for (std::size_t i = 0; i < ab_c.cells().size(); ++i) {
+    ASSERT_EQ(ab_c.cells()[i], std::max({maps[0].cells()[i], maps[1].cells()[i], maps[2].cells()[i]}));
+  }
+  GenerationOptions other = options(100);
+  other.end_effector = "left_hand";
+  const Generator g(bundled(), other);
+  EXPECT_THROW(ab_c.merge(g.make_map()), MapError);
+}
+
+ReachabilityMap hand_made(QualityKind kind) {
+  MapHeader h;
+  h.robot_name = "test";
+  h.end_effector = "hand";
+  h.kind = kind;
+  h.grid = small_grid();
+  return ReachabilityMap(h);
+}
+
+TEST(Fusion, ProductWeightedMinOnHandMadeMaps) {
+  ReachabilityMap s = hand_made(QualityKind::stability), m = hand_made(QualityKind::manipulability);
+  s.cells()[10] = 255;  // 1.0
+  m.cells()[10] = 128;  // 0.502
+  s.cells()[11] = 51;   // 0.2
+  m.cells()[11] = 204;  // 0.8
+  s.cells()[12] = 200;  // reached only in S
+  const auto p = fuse_product({&s, &m});
+  EXPECT_EQ(p.header().kind, QualityKind::fused_product);
+  EXPECT_EQ(p.cells()[10], 128);
+  EXPECT_EQ(p.cells()[11], ReachabilityMap::quantize(0.2 * 0.8));
+  EXPECT_EQ(p.cells()[12], 0);  // Eq. 3: 0 in any map gives 0
+  const auto w = fuse_weighted({&s, &m}, {3, 1});
+  EXPECT_EQ(w.cells()[11], ReachabilityMap::quantize(0.75 * 0.2 + 0.25 * 0.8));
+  EXPECT_EQ(w.cells()[12], 0);
+  const auto mn = fuse_min({&s, &m});
+  EXPECT_EQ(mn.cells()[11], 51);
+  EXPECT_THROW(fuse_weighted({&s, &m}, {1}), MapError);
+  EXPECT_THROW(fuse_weighted({&s, &m}, {0, 0}), MapError);
+}
+
+TEST(Queries, Eq5OnAMapWithKnownContent) {
+  ReachabilityMap map = hand_made(QualityKind::stability);
+  const Grid& g = map.grid();
+  const Eigen::Vector3d p(0.25, -0.35, 1.05);
+  // z_eef up, any twist: one direction cell, every twist bin.
+  const OrientationSet up(g, AxisAlignment{2, Eigen::Vector3d::UnitZ()});
+  EXPECT_EQ(up.cells().size(), static_cast<std::size_t>(g.spec().twist_bins));
+  EXPECT_EQ(best_quality(map, p, up), 0.0);
+  // Fill one of those cells and one cell the set does not contain.
+  const int64_t pi = g.position_index(p);
+  const auto at = [&](int o) { return static_cast<std::size_t>(pi) * static_cast<std::size_t>(g.orientation_cells()) + static_cast<std::size_t>(o); };
+  map.cells()[at(up.cells()[2])] = 100;
+  Eigen::Matrix3d down = Eigen::Matrix3d::Identity();
+  down.col(1) *= -1;
+  down.col(2) *= -1;
+  map.cells()[at(g.orientation_index(down))] = 250;
+  int best = -1;
+  EXPECT_DOUBLE_EQ(best_quality(map, p, up, &best), 100 / 255.0);
+  EXPECT_EQ(best, 2);
+  const OrientationSet facing_down(g, AxisAlignment{2, -Eigen::Vector3d::UnitZ()});
+  EXPECT_DOUBLE_EQ(best_quality(map, p, facing_down), 250 / 255.0);
+  // Another position: nothing there.
+  EXPECT_EQ(best_quality(map, p + Eigen::Vector3d(0.1, 0, 0), up), 0.0);
+  // Eq. 6 over points, and the best-k poses.
+  const std::vector<Eigen::Vector3d> pts{p + Eigen::Vector3d(0.1, 0, 0), p, Eigen::Vector3d(9, 9, 9)};
+  const auto qs = best_qualities(map, pts, up);
+  EXPECT_EQ(qs, (std::vector<double>{0.0, 100 / 255.0, 0.0}));
+  const auto poses = best_poses(map, pts, up, 6);
+  ASSERT_EQ(poses.size(), 1u);
+  EXPECT_EQ(poses[0].point, 1);
+  EXPECT_LT((poses[0].X_SE.linear().col(2) - Eigen::Vector3d::UnitZ()).norm(), 1e-9);
+  // y_eef along a horizontal handrail direction: a full circle of orientations.
+  const OrientationSet rail(g, AxisAlignment{1, Eigen::Vector3d(1, 1, 0)});
+  for (const auto& R : rail.rotations()) EXPECT_LT((R.col(1) - Eigen::Vector3d(1, 1, 0).normalized()).norm(), 1e-9);
+  EXPECT_GE(rail.cells().size(), 6u);
+  EXPECT_THROW(OrientationSet(g, AxisAlignment{3, Eigen::Vector3d::UnitZ()}), std::invalid_argument);
+  EXPECT_THROW(OrientationSet(g, AxisAlignment{0, Eigen::Vector3d::Zero()}), std::invalid_argument);
+}
+
+TEST(Storage, RoundTripAndEveryKindOfBadFile) {
+  const Generator gen(bundled(), options(5000));
+  ReachabilityMap m = gen.make_map();
+  gen.run(m);
+  const std::string f = tmp("good.afrm");
+  m.save(f);
+  const auto back = ReachabilityMap::load(f);
+  EXPECT_EQ(back.cells(), m.cells());
+  EXPECT_EQ(back.header().samples, 5000u);
+  EXPECT_EQ(back.header().robot_name, "armar4_like");
+  std::ifstream in(f, std::ios::binary);
+  std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto write = [&](const std::string& name, const std::vector<char>& b) {
+    const std::string p = tmp(name);
+    std::ofstream(p, std::ios::binary).write(b.data(), static_cast<std::streamsize>(b.size()));
+    return p;
+  };
+  using afford::testing::expect_throw_with;
+  const auto truncated = write("truncated.afrm", std::vector<char>(bytes.begin(), bytes.end() - 100));
+  expect_throw_with<MapError>([&] { ReachabilityMap::load(truncated); }, {truncated, "truncated"});
+  auto flipped = bytes;
+  flipped[flipped.size() / 2] ^= 0x40;
+  const auto corrupt = write("corrupt.afrm", flipped);
+  expect_throw_with<MapError>([&] { ReachabilityMap::load(corrupt); }, {corrupt, "checksum"});
+  const auto foreign = write("foreign.afrm", std::vector<char>{'P', 'K', 3, 4, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0});
+  expect_throw_with<MapError>([&] { ReachabilityMap::load(foreign); }, {foreign, "not an afford reachability map"});
+  auto newer = bytes;
+  newer[8] = 9;  // format version
+  const auto version = write("version.afrm", newer);
+  expect_throw_with<MapError>([&] { ReachabilityMap::load(version); }, {version, "version 9"});
+  expect_throw_with<MapError>([&] { ReachabilityMap::load(tmp("missing.afrm")); }, {"cannot read"});
+  // A map of another robot is refused when resuming (or using) it with this one.
+  ReachabilityMap alien = m;
+  alien.header().robot_name = "talos";
+  expect_throw_with<MapError>([&] { gen.check_resumable(alien); }, {"'talos'", "armar4_like"});
+  // Saving replaces atomically: the old file stays valid until the new one is complete.
+  EXPECT_FALSE(std::filesystem::exists(f + ".tmp"));
+  for (const auto& p : {f, truncated, corrupt, foreign, version}) std::remove(p.c_str());
+}
+
+}  // namespace
