@@ -12,3 +12,8 @@ if(OROCOS_KDL_LIB AND KDL_PARSER_LIB)
   target_compile_definitions(robot_bench PRIVATE AFFORD_ROBOT_MODELS_DIR="${AFFORD_ROBOT_MODELS_DIR}")
   afford_target_warnings(robot_bench)
 endif()
+
+add_executable(reachability_bench reachability_bench.cpp)
+target_link_libraries(reachability_bench PRIVATE afford_reachability benchmark::benchmark)
+target_compile_definitions(reachability_bench PRIVATE AFFORD_ROBOT_MODELS_DIR="${AFFORD_ROBOT_MODELS_DIR}")
+afford_target_warnings(reachability_bench)

@@ -1,5 +1,6 @@
 #include <afford/reachability/grid.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -17,6 +18,23 @@ struct Face {
   int k;
   double sign;
 };
+
+// atan on [-1, 1] within 1e-5 rad (Abramowitz and Stegun 4.4.49). Binning needs consistency, not
+// libm's last bit: generation and queries use the same function, and 1e-5 rad is nothing against
+// an 18-degree cell. About 4x faster than std::atan, which dominated a single-pose query.
+inline double atan_unit(double x) {
+  const double x2 = x * x;
+  return x * (0.9998660 + x2 * (-0.3302995 + x2 * (0.1801410 + x2 * (-0.0851330 + x2 * 0.0208351))));
+}
+
+// atan2 from atan_unit by octant: the same accuracy over (-pi, pi].
+inline double atan2_fast(double y, double x) {
+  const double ax = std::abs(x), ay = std::abs(y);
+  if (ax == 0 && ay == 0) return 0.0;
+  double a = ay <= ax ? atan_unit(ay / ax) : M_PI / 2 - atan_unit(ax / ay);
+  if (x < 0) a = M_PI - a;
+  return y < 0 ? -a : a;
+}
 
 inline int face_id(int k, double sign) { return 2 * k + (sign < 0 ? 1 : 0); }
 
@@ -73,7 +91,8 @@ int Grid::orientation_index(const Eigen::Matrix3d& R) const {
   if (std::abs(d.z()) > std::abs(d[k])) k = 2;
   const double sign = d[k] < 0 ? -1.0 : 1.0;
   const int u = (k + 1) % 3, v = (k + 2) % 3;
-  const double a = std::atan(d[u] / std::abs(d[k])), b = std::atan(d[v] / std::abs(d[k]));
+  const double inv = 1.0 / std::abs(d[k]);
+  const double a = atan_unit(std::clamp(d[u] * inv, -1.0, 1.0)), b = atan_unit(std::clamp(d[v] * inv, -1.0, 1.0));
   const int n = spec_.dir_per_face;
   const int iu = std::min(n - 1, static_cast<int>((a + kQuarterPi) / (2 * kQuarterPi) * n));
   const int iv = std::min(n - 1, static_cast<int>((b + kQuarterPi) / (2 * kQuarterPi) * n));
@@ -81,7 +100,7 @@ int Grid::orientation_index(const Eigen::Matrix3d& R) const {
   Eigen::Vector3d ref = face_reference(k);
   ref = (ref - ref.dot(d) * d).normalized();
   const Eigen::Vector3d x = R.col(0);
-  const double twist = std::atan2(d.cross(ref).dot(x), ref.dot(x));  // (-pi, pi]
+  const double twist = atan2_fast(d.cross(ref).dot(x), ref.dot(x));  // (-pi, pi]
   const int m = spec_.twist_bins;
   const int it = std::min(m - 1, static_cast<int>((twist + M_PI) / (2 * M_PI) * m));
   return ((face_id(k, sign) * n + iu) * n + iv) * m + it;
