@@ -16,6 +16,8 @@ PACKAGES=(
   cyclonedds-dev cyclonedds-tools
   # Tests that build their own hosts and mounts: network namespaces, private /dev/shm
   iproute2 util-linux procps
+  # scripts/plot_fill.sh: the fill-level plot of reachability maps (Fig. 5)
+  gnuplot-nox
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -68,3 +68,6 @@ set_tests_properties(robot_cli_test PROPERTIES LABELS integration TIMEOUT 60)
 
 afford_test(reachability_test unit SOURCES reachability/reachability_test.cpp LIBS afford_reachability TIMEOUT 300)
 target_compile_definitions(reachability_test PRIVATE AFFORD_ROBOT_MODELS_DIR="${AFFORD_ROBOT_MODELS_DIR}")
+add_test(NAME reachability_cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reachability/reachability_cli_test.sh
+                                            ${CMAKE_BINARY_DIR}/bin ${AFFORD_ROBOT_MODELS_DIR})
+set_tests_properties(reachability_cli_test PROPERTIES LABELS integration TIMEOUT 120)
