@@ -59,8 +59,9 @@ function(afford_add_idl target)
   add_custom_command(
     OUTPUT ${fastddsgen_outs}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${out_dir}
-    COMMAND ${FASTDDSGEN_EXECUTABLE} -cs -replace -I ${AFFORD_IDL_ROOT} -d ${out_dir} ${all_idl}
-            > ${out_dir}/fastddsgen.log
+    # Its log is kept quiet unless it fails: then it names the IDL file and line at fault.
+    COMMAND sh -c "r=\"$1\"; o=\"$2\"; shift 2; \"$0\" -cs -replace -I \"$r\" -d \"$o\" \"$@\" > \"$o/fastddsgen.log\" 2>&1 || { cat \"$o/fastddsgen.log\"; exit 1; }"
+            ${FASTDDSGEN_EXECUTABLE} ${AFFORD_IDL_ROOT} ${out_dir} ${all_idl}
     DEPENDS ${all_idl}
     COMMENT "fastddsgen ${target_dir}"
     VERBATIM)

@@ -6,4 +6,5 @@ afford_add_idl(afford_msgs FILES
   afford/msg/rpc.idl
   afford/msg/examples.idl
   afford/msg/bench.idl
+  afford/msg/reachability.idl
 )

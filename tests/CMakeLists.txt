@@ -71,3 +71,6 @@ target_compile_definitions(reachability_test PRIVATE AFFORD_ROBOT_MODELS_DIR="${
 add_test(NAME reachability_cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reachability/reachability_cli_test.sh
                                             ${CMAKE_BINARY_DIR}/bin ${AFFORD_ROBOT_MODELS_DIR})
 set_tests_properties(reachability_cli_test PROPERTIES LABELS integration TIMEOUT 120)
+afford_test(reachability_service_test integration DDS SOURCES reachability/service_test.cpp
+            LIBS afford_reachability afford_core TIMEOUT 120)
+target_compile_definitions(reachability_service_test PRIVATE AFFORD_ROBOT_MODELS_DIR="${AFFORD_ROBOT_MODELS_DIR}")
