@@ -7,6 +7,7 @@
 #include <sstream>
 #include <algorithm>
 #include <filesystem>
+#include <optional>
 #include <fstream>
 #include <iostream>
 
@@ -16,6 +17,7 @@
 #include <afford/core/exit_codes.hpp>
 #include <afford/reachability/generator.hpp>
 #include <afford/reachability/query.hpp>
+#include <afford/reachability/slice.hpp>
 
 namespace afford::cli {
 namespace {
@@ -221,6 +223,30 @@ int query(const QueryArgs& a) {
   return kExitOk;
 }
 
+struct SliceArgs {
+  std::string map, out, normal = "z", axis, direction = "0,0,1";
+  double value = 1.0;
+  int scale = 8;
+};
+
+int slice(const SliceArgs& a) {
+  const auto m = ReachabilityMap::load(a.map);
+  std::optional<OrientationSet> set;
+  if (!a.axis.empty()) {
+    const auto d = parse_list(a.direction, 3, "--direction x,y,z");
+    const int axis = a.axis == "x" ? 0 : a.axis == "y" ? 1 : a.axis == "z" ? 2 : -1;
+    if (axis < 0) throw std::invalid_argument("--axis must be x, y or z");
+    set.emplace(m.grid(), AxisAlignment{axis, Eigen::Vector3d(d[0], d[1], d[2])});
+  }
+  if (a.normal.size() != 1) throw std::invalid_argument("--normal must be x, y or z");
+  const auto img = render_slice(m, a.normal[0], a.value, set ? &*set : nullptr, a.scale);
+  write_png(a.out, img);
+  const auto reached = std::count_if(img.quality.begin(), img.quality.end(), [](double q) { return q > 0; });
+  std::fprintf(stderr, "wrote %s: %d x %d px, %d x %d cells at %s = %.3f m, %ld reached\n", a.out.c_str(), img.width,
+               img.height, img.cells_u, img.cells_v, a.normal.c_str(), a.value, static_cast<long>(reached));
+  return kExitOk;
+}
+
 int guarded(const std::function<int()>& f) {
   try {
     return f();
@@ -307,6 +333,17 @@ void add_reachability_commands(CLI::App& app, int& rc, const std::atomic<bool>& 
   inf->add_option("map", *info_path, "map file")->required();
   inf->add_flag("--json", *info_json, "JSON output");
   inf->callback([=, &rc] { rc = guarded([&] { return info(*info_path, *info_json); }); });
+
+  auto sl = std::make_shared<SliceArgs>();
+  auto* slc = r->add_subcommand("slice", "PNG heat map of a plane through a map (like Fig. 3/4)");
+  slc->add_option("map", sl->map, "map file")->required();
+  slc->add_option("-o,--out", sl->out, "PNG file")->required();
+  slc->add_option("--normal", sl->normal, "the plane's normal axis: x, y or z")->capture_default_str();
+  slc->add_option("--at", sl->value, "the plane's coordinate along the normal (m)")->capture_default_str();
+  slc->add_option("--axis", sl->axis, "best over an orientation set: TCP axis x, y or z along --direction (default: all orientations)");
+  slc->add_option("--direction", sl->direction, "x,y,z")->capture_default_str();
+  slc->add_option("--scale", sl->scale, "pixels per cell")->capture_default_str();
+  slc->callback([sl, &rc] { rc = guarded([&] { return slice(*sl); }); });
 
   auto q = std::make_shared<QueryArgs>();
   auto* qry = r->add_subcommand("query", "quality of a pose, or Eq. 5 at a point with an axis along a direction");

@@ -2,9 +2,9 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 
-add_library(afford_reachability STATIC src/grid.cpp src/map.cpp src/generator.cpp src/query.cpp src/map_store.cpp)
+add_library(afford_reachability STATIC src/grid.cpp src/map.cpp src/generator.cpp src/query.cpp src/map_store.cpp src/slice.cpp)
 target_include_directories(afford_reachability PUBLIC include)
-target_link_libraries(afford_reachability PUBLIC afford_robot PRIVATE PkgConfig::ZSTD fmt::fmt Threads::Threads)
+target_link_libraries(afford_reachability PUBLIC afford_robot PRIVATE PkgConfig::ZSTD fmt::fmt Threads::Threads stb)
 afford_target_warnings(afford_reachability)
 target_compile_options(afford_reachability PRIVATE -O3)
 

@@ -8,6 +8,7 @@
 
 #include <afford/reachability/generator.hpp>
 #include <afford/reachability/query.hpp>
+#include <afford/reachability/slice.hpp>
 #include <afford/robot/kinematics.hpp>
 
 #include "test_support.hpp"
@@ -267,6 +268,42 @@ TEST(Queries, Eq5OnAMapWithKnownContent) {
   EXPECT_GE(rail.cells().size(), 6u);
   EXPECT_THROW(OrientationSet(g, AxisAlignment{3, Eigen::Vector3d::UnitZ()}), std::invalid_argument);
   EXPECT_THROW(OrientationSet(g, AxisAlignment{0, Eigen::Vector3d::Zero()}), std::invalid_argument);
+}
+
+TEST(Slice, HeatMapOfAKnownCell) {
+  ReachabilityMap map = hand_made(QualityKind::stability);
+  const Grid& g = map.grid();
+  const Eigen::Vector3d p(0.25, -0.35, 1.05);
+  const int64_t pi = g.position_index(p);
+  map.cells()[static_cast<std::size_t>(pi) * static_cast<std::size_t>(g.orientation_cells()) + 7] = 255;
+  const auto img = render_slice(map, 'z', 1.05, nullptr, 4);
+  EXPECT_EQ(img.cells_u, 12);
+  EXPECT_EQ(img.cells_v, 14);
+  EXPECT_EQ(img.width, 48);
+  int reached = 0;
+  for (double q : img.quality) reached += q > 0;
+  EXPECT_EQ(reached, 1);
+  // The cell (ix 6, iy 6) is at column 6 and, y pointing up, row 14 - 1 - 6 = 7; quality 1 is red.
+  EXPECT_EQ(img.quality[7 * 12 + 6], 1.0);
+  const std::size_t px = ((7 * 4 + 1) * 48 + 6 * 4 + 1) * 3;
+  EXPECT_GT(img.rgb[px], 100);  // jet's top: dark red
+  EXPECT_EQ(img.rgb[px + 1], 0);
+  EXPECT_EQ(img.rgb[px + 2], 0);
+  EXPECT_EQ(img.rgb[0], 230);  // unreached: grey
+  // Through an orientation set that does not contain cell 7: nothing.
+  const OrientationSet down(g, AxisAlignment{2, -Eigen::Vector3d::UnitZ()});
+  const bool has7 = std::find(down.cells().begin(), down.cells().end(), 7) != down.cells().end();
+  const auto img2 = render_slice(map, 'z', 1.05, &down, 1);
+  EXPECT_EQ(img2.quality[7 * 12 + 6] > 0, has7);
+  const std::string f = tmp("slice.png");
+  write_png(f, img);
+  std::ifstream in(f, std::ios::binary);
+  char sig[8];
+  in.read(sig, 8);
+  EXPECT_EQ(std::string(sig + 1, 3), "PNG");
+  std::remove(f.c_str());
+  EXPECT_THROW(render_slice(map, 'z', 5.0, nullptr, 4), std::invalid_argument);
+  EXPECT_THROW(render_slice(map, 'w', 1.0, nullptr, 4), std::invalid_argument);
 }
 
 TEST(Storage, RoundTripAndEveryKindOfBadFile) {
