@@ -82,15 +82,27 @@ int generate(const GenerateArgs& a, const std::atomic<bool>& stop) {
                map.header().note.c_str(), dims[0], dims[1], dims[2], o.grid.cell_m, g.orientation_cells(),
                human(static_cast<double>(g.size())).c_str(), static_cast<double>(g.size()) / 1e6, o.threads);
   std::ofstream log;
+  double log_offset_s = 0;  // a resumed run continues the log's clock
   if (!a.fill_log.empty()) {
     const bool exists = a.resume && std::filesystem::exists(a.fill_log);
-    log.open(a.fill_log, std::ios::app);
+    if (exists) {
+      std::ifstream old(a.fill_log);
+      std::string line, last;
+      while (std::getline(old, line)) {
+        if (!line.empty()) last = line;
+      }
+      log_offset_s = std::atof(last.c_str());
+    }
+    log.open(a.fill_log, exists ? std::ios::app : std::ios::trunc);
     if (!log) throw std::runtime_error("cannot write " + a.fill_log);
     if (!exists) log << "elapsed_s,samples,filled,samples_per_s\n";
   }
   const bool tty = ::isatty(STDERR_FILENO) != 0;
   const auto report = [&](const Progress& p) {
-    if (log) log << fmt::format("{:.2f},{},{},{:.0f}\n", p.elapsed_s, p.samples, p.filled, p.samples_per_s) << std::flush;
+    if (log) {
+      log << fmt::format("{:.2f},{},{},{:.0f}\n", log_offset_s + p.elapsed_s, p.samples, p.filled, p.samples_per_s)
+          << std::flush;
+    }
     if (a.quiet) return;
     const double frac = p.target > 0 ? static_cast<double>(p.samples) / static_cast<double>(p.target) : 0;
     const double eta_s = p.samples_per_s > 0 ? static_cast<double>(p.target - p.samples) / p.samples_per_s : NAN;

@@ -10,6 +10,7 @@
 #include <afford/reachability/query.hpp>
 #include <afford/reachability/slice.hpp>
 #include <afford/robot/kinematics.hpp>
+#include <afford/robot/stability.hpp>
 
 #include "test_support.hpp"
 
@@ -167,6 +168,37 @@ TEST(Generation, StopFlagEndsEarlyWithContiguousSamples) {
   again.run(fresh);
   again.run(m);
   EXPECT_EQ(m.cells(), fresh.cells());
+}
+
+TEST(Generation, FootMapStandsOnTheOtherSoleAlone) {
+  GenerationOptions o = options(20000);
+  o.end_effector = "right_foot";
+  o.grid.min_m = {-0.6, -0.8, 0.0};
+  o.grid.max_m = {0.6, 0.4, 0.8};
+  const Generator gen(bundled(), o);
+  ReachabilityMap map = gen.make_map();
+  gen.run(map);
+  EXPECT_GT(map.filled(), 20u);
+  const auto& m = bundled().model;
+  const auto& lf = bundled().description.end_effector("left_foot");
+  const auto& rf = bundled().description.end_effector("right_foot");
+  robot::RobotData data(m);
+  Eigen::Isometry3d X_SL = Eigen::Isometry3d::Identity();
+  X_SL.translation() = Eigen::Vector3d(0, 0.1, 0);
+  std::vector<Eigen::Vector3d> sole;
+  for (const auto& c : lf.contacts_E) sole.push_back(X_SL * c);
+  const auto polygon = robot::support_polygon(sole);
+  int stored = 0;
+  for (uint64_t i = 0; i < 20000; ++i) {
+    const auto s = gen.sample(i);
+    if (!s.valid || s.quality <= 0) continue;
+    robot::forward_kinematics(m, data, s.q, robot::Root{lf.link, X_SL * lf.X_LE.inverse()});
+    // Stored only when the CoM is over the standing sole, with Eq. 2 on that sole alone.
+    EXPECT_NEAR(robot::stability_index(polygon, robot::center_of_mass(m, data).head<2>()), s.quality, 1e-12);
+    EXPECT_EQ(map.grid().index(robot::frame_pose(m, data, rf.link) * rf.X_LE), s.cell);
+    ++stored;
+  }
+  EXPECT_GT(stored, 20);
 }
 
 TEST(Merge, OrderIndependentAndAssociative) {
