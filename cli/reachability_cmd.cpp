@@ -199,6 +199,14 @@ std::vector<double> parse_list(const std::string& s, std::size_t n, const std::s
   return v;
 }
 
+// Omega of Eq. 5 from the command line: --axis x|y|z and --direction x,y,z.
+OrientationSet orientation_set(const Grid& grid, const std::string& axis, const std::string& direction) {
+  const auto d = parse_list(direction, 3, "--direction x,y,z");
+  const int a = axis == "x" ? 0 : axis == "y" ? 1 : axis == "z" ? 2 : -1;
+  if (a < 0) throw std::invalid_argument("--axis must be x, y or z");
+  return OrientationSet(grid, AxisAlignment{a, Eigen::Vector3d(d[0], d[1], d[2])});
+}
+
 struct QueryArgs {
   std::string map, pose, point, axis = "z", direction = "0,0,1";
   bool json = false;
@@ -215,10 +223,7 @@ int query(const QueryArgs& a) {
     j["quality"] = m.quality(X);
   } else {
     const auto p = parse_list(a.point, 3, "--point x,y,z");
-    const auto d = parse_list(a.direction, 3, "--direction x,y,z");
-    const int axis = a.axis == "x" ? 0 : a.axis == "y" ? 1 : a.axis == "z" ? 2 : -1;
-    if (axis < 0) throw std::invalid_argument("--axis must be x, y or z");
-    const OrientationSet set(m.grid(), AxisAlignment{axis, Eigen::Vector3d(d[0], d[1], d[2])});
+    const OrientationSet set = orientation_set(m.grid(), a.axis, a.direction);
     int best = -1;
     j["quality"] = best_quality(m, Eigen::Vector3d(p[0], p[1], p[2]), set, &best);
     j["orientations_searched"] = set.cells().size();
@@ -244,12 +249,7 @@ struct SliceArgs {
 int slice(const SliceArgs& a) {
   const auto m = ReachabilityMap::load(a.map);
   std::optional<OrientationSet> set;
-  if (!a.axis.empty()) {
-    const auto d = parse_list(a.direction, 3, "--direction x,y,z");
-    const int axis = a.axis == "x" ? 0 : a.axis == "y" ? 1 : a.axis == "z" ? 2 : -1;
-    if (axis < 0) throw std::invalid_argument("--axis must be x, y or z");
-    set.emplace(m.grid(), AxisAlignment{axis, Eigen::Vector3d(d[0], d[1], d[2])});
-  }
+  if (!a.axis.empty()) set.emplace(orientation_set(m.grid(), a.axis, a.direction));
   if (a.normal.size() != 1) throw std::invalid_argument("--normal must be x, y or z");
   const auto img = render_slice(m, a.normal[0], a.value, set ? &*set : nullptr, a.scale);
   write_png(a.out, img);
