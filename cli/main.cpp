@@ -40,21 +40,10 @@ std::unique_ptr<afford::Node> make_node(int domain) {
   return std::make_unique<afford::Node>(o);
 }
 
-// Discovery settles over a moment: wait until the endpoint set is unchanged for `quiet`.
-std::vector<EndpointInfo> settle(afford::Node& node, std::chrono::milliseconds max_wait) {
-  const auto deadline = std::chrono::steady_clock::now() + max_wait;
-  std::size_t last = static_cast<std::size_t>(-1);
-  auto last_change = std::chrono::steady_clock::now();
-  while (std::chrono::steady_clock::now() < deadline && !g_stop) {
-    const std::size_t n = node.endpoints().size();
-    if (n != last) {
-      last = n;
-      last_change = std::chrono::steady_clock::now();
-    } else if (n > 0 && std::chrono::steady_clock::now() - last_change > 300ms) {
-      break;
-    }
-    node.wait_for_endpoints([&](const auto& e) { return e.size() != last; }, 50ms);
-  }
+// Discovery has no end marker: like `ros2 topic list`, listen for the whole wait (an early exit on a
+// quiet spell missed endpoints on a loaded machine), then report what was found.
+std::vector<EndpointInfo> settle(afford::Node& node, std::chrono::milliseconds wait) {
+  node.wait_for_endpoints([](const auto&) { return g_stop.load(); }, wait);
   return node.endpoints();
 }
 

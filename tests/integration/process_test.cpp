@@ -215,12 +215,12 @@ TEST(Processes, CliEchoListHzAndComponents) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(nlohmann::json::parse(r.out)["component_name"], "echoed");
 
-  r = run({bin("afford"), "topic", "list", "-v", "--wait", "5"}, 30s);
+  r = run({bin("afford"), "topic", "list", "-v", "--wait", "3"}, 30s);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("test/echo  [afford::msg::PoseStamped]  1 publisher(s)"), std::string::npos)
       << r.out;
 
-  r = run({bin("afford"), "component", "list", "--json", "--wait", "5"}, 30s);
+  r = run({bin("afford"), "component", "list", "--json", "--wait", "3"}, 30s);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("\"name\":\"echoed\""), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("\"liveness\":\"alive\""), std::string::npos) << r.out;
