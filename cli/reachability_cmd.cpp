@@ -1,6 +1,8 @@
 // afford reachability generate|merge|fuse|info|query
 #include "reachability_cmd.hpp"
 
+#include "guarded.hpp"
+
 #include <unistd.h>
 
 #include <cstdio>
@@ -260,18 +262,7 @@ int slice(const SliceArgs& a) {
 }
 
 int guarded(const std::function<int()>& f) {
-  try {
-    return f();
-  } catch (const MapError& e) {
-    std::fprintf(stderr, "afford reachability: %s\n", e.what());
-    return kExitConfig;
-  } catch (const robot::ModelError& e) {
-    std::fprintf(stderr, "afford reachability: %s\n", e.what());
-    return kExitConfig;
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "afford reachability: %s\n", e.what());
-    return kExitUsage;
-  }
+  return cli::guarded<MapError, robot::ModelError>("afford reachability", f);
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
 // afford robot info|fk: what users and other tools check robot models with.
 #include "robot_cmd.hpp"
 
+#include "guarded.hpp"
+
 #include <cstdio>
 #include <iostream>
 
@@ -225,14 +227,7 @@ int fk(const Options& o) {
   return kExitOk;
 }
 
-int guarded(const std::function<int()>& f) {
-  try {
-    return f();
-  } catch (const ModelError& e) {
-    std::fprintf(stderr, "afford robot: %s\n", e.what());
-    return kExitConfig;
-  }
-}
+int guarded(const std::function<int()>& f) { return cli::guarded<ModelError>("afford robot", f); }
 
 }  // namespace
 

@@ -129,7 +129,6 @@ void forward_kinematics(const RobotModel& model, RobotData& d, const Eigen::Vect
   d.root = root;
   // X_WB = X_WR * X_RB, X_RB = inverse of the root link's pose in B.
   d.X_WB = root.X_WR * pose_in_root_frame(model, d, root.link).inverse();
-  d.com_valid = false;
 }
 
 Eigen::Isometry3d pose_in_root_frame(const RobotModel& model, const RobotData& d, int link) {
@@ -213,7 +212,6 @@ void com_jacobian(const RobotModel& model, RobotData& d, Jacobian3& J) {
     }
   }
   J = d.X_WB.linear() * J;
-  d.com_valid = true;
 }
 
 }  // namespace afford::robot

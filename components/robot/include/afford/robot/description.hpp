@@ -47,8 +47,8 @@ struct RobotDescription {
   std::map<std::string, std::vector<int>> groups;  ///< joint indices
   std::vector<std::pair<int, int>> allowed_collision_pairs;  ///< link indices
 
-  /// Reads a description; if `model` is given, checks it against the model (names, sizes).
-  /// Throws ModelError naming the file, line and element at fault.
+  /// Reads a description (names are resolved later by bind()). Throws ModelError naming the file,
+  /// line and element at fault.
   static RobotDescription load(const std::string& path);
   /// Resolves names against the model; throws ModelError on a mismatch (unknown link, joint,
   /// robot name, rest posture outside the limits).

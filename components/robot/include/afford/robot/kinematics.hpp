@@ -43,7 +43,6 @@ struct RobotData {
   std::vector<double> subtree_mass;
   std::vector<Eigen::Vector3d> subtree_mc_B;
   Eigen::Vector3d mc_B = Eigen::Vector3d::Zero();  ///< sum over links of m * p_BCom
-  bool com_valid = false;
 };
 
 /// Computes every link pose for joint values q (size model.dof()). Throws std::invalid_argument on
