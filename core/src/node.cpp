@@ -286,9 +286,7 @@ fdds::Topic* NodeImpl::acquire_topic(const std::string& topic, const TypeSupport
     ++it->second.second;
     return it->second.first;
   }
-  if (!participant->find_type(std::string(type.name)).empty()) {
-    // already registered
-  } else {
+  if (participant->find_type(std::string(type.name)).empty()) {  // first use of the type here
     fdds::TypeSupport ts(type.make_topic_type().release());
     if (ts.register_type(participant) != ReturnCode_t::RETCODE_OK) {
       throw DdsError(fmt::format("cannot register type {}", type.name));
