@@ -22,6 +22,7 @@
 #include <afford/core/signals.hpp>
 #include <afford/core/type_registry.hpp>
 
+#include "perception_cmd.hpp"
 #include "reachability_cmd.hpp"
 #include "robot_cmd.hpp"
 #include "yaml_print.hpp"
@@ -306,6 +307,7 @@ int main(int argc, char** argv) {
   int rc = afford::kExitUsage;
   afford::cli::add_robot_commands(app, rc);
   afford::cli::add_reachability_commands(app, rc, g_stop);
+  afford::cli::add_perception_commands(app, rc);
 
   try {
     app.parse(argc, argv);
@@ -315,7 +317,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "afford: %s\n", e.what());
     return afford::kExitFailure;
   }
-  if (app.got_subcommand("robot") || app.got_subcommand("reachability")) return rc;
+  if (app.got_subcommand("robot") || app.got_subcommand("reachability") || app.got_subcommand("perceive") ||
+      app.got_subcommand("sim")) {
+    return rc;
+  }
   try {
     if (*list) return topic_list(domain, wait_s, verbose);
     if (*echo) return topic_echo(domain, topic_name, count, json, full, echo_wait_s, registry);

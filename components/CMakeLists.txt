@@ -1,3 +1,5 @@
 add_subdirectory(examples)
 add_subdirectory(robot)
 add_subdirectory(reachability)
+add_subdirectory(sim)
+add_subdirectory(perception)

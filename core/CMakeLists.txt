@@ -6,7 +6,7 @@ target_link_libraries(afford_type_support INTERFACE nlohmann_json::nlohmann_json
 # DDS-free utilities every library may use (algorithms included): logging, parameters.
 add_library(afford_util STATIC src/log.cpp src/params.cpp src/rate_meter.cpp)
 target_include_directories(afford_util PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(afford_util PUBLIC fmt::fmt PRIVATE yaml-cpp)
+target_link_libraries(afford_util PUBLIC fmt::fmt yaml-cpp)
 afford_target_warnings(afford_util)
 
 # The component runtime: everything that touches Fast DDS.

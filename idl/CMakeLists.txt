@@ -7,4 +7,5 @@ afford_add_idl(afford_msgs FILES
   afford/msg/examples.idl
   afford/msg/bench.idl
   afford/msg/reachability.idl
+  afford/msg/perception.idl
 )

@@ -13,24 +13,13 @@
 #include <afford/robot/leg_ik.hpp>
 #include <afford/robot/manipulability.hpp>
 #include <afford/robot/stability.hpp>
+#include <afford/core/random.hpp>
 
 namespace afford::reachability {
 
 using namespace afford::robot;
 
 namespace {
-
-// SplitMix64 (Steele, Lea, Flood 2014): a counter-based stream, so sample i has its own generator.
-struct SplitMix64 {
-  uint64_t state;
-  uint64_t next() {
-    uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }  // [0, 1)
-};
 
 constexpr uint64_t kBatch = 256;  // samples a thread claims at a time (a few ms): the stop latency
 
@@ -94,7 +83,7 @@ struct Generator::Impl {
   // One sample into `out`, with the caller's scratch.
   void draw(uint64_t seed, uint64_t i, RobotData& data, Sample& out) const {
     const auto& m = robot.model;
-    SplitMix64 rng{seed * 0xD1B54A32D192ED03ull ^ (i + 1) * 0x9E3779B97F4A7C15ull};
+    auto rng = afford::SplitMix64::for_item(seed, i);
     out.q = robot.description.rest_posture;
     for (int j : free_joints) {
       const auto& l = m.limits()[static_cast<std::size_t>(j)];

@@ -8,6 +8,8 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <afford/core/yaml_checks.hpp>
+
 namespace afford::robot {
 
 struct RobotDescription::Raw {
@@ -26,50 +28,23 @@ struct RobotDescription::Raw {
 namespace {
 
 [[noreturn]] void fail(const std::string& file, const YAML::Node& n, const std::string& what) {
-  throw ModelError(fmt::format("{}:{}: {}", file, n.Mark().line + 1, what));
+  yaml::fail<ModelError>(file, n, what);
 }
-
 void check_keys(const std::string& file, const YAML::Node& map, const std::set<std::string>& allowed,
                 const std::string& where) {
-  if (!map.IsMap()) fail(file, map, fmt::format("{} must be a map", where));
-  for (const auto& kv : map) {
-    const auto key = kv.first.as<std::string>();
-    if (!allowed.count(key)) {
-      fail(file, kv.first, fmt::format("unknown key '{}' in {} (expected one of: {})", key, where,
-                                       fmt::join(allowed, ", ")));
-    }
-  }
+  yaml::check_keys<ModelError>(file, map, allowed, where);
 }
-
 Eigen::Vector3d vec3(const std::string& file, const YAML::Node& n, const std::string& what) {
-  if (!n.IsSequence() || n.size() != 3) fail(file, n, fmt::format("{} must be a list of 3 numbers", what));
-  Eigen::Vector3d v;
-  for (int i = 0; i < 3; ++i) {
-    double x;
-    if (!YAML::convert<double>::decode(n[i], x) || !std::isfinite(x)) {
-      fail(file, n, fmt::format("{} must be a list of 3 finite numbers", what));
-    }
-    v[i] = x;
-  }
-  return v;
+  return yaml::vec3<ModelError>(file, n, what);
 }
-
 std::string str(const std::string& file, const YAML::Node& n, const std::string& what) {
-  if (!n || !n.IsScalar()) fail(file, n, fmt::format("{} must be a string", what));
-  return n.as<std::string>();
+  return yaml::str<ModelError>(file, n, what);
 }
 
 }  // namespace
 
 RobotDescription RobotDescription::load(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw ModelError(fmt::format("cannot read robot description '{}'", path));
-  } catch (const YAML::Exception& e) {
-    throw ModelError(fmt::format("{}:{}: malformed YAML: {}", path, e.mark.line + 1, e.msg));
-  }
+  const YAML::Node root = yaml::load_file<ModelError>(path, "robot description");
   RobotDescription d;
   d.source = path;
   auto raw = std::make_shared<Raw>();

@@ -1,0 +1,182 @@
+// afford perceive FILE: the perception pipeline offline; afford sim render|info: the scene
+// simulator.
+#include "perception_cmd.hpp"
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <afford/core/exit_codes.hpp>
+#include <afford/core/json_introspection.hpp>
+#include <afford/msg/perception_traits.hpp>
+#include <afford/perception/io.hpp>
+#include <afford/perception/messages.hpp>
+#include <afford/perception/params.hpp>
+#include <afford/perception/segmentation.hpp>
+#include <afford/sim/camera.hpp>
+#include <afford/sim/raycast.hpp>
+#include <afford/sim/scene.hpp>
+
+#include "guarded.hpp"
+
+namespace afford::cli {
+namespace {
+
+namespace per = afford::perception;
+namespace sim = afford::sim;
+
+struct PerceiveOptions {
+  std::string file, params;
+  std::vector<std::string> sets;
+  std::vector<double> gravity;
+  bool json = false, timing = false;
+};
+
+Eigen::Vector3d up_from_gravity(const std::vector<double>& g) {
+  if (g.empty()) return Eigen::Vector3d(0, -1, 0);  // optical frame: y points down
+  if (g.size() != 3) throw std::invalid_argument("--gravity takes x,y,z");
+  const Eigen::Vector3d v(g[0], g[1], g[2]);
+  if (!v.allFinite() || v.norm() < 1e-9) {
+    throw per::InputError(
+        fmt::format("gravity ({}, {}, {}) is zero or not finite", g[0], g[1], g[2]));
+  }
+  return -v;
+}
+
+void print_human(const per::SegmentationResult& r, const per::Cloud& c, bool timing) {
+  fmt::print("{} points ({} x {}), {} valid; {} primitives in {:.1f} ms\n", r.input_points, c.width,
+             c.height, r.valid_points, r.primitives.size(), r.timing.total);
+  for (const auto& p : r.primitives) {
+    if (p.type == per::PrimitiveType::plane) {
+      fmt::print(
+          "  #{:<3} plane    {:<15} n=({:+.3f}, {:+.3f}, {:+.3f}) d={:+.3f} m  area {:.3f} m2  "
+          "extent {:.2f} x {:.2f} m"
+          "  up-angle {:.1f} deg  {} pts  rms {:.1f} mm\n",
+          p.id, per::to_string(p.gravity), p.normal_S.x(), p.normal_S.y(), p.normal_S.z(),
+          p.offset_m, p.area_m2, p.extent_m.x(), p.extent_m.y(), p.angle_to_up_deg, p.inliers,
+          p.rms_m * 1e3);
+    } else {
+      fmt::print(
+          "  #{:<3} cylinder {:<15} r={:.3f} m  length {:.2f} m  axis=({:+.3f}, {:+.3f}, {:+.3f}) "
+          "through "
+          "({:+.3f}, {:+.3f}, {:+.3f})  up-angle {:.1f} deg  arc {:.0f} deg  {} pts  rms {:.1f} "
+          "mm\n",
+          p.id, per::to_string(p.gravity), p.radius_m, p.length_m, p.axis_S.x(), p.axis_S.y(),
+          p.axis_S.z(), p.axis_point_S.x(), p.axis_point_S.y(), p.axis_point_S.z(),
+          p.angle_to_up_deg, p.arc_deg, p.inliers, p.rms_m * 1e3);
+    }
+  }
+  if (timing) {
+    const auto& t = r.timing;
+    fmt::print(
+        "timing (ms): prepare {:.1f}, cells {:.1f}, grow {:.1f}, refine {:.1f}, hulls {:.1f}, "
+        "cylinders {:.1f}\n",
+        t.prepare, t.cells, t.grow, t.refine, t.hulls, t.cylinders);
+  }
+}
+
+int perceive(const PerceiveOptions& o) {
+  Parameters params = Parameters::load(o.params, o.sets);
+  const per::SegmentationParams sp = per::declare_segmentation_params(params);
+  params.check_unknown();
+  const Eigen::Vector3d up = up_from_gravity(o.gravity);
+  const per::Cloud cloud = per::load_cloud(o.file);
+  per::Segmenter seg(sp);
+  const auto r = seg.segment(cloud, up);
+  if (o.json) {
+    msg::Header h;
+    h.frame_id(cloud.frame_id);
+    const msg::Primitives m = per::to_msg(r, h, up);
+    nlohmann::ordered_json j;
+    to_json_value(j, m, JsonOptions{0u});
+    std::cout << j.dump() << "\n";
+  } else {
+    print_human(r, cloud, o.timing);
+  }
+  return kExitOk;
+}
+
+struct RenderOptions {
+  std::string scene, camera, out;
+  uint64_t seed = 1;
+  bool no_noise = false;
+};
+
+int render(const RenderOptions& o) {
+  const sim::Scene scene = sim::Scene::load(o.scene);
+  const sim::RayCaster caster(scene);
+  sim::DepthNoise noise;
+  noise.enabled = !o.no_noise;
+  const sim::Camera cam({}, noise);
+  const auto frame = cam.render(caster, scene.camera(o.camera).X_WC, o.seed);
+  per::Cloud c;
+  c.width = static_cast<uint32_t>(frame.width);
+  c.height = static_cast<uint32_t>(frame.height);
+  c.points_S = frame.points_C;
+  per::save_pcd(c, o.out);
+  const Eigen::Vector3d g_C = scene.camera(o.camera).X_WC.linear().transpose() * scene.gravity_W;
+  fmt::print("wrote {} ({} x {}); gravity in the camera frame: {:.4f},{:.4f},{:.4f}\n", o.out,
+             frame.width, frame.height, g_C.x(), g_C.y(), g_C.z());
+  return kExitOk;
+}
+
+int info(const std::string& file) {
+  const sim::Scene s = sim::Scene::load(file);
+  fmt::print("scene {}: {}\n", s.name, s.description);
+  for (const auto& o : s.objects) {
+    const Eigen::Vector3d& p = o.X_WO.translation();
+    fmt::print("  {:<16} {:<8} at ({:.3f}, {:.3f}, {:.3f})  {}\n", o.name, sim::to_string(o.shape),
+               p.x(), p.y(), p.z(), sim::to_string(o.physics.kind));
+  }
+  for (const auto& c : s.cameras) {
+    const Eigen::Vector3d& p = c.X_WC.translation();
+    fmt::print("  camera {:<12} at ({:.2f}, {:.2f}, {:.2f})\n", c.name, p.x(), p.y(), p.z());
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+void add_perception_commands(CLI::App& app, int& rc) {
+  auto po = std::make_shared<PerceiveOptions>();
+  auto* pc = app.add_subcommand("perceive",
+                                "segment a point cloud file (PCD/PLY) into planes and cylinders");
+  pc->add_option("file", po->file, "point cloud file")->required();
+  pc->add_option("--gravity", po->gravity,
+                 "gravity in the file's frame x,y,z (default 0,1,0: optical frame)")
+      ->delimiter(',')
+      ->expected(3);
+  pc->add_option("--params", po->params, "YAML file of segmentation.* parameters");
+  pc->add_option("--set", po->sets, "override a parameter: segmentation.key=value");
+  pc->add_flag("--json", po->json, "print the Primitives message as JSON");
+  pc->add_flag("--timing", po->timing, "print the time of each stage");
+  pc->callback([po, &rc] {
+    rc = guarded<per::InputError, ParameterError>("afford perceive", [&] { return perceive(*po); });
+  });
+
+  auto* simc = app.add_subcommand("sim", "scene simulator");
+  simc->require_subcommand(1);
+  auto ro = std::make_shared<RenderOptions>();
+  auto* rd =
+      simc->add_subcommand("render", "render a scene's camera view to a PCD (organized, 640x480)");
+  rd->add_option("scene", ro->scene, "scene file")->required()->check(CLI::ExistingFile);
+  rd->add_option("--camera", ro->camera, "camera view of the scene")->required();
+  rd->add_option("-o,--out", ro->out, "PCD to write")->required();
+  rd->add_option("--seed", ro->seed, "noise seed")->capture_default_str();
+  rd->add_flag("--no-noise", ro->no_noise, "exact depth, no missing returns");
+  rd->callback([ro, &rc] {
+    rc =
+        guarded<sim::SceneError, per::InputError>("afford sim render", [&] { return render(*ro); });
+  });
+  auto scene_file = std::make_shared<std::string>();
+  auto* in = simc->add_subcommand("info", "list a scene's objects and cameras");
+  in->add_option("scene", *scene_file, "scene file")->required()->check(CLI::ExistingFile);
+  in->callback([scene_file, &rc] {
+    rc = guarded<sim::SceneError>("afford sim info", [&] { return info(*scene_file); });
+  });
+}
+
+}  // namespace afford::cli

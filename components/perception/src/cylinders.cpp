@@ -1,0 +1,671 @@
+// Cylinder search in the pixels that no plane explains (see segmentation.hpp for the outline).
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+
+#include <afford/core/random.hpp>
+
+#include "geometry.hpp"
+
+namespace afford::perception {
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr int kMaxPerComponent = 6;  // cylinders sought in one connected component (rails + posts)
+constexpr int kMaxAttempts = 10;     // searches in one component, successful or not
+constexpr int kScoringPoints = 600;  // points a hypothesis is scored on
+constexpr int kMinIterations = 24;   // RANSAC hypotheses before adaptive termination may stop
+constexpr int kGravityHypotheses = 6;      // the first hypotheses take the axis from gravity
+constexpr size_t kMaxRefinePoints = 1500;  // points the Gauss-Newton refinements use
+constexpr size_t kMaxNormals = 4000;       // normals computed per component
+constexpr double kNormalGateRadii = 0.5;   // normals are trusted to reject caps where sigma < 0.5 r
+constexpr double kSnapVerticalDeg = 10.0;  // axes this close to gravity are tried along it ...
+constexpr double kSnapRmsRatio = 1.05;     // ... and kept there if the fit is this good
+constexpr double kExtentMarginM = 0.05;  // a point this far outside a plane's extent box is off it
+constexpr int kBesidePx =
+    3;  // pixels beside a cylinder's inliers that tell "in front of" from "behind"
+constexpr double kMinAxisToSightDeg = 30.0;  // axes closer to the line of sight are refused
+constexpr int kWindow = 2;                   // normals: (2 kWindow + 1)^2 sub-grid neighbours
+constexpr int kAxisWindow = 6;  // local-axis hypotheses: neighbourhood half size (sub-grid px)
+constexpr int kArcBins = 36;    // 10 degree bins of the circumference
+constexpr double kFlatTestSigmas =
+    3.0;  // radius above which a cylinder must fit clearly better than a plane:
+constexpr double kFlatRatio = 1.1;        // ... its RMS at most plane RMS / 1.1
+constexpr double kMinUnexplained = 0.05;  // share of a cylinder's inliers that no plane may explain
+constexpr double kStripElongation = 4.0;  // a strip: long side >= 4 x short side ...
+constexpr double kStripWidthM = 0.1;      // ... and at most 10 cm wide
+constexpr double kStripFit = 1.1;         // RMS ratio cylinder / plane allowed on a strip
+constexpr double kBetterFit = 1.0;  // RMS ratio cylinder / plane on a tentative plane's points
+
+struct Model {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  Eigen::Vector3d a = Eigen::Vector3d::UnitZ();
+  double r = 0;
+  double residual(const Eigen::Vector3d& p) const {
+    const Eigen::Vector3d v = p - c;
+    return (v - v.dot(a) * a).norm() - r;
+  }
+  Eigen::Vector3d radial(const Eigen::Vector3d& p) const {
+    const Eigen::Vector3d v = p - c;
+    return (v - v.dot(a) * a).normalized();
+  }
+};
+
+struct Point {
+  Eigen::Vector3d p;
+  Eigen::Vector3d n = Eigen::Vector3d::Zero();
+  double sigma = 0;
+  bool normal_ok = false;
+  int su = 0, sv = 0;
+};
+
+/// Every k-th element so that at most `max` remain (the fits converge as well on a few thousand
+/// points).
+template <class T>
+std::vector<T> strided(const std::vector<T>& v, size_t max) {
+  if (v.size() <= max) return v;
+  std::vector<T> out;
+  out.reserve(max + 1);
+  const double step = static_cast<double>(v.size()) / static_cast<double>(max);
+  for (double x = 0; x < static_cast<double>(v.size()); x += step)
+    out.push_back(v[static_cast<size_t>(x)]);
+  return out;
+}
+
+/// Gauss-Newton on the geometric distance |(p - c) x a| - r over the axis tilt (2), axis shift (2)
+/// and radius (1).
+void refine(const std::vector<Eigen::Vector3d>& q, Model& m) {
+  for (int iter = 0; iter < 6; ++iter) {
+    const Eigen::Vector3d b1 = m.a.unitOrthogonal(), b2 = m.a.cross(b1);
+    Eigen::Matrix<double, 5, 5> JtJ = Eigen::Matrix<double, 5, 5>::Zero();
+    Eigen::Matrix<double, 5, 1> Jtf = Eigen::Matrix<double, 5, 1>::Zero();
+    for (const auto& p : q) {
+      const Eigen::Vector3d v = p - m.c;
+      const double t = v.dot(m.a);
+      const Eigen::Vector3d w = v - t * m.a;
+      const double d = w.norm();
+      if (d < 1e-9) continue;
+      const Eigen::Vector3d wh = w / d;
+      const double f = d - m.r;
+      Eigen::Matrix<double, 5, 1> J;
+      J << -t * wh.dot(b1), -t * wh.dot(b2), -wh.dot(b1), -wh.dot(b2), -1.0;
+      JtJ.noalias() += J * J.transpose();
+      Jtf += J * f;
+    }
+    JtJ.diagonal().array() += 1e-9 + 1e-6 * JtJ.diagonal().array();  // a little damping (LM-like)
+    const Eigen::Matrix<double, 5, 1> dx = JtJ.ldlt().solve(-Jtf);
+    if (!dx.allFinite()) return;
+    m.a = (m.a + dx[0] * b1 + dx[1] * b2).normalized();
+    m.c += dx[2] * b1 + dx[3] * b2;
+    m.r += dx[4];
+    if (dx.norm() < 1e-6) break;
+  }
+}
+
+/// Residual of one point along its ray, in units of its noise: depth sensors err along the line of
+/// sight, so the maximum-likelihood cylinder minimises the range differences between the points and
+/// where their rays meet the cylinder (a ray that misses counts its closest approach).
+double range_residual(const Model& m, const Eigen::Vector3d& vp, const Eigen::Vector3d& p,
+                      double sigma) {
+  const Eigen::Vector3d d = p - vp;
+  const double t_obs = d.norm();
+  const Eigen::Vector3d u = d / t_obs;
+  const Eigen::Vector3d o = vp - m.c;
+  const Eigen::Vector3d o_p = o - o.dot(m.a) * m.a, u_p = u - u.dot(m.a) * m.a;
+  const double A = u_p.squaredNorm(), B = 2.0 * o_p.dot(u_p), C = o_p.squaredNorm() - m.r * m.r;
+  const double disc = B * B - 4.0 * A * C;
+  if (A < 1e-12) return 0.0;
+  if (disc < 0) {
+    const double t = -B / (2.0 * A);  // closest approach of the ray to the axis
+    return ((o_p + t * u_p).norm() - m.r) / sigma;
+  }
+  const double t_hit = (-B - std::sqrt(disc)) / (2.0 * A);
+  return (t_obs - t_hit) / sigma;
+}
+
+/// Gauss-Newton (numeric Jacobian) on range_residual over the same five parameters as refine().
+/// With fixed_axis, only the axis position and the radius move. Returns the RMS residual (sigmas).
+double refine_along_rays(const std::vector<Eigen::Vector3d>& q, const std::vector<double>& sigma,
+                         const Eigen::Vector3d& vp, Model& m, bool fixed_axis = false) {
+  constexpr double kStep = 1e-6;
+  for (int iter = 0; iter < 6; ++iter) {
+    const Eigen::Vector3d b1 = m.a.unitOrthogonal(), b2 = m.a.cross(b1);
+    const auto moved = [&](int k, double h) {
+      Model x = m;
+      if (k == 0) x.a = (m.a + h * b1).normalized();
+      if (k == 1) x.a = (m.a + h * b2).normalized();
+      if (k == 2) x.c = m.c + h * b1;
+      if (k == 3) x.c = m.c + h * b2;
+      if (k == 4) x.r = m.r + h;
+      return x;
+    };
+    Model mk[5];
+    for (int k = 0; k < 5; ++k) mk[k] = moved(k, kStep);
+    const int k0 = fixed_axis ? 2 : 0;
+    Eigen::Matrix<double, 5, 5> JtJ = Eigen::Matrix<double, 5, 5>::Zero();
+    Eigen::Matrix<double, 5, 1> Jtf = Eigen::Matrix<double, 5, 1>::Zero();
+    for (size_t i = 0; i < q.size(); ++i) {
+      const double f = range_residual(m, vp, q[i], sigma[i]);
+      Eigen::Matrix<double, 5, 1> J;
+      for (int k = 0; k < 5; ++k)
+        J[k] = k < k0 ? 0.0 : (range_residual(mk[k], vp, q[i], sigma[i]) - f) / kStep;
+      JtJ.noalias() += J * J.transpose();
+      Jtf += J * f;
+    }
+    JtJ.diagonal().array() += 1e-9 + 1e-4 * JtJ.diagonal().array();
+    const Eigen::Matrix<double, 5, 1> dx = JtJ.ldlt().solve(-Jtf);
+    if (!dx.allFinite()) break;
+    Model next = m;
+    next.a = (m.a + dx[0] * b1 + dx[1] * b2).normalized();
+    next.c = m.c + dx[2] * b1 + dx[3] * b2;
+    next.r = m.r + dx[4];
+    if (!(next.r > 0)) break;
+    m = next;
+    if (dx.norm() < 1e-6) break;
+  }
+  double sq = 0;
+  for (size_t i = 0; i < q.size(); ++i) {
+    const double f = range_residual(m, vp, q[i], sigma[i]);
+    sq += f * f;
+  }
+  return q.empty() ? 0.0 : std::sqrt(sq / static_cast<double>(q.size()));
+}
+
+}  // namespace
+
+void find_cylinders(const Cloud& cloud, const Eigen::Vector3d& up,
+                    const std::vector<uint8_t>& valid, const std::vector<float>& range,
+                    std::vector<int32_t>& label, std::vector<Primitive>& prims,
+                    const std::vector<bool>& tentative, const SegmentationParams& P,
+                    std::vector<int32_t>& comp, std::vector<int32_t>& queue) {
+  const int W = static_cast<int>(cloud.width), H = static_cast<int>(cloud.height);
+  const auto& pts = cloud.points_S;
+  const Eigen::Vector3d vp = cloud.viewpoint_S.cast<double>();
+  // Components and normals on a sub-grid of about 320 px width: as good for finding, 4x cheaper.
+  const int s = std::max(1, static_cast<int>(std::lround(W / 320.0)));
+  const int SW = (W + s - 1) / s, SH = (H + s - 1) / s;
+  const auto full = [&](int su, int sv) {
+    return static_cast<size_t>(sv * s) * W + static_cast<size_t>(su * s);
+  };
+  const int n_planes = static_cast<int>(prims.size());
+  const auto residual = [&](size_t i) {
+    return valid[i] && (label[i] < 0 || (label[i] < n_planes && tentative[label[i]]));
+  };
+  comp.assign(static_cast<size_t>(SW) * SH, -1);
+  const int min_sub = std::max(12, P.min_cylinder_points / (2 * s * s));
+
+  // Connected components (8-neighbours, continuous in range).
+  std::vector<std::vector<int>> components;
+  for (int start = 0; start < SW * SH; ++start) {
+    if (comp[start] >= 0 || !residual(full(start % SW, start / SW))) continue;
+    const int id = static_cast<int>(components.size());
+    components.emplace_back();
+    auto& members = components.back();
+    queue.clear();
+    queue.push_back(start);
+    comp[start] = id;
+    for (size_t qi = 0; qi < queue.size(); ++qi) {
+      const int k = queue[qi];
+      members.push_back(k);
+      const int su = k % SW, sv = k / SW;
+      const float ra = range[full(su, sv)];
+      const float jump = 0.03f * ra * s + 3.0f * static_cast<float>(P.sigma(ra));
+      for (int dv = -1; dv <= 1; ++dv) {
+        for (int du = -1; du <= 1; ++du) {
+          const int nu = su + du, nv = sv + dv;
+          if ((du == 0 && dv == 0) || nu < 0 || nv < 0 || nu >= SW || nv >= SH) continue;
+          const int nk = nv * SW + nu;
+          const size_t fi = full(nu, nv);
+          if (comp[nk] >= 0 || !residual(fi) || std::abs(range[fi] - ra) > jump) continue;
+          comp[nk] = id;
+          queue.push_back(nk);
+        }
+      }
+    }
+  }
+  std::vector<int> order;
+  for (int k = 0; k < static_cast<int>(components.size()); ++k) {
+    if (static_cast<int>(components[k].size()) >= min_sub) order.push_back(k);
+  }
+  std::sort(order.begin(), order.end(),
+            [&](int a, int b) { return components[a].size() > components[b].size(); });
+
+  // On (near and within the extent of) a plane that was found, other than the tentative ones.
+  const auto on_found_plane = [&](const Eigen::Vector3d& p, double sigma) {
+    for (int pi = 0; pi < n_planes; ++pi) {
+      if (tentative[pi]) continue;
+      const Primitive& pl = prims[pi];
+      if (std::abs(pl.normal_S.dot(p) + pl.offset_m) > 2.0 * P.inlier_sigmas * sigma) continue;
+      const Eigen::Vector3d l = pl.X_SP.inverse() * p;
+      if (std::abs(l.x()) <= 0.5 * pl.extent_m.x() + kExtentMarginM &&
+          std::abs(l.y()) <= 0.5 * pl.extent_m.y() + kExtentMarginM) {
+        return true;
+      }
+    }
+    return false;
+  };
+  auto rng = SplitMix64::for_item(P.seed, 0x5eed);
+  std::vector<int> member_of(static_cast<size_t>(SW) * SH, -1);
+  int found = 0;
+  for (int k : order) {
+    if (found >= P.max_cylinders) break;
+    const auto& members = components[k];
+    std::vector<Point> cp(members.size());
+    for (size_t m = 0; m < members.size(); ++m) {
+      const int su = members[m] % SW, sv = members[m] / SW;
+      const size_t fi = full(su, sv);
+      cp[m].p = pts[fi].cast<double>();
+      cp[m].sigma = P.sigma(range[fi]);
+      cp[m].su = su;
+      cp[m].sv = sv;
+      member_of[members[m]] = static_cast<int>(m);
+    }
+    // Normals from the component's own neighbours (other surfaces never bleed in); on big
+    // components for a subset (the two-point hypotheses only need some).
+    const size_t normal_step = std::max<size_t>(1, cp.size() / kMaxNormals);
+    for (size_t qi = 0; qi < cp.size(); qi += normal_step) {
+      auto& q = cp[qi];
+      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+      Eigen::Matrix3d ss = Eigen::Matrix3d::Zero();
+      int n = 0;
+      for (int dv = -kWindow; dv <= kWindow; ++dv) {
+        for (int du = -kWindow; du <= kWindow; ++du) {
+          const int nu = q.su + du, nv = q.sv + dv;
+          if (nu < 0 || nv < 0 || nu >= SW || nv >= SH || comp[nv * SW + nu] != k) continue;
+          const Eigen::Vector3d d = cp[member_of[nv * SW + nu]].p - q.p;
+          sum += d;
+          ss.noalias() += d * d.transpose();
+          ++n;
+        }
+      }
+      if (n < 6) continue;
+      const Eigen::Vector3d mean = sum / n;
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+      es.computeDirect(ss / n - mean * mean.transpose());
+      q.n = es.eigenvectors().col(0);
+      if (q.n.dot(vp - q.p) < 0) q.n = -q.n;
+      q.normal_ok = true;
+    }
+
+    std::vector<int> active(cp.size());
+    for (size_t m = 0; m < cp.size(); ++m) active[m] = static_cast<int>(m);
+    int in_component = 0;
+    for (int attempt = 0; attempt < kMaxAttempts && in_component < kMaxPerComponent &&
+                          static_cast<int>(active.size()) >= min_sub;
+         ++attempt) {
+      // Score on a fixed random subset.
+      std::vector<int> scoring = active;
+      if (static_cast<int>(scoring.size()) > kScoringPoints) {
+        for (int i = 0; i < kScoringPoints; ++i)
+          std::swap(scoring[i], scoring[i + rng.below(scoring.size() - i)]);
+        scoring.resize(kScoringPoints);
+      }
+      const auto band = [&](const Point& q) { return std::clamp(2.0 * q.sigma, 0.003, 0.02); };
+      const auto cost = [&](const Model& m, int* inliers) {
+        double c = 0;
+        for (int idx : scoring) {
+          const Point& q = cp[idx];
+          const double b = band(q);
+          double e = std::abs(m.residual(q.p));
+          // Where normals are trustworthy (noise well below the radius), they must be radial.
+          if (e < b && q.normal_ok && q.sigma < kNormalGateRadii * m.r &&
+              std::abs(q.n.dot(m.radial(q.p))) < 0.8)
+            e = b;
+          c += std::min(e * e, b * b);
+          *inliers += e < b ? 1 : 0;
+        }
+        return c;
+      };
+      Model best;
+      double best_cost = std::numeric_limits<double>::infinity();
+      int needed = P.ransac_iterations;
+      for (int it = 0; it < P.ransac_iterations; ++it) {
+        Model m;
+        if (it < kGravityHypotheses) {
+          // The axis along gravity (a standing can, a post) or, second, level: a circle fit across
+          // it of a random half of the points. Man-made cylinders are mostly one or the other.
+          if (it % 2 == 1) continue;  // level axes need a direction: left to the other hypotheses
+          const Eigen::Vector3d a = up;
+          const Eigen::Vector3d b1 = a.unitOrthogonal(), b2 = a.cross(b1);
+          Eigen::Matrix3d AtA = Eigen::Matrix3d::Zero();
+          Eigen::Vector3d Atb = Eigen::Vector3d::Zero();
+          const Eigen::Vector3d origin = cp[scoring[0]].p;
+          for (int idx : scoring) {
+            if (it > 0 && rng.uniform() < 0.5) continue;
+            const Eigen::Vector3d d = cp[idx].p - origin;
+            const double x = d.dot(b1), y = d.dot(b2);
+            const Eigen::Vector3d row(x, y, 1.0);
+            AtA.noalias() += row * row.transpose();
+            Atb += row * (-(x * x + y * y));
+          }
+          const Eigen::Vector3d def = AtA.ldlt().solve(Atb);
+          const double cx = -0.5 * def[0], cy = -0.5 * def[1];
+          const double r2 = cx * cx + cy * cy - def[2];
+          if (!(r2 > 0) || !def.allFinite()) continue;
+          m.a = a;
+          m.c = origin + cx * b1 + cy * b2;
+          m.r = std::sqrt(r2);
+        } else if (it % 2 == 0) {
+          // Two points with normals: the axis is normal to both normals.
+          const Point& A = cp[active[rng.below(active.size())]];
+          const Point& B = cp[active[rng.below(active.size())]];
+          if (!A.normal_ok || !B.normal_ok) continue;
+          Eigen::Vector3d a = A.n.cross(B.n);
+          if (a.norm() < 0.2) continue;
+          a.normalize();
+          const Eigen::Vector3d mi = (A.n - A.n.dot(a) * a).normalized(),
+                                mj = (B.n - B.n.dot(a) * a).normalized();
+          Eigen::Vector3d w = B.p - A.p;
+          w -= w.dot(a) * a;
+          Eigen::Matrix<double, 3, 2> M;
+          M << mi, -mj;
+          const Eigen::Matrix2d MtM = M.transpose() * M;
+          if (std::abs(MtM.determinant()) < 1e-9) continue;
+          const Eigen::Vector2d ts = MtM.inverse() * (M.transpose() * w);
+          if (ts[0] >= 0 || ts[1] >= 0) continue;  // the axis lies behind a convex surface
+          m.a = a;
+          m.c = A.p + ts[0] * mi;
+          m.r = 0.5 * (std::abs(ts[0]) + std::abs(ts[1]));
+          if (std::abs(std::abs(ts[0]) - std::abs(ts[1])) > 0.3 * m.r + 2 * band(A)) continue;
+        } else {
+          // A local axis: the long direction of an elongated neighbourhood, and a circle fit across
+          // it.
+          const Point& A = cp[active[rng.below(active.size())]];
+          std::vector<Eigen::Vector3d> nb;
+          for (int dv = -kAxisWindow; dv <= kAxisWindow; ++dv) {
+            for (int du = -kAxisWindow; du <= kAxisWindow; ++du) {
+              const int nu = A.su + du, nv = A.sv + dv;
+              if (nu < 0 || nv < 0 || nu >= SW || nv >= SH || comp[nv * SW + nu] != k) continue;
+              nb.push_back(cp[member_of[nv * SW + nu]].p);
+            }
+          }
+          if (nb.size() < 12) continue;
+          Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+          for (const auto& p : nb) mean += p;
+          mean /= static_cast<double>(nb.size());
+          Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+          for (const auto& p : nb) C.noalias() += (p - mean) * (p - mean).transpose();
+          Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+          es.computeDirect(C);
+          if (es.eigenvalues()[2] < 6.0 * es.eigenvalues()[1]) continue;
+          const Eigen::Vector3d a = es.eigenvectors().col(2);
+          const Eigen::Vector3d b1 = a.unitOrthogonal(), b2 = a.cross(b1);
+          // Kasa fit: x^2 + y^2 + D x + E y + F = 0 in least squares.
+          Eigen::Matrix3d AtA = Eigen::Matrix3d::Zero();
+          Eigen::Vector3d Atb = Eigen::Vector3d::Zero();
+          for (const auto& p : nb) {
+            const double x = (p - mean).dot(b1), y = (p - mean).dot(b2);
+            const Eigen::Vector3d row(x, y, 1.0);
+            AtA.noalias() += row * row.transpose();
+            Atb += row * (-(x * x + y * y));
+          }
+          const Eigen::Vector3d def = AtA.ldlt().solve(Atb);
+          const double cx = -0.5 * def[0], cy = -0.5 * def[1];
+          const double r2 = cx * cx + cy * cy - def[2];
+          if (!(r2 > 0)) continue;
+          m.a = a;
+          m.c = mean + cx * b1 + cy * b2;
+          m.r = std::sqrt(r2);
+          if ((m.c - vp).norm() < (A.p - vp).norm())
+            continue;  // the axis must lie behind the surface
+        }
+        if (!(m.r >= P.min_radius_m && m.r <= P.max_radius_m)) continue;
+        int inliers = 0;
+        const double c = cost(m, &inliers);
+        if (c < best_cost) {
+          best_cost = c;
+          best = m;
+          // Stop once a better model is unlikely (99%) to be drawn: two-point samples of inlier
+          // ratio w.
+          const double w = static_cast<double>(inliers) / static_cast<double>(scoring.size());
+          needed =
+              w >= 1.0 ? 0 : static_cast<int>(std::ceil(std::log(0.01) / std::log(1.0 - w * w)));
+        }
+        if (it >= kMinIterations && it >= needed) break;
+      }
+      if (!std::isfinite(best_cost)) break;
+      // Cheap checks on the scoring points before the refinement: enough inliers, not end-on, not
+      // lying on a plane that was found.
+      {
+        int n_in = 0, n_on_plane = 0;
+        for (int idx : scoring) {
+          const Point& q = cp[idx];
+          if (std::abs(best.residual(q.p)) >= band(q)) continue;
+          ++n_in;
+          n_on_plane += on_found_plane(q.p, q.sigma) ? 1 : 0;
+        }
+        const double scale =
+            static_cast<double>(active.size()) / static_cast<double>(scoring.size()) * s * s;
+        const bool end_on =
+            std::abs(best.a.dot((best.c - vp).normalized())) > std::cos(kMinAxisToSightDeg * kDeg);
+        if (n_in * scale < P.min_cylinder_points || 2 * n_on_plane > n_in || end_on) {
+          std::vector<int> rest;
+          for (int idx : active) {
+            if (std::abs(best.residual(cp[idx].p)) > band(cp[idx])) rest.push_back(idx);
+          }
+          if (rest.size() == active.size()) break;
+          active.swap(rest);
+          continue;
+        }
+      }
+
+      // Refine on full-resolution points of the component's box, re-selecting inliers.
+      int u0 = SW, v0 = SH, u1 = 0, v1 = 0;
+      for (int idx : active) {
+        u0 = std::min(u0, cp[idx].su);
+        v0 = std::min(v0, cp[idx].sv);
+        u1 = std::max(u1, cp[idx].su);
+        v1 = std::max(v1, cp[idx].sv);
+      }
+      const auto band_full = [&](size_t i) { return std::max(2.5 * P.sigma(range[i]), 0.003); };
+      std::vector<size_t> inl;
+      std::vector<Eigen::Vector3d> q;
+      Model m = best;
+      for (int round = 0; round < 2; ++round) {
+        inl.clear();
+        q.clear();
+        for (int v = v0 * s; v <= std::min(H - 1, v1 * s + s - 1); ++v) {
+          for (int u = u0 * s; u <= std::min(W - 1, u1 * s + s - 1); ++u) {
+            const size_t i = static_cast<size_t>(v) * W + u;
+            const int su = u / s, sv = v / s;
+            if (!residual(i) || comp[sv * SW + su] != k) continue;
+            const Eigen::Vector3d p = pts[i].cast<double>();
+            if (std::abs(m.residual(p)) > band_full(i)) continue;
+            // Where normals are trustworthy, a cap or the surface the cylinder stands on is not its
+            // side.
+            const int mi = member_of[sv * SW + su];
+            if (mi >= 0 && cp[mi].normal_ok && cp[mi].sigma < kNormalGateRadii * m.r &&
+                std::abs(cp[mi].n.dot(m.a)) > 0.5)
+              continue;
+            inl.push_back(i);
+            q.push_back(p);
+          }
+        }
+        if (static_cast<int>(q.size()) < P.min_cylinder_points) break;
+        refine(strided(q, kMaxRefinePoints), m);
+      }
+      if (static_cast<int>(q.size()) >= P.min_cylinder_points) {
+        std::vector<double> sig(q.size());
+        for (size_t j = 0; j < q.size(); ++j) sig[j] = P.sigma(range[inl[j]]);
+        const auto qs = strided(q, kMaxRefinePoints);
+        const auto ss = strided(sig, kMaxRefinePoints);
+        const double rms_free = refine_along_rays(qs, ss, vp, m);
+        // Nearly vertical (a can, a post): keep the axis along gravity when that fits as well; a
+        // short cylinder's tilt is poorly observable and standing objects are vertical.
+        if (std::abs(m.a.dot(up)) > std::cos(kSnapVerticalDeg * kDeg)) {
+          Model snapped = m;
+          snapped.a = up;
+          if (refine_along_rays(qs, ss, vp, snapped, /*fixed_axis=*/true) <=
+              kSnapRmsRatio * rms_free)
+            m = snapped;
+        }
+      }
+      // Acceptance.
+      bool ok = static_cast<int>(q.size()) >= P.min_cylinder_points && m.r >= P.min_radius_m &&
+                m.r <= P.max_radius_m && m.a.allFinite();
+      Primitive prim;
+      if (ok) {
+        Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+        for (const auto& p : q) centroid += p;
+        centroid /= static_cast<double>(q.size());
+        m.c += (centroid - m.c).dot(m.a) * m.a;  // the axis point nearest the inliers' centroid
+        Eigen::Vector3d a = m.a;
+        const Eigen::Vector3d view = (vp - m.c).normalized();
+        if (std::abs(a.dot(up)) < std::sin(P.orientation_tolerance_deg * kDeg)) {
+          if (a.dot(up.cross(view)) < 0)
+            a = -a;  // horizontal: points right as seen from the sensor
+        } else if (a.dot(up) < 0) {
+          a = -a;
+        }
+        Eigen::Vector3d x = view - view.dot(a) * a;
+        x = x.norm() > 1e-9 ? x.normalized() : a.unitOrthogonal();
+        const Eigen::Vector3d y = a.cross(x);
+        std::vector<double> ts;
+        ts.reserve(q.size());
+        double sq = 0, rsum = 0;
+        int bins[kArcBins] = {0};
+        for (size_t j = 0; j < q.size(); ++j) {
+          const Eigen::Vector3d v = q[j] - m.c;
+          ts.push_back(v.dot(a));
+          const double e = m.residual(q[j]);
+          sq += e * e;
+          rsum += range[inl[j]];
+          const double ang = std::atan2(v.dot(y), v.dot(x));
+          const int b = std::clamp(
+              static_cast<int>((ang + std::numbers::pi) / (2 * std::numbers::pi) * kArcBins), 0,
+              kArcBins - 1);
+          ++bins[b];
+        }
+        std::sort(ts.begin(), ts.end());
+        const double t_lo = ts[ts.size() * 2 / 100], t_hi = ts[ts.size() * 98 / 100];
+        const int bin_min = std::max(2, static_cast<int>(q.size()) / 200);
+        int covered = 0;
+        for (int b : bins) covered += b >= bin_min ? 1 : 0;
+        const double rms = std::sqrt(sq / static_cast<double>(q.size()));
+        const double mean_range = rsum / static_cast<double>(q.size());
+        // Points on a plane that was found (a step edge, a box corner) are no cylinder; a cylinder
+        // must also explain points that no plane does (a post seen as a narrow plane still curves
+        // away beyond the plane's inlier band at its sides; a box corner split into two faces does
+        // not). Where the cylinder takes most of a tentative plane, it must also fit that plane's
+        // points better than the plane does.
+        std::vector<double> cyl_sq(n_planes, 0.0), plane_sq(n_planes, 0.0);
+        std::vector<int> overlap(n_planes, 0);
+        for (size_t j = 0; j < q.size(); ++j) {
+          const int l = label[inl[j]];
+          if (l < 0 || l >= n_planes) continue;
+          const double e = m.residual(q[j]);
+          const double d = prims[l].normal_S.dot(q[j]) + prims[l].offset_m;
+          cyl_sq[l] += e * e;
+          plane_sq[l] += d * d;
+          ++overlap[l];
+        }
+        // Seen through a gap (a strip of wall or floor between two nearer surfaces) rather than in
+        // front of a background: the pixels beside the inliers are mostly nearer.
+        int beside = 0, beside_nearer = 0;
+        {
+          // inl is in row-major order, so sorted.
+          const auto in_set = [&](size_t i) {
+            return std::binary_search(inl.begin(), inl.end(), i);
+          };
+          for (size_t j = 0; j < inl.size(); j += 3) {
+            const int u = static_cast<int>(inl[j] % W), v = static_cast<int>(inl[j] / W);
+            const int off[4][2] = {
+                {kBesidePx, 0}, {-kBesidePx, 0}, {0, kBesidePx}, {0, -kBesidePx}};
+            for (const auto& o : off) {
+              const int nu = u + o[0], nv = v + o[1];
+              if (nu < 0 || nv < 0 || nu >= W || nv >= H) continue;
+              const size_t ni = static_cast<size_t>(nv) * W + nu;
+              if (in_set(ni)) continue;
+              ++beside;
+              if (valid[ni] && range[ni] < range[inl[j]] - 3.0 * P.sigma(range[inl[j]]))
+                ++beside_nearer;
+            }
+          }
+        }
+        const bool through_gap = beside > 0 && 2 * beside_nearer > beside;
+        // Along the line of sight a cylinder is barely observable (and strips seen in depth look
+        // like one).
+        const bool end_on =
+            std::abs(m.a.dot((m.c - vp).normalized())) > std::cos(kMinAxisToSightDeg * kDeg);
+        bool beats_planes = !through_gap && !end_on;
+        bool took_plane = false;  // it replaces a tentative plane it fits better
+        for (int pi = 0; pi < n_planes; ++pi) {
+          // A long narrow strip (a post, a leg, a rail seen as flat within the noise) goes to a
+          // cylinder that fits about as well; wider planes need a clearly better fit.
+          const Primitive& pl = prims[pi];
+          const bool strip = pl.extent_m.x() >= kStripElongation * pl.extent_m.y() &&
+                             pl.extent_m.y() <= kStripWidthM;
+          const double ratio = strip ? kStripFit : kBetterFit;
+          if (2 * overlap[pi] >= pl.inliers) {
+            if (cyl_sq[pi] >= ratio * ratio * plane_sq[pi]) {
+              beats_planes = false;
+            } else {
+              took_plane = true;
+            }
+          }
+        }
+        int on_plane = 0, unexplained = 0;
+        for (size_t j = 0; j < q.size(); ++j) {
+          const Eigen::Vector3d& p = q[j];
+          if (label[inl[j]] >= 0) continue;  // a tentative plane's point
+          ++unexplained;
+          on_plane += on_found_plane(p, P.sigma((p - vp).norm())) ? 1 : 0;
+        }
+        prim.type = PrimitiveType::cylinder;
+        prim.radius_m = m.r;
+        prim.length_m = t_hi - t_lo;
+        prim.arc_deg = covered * 360.0 / kArcBins;
+        prim.axis_S = a;
+        prim.axis_point_S = m.c + a * (0.5 * (t_lo + t_hi));
+        prim.X_SP.linear() << x, y, a;
+        prim.X_SP.translation() = prim.axis_point_S;
+        prim.extent_m = Eigen::Vector2d(2 * m.r, 2 * m.r);
+        prim.area_m2 = 2 * std::numbers::pi * m.r * prim.length_m;
+        prim.centroid_S = centroid;
+        prim.inliers = static_cast<int>(q.size());
+        prim.rms_m = rms;
+        prim.gravity = classify_axis(a, up, P.orientation_tolerance_deg, &prim.angle_to_up_deg);
+        // A plane that fits as well makes a wide, flat "cylinder" a plane; only thin cylinders
+        // (radius within a few noise sigmas) cannot be told apart by their residuals and are kept
+        // by shape.
+        Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+        for (const auto& p : q) C.noalias() += (p - centroid) * (p - centroid).transpose();
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> pes;
+        pes.computeDirect(C / static_cast<double>(q.size()));
+        const double plane_rms = std::sqrt(std::max(0.0, pes.eigenvalues()[0]));
+        const bool flat =
+            m.r >= kFlatTestSigmas * P.sigma(mean_range) && plane_rms <= kFlatRatio * rms;
+        ok =
+            prim.length_m >= std::max(P.min_cylinder_length_m, m.r) &&
+            prim.arc_deg >= P.min_arc_deg && rms <= 2.0 * P.sigma(mean_range) + 0.002 &&
+            on_plane <= static_cast<int>(q.size()) / 2 && !flat &&
+            (took_plane || unexplained - on_plane >=
+                               static_cast<int>(kMinUnexplained * static_cast<double>(q.size()))) &&
+            beats_planes;
+      }
+      if (ok) {
+        const int id = static_cast<int>(prims.size());
+        for (size_t i : inl) label[i] = id;
+        prims.push_back(std::move(prim));
+        ++found;
+        ++in_component;
+      }
+      // Continue with what this cylinder does not explain.
+      std::vector<int> rest;
+      for (int idx : active) {
+        if (std::abs(m.residual(cp[idx].p)) > band(cp[idx])) rest.push_back(idx);
+      }
+      if (rest.size() == active.size()) break;
+      active.swap(rest);
+      if (found >= P.max_cylinders) break;
+    }
+    for (int mbr : members) member_of[mbr] = -1;
+  }
+}
+
+}  // namespace afford::perception

@@ -1,0 +1,10 @@
+# Simulators: scenes, ray casting and the RGB-D camera (afford-sim-camera).
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+add_library(afford_sim STATIC src/scene.cpp src/raycast.cpp src/camera.cpp)
+target_include_directories(afford_sim PUBLIC include)
+target_link_libraries(afford_sim PUBLIC Eigen3::Eigen afford_util PRIVATE fmt::fmt yaml-cpp)
+afford_target_warnings(afford_sim)
+target_compile_options(afford_sim PRIVATE -O3)
+
+set(AFFORD_SCENES_DIR ${CMAKE_CURRENT_SOURCE_DIR}/scenes CACHE INTERNAL "shipped scene files")

@@ -1,0 +1,77 @@
+#pragma once
+// Strict reading of hand-written YAML files (robot descriptions, scenes, rules): every error names
+// the file and line, unknown keys are refused, numbers must be finite. `Error` is the exception
+// type the caller's API throws (constructible from a std::string).
+#include <cmath>
+#include <set>
+#include <string>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <yaml-cpp/yaml.h>
+#include <Eigen/Core>
+
+namespace afford::yaml {
+
+template <class Error>
+[[noreturn]] void fail(const std::string& file, const YAML::Node& n, const std::string& what) {
+  throw Error(fmt::format("{}:{}: {}", file, n.Mark().line + 1, what));
+}
+
+/// Loads a YAML file; an unreadable or malformed file is an Error naming it (and the line).
+template <class Error>
+YAML::Node load_file(const std::string& path, const std::string& what) {
+  try {
+    return YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw Error(fmt::format("cannot read {} '{}'", what, path));
+  } catch (const YAML::Exception& e) {
+    throw Error(fmt::format("{}:{}: malformed YAML: {}", path, e.mark.line + 1, e.msg));
+  }
+}
+
+template <class Error>
+void check_keys(const std::string& file, const YAML::Node& map,
+                const std::set<std::string>& allowed, const std::string& where) {
+  if (!map.IsMap()) fail<Error>(file, map, fmt::format("{} must be a map", where));
+  for (const auto& kv : map) {
+    const auto key = kv.first.as<std::string>();
+    if (!allowed.count(key)) {
+      fail<Error>(file, kv.first,
+                  fmt::format("unknown key '{}' in {} (expected one of: {})", key, where,
+                              fmt::join(allowed, ", ")));
+    }
+  }
+}
+
+template <class Error>
+double number(const std::string& file, const YAML::Node& n, const std::string& what) {
+  double x;
+  if (!n || !n.IsScalar() || !YAML::convert<double>::decode(n, x) || !std::isfinite(x)) {
+    fail<Error>(file, n, fmt::format("{} must be a finite number", what));
+  }
+  return x;
+}
+
+template <class Error>
+Eigen::Vector3d vec3(const std::string& file, const YAML::Node& n, const std::string& what) {
+  if (!n.IsSequence() || n.size() != 3)
+    fail<Error>(file, n, fmt::format("{} must be a list of 3 numbers", what));
+  Eigen::Vector3d v;
+  for (int i = 0; i < 3; ++i) {
+    double x;
+    if (!YAML::convert<double>::decode(n[i], x) || !std::isfinite(x)) {
+      fail<Error>(file, n, fmt::format("{} must be a list of 3 finite numbers", what));
+    }
+    v[i] = x;
+  }
+  return v;
+}
+
+template <class Error>
+std::string str(const std::string& file, const YAML::Node& n, const std::string& what) {
+  if (!n || !n.IsScalar()) fail<Error>(file, n, fmt::format("{} must be a string", what));
+  return n.as<std::string>();
+}
+
+}  // namespace afford::yaml
