@@ -83,3 +83,16 @@ afford_target_warnings(afford_scene_accuracy)
 afford_test(perception_accuracy_test unit SOURCES perception/perception_accuracy_test.cpp
             LIBS afford_scene_accuracy fmt::fmt TIMEOUT 300)
 target_compile_definitions(perception_accuracy_test PRIVATE AFFORD_SCENES_DIR="${AFFORD_SCENES_DIR}")
+afford_test(perception_realdata_test unit SOURCES perception/perception_realdata_test.cpp LIBS afford_perception
+            TIMEOUT 300)
+target_compile_definitions(perception_realdata_test PRIVATE AFFORD_REALDATA_DIR="${PROJECT_SOURCE_DIR}/../shared/realdata")
+afford_test(perception_input_test unit SOURCES perception/perception_input_test.cpp
+            LIBS afford_scene_accuracy afford_perception afford_sim afford_util)
+target_compile_definitions(perception_input_test PRIVATE AFFORD_SCENES_DIR="${AFFORD_SCENES_DIR}"
+                                                         AFFORD_REALDATA_DIR="${PROJECT_SOURCE_DIR}/../shared/realdata")
+afford_test(perception_process_test integration DDS SOURCES perception/perception_process_test.cpp
+            LIBS afford_scene_accuracy afford_perception_msg afford_core TIMEOUT 180)
+target_compile_definitions(perception_process_test PRIVATE AFFORD_SCENES_DIR="${AFFORD_SCENES_DIR}")
+add_test(NAME perceive_cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/perception/perceive_cli_test.sh ${CMAKE_BINARY_DIR}/bin
+                                        ${AFFORD_SCENES_DIR} ${PROJECT_SOURCE_DIR}/../shared/realdata)
+set_tests_properties(perceive_cli_test PROPERTIES LABELS integration TIMEOUT 120)

@@ -17,3 +17,7 @@ target_compile_options(afford_perception PRIVATE -O3)
 add_library(afford_perception_msg STATIC src/messages.cpp)
 target_link_libraries(afford_perception_msg PUBLIC afford_perception afford_msgs PRIVATE fmt::fmt)
 afford_target_warnings(afford_perception_msg)
+
+add_executable(afford-perception src/perception_main.cpp)
+target_link_libraries(afford-perception PRIVATE afford_perception_msg afford_core fmt::fmt)
+afford_target_warnings(afford-perception)

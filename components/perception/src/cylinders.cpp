@@ -21,8 +21,10 @@ constexpr int kMaxAttempts = 10;     // searches in one component, successful or
 constexpr int kScoringPoints = 600;  // points a hypothesis is scored on
 constexpr int kMinIterations = 24;   // RANSAC hypotheses before adaptive termination may stop
 constexpr int kGravityHypotheses = 6;      // the first hypotheses take the axis from gravity
-constexpr size_t kMaxRefinePoints = 1500;  // points the Gauss-Newton refinements use
-constexpr size_t kMaxNormals = 4000;       // normals computed per component
+constexpr size_t kMaxRefinePoints = 1500;  // points the geometric Gauss-Newton refinement uses
+constexpr size_t kMaxRayRefinePoints =
+    600;                              // ... and the (numerically differentiated) fit along the rays
+constexpr size_t kMaxNormals = 4000;  // normals computed per component
 constexpr double kNormalGateRadii = 0.5;   // normals are trusted to reject caps where sigma < 0.5 r
 constexpr double kSnapVerticalDeg = 10.0;  // axes this close to gravity are tried along it ...
 constexpr double kSnapRmsRatio = 1.05;     // ... and kept there if the fit is this good
@@ -489,11 +491,160 @@ void find_cylinders(const Cloud& cloud, const Eigen::Vector3d& up,
         if (static_cast<int>(q.size()) < P.min_cylinder_points) break;
         refine(strided(q, kMaxRefinePoints), m);
       }
-      if (static_cast<int>(q.size()) >= P.min_cylinder_points) {
+      // Acceptance of a model for the inliers q (recentres m on them and fills prim).
+      const auto evaluate = [&](Model& m, Primitive& prim) {
+        bool ok = static_cast<int>(q.size()) >= P.min_cylinder_points && m.r >= P.min_radius_m &&
+                  m.r <= P.max_radius_m && m.a.allFinite();
+        if (ok) {
+          Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+          for (const auto& p : q) centroid += p;
+          centroid /= static_cast<double>(q.size());
+          m.c += (centroid - m.c).dot(m.a) * m.a;  // the axis point nearest the inliers' centroid
+          Eigen::Vector3d a = m.a;
+          const Eigen::Vector3d view = (vp - m.c).normalized();
+          if (std::abs(a.dot(up)) < std::sin(P.orientation_tolerance_deg * kDeg)) {
+            if (a.dot(up.cross(view)) < 0)
+              a = -a;  // horizontal: points right as seen from the sensor
+          } else if (a.dot(up) < 0) {
+            a = -a;
+          }
+          Eigen::Vector3d x = view - view.dot(a) * a;
+          x = x.norm() > 1e-9 ? x.normalized() : a.unitOrthogonal();
+          const Eigen::Vector3d y = a.cross(x);
+          std::vector<double> ts;
+          ts.reserve(q.size());
+          double sq = 0, rsum = 0;
+          int bins[kArcBins] = {0};
+          for (size_t j = 0; j < q.size(); ++j) {
+            const Eigen::Vector3d v = q[j] - m.c;
+            ts.push_back(v.dot(a));
+            const double e = m.residual(q[j]);
+            sq += e * e;
+            rsum += range[inl[j]];
+            const double ang = std::atan2(v.dot(y), v.dot(x));
+            const int b = std::clamp(
+                static_cast<int>((ang + std::numbers::pi) / (2 * std::numbers::pi) * kArcBins), 0,
+                kArcBins - 1);
+            ++bins[b];
+          }
+          std::sort(ts.begin(), ts.end());
+          const double t_lo = ts[ts.size() * 2 / 100], t_hi = ts[ts.size() * 98 / 100];
+          const int bin_min = std::max(2, static_cast<int>(q.size()) / 200);
+          int covered = 0;
+          for (int b : bins) covered += b >= bin_min ? 1 : 0;
+          const double rms = std::sqrt(sq / static_cast<double>(q.size()));
+          const double mean_range = rsum / static_cast<double>(q.size());
+          // Points on a plane that was found (a step edge, a box corner) are no cylinder; a
+          // cylinder must also explain points that no plane does (a post seen as a narrow plane
+          // still curves away beyond the plane's inlier band at its sides; a box corner split into
+          // two faces does not). Where the cylinder takes most of a tentative plane, it must also
+          // fit that plane's points better than the plane does.
+          std::vector<double> cyl_sq(n_planes, 0.0), plane_sq(n_planes, 0.0);
+          std::vector<int> overlap(n_planes, 0);
+          for (size_t j = 0; j < q.size(); ++j) {
+            const int l = label[inl[j]];
+            if (l < 0 || l >= n_planes) continue;
+            const double e = m.residual(q[j]);
+            const double d = prims[l].normal_S.dot(q[j]) + prims[l].offset_m;
+            cyl_sq[l] += e * e;
+            plane_sq[l] += d * d;
+            ++overlap[l];
+          }
+          // Seen through a gap (a strip of wall or floor between two nearer surfaces) rather than
+          // in front of a background: the pixels beside the inliers are mostly nearer.
+          int beside = 0, beside_nearer = 0;
+          {
+            // inl is in row-major order, so sorted.
+            const auto in_set = [&](size_t i) {
+              return std::binary_search(inl.begin(), inl.end(), i);
+            };
+            for (size_t j = 0; j < inl.size(); j += 3) {
+              const int u = static_cast<int>(inl[j] % W), v = static_cast<int>(inl[j] / W);
+              const int off[4][2] = {
+                  {kBesidePx, 0}, {-kBesidePx, 0}, {0, kBesidePx}, {0, -kBesidePx}};
+              for (const auto& o : off) {
+                const int nu = u + o[0], nv = v + o[1];
+                if (nu < 0 || nv < 0 || nu >= W || nv >= H) continue;
+                const size_t ni = static_cast<size_t>(nv) * W + nu;
+                if (in_set(ni)) continue;
+                ++beside;
+                if (valid[ni] && range[ni] < range[inl[j]] - 3.0 * P.sigma(range[inl[j]]))
+                  ++beside_nearer;
+              }
+            }
+          }
+          const bool through_gap = beside > 0 && 2 * beside_nearer > beside;
+          // Along the line of sight a cylinder is barely observable (and strips seen in depth look
+          // like one).
+          const bool end_on =
+              std::abs(m.a.dot((m.c - vp).normalized())) > std::cos(kMinAxisToSightDeg * kDeg);
+          bool beats_planes = !through_gap && !end_on;
+          bool took_plane = false;  // it replaces a tentative plane it fits better
+          for (int pi = 0; pi < n_planes; ++pi) {
+            // A long narrow strip (a post, a leg, a rail seen as flat within the noise) goes to a
+            // cylinder that fits about as well; wider planes need a clearly better fit.
+            const Primitive& pl = prims[pi];
+            const bool strip = pl.extent_m.x() >= kStripElongation * pl.extent_m.y() &&
+                               pl.extent_m.y() <= kStripWidthM;
+            const double ratio = strip ? kStripFit : kBetterFit;
+            if (2 * overlap[pi] >= pl.inliers) {
+              if (cyl_sq[pi] >= ratio * ratio * plane_sq[pi]) {
+                beats_planes = false;
+              } else {
+                took_plane = true;
+              }
+            }
+          }
+          int on_plane = 0, unexplained = 0;
+          for (size_t j = 0; j < q.size(); ++j) {
+            const Eigen::Vector3d& p = q[j];
+            if (label[inl[j]] >= 0) continue;  // a tentative plane's point
+            ++unexplained;
+            on_plane += on_found_plane(p, P.sigma((p - vp).norm())) ? 1 : 0;
+          }
+          prim.type = PrimitiveType::cylinder;
+          prim.radius_m = m.r;
+          prim.length_m = t_hi - t_lo;
+          prim.arc_deg = covered * 360.0 / kArcBins;
+          prim.axis_S = a;
+          prim.axis_point_S = m.c + a * (0.5 * (t_lo + t_hi));
+          prim.X_SP.linear() << x, y, a;
+          prim.X_SP.translation() = prim.axis_point_S;
+          prim.extent_m = Eigen::Vector2d(2 * m.r, 2 * m.r);
+          prim.area_m2 = 2 * std::numbers::pi * m.r * prim.length_m;
+          prim.centroid_S = centroid;
+          prim.inliers = static_cast<int>(q.size());
+          prim.rms_m = rms;
+          prim.gravity = classify_axis(a, up, P.orientation_tolerance_deg, &prim.angle_to_up_deg);
+          // A plane that fits as well makes a wide, flat "cylinder" a plane; only thin cylinders
+          // (radius within a few noise sigmas) cannot be told apart by their residuals and are kept
+          // by shape.
+          Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+          for (const auto& p : q) C.noalias() += (p - centroid) * (p - centroid).transpose();
+          Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> pes;
+          pes.computeDirect(C / static_cast<double>(q.size()));
+          const double plane_rms = std::sqrt(std::max(0.0, pes.eigenvalues()[0]));
+          const bool flat =
+              m.r >= kFlatTestSigmas * P.sigma(mean_range) && plane_rms <= kFlatRatio * rms;
+          ok = prim.length_m >= std::max(P.min_cylinder_length_m, m.r) &&
+               prim.arc_deg >= P.min_arc_deg && rms <= 2.0 * P.sigma(mean_range) + 0.002 &&
+               on_plane <= static_cast<int>(q.size()) / 2 && !flat &&
+               (took_plane ||
+                unexplained - on_plane >=
+                    static_cast<int>(kMinUnexplained * static_cast<double>(q.size()))) &&
+               beats_planes;
+        }
+        return ok;
+      };
+      // The structural checks on the geometric fit first (cheap); the fit along the rays only for
+      // what passes them.
+      Primitive prim;
+      bool ok = evaluate(m, prim);
+      if (ok) {
         std::vector<double> sig(q.size());
         for (size_t j = 0; j < q.size(); ++j) sig[j] = P.sigma(range[inl[j]]);
-        const auto qs = strided(q, kMaxRefinePoints);
-        const auto ss = strided(sig, kMaxRefinePoints);
+        const auto qs = strided(q, kMaxRayRefinePoints);
+        const auto ss = strided(sig, kMaxRayRefinePoints);
         const double rms_free = refine_along_rays(qs, ss, vp, m);
         // Nearly vertical (a can, a post): keep the axis along gravity when that fits as well; a
         // short cylinder's tilt is poorly observable and standing objects are vertical.
@@ -505,149 +656,7 @@ void find_cylinders(const Cloud& cloud, const Eigen::Vector3d& up,
             m = snapped;
         }
       }
-      // Acceptance.
-      bool ok = static_cast<int>(q.size()) >= P.min_cylinder_points && m.r >= P.min_radius_m &&
-                m.r <= P.max_radius_m && m.a.allFinite();
-      Primitive prim;
-      if (ok) {
-        Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-        for (const auto& p : q) centroid += p;
-        centroid /= static_cast<double>(q.size());
-        m.c += (centroid - m.c).dot(m.a) * m.a;  // the axis point nearest the inliers' centroid
-        Eigen::Vector3d a = m.a;
-        const Eigen::Vector3d view = (vp - m.c).normalized();
-        if (std::abs(a.dot(up)) < std::sin(P.orientation_tolerance_deg * kDeg)) {
-          if (a.dot(up.cross(view)) < 0)
-            a = -a;  // horizontal: points right as seen from the sensor
-        } else if (a.dot(up) < 0) {
-          a = -a;
-        }
-        Eigen::Vector3d x = view - view.dot(a) * a;
-        x = x.norm() > 1e-9 ? x.normalized() : a.unitOrthogonal();
-        const Eigen::Vector3d y = a.cross(x);
-        std::vector<double> ts;
-        ts.reserve(q.size());
-        double sq = 0, rsum = 0;
-        int bins[kArcBins] = {0};
-        for (size_t j = 0; j < q.size(); ++j) {
-          const Eigen::Vector3d v = q[j] - m.c;
-          ts.push_back(v.dot(a));
-          const double e = m.residual(q[j]);
-          sq += e * e;
-          rsum += range[inl[j]];
-          const double ang = std::atan2(v.dot(y), v.dot(x));
-          const int b = std::clamp(
-              static_cast<int>((ang + std::numbers::pi) / (2 * std::numbers::pi) * kArcBins), 0,
-              kArcBins - 1);
-          ++bins[b];
-        }
-        std::sort(ts.begin(), ts.end());
-        const double t_lo = ts[ts.size() * 2 / 100], t_hi = ts[ts.size() * 98 / 100];
-        const int bin_min = std::max(2, static_cast<int>(q.size()) / 200);
-        int covered = 0;
-        for (int b : bins) covered += b >= bin_min ? 1 : 0;
-        const double rms = std::sqrt(sq / static_cast<double>(q.size()));
-        const double mean_range = rsum / static_cast<double>(q.size());
-        // Points on a plane that was found (a step edge, a box corner) are no cylinder; a cylinder
-        // must also explain points that no plane does (a post seen as a narrow plane still curves
-        // away beyond the plane's inlier band at its sides; a box corner split into two faces does
-        // not). Where the cylinder takes most of a tentative plane, it must also fit that plane's
-        // points better than the plane does.
-        std::vector<double> cyl_sq(n_planes, 0.0), plane_sq(n_planes, 0.0);
-        std::vector<int> overlap(n_planes, 0);
-        for (size_t j = 0; j < q.size(); ++j) {
-          const int l = label[inl[j]];
-          if (l < 0 || l >= n_planes) continue;
-          const double e = m.residual(q[j]);
-          const double d = prims[l].normal_S.dot(q[j]) + prims[l].offset_m;
-          cyl_sq[l] += e * e;
-          plane_sq[l] += d * d;
-          ++overlap[l];
-        }
-        // Seen through a gap (a strip of wall or floor between two nearer surfaces) rather than in
-        // front of a background: the pixels beside the inliers are mostly nearer.
-        int beside = 0, beside_nearer = 0;
-        {
-          // inl is in row-major order, so sorted.
-          const auto in_set = [&](size_t i) {
-            return std::binary_search(inl.begin(), inl.end(), i);
-          };
-          for (size_t j = 0; j < inl.size(); j += 3) {
-            const int u = static_cast<int>(inl[j] % W), v = static_cast<int>(inl[j] / W);
-            const int off[4][2] = {
-                {kBesidePx, 0}, {-kBesidePx, 0}, {0, kBesidePx}, {0, -kBesidePx}};
-            for (const auto& o : off) {
-              const int nu = u + o[0], nv = v + o[1];
-              if (nu < 0 || nv < 0 || nu >= W || nv >= H) continue;
-              const size_t ni = static_cast<size_t>(nv) * W + nu;
-              if (in_set(ni)) continue;
-              ++beside;
-              if (valid[ni] && range[ni] < range[inl[j]] - 3.0 * P.sigma(range[inl[j]]))
-                ++beside_nearer;
-            }
-          }
-        }
-        const bool through_gap = beside > 0 && 2 * beside_nearer > beside;
-        // Along the line of sight a cylinder is barely observable (and strips seen in depth look
-        // like one).
-        const bool end_on =
-            std::abs(m.a.dot((m.c - vp).normalized())) > std::cos(kMinAxisToSightDeg * kDeg);
-        bool beats_planes = !through_gap && !end_on;
-        bool took_plane = false;  // it replaces a tentative plane it fits better
-        for (int pi = 0; pi < n_planes; ++pi) {
-          // A long narrow strip (a post, a leg, a rail seen as flat within the noise) goes to a
-          // cylinder that fits about as well; wider planes need a clearly better fit.
-          const Primitive& pl = prims[pi];
-          const bool strip = pl.extent_m.x() >= kStripElongation * pl.extent_m.y() &&
-                             pl.extent_m.y() <= kStripWidthM;
-          const double ratio = strip ? kStripFit : kBetterFit;
-          if (2 * overlap[pi] >= pl.inliers) {
-            if (cyl_sq[pi] >= ratio * ratio * plane_sq[pi]) {
-              beats_planes = false;
-            } else {
-              took_plane = true;
-            }
-          }
-        }
-        int on_plane = 0, unexplained = 0;
-        for (size_t j = 0; j < q.size(); ++j) {
-          const Eigen::Vector3d& p = q[j];
-          if (label[inl[j]] >= 0) continue;  // a tentative plane's point
-          ++unexplained;
-          on_plane += on_found_plane(p, P.sigma((p - vp).norm())) ? 1 : 0;
-        }
-        prim.type = PrimitiveType::cylinder;
-        prim.radius_m = m.r;
-        prim.length_m = t_hi - t_lo;
-        prim.arc_deg = covered * 360.0 / kArcBins;
-        prim.axis_S = a;
-        prim.axis_point_S = m.c + a * (0.5 * (t_lo + t_hi));
-        prim.X_SP.linear() << x, y, a;
-        prim.X_SP.translation() = prim.axis_point_S;
-        prim.extent_m = Eigen::Vector2d(2 * m.r, 2 * m.r);
-        prim.area_m2 = 2 * std::numbers::pi * m.r * prim.length_m;
-        prim.centroid_S = centroid;
-        prim.inliers = static_cast<int>(q.size());
-        prim.rms_m = rms;
-        prim.gravity = classify_axis(a, up, P.orientation_tolerance_deg, &prim.angle_to_up_deg);
-        // A plane that fits as well makes a wide, flat "cylinder" a plane; only thin cylinders
-        // (radius within a few noise sigmas) cannot be told apart by their residuals and are kept
-        // by shape.
-        Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
-        for (const auto& p : q) C.noalias() += (p - centroid) * (p - centroid).transpose();
-        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> pes;
-        pes.computeDirect(C / static_cast<double>(q.size()));
-        const double plane_rms = std::sqrt(std::max(0.0, pes.eigenvalues()[0]));
-        const bool flat =
-            m.r >= kFlatTestSigmas * P.sigma(mean_range) && plane_rms <= kFlatRatio * rms;
-        ok =
-            prim.length_m >= std::max(P.min_cylinder_length_m, m.r) &&
-            prim.arc_deg >= P.min_arc_deg && rms <= 2.0 * P.sigma(mean_range) + 0.002 &&
-            on_plane <= static_cast<int>(q.size()) / 2 && !flat &&
-            (took_plane || unexplained - on_plane >=
-                               static_cast<int>(kMinUnexplained * static_cast<double>(q.size()))) &&
-            beats_planes;
-      }
+      if (ok) ok = evaluate(m, prim);
       if (ok) {
         const int id = static_cast<int>(prims.size());
         for (size_t i : inl) label[i] = id;

@@ -1,0 +1,165 @@
+// afford-perception: segments every point cloud of a topic into planes and cylinders and publishes
+// a Primitives message per frame. Gravity comes from an IMU topic or a parameter.
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <numbers>
+#include <optional>
+
+#include <afford/core/component.hpp>
+#include <afford/core/log.hpp>
+#include <afford/msg/perception_traits.hpp>
+#include <afford/msg/sensors_traits.hpp>
+#include <afford/perception/messages.hpp>
+#include <afford/perception/params.hpp>
+#include <afford/perception/segmentation.hpp>
+
+namespace {
+
+namespace per = afford::perception;
+constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kImuSmoothing =
+    0.1;  // exponential average of the accelerometer (time constant ~10 samples)
+
+std::string three_or_none(const std::vector<double>& v) {
+  return v.empty() || v.size() == 3 ? std::string() : std::string("give 3 numbers (or none)");
+}
+
+class Perception final : public afford::Component {
+ public:
+  void configure(afford::ComponentContext& ctx) override {
+    auto& p = ctx.params();
+    params_ = per::declare_segmentation_params(p);
+    const auto gravity = p.declare<std::vector<double>>(
+        "gravity", {},
+        "gravity in the cloud's frame (m/s^2, any length); empty: from the IMU topic",
+        {.custom = three_or_none});
+    const auto imu_rpy = p.declare<std::vector<double>>(
+        "imu_rpy_deg", {0, 0, 0},
+        "IMU orientation in the cloud's frame, R_CI (roll pitch yaw, deg)",
+        {.custom = three_or_none});
+    imu_max_age_s_ =
+        p.declare<double>("imu_max_age_s", 1.0,
+                          "refuse frames when the last IMU sample is older (s)", {.min = 0.001});
+    const auto cloud_topic =
+        p.declare<std::string>("cloud_topic", "afford/camera/points", "point cloud topic");
+    const auto imu_topic = p.declare<std::string>("imu_topic", "afford/camera/imu",
+                                                  "IMU topic (when gravity is empty)");
+    const auto out_topic =
+        p.declare<std::string>("primitives_topic", "afford/perception/primitives", "output topic");
+    if (!gravity.empty()) {
+      const Eigen::Vector3d g(gravity[0], gravity[1], gravity[2]);
+      if (!g.allFinite() || g.norm() < 1e-6)
+        throw afford::ParameterError("gravity must not be zero");
+      fixed_up_ = -g.normalized();
+    }
+    R_CI_ = (Eigen::AngleAxisd(imu_rpy[2] * kDeg, Eigen::Vector3d::UnitZ()) *
+             Eigen::AngleAxisd(imu_rpy[1] * kDeg, Eigen::Vector3d::UnitY()) *
+             Eigen::AngleAxisd(imu_rpy[0] * kDeg, Eigen::Vector3d::UnitX()))
+                .toRotationMatrix();
+    segmenter_ = std::make_unique<per::Segmenter>(params_);
+    pub_ = ctx.node().publish<afford::msg::Primitives>(out_topic, afford::Qos::events(50));
+    cloud_sub_ = ctx.node().subscribe<afford::msg::PointCloud>(
+        cloud_topic,
+        [this](const afford::msg::PointCloud& m) {
+          std::lock_guard lock(mutex_);
+          if (pending_)
+            ++dropped_;  // the previous frame was never processed: we are slower than the camera
+          pending_ = m;
+          cv_.notify_one();
+        },
+        afford::Qos::sensor(2));
+    if (!fixed_up_) {
+      imu_sub_ = ctx.node().subscribe<afford::msg::Imu>(
+          imu_topic,
+          [this](const afford::msg::Imu& m) {
+            const Eigen::Vector3d a(m.linear_acceleration().x(), m.linear_acceleration().y(),
+                                    m.linear_acceleration().z());
+            std::lock_guard lock(mutex_);
+            if (!a.allFinite() || a.norm() < 1e-6) {
+              ++bad_imu_;
+              return;
+            }
+            // At rest an accelerometer measures -g: it points up.
+            imu_up_I_ =
+                imu_up_I_.norm() > 0
+                    ? ((1 - kImuSmoothing) * imu_up_I_ + kImuSmoothing * a.normalized()).eval()
+                    : a.normalized();
+            imu_time_ = std::chrono::steady_clock::now();
+          },
+          afford::Qos::sensor(20));
+    }
+    AFFORD_LOG_INFO("segmenting '{}' -> '{}', gravity from {}", cloud_topic, out_topic,
+                    fixed_up_ ? "the gravity parameter" : "'" + imu_topic + "'");
+  }
+
+  void run(afford::ComponentContext& ctx) override {
+    while (!ctx.stop_requested()) {
+      afford::msg::PointCloud frame;
+      Eigen::Vector3d up = Eigen::Vector3d::Zero();
+      {
+        std::unique_lock lock(mutex_);
+        cv_.wait_for(lock, std::chrono::milliseconds(100), [&] { return pending_.has_value(); });
+        if (!pending_) continue;
+        frame = std::move(*pending_);
+        pending_.reset();
+        if (fixed_up_) {
+          up = *fixed_up_;
+        } else if (imu_up_I_.norm() > 0 &&
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - imu_time_)
+                           .count() <= imu_max_age_s_) {
+          up = R_CI_ * imu_up_I_;
+        }
+      }
+      process(ctx, frame, up);
+    }
+  }
+
+ private:
+  void process(afford::ComponentContext& ctx, const afford::msg::PointCloud& frame,
+               const Eigen::Vector3d& up) {
+    try {
+      if (up.norm() == 0) {
+        throw per::InputError(
+            fmt::format("no IMU sample in the last {} s: gravity unknown", imu_max_age_s_));
+      }
+      const per::Cloud cloud = per::from_msg(frame);
+      const auto result = segmenter_->segment(cloud, up);
+      pub_.publish(per::to_msg(result, frame.header(), up));
+      ++frames_;
+      if (frames_ == 1 || frames_ % 100 == 0) {
+        AFFORD_LOG_INFO("frame {}: {} primitives in {:.1f} ms ({} frames dropped while busy)",
+                        frame.header().seq(), result.primitives.size(), result.timing.total,
+                        dropped_);
+      }
+    } catch (const per::InputError& e) {
+      ++errors_;
+      AFFORD_LOG_WARN("frame {} ({}) skipped: {}", frame.header().seq(), frame.header().frame_id(),
+                      e.what());
+      ctx.report_error(e.what());
+    }
+  }
+
+  per::SegmentationParams params_;
+  std::unique_ptr<per::Segmenter> segmenter_;
+  std::optional<Eigen::Vector3d> fixed_up_;
+  Eigen::Matrix3d R_CI_ = Eigen::Matrix3d::Identity();
+  double imu_max_age_s_ = 1.0;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::optional<afford::msg::PointCloud> pending_;
+  Eigen::Vector3d imu_up_I_ = Eigen::Vector3d::Zero();
+  std::chrono::steady_clock::time_point imu_time_;
+  uint64_t dropped_ = 0, bad_imu_ = 0, frames_ = 0, errors_ = 0;
+  afford::Publisher<afford::msg::Primitives> pub_;
+  afford::Subscription cloud_sub_, imu_sub_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return afford::run_component(
+      argc, argv, "afford-perception",
+      "Segments point clouds into planes and cylinders (environmental primitives)",
+      [] { return std::make_unique<Perception>(); });
+}

@@ -1,0 +1,199 @@
+// afford-sim-camera: a simulated RGB-D camera in a scene. Publishes organized point clouds
+// (afford/camera/points) at a set rate and an IMU (afford/camera/imu) rigidly mounted on it.
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <thread>
+
+#include <afford/core/component.hpp>
+#include <afford/core/log.hpp>
+#include <afford/core/random.hpp>
+#include <afford/msg/sensors_traits.hpp>
+#include <afford/sim/camera.hpp>
+#include <afford/sim/raycast.hpp>
+#include <afford/sim/scene.hpp>
+
+namespace {
+
+namespace sim = afford::sim;
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+Eigen::Matrix3d rpy(const std::vector<double>& v) {
+  return (Eigen::AngleAxisd(v[2] * kDeg, Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(v[1] * kDeg, Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(v[0] * kDeg, Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+std::string three(const std::vector<double>& v) {
+  return v.size() == 3 ? std::string() : std::string("give 3 numbers");
+}
+
+void stamp(afford::msg::Header& h, uint64_t seq) {
+  const auto s = afford::now_stamp();
+  h.stamp().sec(s.sec);
+  h.stamp().nanosec(s.nanosec);
+  h.seq(seq);
+}
+
+class SimCamera final : public afford::Component {
+ public:
+  void configure(afford::ComponentContext& ctx) override {
+    auto& p = ctx.params();
+    const auto scene_file = p.declare<std::string>(
+        "scene", "", "scene file (components/sim/scenes/*.yaml)",
+        {.custom = [](const std::string& s) {
+          return s.empty() ? std::string("give a scene file") : std::string();
+        }});
+    const auto view = p.declare<std::string>(
+        "camera", "", "camera view of the scene (or give position and look_at)");
+    const auto position =
+        p.declare<std::vector<double>>("position", {}, "camera position in the world (m)");
+    const auto look_at =
+        p.declare<std::vector<double>>("look_at", {}, "point the camera looks at (m)");
+    sim::Intrinsics k;
+    k.width = p.declare<int>("width", k.width, "image width (px)", {.min = 1, .max = 8192});
+    k.height = p.declare<int>("height", k.height, "image height (px)", {.min = 1, .max = 8192});
+    k.fx = p.declare<double>("fx", k.fx, "focal length x (px)", {.min = 1e-3});
+    k.fy = p.declare<double>("fy", k.fy, "focal length y (px)", {.min = 1e-3});
+    k.cx = p.declare<double>("cx", (k.width - 1) / 2.0, "principal point x (px)");
+    k.cy = p.declare<double>("cy", (k.height - 1) / 2.0, "principal point y (px)");
+    sim::DepthNoise n;
+    n.enabled = p.declare<bool>("noise.enabled", n.enabled, "depth noise and missing returns");
+    n.sigma_per_m = p.declare<double>("noise.sigma_per_m", n.sigma_per_m,
+                                      "k in sigma = sigma_min + k z^2 (1/m)", {.min = 0});
+    n.sigma_min_m =
+        p.declare<double>("noise.sigma_min_m", n.sigma_min_m, "noise floor (m)", {.min = 0});
+    n.min_range_m =
+        p.declare<double>("noise.min_range_m", n.min_range_m, "nearest return (m)", {.min = 0});
+    n.max_range_m =
+        p.declare<double>("noise.max_range_m", n.max_range_m, "farthest return (m)", {.min = 0.01});
+    n.max_incidence_deg =
+        p.declare<double>("noise.max_incidence_deg", n.max_incidence_deg,
+                          "steepest incidence with a return (deg)", {.min = 0, .max = 90});
+    n.dropout = p.declare<double>("noise.dropout", n.dropout, "probability of a missing return",
+                                  {.min = 0, .max = 1});
+    rate_hz_ =
+        p.declare<double>("rate_hz", 10.0, "point cloud rate (Hz)", {.min = 0.01, .max = 1000});
+    imu_rate_hz_ = p.declare<double>("imu_rate_hz", 100.0, "IMU rate (Hz; 0: no IMU)",
+                                     {.min = 0, .max = 10000});
+    imu_sigma_ = p.declare<double>("imu_noise_mps2", 0.02, "accelerometer noise per axis (m/s^2)",
+                                   {.min = 0});
+    const auto imu_rpy = p.declare<std::vector<double>>(
+        "imu_rpy_deg", {0, 0, 0}, "IMU orientation in the camera frame, R_CI (roll pitch yaw, deg)",
+        {.custom = three});
+    seed_ = static_cast<uint64_t>(p.declare<int64_t>("seed", 1, "noise seed", {.min = 0}));
+    frames_ = p.declare<int64_t>("frames", 0, "stop after this many clouds (0: run until stopped)",
+                                 {.min = 0});
+    frame_id_ = p.declare<std::string>("frame_id", "camera_optical", "frame of the points");
+    imu_frame_id_ = p.declare<std::string>("imu_frame_id", "camera_imu", "frame of the IMU");
+    const auto cloud_topic =
+        p.declare<std::string>("cloud_topic", "afford/camera/points", "point cloud topic");
+    const auto imu_topic = p.declare<std::string>("imu_topic", "afford/camera/imu", "IMU topic");
+
+    try {
+      scene_ = sim::Scene::load(scene_file);
+      if (!position.empty() || !look_at.empty()) {
+        if (position.size() != 3 || look_at.size() != 3)
+          throw afford::ParameterError("position and look_at take 3 numbers each");
+        X_WC_ = sim::look_at({position[0], position[1], position[2]},
+                             {look_at[0], look_at[1], look_at[2]});
+      } else if (!view.empty()) {
+        X_WC_ = scene_.camera(view).X_WC;
+      } else if (!scene_.cameras.empty()) {
+        X_WC_ = scene_.cameras.front().X_WC;
+      } else {
+        throw afford::ParameterError(
+            "the scene has no camera: give camera, or position and look_at");
+      }
+      camera_ = std::make_unique<sim::Camera>(k, n);
+    } catch (const sim::SceneError& e) {
+      throw afford::ParameterError(e.what());
+    } catch (const std::invalid_argument& e) {
+      throw afford::ParameterError(e.what());
+    }
+    caster_ = std::make_unique<sim::RayCaster>(scene_);
+    R_CI_ = rpy(imu_rpy);
+    cloud_pub_ = ctx.node().publish<afford::msg::PointCloud>(cloud_topic, afford::Qos::sensor(2));
+    if (imu_rate_hz_ > 0)
+      imu_pub_ = ctx.node().publish<afford::msg::Imu>(imu_topic, afford::Qos::sensor(20));
+    AFFORD_LOG_INFO("scene '{}' ({} objects), camera at ({:.2f}, {:.2f}, {:.2f}), {}x{} at {} Hz",
+                    scene_.name, scene_.objects.size(), X_WC_.translation().x(),
+                    X_WC_.translation().y(), X_WC_.translation().z(), k.width, k.height, rate_hz_);
+  }
+
+  void run(afford::ComponentContext& ctx) override {
+    std::jthread imu;
+    if (imu_rate_hz_ > 0) imu = std::jthread([this, &ctx] { imu_loop(ctx); });
+    afford::msg::PointCloud m;
+    m.header().frame_id(frame_id_);
+    uint64_t seq = 0;
+    ctx.every(std::chrono::nanoseconds(static_cast<int64_t>(1e9 / rate_hz_)), [&] {
+      const auto frame = camera_->render(*caster_, X_WC_, seed_ + seq);
+      stamp(m.header(), seq);
+      m.width(static_cast<uint32_t>(frame.width));
+      m.height(static_cast<uint32_t>(frame.height));
+      m.is_dense(false);
+      auto& pts = m.points();
+      pts.resize(frame.points_C.size() * 3);
+      for (size_t i = 0; i < frame.points_C.size(); ++i) {
+        pts[3 * i] = frame.points_C[i].x();
+        pts[3 * i + 1] = frame.points_C[i].y();
+        pts[3 * i + 2] = frame.points_C[i].z();
+      }
+      cloud_pub_.publish(m);
+      ++seq;
+      if (frames_ > 0 && static_cast<int64_t>(seq) >= frames_) ctx.request_stop();
+    });
+    stop_imu_ = true;
+  }
+
+ private:
+  void imu_loop(afford::ComponentContext& ctx) {
+    // At rest an accelerometer measures the reaction to gravity: -g, in its own frame.
+    const Eigen::Vector3d a_I =
+        -(R_CI_.transpose() * X_WC_.linear().transpose() * scene_.gravity_W);
+    afford::msg::Imu m;
+    m.header().frame_id(imu_frame_id_);
+    m.orientation_covariance()[0] = -1;  // no orientation estimate
+    const double var = imu_sigma_ * imu_sigma_;
+    for (int i = 0; i < 3; ++i) m.linear_acceleration_covariance()[4 * i] = var;
+    uint64_t seq = 0;
+    const auto period = std::chrono::nanoseconds(static_cast<int64_t>(1e9 / imu_rate_hz_));
+    auto next = std::chrono::steady_clock::now();
+    while (!stop_imu_ && !ctx.stop_requested()) {
+      auto rng = afford::SplitMix64::for_item(seed_ ^ 0x1a2b3c, seq);
+      stamp(m.header(), seq);
+      m.linear_acceleration().x(a_I.x() + imu_sigma_ * rng.normal());
+      m.linear_acceleration().y(a_I.y() + imu_sigma_ * rng.normal());
+      m.linear_acceleration().z(a_I.z() + imu_sigma_ * rng.normal());
+      imu_pub_.publish(m);
+      ++seq;
+      next += period;
+      std::this_thread::sleep_until(next);
+    }
+  }
+
+  sim::Scene scene_;
+  std::unique_ptr<sim::RayCaster> caster_;
+  std::unique_ptr<sim::Camera> camera_;
+  Eigen::Isometry3d X_WC_ = Eigen::Isometry3d::Identity();
+  Eigen::Matrix3d R_CI_ = Eigen::Matrix3d::Identity();
+  double rate_hz_ = 10, imu_rate_hz_ = 100, imu_sigma_ = 0.02;
+  uint64_t seed_ = 1;
+  int64_t frames_ = 0;
+  std::string frame_id_, imu_frame_id_;
+  std::atomic<bool> stop_imu_{false};
+  afford::Publisher<afford::msg::PointCloud> cloud_pub_;
+  afford::Publisher<afford::msg::Imu> imu_pub_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return afford::run_component(
+      argc, argv, "afford-sim-camera",
+      "Simulated RGB-D camera (Kinect-like depth noise) and IMU in a scene",
+      [] { return std::make_unique<SimCamera>(); });
+}

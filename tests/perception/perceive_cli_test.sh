@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# afford sim render | afford perceive: offline perception from the CLI; bad input exits 78 naming it.
+set -euo pipefail
+bin=$1 scenes=$2 realdata=$3
+fail() { echo "FAIL: $*"; exit 1; }
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+out=$("$bin/afford" sim render "$scenes/table.yaml" --camera front_1m -o "$tmp/table.pcd")
+echo "$out" | grep -q "640 x 480" || fail "render: $out"
+g=${out##*frame: }
+json=$("$bin/afford" perceive "$tmp/table.pcd" --gravity "$g" --json)
+python3 - "$json" <<'PY'
+import json, sys
+j = json.loads(sys.argv[1])
+prims = j["primitives"]
+assert j["input_points"] == 307200, j["input_points"]
+kinds = [(p["type"], p["gravity_relation"]) for p in prims]
+assert ("PRIMITIVE_PLANE", "GRAVITY_HORIZONTAL_UP") in kinds, kinds   # table top, floor
+assert ("PRIMITIVE_PLANE", "GRAVITY_VERTICAL") in kinds, kinds        # wall
+assert ("PRIMITIVE_CYLINDER", "GRAVITY_VERTICAL") in kinds, kinds     # can, mug, bottle
+plane = next(p for p in prims if p["type"] == "PRIMITIVE_PLANE")
+assert len(plane["coefficients"]) == 4 and len(plane["hull"]) >= 3 and plane["area"] > 0, plane
+PY
+human=$("$bin/afford" perceive "$realdata/pointclouds/stairs_kinect_1347691665.301914845.pcd" --gravity -0.053,0.621,0.782 --timing)
+echo "$human" | grep -q "horizontal_up" || fail "perceive (ascii .7 PCD): $human"
+echo "$human" | grep -q "timing (ms)" || fail "perceive --timing: $human"
+expect_78() {
+  set +e
+  err=$("$@" 2>&1); rc=$?
+  set -e
+  [ $rc -eq 78 ] || fail "$*: exit $rc, expected 78 ($err)"
+  echo "$err"
+}
+head -c 100000 "$realdata/pointclouds/office1.pcd" > "$tmp/cut.pcd"
+expect_78 "$bin/afford" perceive "$tmp/cut.pcd" | grep -q "truncated" || fail "truncated PCD"
+echo "not a point cloud" > "$tmp/bad.pcd"
+expect_78 "$bin/afford" perceive "$tmp/bad.pcd" | grep -q "not a PCD file" || fail "malformed PCD"
+expect_78 "$bin/afford" perceive "$tmp/table.pcd" --gravity 0,0,0 | grep -q "zero" || fail "zero gravity"
+expect_78 "$bin/afford" perceive "$tmp/table.pcd" --set segmentation.cell_px=1 | grep -q "cell_px" || fail "bad parameter"
+echo "bad: [1, 2" > "$tmp/bad.yaml"
+expect_78 "$bin/afford" sim info "$tmp/bad.yaml" | grep -q "malformed YAML" || fail "malformed scene"
+echo "perceive CLI: all checks passed"

@@ -1,0 +1,133 @@
+// afford-sim-camera and afford-perception as processes over DDS: the camera's clouds and IMU become
+// Primitives; bad frames are skipped with a clear log line and the next frame is processed.
+#include <condition_variable>
+#include <mutex>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include <afford/core/exit_codes.hpp>
+#include <afford/core/node.hpp>
+#include <afford/msg/perception_traits.hpp>
+#include <afford/msg/sensors_traits.hpp>
+
+#include "scene_accuracy.hpp"
+#include "test_support.hpp"
+
+namespace {
+
+using namespace std::chrono_literals;
+using afford::testing::bin;
+using afford::testing::Child;
+using afford::testing::eventually;
+
+const std::string kScenes = AFFORD_SCENES_DIR;
+
+// Collects Primitives messages.
+struct Inbox {
+  std::mutex m;
+  std::condition_variable cv;
+  std::vector<afford::msg::Primitives> got;
+  bool wait_for(size_t n, std::chrono::milliseconds timeout) {
+    std::unique_lock lock(m);
+    return cv.wait_for(lock, timeout, [&] { return got.size() >= n; });
+  }
+};
+
+afford::Subscription listen(afford::Node& node, Inbox& inbox, const std::string& topic) {
+  return node.subscribe<afford::msg::Primitives>(
+      topic,
+      [&inbox](const afford::msg::Primitives& p) {
+        std::lock_guard lock(inbox.m);
+        inbox.got.push_back(p);
+        inbox.cv.notify_all();
+      },
+      afford::Qos::events(50));
+}
+
+TEST(PerceptionProcess, SimulatedCameraToPrimitivesWithImuGravity) {
+  afford::Node node(afford::Node::Options{"test", std::nullopt, std::nullopt});
+  Inbox inbox;
+  auto sub = listen(node, inbox, "afford/perception/primitives");
+  Child perception({bin("afford-perception")});
+  Child camera({bin("afford-sim-camera"), "--set", "scene=" + kScenes + "/staircase.yaml", "--set",
+                "camera=front_2m", "--set", "rate_hz=4"});
+  ASSERT_TRUE(inbox.wait_for(2, 30s)) << perception.stderr_text() << camera.stderr_text();
+  std::lock_guard lock(inbox.m);
+  const auto& p = inbox.got.back();
+  EXPECT_EQ(p.header().frame_id(), "camera_optical");
+  EXPECT_EQ(p.input_points(), 640u * 480u);
+  // Up from the IMU: the camera looks 23.5 deg down (front_2m), so up in the optical frame is
+  // (0, -cos 23.5, -sin 23.5).
+  EXPECT_NEAR(p.up().y(), -0.917, 0.01);
+  EXPECT_NEAR(p.up().z(), -0.398, 0.01);
+  int treads = 0, cylinders = 0;
+  for (const auto& q : p.primitives()) {
+    treads += q.type() == afford::msg::PRIMITIVE_PLANE &&
+              q.gravity_relation() == afford::msg::GRAVITY_HORIZONTAL_UP && q.area() > 0.2;
+    cylinders += q.type() == afford::msg::PRIMITIVE_CYLINDER;
+  }
+  EXPECT_GE(treads, 4) << "floor and treads";
+  EXPECT_GE(cylinders, 3) << "handrails and posts";
+}
+
+afford::msg::PointCloud to_msg(const afford::perception::Cloud& c, uint64_t seq) {
+  afford::msg::PointCloud m;
+  m.header().frame_id("camera_optical");
+  m.header().seq(seq);
+  m.width(c.width);
+  m.height(c.height);
+  for (const auto& p : c.points_S) {
+    m.points().push_back(p.x());
+    m.points().push_back(p.y());
+    m.points().push_back(p.z());
+  }
+  return m;
+}
+
+TEST(PerceptionProcess, BadFramesAreSkippedAndTheNextOneIsProcessed) {
+  afford::Node node(afford::Node::Options{"test", std::nullopt, std::nullopt});
+  Inbox inbox;
+  auto sub = listen(node, inbox, "test/primitives");
+  auto pub = node.publish<afford::msg::PointCloud>("test/points", afford::Qos::sensor(2));
+  Child perception({bin("afford-perception"), "--set", "cloud_topic=test/points", "--set",
+                    "primitives_topic=test/primitives", "--set", "gravity=[0, 8.9978, 3.9084]"});
+  ASSERT_TRUE(pub.wait_for_subscriptions(1, 20s)) << perception.stderr_text();
+  const auto scene = afford::sim::Scene::load(kScenes + "/staircase.yaml");
+  const auto good = afford::test::render_cloud(scene, "front_2m", 5);
+
+  afford::msg::PointCloud empty;  // width and height 0
+  empty.header().seq(1);
+  afford::msg::PointCloud mismatch = to_msg(good, 2);
+  mismatch.points().resize(1000);
+  afford::perception::Cloud nan = good;
+  for (auto& q : nan.points_S) q.setConstant(std::numeric_limits<float>::quiet_NaN());
+  const std::vector<std::pair<afford::msg::PointCloud, std::string>> bad = {
+      {empty, "empty point cloud"},
+      {mismatch, "needs 921600 floats"},
+      {to_msg(nan, 3), "no valid point"}};
+  for (const auto& [m, why] : bad) {
+    pub.publish(m);
+    ASSERT_TRUE(eventually(
+        [&, why = why] { return perception.stderr_text().find(why) != std::string::npos; }, 10s))
+        << "expected a log line with '" << why << "':\n"
+        << perception.stderr_text();
+  }
+  EXPECT_TRUE(perception.running());
+  pub.publish(to_msg(good, 4));
+  ASSERT_TRUE(inbox.wait_for(1, 15s)) << perception.stderr_text();
+  std::lock_guard lock(inbox.m);
+  ASSERT_EQ(inbox.got.size(), 1u) << "bad frames publish nothing";
+  EXPECT_EQ(inbox.got[0].header().seq(), 4u) << "the source frame's header";
+  EXPECT_GT(inbox.got[0].primitives().size(), 10u);
+  EXPECT_TRUE(perception.running());
+}
+
+TEST(PerceptionProcess, ZeroGravityParameterIsAConfigurationError) {
+  Child perception({bin("afford-perception"), "--set", "gravity=[0, 0, 0]"});
+  EXPECT_EQ(perception.wait(20s), afford::kExitConfig);
+  EXPECT_NE(perception.stderr_text().find("gravity must not be zero"), std::string::npos)
+      << perception.stderr_text();
+}
+
+}  // namespace
