@@ -18,6 +18,7 @@ namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr int kMaxPerComponent = 6;  // cylinders sought in one connected component (rails + posts)
 constexpr int kMaxAttempts = 10;     // searches in one component, successful or not
+constexpr int kMaxFailures = 5;      // consecutive rejected searches that end a component
 constexpr int kScoringPoints = 600;  // points a hypothesis is scored on
 constexpr int kMinIterations = 24;   // RANSAC hypotheses before adaptive termination may stop
 constexpr int kGravityHypotheses = 6;      // the first hypotheses take the axis from gravity
@@ -199,6 +200,7 @@ void find_cylinders(const Cloud& cloud, const Eigen::Vector3d& up,
     return valid[i] && (label[i] < 0 || (label[i] < n_planes && tentative[label[i]]));
   };
   comp.assign(static_cast<size_t>(SW) * SH, -1);
+  // A component with fewer sub-grid points cannot hold min_cylinder_points full-resolution inliers.
   const int min_sub = std::max(12, P.min_cylinder_points / (2 * s * s));
 
   // Connected components (8-neighbours, continuous in range).
@@ -253,6 +255,7 @@ void find_cylinders(const Cloud& cloud, const Eigen::Vector3d& up,
   };
   auto rng = SplitMix64::for_item(P.seed, 0x5eed);
   std::vector<int> member_of(static_cast<size_t>(SW) * SH, -1);
+  std::vector<Eigen::Vector3d> nb;  // neighbourhood of a local-axis hypothesis (every other pixel)
   int found = 0;
   for (int k : order) {
     if (found >= P.max_cylinders) break;
@@ -296,9 +299,9 @@ void find_cylinders(const Cloud& cloud, const Eigen::Vector3d& up,
 
     std::vector<int> active(cp.size());
     for (size_t m = 0; m < cp.size(); ++m) active[m] = static_cast<int>(m);
-    int in_component = 0;
+    int in_component = 0, failures = 0;
     for (int attempt = 0; attempt < kMaxAttempts && in_component < kMaxPerComponent &&
-                          static_cast<int>(active.size()) >= min_sub;
+                          failures < kMaxFailures && static_cast<int>(active.size()) >= min_sub;
          ++attempt) {
       // Score on a fixed random subset.
       std::vector<int> scoring = active;
@@ -329,9 +332,9 @@ void find_cylinders(const Cloud& cloud, const Eigen::Vector3d& up,
       for (int it = 0; it < P.ransac_iterations; ++it) {
         Model m;
         if (it < kGravityHypotheses) {
-          // The axis along gravity (a standing can, a post) or, second, level: a circle fit across
-          // it of a random half of the points. Man-made cylinders are mostly one or the other.
-          if (it % 2 == 1) continue;  // level axes need a direction: left to the other hypotheses
+          // The axis along gravity (a standing can, a post): a circle fit across it of a random
+          // half of the points. Man-made cylinders are mostly vertical.
+          if (it % 2 == 1) continue;
           const Eigen::Vector3d a = up;
           const Eigen::Vector3d b1 = a.unitOrthogonal(), b2 = a.cross(b1);
           Eigen::Matrix3d AtA = Eigen::Matrix3d::Zero();
@@ -378,7 +381,7 @@ void find_cylinders(const Cloud& cloud, const Eigen::Vector3d& up,
           // A local axis: the long direction of an elongated neighbourhood, and a circle fit across
           // it.
           const Point& A = cp[active[rng.below(active.size())]];
-          std::vector<Eigen::Vector3d> nb;
+          nb.clear();
           for (int dv = -kAxisWindow; dv <= kAxisWindow; ++dv) {
             for (int du = -kAxisWindow; du <= kAxisWindow; ++du) {
               const int nu = A.su + du, nv = A.sv + dv;
@@ -452,6 +455,7 @@ void find_cylinders(const Cloud& cloud, const Eigen::Vector3d& up,
           }
           if (rest.size() == active.size()) break;
           active.swap(rest);
+          ++failures;
           continue;
         }
       }
@@ -663,6 +667,9 @@ void find_cylinders(const Cloud& cloud, const Eigen::Vector3d& up,
         prims.push_back(std::move(prim));
         ++found;
         ++in_component;
+        failures = 0;
+      } else {
+        ++failures;
       }
       // Continue with what this cylinder does not explain.
       std::vector<int> rest;

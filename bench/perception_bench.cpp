@@ -1,0 +1,298 @@
+// Latency of the segmentation (planes and cylinders) on 640x480-class organized clouds: the shipped
+// scenes (rendered with noise) and the real scans, side by side in one run with the two plain PCL
+// pipelines of ../shared/notes/pcl-1.13.md. One thread; median and p95 over --repeat runs per
+// cloud.
+//
+//   build/bin/perception_bench [--repeat 21] [--pcl-repeat 5] [--no-region-growing]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <pcl/ModelCoefficients.h>
+#include <pcl/features/integral_image_normal.h>
+#include <pcl/features/normal_3d.h>
+#include <pcl/filters/extract_indices.h>
+#include <pcl/filters/voxel_grid.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/segmentation/organized_multi_plane_segmentation.h>
+#include <pcl/segmentation/region_growing.h>
+#include <pcl/segmentation/sac_segmentation.h>
+#include <pcl/surface/convex_hull.h>
+#include <CLI/CLI.hpp>
+
+#include <afford/perception/io.hpp>
+#include <afford/perception/segmentation.hpp>
+#include <afford/sim/camera.hpp>
+#include <afford/sim/raycast.hpp>
+#include <afford/sim/scene.hpp>
+
+namespace {
+
+namespace per = afford::perception;
+using Clock = std::chrono::steady_clock;
+using PointCloud = pcl::PointCloud<pcl::PointXYZ>;
+
+struct Input {
+  std::string name;
+  per::Cloud cloud;
+  Eigen::Vector3d up;
+};
+
+struct Stats {
+  double median = 0, p95 = 0;
+};
+
+Stats stats(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  if (v.empty()) return {};
+  return {v[v.size() / 2],
+          v[std::min(v.size() - 1, static_cast<size_t>(0.95 * static_cast<double>(v.size())))]};
+}
+
+template <class F>
+double time_ms(F&& f) {
+  const auto t0 = Clock::now();
+  f();
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+PointCloud::Ptr to_pcl(const per::Cloud& c) {
+  auto pc = std::make_shared<PointCloud>();
+  pc->width = c.width;
+  pc->height = c.height;
+  pc->is_dense = false;
+  pc->resize(c.size());
+  pc->width = c.width;
+  pc->height = c.height;
+  for (size_t i = 0; i < c.size(); ++i)
+    (*pc)[i] = pcl::PointXYZ(c.points_S[i].x(), c.points_S[i].y(), c.points_S[i].z());
+  return pc;
+}
+
+// PCL 1: integral-image normals + organized multi-plane segmentation + refinement + 2D hulls
+// (planes only).
+int pcl_organized_planes(const PointCloud::Ptr& pc) {
+  auto normals = std::make_shared<pcl::PointCloud<pcl::Normal>>();
+  pcl::IntegralImageNormalEstimation<pcl::PointXYZ, pcl::Normal> ne;
+  ne.setNormalEstimationMethod(ne.COVARIANCE_MATRIX);
+  ne.setMaxDepthChangeFactor(0.02f);
+  ne.setNormalSmoothingSize(10.0f);
+  ne.setInputCloud(pc);
+  ne.compute(*normals);
+  pcl::OrganizedMultiPlaneSegmentation<pcl::PointXYZ, pcl::Normal, pcl::Label> mps;
+  mps.setMinInliers(1000);
+  mps.setAngularThreshold(3.0 * M_PI / 180.0);
+  mps.setDistanceThreshold(0.02);
+  mps.setInputNormals(normals);
+  mps.setInputCloud(pc);
+  std::vector<pcl::PlanarRegion<pcl::PointXYZ>,
+              Eigen::aligned_allocator<pcl::PlanarRegion<pcl::PointXYZ>>>
+      regions;
+  std::vector<pcl::ModelCoefficients> coeffs;
+  std::vector<pcl::PointIndices> inliers, label_indices, boundary;
+  auto labels = std::make_shared<pcl::PointCloud<pcl::Label>>();
+  mps.segmentAndRefine(regions, coeffs, inliers, labels, label_indices, boundary);
+  for (const auto& r : regions) {  // 2D hulls of the region contours
+    auto contour = std::make_shared<PointCloud>();
+    for (const auto& p : r.getContour()) contour->push_back(p);
+    if (contour->size() < 3) continue;
+    pcl::ConvexHull<pcl::PointXYZ> hull;
+    hull.setDimension(2);
+    hull.setInputCloud(contour);
+    PointCloud out;
+    hull.reconstruct(out);
+  }
+  return static_cast<int>(regions.size());
+}
+
+// PCL 2: voxel grid 1 cm + normals + region growing + a plane fit per region + iterative RANSAC
+// cylinders on the points no plane explains.
+std::pair<int, int> pcl_region_growing(const PointCloud::Ptr& pc) {
+  auto finite = std::make_shared<PointCloud>();
+  for (const auto& p : *pc) {
+    if (std::isfinite(p.x) && (p.x != 0 || p.y != 0 || p.z != 0)) finite->push_back(p);
+  }
+  auto cloud = std::make_shared<PointCloud>();
+  pcl::VoxelGrid<pcl::PointXYZ> vg;
+  vg.setInputCloud(finite);
+  vg.setLeafSize(0.01f, 0.01f, 0.01f);
+  vg.filter(*cloud);
+  auto tree = std::make_shared<pcl::search::KdTree<pcl::PointXYZ>>();
+  auto normals = std::make_shared<pcl::PointCloud<pcl::Normal>>();
+  pcl::NormalEstimation<pcl::PointXYZ, pcl::Normal> ne;
+  ne.setSearchMethod(tree);
+  ne.setInputCloud(cloud);
+  ne.setKSearch(20);
+  ne.compute(*normals);
+  pcl::RegionGrowing<pcl::PointXYZ, pcl::Normal> rg;
+  rg.setMinClusterSize(100);
+  rg.setSearchMethod(tree);
+  rg.setNumberOfNeighbours(20);
+  rg.setInputCloud(cloud);
+  rg.setInputNormals(normals);
+  rg.setSmoothnessThreshold(3.0f / 180.0f * static_cast<float>(M_PI));
+  rg.setCurvatureThreshold(1.0f);
+  std::vector<pcl::PointIndices> clusters;
+  rg.extract(clusters);
+  std::vector<bool> in_plane(cloud->size(), false);
+  int planes = 0;
+  for (const auto& c : clusters) {
+    pcl::SACSegmentation<pcl::PointXYZ> seg;
+    seg.setModelType(pcl::SACMODEL_PLANE);
+    seg.setMethodType(pcl::SAC_RANSAC);
+    seg.setDistanceThreshold(0.02);
+    seg.setInputCloud(cloud);
+    auto idx = std::make_shared<pcl::PointIndices>(c);
+    seg.setIndices(idx);
+    pcl::PointIndices inl;
+    pcl::ModelCoefficients m;
+    seg.segment(inl, m);
+    if (inl.indices.size() > 0.8 * c.indices.size()) {
+      ++planes;
+      for (int i : inl.indices) in_plane[i] = true;
+    }
+  }
+  auto rest = std::make_shared<PointCloud>();
+  auto rest_n = std::make_shared<pcl::PointCloud<pcl::Normal>>();
+  for (size_t i = 0; i < cloud->size(); ++i) {
+    if (!in_plane[i]) {
+      rest->push_back((*cloud)[i]);
+      rest_n->push_back((*normals)[i]);
+    }
+  }
+  int cylinders = 0;
+  while (rest->size() > 100 && cylinders < 30) {
+    pcl::SACSegmentationFromNormals<pcl::PointXYZ, pcl::Normal> seg;
+    seg.setOptimizeCoefficients(true);
+    seg.setModelType(pcl::SACMODEL_CYLINDER);
+    seg.setMethodType(pcl::SAC_RANSAC);
+    seg.setNormalDistanceWeight(0.1);
+    seg.setMaxIterations(1000);
+    seg.setDistanceThreshold(0.01);
+    seg.setRadiusLimits(0.01, 0.25);
+    seg.setInputCloud(rest);
+    seg.setInputNormals(rest_n);
+    pcl::PointIndices::Ptr inl(new pcl::PointIndices);
+    pcl::ModelCoefficients m;
+    seg.segment(*inl, m);
+    if (inl->indices.size() < 100) break;
+    ++cylinders;
+    pcl::ExtractIndices<pcl::PointXYZ> ex;
+    ex.setInputCloud(rest);
+    ex.setIndices(inl);
+    ex.setNegative(true);
+    auto r2 = std::make_shared<PointCloud>();
+    ex.filter(*r2);
+    pcl::ExtractIndices<pcl::Normal> exn;
+    exn.setInputCloud(rest_n);
+    exn.setIndices(inl);
+    exn.setNegative(true);
+    auto n2 = std::make_shared<pcl::PointCloud<pcl::Normal>>();
+    exn.filter(*n2);
+    rest = r2;
+    rest_n = n2;
+  }
+  return {planes, cylinders};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"perception latency: afford vs plain PCL pipelines"};
+  int repeat = 21, pcl_repeat = 5;
+  bool no_rg = false;
+  std::string scenes = AFFORD_SCENES_DIR, real = AFFORD_REALDATA_DIR;
+  app.add_option("--repeat", repeat, "runs of our segmentation per cloud")->capture_default_str();
+  app.add_option("--pcl-repeat", pcl_repeat,
+                 "runs of PCL's organized multi-plane pipeline per cloud")
+      ->capture_default_str();
+  app.add_flag("--no-region-growing", no_rg,
+               "skip PCL's region growing + RANSAC pipeline (seconds per cloud)");
+  CLI11_PARSE(app, argc, argv);
+
+  std::vector<Input> inputs;
+  for (const char* s : {"staircase", "table", "swing-door"}) {
+    const auto scene = afford::sim::Scene::load(scenes + "/" + s + ".yaml");
+    const afford::sim::RayCaster rc(scene);
+    const afford::sim::Camera cam;
+    for (const auto& v : scene.cameras) {
+      const auto f = cam.render(rc, v.X_WC, 7);
+      Input in;
+      in.name = fmt::format("{} {}", s, v.name);
+      in.cloud.width = static_cast<uint32_t>(f.width);
+      in.cloud.height = static_cast<uint32_t>(f.height);
+      in.cloud.points_S = f.points_C;
+      in.up = -(v.X_WC.linear().transpose() * scene.gravity_W).normalized();
+      inputs.push_back(std::move(in));
+    }
+  }
+  const std::vector<std::pair<std::string, Eigen::Vector3d>> scans = {
+      {"table_scene_mug_stereo_textured.pcd", {0.016, -0.838, -0.546}},
+      {"milk_cartoon_all_small_clorox.pcd", {0.006, -0.821, -0.570}},
+      {"office1.pcd", {-0.078, -0.997, 0.008}},
+      {"region_growing_rgb_tutorial.pcd", {0.068, -0.845, -0.530}},
+      {"mOSD_test33.pcd", {0.004, -0.829, -0.560}},
+      {"mOSD_test50.pcd", {-0.001, -0.803, -0.597}},
+      {"stairs_kinect2_0000_cloud.pcd", {-1, 0, 0}},
+      {"stairs_kinect2_0001_cloud.pcd", {-1, 0, 0}},
+      {"stairs_kinect_1347691665.301914845.pcd", {0.053, -0.621, -0.782}}};
+  for (const auto& [f, up] : scans) {
+    Input in;
+    in.name = f;
+    in.cloud = per::load_cloud(real + "/pointclouds/" + f);
+    in.up = up;
+    inputs.push_back(std::move(in));
+  }
+
+  fmt::print(
+      "| cloud | size | afford median (ms) | afford p95 (ms) | planes / cylinders | stage medians: "
+      "cells+grow / refine / hulls / cylinders (ms) | PCL OMPS planes median (ms) | planes | PCL "
+      "RG + RANSAC (ms) | planes / cylinders |\n");
+  fmt::print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
+  std::vector<double> all_medians_scenes, all_medians_real;
+  for (const auto& in : inputs) {
+    per::Segmenter seg;
+    std::vector<double> t, t_grow, t_refine, t_hulls, t_cyl;
+    per::SegmentationResult r;
+    for (int k = 0; k < repeat; ++k) {
+      r = seg.segment(in.cloud, in.up);
+      t.push_back(r.timing.total);
+      t_grow.push_back(r.timing.prepare + r.timing.cells + r.timing.grow);
+      t_refine.push_back(r.timing.refine);
+      t_hulls.push_back(r.timing.hulls);
+      t_cyl.push_back(r.timing.cylinders);
+    }
+    int np = 0, nc = 0;
+    for (const auto& p : r.primitives) (p.type == per::PrimitiveType::plane ? np : nc)++;
+    const auto pc = to_pcl(in.cloud);
+    std::vector<double> tp;
+    int pcl_planes = 0;
+    for (int k = 0; k < pcl_repeat; ++k) tp.push_back(time_ms([&] { pcl_organized_planes(pc); }));
+    pcl_planes = pcl_organized_planes(pc);
+    std::string rg = "-", rg_counts = "-";
+    if (!no_rg) {
+      std::pair<int, int> counts;
+      const double ms = time_ms([&] { counts = pcl_region_growing(pc); });
+      rg = fmt::format("{:.0f}", ms);
+      rg_counts = fmt::format("{} / {}", counts.first, counts.second);
+    }
+    const Stats s = stats(t);
+    (in.name.find(".pcd") == std::string::npos ? all_medians_scenes : all_medians_real)
+        .push_back(s.median);
+    fmt::print(
+        "| {} | {}x{} | {:.1f} | {:.1f} | {} / {} | {:.1f} / {:.1f} / {:.1f} / {:.1f} | {:.1f} | "
+        "{} | {} | {} |\n",
+        in.name, in.cloud.width, in.cloud.height, s.median, s.p95, np, nc, stats(t_grow).median,
+        stats(t_refine).median, stats(t_hulls).median, stats(t_cyl).median, stats(tp).median,
+        pcl_planes, rg, rg_counts);
+    std::fflush(stdout);
+  }
+  fmt::print("\nmedian of the medians: scenes {:.1f} ms, real scans {:.1f} ms\n",
+             stats(all_medians_scenes).median, stats(all_medians_real).median);
+  return 0;
+}
