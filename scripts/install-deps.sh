@@ -20,6 +20,9 @@ PACKAGES=(
   iproute2 util-linux procps
   # scripts/plot_fill.sh: the fill-level plot of reachability maps (Fig. 5)
   gnuplot-nox
+  # Perception: PCL (point cloud files, voxel grid, outlier removal, range images; the benchmark's
+  # baselines), Boost.Geometry (convex hulls)
+  libpcl-dev libboost-dev
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -21,11 +21,12 @@ constexpr int kMaxAttempts = 10;     // searches in one component, successful or
 constexpr int kMaxFailures = 5;      // consecutive rejected searches that end a component
 constexpr int kScoringPoints = 600;  // points a hypothesis is scored on
 constexpr int kMinIterations = 24;   // RANSAC hypotheses before adaptive termination may stop
-constexpr int kGravityHypotheses = 6;      // the first hypotheses take the axis from gravity
-constexpr size_t kMaxRefinePoints = 1500;  // points the geometric Gauss-Newton refinement uses
-constexpr size_t kMaxRayRefinePoints =
-    600;                              // ... and the (numerically differentiated) fit along the rays
-constexpr size_t kMaxNormals = 4000;  // normals computed per component
+constexpr int kGravityHypotheses = 6;  // the first hypotheses take the axis from gravity
+// Points the geometric Gauss-Newton refinement uses, and the (numerically differentiated) fit
+// along the rays: both converge as well on a few hundred points.
+constexpr size_t kMaxRefinePoints = 1500;
+constexpr size_t kMaxRayRefinePoints = 400;
+constexpr size_t kMaxNormals = 4000;       // normals computed per component
 constexpr double kNormalGateRadii = 0.5;   // normals are trusted to reject caps where sigma < 0.5 r
 constexpr double kSnapVerticalDeg = 10.0;  // axes this close to gravity are tried along it ...
 constexpr double kSnapRmsRatio = 1.05;     // ... and kept there if the fit is this good
@@ -66,6 +67,29 @@ struct Point {
   bool normal_ok = false;
   int su = 0, sv = 0;
 };
+
+/// Kasa circle fit (x^2 + y^2 + D x + E y + F = 0 in least squares) of points projected along axis
+/// a, relative to origin: the cylinder of that axis through them. False when no circle fits.
+bool circle_across(const std::vector<Eigen::Vector3d>& pts, const Eigen::Vector3d& origin,
+                   const Eigen::Vector3d& a, Model* m) {
+  const Eigen::Vector3d b1 = a.unitOrthogonal(), b2 = a.cross(b1);
+  Eigen::Matrix3d AtA = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d Atb = Eigen::Vector3d::Zero();
+  for (const auto& p : pts) {
+    const double x = (p - origin).dot(b1), y = (p - origin).dot(b2);
+    const Eigen::Vector3d row(x, y, 1.0);
+    AtA.noalias() += row * row.transpose();
+    Atb += row * (-(x * x + y * y));
+  }
+  const Eigen::Vector3d def = AtA.ldlt().solve(Atb);
+  const double cx = -0.5 * def[0], cy = -0.5 * def[1];
+  const double r2 = cx * cx + cy * cy - def[2];
+  if (!(r2 > 0) || !def.allFinite()) return false;
+  m->a = a;
+  m->c = origin + cx * b1 + cy * b2;
+  m->r = std::sqrt(r2);
+  return true;
+}
 
 /// Every k-th element so that at most `max` remain (the fits converge as well on a few thousand
 /// points).
@@ -335,26 +359,11 @@ void find_cylinders(const Cloud& cloud, const Eigen::Vector3d& up,
           // The axis along gravity (a standing can, a post): a circle fit across it of a random
           // half of the points. Man-made cylinders are mostly vertical.
           if (it % 2 == 1) continue;
-          const Eigen::Vector3d a = up;
-          const Eigen::Vector3d b1 = a.unitOrthogonal(), b2 = a.cross(b1);
-          Eigen::Matrix3d AtA = Eigen::Matrix3d::Zero();
-          Eigen::Vector3d Atb = Eigen::Vector3d::Zero();
-          const Eigen::Vector3d origin = cp[scoring[0]].p;
+          nb.clear();
           for (int idx : scoring) {
-            if (it > 0 && rng.uniform() < 0.5) continue;
-            const Eigen::Vector3d d = cp[idx].p - origin;
-            const double x = d.dot(b1), y = d.dot(b2);
-            const Eigen::Vector3d row(x, y, 1.0);
-            AtA.noalias() += row * row.transpose();
-            Atb += row * (-(x * x + y * y));
+            if (it == 0 || rng.uniform() >= 0.5) nb.push_back(cp[idx].p);
           }
-          const Eigen::Vector3d def = AtA.ldlt().solve(Atb);
-          const double cx = -0.5 * def[0], cy = -0.5 * def[1];
-          const double r2 = cx * cx + cy * cy - def[2];
-          if (!(r2 > 0) || !def.allFinite()) continue;
-          m.a = a;
-          m.c = origin + cx * b1 + cy * b2;
-          m.r = std::sqrt(r2);
+          if (!circle_across(nb, cp[scoring[0]].p, up, &m)) continue;
         } else if (it % 2 == 0) {
           // Two points with normals: the axis is normal to both normals.
           const Point& A = cp[active[rng.below(active.size())]];
@@ -398,24 +407,7 @@ void find_cylinders(const Cloud& cloud, const Eigen::Vector3d& up,
           Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
           es.computeDirect(C);
           if (es.eigenvalues()[2] < 6.0 * es.eigenvalues()[1]) continue;
-          const Eigen::Vector3d a = es.eigenvectors().col(2);
-          const Eigen::Vector3d b1 = a.unitOrthogonal(), b2 = a.cross(b1);
-          // Kasa fit: x^2 + y^2 + D x + E y + F = 0 in least squares.
-          Eigen::Matrix3d AtA = Eigen::Matrix3d::Zero();
-          Eigen::Vector3d Atb = Eigen::Vector3d::Zero();
-          for (const auto& p : nb) {
-            const double x = (p - mean).dot(b1), y = (p - mean).dot(b2);
-            const Eigen::Vector3d row(x, y, 1.0);
-            AtA.noalias() += row * row.transpose();
-            Atb += row * (-(x * x + y * y));
-          }
-          const Eigen::Vector3d def = AtA.ldlt().solve(Atb);
-          const double cx = -0.5 * def[0], cy = -0.5 * def[1];
-          const double r2 = cx * cx + cy * cy - def[2];
-          if (!(r2 > 0)) continue;
-          m.a = a;
-          m.c = mean + cx * b1 + cy * b2;
-          m.r = std::sqrt(r2);
+          if (!circle_across(nb, mean, es.eigenvectors().col(2), &m)) continue;
           if ((m.c - vp).norm() < (A.p - vp).norm())
             continue;  // the axis must lie behind the surface
         }
