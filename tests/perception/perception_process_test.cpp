@@ -45,13 +45,14 @@ afford::Subscription listen(afford::Node& node, Inbox& inbox, const std::string&
       afford::Qos::events(50));
 }
 
-TEST(PerceptionProcess, SimulatedCameraToPrimitivesWithImuGravity) {
+// The IMU mounted with the given rotation in the camera (R_CI), which both processes are told.
+void camera_to_primitives(const std::string& imu_rpy_deg) {
   afford::Node node(afford::Node::Options{"test", std::nullopt, std::nullopt});
   Inbox inbox;
   auto sub = listen(node, inbox, "afford/perception/primitives");
-  Child perception({bin("afford-perception")});
+  Child perception({bin("afford-perception"), "--set", "imu_rpy_deg=" + imu_rpy_deg});
   Child camera({bin("afford-sim-camera"), "--set", "scene=" + kScenes + "/staircase.yaml", "--set",
-                "camera=front_2m", "--set", "rate_hz=4"});
+                "camera=front_2m", "--set", "rate_hz=4", "--set", "imu_rpy_deg=" + imu_rpy_deg});
   ASSERT_TRUE(inbox.wait_for(2, 30s)) << perception.stderr_text() << camera.stderr_text();
   std::lock_guard lock(inbox.m);
   const auto& p = inbox.got.back();
@@ -69,6 +70,14 @@ TEST(PerceptionProcess, SimulatedCameraToPrimitivesWithImuGravity) {
   }
   EXPECT_GE(treads, 4) << "floor and treads";
   EXPECT_GE(cylinders, 3) << "handrails and posts";
+}
+
+TEST(PerceptionProcess, SimulatedCameraToPrimitivesWithImuGravity) {
+  camera_to_primitives("[0, 0, 0]");
+}
+
+TEST(PerceptionProcess, ImuMountedRotatedInTheCamera) {
+  camera_to_primitives("[90, 0, -30]");
 }
 
 afford::msg::PointCloud to_msg(const afford::perception::Cloud& c, uint64_t seq) {
@@ -93,6 +102,7 @@ TEST(PerceptionProcess, BadFramesAreSkippedAndTheNextOneIsProcessed) {
   Child perception({bin("afford-perception"), "--set", "cloud_topic=test/points", "--set",
                     "primitives_topic=test/primitives", "--set", "gravity=[0, 8.9978, 3.9084]"});
   ASSERT_TRUE(pub.wait_for_subscriptions(1, 20s)) << perception.stderr_text();
+  ASSERT_TRUE(sub.wait_for_publications(1, 20s)) << perception.stderr_text();
   const auto scene = afford::sim::Scene::load(kScenes + "/staircase.yaml");
   const auto good = afford::test::render_cloud(scene, "front_2m", 5);
 
