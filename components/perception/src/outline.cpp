@@ -72,8 +72,7 @@ PlanarOutline planar_outline(const std::vector<Eigen::Vector3d>& boundary_S,
     dir = Eigen::Vector2d(-dir.y(), dir.x());
     std::swap(size.x(), size.y());
   }
-  // A deterministic sign: x points away from the sensor's right... keep x with a non-negative e1
-  // part.
+  // A deterministic sign for x: along the plane's major axis of variance (e1), not against it.
   if (dir.x() < 0) dir = -dir;
   const Eigen::Vector3d x = dir.x() * e1 + dir.y() * e2;
   const Eigen::Vector3d y = n.cross(x);

@@ -83,18 +83,6 @@ struct Region {
   Moments m;
   PlaneFit plane;
   int cells = 0;
-  int parent = -1;  // union-find during merging; -1: a root
-  bool accepted = false;
-};
-
-struct CylinderModel {
-  Eigen::Vector3d c = Eigen::Vector3d::Zero();   // point on the axis
-  Eigen::Vector3d a = Eigen::Vector3d::UnitZ();  // unit axis
-  double r = 0;
-  double residual(const Eigen::Vector3d& p) const {
-    const Eigen::Vector3d v = p - c;
-    return (v - v.dot(a) * a).norm() - r;
-  }
 };
 
 }  // namespace
