@@ -96,3 +96,8 @@ target_compile_definitions(perception_process_test PRIVATE AFFORD_SCENES_DIR="${
 add_test(NAME perceive_cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/perception/perceive_cli_test.sh ${CMAKE_BINARY_DIR}/bin
                                         ${AFFORD_SCENES_DIR} ${PROJECT_SOURCE_DIR}/../shared/realdata)
 set_tests_properties(perceive_cli_test PROPERTIES LABELS integration TIMEOUT 120)
+
+# Affordances: rules, hypotheses, Eq. 5/6, TSRs.
+afford_test(affordances_test unit SOURCES affordances/affordances_test.cpp LIBS afford_affordances)
+target_compile_definitions(affordances_test PRIVATE AFFORD_RULES_DIR="${AFFORD_RULES_DIR}"
+                                                     AFFORD_ROBOT_MODELS_DIR="${AFFORD_ROBOT_MODELS_DIR}")

@@ -1,0 +1,222 @@
+// Affordance rules (Table 1) at the edges of their conditions, bad rules files, Eq. 5/6 on maps of
+// known content, the TSRs of Eq. 7.
+#include <cmath>
+#include <numbers>
+
+#include <gtest/gtest.h>
+
+#include <afford/affordances/hypotheses.hpp>
+#include <afford/affordances/rules.hpp>
+#include <afford/reachability/map.hpp>
+#include <afford/robot/description.hpp>
+
+#include "test_support.hpp"
+
+namespace {
+
+namespace aff = afford::affordances;
+namespace per = afford::perception;
+namespace reach = afford::reachability;
+using afford::testing::expect_throw_with;
+
+const std::string kRules = std::string(AFFORD_RULES_DIR) + "/table1.yaml";
+const std::string kRobot = std::string(AFFORD_ROBOT_MODELS_DIR) + "/armar4_like/armar4_like.yaml";
+
+per::Primitive plane(double angle_to_up_deg, double area_m2, const Eigen::Vector3d& centre = {0.3, -0.2, 0.8},
+                     double side = 0.4) {
+  per::Primitive p;
+  p.type = per::PrimitiveType::plane;
+  p.angle_to_up_deg = angle_to_up_deg;
+  p.area_m2 = area_m2;
+  p.normal_S = Eigen::Vector3d::UnitZ();
+  p.X_SP.translation() = centre;
+  p.extent_m = {side, side};
+  p.hull_P = {{-side / 2, -side / 2}, {side / 2, -side / 2}, {side / 2, side / 2}, {-side / 2, side / 2}};
+  return p;
+}
+
+per::Primitive cylinder(double r, double length) {
+  per::Primitive p;
+  p.type = per::PrimitiveType::cylinder;
+  p.radius_m = r;
+  p.length_m = length;
+  p.axis_S = Eigen::Vector3d::UnitY();
+  p.X_SP.linear() = Eigen::AngleAxisd(-std::numbers::pi / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();  // z -> y
+  p.X_SP.translation() = Eigen::Vector3d(0.35, -0.3, 1.0);
+  return p;
+}
+
+std::vector<std::string> affordances_of(const aff::RuleSet& rs, const per::Primitive& p) {
+  std::vector<std::string> out;
+  for (const auto& r : rs.rules) {
+    if (rs.matches(r, p)) out.push_back(r.affordance);
+  }
+  return out;
+}
+
+using V = std::vector<std::string>;
+
+TEST(AffordanceRules, Table1AtTheEdgesOfItsConditions) {
+  const auto rs = aff::RuleSet::load(kRules);
+  ASSERT_EQ(rs.rules.size(), 5u);
+  EXPECT_DOUBLE_EQ(rs.tolerance_deg, 15.0);
+  // Support: up within 15 deg, area >= 0.03 m^2.
+  EXPECT_EQ(affordances_of(rs, plane(15.0, 0.03)), V({"support", "grasp"}));  // 0.03 is also a graspable face
+  EXPECT_EQ(affordances_of(rs, plane(15.1, 0.03)), V({"grasp"}));
+  EXPECT_EQ(affordances_of(rs, plane(0.0, 0.0299)), V({"grasp"}));
+  EXPECT_EQ(affordances_of(rs, plane(0.0, 2.0)), V({"support"}));
+  // Lean: horizontal normal (90 +- 15 deg), area >= 0.05 m^2.
+  EXPECT_EQ(affordances_of(rs, plane(75.0, 0.05)), V({"lean"}));
+  EXPECT_EQ(affordances_of(rs, plane(105.0, 1.0)), V({"lean"}));
+  EXPECT_EQ(affordances_of(rs, plane(74.9, 1.0)), V({}));
+  EXPECT_EQ(affordances_of(rs, plane(90.0, 0.0499)), V({}));
+  // Grasp (planar): area in [0.002, 0.04], any orientation.
+  EXPECT_EQ(affordances_of(rs, plane(45.0, 0.002)), V({"grasp"}));
+  EXPECT_EQ(affordances_of(rs, plane(45.0, 0.0019)), V({}));
+  EXPECT_EQ(affordances_of(rs, plane(45.0, 0.0401)), V({}));
+  // Grasp (curved): r in [0.015, 0.05], length <= 0.35; hold: r in [0.015, 0.035], length >= 0.3.
+  EXPECT_EQ(affordances_of(rs, cylinder(0.033, 0.12)), V({"grasp"}));
+  EXPECT_EQ(affordances_of(rs, cylinder(0.05, 0.35)), V({"grasp"}));
+  EXPECT_EQ(affordances_of(rs, cylinder(0.0501, 0.2)), V({}));
+  EXPECT_EQ(affordances_of(rs, cylinder(0.0149, 0.2)), V({}));
+  EXPECT_EQ(affordances_of(rs, cylinder(0.02, 0.32)), V({"grasp", "hold"}));  // a short bar: both
+  EXPECT_EQ(affordances_of(rs, cylinder(0.02, 1.4)), V({"hold"}));           // a handrail
+  EXPECT_EQ(affordances_of(rs, cylinder(0.035, 0.299)), V({"grasp"}));
+  EXPECT_EQ(affordances_of(rs, cylinder(0.0351, 1.0)), V({}));
+}
+
+TEST(AffordanceRules, BadRulesFilesAreRefusedWithTheLine) {
+  const auto parse = [](const std::string& t) { return aff::RuleSet::parse(t, "r.yaml"); };
+  const std::string head = "rules:\n  - {affordance: support, surface: planar, ";
+  expect_throw_with<aff::RulesError>([&] { parse(head + "colour: red, end_effectors: [hand], eef_axis: z, along: normal}\n"); },
+                                     {"r.yaml:2", "unknown key 'colour'"});
+  expect_throw_with<aff::RulesError>([&] { parse(head + "area_m2: [0.5, 0.1], end_effectors: [hand], eef_axis: z, along: normal}\n"); },
+                                     {"r.yaml:2", "empty (min > max)"});
+  expect_throw_with<aff::RulesError>([&] { parse(head + "area_m2: [-1, 2], end_effectors: [hand], eef_axis: z, along: normal}\n"); },
+                                     {"must be >= 0"});
+  expect_throw_with<aff::RulesError>([&] { parse(head + "radius_m: [0.01, 0.02], end_effectors: [hand], eef_axis: z, along: normal}\n"); },
+                                     {"'radius_m' is no condition of a planar surface"});
+  expect_throw_with<aff::RulesError>([&] { parse(head + "normal: sideways, end_effectors: [hand], eef_axis: z, along: normal}\n"); },
+                                     {"normal 'sideways'"});
+  expect_throw_with<aff::RulesError>([&] { parse(head + "end_effectors: [hand], eef_axis: w, along: normal}\n"); },
+                                     {"eef_axis must be x, y or z"});
+  expect_throw_with<aff::RulesError>([&] { parse(head + "end_effectors: [hand], eef_axis: z, along: axis}\n"); },
+                                     {"a planar rule aligns with the normal"});
+  expect_throw_with<aff::RulesError>([&] { parse("tolerance_deg: 60\nrules: []\n"); }, {"tolerance_deg must be in (0, 45)"});
+  expect_throw_with<aff::RulesError>([&] { parse("rules: [\n"); }, {"malformed YAML"});
+  expect_throw_with<aff::RulesError>([] { aff::RuleSet::load("/nonexistent.yaml"); }, {"cannot read rules file"});
+  // An end effector the robot does not have is refused when the generator starts.
+  const auto robot = afford::robot::Robot::load(kRobot);
+  auto rs = parse(head + "end_effectors: [tentacle], eef_axis: z, along: normal}\n");
+  expect_throw_with<aff::RulesError>([&] { aff::HypothesisGenerator(rs, robot.description, nullptr); },
+                                     {"r.yaml:2", "'tentacle'", "armar4_like"});
+}
+
+// A stability map of the right hand that holds exactly one reached cell.
+std::string map_with_one_cell(const Eigen::Isometry3d& X_SE, double quality, const std::string& tag) {
+  const auto robot = afford::robot::Robot::load(kRobot);
+  reach::MapHeader h;
+  h.robot_name = robot.model.name();
+  h.urdf_hash = robot.model.urdf_hash();
+  h.end_effector = "right_hand";
+  h.kind = reach::QualityKind::stability;
+  h.grid.min_m = {-0.5, -1.0, 0.0};
+  h.grid.max_m = {1.0, 1.0, 2.0};
+  h.grid.cell_m = 0.1;
+  h.grid.dir_per_face = 3;
+  h.grid.twist_bins = 6;
+  reach::ReachabilityMap m(h);
+  const int64_t i = m.grid().index(X_SE);
+  EXPECT_GE(i, 0);
+  m.raise(static_cast<uint64_t>(i), reach::ReachabilityMap::quantize(quality));
+  const std::string f = "/tmp/afford-aff-" + tag + "-" + std::to_string(::getpid()) + ".afrm";
+  m.save(f);
+  return f;
+}
+
+TEST(AffordanceHypotheses, Eq5And6OnAMapOfKnownContent) {
+  const auto robot = afford::robot::Robot::load(kRobot);
+  // A 0.4 m table top at 0.8 m, centred at (0.3, -0.2): one reached cell above it with the palm down
+  // on it (z_eef along the normal: Table 1's support).
+  Eigen::Isometry3d X_SE = Eigen::Isometry3d::Identity();
+  X_SE.translation() = Eigen::Vector3d(0.35, -0.15, 0.8);
+  const auto store = std::make_shared<reach::MapStore>(std::vector<std::string>{map_with_one_cell(X_SE, 0.8, "a")});
+  aff::HypothesisGenerator gen(aff::RuleSet::load(kRules), robot.description, store);
+  const auto table = plane(0.0, 0.16);
+  const auto hs = gen.generate({table}, Eigen::Isometry3d::Identity());
+  // support for each hand and foot: 4 hypotheses (the table is too big to grasp).
+  ASSERT_EQ(hs.size(), 4u);
+  const aff::Hypothesis* rh = nullptr;
+  for (const auto& h : hs) {
+    EXPECT_EQ(h.affordance, "support");
+    EXPECT_GT(h.surface_points, 40);
+    if (h.end_effector == "right_hand") rh = &h;
+    else EXPECT_FALSE(h.reachable) << h.end_effector << ": no map, nothing reachable (" << h.maps << ")";
+  }
+  ASSERT_NE(rh, nullptr);
+  EXPECT_NEAR(rh->best_stability, reach::ReachabilityMap::dequantize(reach::ReachabilityMap::quantize(0.8)), 1e-12);
+  EXPECT_TRUE(rh->reachable);
+  // The best poses: the surface points inside the one reached cell (0.1 m: 4 of the 0.05 m grid).
+  ASSERT_FALSE(rh->best.empty());
+  ASSERT_LE(rh->best.size(), 6u);
+  for (const auto& b : rh->best) {
+    EXPECT_DOUBLE_EQ(b.quality, rh->best_stability);
+    EXPECT_LT((b.X_SE.translation() - X_SE.translation()).cwiseAbs().maxCoeff(), 0.1) << "within the cell";
+    EXPECT_GT(b.X_SE.linear().col(2).dot(Eigen::Vector3d::UnitZ()), std::cos(0.4)) << "palm on the table";
+  }
+  // Eq. 6's threshold: a cell of stability 0.15 < sigma = 0.2 leaves the hypothesis unreachable.
+  const auto weak = std::make_shared<reach::MapStore>(std::vector<std::string>{map_with_one_cell(X_SE, 0.15, "b")});
+  aff::HypothesisGenerator gen2(aff::RuleSet::load(kRules), robot.description, weak);
+  for (const auto& h : gen2.generate({table}, Eigen::Isometry3d::Identity())) {
+    if (h.end_effector == "right_hand") {
+      EXPECT_NEAR(h.best_stability, 0.15, 0.003);
+      EXPECT_FALSE(h.reachable);
+    }
+  }
+  // The same cell does not count for a palm facing sideways: a wall at the same place (lean).
+  auto wall = plane(90.0, 0.16);
+  wall.normal_S = -Eigen::Vector3d::UnitX();
+  wall.X_SP.linear() = Eigen::AngleAxisd(-std::numbers::pi / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  for (const auto& h : gen.generate({wall}, Eigen::Isometry3d::Identity())) {
+    EXPECT_EQ(h.affordance, "lean");
+    EXPECT_EQ(h.best_stability, 0.0) << h.end_effector;
+  }
+  // Out of the map's bounds (a far wall): in H, not reachable.
+  const auto far = plane(0.0, 0.16, {5.0, 0.0, 0.8});
+  const auto hf = gen.generate({far}, Eigen::Isometry3d::Identity());
+  ASSERT_FALSE(hf.empty());
+  for (const auto& h : hf) EXPECT_FALSE(h.reachable);
+}
+
+TEST(AffordanceHypotheses, TaskSpaceRegionsFollowEq7) {
+  const auto robot = afford::robot::Robot::load(kRobot);
+  aff::HypothesisGenerator gen(aff::RuleSet::load(kRules), robot.description, nullptr);
+  Eigen::Isometry3d X_SC = Eigen::Isometry3d::Identity();
+  X_SC.translation() = Eigen::Vector3d(0.1, 0.0, 1.5);
+  const auto hs = gen.generate({plane(0.0, 0.16), cylinder(0.02, 1.4)}, X_SC);
+  int plane_tsrs = 0, rail_tsrs = 0;
+  for (const auto& h : hs) {
+    const auto& b = h.tsr.bounds;
+    EXPECT_DOUBLE_EQ(b(5, 0), -std::numbers::pi);
+    EXPECT_DOUBLE_EQ(b(5, 1), std::numbers::pi);
+    EXPECT_TRUE((b.block<2, 2>(3, 0).array() == 0).all());
+    if (h.affordance == "support") {
+      ++plane_tsrs;
+      EXPECT_DOUBLE_EQ(b(0, 1), 0.2);
+      EXPECT_DOUBLE_EQ(b(1, 0), -0.2);
+      EXPECT_DOUBLE_EQ(b(2, 1), 0.0);
+      EXPECT_TRUE(h.tsr.X_SW.translation().isApprox(Eigen::Vector3d(0.4, -0.2, 2.3)));
+      EXPECT_TRUE(h.tsr.T_we.linear().isIdentity()) << "z_eef along the normal";
+    } else {
+      ++rail_tsrs;
+      EXPECT_EQ(h.affordance, "hold");
+      EXPECT_DOUBLE_EQ(b(2, 1), 0.7);
+      // y_eef along the region's z (the rail's axis).
+      EXPECT_TRUE((h.tsr.T_we.linear() * Eigen::Vector3d::UnitY()).isApprox(Eigen::Vector3d::UnitZ()));
+    }
+  }
+  EXPECT_EQ(plane_tsrs, 4);  // both hands, both feet
+  EXPECT_EQ(rail_tsrs, 2);   // both hands
+}
+
+}  // namespace
