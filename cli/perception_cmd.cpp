@@ -9,8 +9,12 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <afford/affordances/hypotheses.hpp>
+#include <afford/affordances/messages.hpp>
 #include <afford/core/exit_codes.hpp>
+#include <afford/core/geometry.hpp>
 #include <afford/core/json_introspection.hpp>
+#include <afford/msg/affordances_traits.hpp>
 #include <afford/msg/perception_traits.hpp>
 #include <afford/perception/io.hpp>
 #include <afford/perception/messages.hpp>
@@ -27,13 +31,32 @@ namespace {
 
 namespace per = afford::perception;
 namespace sim = afford::sim;
+namespace aff = afford::affordances;
 
 struct PerceiveOptions {
   std::string file, params;
   std::vector<std::string> sets;
   std::vector<double> gravity;
   bool json = false, timing = false;
+  // --affordances
+  bool affordances = false;
+  std::string robot = aff::default_robot_path(), rules = aff::default_rules_path();
+  std::vector<std::string> maps;
+  std::vector<double> camera_position{0.05, 0.0, 1.55}, camera_look_at{1.0, 0.0, 0.9};
+  double sigma = aff::HypothesisOptions{}.sigma;
 };
+
+void print_hypotheses(const std::vector<aff::Hypothesis>& hs) {
+  int reachable = 0;
+  for (const auto& h : hs) reachable += h.reachable ? 1 : 0;
+  fmt::print("H: {} hypotheses, H_R: {} reachable\n", hs.size(), reachable);
+  for (const auto& h : hs) {
+    fmt::print(
+        "  h{:<3} primitive #{:<3} {:<8} {:<11} {:<10} best stability {:.2f}  {} poses  ({})\n",
+        h.id, h.primitive, h.affordance, h.end_effector, h.reachable ? "REACHABLE" : "-",
+        h.best_stability, h.best.size(), h.maps);
+  }
+}
 
 Eigen::Vector3d up_from_gravity(const std::vector<double>& g) {
   if (g.empty()) return Eigen::Vector3d(0, -1, 0);  // optical frame: y points down
@@ -86,15 +109,38 @@ int perceive(const PerceiveOptions& o) {
   const per::Cloud cloud = per::load_cloud(o.file);
   per::Segmenter seg(sp);
   const auto r = seg.segment(cloud, up);
+  std::vector<aff::Hypothesis> hs;
+  Eigen::Isometry3d X_SC = Eigen::Isometry3d::Identity();
+  if (o.affordances) {
+    if (o.camera_position.size() != 3 || o.camera_look_at.size() != 3) {
+      throw std::invalid_argument("--camera-position and --camera-look-at take x,y,z");
+    }
+    X_SC = afford::look_at({o.camera_position[0], o.camera_position[1], o.camera_position[2]},
+                           {o.camera_look_at[0], o.camera_look_at[1], o.camera_look_at[2]});
+    const auto robot = afford::robot::Robot::load(o.robot);
+    std::shared_ptr<const afford::reachability::MapStore> store;
+    if (!o.maps.empty())
+      store = std::make_shared<afford::reachability::MapStore>(o.maps, robot.model.name(),
+                                                               robot.model.urdf_hash());
+    aff::HypothesisOptions ho;
+    ho.sigma = o.sigma;
+    const aff::HypothesisGenerator gen(aff::RuleSet::load(o.rules), robot.description, store, ho);
+    hs = gen.generate(r.primitives, X_SC);
+  }
+  msg::Header h;
+  h.frame_id(cloud.frame_id);
   if (o.json) {
-    msg::Header h;
-    h.frame_id(cloud.frame_id);
-    const msg::Primitives m = per::to_msg(r, h, up);
     nlohmann::ordered_json j;
-    to_json_value(j, m, JsonOptions{0u});
+    to_json_value(j, per::to_msg(r, h, up), JsonOptions{0u});
+    if (o.affordances) {
+      nlohmann::ordered_json a;
+      to_json_value(a, aff::to_msg(hs, h, X_SC, 0.0), JsonOptions{0u});
+      j = nlohmann::ordered_json{{"primitives", j}, {"hypotheses", a}};
+    }
     std::cout << j.dump() << "\n";
   } else {
     print_human(r, cloud, o.timing);
+    if (o.affordances) print_hypotheses(hs);
   }
   return kExitOk;
 }
@@ -153,8 +199,24 @@ void add_perception_commands(CLI::App& app, int& rc) {
   pc->add_option("--set", po->sets, "override a parameter: segmentation.key=value");
   pc->add_flag("--json", po->json, "print the Primitives message as JSON");
   pc->add_flag("--timing", po->timing, "print the time of each stage");
+  pc->add_flag("--affordances", po->affordances,
+               "also print the affordance hypotheses H and H_R (Table 1, Eq. 4-6)");
+  pc->add_option("--robot", po->robot, "robot description YAML (--affordances)")
+      ->capture_default_str();
+  pc->add_option("--rules", po->rules, "affordance rules YAML (--affordances)")
+      ->capture_default_str();
+  pc->add_option("--maps", po->maps, "reachability map files (--affordances)")->delimiter(',');
+  pc->add_option("--camera-position", po->camera_position, "camera in the stance frame x,y,z (m)")
+      ->delimiter(',')
+      ->expected(3);
+  pc->add_option("--camera-look-at", po->camera_look_at,
+                 "point the camera looks at, stance frame x,y,z (m)")
+      ->delimiter(',')
+      ->expected(3);
+  pc->add_option("--sigma", po->sigma, "Eq. 6 stability threshold")->capture_default_str();
   pc->callback([po, &rc] {
-    rc = guarded<per::InputError, ParameterError>("afford perceive", [&] { return perceive(*po); });
+    rc = guarded<per::InputError, ParameterError, aff::RulesError, afford::robot::ModelError,
+                 afford::reachability::MapError>("afford perceive", [&] { return perceive(*po); });
   });
 
   auto* simc = app.add_subcommand("sim", "scene simulator");

@@ -8,4 +8,11 @@ afford_add_idl(afford_msgs FILES
   afford/msg/bench.idl
   afford/msg/reachability.idl
   afford/msg/perception.idl
+  afford/msg/affordances.idl
 )
+
+# Eigen conversions of the geometry types (header only).
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+add_library(afford_msgs_eigen INTERFACE)
+target_include_directories(afford_msgs_eigen INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(afford_msgs_eigen INTERFACE afford_msgs Eigen3::Eigen)

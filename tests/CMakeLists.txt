@@ -101,3 +101,7 @@ set_tests_properties(perceive_cli_test PROPERTIES LABELS integration TIMEOUT 120
 afford_test(affordances_test unit SOURCES affordances/affordances_test.cpp LIBS afford_affordances)
 target_compile_definitions(affordances_test PRIVATE AFFORD_RULES_DIR="${AFFORD_RULES_DIR}"
                                                      AFFORD_ROBOT_MODELS_DIR="${AFFORD_ROBOT_MODELS_DIR}")
+afford_test(scene_affordances_test integration SOURCES affordances/scene_affordances_test.cpp
+            LIBS afford_affordances afford_scene_accuracy TIMEOUT 300)
+target_compile_definitions(scene_affordances_test PRIVATE AFFORD_RULES_DIR="${AFFORD_RULES_DIR}"
+  AFFORD_ROBOT_MODELS_DIR="${AFFORD_ROBOT_MODELS_DIR}" AFFORD_SCENES_DIR="${AFFORD_SCENES_DIR}")

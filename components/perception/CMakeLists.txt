@@ -15,7 +15,7 @@ target_compile_options(afford_perception PRIVATE -O3)
 
 # Message conversions (generated IDL types) for the process and the CLI.
 add_library(afford_perception_msg STATIC src/messages.cpp)
-target_link_libraries(afford_perception_msg PUBLIC afford_perception afford_msgs PRIVATE fmt::fmt)
+target_link_libraries(afford_perception_msg PUBLIC afford_perception afford_msgs afford_msgs_eigen PRIVATE fmt::fmt)
 afford_target_warnings(afford_perception_msg)
 
 add_executable(afford-perception src/perception_main.cpp)

@@ -22,8 +22,8 @@ using afford::testing::expect_throw_with;
 const std::string kRules = std::string(AFFORD_RULES_DIR) + "/table1.yaml";
 const std::string kRobot = std::string(AFFORD_ROBOT_MODELS_DIR) + "/armar4_like/armar4_like.yaml";
 
-per::Primitive plane(double angle_to_up_deg, double area_m2, const Eigen::Vector3d& centre = {0.3, -0.2, 0.8},
-                     double side = 0.4) {
+per::Primitive plane(double angle_to_up_deg, double area_m2,
+                     const Eigen::Vector3d& centre = {0.3, -0.2, 0.8}, double side = 0.4) {
   per::Primitive p;
   p.type = per::PrimitiveType::plane;
   p.angle_to_up_deg = angle_to_up_deg;
@@ -31,7 +31,8 @@ per::Primitive plane(double angle_to_up_deg, double area_m2, const Eigen::Vector
   p.normal_S = Eigen::Vector3d::UnitZ();
   p.X_SP.translation() = centre;
   p.extent_m = {side, side};
-  p.hull_P = {{-side / 2, -side / 2}, {side / 2, -side / 2}, {side / 2, side / 2}, {-side / 2, side / 2}};
+  p.hull_P = {
+      {-side / 2, -side / 2}, {side / 2, -side / 2}, {side / 2, side / 2}, {-side / 2, side / 2}};
   return p;
 }
 
@@ -41,7 +42,8 @@ per::Primitive cylinder(double r, double length) {
   p.radius_m = r;
   p.length_m = length;
   p.axis_S = Eigen::Vector3d::UnitY();
-  p.X_SP.linear() = Eigen::AngleAxisd(-std::numbers::pi / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();  // z -> y
+  p.X_SP.linear() = Eigen::AngleAxisd(-std::numbers::pi / 2, Eigen::Vector3d::UnitX())
+                        .toRotationMatrix();  // z -> y
   p.X_SP.translation() = Eigen::Vector3d(0.35, -0.3, 1.0);
   return p;
 }
@@ -61,7 +63,8 @@ TEST(AffordanceRules, Table1AtTheEdgesOfItsConditions) {
   ASSERT_EQ(rs.rules.size(), 5u);
   EXPECT_DOUBLE_EQ(rs.tolerance_deg, 15.0);
   // Support: up within 15 deg, area >= 0.03 m^2.
-  EXPECT_EQ(affordances_of(rs, plane(15.0, 0.03)), V({"support", "grasp"}));  // 0.03 is also a graspable face
+  EXPECT_EQ(affordances_of(rs, plane(15.0, 0.03)),
+            V({"support", "grasp"}));  // 0.03 is also a graspable face
   EXPECT_EQ(affordances_of(rs, plane(15.1, 0.03)), V({"grasp"}));
   EXPECT_EQ(affordances_of(rs, plane(0.0, 0.0299)), V({"grasp"}));
   EXPECT_EQ(affordances_of(rs, plane(0.0, 2.0)), V({"support"}));
@@ -80,7 +83,7 @@ TEST(AffordanceRules, Table1AtTheEdgesOfItsConditions) {
   EXPECT_EQ(affordances_of(rs, cylinder(0.0501, 0.2)), V({}));
   EXPECT_EQ(affordances_of(rs, cylinder(0.0149, 0.2)), V({}));
   EXPECT_EQ(affordances_of(rs, cylinder(0.02, 0.32)), V({"grasp", "hold"}));  // a short bar: both
-  EXPECT_EQ(affordances_of(rs, cylinder(0.02, 1.4)), V({"hold"}));           // a handrail
+  EXPECT_EQ(affordances_of(rs, cylinder(0.02, 1.4)), V({"hold"}));            // a handrail
   EXPECT_EQ(affordances_of(rs, cylinder(0.035, 0.299)), V({"grasp"}));
   EXPECT_EQ(affordances_of(rs, cylinder(0.0351, 1.0)), V({}));
 }
@@ -88,32 +91,52 @@ TEST(AffordanceRules, Table1AtTheEdgesOfItsConditions) {
 TEST(AffordanceRules, BadRulesFilesAreRefusedWithTheLine) {
   const auto parse = [](const std::string& t) { return aff::RuleSet::parse(t, "r.yaml"); };
   const std::string head = "rules:\n  - {affordance: support, surface: planar, ";
-  expect_throw_with<aff::RulesError>([&] { parse(head + "colour: red, end_effectors: [hand], eef_axis: z, along: normal}\n"); },
-                                     {"r.yaml:2", "unknown key 'colour'"});
-  expect_throw_with<aff::RulesError>([&] { parse(head + "area_m2: [0.5, 0.1], end_effectors: [hand], eef_axis: z, along: normal}\n"); },
-                                     {"r.yaml:2", "empty (min > max)"});
-  expect_throw_with<aff::RulesError>([&] { parse(head + "area_m2: [-1, 2], end_effectors: [hand], eef_axis: z, along: normal}\n"); },
-                                     {"must be >= 0"});
-  expect_throw_with<aff::RulesError>([&] { parse(head + "radius_m: [0.01, 0.02], end_effectors: [hand], eef_axis: z, along: normal}\n"); },
-                                     {"'radius_m' is no condition of a planar surface"});
-  expect_throw_with<aff::RulesError>([&] { parse(head + "normal: sideways, end_effectors: [hand], eef_axis: z, along: normal}\n"); },
-                                     {"normal 'sideways'"});
-  expect_throw_with<aff::RulesError>([&] { parse(head + "end_effectors: [hand], eef_axis: w, along: normal}\n"); },
-                                     {"eef_axis must be x, y or z"});
-  expect_throw_with<aff::RulesError>([&] { parse(head + "end_effectors: [hand], eef_axis: z, along: axis}\n"); },
-                                     {"a planar rule aligns with the normal"});
-  expect_throw_with<aff::RulesError>([&] { parse("tolerance_deg: 60\nrules: []\n"); }, {"tolerance_deg must be in (0, 45)"});
+  expect_throw_with<aff::RulesError>(
+      [&] { parse(head + "colour: red, end_effectors: [hand], eef_axis: z, along: normal}\n"); },
+      {"r.yaml:2", "unknown key 'colour'"});
+  expect_throw_with<aff::RulesError>(
+      [&] {
+        parse(head + "area_m2: [0.5, 0.1], end_effectors: [hand], eef_axis: z, along: normal}\n");
+      },
+      {"r.yaml:2", "empty (min > max)"});
+  expect_throw_with<aff::RulesError>(
+      [&] {
+        parse(head + "area_m2: [-1, 2], end_effectors: [hand], eef_axis: z, along: normal}\n");
+      },
+      {"must be >= 0"});
+  expect_throw_with<aff::RulesError>(
+      [&] {
+        parse(head +
+              "radius_m: [0.01, 0.02], end_effectors: [hand], eef_axis: z, along: normal}\n");
+      },
+      {"'radius_m' is no condition of a planar surface"});
+  expect_throw_with<aff::RulesError>(
+      [&] {
+        parse(head + "normal: sideways, end_effectors: [hand], eef_axis: z, along: normal}\n");
+      },
+      {"normal 'sideways'"});
+  expect_throw_with<aff::RulesError>(
+      [&] { parse(head + "end_effectors: [hand], eef_axis: w, along: normal}\n"); },
+      {"eef_axis must be x, y or z"});
+  expect_throw_with<aff::RulesError>(
+      [&] { parse(head + "end_effectors: [hand], eef_axis: z, along: axis}\n"); },
+      {"a planar rule aligns with the normal"});
+  expect_throw_with<aff::RulesError>([&] { parse("tolerance_deg: 60\nrules: []\n"); },
+                                     {"tolerance_deg must be in (0, 45)"});
   expect_throw_with<aff::RulesError>([&] { parse("rules: [\n"); }, {"malformed YAML"});
-  expect_throw_with<aff::RulesError>([] { aff::RuleSet::load("/nonexistent.yaml"); }, {"cannot read rules file"});
+  expect_throw_with<aff::RulesError>([] { aff::RuleSet::load("/nonexistent.yaml"); },
+                                     {"cannot read rules file"});
   // An end effector the robot does not have is refused when the generator starts.
   const auto robot = afford::robot::Robot::load(kRobot);
   auto rs = parse(head + "end_effectors: [tentacle], eef_axis: z, along: normal}\n");
-  expect_throw_with<aff::RulesError>([&] { aff::HypothesisGenerator(rs, robot.description, nullptr); },
-                                     {"r.yaml:2", "'tentacle'", "armar4_like"});
+  expect_throw_with<aff::RulesError>(
+      [&] { aff::HypothesisGenerator(rs, robot.description, nullptr); },
+      {"r.yaml:2", "'tentacle'", "armar4_like"});
 }
 
 // A stability map of the right hand that holds exactly one reached cell.
-std::string map_with_one_cell(const Eigen::Isometry3d& X_SE, double quality, const std::string& tag) {
+std::string map_with_one_cell(const Eigen::Isometry3d& X_SE, double quality,
+                              const std::string& tag) {
   const auto robot = afford::robot::Robot::load(kRobot);
   reach::MapHeader h;
   h.robot_name = robot.model.name();
@@ -136,11 +159,12 @@ std::string map_with_one_cell(const Eigen::Isometry3d& X_SE, double quality, con
 
 TEST(AffordanceHypotheses, Eq5And6OnAMapOfKnownContent) {
   const auto robot = afford::robot::Robot::load(kRobot);
-  // A 0.4 m table top at 0.8 m, centred at (0.3, -0.2): one reached cell above it with the palm down
-  // on it (z_eef along the normal: Table 1's support).
+  // A 0.4 m table top at 0.8 m, centred at (0.3, -0.2): one reached cell above it with the palm
+  // down on it (z_eef along the normal: Table 1's support).
   Eigen::Isometry3d X_SE = Eigen::Isometry3d::Identity();
   X_SE.translation() = Eigen::Vector3d(0.35, -0.15, 0.8);
-  const auto store = std::make_shared<reach::MapStore>(std::vector<std::string>{map_with_one_cell(X_SE, 0.8, "a")});
+  const auto store = std::make_shared<reach::MapStore>(
+      std::vector<std::string>{map_with_one_cell(X_SE, 0.8, "a")});
   aff::HypothesisGenerator gen(aff::RuleSet::load(kRules), robot.description, store);
   const auto table = plane(0.0, 0.16);
   const auto hs = gen.generate({table}, Eigen::Isometry3d::Identity());
@@ -150,22 +174,29 @@ TEST(AffordanceHypotheses, Eq5And6OnAMapOfKnownContent) {
   for (const auto& h : hs) {
     EXPECT_EQ(h.affordance, "support");
     EXPECT_GT(h.surface_points, 40);
-    if (h.end_effector == "right_hand") rh = &h;
-    else EXPECT_FALSE(h.reachable) << h.end_effector << ": no map, nothing reachable (" << h.maps << ")";
+    if (h.end_effector == "right_hand")
+      rh = &h;
+    else
+      EXPECT_FALSE(h.reachable) << h.end_effector << ": no map, nothing reachable (" << h.maps
+                                << ")";
   }
   ASSERT_NE(rh, nullptr);
-  EXPECT_NEAR(rh->best_stability, reach::ReachabilityMap::dequantize(reach::ReachabilityMap::quantize(0.8)), 1e-12);
+  EXPECT_NEAR(rh->best_stability,
+              reach::ReachabilityMap::dequantize(reach::ReachabilityMap::quantize(0.8)), 1e-12);
   EXPECT_TRUE(rh->reachable);
   // The best poses: the surface points inside the one reached cell (0.1 m: 4 of the 0.05 m grid).
   ASSERT_FALSE(rh->best.empty());
   ASSERT_LE(rh->best.size(), 6u);
   for (const auto& b : rh->best) {
     EXPECT_DOUBLE_EQ(b.quality, rh->best_stability);
-    EXPECT_LT((b.X_SE.translation() - X_SE.translation()).cwiseAbs().maxCoeff(), 0.1) << "within the cell";
-    EXPECT_GT(b.X_SE.linear().col(2).dot(Eigen::Vector3d::UnitZ()), std::cos(0.4)) << "palm on the table";
+    EXPECT_LT((b.X_SE.translation() - X_SE.translation()).cwiseAbs().maxCoeff(), 0.1)
+        << "within the cell";
+    EXPECT_GT(b.X_SE.linear().col(2).dot(Eigen::Vector3d::UnitZ()), std::cos(0.4))
+        << "palm on the table";
   }
   // Eq. 6's threshold: a cell of stability 0.15 < sigma = 0.2 leaves the hypothesis unreachable.
-  const auto weak = std::make_shared<reach::MapStore>(std::vector<std::string>{map_with_one_cell(X_SE, 0.15, "b")});
+  const auto weak = std::make_shared<reach::MapStore>(
+      std::vector<std::string>{map_with_one_cell(X_SE, 0.15, "b")});
   aff::HypothesisGenerator gen2(aff::RuleSet::load(kRules), robot.description, weak);
   for (const auto& h : gen2.generate({table}, Eigen::Isometry3d::Identity())) {
     if (h.end_effector == "right_hand") {
@@ -176,7 +207,8 @@ TEST(AffordanceHypotheses, Eq5And6OnAMapOfKnownContent) {
   // The same cell does not count for a palm facing sideways: a wall at the same place (lean).
   auto wall = plane(90.0, 0.16);
   wall.normal_S = -Eigen::Vector3d::UnitX();
-  wall.X_SP.linear() = Eigen::AngleAxisd(-std::numbers::pi / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  wall.X_SP.linear() =
+      Eigen::AngleAxisd(-std::numbers::pi / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
   for (const auto& h : gen.generate({wall}, Eigen::Isometry3d::Identity())) {
     EXPECT_EQ(h.affordance, "lean");
     EXPECT_EQ(h.best_stability, 0.0) << h.end_effector;
@@ -212,7 +244,8 @@ TEST(AffordanceHypotheses, TaskSpaceRegionsFollowEq7) {
       EXPECT_EQ(h.affordance, "hold");
       EXPECT_DOUBLE_EQ(b(2, 1), 0.7);
       // y_eef along the region's z (the rail's axis).
-      EXPECT_TRUE((h.tsr.T_we.linear() * Eigen::Vector3d::UnitY()).isApprox(Eigen::Vector3d::UnitZ()));
+      EXPECT_TRUE(
+          (h.tsr.T_we.linear() * Eigen::Vector3d::UnitY()).isApprox(Eigen::Vector3d::UnitZ()));
     }
   }
   EXPECT_EQ(plane_tsrs, 4);  // both hands, both feet

@@ -17,8 +17,12 @@ using perception::PrimitiveType;
 // normal or the cylinder axis).
 Eigen::Isometry3d eef_offset(int eef_axis) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  if (eef_axis == 1) T.linear() = Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
-  if (eef_axis == 0) T.linear() = Eigen::AngleAxisd(-std::numbers::pi / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  if (eef_axis == 1)
+    T.linear() =
+        Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  if (eef_axis == 0)
+    T.linear() =
+        Eigen::AngleAxisd(-std::numbers::pi / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
   return T;
 }
 
@@ -43,7 +47,8 @@ bool point_in_polygon(const std::vector<Eigen::Vector2d>& poly, const Eigen::Vec
   for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
     const auto& a = poly[i];
     const auto& b = poly[j];
-    if ((a.y() > q.y()) != (b.y() > q.y()) && q.x() < (b.x() - a.x()) * (q.y() - a.y()) / (b.y() - a.y()) + a.x()) {
+    if ((a.y() > q.y()) != (b.y() > q.y()) &&
+        q.x() < (b.x() - a.x()) * (q.y() - a.y()) / (b.y() - a.y()) + a.x()) {
       in = !in;
     }
   }
@@ -65,7 +70,8 @@ std::vector<Eigen::Vector3d> surface_points(const Primitive& p, double spacing, 
       for (int j = 0; j < ny; ++j) {
         const Eigen::Vector2d q(-0.5 * p.extent_m.x() + (i + 0.5) * p.extent_m.x() / nx,
                                 -0.5 * p.extent_m.y() + (j + 0.5) * p.extent_m.y() / ny);
-        if (point_in_polygon(p.hull_P, q)) out.push_back(p.X_SP * Eigen::Vector3d(q.x(), q.y(), 0.0));
+        if (point_in_polygon(p.hull_P, q))
+          out.push_back(p.X_SP * Eigen::Vector3d(q.x(), q.y(), 0.0));
       }
     }
   } else {
@@ -79,21 +85,27 @@ std::vector<Eigen::Vector3d> surface_points(const Primitive& p, double spacing, 
 }
 
 HypothesisGenerator::HypothesisGenerator(RuleSet rules, const robot::RobotDescription& robot,
-                                         std::shared_ptr<const reachability::MapStore> maps, HypothesisOptions options)
+                                         std::shared_ptr<const reachability::MapStore> maps,
+                                         HypothesisOptions options)
     : rules_(std::move(rules)), maps_(std::move(maps)), options_(options) {
   for (const auto& e : robot.end_effectors) {
     eefs_.emplace_back(e.name, e.kind == robot::EndEffector::Kind::hand ? "hand" : "foot");
   }
   for (const auto& r : rules_.rules) {
     for (const auto& want : r.end_effectors) {
-      const bool known = std::any_of(eefs_.begin(), eefs_.end(), [&](const auto& e) { return e.first == want || e.second == want; });
+      const bool known = std::any_of(eefs_.begin(), eefs_.end(), [&](const auto& e) {
+        return e.first == want || e.second == want;
+      });
       if (!known) {
-        throw RulesError(fmt::format("{}: end effector '{}' is neither a kind (hand, foot) nor an end effector of robot '{}'",
-                                     r.source, want, robot.robot_name));
+        throw RulesError(
+            fmt::format("{}: end effector '{}' is neither a kind (hand, foot) nor an end effector "
+                        "of robot '{}'",
+                        r.source, want, robot.robot_name));
       }
     }
   }
-  if (!(options_.surface_resolution_m > 0)) throw std::invalid_argument("surface_resolution_m must be > 0");
+  if (!(options_.surface_resolution_m > 0))
+    throw std::invalid_argument("surface_resolution_m must be > 0");
 }
 
 std::vector<Hypothesis> HypothesisGenerator::generate(const std::vector<Primitive>& primitives,
@@ -105,15 +117,18 @@ std::vector<Hypothesis> HypothesisGenerator::generate(const std::vector<Primitiv
     for (const auto& rule : rules_.rules) {
       if (!rules_.matches(rule, p)) continue;
       if (!sampled) {
-        for (const auto& q : surface_points(p, options_.surface_resolution_m, options_.max_points_per_primitive)) {
+        for (const auto& q :
+             surface_points(p, options_.surface_resolution_m, options_.max_points_per_primitive)) {
           points.push_back(X_SC * q);
         }
         sampled = true;
       }
-      const Eigen::Vector3d dir_S = X_SC.linear() * (rule.along == Rule::Along::normal ? p.normal_S : p.axis_S);
+      const Eigen::Vector3d dir_S =
+          X_SC.linear() * (rule.along == Rule::Along::normal ? p.normal_S : p.axis_S);
       for (const auto& [name, kind] : eefs_) {
         if (std::find_if(rule.end_effectors.begin(), rule.end_effectors.end(),
-                         [&](const std::string& w) { return w == name || w == kind; }) == rule.end_effectors.end()) {
+                         [&](const std::string& w) { return w == name || w == kind; }) ==
+            rule.end_effectors.end()) {
           continue;
         }
         Hypothesis h;
@@ -153,12 +168,14 @@ std::vector<Hypothesis> HypothesisGenerator::generate(const std::vector<Primitiv
             } catch (const std::invalid_argument&) {
             }
           }
-          std::stable_sort(h.best.begin(), h.best.end(), [](const auto& a, const auto& b) { return a.quality > b.quality; });
+          std::stable_sort(h.best.begin(), h.best.end(),
+                           [](const auto& a, const auto& b) { return a.quality > b.quality; });
           if (static_cast<int>(h.best.size()) > options_.best_k) h.best.resize(options_.best_k);
           h.maps = stability_from.empty() && poses_from.empty()
                        ? fmt::format("no map of '{}'", name)
-                       : fmt::format("{}{}{}", stability_from.empty() ? "no stability map" : stability_from,
-                                     poses_from.empty() ? "" : " + ", poses_from);
+                       : fmt::format("Eq. 5: {}; poses: {}",
+                                     stability_from.empty() ? "no stability map" : "stability map",
+                                     poses_from.empty() ? "none" : poses_from + " map");
         }
         h.reachable = h.best_stability > options_.sigma;
         out.push_back(std::move(h));

@@ -17,7 +17,8 @@ namespace y = afford::yaml;
 using perception::PrimitiveType;
 
 Range range(const std::string& f, const YAML::Node& n, const std::string& what) {
-  if (!n.IsSequence() || n.size() != 2) y::fail<RulesError>(f, n, fmt::format("{} must be [min, max]", what));
+  if (!n.IsSequence() || n.size() != 2)
+    y::fail<RulesError>(f, n, fmt::format("{} must be [min, max]", what));
   Range r;
   for (int i = 0; i < 2; ++i) {
     double v;
@@ -27,14 +28,16 @@ Range range(const std::string& f, const YAML::Node& n, const std::string& what) 
     (i == 0 ? r.min : r.max) = v;
   }
   if (r.min < 0) y::fail<RulesError>(f, n, fmt::format("{}: min {} must be >= 0", what, r.min));
-  if (r.min > r.max) y::fail<RulesError>(f, n, fmt::format("{}: [{}, {}] is empty (min > max)", what, r.min, r.max));
+  if (r.min > r.max)
+    y::fail<RulesError>(f, n, fmt::format("{}: [{}, {}] is empty (min > max)", what, r.min, r.max));
   return r;
 }
 
 Rule parse_rule(const std::string& f, const YAML::Node& n) {
-  y::check_keys<RulesError>(
-      f, n, {"affordance", "surface", "normal", "area_m2", "radius_m", "length_m", "end_effectors", "eef_axis", "along"},
-      "a rule");
+  y::check_keys<RulesError>(f, n,
+                            {"affordance", "surface", "normal", "area_m2", "radius_m", "length_m",
+                             "end_effectors", "eef_axis", "along"},
+                            "a rule");
   Rule r;
   r.source = fmt::format("{}:{}", f, n.Mark().line + 1);
   r.affordance = y::str<RulesError>(f, n["affordance"], "affordance");
@@ -44,11 +47,14 @@ Rule parse_rule(const std::string& f, const YAML::Node& n) {
   } else if (surface == "curved") {
     r.surface = PrimitiveType::cylinder;
   } else {
-    y::fail<RulesError>(f, n["surface"], fmt::format("surface '{}' is not planar or curved", surface));
+    y::fail<RulesError>(f, n["surface"],
+                        fmt::format("surface '{}' is not planar or curved", surface));
   }
   const bool planar = r.surface == PrimitiveType::plane;
-  for (const char* k : planar ? std::vector<const char*>{"radius_m", "length_m"} : std::vector<const char*>{"normal", "area_m2"}) {
-    if (n[k]) y::fail<RulesError>(f, n[k], fmt::format("'{}' is no condition of a {} surface", k, surface));
+  for (const char* k : planar ? std::vector<const char*>{"radius_m", "length_m"}
+                              : std::vector<const char*>{"normal", "area_m2"}) {
+    if (n[k])
+      y::fail<RulesError>(f, n[k], fmt::format("'{}' is no condition of a {} surface", k, surface));
   }
   if (n["normal"]) {
     const auto v = y::str<RulesError>(f, n["normal"], "normal");
@@ -59,7 +65,8 @@ Rule parse_rule(const std::string& f, const YAML::Node& n) {
     } else if (v == "any") {
       r.normal = Rule::Normal::any;
     } else {
-      y::fail<RulesError>(f, n["normal"], fmt::format("normal '{}' is not up, horizontal or any", v));
+      y::fail<RulesError>(f, n["normal"],
+                          fmt::format("normal '{}' is not up, horizontal or any", v));
     }
   }
   if (n["area_m2"]) r.area_m2 = range(f, n["area_m2"], "area_m2");
@@ -67,11 +74,13 @@ Rule parse_rule(const std::string& f, const YAML::Node& n) {
   if (n["length_m"]) r.length_m = range(f, n["length_m"], "length_m");
   const YAML::Node e = n["end_effectors"];
   if (!e || !e.IsSequence() || e.size() == 0) {
-    y::fail<RulesError>(f, e ? e : n, "end_effectors must be a list of kinds (hand, foot) or end-effector names");
+    y::fail<RulesError>(f, e ? e : n,
+                        "end_effectors must be a list of kinds (hand, foot) or end-effector names");
   }
   for (const auto& x : e) r.end_effectors.push_back(y::str<RulesError>(f, x, "end effector"));
   const auto axis = y::str<RulesError>(f, n["eef_axis"], "eef_axis");
-  if (axis != "x" && axis != "y" && axis != "z") y::fail<RulesError>(f, n["eef_axis"], "eef_axis must be x, y or z");
+  if (axis != "x" && axis != "y" && axis != "z")
+    y::fail<RulesError>(f, n["eef_axis"], "eef_axis must be x, y or z");
   r.eef_axis = axis[0] - 'x';
   const auto along = y::str<RulesError>(f, n["along"], "along");
   if (along == "normal") {
@@ -82,12 +91,21 @@ Rule parse_rule(const std::string& f, const YAML::Node& n) {
     y::fail<RulesError>(f, n["along"], fmt::format("along '{}' is not normal or axis", along));
   }
   if (planar != (r.along == Rule::Along::normal)) {
-    y::fail<RulesError>(f, n["along"], planar ? "a planar rule aligns with the normal" : "a curved rule aligns with the axis");
+    y::fail<RulesError>(
+        f, n["along"],
+        planar ? "a planar rule aligns with the normal" : "a curved rule aligns with the axis");
   }
   return r;
 }
 
 }  // namespace
+
+const char* default_rules_path() {
+  return AFFORD_DEFAULT_RULES;
+}
+const char* default_robot_path() {
+  return AFFORD_DEFAULT_ROBOT;
+}
 
 RuleSet RuleSet::load(const std::string& path) {
   std::ifstream in(path);
@@ -113,7 +131,8 @@ RuleSet RuleSet::parse(const std::string& yaml_text, const std::string& f) {
     }
   }
   const YAML::Node rules = root["rules"];
-  if (!rules || !rules.IsSequence() || rules.size() == 0) y::fail<RulesError>(f, root, "the file needs a list 'rules'");
+  if (!rules || !rules.IsSequence() || rules.size() == 0)
+    y::fail<RulesError>(f, root, "the file needs a list 'rules'");
   for (const auto& n : rules) s.rules.push_back(parse_rule(f, n));
   return s;
 }
@@ -123,7 +142,8 @@ bool RuleSet::matches(const Rule& r, const perception::Primitive& p) const {
   if (p.type == PrimitiveType::plane) {
     // angle_to_up_deg: the normal's angle to up as perceived (IMU gravity), 0 for a floor.
     if (r.normal == Rule::Normal::up && p.angle_to_up_deg > tolerance_deg) return false;
-    if (r.normal == Rule::Normal::horizontal && std::abs(p.angle_to_up_deg - 90.0) > tolerance_deg) return false;
+    if (r.normal == Rule::Normal::horizontal && std::abs(p.angle_to_up_deg - 90.0) > tolerance_deg)
+      return false;
     return r.area_m2.contains(p.area_m2);
   }
   return r.radius_m.contains(p.radius_m) && r.length_m.contains(p.length_m);

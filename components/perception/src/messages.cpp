@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <afford/msg/eigen_conversions.hpp>
+
 namespace afford::perception {
 
 Cloud from_msg(const msg::PointCloud& m) {
@@ -27,23 +29,25 @@ Cloud from_msg(const msg::PointCloud& m) {
 
 namespace {
 
-msg::Vector3 vec(const Eigen::Vector3d& v) {
-  msg::Vector3 o;
-  o.x(v.x());
-  o.y(v.y());
-  o.z(v.z());
-  return o;
+Eigen::Isometry3d iso(const msg::Pose& p) {
+  try {
+    return msg::from_msg(p);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("primitive: ") + e.what());
+  }
 }
 
-msg::Pose pose(const Eigen::Isometry3d& X) {
-  msg::Pose p;
-  p.position(vec(X.translation()));
-  const Eigen::Quaterniond q(X.linear());
-  p.orientation().x(q.x());
-  p.orientation().y(q.y());
-  p.orientation().z(q.z());
-  p.orientation().w(q.w());
-  return p;
+GravityRelation relation(msg::GravityRelation g) {
+  switch (g) {
+    case msg::GRAVITY_HORIZONTAL_UP:
+      return GravityRelation::horizontal_up;
+    case msg::GRAVITY_HORIZONTAL_DOWN:
+      return GravityRelation::horizontal_down;
+    case msg::GRAVITY_VERTICAL:
+      return GravityRelation::vertical;
+    default:
+      return GravityRelation::inclined;
+  }
 }
 
 msg::GravityRelation relation(GravityRelation g) {
@@ -62,22 +66,60 @@ msg::GravityRelation relation(GravityRelation g) {
 
 }  // namespace
 
+std::vector<Primitive> from_msg(const msg::Primitives& m) {
+  std::vector<Primitive> out;
+  for (const auto& q : m.primitives()) {
+    Primitive p;
+    p.id = static_cast<int>(q.id());
+    p.X_SP = iso(q.pose());
+    p.centroid_S = p.X_SP.translation();
+    const auto& c = q.coefficients();
+    if (q.type() == msg::PRIMITIVE_PLANE) {
+      if (c.size() != 4)
+        throw InputError(fmt::format("plane #{} has {} coefficients, not 4", q.id(), c.size()));
+      p.type = PrimitiveType::plane;
+      p.normal_S = Eigen::Vector3d(c[0], c[1], c[2]);
+      p.offset_m = c[3];
+      p.extent_m = Eigen::Vector2d(q.extent().x(), q.extent().y());
+      for (const auto& h : q.hull()) p.hull_P.emplace_back(h.x(), h.y());
+    } else {
+      if (c.size() != 7)
+        throw InputError(fmt::format("cylinder #{} has {} coefficients, not 7", q.id(), c.size()));
+      p.type = PrimitiveType::cylinder;
+      p.axis_point_S = Eigen::Vector3d(c[0], c[1], c[2]);
+      p.axis_S = Eigen::Vector3d(c[3], c[4], c[5]);
+      p.radius_m = q.radius();
+      p.length_m = q.length();
+      p.extent_m = Eigen::Vector2d(2 * p.radius_m, 2 * p.radius_m);
+    }
+    if (!p.normal_S.allFinite() || !p.axis_S.allFinite())
+      throw InputError(fmt::format("primitive #{} is not finite", q.id()));
+    p.area_m2 = q.area();
+    p.inliers = static_cast<int>(q.inlier_count());
+    p.rms_m = q.rms_error();
+    p.gravity = relation(q.gravity_relation());
+    p.angle_to_up_deg = q.angle_to_up_deg();
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
 msg::Primitives to_msg(const SegmentationResult& r, const msg::Header& source,
                        const Eigen::Vector3d& up_S) {
   msg::Primitives out;
   out.header(source);
-  out.up(vec(up_S.normalized()));
+  out.up(msg::to_msg(Eigen::Vector3d(up_S.normalized())));
   out.input_points(static_cast<uint32_t>(r.input_points));
   out.valid_points(static_cast<uint32_t>(r.valid_points));
   out.processing_ms(r.timing.total);
   for (const auto& p : r.primitives) {
     msg::Primitive m;
     m.id(static_cast<uint32_t>(p.id));
-    m.pose(pose(p.X_SP));
+    m.pose(msg::to_msg(p.X_SP));
     if (p.type == PrimitiveType::plane) {
       m.type(msg::PRIMITIVE_PLANE);
       m.coefficients({p.normal_S.x(), p.normal_S.y(), p.normal_S.z(), p.offset_m});
-      m.extent(vec(Eigen::Vector3d(p.extent_m.x(), p.extent_m.y(), 0.0)));
+      m.extent(msg::to_msg(Eigen::Vector3d(p.extent_m.x(), p.extent_m.y(), 0.0)));
       for (const auto& h : p.hull_P) {
         msg::Point2 q;
         q.x(h.x());
@@ -88,7 +130,7 @@ msg::Primitives to_msg(const SegmentationResult& r, const msg::Header& source,
       m.type(msg::PRIMITIVE_CYLINDER);
       m.coefficients({p.axis_point_S.x(), p.axis_point_S.y(), p.axis_point_S.z(), p.axis_S.x(),
                       p.axis_S.y(), p.axis_S.z(), p.radius_m});
-      m.extent(vec(Eigen::Vector3d(2 * p.radius_m, 2 * p.radius_m, p.length_m)));
+      m.extent(msg::to_msg(Eigen::Vector3d(2 * p.radius_m, 2 * p.radius_m, p.length_m)));
       m.radius(p.radius_m);
       m.length(p.length_m);
     }

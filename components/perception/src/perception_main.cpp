@@ -7,6 +7,7 @@
 #include <optional>
 
 #include <afford/core/component.hpp>
+#include <afford/core/geometry.hpp>
 #include <afford/core/log.hpp>
 #include <afford/msg/perception_traits.hpp>
 #include <afford/msg/sensors_traits.hpp>
@@ -53,10 +54,7 @@ class Perception final : public afford::Component {
         throw afford::ParameterError("gravity must not be zero");
       fixed_up_ = -g.normalized();
     }
-    R_CI_ = (Eigen::AngleAxisd(imu_rpy[2] * kDeg, Eigen::Vector3d::UnitZ()) *
-             Eigen::AngleAxisd(imu_rpy[1] * kDeg, Eigen::Vector3d::UnitY()) *
-             Eigen::AngleAxisd(imu_rpy[0] * kDeg, Eigen::Vector3d::UnitX()))
-                .toRotationMatrix();
+    R_CI_ = afford::rpy_to_matrix(imu_rpy[0] * kDeg, imu_rpy[1] * kDeg, imu_rpy[2] * kDeg);
     segmenter_ = std::make_unique<per::Segmenter>(params_);
     pub_ = ctx.node().publish<afford::msg::Primitives>(out_topic, afford::Qos::events(50));
     cloud_sub_ = ctx.node().subscribe<afford::msg::PointCloud>(

@@ -25,3 +25,5 @@ cameras:
   - {name: front_1m, position: [0.0, -0.05, 1.55], look_at: [1.3, 0.0, 0.6]}
   - {name: front_2m, position: [-0.9, -0.1, 1.6], look_at: [1.4, 0.0, 0.6]}
   - {name: oblique_3m, position: [-1.1, -1.2, 1.65], look_at: [1.5, 0.1, 0.7]}
+  # The robot's head camera when it stands at (0.55, -0.05), facing +x (afford-affordances' default X_SC).
+  - {name: robot_head, position: [0.6, -0.05, 1.55], look_at: [1.55, -0.05, 0.9]}

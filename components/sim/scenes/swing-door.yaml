@@ -21,3 +21,5 @@ cameras:
   - {name: front_1m, position: [0.35, 0.0, 1.5], look_at: [1.5, 0.0, 1.1]}
   - {name: front_2m, position: [-0.4, 0.1, 1.55], look_at: [1.5, 0.0, 1.0]}
   - {name: oblique_3m, position: [-0.8, 1.2, 1.6], look_at: [1.5, 0.0, 1.0]}
+  # The robot's head camera when it stands at (0.9, 0), facing the door (afford-affordances' default X_SC).
+  - {name: robot_head, position: [0.95, 0.0, 1.55], look_at: [1.9, 0.0, 0.9]}

@@ -7,6 +7,7 @@
 #include <thread>
 
 #include <afford/core/component.hpp>
+#include <afford/core/geometry.hpp>
 #include <afford/core/log.hpp>
 #include <afford/core/random.hpp>
 #include <afford/msg/sensors_traits.hpp>
@@ -20,10 +21,7 @@ namespace sim = afford::sim;
 constexpr double kDeg = std::numbers::pi / 180.0;
 
 Eigen::Matrix3d rpy(const std::vector<double>& v) {
-  return (Eigen::AngleAxisd(v[2] * kDeg, Eigen::Vector3d::UnitZ()) *
-          Eigen::AngleAxisd(v[1] * kDeg, Eigen::Vector3d::UnitY()) *
-          Eigen::AngleAxisd(v[0] * kDeg, Eigen::Vector3d::UnitX()))
-      .toRotationMatrix();
+  return afford::rpy_to_matrix(v[0] * kDeg, v[1] * kDeg, v[2] * kDeg);
 }
 
 std::string three(const std::vector<double>& v) {

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <afford/core/geometry.hpp>
 #include <afford/core/yaml_checks.hpp>
 
 namespace afford::sim {
@@ -19,10 +20,7 @@ namespace y = afford::yaml;
 constexpr double kDeg = std::numbers::pi / 180.0;
 
 Eigen::Matrix3d rpy(const Eigen::Vector3d& rpy_rad) {
-  return (Eigen::AngleAxisd(rpy_rad.z(), Eigen::Vector3d::UnitZ()) *
-          Eigen::AngleAxisd(rpy_rad.y(), Eigen::Vector3d::UnitY()) *
-          Eigen::AngleAxisd(rpy_rad.x(), Eigen::Vector3d::UnitX()))
-      .toRotationMatrix();
+  return afford::rpy_to_matrix(rpy_rad.x(), rpy_rad.y(), rpy_rad.z());
 }
 
 double positive(const std::string& file, const YAML::Node& n, const std::string& what) {
@@ -157,20 +155,11 @@ const char* to_string(Physics::Kind k) {
 }
 
 Eigen::Isometry3d look_at(const Eigen::Vector3d& p_WC, const Eigen::Vector3d& p_WT) {
-  const Eigen::Vector3d forward = p_WT - p_WC;
-  if (forward.norm() < 1e-9) throw SceneError("look_at: the target is the camera position");
-  const Eigen::Vector3d z = forward.normalized();
-  const Eigen::Vector3d right = z.cross(Eigen::Vector3d::UnitZ());
-  if (right.norm() < 1e-6)
-    throw SceneError("look_at: the camera looks straight up or down (image up is undefined)");
-  const Eigen::Vector3d x = right.normalized();
-  const Eigen::Vector3d y_down = z.cross(x);
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear().col(0) = x;
-  X.linear().col(1) = y_down;
-  X.linear().col(2) = z;
-  X.translation() = p_WC;
-  return X;
+  try {
+    return afford::look_at(p_WC, p_WT);
+  } catch (const std::invalid_argument& e) {
+    throw SceneError(e.what());
+  }
 }
 
 Scene Scene::load(const std::string& path) {

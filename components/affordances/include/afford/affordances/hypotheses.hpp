@@ -22,8 +22,9 @@ namespace afford::affordances {
 
 /// A Task Space Region (Berenson et al., ref. 25; Eq. 7). With X_SW the region's frame w (the
 /// primitive's local frame) in the stance frame and T_we the end-effector offset, a TCP pose
-/// X_SE = X_SW * X(d) * T_we is in the region for every displacement d = (x, y, z, roll, pitch, yaw)
-/// within bounds (row i: min, max; metres, radians; X(d) = translation * Rz(yaw) Ry(pitch) Rx(roll)).
+/// X_SE = X_SW * X(d) * T_we is in the region for every displacement d = (x, y, z, roll, pitch,
+/// yaw) within bounds (row i: min, max; metres, radians; X(d) = translation * Rz(yaw) Ry(pitch)
+/// Rx(roll)).
 struct Tsr {
   Eigen::Isometry3d X_SW = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d T_we = Eigen::Isometry3d::Identity();
@@ -35,30 +36,32 @@ struct Hypothesis {
   int primitive = 0;  ///< Primitive::id
   std::string affordance;
   std::string end_effector;
-  std::string rule;                ///< the rule's source (file:line)
-  int surface_points = 0;          ///< points sampled on the primitive's surface
-  double best_stability = 0.0;     ///< max of Eq. 5 over the surface (0 without a stability map)
-  bool reachable = false;          ///< Eq. 6: best_stability > sigma
-  std::string maps;                ///< what answered: "stability + fused-product", or why nothing did
-  std::vector<reachability::PoseCandidate> best;  ///< Sec. 3.3, X_SE in the stance frame, best first
+  std::string rule;             ///< the rule's source (file:line)
+  int surface_points = 0;       ///< points sampled on the primitive's surface
+  double best_stability = 0.0;  ///< max of Eq. 5 over the surface (0 without a stability map)
+  bool reachable = false;       ///< Eq. 6: best_stability > sigma
+  std::string maps;             ///< what answered: "stability + fused-product", or why nothing did
+  std::vector<reachability::PoseCandidate>
+      best;  ///< Sec. 3.3, X_SE in the stance frame, best first
   Tsr tsr;
 };
 
 struct HypothesisOptions {
-  double surface_resolution_m = 0.05;  ///< spacing of the surface samples of Eq. 5
-  double sigma = 0.2;                  ///< Eq. 6 threshold on stability
-  int best_k = 6;                      ///< Sec. 3.3
-  int max_points_per_primitive = 4000; ///< bigger surfaces are sampled coarser (floors)
+  double surface_resolution_m = 0.05;   ///< spacing of the surface samples of Eq. 5
+  double sigma = 0.2;                   ///< Eq. 6 threshold on stability
+  int best_k = 6;                       ///< Sec. 3.3
+  int max_points_per_primitive = 4000;  ///< bigger surfaces are sampled coarser (floors)
 };
 
 class HypothesisGenerator {
  public:
   /// maps may be null (H only, nothing reachable).
   HypothesisGenerator(RuleSet rules, const robot::RobotDescription& robot,
-                      std::shared_ptr<const reachability::MapStore> maps, HypothesisOptions options = {});
+                      std::shared_ptr<const reachability::MapStore> maps,
+                      HypothesisOptions options = {});
 
-  /// H with reachability for the primitives of one frame. X_SC: the camera (primitives' frame) in the
-  /// stance frame.
+  /// H with reachability for the primitives of one frame. X_SC: the camera (primitives' frame) in
+  /// the stance frame.
   std::vector<Hypothesis> generate(const std::vector<perception::Primitive>& primitives,
                                    const Eigen::Isometry3d& X_SC) const;
 
@@ -73,6 +76,7 @@ class HypothesisGenerator {
 
 /// The surface points of a primitive (in its own frame S) at a spacing: planes inside their hull,
 /// cylinders along their axis (where a grasping hand's TCP goes).
-std::vector<Eigen::Vector3d> surface_points(const perception::Primitive& p, double spacing_m, int max_points);
+std::vector<Eigen::Vector3d> surface_points(const perception::Primitive& p, double spacing_m,
+                                            int max_points);
 
 }  // namespace afford::affordances

@@ -1,10 +1,10 @@
 #pragma once
 // Table 1 of the paper as data: rules that turn primitives into affordance hypotheses. A rules file
-// (YAML, components/affordances/rules/table1.yaml is the default; docs/affordances.md has the format
-// and the reasoning behind every constant):
+// (YAML, components/affordances/rules/table1.yaml is the default; docs/affordances.md has the
+// format and the reasoning behind every constant):
 //
-//   tolerance_deg: 15                       # the "points into the same direction" of Table 1's footnote
-//   rules:
+//   tolerance_deg: 15                       # the "points into the same direction" of Table 1's
+//   footnote rules:
 //     - affordance: support
 //       surface: planar                     # planar | curved
 //       normal: up                          # planes: up | horizontal | any (relative to gravity)
@@ -35,6 +35,11 @@ class RulesError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// The shipped Table 1 rules (rules/table1.yaml) and the bundled robot's description: the defaults
+/// of afford-affordances and `afford perceive --affordances`.
+const char* default_rules_path();
+const char* default_robot_path();
+
 struct Range {
   double min = 0.0;
   double max = std::numeric_limits<double>::infinity();
@@ -45,9 +50,9 @@ struct Rule {
   std::string affordance;
   perception::PrimitiveType surface = perception::PrimitiveType::plane;
   enum class Normal { any, up, horizontal } normal = Normal::any;  ///< planes, relative to gravity
-  Range area_m2;    ///< planes
-  Range radius_m;   ///< curved
-  Range length_m;   ///< curved
+  Range area_m2;                                                   ///< planes
+  Range radius_m;                                                  ///< curved
+  Range length_m;                                                  ///< curved
   std::vector<std::string> end_effectors;  ///< kinds ("hand", "foot") or names
   int eef_axis = 2;                        ///< 0 x, 1 y, 2 z of the TCP (Fig. 7)
   enum class Along { normal, axis } along = Along::normal;

@@ -14,6 +14,10 @@ namespace afford::perception {
 /// A PointCloud message as a Cloud; throws InputError when its arrays do not match its size.
 Cloud from_msg(const msg::PointCloud& m);
 
+/// The primitives of a Primitives message (what a consumer such as affordance extraction works on).
+/// Throws InputError for malformed coefficients.
+std::vector<Primitive> from_msg(const msg::Primitives& m);
+
 /// The Primitives message of one segmented frame (header: the source cloud's).
 msg::Primitives to_msg(const SegmentationResult& r, const msg::Header& source,
                        const Eigen::Vector3d& up_S);

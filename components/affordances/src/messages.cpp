@@ -1,0 +1,43 @@
+#include <afford/affordances/messages.hpp>
+
+#include <afford/msg/eigen_conversions.hpp>
+
+namespace afford::affordances {
+
+msg::AffordanceHypotheses to_msg(const std::vector<Hypothesis>& hs, const msg::Header& source,
+                                 const Eigen::Isometry3d& X_SC, double processing_ms) {
+  msg::AffordanceHypotheses out;
+  out.header(source);
+  out.stance_frame("stance");
+  out.X_SC(msg::to_msg(X_SC));
+  out.processing_ms(processing_ms);
+  uint32_t reachable = 0;
+  for (const auto& h : hs) {
+    msg::AffordanceHypothesis m;
+    m.id(static_cast<uint32_t>(h.id));
+    m.primitive_id(static_cast<uint32_t>(h.primitive));
+    m.affordance(h.affordance);
+    m.end_effector(h.end_effector);
+    m.rule(h.rule);
+    m.surface_points(static_cast<uint32_t>(h.surface_points));
+    m.best_stability(h.best_stability);
+    m.reachable(h.reachable);
+    m.maps(h.maps);
+    for (const auto& b : h.best) {
+      m.best_poses().push_back(msg::to_msg(b.X_SE));
+      m.best_qualities().push_back(b.quality);
+    }
+    m.tsr().X_SW(msg::to_msg(h.tsr.X_SW));
+    m.tsr().T_we(msg::to_msg(h.tsr.T_we));
+    for (int i = 0; i < 6; ++i) {
+      m.tsr().bounds()[2 * i] = h.tsr.bounds(i, 0);
+      m.tsr().bounds()[2 * i + 1] = h.tsr.bounds(i, 1);
+    }
+    reachable += h.reachable ? 1 : 0;
+    out.hypotheses().push_back(std::move(m));
+  }
+  out.reachable_count(reachable);
+  return out;
+}
+
+}  // namespace afford::affordances
