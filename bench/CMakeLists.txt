@@ -26,3 +26,9 @@ target_link_libraries(perception_bench PRIVATE afford_perception afford_sim CLI1
 target_compile_definitions(perception_bench PRIVATE AFFORD_SCENES_DIR="${AFFORD_SCENES_DIR}"
                                                     AFFORD_REALDATA_DIR="${PROJECT_SOURCE_DIR}/../shared/realdata")
 afford_target_warnings(perception_bench)
+
+add_executable(affordances_bench affordances_bench.cpp)
+target_link_libraries(affordances_bench PRIVATE afford_affordances afford_sim CLI11::CLI11 fmt::fmt)
+target_compile_definitions(affordances_bench PRIVATE AFFORD_SCENES_DIR="${AFFORD_SCENES_DIR}"
+                                                     AFFORD_ROBOT_MODELS_DIR="${AFFORD_ROBOT_MODELS_DIR}")
+afford_target_warnings(affordances_bench)

@@ -105,3 +105,7 @@ afford_test(scene_affordances_test integration SOURCES affordances/scene_afforda
             LIBS afford_affordances afford_scene_accuracy TIMEOUT 300)
 target_compile_definitions(scene_affordances_test PRIVATE AFFORD_RULES_DIR="${AFFORD_RULES_DIR}"
   AFFORD_ROBOT_MODELS_DIR="${AFFORD_ROBOT_MODELS_DIR}" AFFORD_SCENES_DIR="${AFFORD_SCENES_DIR}")
+afford_test(affordances_process_test integration DDS SOURCES affordances/affordances_process_test.cpp
+            LIBS afford_reachability afford_core TIMEOUT 180)
+target_compile_definitions(affordances_process_test PRIVATE AFFORD_ROBOT_MODELS_DIR="${AFFORD_ROBOT_MODELS_DIR}"
+                                                            AFFORD_SCENES_DIR="${AFFORD_SCENES_DIR}")

@@ -134,15 +134,15 @@ TEST(AffordanceRules, BadRulesFilesAreRefusedWithTheLine) {
       {"r.yaml:2", "'tentacle'", "armar4_like"});
 }
 
-// A stability map of the right hand that holds exactly one reached cell.
-std::string map_with_one_cell(const Eigen::Isometry3d& X_SE, double quality,
-                              const std::string& tag) {
+// A map (stability unless said otherwise) of the right hand that holds exactly one reached cell.
+std::string map_with_one_cell(const Eigen::Isometry3d& X_SE, double quality, const std::string& tag,
+                              reach::QualityKind kind = reach::QualityKind::stability) {
   const auto robot = afford::robot::Robot::load(kRobot);
   reach::MapHeader h;
   h.robot_name = robot.model.name();
   h.urdf_hash = robot.model.urdf_hash();
   h.end_effector = "right_hand";
-  h.kind = reach::QualityKind::stability;
+  h.kind = kind;
   h.grid.min_m = {-0.5, -1.0, 0.0};
   h.grid.max_m = {1.0, 1.0, 2.0};
   h.grid.cell_m = 0.1;
@@ -218,6 +218,27 @@ TEST(AffordanceHypotheses, Eq5And6OnAMapOfKnownContent) {
   const auto hf = gen.generate({far}, Eigen::Isometry3d::Identity());
   ASSERT_FALSE(hf.empty());
   for (const auto& h : hf) EXPECT_FALSE(h.reachable);
+}
+
+TEST(AffordanceHypotheses, StabilityFromTheStabilityMapPosesFromTheFusedMap) {
+  const auto robot = afford::robot::Robot::load(kRobot);
+  Eigen::Isometry3d a = Eigen::Isometry3d::Identity(), b = Eigen::Isometry3d::Identity();
+  a.translation() = Eigen::Vector3d(0.35, -0.15, 0.8);
+  b.translation() = Eigen::Vector3d(0.25, -0.25, 0.8);
+  // Stability is high at a, the fused M*S (manipulability too) is best at b: Eq. 5 reports a's
+  // stability, the proposed poses are at b (Sec. 3.3).
+  const auto store = std::make_shared<reach::MapStore>(
+      std::vector<std::string>{map_with_one_cell(a, 0.9, "s"),
+                               map_with_one_cell(b, 0.5, "f", reach::QualityKind::fused_product)});
+  aff::HypothesisGenerator gen(aff::RuleSet::load(kRules), robot.description, store);
+  for (const auto& h : gen.generate({plane(0.0, 0.16)}, Eigen::Isometry3d::Identity())) {
+    if (h.end_effector != "right_hand") continue;
+    EXPECT_NEAR(h.best_stability, 0.9, 0.003);
+    EXPECT_NE(h.maps.find("fused-product"), std::string::npos) << h.maps;
+    ASSERT_FALSE(h.best.empty());
+    EXPECT_LT((h.best[0].X_SE.translation() - b.translation()).cwiseAbs().maxCoeff(), 0.1);
+    EXPECT_NEAR(h.best[0].quality, 0.5, 0.003);
+  }
 }
 
 TEST(AffordanceHypotheses, TaskSpaceRegionsFollowEq7) {

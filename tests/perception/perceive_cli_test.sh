@@ -39,4 +39,15 @@ expect_78 "$bin/afford" perceive "$tmp/table.pcd" --gravity 0,0,0 | grep -q "zer
 expect_78 "$bin/afford" perceive "$tmp/table.pcd" --set segmentation.cell_px=1 | grep -q "cell_px" || fail "bad parameter"
 echo "bad: [1, 2" > "$tmp/bad.yaml"
 expect_78 "$bin/afford" sim info "$tmp/bad.yaml" | grep -q "malformed YAML" || fail "malformed scene"
+# --affordances: H and H_R offline (the swing door from the robot's head: lean on both wings; no maps
+# given here, so H_R is empty; the process and scene tests use maps).
+out=$("$bin/afford" sim render "$scenes/swing-door.yaml" --camera robot_head -o "$tmp/door.pcd")
+aff=$("$bin/afford" perceive "$tmp/door.pcd" --gravity "${out##*frame: }" --affordances)
+echo "$aff" | grep -q "H_R: 0 reachable" || fail "--affordances without maps: $aff"
+[ "$(echo "$aff" | grep -c " lean ")" -ge 4 ] || fail "--affordances: lean on both wings for both hands: $aff"
+"$bin/afford" perceive "$tmp/door.pcd" --gravity "${out##*frame: }" --affordances --json |
+  python3 -c 'import json,sys; j=json.load(sys.stdin); assert len(j["hypotheses"]["hypotheses"]) >= 4, j["hypotheses"]'
+echo "rules: [" > "$tmp/bad_rules.yaml"
+expect_78 "$bin/afford" perceive "$tmp/door.pcd" --affordances --rules "$tmp/bad_rules.yaml" | grep -q "malformed YAML" ||
+  fail "bad rules file"
 echo "perceive CLI: all checks passed"

@@ -1,0 +1,90 @@
+// afford-affordances as a process: camera -> perception -> affordances over DDS, and a bad rules
+// file refused at start.
+#include <condition_variable>
+#include <fstream>
+#include <mutex>
+
+#include <gtest/gtest.h>
+
+#include <afford/core/exit_codes.hpp>
+#include <afford/core/node.hpp>
+#include <afford/msg/affordances_traits.hpp>
+#include <afford/reachability/generator.hpp>
+
+#include "test_support.hpp"
+
+namespace {
+
+using namespace std::chrono_literals;
+using afford::testing::bin;
+using afford::testing::Child;
+
+const std::string kRobot = std::string(AFFORD_ROBOT_MODELS_DIR) + "/armar4_like/armar4_like.yaml";
+
+TEST(AffordancesProcess, BadRulesFileIsRefusedAtStart) {
+  const std::string f = afford::testing::write_temp_file(
+      "rules:\n  - {affordance: support, surface: planar, area_m2: [2, 1], end_effectors: [hand], "
+      "eef_axis: z, along: normal}\n",
+      ".yaml");
+  Child p({bin("afford-affordances"), "--set", "rules=" + f});
+  EXPECT_EQ(p.wait(20s), afford::kExitConfig);
+  EXPECT_NE(p.stderr_text().find(f + ":2"), std::string::npos) << p.stderr_text();
+  EXPECT_NE(p.stderr_text().find("empty (min > max)"), std::string::npos) << p.stderr_text();
+}
+
+TEST(AffordancesProcess, CameraToPerceptionToHypotheses) {
+  // A right-hand stability map (coarse, ~2 s).
+  const auto robot = afford::robot::Robot::load(kRobot);
+  afford::reachability::GenerationOptions o;
+  o.grid.min_m = {-0.6, -1.0, 0.0};
+  o.grid.max_m = {1.2, 1.0, 2.0};
+  o.grid.cell_m = 0.1;
+  o.grid.dir_per_face = 3;
+  o.grid.twist_bins = 6;
+  o.samples = 1'500'000;
+  o.threads = 2;
+  const afford::reachability::Generator gen(robot, o);
+  auto map = gen.make_map();
+  gen.run(map);
+  const std::string file = "/tmp/afford-aff-process-" + std::to_string(::getpid()) + ".afrm";
+  map.save(file);
+
+  afford::Node node(afford::Node::Options{"test", std::nullopt, std::nullopt});
+  std::mutex m;
+  std::condition_variable cv;
+  std::vector<afford::msg::AffordanceHypotheses> got;
+  auto sub = node.subscribe<afford::msg::AffordanceHypotheses>(
+      "afford/affordances/hypotheses",
+      [&](const afford::msg::AffordanceHypotheses& h) {
+        std::lock_guard lock(m);
+        got.push_back(h);
+        cv.notify_all();
+      },
+      afford::Qos::events(50));
+  // The table scene's robot_head camera: the robot at (0.55, 0) facing +x, its head turned right.
+  Child affordances({bin("afford-affordances"), "--set", "maps=[" + file + "]", "--set",
+                     "camera_position_m=[0.05, 0, 1.55]", "--set",
+                     "camera_look_at_m=[0.95, -0.4, 0.75]"});
+  Child perception({bin("afford-perception")});
+  Child camera({bin("afford-sim-camera"), "--set",
+                "scene=" + std::string(AFFORD_SCENES_DIR) + "/table.yaml", "--set",
+                "camera=robot_head", "--set", "rate_hz=4"});
+  std::unique_lock lock(m);
+  ASSERT_TRUE(cv.wait_for(lock, 40s, [&] { return got.size() >= 2; }))
+      << affordances.stderr_text() << perception.stderr_text() << camera.stderr_text();
+  const auto& h = got.back();
+  EXPECT_EQ(h.header().frame_id(), "camera_optical");
+  EXPECT_EQ(h.stance_frame(), "stance");
+  EXPECT_GT(h.hypotheses().size(), 10u);
+  bool table_top = false;
+  for (const auto& x : h.hypotheses()) {
+    // The table top: support by the right hand, reachable, with poses near 0.76 m and a TSR on it.
+    if (x.affordance() == "support" && x.end_effector() == "right_hand" && x.reachable()) {
+      table_top |= std::abs(x.tsr().X_SW().position().z() - 0.76) < 0.03 && !x.best_poses().empty();
+    }
+  }
+  EXPECT_TRUE(table_top);
+  EXPECT_GE(h.reachable_count(), 2u);
+}
+
+}  // namespace
