@@ -109,3 +109,7 @@ afford_test(affordances_process_test integration DDS SOURCES affordances/afforda
             LIBS afford_reachability afford_core TIMEOUT 180)
 target_compile_definitions(affordances_process_test PRIVATE AFFORD_ROBOT_MODELS_DIR="${AFFORD_ROBOT_MODELS_DIR}"
                                                             AFFORD_SCENES_DIR="${AFFORD_SCENES_DIR}")
+
+# Whole-body IK (Ipopt).
+afford_test(ik_test unit SOURCES ik/ik_test.cpp LIBS afford_ik afford_reachability TIMEOUT 300)
+target_compile_definitions(ik_test PRIVATE AFFORD_ROBOT_MODELS_DIR="${AFFORD_ROBOT_MODELS_DIR}")

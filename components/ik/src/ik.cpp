@@ -1,0 +1,379 @@
+#include <afford/ik/ik.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+#include <IpIpoptApplication.hpp>
+#include <IpTNLP.hpp>
+#include <fmt/format.h>
+
+#include <afford/core/random.hpp>
+#include <afford/robot/kinematics.hpp>
+#include <afford/robot/stability.hpp>
+
+namespace afford::ik {
+
+namespace {
+
+using robot::Jacobian3;
+using robot::Jacobian6;
+constexpr double kAlignedMinCos = 0.5;  // a "flat on the surface" axis may not flip: z'.z >= cos 60 deg
+
+enum class RotationKind { fixed, free_about_z, free };
+
+RotationKind rotation_kind(const affordances::Tsr& t) {
+  const auto& b = t.bounds;
+  const bool roll_pitch_zero = b(3, 0) == 0 && b(3, 1) == 0 && b(4, 0) == 0 && b(4, 1) == 0;
+  const bool yaw_zero = b(5, 0) == 0 && b(5, 1) == 0;
+  const bool yaw_free = b(5, 0) <= -std::numbers::pi && b(5, 1) >= std::numbers::pi;
+  const bool all_free = yaw_free && b(3, 0) <= -std::numbers::pi && b(3, 1) >= std::numbers::pi &&
+                        b(4, 0) <= -std::numbers::pi / 2 && b(4, 1) >= std::numbers::pi / 2;
+  if (roll_pitch_zero && yaw_zero) return RotationKind::fixed;
+  if (roll_pitch_zero && yaw_free) return RotationKind::free_about_z;
+  if (all_free) return RotationKind::free;
+  throw std::invalid_argument(
+      "TSR rotation bounds must be fixed (all 0), free about z (roll = pitch = 0, yaw in [-pi, pi]) or free");
+}
+
+Eigen::Vector3d rotvec(const Eigen::Matrix3d& R) {
+  const Eigen::AngleAxisd aa(R);
+  return aa.angle() * aa.axis();
+}
+
+Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d S;
+  S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return S;
+}
+
+struct TargetData {
+  int link = -1;
+  Eigen::Isometry3d X_LEp = Eigen::Isometry3d::Identity();  // E' = E * T_we^-1 in the link frame
+  RotationKind rot = RotationKind::free;
+  const Target* target = nullptr;
+};
+
+// The nonlinear program for Ipopt. Constraint rows: right sole position (3) and orientation (3);
+// per target: position in w (3) and orientation (fixed: 3; free about z: z' x, y, z); per polygon
+// edge: the CoM's distance inside it.
+class Problem : public Ipopt::TNLP {
+ public:
+  Problem(const robot::RobotModel& m, const robot::Root& root, int right_link, const Eigen::Isometry3d& right_X_LE,
+          const Eigen::Isometry3d& X_SR, std::vector<TargetData> targets, const robot::SupportPolygon& polygon,
+          const Eigen::VectorXd& q_rest, const Eigen::VectorXd& q0)
+      : m_(m), root_(root), right_link_(right_link), right_X_LE_(right_X_LE), X_SR_(X_SR), targets_(std::move(targets)),
+        polygon_(polygon), q_rest_(q_rest), q0_(q0), data_(m), best_(q0) {
+    n_ = m.dof();
+    rows_ = 6;
+    for (const auto& t : targets_) rows_ += 3 + (t.rot == RotationKind::fixed ? 3 : t.rot == RotationKind::free_about_z ? 3 : 0);
+    rows_ += static_cast<int>(polygon_.vertices.size());
+    J6_.resize(6, n_);
+  }
+
+  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
+                    IndexStyleEnum& style) override {
+    n = n_;
+    m = rows_;
+    nnz_jac = n_ * rows_;
+    nnz_h = 0;
+    style = C_STYLE;
+    return true;
+  }
+
+  bool get_bounds_info(Ipopt::Index, Ipopt::Number* xl, Ipopt::Number* xu, Ipopt::Index, Ipopt::Number* gl,
+                       Ipopt::Number* gu) override {
+    for (int j = 0; j < n_; ++j) {
+      xl[j] = m_.limits()[j].lower;
+      xu[j] = m_.limits()[j].upper;
+    }
+    int r = 0;
+    for (; r < 6; ++r) gl[r] = gu[r] = 0.0;  // the right sole stays on its stance pose
+    for (const auto& t : targets_) {
+      for (int i = 0; i < 3; ++i, ++r) {
+        gl[r] = t.target->tsr.bounds(i, 0);
+        gu[r] = t.target->tsr.bounds(i, 1);
+      }
+      if (t.rot == RotationKind::fixed) {
+        for (int i = 0; i < 3; ++i, ++r) gl[r] = gu[r] = 0.0;
+      } else if (t.rot == RotationKind::free_about_z) {
+        gl[r] = gu[r] = 0.0;
+        ++r;
+        gl[r] = gu[r] = 0.0;
+        ++r;
+        gl[r] = kAlignedMinCos;
+        gu[r] = 1.0;
+        ++r;
+      }
+    }
+    for (size_t e = 0; e < polygon_.vertices.size(); ++e, ++r) {
+      gl[r] = 0.0;
+      gu[r] = 2e19;  // Ipopt's "no upper bound"
+    }
+    return true;
+  }
+
+  bool get_starting_point(Ipopt::Index, bool, Ipopt::Number* x, bool, Ipopt::Number*, Ipopt::Number*, Ipopt::Index, bool,
+                          Ipopt::Number*) override {
+    for (int j = 0; j < n_; ++j) x[j] = std::clamp(q0_[j], m_.limits()[j].lower, m_.limits()[j].upper);
+    return true;
+  }
+
+  bool eval_f(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number& f) override {
+    f = 0;
+    for (int j = 0; j < n_; ++j) f += 0.5 * (x[j] - q_rest_[j]) * (x[j] - q_rest_[j]);
+    return true;
+  }
+  bool eval_grad_f(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number* g) override {
+    for (int j = 0; j < n_; ++j) g[j] = x[j] - q_rest_[j];
+    return true;
+  }
+
+  bool eval_g(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::Index, Ipopt::Number* g) override {
+    update(x, new_x);
+    int r = 0;
+    const Eigen::Isometry3d X_R = robot::frame_pose(m_, data_, right_link_) * right_X_LE_;
+    const Eigen::Vector3d dp = X_R.translation() - X_SR_.translation();
+    const Eigen::Vector3d dw = rotvec(X_R.linear() * X_SR_.linear().transpose());
+    for (int i = 0; i < 3; ++i) g[r++] = dp[i];
+    for (int i = 0; i < 3; ++i) g[r++] = dw[i];
+    for (const auto& t : targets_) {
+      const Eigen::Isometry3d X_SEp = robot::frame_pose(m_, data_, t.link) * t.X_LEp;
+      const Eigen::Isometry3d& X_SW = t.target->tsr.X_SW;
+      const Eigen::Vector3d p_w = X_SW.linear().transpose() * (X_SEp.translation() - X_SW.translation());
+      for (int i = 0; i < 3; ++i) g[r++] = p_w[i];
+      const Eigen::Matrix3d R_wE = X_SW.linear().transpose() * X_SEp.linear();
+      if (t.rot == RotationKind::fixed) {
+        const Eigen::Vector3d e = rotvec(R_wE);
+        for (int i = 0; i < 3; ++i) g[r++] = e[i];
+      } else if (t.rot == RotationKind::free_about_z) {
+        const Eigen::Vector3d z = R_wE.col(2);
+        for (int i = 0; i < 3; ++i) g[r++] = z[i];
+      }
+    }
+    const Eigen::Vector3d c = robot::center_of_mass(m_, data_);
+    for (size_t e = 0; e < polygon_.vertices.size(); ++e) g[r++] = edge_distance(e, c.head<2>());
+    return true;
+  }
+
+  bool eval_jac_g(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::Index, Ipopt::Index, Ipopt::Index* iRow,
+                  Ipopt::Index* jCol, Ipopt::Number* values) override {
+    if (!values) {
+      for (int r = 0, k = 0; r < rows_; ++r) {
+        for (int j = 0; j < n_; ++j, ++k) {
+          iRow[k] = r;
+          jCol[k] = j;
+        }
+      }
+      return true;
+    }
+    update(x, new_x);
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(values, rows_, n_);
+    int r = 0;
+    robot::frame_jacobian(m_, data_, right_link_, J6_, right_X_LE_.translation());
+    J.middleRows(r, 6) = J6_;  // position rows; the rotation-vector rows are the angular velocity near 0
+    r += 6;
+    for (const auto& t : targets_) {
+      robot::frame_jacobian(m_, data_, t.link, J6_, t.X_LEp.translation());
+      const Eigen::Isometry3d X_SEp = robot::frame_pose(m_, data_, t.link) * t.X_LEp;
+      const Eigen::Matrix3d R_WS = t.target->tsr.X_SW.linear().transpose();
+      J.middleRows(r, 3) = R_WS * J6_.topRows(3);
+      r += 3;
+      if (t.rot == RotationKind::fixed) {
+        J.middleRows(r, 3) = R_WS * J6_.bottomRows(3);
+        r += 3;
+      } else if (t.rot == RotationKind::free_about_z) {
+        // d(R_SE' e_z)/dt = omega x (R_SE' e_z)
+        J.middleRows(r, 3) = R_WS * (-skew(X_SEp.linear().col(2))) * J6_.bottomRows(3);
+        r += 3;
+      }
+    }
+    robot::com_jacobian(m_, data_, J3_);
+    for (size_t e = 0; e < polygon_.vertices.size(); ++e) {
+      const Eigen::Vector2d n = inward_normal(e);
+      J.row(r++) = n.x() * J3_.row(0) + n.y() * J3_.row(1);
+    }
+    return true;
+  }
+
+  bool eval_h(Ipopt::Index, const Ipopt::Number*, bool, Ipopt::Number, Ipopt::Index, const Ipopt::Number*, bool,
+              Ipopt::Index, Ipopt::Index*, Ipopt::Index*, Ipopt::Number*) override {
+    return false;  // limited-memory quasi-Newton
+  }
+
+  void finalize_solution(Ipopt::SolverReturn, Ipopt::Index, const Ipopt::Number* x, const Ipopt::Number*,
+                         const Ipopt::Number*, Ipopt::Index, const Ipopt::Number*, const Ipopt::Number*, Ipopt::Number,
+                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    best_ = Eigen::Map<const Eigen::VectorXd>(x, n_);
+  }
+
+  const Eigen::VectorXd& solution() const { return best_; }
+
+ private:
+  void update(const Ipopt::Number* x, bool new_x) {
+    if (!new_x && have_) return;
+    robot::forward_kinematics(m_, data_, Eigen::Map<const Eigen::VectorXd>(x, n_), root_);
+    have_ = true;
+  }
+  // Polygon vertices are counter-clockwise: the inward normal of edge (a, b) is the left normal.
+  Eigen::Vector2d inward_normal(size_t e) const {
+    const auto& v = polygon_.vertices;
+    const Eigen::Vector2d d = (v[(e + 1) % v.size()] - v[e]).normalized();
+    return {-d.y(), d.x()};
+  }
+  double edge_distance(size_t e, const Eigen::Vector2d& c) const { return inward_normal(e).dot(c - polygon_.vertices[e]); }
+
+  const robot::RobotModel& m_;
+  robot::Root root_;
+  int right_link_;
+  Eigen::Isometry3d right_X_LE_, X_SR_;
+  std::vector<TargetData> targets_;
+  robot::SupportPolygon polygon_;
+  Eigen::VectorXd q_rest_, q0_;
+  robot::RobotData data_;
+  Jacobian6 J6_;
+  Jacobian3 J3_;
+  Eigen::VectorXd best_;
+  int n_ = 0, rows_ = 0;
+  bool have_ = false;
+};
+
+}  // namespace
+
+const char* to_string(Result::Status s) { return s == Result::Status::solved ? "solved" : "infeasible"; }
+
+WholeBodyIk::WholeBodyIk(const robot::Robot& robot, Options options)
+    : robot_(robot), options_(std::move(options)), collision_(robot.model, robot.description) {
+  const auto& m = robot.model;
+  const auto& d = robot.description;
+  const auto& lf = d.end_effector(options_.left_foot);
+  const auto& rf = d.end_effector(options_.right_foot);
+  double w = options_.stance_width_m;
+  if (w <= 0) {  // as at the rest posture: the reachability generator's stance
+    robot::RobotData data(m);
+    robot::forward_kinematics(m, data, d.rest_posture, robot::Root{lf.link, lf.X_LE.inverse()});
+    w = std::abs((robot::frame_pose(m, data, rf.link) * rf.X_LE).translation().y());
+  }
+  X_SL_ = Eigen::Isometry3d::Identity();
+  X_SR_ = Eigen::Isometry3d::Identity();
+  X_SL_.translation() = Eigen::Vector3d(0, w / 2, 0);
+  X_SR_.translation() = Eigen::Vector3d(0, -w / 2, 0);
+  root_ = robot::Root{lf.link, X_SL_ * lf.X_LE.inverse()};
+  right_link_ = rf.link;
+  right_X_LE_ = rf.X_LE;
+  for (const auto& c : lf.contacts_E) contacts_S_.push_back(X_SL_ * c);
+  for (const auto& c : rf.contacts_E) contacts_S_.push_back(X_SR_ * c);
+}
+
+std::vector<Residual> WholeBodyIk::residuals(const Eigen::VectorXd& q, const Request& req, double* stability) const {
+  const auto& m = robot_.model;
+  robot::RobotData data(m);
+  robot::forward_kinematics(m, data, q, root_);
+  std::vector<Residual> out;
+  const double tp = options_.position_tolerance_m, tr = options_.orientation_tolerance_rad;
+  const Eigen::Isometry3d X_R = robot::frame_pose(m, data, right_link_) * right_X_LE_;
+  out.push_back({"right foot position", (X_R.translation() - X_SR_.translation()).norm(), tp});
+  out.push_back({"right foot orientation", Eigen::AngleAxisd(X_R.linear() * X_SR_.linear().transpose()).angle(), tr});
+  for (const auto& t : req.targets) {
+    const auto& eef = robot_.description.end_effector(t.end_effector);
+    const Eigen::Isometry3d X_SEp = robot::frame_pose(m, data, eef.link) * eef.X_LE * t.tsr.T_we.inverse();
+    const Eigen::Vector3d p_w = t.tsr.X_SW.inverse() * X_SEp.translation();
+    double outside = 0;
+    for (int i = 0; i < 3; ++i) {
+      outside = std::max({outside, t.tsr.bounds(i, 0) - p_w[i], p_w[i] - t.tsr.bounds(i, 1)});
+    }
+    out.push_back({t.name + " position", outside, tp});
+    const Eigen::Matrix3d R_wE = t.tsr.X_SW.linear().transpose() * X_SEp.linear();
+    const RotationKind kind = rotation_kind(t.tsr);
+    if (kind == RotationKind::fixed) {
+      out.push_back({t.name + " orientation", Eigen::AngleAxisd(R_wE).angle(), tr});
+    } else if (kind == RotationKind::free_about_z) {
+      out.push_back({t.name + " axis", std::acos(std::clamp(R_wE(2, 2), -1.0, 1.0)), tr});
+    }
+  }
+  const robot::SupportPolygon poly = robot::support_polygon(contacts_S_);
+  const Eigen::Vector3d c = robot::center_of_mass(m, data);
+  const double inside = robot::signed_distance(poly, c.head<2>());
+  out.push_back({"stability margin", std::max(0.0, req.stability_margin_m - inside), tp});
+  std::pair<int, int> pair;
+  const bool collides = collision_.in_collision(m, data, &pair);
+  out.push_back({collides ? fmt::format("self-collision {} / {}", m.links()[pair.first].name, m.links()[pair.second].name)
+                          : std::string("self-collision"),
+                 collides ? 1.0 : 0.0, 0.0});
+  if (stability) *stability = robot::stability_index(poly, c.head<2>());
+  return out;
+}
+
+Result WholeBodyIk::solve(const Request& req) const {
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto& m = robot_.model;
+  std::vector<TargetData> targets;
+  for (const auto& t : req.targets) {
+    const auto& eef = robot_.description.end_effector(t.end_effector);  // throws ModelError for an unknown one
+    TargetData d;
+    d.link = eef.link;
+    d.X_LEp = eef.X_LE * t.tsr.T_we.inverse();
+    d.rot = rotation_kind(t.tsr);
+    d.target = &t;
+    targets.push_back(d);
+  }
+  const robot::SupportPolygon poly = robot::shrink(robot::support_polygon(contacts_S_), req.stability_margin_m);
+  std::vector<Eigen::VectorXd> seeds = {robot_.description.rest_posture};
+  seeds.insert(seeds.end(), req.extra_seeds.begin(), req.extra_seeds.end());
+  auto rng = SplitMix64::for_item(req.seed, 0);
+  while (static_cast<int>(seeds.size()) < req.max_seeds) {
+    Eigen::VectorXd q(m.dof());
+    for (int j = 0; j < m.dof(); ++j) {
+      // Random within the limits, half way towards the rest posture (far seeds rarely converge).
+      const double u = m.limits()[j].lower + rng.uniform() * (m.limits()[j].upper - m.limits()[j].lower);
+      q[j] = 0.5 * (u + robot_.description.rest_posture[j]);
+    }
+    seeds.push_back(q);
+  }
+  Result best;
+  double best_violation = std::numeric_limits<double>::infinity();
+  for (const auto& q0 : seeds) {
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (elapsed >= req.time_budget_s) break;
+    Ipopt::SmartPtr<Problem> nlp = new Problem(m, root_, right_link_, right_X_LE_, X_SR_, targets, poly,
+                                               robot_.description.rest_posture, q0);
+    Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+    app->Options()->SetIntegerValue("print_level", 0);
+    app->Options()->SetStringValue("sb", "yes");
+    app->Options()->SetStringValue("hessian_approximation", "limited-memory");
+    app->Options()->SetStringValue("mu_strategy", "adaptive");
+    app->Options()->SetNumericValue("tol", 1e-6);
+    app->Options()->SetNumericValue("constr_viol_tol", 1e-5);
+    app->Options()->SetIntegerValue("max_iter", 300);
+    app->Options()->SetNumericValue("max_cpu_time", std::max(0.05, req.time_budget_s - elapsed));
+    if (app->Initialize() != Ipopt::Solve_Succeeded) throw std::runtime_error("Ipopt could not be initialised");
+    const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(nlp);
+    ++best.seeds_tried;
+    double stab = 0;
+    const Eigen::VectorXd q = nlp->solution();
+    const auto res = residuals(q, req, &stab);
+    double violation = 0;
+    bool ok = true;
+    for (const auto& r : res) {
+      violation += r.value;
+      ok &= r.satisfied();
+    }
+    if (violation < best_violation || ok) {
+      best_violation = violation;
+      best.q = q;
+      best.residuals = res;
+      best.stability_index = stab;
+      best.solver_status = fmt::format("Ipopt status {}", static_cast<int>(status));
+    }
+    if (ok) {
+      best.status = Result::Status::solved;
+      break;
+    }
+  }
+  best.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return best;
+}
+
+}  // namespace afford::ik

@@ -1,0 +1,136 @@
+// Whole-body IK: targets made from FK of random valid, stable configurations (feasible by
+// construction) are solved, and every constraint of the result is checked here with FK; TSRs with a
+// free rotation are respected; an unreachable target comes back infeasible within its budget.
+#include <chrono>
+
+#include <gtest/gtest.h>
+
+#include <afford/ik/ik.hpp>
+#include <afford/reachability/generator.hpp>
+#include <afford/robot/collision.hpp>
+#include <afford/robot/kinematics.hpp>
+#include <afford/robot/stability.hpp>
+
+namespace {
+
+namespace ik = afford::ik;
+namespace rb = afford::robot;
+
+const std::string kRobot = std::string(AFFORD_ROBOT_MODELS_DIR) + "/armar4_like/armar4_like.yaml";
+
+class WholeBodyIkTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { robot_ = std::make_unique<rb::Robot>(rb::Robot::load(kRobot)); }
+  static void TearDownTestSuite() { robot_.reset(); }
+
+  // Independent checks of q with FK: limits, the right foot on its stance pose, the CoM inside the
+  // feet's polygon by the margin, no self-collision; returns the TCP pose of eef.
+  static Eigen::Isometry3d check(const ik::WholeBodyIk& solver, const Eigen::VectorXd& q, const std::string& eef,
+                                 double margin) {
+    const auto& m = robot_->model;
+    for (int j = 0; j < m.dof(); ++j) {
+      EXPECT_GE(q[j], m.limits()[j].lower - 1e-9) << "joint " << j;
+      EXPECT_LE(q[j], m.limits()[j].upper + 1e-9) << "joint " << j;
+    }
+    const auto& lf = robot_->description.end_effector("left_foot");
+    const auto& rf = robot_->description.end_effector("right_foot");
+    rb::RobotData d(m);
+    rb::forward_kinematics(m, d, q, rb::Root{lf.link, solver.X_S_left_sole() * lf.X_LE.inverse()});
+    const Eigen::Isometry3d X_R = rb::frame_pose(m, d, rf.link) * rf.X_LE;
+    EXPECT_LT((X_R.translation() - solver.X_S_right_sole().translation()).norm(), 1e-3) << "right foot position";
+    EXPECT_LT(Eigen::AngleAxisd(X_R.linear()).angle(), 1e-2) << "right foot flat";
+    std::vector<Eigen::Vector3d> contacts;
+    for (const auto& c : lf.contacts_E) contacts.push_back(solver.X_S_left_sole() * c);
+    for (const auto& c : rf.contacts_E) contacts.push_back(solver.X_S_right_sole() * c);
+    const Eigen::Vector3d com = rb::center_of_mass(m, d);
+    EXPECT_GE(rb::signed_distance(rb::support_polygon(contacts), com.head<2>()), margin - 1e-4) << "static stability";
+    EXPECT_FALSE(rb::SelfCollision(m, robot_->description).in_collision(m, d)) << "self-collision";
+    const auto& e = robot_->description.end_effector(eef);
+    return rb::frame_pose(m, d, e.link) * e.X_LE;
+  }
+
+  static std::unique_ptr<rb::Robot> robot_;
+};
+std::unique_ptr<rb::Robot> WholeBodyIkTest::robot_;
+
+TEST_F(WholeBodyIkTest, SolvesTargetsFromFkOfRandomStableConfigurations) {
+  afford::reachability::GenerationOptions o;  // right hand, double support: the IK's stance
+  const afford::reachability::Generator gen(*robot_, o);
+  const ik::WholeBodyIk solver(*robot_);
+  int tried = 0, solved = 0;
+  for (uint64_t i = 0; tried < 10 && i < 200000; ++i) {
+    const auto s = gen.sample(i);
+    if (!s.valid || s.quality < 0.3) continue;  // stable with a margin: feasible by construction
+    ++tried;
+    ik::Request req;
+    ik::Target t;
+    t.end_effector = "right_hand";
+    t.name = "target";
+    t.tsr.X_SW = s.X_SE;  // all bounds 0: exactly this pose
+    req.targets.push_back(t);
+    req.stability_margin_m = 0.01;
+    const auto r = solver.solve(req);
+    EXPECT_EQ(r.status, ik::Result::Status::solved) << "sample " << i << ", " << r.solver_status;
+    if (r.status != ik::Result::Status::solved) continue;
+    ++solved;
+    const Eigen::Isometry3d X_SE = check(solver, r.q, "right_hand", req.stability_margin_m);
+    EXPECT_LT((X_SE.translation() - s.X_SE.translation()).norm(), 1e-3);
+    EXPECT_LT(Eigen::AngleAxisd(X_SE.linear().transpose() * s.X_SE.linear()).angle(), 1e-2);
+    EXPECT_GT(r.stability_index, 0.0);
+    for (const auto& res : r.residuals) EXPECT_TRUE(res.satisfied()) << res.name << " " << res.value;
+  }
+  EXPECT_EQ(tried, 10);
+  EXPECT_EQ(solved, tried);
+}
+
+TEST_F(WholeBodyIkTest, FreeRotationTsrIsRespected) {
+  // A support TSR (Eq. 7) on a 0.4 x 0.3 m table top 0.8 m high in front of the right hand: palm flat
+  // on it anywhere, any rotation about the normal.
+  const ik::WholeBodyIk solver(*robot_);
+  ik::Request req;
+  ik::Target t;
+  t.end_effector = "right_hand";
+  t.name = "support";
+  t.tsr.X_SW.translation() = Eigen::Vector3d(0.35, -0.25, 0.8);
+  t.tsr.bounds << -0.2, 0.2, -0.15, 0.15, 0, 0, 0, 0, 0, 0, -M_PI, M_PI;
+  req.targets.push_back(t);
+  const auto r = solver.solve(req);
+  ASSERT_EQ(r.status, ik::Result::Status::solved) << r.solver_status;
+  const Eigen::Isometry3d X_SE = check(solver, r.q, "right_hand", req.stability_margin_m);
+  const Eigen::Vector3d p_w = X_SE.translation() - t.tsr.X_SW.translation();
+  EXPECT_LE(std::abs(p_w.x()), 0.2 + 1e-3);
+  EXPECT_LE(std::abs(p_w.y()), 0.15 + 1e-3);
+  EXPECT_LT(std::abs(p_w.z()), 1e-3);
+  EXPECT_GT(X_SE.linear().col(2).z(), std::cos(0.01)) << "z_eef along the table's normal";
+}
+
+TEST_F(WholeBodyIkTest, UnreachableTargetIsInfeasibleWithinItsBudget) {
+  const ik::WholeBodyIk solver(*robot_);
+  ik::Request req;
+  ik::Target t;
+  t.end_effector = "right_hand";
+  t.name = "far";
+  t.tsr.X_SW.translation() = Eigen::Vector3d(3.0, 0.0, 1.0);  // 3 m ahead
+  req.targets.push_back(t);
+  req.time_budget_s = 0.5;
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto r = solver.solve(req);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(r.status, ik::Result::Status::infeasible);
+  EXPECT_LT(s, 1.5) << "within the budget (0.5 s) plus one iteration";
+  EXPECT_GE(r.seeds_tried, 1);
+  bool reported = false;
+  for (const auto& res : r.residuals) reported |= res.name == "far position" && res.value > 1.0;
+  EXPECT_TRUE(reported) << "the best residuals name the target and how far it is";
+  // Unknown end effectors and unsupported TSRs are usage errors.
+  t.end_effector = "tentacle";
+  ik::Request bad;
+  bad.targets.push_back(t);
+  EXPECT_THROW(solver.solve(bad), rb::ModelError);
+  t.end_effector = "right_hand";
+  t.tsr.bounds(3, 1) = 0.3;  // roll in [0, 0.3]
+  bad.targets = {t};
+  EXPECT_THROW(solver.solve(bad), std::invalid_argument);
+}
+
+}  // namespace
