@@ -23,6 +23,8 @@ PACKAGES=(
   # Perception: PCL (point cloud files, voxel grid, outlier removal, range images; the benchmark's
   # baselines), Boost.Geometry (convex hulls)
   libpcl-dev libboost-dev
+  # Whole-body IK: Ipopt (with MUMPS)
+  coinor-libipopt-dev
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -113,3 +113,7 @@ target_compile_definitions(affordances_process_test PRIVATE AFFORD_ROBOT_MODELS_
 # Whole-body IK (Ipopt).
 afford_test(ik_test unit SOURCES ik/ik_test.cpp LIBS afford_ik afford_reachability TIMEOUT 300)
 target_compile_definitions(ik_test PRIVATE AFFORD_ROBOT_MODELS_DIR="${AFFORD_ROBOT_MODELS_DIR}")
+afford_test(staircase_ik_test integration SOURCES ik/staircase_ik_test.cpp LIBS afford_ik afford_scene_accuracy
+            TIMEOUT 300)
+target_compile_definitions(staircase_ik_test PRIVATE AFFORD_ROBOT_MODELS_DIR="${AFFORD_ROBOT_MODELS_DIR}"
+                                                     AFFORD_SCENES_DIR="${AFFORD_SCENES_DIR}")

@@ -25,8 +25,8 @@ class WholeBodyIkTest : public ::testing::Test {
 
   // Independent checks of q with FK: limits, the right foot on its stance pose, the CoM inside the
   // feet's polygon by the margin, no self-collision; returns the TCP pose of eef.
-  static Eigen::Isometry3d check(const ik::WholeBodyIk& solver, const Eigen::VectorXd& q, const std::string& eef,
-                                 double margin) {
+  static Eigen::Isometry3d check(const ik::WholeBodyIk& solver, const Eigen::VectorXd& q,
+                                 const std::string& eef, double margin) {
     const auto& m = robot_->model;
     for (int j = 0; j < m.dof(); ++j) {
       EXPECT_GE(q[j], m.limits()[j].lower - 1e-9) << "joint " << j;
@@ -37,13 +37,15 @@ class WholeBodyIkTest : public ::testing::Test {
     rb::RobotData d(m);
     rb::forward_kinematics(m, d, q, rb::Root{lf.link, solver.X_S_left_sole() * lf.X_LE.inverse()});
     const Eigen::Isometry3d X_R = rb::frame_pose(m, d, rf.link) * rf.X_LE;
-    EXPECT_LT((X_R.translation() - solver.X_S_right_sole().translation()).norm(), 1e-3) << "right foot position";
+    EXPECT_LT((X_R.translation() - solver.X_S_right_sole().translation()).norm(), 1e-3)
+        << "right foot position";
     EXPECT_LT(Eigen::AngleAxisd(X_R.linear()).angle(), 1e-2) << "right foot flat";
     std::vector<Eigen::Vector3d> contacts;
     for (const auto& c : lf.contacts_E) contacts.push_back(solver.X_S_left_sole() * c);
     for (const auto& c : rf.contacts_E) contacts.push_back(solver.X_S_right_sole() * c);
     const Eigen::Vector3d com = rb::center_of_mass(m, d);
-    EXPECT_GE(rb::signed_distance(rb::support_polygon(contacts), com.head<2>()), margin - 1e-4) << "static stability";
+    EXPECT_GE(rb::signed_distance(rb::support_polygon(contacts), com.head<2>()), margin - 1e-4)
+        << "static stability";
     EXPECT_FALSE(rb::SelfCollision(m, robot_->description).in_collision(m, d)) << "self-collision";
     const auto& e = robot_->description.end_effector(eef);
     return rb::frame_pose(m, d, e.link) * e.X_LE;
@@ -77,15 +79,16 @@ TEST_F(WholeBodyIkTest, SolvesTargetsFromFkOfRandomStableConfigurations) {
     EXPECT_LT((X_SE.translation() - s.X_SE.translation()).norm(), 1e-3);
     EXPECT_LT(Eigen::AngleAxisd(X_SE.linear().transpose() * s.X_SE.linear()).angle(), 1e-2);
     EXPECT_GT(r.stability_index, 0.0);
-    for (const auto& res : r.residuals) EXPECT_TRUE(res.satisfied()) << res.name << " " << res.value;
+    for (const auto& res : r.residuals)
+      EXPECT_TRUE(res.satisfied()) << res.name << " " << res.value;
   }
   EXPECT_EQ(tried, 10);
   EXPECT_EQ(solved, tried);
 }
 
 TEST_F(WholeBodyIkTest, FreeRotationTsrIsRespected) {
-  // A support TSR (Eq. 7) on a 0.4 x 0.3 m table top 0.8 m high in front of the right hand: palm flat
-  // on it anywhere, any rotation about the normal.
+  // A support TSR (Eq. 7) on a 0.4 x 0.3 m table top 0.8 m high in front of the right hand: palm
+  // flat on it anywhere, any rotation about the normal.
   const ik::WholeBodyIk solver(*robot_);
   ik::Request req;
   ik::Target t;

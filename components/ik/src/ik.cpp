@@ -6,9 +6,9 @@
 #include <numbers>
 #include <stdexcept>
 
+#include <fmt/format.h>
 #include <IpIpoptApplication.hpp>
 #include <IpTNLP.hpp>
-#include <fmt/format.h>
 
 #include <afford/core/random.hpp>
 #include <afford/robot/kinematics.hpp>
@@ -20,7 +20,8 @@ namespace {
 
 using robot::Jacobian3;
 using robot::Jacobian6;
-constexpr double kAlignedMinCos = 0.5;  // a "flat on the surface" axis may not flip: z'.z >= cos 60 deg
+constexpr double kAlignedMinCos =
+    0.5;  // a "flat on the surface" axis may not flip: z'.z >= cos 60 deg
 
 enum class RotationKind { fixed, free_about_z, free };
 
@@ -35,7 +36,8 @@ RotationKind rotation_kind(const affordances::Tsr& t) {
   if (roll_pitch_zero && yaw_free) return RotationKind::free_about_z;
   if (all_free) return RotationKind::free;
   throw std::invalid_argument(
-      "TSR rotation bounds must be fixed (all 0), free about z (roll = pitch = 0, yaw in [-pi, pi]) or free");
+      "TSR rotation bounds must be fixed (all 0), free about z (roll = pitch = 0, yaw in [-pi, "
+      "pi]) or free");
 }
 
 Eigen::Vector3d rotvec(const Eigen::Matrix3d& R) {
@@ -61,14 +63,26 @@ struct TargetData {
 // edge: the CoM's distance inside it.
 class Problem : public Ipopt::TNLP {
  public:
-  Problem(const robot::RobotModel& m, const robot::Root& root, int right_link, const Eigen::Isometry3d& right_X_LE,
-          const Eigen::Isometry3d& X_SR, std::vector<TargetData> targets, const robot::SupportPolygon& polygon,
+  Problem(const robot::RobotModel& m, const robot::Root& root, int right_link,
+          const Eigen::Isometry3d& right_X_LE, const Eigen::Isometry3d& X_SR, bool right_fixed,
+          std::vector<TargetData> targets, const robot::SupportPolygon& polygon,
           const Eigen::VectorXd& q_rest, const Eigen::VectorXd& q0)
-      : m_(m), root_(root), right_link_(right_link), right_X_LE_(right_X_LE), X_SR_(X_SR), targets_(std::move(targets)),
-        polygon_(polygon), q_rest_(q_rest), q0_(q0), data_(m), best_(q0) {
+      : m_(m),
+        root_(root),
+        right_link_(right_link),
+        right_X_LE_(right_X_LE),
+        X_SR_(X_SR),
+        right_fixed_(right_fixed),
+        targets_(std::move(targets)),
+        polygon_(polygon),
+        q_rest_(q_rest),
+        q0_(q0),
+        data_(m),
+        best_(q0) {
     n_ = m.dof();
-    rows_ = 6;
-    for (const auto& t : targets_) rows_ += 3 + (t.rot == RotationKind::fixed ? 3 : t.rot == RotationKind::free_about_z ? 3 : 0);
+    rows_ = right_fixed_ ? 6 : 0;
+    for (const auto& t : targets_)
+      rows_ += 3 + (t.rot == RotationKind::fixed ? 3 : t.rot == RotationKind::free_about_z ? 3 : 0);
     rows_ += static_cast<int>(polygon_.vertices.size());
     J6_.resize(6, n_);
   }
@@ -83,14 +97,15 @@ class Problem : public Ipopt::TNLP {
     return true;
   }
 
-  bool get_bounds_info(Ipopt::Index, Ipopt::Number* xl, Ipopt::Number* xu, Ipopt::Index, Ipopt::Number* gl,
-                       Ipopt::Number* gu) override {
+  bool get_bounds_info(Ipopt::Index, Ipopt::Number* xl, Ipopt::Number* xu, Ipopt::Index,
+                       Ipopt::Number* gl, Ipopt::Number* gu) override {
     for (int j = 0; j < n_; ++j) {
       xl[j] = m_.limits()[j].lower;
       xu[j] = m_.limits()[j].upper;
     }
     int r = 0;
-    for (; r < 6; ++r) gl[r] = gu[r] = 0.0;  // the right sole stays on its stance pose
+    for (; r < (right_fixed_ ? 6 : 0); ++r)
+      gl[r] = gu[r] = 0.0;  // the right sole stays on its stance pose
     for (const auto& t : targets_) {
       for (int i = 0; i < 3; ++i, ++r) {
         gl[r] = t.target->tsr.bounds(i, 0);
@@ -115,9 +130,10 @@ class Problem : public Ipopt::TNLP {
     return true;
   }
 
-  bool get_starting_point(Ipopt::Index, bool, Ipopt::Number* x, bool, Ipopt::Number*, Ipopt::Number*, Ipopt::Index, bool,
-                          Ipopt::Number*) override {
-    for (int j = 0; j < n_; ++j) x[j] = std::clamp(q0_[j], m_.limits()[j].lower, m_.limits()[j].upper);
+  bool get_starting_point(Ipopt::Index, bool, Ipopt::Number* x, bool, Ipopt::Number*,
+                          Ipopt::Number*, Ipopt::Index, bool, Ipopt::Number*) override {
+    for (int j = 0; j < n_; ++j)
+      x[j] = std::clamp(q0_[j], m_.limits()[j].lower, m_.limits()[j].upper);
     return true;
   }
 
@@ -131,18 +147,22 @@ class Problem : public Ipopt::TNLP {
     return true;
   }
 
-  bool eval_g(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::Index, Ipopt::Number* g) override {
+  bool eval_g(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::Index,
+              Ipopt::Number* g) override {
     update(x, new_x);
     int r = 0;
-    const Eigen::Isometry3d X_R = robot::frame_pose(m_, data_, right_link_) * right_X_LE_;
-    const Eigen::Vector3d dp = X_R.translation() - X_SR_.translation();
-    const Eigen::Vector3d dw = rotvec(X_R.linear() * X_SR_.linear().transpose());
-    for (int i = 0; i < 3; ++i) g[r++] = dp[i];
-    for (int i = 0; i < 3; ++i) g[r++] = dw[i];
+    if (right_fixed_) {
+      const Eigen::Isometry3d X_R = robot::frame_pose(m_, data_, right_link_) * right_X_LE_;
+      const Eigen::Vector3d dp = X_R.translation() - X_SR_.translation();
+      const Eigen::Vector3d dw = rotvec(X_R.linear() * X_SR_.linear().transpose());
+      for (int i = 0; i < 3; ++i) g[r++] = dp[i];
+      for (int i = 0; i < 3; ++i) g[r++] = dw[i];
+    }
     for (const auto& t : targets_) {
       const Eigen::Isometry3d X_SEp = robot::frame_pose(m_, data_, t.link) * t.X_LEp;
       const Eigen::Isometry3d& X_SW = t.target->tsr.X_SW;
-      const Eigen::Vector3d p_w = X_SW.linear().transpose() * (X_SEp.translation() - X_SW.translation());
+      const Eigen::Vector3d p_w =
+          X_SW.linear().transpose() * (X_SEp.translation() - X_SW.translation());
       for (int i = 0; i < 3; ++i) g[r++] = p_w[i];
       const Eigen::Matrix3d R_wE = X_SW.linear().transpose() * X_SEp.linear();
       if (t.rot == RotationKind::fixed) {
@@ -158,8 +178,8 @@ class Problem : public Ipopt::TNLP {
     return true;
   }
 
-  bool eval_jac_g(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::Index, Ipopt::Index, Ipopt::Index* iRow,
-                  Ipopt::Index* jCol, Ipopt::Number* values) override {
+  bool eval_jac_g(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::Index, Ipopt::Index,
+                  Ipopt::Index* iRow, Ipopt::Index* jCol, Ipopt::Number* values) override {
     if (!values) {
       for (int r = 0, k = 0; r < rows_; ++r) {
         for (int j = 0; j < n_; ++j, ++k) {
@@ -170,11 +190,15 @@ class Problem : public Ipopt::TNLP {
       return true;
     }
     update(x, new_x);
-    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(values, rows_, n_);
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(values,
+                                                                                         rows_, n_);
     int r = 0;
-    robot::frame_jacobian(m_, data_, right_link_, J6_, right_X_LE_.translation());
-    J.middleRows(r, 6) = J6_;  // position rows; the rotation-vector rows are the angular velocity near 0
-    r += 6;
+    if (right_fixed_) {
+      robot::frame_jacobian(m_, data_, right_link_, J6_, right_X_LE_.translation());
+      J.middleRows(r, 6) =
+          J6_;  // position rows; the rotation-vector rows are the angular velocity near 0
+      r += 6;
+    }
     for (const auto& t : targets_) {
       robot::frame_jacobian(m_, data_, t.link, J6_, t.X_LEp.translation());
       const Eigen::Isometry3d X_SEp = robot::frame_pose(m_, data_, t.link) * t.X_LEp;
@@ -198,13 +222,15 @@ class Problem : public Ipopt::TNLP {
     return true;
   }
 
-  bool eval_h(Ipopt::Index, const Ipopt::Number*, bool, Ipopt::Number, Ipopt::Index, const Ipopt::Number*, bool,
-              Ipopt::Index, Ipopt::Index*, Ipopt::Index*, Ipopt::Number*) override {
+  bool eval_h(Ipopt::Index, const Ipopt::Number*, bool, Ipopt::Number, Ipopt::Index,
+              const Ipopt::Number*, bool, Ipopt::Index, Ipopt::Index*, Ipopt::Index*,
+              Ipopt::Number*) override {
     return false;  // limited-memory quasi-Newton
   }
 
-  void finalize_solution(Ipopt::SolverReturn, Ipopt::Index, const Ipopt::Number* x, const Ipopt::Number*,
-                         const Ipopt::Number*, Ipopt::Index, const Ipopt::Number*, const Ipopt::Number*, Ipopt::Number,
+  void finalize_solution(Ipopt::SolverReturn, Ipopt::Index, const Ipopt::Number* x,
+                         const Ipopt::Number*, const Ipopt::Number*, Ipopt::Index,
+                         const Ipopt::Number*, const Ipopt::Number*, Ipopt::Number,
                          const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     best_ = Eigen::Map<const Eigen::VectorXd>(x, n_);
   }
@@ -223,12 +249,15 @@ class Problem : public Ipopt::TNLP {
     const Eigen::Vector2d d = (v[(e + 1) % v.size()] - v[e]).normalized();
     return {-d.y(), d.x()};
   }
-  double edge_distance(size_t e, const Eigen::Vector2d& c) const { return inward_normal(e).dot(c - polygon_.vertices[e]); }
+  double edge_distance(size_t e, const Eigen::Vector2d& c) const {
+    return inward_normal(e).dot(c - polygon_.vertices[e]);
+  }
 
   const robot::RobotModel& m_;
   robot::Root root_;
   int right_link_;
   Eigen::Isometry3d right_X_LE_, X_SR_;
+  bool right_fixed_ = true;
   std::vector<TargetData> targets_;
   robot::SupportPolygon polygon_;
   Eigen::VectorXd q_rest_, q0_;
@@ -242,7 +271,9 @@ class Problem : public Ipopt::TNLP {
 
 }  // namespace
 
-const char* to_string(Result::Status s) { return s == Result::Status::solved ? "solved" : "infeasible"; }
+const char* to_string(Result::Status s) {
+  return s == Result::Status::solved ? "solved" : "infeasible";
+}
 
 WholeBodyIk::WholeBodyIk(const robot::Robot& robot, Options options)
     : robot_(robot), options_(std::move(options)), collision_(robot.model, robot.description) {
@@ -263,22 +294,34 @@ WholeBodyIk::WholeBodyIk(const robot::Robot& robot, Options options)
   root_ = robot::Root{lf.link, X_SL_ * lf.X_LE.inverse()};
   right_link_ = rf.link;
   right_X_LE_ = rf.X_LE;
-  for (const auto& c : lf.contacts_E) contacts_S_.push_back(X_SL_ * c);
+  for (const auto& c : lf.contacts_E) left_contacts_S_.push_back(X_SL_ * c);
+  contacts_S_ = left_contacts_S_;
   for (const auto& c : rf.contacts_E) contacts_S_.push_back(X_SR_ * c);
 }
 
-std::vector<Residual> WholeBodyIk::residuals(const Eigen::VectorXd& q, const Request& req, double* stability) const {
+bool WholeBodyIk::steps_right_foot(const Request& req) const {
+  return std::any_of(req.targets.begin(), req.targets.end(),
+                     [&](const Target& t) { return t.end_effector == options_.right_foot; });
+}
+
+std::vector<Residual> WholeBodyIk::residuals(const Eigen::VectorXd& q, const Request& req,
+                                             double* stability) const {
   const auto& m = robot_.model;
   robot::RobotData data(m);
   robot::forward_kinematics(m, data, q, root_);
   std::vector<Residual> out;
   const double tp = options_.position_tolerance_m, tr = options_.orientation_tolerance_rad;
-  const Eigen::Isometry3d X_R = robot::frame_pose(m, data, right_link_) * right_X_LE_;
-  out.push_back({"right foot position", (X_R.translation() - X_SR_.translation()).norm(), tp});
-  out.push_back({"right foot orientation", Eigen::AngleAxisd(X_R.linear() * X_SR_.linear().transpose()).angle(), tr});
+  const bool right_fixed = !steps_right_foot(req);
+  if (right_fixed) {
+    const Eigen::Isometry3d X_R = robot::frame_pose(m, data, right_link_) * right_X_LE_;
+    out.push_back({"right foot position", (X_R.translation() - X_SR_.translation()).norm(), tp});
+    out.push_back({"right foot orientation",
+                   Eigen::AngleAxisd(X_R.linear() * X_SR_.linear().transpose()).angle(), tr});
+  }
   for (const auto& t : req.targets) {
     const auto& eef = robot_.description.end_effector(t.end_effector);
-    const Eigen::Isometry3d X_SEp = robot::frame_pose(m, data, eef.link) * eef.X_LE * t.tsr.T_we.inverse();
+    const Eigen::Isometry3d X_SEp =
+        robot::frame_pose(m, data, eef.link) * eef.X_LE * t.tsr.T_we.inverse();
     const Eigen::Vector3d p_w = t.tsr.X_SW.inverse() * X_SEp.translation();
     double outside = 0;
     for (int i = 0; i < 3; ++i) {
@@ -293,13 +336,15 @@ std::vector<Residual> WholeBodyIk::residuals(const Eigen::VectorXd& q, const Req
       out.push_back({t.name + " axis", std::acos(std::clamp(R_wE(2, 2), -1.0, 1.0)), tr});
     }
   }
-  const robot::SupportPolygon poly = robot::support_polygon(contacts_S_);
+  const robot::SupportPolygon poly =
+      robot::support_polygon(right_fixed ? contacts_S_ : left_contacts_S_);
   const Eigen::Vector3d c = robot::center_of_mass(m, data);
   const double inside = robot::signed_distance(poly, c.head<2>());
   out.push_back({"stability margin", std::max(0.0, req.stability_margin_m - inside), tp});
   std::pair<int, int> pair;
   const bool collides = collision_.in_collision(m, data, &pair);
-  out.push_back({collides ? fmt::format("self-collision {} / {}", m.links()[pair.first].name, m.links()[pair.second].name)
+  out.push_back({collides ? fmt::format("self-collision {} / {}", m.links()[pair.first].name,
+                                        m.links()[pair.second].name)
                           : std::string("self-collision"),
                  collides ? 1.0 : 0.0, 0.0});
   if (stability) *stability = robot::stability_index(poly, c.head<2>());
@@ -311,7 +356,8 @@ Result WholeBodyIk::solve(const Request& req) const {
   const auto& m = robot_.model;
   std::vector<TargetData> targets;
   for (const auto& t : req.targets) {
-    const auto& eef = robot_.description.end_effector(t.end_effector);  // throws ModelError for an unknown one
+    const auto& eef =
+        robot_.description.end_effector(t.end_effector);  // throws ModelError for an unknown one
     TargetData d;
     d.link = eef.link;
     d.X_LEp = eef.X_LE * t.tsr.T_we.inverse();
@@ -319,7 +365,11 @@ Result WholeBodyIk::solve(const Request& req) const {
     d.target = &t;
     targets.push_back(d);
   }
-  const robot::SupportPolygon poly = robot::shrink(robot::support_polygon(contacts_S_), req.stability_margin_m);
+  // A target on the right foot (stepping, Fig. 9/10) frees it: the left sole alone supports the
+  // robot.
+  const bool right_fixed = !steps_right_foot(req);
+  const robot::SupportPolygon poly = robot::shrink(
+      robot::support_polygon(right_fixed ? contacts_S_ : left_contacts_S_), req.stability_margin_m);
   std::vector<Eigen::VectorXd> seeds = {robot_.description.rest_posture};
   seeds.insert(seeds.end(), req.extra_seeds.begin(), req.extra_seeds.end());
   auto rng = SplitMix64::for_item(req.seed, 0);
@@ -327,7 +377,8 @@ Result WholeBodyIk::solve(const Request& req) const {
     Eigen::VectorXd q(m.dof());
     for (int j = 0; j < m.dof(); ++j) {
       // Random within the limits, half way towards the rest posture (far seeds rarely converge).
-      const double u = m.limits()[j].lower + rng.uniform() * (m.limits()[j].upper - m.limits()[j].lower);
+      const double u =
+          m.limits()[j].lower + rng.uniform() * (m.limits()[j].upper - m.limits()[j].lower);
       q[j] = 0.5 * (u + robot_.description.rest_posture[j]);
     }
     seeds.push_back(q);
@@ -335,10 +386,12 @@ Result WholeBodyIk::solve(const Request& req) const {
   Result best;
   double best_violation = std::numeric_limits<double>::infinity();
   for (const auto& q0 : seeds) {
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (elapsed >= req.time_budget_s) break;
-    Ipopt::SmartPtr<Problem> nlp = new Problem(m, root_, right_link_, right_X_LE_, X_SR_, targets, poly,
-                                               robot_.description.rest_posture, q0);
+    Ipopt::SmartPtr<Problem> nlp =
+        new Problem(m, root_, right_link_, right_X_LE_, X_SR_, right_fixed, targets, poly,
+                    robot_.description.rest_posture, q0);
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
     app->Options()->SetIntegerValue("print_level", 0);
     app->Options()->SetStringValue("sb", "yes");
@@ -348,7 +401,8 @@ Result WholeBodyIk::solve(const Request& req) const {
     app->Options()->SetNumericValue("constr_viol_tol", 1e-5);
     app->Options()->SetIntegerValue("max_iter", 300);
     app->Options()->SetNumericValue("max_cpu_time", std::max(0.05, req.time_budget_s - elapsed));
-    if (app->Initialize() != Ipopt::Solve_Succeeded) throw std::runtime_error("Ipopt could not be initialised");
+    if (app->Initialize() != Ipopt::Solve_Succeeded)
+      throw std::runtime_error("Ipopt could not be initialised");
     const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(nlp);
     ++best.seeds_tried;
     double stab = 0;

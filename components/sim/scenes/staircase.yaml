@@ -27,3 +27,6 @@ cameras:
   - {name: oblique_3m, position: [-1.1, -1.2, 1.65], look_at: [1.5, 0.1, 0.7]}
   # The robot's head camera when it stands at (0.55, -0.05), facing +x (afford-affordances' default X_SC).
   - {name: robot_head, position: [0.6, -0.05, 1.55], look_at: [1.55, -0.05, 0.9]}
+  # The same robot before the first step, next to the right handrail: standing at (0.65, -0.25), the
+  # head tilted down onto the first tread (Fig. 10).
+  - {name: robot_head_step, position: [0.7, -0.25, 1.55], look_at: [1.4, -0.25, 0.5]}

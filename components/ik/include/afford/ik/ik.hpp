@@ -1,14 +1,16 @@
 #pragma once
 // Whole-body inverse kinematics with Task Space Regions and static stability (Sec. 4 of the paper),
-// solved with Ipopt (interior point; analytic first derivatives, limited-memory quasi-Newton Hessian).
+// solved with Ipopt (interior point; analytic first derivatives, limited-memory quasi-Newton
+// Hessian).
 //
 // The robot stands in double support in the stance frame S (between the soles, x forward, z up, as
 // the reachability maps): the left sole is the kinematic root, fixed at (0, w/2, 0); the right sole
-// must stay at (0, -w/2, 0) (6 equality constraints). Each target is a TSR (Eq. 7) on one end
-// effector. Static stability: the projected CoM inside the feet's support polygon shrunk by a margin
-// (one linear inequality per edge, derivatives from the COG Jacobian of Eq. 8). Joint limits are
-// bounds. Objective: weighted distance to the rest posture. Solutions in self-collision are refused
-// and the next seed is tried.
+// must stay at (0, -w/2, 0) (6 equality constraints) unless a target moves it (a step, Fig. 10),
+// when the left sole alone supports the robot. Each target is a TSR (Eq. 7) on one end effector.
+// Static stability: the projected CoM inside the feet's support polygon shrunk by a margin (one
+// linear inequality per edge, derivatives from the COG Jacobian of Eq. 8). Joint limits are bounds.
+// Objective: weighted distance to the rest posture. Solutions in self-collision are refused and the
+// next seed is tried.
 #include <chrono>
 #include <string>
 #include <vector>
@@ -34,12 +36,14 @@ struct Request {
   double time_budget_s = 2.0;        ///< over all seeds
   int max_seeds = 12;                ///< rest posture first, then random ones
   uint64_t seed = 1;                 ///< random seeds' stream
-  std::vector<Eigen::VectorXd> extra_seeds;  ///< tried after the rest posture (e.g. from the maps' poses)
+  std::vector<Eigen::VectorXd>
+      extra_seeds;  ///< tried after the rest posture (e.g. from the maps' poses)
 };
 
 struct Residual {
-  std::string name;   ///< "right_foot position", "h3 support right_hand orientation", "stability margin", ...
-  double value = 0;   ///< violation: 0 when satisfied (m or rad)
+  std::string name;  ///< "right_foot position", "h3 support right_hand orientation", "stability
+                     ///< margin", ...
+  double value = 0;  ///< violation: 0 when satisfied (m or rad)
   double tolerance = 0;
   bool satisfied() const { return value <= tolerance; }
 };
@@ -51,12 +55,12 @@ struct Result {
   double stability_index = 0;       ///< Eq. 2 at q
   double solve_time_s = 0;
   int seeds_tried = 0;
-  std::string solver_status;        ///< Ipopt's status of the last solve
+  std::string solver_status;  ///< Ipopt's status of the last solve
 };
 const char* to_string(Result::Status s);
 
 struct Options {
-  double stance_width_m = 0;        ///< <= 0: as at the rest posture (same as the reachability maps)
+  double stance_width_m = 0;  ///< <= 0: as at the rest posture (same as the reachability maps)
   std::string left_foot = "left_foot", right_foot = "right_foot";
   double position_tolerance_m = 1e-3;
   double orientation_tolerance_rad = 1e-2;
@@ -70,7 +74,8 @@ class WholeBodyIk {
   /// effector or a TSR with rotation bounds other than fixed or free-about-z.
   Result solve(const Request& request) const;
   /// The residuals of a configuration, from FK alone (what a test checks independently).
-  std::vector<Residual> residuals(const Eigen::VectorXd& q, const Request& request, double* stability_index) const;
+  std::vector<Residual> residuals(const Eigen::VectorXd& q, const Request& request,
+                                  double* stability_index) const;
 
   const Eigen::Isometry3d& X_S_left_sole() const { return X_SL_; }
   const Eigen::Isometry3d& X_S_right_sole() const { return X_SR_; }
@@ -83,7 +88,8 @@ class WholeBodyIk {
   robot::Root root_;
   int right_link_ = -1;
   Eigen::Isometry3d right_X_LE_;
-  std::vector<Eigen::Vector3d> contacts_S_;
+  std::vector<Eigen::Vector3d> contacts_S_, left_contacts_S_;
+  bool steps_right_foot(const Request& request) const;
 };
 
 }  // namespace afford::ik
