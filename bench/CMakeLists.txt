@@ -32,3 +32,8 @@ target_link_libraries(affordances_bench PRIVATE afford_affordances afford_sim CL
 target_compile_definitions(affordances_bench PRIVATE AFFORD_SCENES_DIR="${AFFORD_SCENES_DIR}"
                                                      AFFORD_ROBOT_MODELS_DIR="${AFFORD_ROBOT_MODELS_DIR}")
 afford_target_warnings(affordances_bench)
+
+add_executable(ik_bench ik_bench.cpp)
+target_link_libraries(ik_bench PRIVATE afford_ik afford_reachability CLI11::CLI11 fmt::fmt)
+target_compile_definitions(ik_bench PRIVATE AFFORD_ROBOT_MODELS_DIR="${AFFORD_ROBOT_MODELS_DIR}")
+afford_target_warnings(ik_bench)

@@ -20,8 +20,10 @@ namespace {
 
 using robot::Jacobian3;
 using robot::Jacobian6;
-constexpr double kAlignedMinCos =
-    0.5;  // a "flat on the surface" axis may not flip: z'.z >= cos 60 deg
+// A "flat on the surface" axis may not flip: z'.z >= cos 60 deg.
+constexpr double kAlignedMinCos = 0.5;
+// Iterations of the damped-least-squares seed.
+constexpr int kSeedIterations = 100;
 
 enum class RotationKind { fixed, free_about_z, free };
 
@@ -351,6 +353,69 @@ std::vector<Residual> WholeBodyIk::residuals(const Eigen::VectorXd& q, const Req
   return out;
 }
 
+bool WholeBodyIk::damped_least_squares(const Request& req, Eigen::VectorXd& q,
+                                       int max_iterations) const {
+  const auto& m = robot_.model;
+  const bool right_fixed = !steps_right_foot(req);
+  const auto poly = robot::shrink(
+      robot::support_polygon(right_fixed ? contacts_S_ : left_contacts_S_), req.stability_margin_m);
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  for (const auto& v : poly.vertices) centre += v;
+  if (!poly.vertices.empty()) centre /= static_cast<double>(poly.vertices.size());
+  std::vector<std::pair<int, Eigen::Isometry3d>> tasks;  // (link, X_LE') and the goal below
+  std::vector<Eigen::Isometry3d> goals;
+  if (right_fixed) {
+    tasks.emplace_back(right_link_, right_X_LE_);
+    goals.push_back(X_SR_);
+  }
+  for (const auto& t : req.targets) {
+    const auto& e = robot_.description.end_effector(t.end_effector);
+    tasks.emplace_back(e.link, e.X_LE);
+    goals.push_back(t.tsr.X_SW * t.tsr.T_we);
+  }
+  robot::RobotData d(m);
+  Jacobian6 J6(6, m.dof());
+  Jacobian3 J3(3, m.dof());
+  const int rows = 6 * static_cast<int>(tasks.size()) + 2;
+  Eigen::MatrixXd J(rows, m.dof());
+  Eigen::VectorXd e(rows);
+  constexpr double kDamping2 = 1e-4;  // lambda^2 of the damped pseudo-inverse
+  constexpr double kCoMGain = 0.5;    // fraction of the way back to the polygon's centre per step
+  q = robot_.description.rest_posture;
+  for (int it = 0; it < max_iterations; ++it) {
+    robot::forward_kinematics(m, d, q, root_);
+    for (size_t k = 0; k < tasks.size(); ++k) {
+      const Eigen::Isometry3d X = robot::frame_pose(m, d, tasks[k].first) * tasks[k].second;
+      e.segment<3>(6 * k) = goals[k].translation() - X.translation();
+      e.segment<3>(6 * k + 3) = rotvec(goals[k].linear() * X.linear().transpose());
+      robot::frame_jacobian(m, d, tasks[k].first, J6, tasks[k].second.translation());
+      J.middleRows(6 * k, 6) = J6;
+    }
+    const Eigen::Vector3d c = robot::center_of_mass(m, d);
+    const bool inside = poly.vertices.size() < 3 || robot::signed_distance(poly, c.head<2>()) >= 0;
+    if (inside) {
+      J.bottomRows(2).setZero();
+      e.tail<2>().setZero();
+    } else {
+      robot::com_jacobian(m, d, J3);
+      J.bottomRows(2) = J3.topRows(2);
+      e.tail<2>() = kCoMGain * (centre - c.head<2>());
+    }
+    if (e.head(rows - 2).cwiseAbs().maxCoeff() < 0.1 * options_.position_tolerance_m && inside)
+      break;
+    const Eigen::VectorXd dq =
+        J.transpose() *
+        (J * J.transpose() + kDamping2 * Eigen::MatrixXd::Identity(rows, rows)).ldlt().solve(e);
+    q += dq;
+    for (int j = 0; j < m.dof(); ++j)
+      q[j] = std::clamp(q[j], m.limits()[j].lower, m.limits()[j].upper);
+  }
+  for (const auto& r : residuals(q, req, nullptr)) {
+    if (!r.satisfied()) return false;
+  }
+  return true;
+}
+
 Result WholeBodyIk::solve(const Request& req) const {
   const auto t0 = std::chrono::steady_clock::now();
   const auto& m = robot_.model;
@@ -370,10 +435,14 @@ Result WholeBodyIk::solve(const Request& req) const {
   const bool right_fixed = !steps_right_foot(req);
   const robot::SupportPolygon poly = robot::shrink(
       robot::support_polygon(right_fixed ? contacts_S_ : left_contacts_S_), req.stability_margin_m);
-  std::vector<Eigen::VectorXd> seeds = {robot_.description.rest_posture};
+  // Seeds: a damped-least-squares solution (cheap, often nearly right; Ipopt then enforces the
+  // bounds and inequalities exactly), the rest posture, the caller's, then random ones.
+  Eigen::VectorXd q_dls;
+  damped_least_squares(req, q_dls, kSeedIterations);
+  std::vector<Eigen::VectorXd> seeds = {q_dls, robot_.description.rest_posture};
   seeds.insert(seeds.end(), req.extra_seeds.begin(), req.extra_seeds.end());
   auto rng = SplitMix64::for_item(req.seed, 0);
-  while (static_cast<int>(seeds.size()) < req.max_seeds) {
+  while (static_cast<int>(seeds.size()) < req.max_seeds + 1) {
     Eigen::VectorXd q(m.dof());
     for (int j = 0; j < m.dof(); ++j) {
       // Random within the limits, half way towards the rest posture (far seeds rarely converge).
@@ -397,7 +466,8 @@ Result WholeBodyIk::solve(const Request& req) const {
     app->Options()->SetStringValue("sb", "yes");
     app->Options()->SetStringValue("hessian_approximation", "limited-memory");
     app->Options()->SetStringValue("mu_strategy", "adaptive");
-    app->Options()->SetNumericValue("tol", 1e-6);
+    // Far below the FK check's tolerances (1 mm, 0.01 rad), which decide success.
+    app->Options()->SetNumericValue("tol", 1e-5);
     app->Options()->SetNumericValue("constr_viol_tol", 1e-5);
     app->Options()->SetIntegerValue("max_iter", 300);
     app->Options()->SetNumericValue("max_cpu_time", std::max(0.05, req.time_budget_s - elapsed));

@@ -73,6 +73,13 @@ class WholeBodyIk {
   /// residuals found within the time budget. Throws std::invalid_argument for an unknown end
   /// effector or a TSR with rotation bounds other than fixed or free-about-z.
   Result solve(const Request& request) const;
+  /// A plain damped-least-squares Jacobian IK (the benchmark's baseline, and the first seed of
+  /// solve()): every target's TSR centre pose X_SW * T_we and the right sole (when fixed) as
+  /// stacked 6D errors, the CoM's horizontal position pulled back inside the shrunk polygon when it
+  /// leaves it, joint limits by clamping, from the rest posture. Returns whether q satisfies every
+  /// residual.
+  bool damped_least_squares(const Request& request, Eigen::VectorXd& q,
+                            int max_iterations = 300) const;
   /// The residuals of a configuration, from FK alone (what a test checks independently).
   std::vector<Residual> residuals(const Eigen::VectorXd& q, const Request& request,
                                   double* stability_index) const;

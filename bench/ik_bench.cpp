@@ -1,0 +1,124 @@
+// Whole-body IK over feasible targets: success rate and solve time (median, p95) for one hand TSR
+// and for hand + foot TSRs, static stability on, against a plain damped-least-squares Jacobian IK
+// with CoM projection on the same targets. One thread.
+//
+//   build/bin/ik_bench [--targets 1000] [--budget 1.0]
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+
+#include <fmt/format.h>
+#include <CLI/CLI.hpp>
+
+#include <afford/ik/ik.hpp>
+#include <afford/reachability/generator.hpp>
+#include <afford/robot/collision.hpp>
+#include <afford/robot/kinematics.hpp>
+#include <afford/robot/stability.hpp>
+
+namespace {
+
+namespace rb = afford::robot;
+using Clock = std::chrono::steady_clock;
+
+struct Case {
+  std::vector<afford::ik::Target> targets;
+};
+
+struct Stats {
+  int n = 0, ok = 0;
+  std::vector<double> ms;
+  void add(bool success, double t) {
+    ++n;
+    ok += success;
+    if (success) ms.push_back(t);
+  }
+  std::string row(const std::string& name) {
+    std::sort(ms.begin(), ms.end());
+    const double med = ms.empty() ? 0 : ms[ms.size() / 2];
+    const double p95 =
+        ms.empty() ? 0
+                   : ms[std::min(ms.size() - 1,
+                                 static_cast<size_t>(0.95 * static_cast<double>(ms.size())))];
+    return fmt::format("| {} | {} | {:.1f} % | {:.1f} | {:.1f} |", name, n,
+                       100.0 * ok / std::max(1, n), med, p95);
+  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"whole-body IK benchmark"};
+  int n_targets = 1000;
+  double budget = 1.0;
+  app.add_option("--targets", n_targets, "feasible targets per case")->capture_default_str();
+  app.add_option("--budget", budget, "time budget per solve (s)")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  const auto robot =
+      rb::Robot::load(std::string(AFFORD_ROBOT_MODELS_DIR) + "/armar4_like/armar4_like.yaml");
+  const afford::ik::WholeBodyIk solver(robot);
+  // Feasible targets: FK of valid samples of stability >= 0.3 (hand: double support; hand + foot:
+  // the right foot's stepping samples, single support on the left sole, and the right hand there).
+  const auto make = [&](const std::string& eef, bool with_hand) {
+    afford::reachability::GenerationOptions o;
+    o.end_effector = eef;
+    const afford::reachability::Generator gen(robot, o);
+    std::vector<Case> cases;
+    const auto& rh = robot.description.end_effector("right_hand");
+    const auto& lf = robot.description.end_effector("left_foot");
+    rb::RobotData d(robot.model);
+    for (uint64_t i = 0; static_cast<int>(cases.size()) < n_targets; ++i) {
+      const auto s = gen.sample(i);
+      if (!s.valid || s.quality < 0.3) continue;
+      Case c;
+      afford::ik::Target t;
+      t.end_effector = eef;
+      t.name = eef;
+      t.tsr.X_SW = s.X_SE;
+      c.targets.push_back(t);
+      if (with_hand) {
+        rb::forward_kinematics(robot.model, d, s.q,
+                               rb::Root{lf.link, solver.X_S_left_sole() * lf.X_LE.inverse()});
+        afford::ik::Target h;
+        h.end_effector = "right_hand";
+        h.name = "right_hand";
+        h.tsr.X_SW = rb::frame_pose(robot.model, d, rh.link) * rh.X_LE;
+        c.targets.push_back(h);
+      }
+      cases.push_back(c);
+    }
+    return cases;
+  };
+  fmt::print(
+      "| case | targets | success | median (ms) | p95 (ms) |\n| --- | --- | --- | --- | --- |\n");
+  for (const auto& [name, cases] :
+       {std::pair{std::string("one hand TSR"), make("right_hand", false)},
+        std::pair{std::string("hand + foot TSRs"), make("right_foot", true)}}) {
+    Stats ours, base;
+    for (const auto& c : cases) {
+      afford::ik::Request req;
+      req.targets = c.targets;
+      req.time_budget_s = budget;
+      auto t0 = Clock::now();
+      const auto r = solver.solve(req);
+      ours.add(r.status == afford::ik::Result::Status::solved,
+               std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+      if (std::getenv("IK_BENCH_VERBOSE") && r.status != afford::ik::Result::Status::solved) {
+        std::string why;
+        for (const auto& x : r.residuals) {
+          if (!x.satisfied()) why += fmt::format(" {}={:.4f}", x.name, x.value);
+        }
+        fmt::print(stderr, "{}: unsolved after {} seeds, {:.0f} ms:{}\n", name, r.seeds_tried,
+                   r.solve_time_s * 1e3, why);
+      }
+      Eigen::VectorXd q;
+      t0 = Clock::now();
+      const bool ok = solver.damped_least_squares(req, q);
+      base.add(ok, std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    }
+    fmt::print("{}\n{}\n", ours.row(name + ": Ipopt (afford_ik)"),
+               base.row(name + ": damped least squares"));
+    std::fflush(stdout);
+  }
+  return 0;
+}
