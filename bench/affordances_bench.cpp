@@ -32,22 +32,10 @@ int main(int argc, char** argv) {
   const auto robot = afford::robot::Robot::load(std::string(AFFORD_ROBOT_MODELS_DIR) +
                                                 "/armar4_like/armar4_like.yaml");
   if (maps.empty()) {
-    for (const char* eef : {"right_hand", "left_hand", "right_foot"}) {
-      reach::GenerationOptions o;
-      o.end_effector = eef;
-      o.grid.min_m = {-0.6, -1.0, 0.0};
-      o.grid.max_m = {1.2, 1.0, 2.0};
-      o.grid.cell_m = 0.1;
-      o.grid.dir_per_face = 3;
-      o.grid.twist_bins = 6;
-      o.samples = 1'500'000;
-      o.threads = 2;
-      const reach::Generator gen(robot, o);
-      auto map = gen.make_map();
-      gen.run(map);
-      maps.push_back(fmt::format("/tmp/afford-aff-bench-{}-{}.afrm", eef, ::getpid()));
-      map.save(maps.back());
-    }
+    std::vector<reach::GenerationOptions> o;
+    for (const char* eef : {"right_hand", "left_hand", "right_foot"})
+      o.push_back(reach::coarse_options(eef));
+    maps = reach::generate_maps(robot, o, fmt::format("/tmp/afford-aff-bench-{}-", ::getpid()));
   }
   const auto store =
       std::make_shared<reach::MapStore>(maps, robot.model.name(), robot.model.urdf_hash());

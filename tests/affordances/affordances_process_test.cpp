@@ -35,19 +35,9 @@ TEST(AffordancesProcess, BadRulesFileIsRefusedAtStart) {
 TEST(AffordancesProcess, CameraToPerceptionToHypotheses) {
   // A right-hand stability map (coarse, ~2 s).
   const auto robot = afford::robot::Robot::load(kRobot);
-  afford::reachability::GenerationOptions o;
-  o.grid.min_m = {-0.6, -1.0, 0.0};
-  o.grid.max_m = {1.2, 1.0, 2.0};
-  o.grid.cell_m = 0.1;
-  o.grid.dir_per_face = 3;
-  o.grid.twist_bins = 6;
-  o.samples = 1'500'000;
-  o.threads = 2;
-  const afford::reachability::Generator gen(robot, o);
-  auto map = gen.make_map();
-  gen.run(map);
-  const std::string file = "/tmp/afford-aff-process-" + std::to_string(::getpid()) + ".afrm";
-  map.save(file);
+  const std::string file = afford::reachability::generate_maps(
+      robot, {afford::reachability::coarse_options("right_hand")},
+      "/tmp/afford-aff-process-" + std::to_string(::getpid()) + "-")[0];
 
   afford::Node node(afford::Node::Options{"test", std::nullopt, std::nullopt});
   std::mutex m;

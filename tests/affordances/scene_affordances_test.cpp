@@ -25,24 +25,11 @@ class SceneAffordances : public ::testing::Test {
   // each).
   static void SetUpTestSuite() {
     const auto robot = afford::robot::Robot::load(kRobot);
-    std::vector<std::string> files;
-    for (const char* eef : {"right_hand", "left_hand", "right_foot"}) {
-      reach::GenerationOptions o;
-      o.end_effector = eef;
-      o.grid.min_m = {-0.6, -1.0, 0.0};
-      o.grid.max_m = {1.2, 1.0, 2.0};
-      o.grid.cell_m = 0.1;
-      o.grid.dir_per_face = 3;
-      o.grid.twist_bins = 6;
-      o.samples = 1'500'000;
-      o.threads = 2;
-      const reach::Generator gen(robot, o);
-      auto map = gen.make_map();
-      gen.run(map);
-      files.push_back("/tmp/afford-scene-aff-" + std::string(eef) + "-" +
-                      std::to_string(::getpid()) + ".afrm");
-      map.save(files.back());
-    }
+    std::vector<reach::GenerationOptions> o;
+    for (const char* eef : {"right_hand", "left_hand", "right_foot"})
+      o.push_back(reach::coarse_options(eef));
+    const auto files =
+        reach::generate_maps(robot, o, "/tmp/afford-scene-aff-" + std::to_string(::getpid()) + "-");
     store_ = std::make_shared<reach::MapStore>(files, robot.model.name(), robot.model.urdf_hash());
   }
   static void TearDownTestSuite() { store_.reset(); }

@@ -19,24 +19,9 @@ const std::string kRobot = std::string(AFFORD_ROBOT_MODELS_DIR) + "/armar4_like/
 
 TEST(StaircaseIk, Figure10Configurations) {
   const auto robot = afford::robot::Robot::load(kRobot);
-  std::vector<std::string> files;
-  for (const char* eef : {"right_hand", "right_foot"}) {
-    reach::GenerationOptions o;
-    o.end_effector = eef;
-    o.grid.min_m = {-0.6, -1.0, 0.0};
-    o.grid.max_m = {1.2, 1.0, 2.0};
-    o.grid.cell_m = 0.1;
-    o.grid.dir_per_face = 3;
-    o.grid.twist_bins = 6;
-    o.samples = 1'500'000;
-    o.threads = 2;
-    const reach::Generator gen(robot, o);
-    auto map = gen.make_map();
-    gen.run(map);
-    files.push_back("/tmp/afford-stair-ik-" + std::string(eef) + "-" + std::to_string(::getpid()) +
-                    ".afrm");
-    map.save(files.back());
-  }
+  const auto files = reach::generate_maps(
+      robot, {reach::coarse_options("right_hand"), reach::coarse_options("right_foot")},
+      "/tmp/afford-stair-ik-" + std::to_string(::getpid()) + "-");
   const auto store =
       std::make_shared<reach::MapStore>(files, robot.model.name(), robot.model.urdf_hash());
   const auto scene = afford::sim::Scene::load(std::string(AFFORD_SCENES_DIR) + "/staircase.yaml");

@@ -8,12 +8,12 @@
 
 #include <fmt/format.h>
 
+#include <afford/core/random.hpp>
 #include <afford/robot/collision.hpp>
 #include <afford/robot/kinematics.hpp>
 #include <afford/robot/leg_ik.hpp>
 #include <afford/robot/manipulability.hpp>
 #include <afford/robot/stability.hpp>
-#include <afford/core/random.hpp>
 
 namespace afford::reachability {
 
@@ -32,9 +32,9 @@ struct Generator::Impl {
   bool foot_map = false;
   int eef_link = -1;
   Eigen::Isometry3d X_LE = Eigen::Isometry3d::Identity();
-  Root root;                        // the standing foot, at its stance pose
+  Root root;  // the standing foot, at its stance pose
   Eigen::Isometry3d X_S_closed_foot = Eigen::Isometry3d::Identity();
-  std::vector<int> free_joints;     // joints drawn at random (all but the closed leg's)
+  std::vector<int> free_joints;  // joints drawn at random (all but the closed leg's)
   SupportPolygon polygon;
   double stance_width = 0.2;
   QualityKind kind;
@@ -50,7 +50,8 @@ struct Generator::Impl {
     const auto& lf = d.end_effector(o.left_foot);
     const auto& rf = d.end_effector(o.right_foot);
     if (lf.kind != EndEffector::Kind::foot || rf.kind != EndEffector::Kind::foot) {
-      throw std::invalid_argument(fmt::format("'{}' and '{}' must be feet", o.left_foot, o.right_foot));
+      throw std::invalid_argument(
+          fmt::format("'{}' and '{}' must be feet", o.left_foot, o.right_foot));
     }
     stance_width = o.stance_width_m;
     if (stance_width <= 0) {  // as at the rest posture
@@ -87,7 +88,8 @@ struct Generator::Impl {
     out.q = robot.description.rest_posture;
     for (int j : free_joints) {
       const auto& l = m.limits()[static_cast<std::size_t>(j)];
-      const double lo = std::isfinite(l.lower) ? l.lower : -M_PI, hi = std::isfinite(l.upper) ? l.upper : M_PI;
+      const double lo = std::isfinite(l.lower) ? l.lower : -M_PI,
+                   hi = std::isfinite(l.upper) ? l.upper : M_PI;
       out.q[j] = lo + (hi - lo) * rng.uniform();
     }
     out.valid = false;
@@ -114,9 +116,11 @@ struct Generator::Impl {
 };
 
 Generator::Generator(const Robot& robot, GenerationOptions options) : options_(std::move(options)) {
-  if (options_.threads < 1 || options_.threads > 256) throw std::invalid_argument("threads must be in 1..256");
+  if (options_.threads < 1 || options_.threads > 256)
+    throw std::invalid_argument("threads must be in 1..256");
   if (options_.kind != QualityKind::stability && options_.kind != QualityKind::manipulability) {
-    throw std::invalid_argument("maps are generated for stability or manipulability; fuse them for the rest");
+    throw std::invalid_argument(
+        "maps are generated for stability or manipulability; fuse them for the rest");
   }
   options_.grid.validate();
   impl_ = std::make_shared<const Impl>(robot, options_);
@@ -131,8 +135,8 @@ ReachabilityMap Generator::make_map() const {
   h.kind = options_.kind;
   h.grid = options_.grid;
   h.seed = options_.seed;
-  h.note = fmt::format("{} map of {} for {}, {} support", to_string(options_.kind), options_.end_effector,
-                       h.robot_name, impl_->foot_map ? "single" : "double");
+  h.note = fmt::format("{} map of {} for {}, {} support", to_string(options_.kind),
+                       options_.end_effector, h.robot_name, impl_->foot_map ? "single" : "double");
   return ReachabilityMap(h);
 }
 
@@ -140,12 +144,14 @@ void Generator::check_resumable(const ReachabilityMap& map) const {
   const auto& h = map.header();
   const auto& m = impl_->robot.model;
   if (h.robot_name != m.name() || h.urdf_hash != m.urdf_hash()) {
-    throw MapError(fmt::format("the map is for robot '{}' (URDF hash {:016x}), not '{}' ({:016x})", h.robot_name,
-                               h.urdf_hash, m.name(), m.urdf_hash()));
+    throw MapError(fmt::format("the map is for robot '{}' (URDF hash {:016x}), not '{}' ({:016x})",
+                               h.robot_name, h.urdf_hash, m.name(), m.urdf_hash()));
   }
-  if (h.end_effector != options_.end_effector || h.kind != options_.kind || !(h.grid == options_.grid) ||
-      h.seed != options_.seed || std::abs(h.stance_width_m - impl_->stance_width) > 1e-12 || h.sample_offset != 0) {
-    throw MapError("the map was made with another end effector, quality kind, grid, seed or stance");
+  if (h.end_effector != options_.end_effector || h.kind != options_.kind ||
+      !(h.grid == options_.grid) || h.seed != options_.seed ||
+      std::abs(h.stance_width_m - impl_->stance_width) > 1e-12 || h.sample_offset != 0) {
+    throw MapError(
+        "the map was made with another end effector, quality kind, grid, seed or stance");
   }
 }
 
@@ -168,7 +174,8 @@ Progress Generator::run(ReachabilityMap& map, const std::atomic<bool>* stop,
   const auto t0 = std::chrono::steady_clock::now();
   const auto out_of_time = [&] {
     return options_.max_seconds > 0 &&
-           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() >= options_.max_seconds;
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() >=
+               options_.max_seconds;
   };
   const auto worker = [&] {
     RobotData data(impl_->robot.model);
@@ -192,7 +199,9 @@ Progress Generator::run(ReachabilityMap& map, const std::atomic<bool>* stop,
         if (s.cell < 0) continue;  // outside the map's bounds
         const uint8_t q = ReachabilityMap::quantize(s.quality);
         // Two threads may both see 0 here: the live count is an estimate, the final one is exact.
-        if (std::atomic_ref<uint8_t>(map.cells()[static_cast<std::size_t>(s.cell)]).load(std::memory_order_relaxed) == 0) ++f;
+        if (std::atomic_ref<uint8_t>(map.cells()[static_cast<std::size_t>(s.cell)])
+                .load(std::memory_order_relaxed) == 0)
+          ++f;
         map.raise(static_cast<uint64_t>(s.cell), q);
       }
       dropped += d;
@@ -220,7 +229,8 @@ Progress Generator::run(ReachabilityMap& map, const std::atomic<bool>* stop,
   if (on_progress) {
     reporter = std::thread([&] {
       std::unique_lock lock(m);
-      while (!cv.wait_for(lock, period, [&] { return finished.load(); })) on_progress(progress(false));
+      while (!cv.wait_for(lock, period, [&] { return finished.load(); }))
+        on_progress(progress(false));
     });
   }
   for (auto& t : threads) t.join();
@@ -235,6 +245,33 @@ Progress Generator::run(ReachabilityMap& map, const std::atomic<bool>* stop,
   const Progress p = progress(true);
   if (on_progress) on_progress(p);
   return p;
+}
+
+GenerationOptions coarse_options(const std::string& end_effector, uint64_t samples, int threads) {
+  GenerationOptions o;
+  o.end_effector = end_effector;
+  o.grid.min_m = {-0.6, -1.0, 0.0};
+  o.grid.max_m = {1.2, 1.0, 2.0};
+  o.grid.cell_m = 0.1;
+  o.grid.dir_per_face = 3;
+  o.grid.twist_bins = 6;
+  o.samples = samples;
+  o.threads = threads;
+  return o;
+}
+
+std::vector<std::string> generate_maps(const robot::Robot& robot,
+                                       const std::vector<GenerationOptions>& options,
+                                       const std::string& prefix) {
+  std::vector<std::string> files;
+  for (const auto& o : options) {
+    const Generator gen(robot, o);
+    auto map = gen.make_map();
+    gen.run(map);
+    files.push_back(prefix + o.end_effector + ".afrm");
+    map.save(files.back());
+  }
+  return files;
 }
 
 }  // namespace afford::reachability

@@ -13,6 +13,7 @@
 #include <chrono>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include <afford/reachability/map.hpp>
 #include <afford/robot/description.hpp>
@@ -25,15 +26,16 @@ struct GenerationOptions {
   GridSpec grid;
   uint64_t seed = 1;
   int threads = 1;
-  uint64_t samples = 1'000'000;  ///< total samples the map should have (resuming continues up to it)
-  double max_seconds = 0;        ///< > 0: stop after this long (the map keeps what was drawn)
+  uint64_t samples =
+      1'000'000;           ///< total samples the map should have (resuming continues up to it)
+  double max_seconds = 0;  ///< > 0: stop after this long (the map keeps what was drawn)
   /// Distance between the soles' centres in the stance; <= 0: as at the rest posture.
   double stance_width_m = 0;
   std::string left_foot = "left_foot", right_foot = "right_foot";
 };
 
 struct Progress {
-  uint64_t samples = 0;      ///< drawn, in all (map.header().samples)
+  uint64_t samples = 0;  ///< drawn, in all (map.header().samples)
   uint64_t target = 0;
   uint64_t dropped = 0;      ///< this run: leg not closable or self-colliding
   uint64_t unstable = 0;     ///< this run: CoM outside the polygon
@@ -62,11 +64,12 @@ class Generator {
   /// The quality of one configuration's sample i, and the cell it goes to (-1: none) — what run()
   /// does per sample, exposed for tests that check stored cells against FK.
   struct Sample {
-    bool valid = false;   ///< closed and collision-free
+    bool valid = false;  ///< closed and collision-free
     double quality = 0;
     int64_t cell = -1;
     Eigen::VectorXd q;
-    Eigen::Isometry3d X_SE = Eigen::Isometry3d::Identity();  ///< the end effector in the stance frame
+    Eigen::Isometry3d X_SE =
+        Eigen::Isometry3d::Identity();  ///< the end effector in the stance frame
   };
   Sample sample(uint64_t i) const;
 
@@ -77,5 +80,18 @@ class Generator {
   std::shared_ptr<const Impl> impl_;
   GenerationOptions options_;
 };
+
+/// Options of a coarse map: 10 cm cells, 3 x 3 directions per cube face x 6 twists (324
+/// orientations), x -0.6..1.2, y -1..1, z 0..2 m of the stance frame. Seconds to generate, enough
+/// for tests, demos and a first look (production maps: 5 cm, 2700 orientations,
+/// docs/reachability.md).
+GenerationOptions coarse_options(const std::string& end_effector, uint64_t samples = 1'500'000,
+                                 int threads = 2);
+
+/// Generates one map per options and saves each as `prefix + end_effector + ".afrm"`; returns the
+/// files.
+std::vector<std::string> generate_maps(const robot::Robot& robot,
+                                       const std::vector<GenerationOptions>& options,
+                                       const std::string& prefix);
 
 }  // namespace afford::reachability
