@@ -9,6 +9,7 @@ afford_add_idl(afford_msgs FILES
   afford/msg/reachability.idl
   afford/msg/perception.idl
   afford/msg/affordances.idl
+  afford/msg/ik.idl
 )
 
 # Eigen conversions of the geometry types (header only).
