@@ -22,6 +22,7 @@
 #include <afford/core/signals.hpp>
 #include <afford/core/type_registry.hpp>
 
+#include "ik_cmd.hpp"
 #include "perception_cmd.hpp"
 #include "reachability_cmd.hpp"
 #include "robot_cmd.hpp"
@@ -308,6 +309,7 @@ int main(int argc, char** argv) {
   afford::cli::add_robot_commands(app, rc);
   afford::cli::add_reachability_commands(app, rc, g_stop);
   afford::cli::add_perception_commands(app, rc);
+  afford::cli::add_ik_commands(app, rc);
 
   try {
     app.parse(argc, argv);
@@ -318,7 +320,7 @@ int main(int argc, char** argv) {
     return afford::kExitFailure;
   }
   if (app.got_subcommand("robot") || app.got_subcommand("reachability") || app.got_subcommand("perceive") ||
-      app.got_subcommand("sim")) {
+      app.got_subcommand("sim") || app.got_subcommand("ik")) {
     return rc;
   }
   try {

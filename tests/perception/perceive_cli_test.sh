@@ -50,4 +50,15 @@ echo "$aff" | grep -q "H_R: 0 reachable" || fail "--affordances without maps: $a
 echo "rules: [" > "$tmp/bad_rules.yaml"
 expect_78 "$bin/afford" perceive "$tmp/door.pcd" --affordances --rules "$tmp/bad_rules.yaml" | grep -q "malformed YAML" ||
   fail "bad rules file"
+# afford ik solve: Fig. 10 from the CLI (the hold of the right handrail and a step on the first tread).
+list=$("$bin/afford" ik solve "$scenes/staircase.yaml" --camera robot_head_step --stance 0.65,-0.25)
+hold=$(echo "$list" | awk '$2 == "hold" && $3 == "right_hand" {print substr($1, 2); exit}')
+step=$(echo "$list" | awk '$2 == "support" && $3 == "right_foot" && $NF == "m" && $0 ~ /\+0\.1[6-8]\)/ {print substr($1, 2); exit}')
+[ -n "$hold" ] && [ -n "$step" ] || fail "ik solve: no hold or first-step hypothesis in: $list"
+"$bin/afford" ik solve "$scenes/staircase.yaml" --camera robot_head_step --stance 0.65,-0.25 --hypotheses "$hold,$step" --json |
+  python3 -c 'import json,sys; j=json.load(sys.stdin); assert j["status"] == "solved" and all(r["satisfied"] for r in j["residuals"]), j'
+set +e
+err=$("$bin/afford" ik solve "$scenes/staircase.yaml" --camera robot_head_step --hypotheses 999 2>&1); rc=$?
+set -e
+[ $rc -eq 64 ] || fail "ik solve with an unknown hypothesis: exit $rc ($err)"
 echo "perceive CLI: all checks passed"
