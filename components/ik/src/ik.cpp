@@ -13,6 +13,7 @@
 #include <afford/core/random.hpp>
 #include <afford/robot/kinematics.hpp>
 #include <afford/robot/stability.hpp>
+#include <afford/robot/stance.hpp>
 
 namespace afford::ik {
 
@@ -279,26 +280,19 @@ const char* to_string(Result::Status s) {
 
 WholeBodyIk::WholeBodyIk(const robot::Robot& robot, Options options)
     : robot_(robot), options_(std::move(options)), collision_(robot.model, robot.description) {
-  const auto& m = robot.model;
-  const auto& d = robot.description;
-  const auto& lf = d.end_effector(options_.left_foot);
-  const auto& rf = d.end_effector(options_.right_foot);
-  double w = options_.stance_width_m;
-  if (w <= 0) {  // as at the rest posture: the reachability generator's stance
-    robot::RobotData data(m);
-    robot::forward_kinematics(m, data, d.rest_posture, robot::Root{lf.link, lf.X_LE.inverse()});
-    w = std::abs((robot::frame_pose(m, data, rf.link) * rf.X_LE).translation().y());
-  }
-  X_SL_ = Eigen::Isometry3d::Identity();
-  X_SR_ = Eigen::Isometry3d::Identity();
-  X_SL_.translation() = Eigen::Vector3d(0, w / 2, 0);
-  X_SR_.translation() = Eigen::Vector3d(0, -w / 2, 0);
+  const auto& lf = robot.description.end_effector(options_.left_foot);
+  const auto& rf = robot.description.end_effector(options_.right_foot);
+  const robot::Stance stance = robot::double_support_stance(
+      robot, options_.stance_width_m, options_.left_foot, options_.right_foot);
+  X_SL_ = stance.X_S_left;
+  X_SR_ = stance.X_S_right;
   root_ = robot::Root{lf.link, X_SL_ * lf.X_LE.inverse()};
   right_link_ = rf.link;
   right_X_LE_ = rf.X_LE;
-  for (const auto& c : lf.contacts_E) left_contacts_S_.push_back(X_SL_ * c);
+  left_contacts_S_ = stance.left_contacts_S;
   contacts_S_ = left_contacts_S_;
-  for (const auto& c : rf.contacts_E) contacts_S_.push_back(X_SR_ * c);
+  contacts_S_.insert(contacts_S_.end(), stance.right_contacts_S.begin(),
+                     stance.right_contacts_S.end());
 }
 
 bool WholeBodyIk::steps_right_foot(const Request& req) const {

@@ -14,6 +14,7 @@
 #include <afford/robot/leg_ik.hpp>
 #include <afford/robot/manipulability.hpp>
 #include <afford/robot/stability.hpp>
+#include <afford/robot/stance.hpp>
 
 namespace afford::reachability {
 
@@ -53,15 +54,9 @@ struct Generator::Impl {
       throw std::invalid_argument(
           fmt::format("'{}' and '{}' must be feet", o.left_foot, o.right_foot));
     }
-    stance_width = o.stance_width_m;
-    if (stance_width <= 0) {  // as at the rest posture
-      RobotData data(m);
-      forward_kinematics(m, data, d.rest_posture, Root{lf.link, lf.X_LE.inverse()});
-      stance_width = std::abs((frame_pose(m, data, rf.link) * rf.X_LE).translation().y());
-    }
-    Eigen::Isometry3d X_SL = Eigen::Isometry3d::Identity(), X_SR = Eigen::Isometry3d::Identity();
-    X_SL.translation() = Eigen::Vector3d(0, stance_width / 2, 0);
-    X_SR.translation() = Eigen::Vector3d(0, -stance_width / 2, 0);
+    const Stance stance = double_support_stance(robot, o.stance_width_m, o.left_foot, o.right_foot);
+    stance_width = stance.width_m;
+    const Eigen::Isometry3d X_SL = stance.X_S_left, X_SR = stance.X_S_right;
     foot_map = eef.kind == EndEffector::Kind::foot;
     const EndEffector& standing = foot_map && o.end_effector == o.left_foot ? rf : lf;
     const Eigen::Isometry3d X_S_standing = &standing == &rf ? X_SR : X_SL;
