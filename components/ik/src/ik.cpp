@@ -461,8 +461,8 @@ Result WholeBodyIk::solve(const Request& req) const {
     app->Options()->SetStringValue("hessian_approximation", "limited-memory");
     app->Options()->SetStringValue("mu_strategy", "adaptive");
     // Far below the FK check's tolerances (1 mm, 0.01 rad), which decide success.
-    app->Options()->SetNumericValue("tol", 1e-5);
-    app->Options()->SetNumericValue("constr_viol_tol", 1e-5);
+    app->Options()->SetNumericValue("tol", 1e-4);
+    app->Options()->SetNumericValue("constr_viol_tol", 1e-4);
     app->Options()->SetIntegerValue("max_iter", 300);
     app->Options()->SetNumericValue("max_cpu_time", std::max(0.05, req.time_budget_s - elapsed));
     if (app->Initialize() != Ipopt::Solve_Succeeded)

@@ -25,8 +25,10 @@ rest_posture:
   r_hip_pitch: -0.25
   r_knee: 0.5
   r_ankle_pitch: -0.25
-  l_shoulder_roll: 0.15
-  r_shoulder_roll: -0.15
+  # Arms 20 deg out from the body: the IK's objective pulls free joints to this posture, and with
+  # 0.15 rad a free arm hung against a bent thigh (43 of 44 IK failures in ik_bench were that).
+  l_shoulder_roll: 0.35
+  r_shoulder_roll: -0.35
   l_elbow: -0.5
   r_elbow: -0.5
 groups:
