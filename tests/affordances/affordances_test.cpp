@@ -7,6 +7,7 @@
 
 #include <afford/affordances/hypotheses.hpp>
 #include <afford/affordances/rules.hpp>
+#include <afford/reachability/generator.hpp>
 #include <afford/reachability/map.hpp>
 #include <afford/robot/description.hpp>
 
@@ -143,11 +144,7 @@ std::string map_with_one_cell(const Eigen::Isometry3d& X_SE, double quality, con
   h.urdf_hash = robot.model.urdf_hash();
   h.end_effector = "right_hand";
   h.kind = kind;
-  h.grid.min_m = {-0.5, -1.0, 0.0};
-  h.grid.max_m = {1.0, 1.0, 2.0};
-  h.grid.cell_m = 0.1;
-  h.grid.dir_per_face = 3;
-  h.grid.twist_bins = 6;
+  h.grid = reach::coarse_options("right_hand").grid;  // 10 cm, 324 orientations
   reach::ReachabilityMap m(h);
   const int64_t i = m.grid().index(X_SE);
   EXPECT_GE(i, 0);
