@@ -9,5 +9,5 @@ afford_target_warnings(afford_reachability)
 target_compile_options(afford_reachability PRIVATE -O3)
 
 add_executable(afford-reachability src/service_main.cpp)
-target_link_libraries(afford-reachability PRIVATE afford_reachability afford_core)
+target_link_libraries(afford-reachability PRIVATE afford_reachability afford_core afford_msgs_eigen)
 afford_target_warnings(afford-reachability)

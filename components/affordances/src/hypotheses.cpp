@@ -151,22 +151,34 @@ std::vector<Hypothesis> HypothesisGenerator::generate(const std::vector<Primitiv
             q.end_effector = name;
             q.points_S = points;
             q.alignment = {rule.eef_axis, d};
+            // The poses from the best map loaded (fused M*S first, Sec. 3.3); Eq. 5 from the
+            // stability map, which is the same query when no fused map is loaded.
+            bool have_stability = false;
             try {
-              q.kind = "stability";
-              const auto s = maps_->query(q);
-              for (double v : s.qualities) h.best_stability = std::max(h.best_stability, v);
-              stability_from = "stability";
-            } catch (const std::invalid_argument&) {
-              // no stability map of this end effector: H_R cannot include it
-            }
-            try {
-              q.kind = "";  // the best loaded: fused M*S first (Sec. 3.3)
+              q.kind = "";
               q.best_k = options_.best_k;
               const auto b = maps_->query(q);
               poses_from = reachability::to_string(b.kind);
               h.best.insert(h.best.end(), b.best.begin(), b.best.end());
+              if (b.kind == reachability::QualityKind::stability) {
+                for (double v : b.qualities) h.best_stability = std::max(h.best_stability, v);
+                have_stability = true;
+              }
             } catch (const std::invalid_argument&) {
+              // no map of this end effector
             }
+            if (!have_stability) {
+              try {
+                q.kind = "stability";
+                q.best_k = 0;
+                for (double v : maps_->query(q).qualities)
+                  h.best_stability = std::max(h.best_stability, v);
+                have_stability = true;
+              } catch (const std::invalid_argument&) {
+                // no stability map: H_R cannot include it
+              }
+            }
+            if (have_stability) stability_from = "stability";
           }
           std::stable_sort(h.best.begin(), h.best.end(),
                            [](const auto& a, const auto& b) { return a.quality > b.quality; });

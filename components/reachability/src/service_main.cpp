@@ -3,6 +3,7 @@
 #include <afford/core/component.hpp>
 #include <afford/core/log.hpp>
 #include <afford/core/service.hpp>
+#include <afford/msg/eigen_conversions.hpp>
 #include <afford/msg/reachability_traits.hpp>
 #include <afford/reachability/map_store.hpp>
 #include <afford/robot/model.hpp>
@@ -19,10 +20,15 @@ class ReachabilityService final : public afford::Component {
     auto& p = ctx.params();
     const auto files = p.declare<std::vector<std::string>>(
         "maps", {}, "map files to load (afford reachability generate)",
-        {.custom = [](const std::vector<std::string>& v) { return v.empty() ? std::string("give at least one map") : std::string(); }});
-    const auto urdf = p.declare<std::string>("robot_urdf", "", "URDF the maps must have been made for (optional)");
-    const auto service = p.declare<std::string>("service", "afford/reachability/query", "service name");
-    const int threads = p.declare<int>("threads", 2, "threads answering queries", {.min = 1, .max = 64});
+        {.custom = [](const std::vector<std::string>& v) {
+          return v.empty() ? std::string("give at least one map") : std::string();
+        }});
+    const auto urdf = p.declare<std::string>("robot_urdf", "",
+                                             "URDF the maps must have been made for (optional)");
+    const auto service =
+        p.declare<std::string>("service", "afford/reachability/query", "service name");
+    const int threads =
+        p.declare<int>("threads", 2, "threads answering queries", {.min = 1, .max = 64});
     std::string robot;
     uint64_t hash = 0;
     if (!urdf.empty()) {
@@ -31,7 +37,8 @@ class ReachabilityService final : public afford::Component {
       hash = model.urdf_hash();
     }
     store_ = std::make_unique<reach::MapStore>(files, robot, hash);
-    maps_pub_ = ctx.node().publish<afford::msg::ReachabilityMapInfo>("afford/reachability/maps", afford::Qos::state());
+    maps_pub_ = ctx.node().publish<afford::msg::ReachabilityMapInfo>("afford/reachability/maps",
+                                                                     afford::Qos::state());
     for (const auto& e : store_->maps()) {
       const auto& h = e.map->header();
       afford::msg::ReachabilityMapInfo info;
@@ -44,11 +51,13 @@ class ReachabilityService final : public afford::Component {
       info.filled_cells(e.map->filled());
       info.samples(h.samples);
       maps_pub_.publish(info);
-      AFFORD_LOG_INFO("loaded {}: {} map of {} ({} cells filled)", e.file, info.kind(), h.end_effector, info.filled_cells());
+      AFFORD_LOG_INFO("loaded {}: {} map of {} ({} cells filled)", e.file, info.kind(),
+                      h.end_effector, info.filled_cells());
     }
-    server_ = std::make_unique<afford::ServiceServer<ReachabilityQueryRequest, ReachabilityQueryReply>>(
-        ctx.node(), service, [this](const ReachabilityQueryRequest& r) { return answer(r); },
-        afford::ServiceOptions{.threads = threads});
+    server_ =
+        std::make_unique<afford::ServiceServer<ReachabilityQueryRequest, ReachabilityQueryReply>>(
+            ctx.node(), service, [this](const ReachabilityQueryRequest& r) { return answer(r); },
+            afford::ServiceOptions{.threads = threads});
   }
 
  private:
@@ -59,7 +68,8 @@ class ReachabilityService final : public afford::Component {
     q.points_S.reserve(r.points().size());
     for (const auto& p : r.points()) q.points_S.emplace_back(p.x(), p.y(), p.z());
     q.alignment.axis = static_cast<int>(r.axis());
-    q.alignment.direction_S = Eigen::Vector3d(r.direction().x(), r.direction().y(), r.direction().z());
+    q.alignment.direction_S =
+        Eigen::Vector3d(r.direction().x(), r.direction().y(), r.direction().z());
     q.best_k = static_cast<int>(r.best_k());
     reach::BatchResult res;
     try {
@@ -72,16 +82,7 @@ class ReachabilityService final : public afford::Component {
     rep.kind(reach::to_string(res.kind));
     rep.qualities(res.qualities);
     for (const auto& b : res.best) {
-      afford::msg::Pose pose;
-      pose.position().x(b.X_SE.translation().x());
-      pose.position().y(b.X_SE.translation().y());
-      pose.position().z(b.X_SE.translation().z());
-      const Eigen::Quaterniond qt(b.X_SE.linear());
-      pose.orientation().x(qt.x());
-      pose.orientation().y(qt.y());
-      pose.orientation().z(qt.z());
-      pose.orientation().w(qt.w());
-      rep.best_poses().push_back(pose);
+      rep.best_poses().push_back(afford::msg::to_msg(b.X_SE));
       rep.best_qualities().push_back(b.quality);
       rep.best_points().push_back(static_cast<uint32_t>(b.point));
     }
@@ -96,7 +97,8 @@ class ReachabilityService final : public afford::Component {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return afford::run_component(argc, argv, "afford-reachability",
-                               "Serves extended reachability map queries (Eq. 5/6, best poses) over DDS",
-                               [] { return std::make_unique<ReachabilityService>(); });
+  return afford::run_component(
+      argc, argv, "afford-reachability",
+      "Serves extended reachability map queries (Eq. 5/6, best poses) over DDS",
+      [] { return std::make_unique<ReachabilityService>(); });
 }
