@@ -116,12 +116,20 @@ TEST(PerceptionProcess, BadFramesAreSkippedAndTheNextOneIsProcessed) {
       {empty, "empty point cloud"},
       {mismatch, "needs 921600 floats"},
       {to_msg(nan, 3), "no valid point"}};
+  // Sensor QoS is best effort: under load a sample can be lost, so a frame is sent again (at most
+  // 20 times, 0.5 s apart) until its log line shows that it arrived.
+  const auto deliver = [&](const afford::msg::PointCloud& m, const std::string& why) {
+    for (int attempt = 0; attempt < 20; ++attempt) {
+      pub.publish(m);
+      if (eventually([&] { return perception.stderr_text().find(why) != std::string::npos; },
+                     500ms))
+        return true;
+    }
+    return false;
+  };
   for (const auto& [m, why] : bad) {
-    pub.publish(m);
-    ASSERT_TRUE(eventually(
-        [&, why = why] { return perception.stderr_text().find(why) != std::string::npos; }, 10s))
-        << "expected a log line with '" << why << "':\n"
-        << perception.stderr_text();
+    ASSERT_TRUE(deliver(m, why)) << "expected a log line with '" << why << "':\n"
+                                 << perception.stderr_text();
   }
   EXPECT_TRUE(perception.running());
   pub.publish(to_msg(good, 4));

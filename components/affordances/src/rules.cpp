@@ -1,8 +1,6 @@
 #include <afford/affordances/rules.hpp>
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
@@ -108,20 +106,11 @@ const char* default_robot_path() {
 }
 
 RuleSet RuleSet::load(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw RulesError(fmt::format("cannot read rules file '{}'", path));
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse(text.str(), path);
+  return parse(y::read_text<RulesError>(path, "rules file"), path);
 }
 
 RuleSet RuleSet::parse(const std::string& yaml_text, const std::string& f) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw RulesError(fmt::format("{}:{}: malformed YAML: {}", f, e.mark.line + 1, e.msg));
-  }
+  const YAML::Node root = y::parse_text<RulesError>(yaml_text, f);
   y::check_keys<RulesError>(f, root, {"tolerance_deg", "rules"}, "the rules file");
   RuleSet s;
   if (root["tolerance_deg"]) {

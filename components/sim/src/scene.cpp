@@ -1,10 +1,8 @@
 #include <afford/sim/scene.hpp>
 
 #include <cmath>
-#include <fstream>
 #include <numbers>
 #include <set>
-#include <sstream>
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
@@ -163,20 +161,11 @@ Eigen::Isometry3d look_at(const Eigen::Vector3d& p_WC, const Eigen::Vector3d& p_
 }
 
 Scene Scene::load(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw SceneError(fmt::format("cannot read scene '{}'", path));
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse(text.str(), path);
+  return parse(y::read_text<SceneError>(path, "scene"), path);
 }
 
 Scene Scene::parse(const std::string& yaml_text, const std::string& source) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw SceneError(fmt::format("{}:{}: malformed YAML: {}", source, e.mark.line + 1, e.msg));
-  }
+  const YAML::Node root = y::parse_text<SceneError>(yaml_text, source);
   const std::string& f = source;
   y::check_keys<SceneError>(f, root, {"name", "description", "gravity", "objects", "cameras"},
                             "the scene");

@@ -3,7 +3,9 @@
 // the file and line, unknown keys are refused, numbers must be finite. `Error` is the exception
 // type the caller's API throws (constructible from a std::string).
 #include <cmath>
+#include <fstream>
 #include <set>
+#include <sstream>
 #include <string>
 
 #include <fmt/format.h>
@@ -27,6 +29,26 @@ YAML::Node load_file(const std::string& path, const std::string& what) {
     throw Error(fmt::format("cannot read {} '{}'", what, path));
   } catch (const YAML::Exception& e) {
     throw Error(fmt::format("{}:{}: malformed YAML: {}", path, e.mark.line + 1, e.msg));
+  }
+}
+
+/// The text of a file (for parse_text, so that messages keep the file's own line numbers).
+template <class Error>
+std::string read_text(const std::string& path, const std::string& what) {
+  std::ifstream in(path);
+  if (!in) throw Error(fmt::format("cannot read {} '{}'", what, path));
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+/// Parses YAML text; malformed YAML is an Error naming `source` and the line.
+template <class Error>
+YAML::Node parse_text(const std::string& text, const std::string& source) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw Error(fmt::format("{}:{}: malformed YAML: {}", source, e.mark.line + 1, e.msg));
   }
 }
 
