@@ -36,6 +36,7 @@ endif()
 
 add_subdirectory(idl)
 add_subdirectory(core)
+add_subdirectory(hal)
 add_subdirectory(components)
 add_subdirectory(cli)
 if(AFFORD_BUILD_TESTS)

@@ -10,6 +10,7 @@ afford_add_idl(afford_msgs FILES
   afford/msg/perception.idl
   afford/msg/affordances.idl
   afford/msg/ik.idl
+  afford/msg/ft.idl
 )
 
 # Eigen conversions of the geometry types (header only).

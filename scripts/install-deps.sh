@@ -25,6 +25,9 @@ PACKAGES=(
   libpcl-dev libboost-dev
   # Whole-body IK: Ipopt (with MUMPS)
   coinor-libipopt-dev
+  # HAL: CAN tools; the QEMU VM of ../shared/tools/vcan-vm that runs the SocketCAN tests (this
+  # kernel has no AF_CAN)
+  can-utils qemu-system-x86 kmod cpio xz-utils
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

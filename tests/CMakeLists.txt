@@ -120,3 +120,14 @@ target_compile_definitions(staircase_ik_test PRIVATE AFFORD_ROBOT_MODELS_DIR="${
 afford_test(ik_service_test integration DDS SOURCES ik/ik_service_test.cpp LIBS afford_ik afford_reachability afford_core afford_msgs_eigen
             TIMEOUT 120)
 target_compile_definitions(ik_service_test PRIVATE AFFORD_ROBOT_MODELS_DIR="${AFFORD_ROBOT_MODELS_DIR}")
+
+# HAL: the CAN force-torque sensor. The protocol and driver logic without a socket; the processes
+# on real SocketCAN inside the vcan VM (this kernel has no AF_CAN; the test skips only where the
+# VM cannot start).
+afford_test(ft_protocol_test unit SOURCES hal/ft_protocol_test.cpp LIBS afford_ft)
+afford_test(ft_vcan_test e2e DDS SOURCES hal/ft_vcan_test.cpp LIBS afford_ft afford_core)
+set_tests_properties(ft_vcan_test PROPERTIES LABELS "e2e;socketcan")
+add_test(NAME ft_vcan_vm_test
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hal/run_in_vcan_vm.sh ${PROJECT_SOURCE_DIR}/../shared/tools/vcan-vm
+                 ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR}/bin/ft_vcan_test --gtest_brief=1)
+set_tests_properties(ft_vcan_vm_test PROPERTIES LABELS "e2e;socketcan" TIMEOUT 600 SKIP_RETURN_CODE 77)

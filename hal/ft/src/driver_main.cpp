@@ -1,0 +1,435 @@
+// afford-ft-driver: the ATI Net CAN OEM force-torque sensor on SocketCAN. Reads the board's
+// calibration at start, polls the strain gauges at a set rate, publishes the wrench (N, N m,
+// sensor QoS) on afford/ft/wrench and the sensor's health on afford/ft/status; software tare via
+// the service afford/ft/tare. Survives a silent board, a bus that goes down and comes back, and
+// garbage on the bus: everything is counted and reported, nothing stops the loop.
+#include <pthread.h>
+#include <sched.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <condition_variable>
+#include <fstream>
+#include <mutex>
+#include <optional>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include <afford/core/component.hpp>
+#include <afford/core/log.hpp>
+#include <afford/core/service.hpp>
+#include <afford/hal/can/socket.hpp>
+#include <afford/hal/ft/driver.hpp>
+#include <afford/msg/ft_traits.hpp>
+
+namespace {
+
+namespace can = afford::hal::can;
+namespace ft = afford::hal::ft;
+using Clock = std::chrono::steady_clock;
+
+int64_t realtime_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+void set_stamp(afford::msg::Header& h, int64_t ns, uint64_t seq) {
+  h.stamp().sec(static_cast<int32_t>(ns / 1'000'000'000));
+  h.stamp().nanosec(static_cast<uint32_t>(ns % 1'000'000'000));
+  h.seq(seq);
+}
+
+void set_wrench(afford::msg::Wrench& m, const ft::Vector6& w) {
+  m.force().x(w[0]);
+  m.force().y(w[1]);
+  m.force().z(w[2]);
+  m.torque().x(w[3]);
+  m.torque().y(w[4]);
+  m.torque().z(w[5]);
+}
+
+afford::msg::CanBusState to_msg(can::BusState s) {
+  switch (s) {
+    case can::BusState::unknown: return afford::msg::CAN_BUS_UNKNOWN;
+    case can::BusState::active: return afford::msg::CAN_BUS_ACTIVE;
+    case can::BusState::warning: return afford::msg::CAN_BUS_WARNING;
+    case can::BusState::passive: return afford::msg::CAN_BUS_PASSIVE;
+    case can::BusState::bus_off: return afford::msg::CAN_BUS_OFF;
+    case can::BusState::down: return afford::msg::CAN_BUS_DOWN;
+  }
+  return afford::msg::CAN_BUS_UNKNOWN;
+}
+
+// Median and 99th percentile of latencies (us); the vector is reordered.
+std::pair<double, double> median_p99(std::vector<double>& v) {
+  if (v.empty()) return {0, 0};
+  auto at = [&](double q) {
+    const auto k = static_cast<size_t>(std::min<double>(v.size() - 1, std::floor(q * (v.size() - 1))));
+    std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
+    return v[k];
+  };
+  const double med = at(0.5);
+  return {med, at(0.99)};
+}
+
+class FtDriverComponent final : public afford::Component {
+ public:
+  void configure(afford::ComponentContext& ctx) override {
+    auto& p = ctx.params();
+    interface_ = p.declare<std::string>("interface", "can0", "SocketCAN interface of the sensor");
+    ft::DriverOptions o;
+    o.base_id = static_cast<uint8_t>(
+        p.declare<int>("base_id", ft::kDefaultBaseId, "the board's CAN base id (7 bits)",
+                       {.min = 0, .max = ft::kMaxBaseId}));
+    o.calibration_index = static_cast<uint8_t>(p.declare<int>(
+        "calibration_index", 0, "board calibration to activate", {.min = 0, .max = 15}));
+    rate_hz_ = p.declare<double>("rate_hz", 1000.0, "gauge poll rate (Hz)", {.min = 1, .max = 20000});
+    const double answer_timeout_ms = p.declare<double>(
+        "answer_timeout_ms", 20.0, "a request unanswered this long is missing (ms; polls are pipelined)",
+        {.min = 0.01});
+    stale_after_ms_ = p.declare<double>(
+        "stale_after_ms", 5.0, "a wrench older than this is stale (ms)", {.min = 0.1});
+    o.stale_after = std::chrono::microseconds(static_cast<int64_t>(stale_after_ms_ * 1000));
+    o.query_timeout = std::chrono::milliseconds(p.declare<int>(
+        "query_timeout_ms", 20, "start-up queries: wait for each answer (ms)", {.min = 1}));
+    reinit_after_ms_ = p.declare<double>(
+        "reinit_after_ms", 20.0,
+        "stale this long: read the calibration again before polling (the board may have rebooted)",
+        {.min = 0});
+    low_pass_hz_ = p.declare<double>("low_pass_hz", 0.0, "first-order low-pass cutoff (Hz; 0: off)",
+                                     {.min = 0});
+    tare_samples_ = p.declare<int>("tare_samples", 100, "samples a tare averages", {.min = 1});
+    tare_at_start_ = p.declare<bool>("tare_at_start", false, "tare once the first samples come");
+    kernel_filter_ = p.declare<bool>(
+        "kernel_filter", false,
+        "let the kernel drop other nodes' frames (less load; foreign frames are then not counted)");
+    frame_id_ = p.declare<std::string>("frame_id", "ft_sensor", "frame of the wrench");
+    const auto wrench_topic = p.declare<std::string>("wrench_topic", "afford/ft/wrench", "wrench topic");
+    const auto status_topic = p.declare<std::string>("status_topic", "afford/ft/status", "status topic");
+    const auto tare_service = p.declare<std::string>("tare_service", "afford/ft/tare", "tare service");
+    status_rate_hz_ = p.declare<double>("status_rate_hz", 10.0, "status rate (Hz)", {.min = 0.1, .max = 1000});
+    rt_priority_ = p.declare<int>("realtime_priority", 0,
+                                  "SCHED_FIFO priority of the poll loop (0: normal scheduling)",
+                                  {.min = 0, .max = 99});
+    reconnect_ms_ = p.declare<int>("reconnect_ms", 100, "retry period of a lost interface (ms)", {.min = 1});
+    duration_s_ = p.declare<double>("duration_s", 0.0, "stop after this long (s; 0: run until stopped)",
+                                    {.min = 0});
+    summary_file_ = p.declare<std::string>("summary_file", "",
+                                           "write the run's counters and latencies here at exit (JSON)");
+    period_ = std::chrono::nanoseconds(static_cast<int64_t>(1e9 / rate_hz_));
+    o.answer_timeout = std::chrono::microseconds(static_cast<int64_t>(answer_timeout_ms * 1000));
+    options_ = o;
+    open_socket();  // a missing interface at start is a configuration error of the robot PC
+    driver_ = std::make_unique<ft::FtDriver>(*socket_, o);
+    driver_->set_low_pass(low_pass_hz_, rate_hz_);
+    wrench_pub_ = ctx.node().publish<afford::msg::WrenchStamped>(wrench_topic, afford::Qos::sensor(20));
+    status_pub_ = ctx.node().publish<afford::msg::FtSensorStatus>(status_topic, afford::Qos::state());
+    tare_ = std::make_unique<afford::ServiceServer<afford::msg::FtTareRequest, afford::msg::FtTareReply>>(
+        ctx.node(), tare_service, [this](const afford::msg::FtTareRequest& r) { return tare(r); });
+    AFFORD_LOG_INFO("sensor 0x{:02X} on {} at {} Hz (answers within {} ms, stale after {} ms)",
+                    o.base_id, interface_, rate_hz_, answer_timeout_ms, stale_after_ms_);
+  }
+
+  void run(afford::ComponentContext& ctx) override {
+    if (rt_priority_ > 0) {
+      sched_param sp{};
+      sp.sched_priority = rt_priority_;
+      if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) != 0)
+        AFFORD_LOG_WARN("cannot use SCHED_FIFO priority {} (needs CAP_SYS_NICE): normal scheduling",
+                        rt_priority_);
+    }
+    const auto start = Clock::now();
+    auto next_poll = start;
+    auto next_status = start;
+    const auto status_period = std::chrono::nanoseconds(static_cast<int64_t>(1e9 / status_rate_hz_));
+    auto next_init = start;
+    auto next_reconnect = start;
+    bool was_stale = true;
+    can::BusState last_bus = can::BusState::unknown;
+    afford::msg::WrenchStamped m;
+    m.header().frame_id(frame_id_);
+    const auto on_sample = [&](const ft::Sample& s) {
+      last_good_ = Clock::now();
+      set_stamp(m.header(), s.stamp_ns ? s.stamp_ns : realtime_ns(), driver_->counters().samples);
+      set_wrench(m.wrench(), s.wrench_si);
+      wrench_pub_.publish(m);
+      if (s.stamp_ns) {
+        const double lat_us = (realtime_ns() - s.stamp_ns) / 1e3;
+        window_latency_us_.push_back(lat_us);
+        if (all_latency_us_.size() < kMaxLatencies) all_latency_us_.push_back(lat_us);
+      }
+      finish_tare_if_done();
+    };
+    while (!ctx.stop_requested()) {
+      const auto now = Clock::now();
+      if (duration_s_ > 0 && now - start >= std::chrono::duration<double>(duration_s_)) break;
+      const bool polling = socket_ && driver_->initialized() &&
+                           now - last_good_ <= std::chrono::duration<double, std::milli>(reinit_after_ms_ + stale_after_ms_);
+      if (!socket_) {
+        if (now >= next_reconnect) {
+          next_reconnect = now + std::chrono::milliseconds(reconnect_ms_);
+          reconnect();
+        }
+      } else if (!polling && now >= next_init) {
+        next_init = now + std::chrono::milliseconds(reconnect_ms_);
+        initialize();
+      }
+      if (polling && now >= next_poll) {
+        if (first_poll_ == Clock::time_point{}) first_poll_ = now;
+        handle_tare_request();
+        if (!driver_->request()) note_send_failure();
+        // Absolute schedule: a late cycle does not shift the ones after it; missed ones are skipped.
+        next_poll += period_;
+        if (next_poll <= now) {
+          const auto behind = (now - next_poll) / period_ + 1;
+          overruns_ += static_cast<uint64_t>(behind);
+          next_poll += behind * period_;
+        }
+      } else if (!polling && next_poll <= now) {
+        next_poll = now + period_;
+      }
+      // Until the next poll: answers are handled (and wrenches published) the moment they arrive.
+      if (socket_)
+        driver_->service(std::min(next_poll, next_status), on_sample);
+      else
+        std::this_thread::sleep_until(std::min(next_poll, next_status));
+      check_bus_events();
+      const auto after = Clock::now();
+      const bool stale = driver_->stale(after);
+      const auto bus = driver_->counters().bus_state;
+      if (stale != was_stale || bus != last_bus || after >= next_status) {
+        if (stale && !was_stale)
+          AFFORD_LOG_WARN("wrench stale: no healthy sample for {:.1f} ms", driver_->age_s(after) * 1e3);
+        if (!stale && was_stale) AFFORD_LOG_INFO("wrench fresh again");
+        if (bus != last_bus) AFFORD_LOG_INFO("CAN bus state: {}", can::to_string(bus));
+        was_stale = stale;
+        last_bus = bus;
+        publish_status(after);
+        next_status = after + status_period;
+      }
+    }
+    publish_status(Clock::now());
+    write_summary(Clock::now() - start);
+  }
+
+ private:
+  static constexpr size_t kMaxLatencies = 10'000'000;  // a summary over 2.7 h at 1 kHz
+
+  void open_socket() {
+    can::SocketOptions so;
+    if (kernel_filter_) so.filters.push_back({uint32_t{options_.base_id} << 4, 0x7F0, false});
+    socket_.emplace(interface_, so);
+  }
+
+  void reconnect() {
+    try {
+      open_socket();
+      driver_->set_bus(*socket_);
+      driver_->mark_bus(can::BusState::unknown);
+      ++reconnects_;
+      AFFORD_LOG_INFO("CAN interface {} open again", interface_);
+      set_error("");
+    } catch (const can::CanError& e) {
+      set_error(e.what());
+    }
+  }
+
+  void initialize() {
+    try {
+      driver_->initialize();
+      const auto& i = driver_->info();
+      AFFORD_LOG_INFO("board 0x{:02X}: serial {}, firmware {}, calibration {} ({}, {}; {} / {} counts)",
+                      options_.base_id, i.serial, i.firmware.text(), i.calibration_index,
+                      ft::to_string(i.calibration.force_unit), ft::to_string(i.calibration.torque_unit),
+                      i.calibration.counts_per_force, i.calibration.counts_per_torque);
+      set_error("");
+      last_good_ = Clock::now();
+      if (tare_at_start_ && driver_->counters().initializations == 1) driver_->start_tare(tare_samples_);
+    } catch (const ft::DriverError& e) {
+      if (set_error(e.what())) AFFORD_LOG_WARN("{}", e.what());
+    }
+    check_bus_events();
+  }
+
+  void note_send_failure() {
+    if (socket_ && !socket_->last_error().empty()) set_error("send: " + socket_->last_error());
+  }
+
+  // A lost interface (ENETDOWN, ENODEV) closes the socket; reconnect() opens it again.
+  void check_bus_events() {
+    if (!socket_ || driver_->counters().bus_state != can::BusState::down) return;
+    AFFORD_LOG_WARN("CAN interface {} lost ({}): reconnecting every {} ms", interface_,
+                    socket_->last_error(), reconnect_ms_);
+    set_error("interface lost: " + socket_->last_error());
+    socket_.reset();
+  }
+
+  // Returns true when the error text changed (log once per change, not per cycle).
+  bool set_error(const std::string& e) {
+    std::lock_guard lock(mutex_);
+    if (e == last_error_) return false;
+    if (!e.empty()) last_error_ = e;
+    return !e.empty();
+  }
+
+  afford::msg::FtTareReply tare(const afford::msg::FtTareRequest& r) {
+    const int n = r.samples() > 0 ? static_cast<int>(r.samples()) : tare_samples_;
+    std::unique_lock lock(mutex_);
+    tare_requested_ = n;
+    tare_done_ = false;
+    const auto budget = std::chrono::duration<double>(2.0 * n / rate_hz_ + 1.0);
+    if (!tare_cv_.wait_for(lock, budget, [&] { return tare_done_; }))
+      throw std::runtime_error(fmt::format(
+          "tare of {} samples did not finish within {:.1f} s: is the sensor answering?", n, budget.count()));
+    afford::msg::FtTareReply rep;
+    set_wrench(rep.bias(), tare_bias_);
+    rep.samples(static_cast<uint32_t>(n));
+    return rep;
+  }
+
+  void handle_tare_request() {
+    std::lock_guard lock(mutex_);
+    if (tare_requested_ > 0) {
+      driver_->start_tare(tare_requested_);
+      tare_requested_ = 0;
+      tare_running_ = true;
+    }
+  }
+
+  void finish_tare_if_done() {
+    if (!tare_running_ || driver_->tare_pending()) return;
+    std::lock_guard lock(mutex_);
+    tare_running_ = false;
+    tare_done_ = true;
+    tare_bias_ = driver_->bias();
+    AFFORD_LOG_INFO("tare: bias F = ({:.3f}, {:.3f}, {:.3f}) N, T = ({:.4f}, {:.4f}, {:.4f}) N m",
+                    tare_bias_[0], tare_bias_[1], tare_bias_[2], tare_bias_[3], tare_bias_[4], tare_bias_[5]);
+    tare_cv_.notify_all();
+  }
+
+  void publish_status(Clock::time_point now) {
+    const auto& c = driver_->counters();
+    const auto& i = driver_->info();
+    afford::msg::FtSensorStatus st;
+    set_stamp(st.header(), realtime_ns(), ++status_seq_);
+    st.header().frame_id(frame_id_);
+    st.can_interface(interface_);
+    st.base_id(options_.base_id);
+    st.serial(i.serial);
+    st.firmware(driver_->initialized() ? i.firmware.text() : "");
+    st.calibration_index(i.calibration_index);
+    st.force_unit(driver_->initialized() ? ft::to_string(i.calibration.force_unit) : "");
+    st.torque_unit(driver_->initialized() ? ft::to_string(i.calibration.torque_unit) : "");
+    st.initialized(driver_->initialized());
+    st.stale(driver_->stale(now));
+    const double age = driver_->age_s(now);
+    st.age_ms(std::isfinite(age) ? age * 1e3 : -1.0);
+    st.stale_after_ms(stale_after_ms_);
+    st.poll_rate_hz(rate_hz_);
+    const double dt = std::chrono::duration<double>(now - last_status_time_).count();
+    st.sample_rate_hz(last_status_time_ != Clock::time_point{} && dt > 0
+                          ? (c.samples - last_status_samples_) / dt
+                          : 0.0);
+    last_status_time_ = now;
+    last_status_samples_ = c.samples;
+    st.polls(c.polls);
+    st.samples(c.samples);
+    st.missing_answers(c.missing_answers);
+    st.late_frames(c.late_frames);
+    st.foreign_frames(c.foreign_frames);
+    st.unknown_opcode(c.unknown_opcode);
+    st.wrong_dlc(c.wrong_dlc);
+    st.status_errors(c.status_errors);
+    st.last_status_word(c.last_status);
+    st.last_status_text(c.last_status ? ft::status_text(c.last_status) : "");
+    st.send_failures(c.send_failures);
+    st.bus_errors(c.bus_errors);
+    st.reconnects(reconnects_);
+    st.overruns(overruns_);
+    st.initializations(c.initializations);
+    st.bus_state(to_msg(c.bus_state));
+    {
+      std::lock_guard lock(mutex_);
+      st.last_error(last_error_);
+      st.tare_pending(tare_running_ || tare_requested_ > 0);
+    }
+    const auto [med, p99] = median_p99(window_latency_us_);
+    window_latency_us_.clear();
+    st.latency_median_us(med);
+    st.latency_p99_us(p99);
+    set_wrench(st.bias(), driver_->bias());
+    status_pub_.publish(st);
+  }
+
+  void write_summary(Clock::duration ran) {
+    const auto& c = driver_->counters();
+    auto lat = all_latency_us_;
+    const auto [med, p99] = median_p99(lat);
+    const double s = std::chrono::duration<double>(ran).count();
+    const double polling_s = first_poll_ == Clock::time_point{}
+                                 ? 0.0
+                                 : std::chrono::duration<double>(Clock::now() - first_poll_).count();
+    nlohmann::json j = {{"rate_hz", rate_hz_},
+                        {"duration_s", s},
+                        {"polling_s", polling_s},  // from the first poll (after start-up) to the end
+                        {"polls", c.polls},
+                        {"samples", c.samples},
+                        {"sample_rate_hz", s > 0 ? c.samples / s : 0.0},
+                        {"missing_answers", c.missing_answers},
+                        {"late_frames", c.late_frames},
+                        {"foreign_frames", c.foreign_frames},
+                        {"unknown_opcode", c.unknown_opcode},
+                        {"wrong_dlc", c.wrong_dlc},
+                        {"status_errors", c.status_errors},
+                        {"send_failures", c.send_failures},
+                        {"bus_errors", c.bus_errors},
+                        {"reconnects", reconnects_},
+                        {"overruns", overruns_},
+                        {"initializations", c.initializations},
+                        {"kernel_drops", socket_ ? socket_->stats().kernel_drops : 0},
+                        {"latency_median_us", med},
+                        {"latency_p99_us", p99},
+                        {"latency_samples", lat.size()}};
+    AFFORD_LOG_INFO("summary: {}", j.dump());
+    if (summary_file_.empty()) return;
+    std::ofstream out(summary_file_);
+    out << j.dump(2) << "\n";
+    if (!out) AFFORD_LOG_ERROR("cannot write the summary to '{}'", summary_file_);
+  }
+
+  std::string interface_;
+  ft::DriverOptions options_;
+  double rate_hz_ = 1000, stale_after_ms_ = 5, reinit_after_ms_ = 20, low_pass_hz_ = 0;
+  double status_rate_hz_ = 10, duration_s_ = 0;
+  int tare_samples_ = 100, rt_priority_ = 0, reconnect_ms_ = 100;
+  bool tare_at_start_ = false, kernel_filter_ = false;
+  std::string frame_id_, summary_file_;
+  std::chrono::nanoseconds period_{1'000'000};
+  std::optional<can::Socket> socket_;
+  std::unique_ptr<ft::FtDriver> driver_;
+  afford::Publisher<afford::msg::WrenchStamped> wrench_pub_;
+  afford::Publisher<afford::msg::FtSensorStatus> status_pub_;
+  std::unique_ptr<afford::ServiceServer<afford::msg::FtTareRequest, afford::msg::FtTareReply>> tare_;
+  std::vector<double> window_latency_us_, all_latency_us_;
+  uint64_t status_seq_ = 0, reconnects_ = 0, last_status_samples_ = 0, overruns_ = 0;
+  Clock::time_point last_status_time_{}, last_good_{}, first_poll_{};
+  // Shared with the tare service's thread.
+  std::mutex mutex_;
+  std::condition_variable tare_cv_;
+  int tare_requested_ = 0;
+  bool tare_running_ = false, tare_done_ = false;
+  ft::Vector6 tare_bias_ = ft::Vector6::Zero();
+  std::string last_error_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return afford::run_component(argc, argv, "afford-ft-driver",
+                               "ATI Net CAN OEM force-torque sensor driver (SocketCAN)",
+                               [] { return std::make_unique<FtDriverComponent>(); });
+}
