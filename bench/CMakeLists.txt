@@ -37,3 +37,8 @@ add_executable(ik_bench ik_bench.cpp)
 target_link_libraries(ik_bench PRIVATE afford_ik afford_reachability CLI11::CLI11 fmt::fmt)
 target_compile_definitions(ik_bench PRIVATE AFFORD_ROBOT_MODELS_DIR="${AFFORD_ROBOT_MODELS_DIR}")
 afford_target_warnings(ik_bench)
+
+# Force-torque driver logic per sample (the bus itself: bench/ft_bench.sh in the vcan VM).
+add_executable(ft_driver_bench ft_driver_bench.cpp)
+target_link_libraries(ft_driver_bench PRIVATE afford_ft benchmark::benchmark)
+afford_target_warnings(ft_driver_bench)

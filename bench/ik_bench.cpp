@@ -53,10 +53,16 @@ int main(int argc, char** argv) {
   double budget = 1.0;
   app.add_option("--targets", n_targets, "feasible targets per case")->capture_default_str();
   app.add_option("--budget", budget, "time budget per solve (s)")->capture_default_str();
+  std::vector<std::string> ipopt;
+  app.add_option("--ipopt", ipopt, "extra Ipopt option name=value (repeatable)");
+  bool hand_only = false;
+  app.add_flag("--hand-only", hand_only, "only the one-hand case (tuning runs)");
   CLI11_PARSE(app, argc, argv);
   const auto robot =
       rb::Robot::load(std::string(AFFORD_ROBOT_MODELS_DIR) + "/armar4_like/armar4_like.yaml");
-  const afford::ik::WholeBodyIk solver(robot);
+  afford::ik::Options ik_options;
+  ik_options.ipopt_options = ipopt;
+  const afford::ik::WholeBodyIk solver(robot, ik_options);
   // Feasible targets: FK of valid samples of stability >= 0.3 (hand: double support; hand + foot:
   // the right foot's stepping samples, single support on the left sole, and the right hand there).
   const auto make = [&](const std::string& eef, bool with_hand) {
@@ -91,9 +97,10 @@ int main(int argc, char** argv) {
   };
   fmt::print(
       "| case | targets | success | median (ms) | p95 (ms) |\n| --- | --- | --- | --- | --- |\n");
-  for (const auto& [name, cases] :
-       {std::pair{std::string("one hand TSR"), make("right_hand", false)},
-        std::pair{std::string("hand + foot TSRs"), make("right_foot", true)}}) {
+  std::vector<std::pair<std::string, std::vector<Case>>> all;
+  all.emplace_back("one hand TSR", make("right_hand", false));
+  if (!hand_only) all.emplace_back("hand + foot TSRs", make("right_foot", true));
+  for (const auto& [name, cases] : all) {
     Stats ours, base;
     for (const auto& c : cases) {
       afford::ik::Request req;

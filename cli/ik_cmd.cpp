@@ -76,9 +76,7 @@ int solve(const Options& o) {
     if (id < 0 || id >= static_cast<int>(hs.size())) {
       throw std::invalid_argument(fmt::format("no hypothesis h{} (there are {})", id, hs.size()));
     }
-    const auto& h = hs[id];
-    req.targets.push_back(
-        {h.end_effector, h.tsr, fmt::format("h{} {} {}", h.id, h.affordance, h.end_effector)});
+    req.targets.push_back(ik::target_of(hs[id]));
   }
   const ik::WholeBodyIk solver(robot);
   const auto r = solver.solve(req);

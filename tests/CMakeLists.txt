@@ -130,4 +130,6 @@ set_tests_properties(ft_vcan_test PROPERTIES LABELS "e2e;socketcan")
 add_test(NAME ft_vcan_vm_test
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hal/run_in_vcan_vm.sh ${PROJECT_SOURCE_DIR}/../shared/tools/vcan-vm
                  ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR}/bin/ft_vcan_test --gtest_brief=1)
-set_tests_properties(ft_vcan_vm_test PROPERTIES LABELS "e2e;socketcan" TIMEOUT 600 SKIP_RETURN_CODE 77)
+# Serial: the VM's emulated CPUs are the host's cores; other tests beside it make it stall.
+set_tests_properties(ft_vcan_vm_test PROPERTIES LABELS "e2e;socketcan" TIMEOUT 600 SKIP_RETURN_CODE 77
+                                                RUN_SERIAL TRUE)

@@ -107,6 +107,39 @@ TEST_F(WholeBodyIkTest, FreeRotationTsrIsRespected) {
   EXPECT_GT(X_SE.linear().col(2).z(), std::cos(0.01)) << "z_eef along the table's normal";
 }
 
+TEST_F(WholeBodyIkTest, PoseHintsOfTheMapsSeedTheSolver) {
+  // A TSR whose centre lies 0.9 m beyond the reach of the hand, with bounds that still hold a
+  // reachable pose, given as the maps would propose it: solved from the first two seeds (the DLS
+  // towards the centre, then the DLS towards the hint), inside the bounds.
+  afford::reachability::GenerationOptions o;
+  const afford::reachability::Generator gen(*robot_, o);
+  const ik::WholeBodyIk solver(*robot_);
+  uint64_t i = 0;
+  auto s = gen.sample(i);
+  while (!s.valid || s.quality < 0.3) s = gen.sample(++i);
+  ik::Request req;
+  ik::Target t;
+  t.end_effector = "right_hand";
+  t.name = "hinted";
+  t.tsr.X_SW = s.X_SE;
+  t.tsr.X_SW.translation() += s.X_SE.linear() * Eigen::Vector3d(0.9, 0, 0);
+  t.tsr.bounds.row(0) << -1.0, 0.0;  // along the TSR's x: the sampled pose is at -0.9
+  t.pose_hints = {s.X_SE};
+  req.targets.push_back(t);
+  req.max_seeds = 0;
+  const auto r = solver.solve(req);
+  ASSERT_EQ(r.status, ik::Result::Status::solved) << r.solver_status;
+  EXPECT_LE(r.seeds_tried, 2);
+  const Eigen::Isometry3d X_SE = check(solver, r.q, "right_hand", req.stability_margin_m);
+  const Eigen::Vector3d p_w = t.tsr.X_SW.inverse() * X_SE.translation();
+  EXPECT_GE(p_w.x(), -1.0 - 1e-3);
+  EXPECT_LE(p_w.x(), 1e-3);
+  EXPECT_LT(p_w.tail<2>().norm(), 1e-3);
+  t.pose_hints[0].translation().x() = std::nan("");
+  req.targets = {t};
+  EXPECT_THROW(solver.solve(req), std::invalid_argument);
+}
+
 TEST_F(WholeBodyIkTest, UnreachableTargetIsInfeasibleWithinItsBudget) {
   const ik::WholeBodyIk solver(*robot_);
   ik::Request req;

@@ -55,7 +55,7 @@ TEST(StaircaseIk, Figure10Configurations) {
 
   const afford::ik::WholeBodyIk solver(robot);
   afford::ik::Request grasp;
-  grasp.targets.push_back({"right_hand", hold->tsr, "hold"});
+  grasp.targets.push_back(afford::ik::target_of(*hold));
   grasp.time_budget_s = 5.0;
   const auto r1 = solver.solve(grasp);
   EXPECT_EQ(r1.status, afford::ik::Result::Status::solved) << r1.solver_status;
@@ -64,7 +64,7 @@ TEST(StaircaseIk, Figure10Configurations) {
   RecordProperty("grasp_solve_s", std::to_string(r1.solve_time_s));
 
   afford::ik::Request both = grasp;
-  both.targets.push_back({"right_foot", step->tsr, "step"});
+  both.targets.push_back(afford::ik::target_of(*step));
   const auto r2 = solver.solve(both);
   EXPECT_EQ(r2.status, afford::ik::Result::Status::solved) << r2.solver_status;
   for (const auto& res : r2.residuals)

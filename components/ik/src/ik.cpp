@@ -1,8 +1,11 @@
 #include <afford/ik/ik.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
+#include <mutex>
 #include <numbers>
 #include <stdexcept>
 
@@ -18,6 +21,22 @@
 namespace afford::ik {
 
 namespace {
+
+// "name=value" onto Ipopt's option list: an integer, a number or a string option, whichever the
+// name takes (Ipopt refuses the other kinds).
+bool set_ipopt_option(Ipopt::OptionsList& list, const std::string& o) {
+  const auto eq = o.find('=');
+  if (eq == std::string::npos || eq == 0) return false;
+  const std::string name = o.substr(0, eq), value = o.substr(eq + 1);
+  char* end = nullptr;
+  const long i = std::strtol(value.c_str(), &end, 10);
+  if (end && *end == '\0' && !value.empty() && list.SetIntegerValue(name, static_cast<Ipopt::Index>(i)))
+    return true;
+  const double x = std::strtod(value.c_str(), &end);
+  if (end && *end == '\0' && !value.empty() && list.SetNumericValue(name, x)) return true;
+  return list.SetStringValue(name, value);
+}
+
 
 using robot::Jacobian3;
 using robot::Jacobian6;
@@ -83,11 +102,44 @@ class Problem : public Ipopt::TNLP {
         data_(m),
         best_(q0) {
     n_ = m.dof();
-    rows_ = right_fixed_ ? 6 : 0;
-    for (const auto& t : targets_)
-      rows_ += 3 + (t.rot == RotationKind::fixed ? 3 : t.rot == RotationKind::free_about_z ? 3 : 0);
-    rows_ += static_cast<int>(polygon_.vertices.size());
+    rows_ = count_rows(right_fixed_, targets_, polygon_);
     J6_.resize(6, n_);
+  }
+
+  /// Constraint rows of a problem: the Jacobian is dense, so this and the joint count are its
+  /// whole structure (what Ipopt's ReOptimizeTNLP needs to stay the same).
+  static int count_rows(bool right_fixed, const std::vector<TargetData>& targets,
+                        const robot::SupportPolygon& polygon) {
+    int rows = right_fixed ? 6 : 0;
+    for (const auto& t : targets)
+      rows += 3 + (t.rot == RotationKind::fixed ? 3 : t.rot == RotationKind::free_about_z ? 3 : 0);
+    return rows + static_cast<int>(polygon.vertices.size());
+  }
+  int rows() const { return rows_; }
+
+  /// The same structure with other targets, polygon and seed (a reused workspace).
+  void reset(std::vector<TargetData> targets, const robot::SupportPolygon& polygon,
+             const Eigen::VectorXd& q0) {
+    targets_ = std::move(targets);
+    polygon_ = polygon;
+    if (count_rows(right_fixed_, targets_, polygon_) != rows_)
+      throw std::logic_error("IK workspace reused for another problem structure");
+    set_seed(q0);
+  }
+  void set_seed(const Eigen::VectorXd& q0) {
+    q0_ = q0;
+    best_ = q0;
+    have_ = false;
+  }
+  /// Wall-clock end of this solve (Ipopt's max_cpu_time counts CPU time, and across
+  /// re-optimisations of one application).
+  void set_deadline(std::chrono::steady_clock::time_point t) { deadline_ = t; }
+
+  bool intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index, Ipopt::Number, Ipopt::Number,
+                             Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number,
+                             Ipopt::Number, Ipopt::Number, Ipopt::Index, const Ipopt::IpoptData*,
+                             Ipopt::IpoptCalculatedQuantities*) override {
+    return std::chrono::steady_clock::now() < deadline_;  // false: Ipopt stops (User_Requested_Stop)
   }
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
@@ -270,9 +322,50 @@ class Problem : public Ipopt::TNLP {
   Eigen::VectorXd best_;
   int n_ = 0, rows_ = 0;
   bool have_ = false;
+  std::chrono::steady_clock::time_point deadline_ = std::chrono::steady_clock::time_point::max();
 };
 
 }  // namespace
+
+// One Ipopt application with its problem, reused across solves of the same structure: creating
+// an application and its MUMPS instance costs about as much as a whole solve (MUMPS's
+// initialisation walks its structure with Fortran string compares), and ReOptimizeTNLP skips it.
+struct WholeBodyIk::Workspace {
+  bool right_fixed = true;
+  int rows = 0;
+  Ipopt::SmartPtr<Problem> nlp;
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
+  bool optimized = false;  // OptimizeTNLP has run once: later solves re-optimize
+};
+
+WholeBodyIk::~WholeBodyIk() = default;
+
+std::unique_ptr<WholeBodyIk::Workspace> WholeBodyIk::acquire(bool right_fixed, int rows) const {
+  std::lock_guard lock(pool_mutex_);
+  for (auto it = pool_.begin(); it != pool_.end(); ++it) {
+    if ((*it)->right_fixed == right_fixed && (*it)->rows == rows) {
+      auto ws = std::move(*it);
+      pool_.erase(it);
+      return ws;
+    }
+  }
+  return nullptr;
+}
+
+void WholeBodyIk::release(std::unique_ptr<Workspace> ws) const {
+  std::lock_guard lock(pool_mutex_);
+  if (pool_.size() >= kMaxWorkspaces) pool_.erase(pool_.begin());  // the least recently used
+  pool_.push_back(std::move(ws));
+}
+
+Target target_of(const affordances::Hypothesis& h) {
+  Target t;
+  t.end_effector = h.end_effector;
+  t.tsr = h.tsr;
+  t.name = fmt::format("h{} {} {}", h.id, h.affordance, h.end_effector);
+  for (const auto& c : h.best) t.pose_hints.push_back(c.X_SE);
+  return t;
+}
 
 const char* to_string(Result::Status s) {
   return s == Result::Status::solved ? "solved" : "infeasible";
@@ -433,10 +526,26 @@ Result WholeBodyIk::solve(const Request& req) const {
   // bounds and inequalities exactly), the rest posture, the caller's, then random ones.
   Eigen::VectorXd q_dls;
   damped_least_squares(req, q_dls, kSeedIterations);
-  std::vector<Eigen::VectorXd> seeds = {q_dls, robot_.description.rest_posture};
+  std::vector<Eigen::VectorXd> seeds = {q_dls};
+  // The maps' proposed poses (Sec. 3.3): a damped-least-squares seed towards each, in turn.
+  for (size_t k = 0; k < req.targets.size(); ++k) {
+    const auto& hints = req.targets[k].pose_hints;
+    for (size_t h = 0; h < std::min(hints.size(), kMaxHintsPerTarget); ++h) {
+      if (!hints[h].matrix().allFinite())
+        throw std::invalid_argument(fmt::format("target '{}': pose hint {} is not finite",
+                                                req.targets[k].name, h));
+      Request towards = req;
+      towards.targets[k].tsr.X_SW = hints[h] * req.targets[k].tsr.T_we.inverse();
+      Eigen::VectorXd q;
+      damped_least_squares(towards, q, kSeedIterations);
+      seeds.push_back(q);
+    }
+  }
+  seeds.push_back(robot_.description.rest_posture);
   seeds.insert(seeds.end(), req.extra_seeds.begin(), req.extra_seeds.end());
   auto rng = SplitMix64::for_item(req.seed, 0);
-  while (static_cast<int>(seeds.size()) < req.max_seeds + 1) {
+  const int fixed_seeds = static_cast<int>(seeds.size()) - 1;  // the random ones fill up to max_seeds
+  while (static_cast<int>(seeds.size()) < std::max(req.max_seeds, fixed_seeds) + 1) {
     Eigen::VectorXd q(m.dof());
     for (int j = 0; j < m.dof(); ++j) {
       // Random within the limits, half way towards the rest posture (far seeds rarely converge).
@@ -448,26 +557,67 @@ Result WholeBodyIk::solve(const Request& req) const {
   }
   Result best;
   double best_violation = std::numeric_limits<double>::infinity();
+  std::unique_ptr<Workspace> ws;
+  // Back to the pool however this ends (an exception too: the workspace is still sound).
+  struct Release {
+    const WholeBodyIk& self;
+    std::unique_ptr<Workspace>& ws;
+    ~Release() {
+      if (ws) self.release(std::move(ws));
+    }
+  } release_guard{*this, ws};
   for (const auto& q0 : seeds) {
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (elapsed >= req.time_budget_s) break;
-    Ipopt::SmartPtr<Problem> nlp =
-        new Problem(m, root_, right_link_, right_X_LE_, X_SR_, right_fixed, targets, poly,
-                    robot_.description.rest_posture, q0);
-    Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
-    app->Options()->SetIntegerValue("print_level", 0);
-    app->Options()->SetStringValue("sb", "yes");
-    app->Options()->SetStringValue("hessian_approximation", "limited-memory");
-    app->Options()->SetStringValue("mu_strategy", "adaptive");
-    // Far below the FK check's tolerances (1 mm, 0.01 rad), which decide success.
-    app->Options()->SetNumericValue("tol", 1e-4);
-    app->Options()->SetNumericValue("constr_viol_tol", 1e-4);
-    app->Options()->SetIntegerValue("max_iter", 300);
-    app->Options()->SetNumericValue("max_cpu_time", std::max(0.05, req.time_budget_s - elapsed));
-    if (app->Initialize() != Ipopt::Solve_Succeeded)
-      throw std::runtime_error("Ipopt could not be initialised");
-    const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(nlp);
+    if (!ws) {
+      ws = acquire(right_fixed, Problem::count_rows(right_fixed, targets, poly));
+      if (ws) {
+        ws->nlp->reset(targets, poly, q0);
+      } else {
+        ws = std::make_unique<Workspace>();
+        ws->right_fixed = right_fixed;
+        ws->nlp = new Problem(m, root_, right_link_, right_X_LE_, X_SR_, right_fixed, targets, poly,
+                              robot_.description.rest_posture, q0);
+        ws->rows = ws->nlp->rows();
+        ws->app = IpoptApplicationFactory();
+        auto& o = *ws->app->Options();
+        o.SetIntegerValue("print_level", 0);
+        o.SetStringValue("sb", "yes");
+        o.SetStringValue("hessian_approximation", "limited-memory");
+        // The first seed (damped least squares) is usually close to a solution: a monotone
+        // barrier that starts small keeps Ipopt near it instead of first pushing it into the
+        // interior (the warm-start advice of Ipopt's documentation).
+        o.SetStringValue("mu_strategy", "monotone");
+        o.SetNumericValue("mu_init", 1e-4);
+        // Every MUMPS call costs a fixed ~10 us of bookkeeping (MUMPS 5.5 walks its structure with
+        // Fortran string compares: 40 % of a solve in perf), and the L-BFGS update takes two
+        // back-solves per stored pair: a short history and no forced refinement step halve the
+        // calls. 300 targets: median 8.6 -> 7.2 ms, same success.
+        o.SetIntegerValue("limited_memory_max_history", 3);
+        o.SetIntegerValue("min_refinement_steps", 0);
+        // Far below the FK check's tolerances (1 mm, 0.01 rad), which decide success.
+        o.SetNumericValue("tol", 1e-4);
+        o.SetNumericValue("constr_viol_tol", 1e-4);
+        o.SetIntegerValue("max_iter", 300);
+        for (const auto& x : options_.ipopt_options) {
+          if (!set_ipopt_option(o, x))
+            throw std::invalid_argument(fmt::format("Ipopt option '{}': expected a known name=value", x));
+        }
+        if (ws->app->Initialize() != Ipopt::Solve_Succeeded)
+          throw std::runtime_error("Ipopt could not be initialised");
+      }
+    } else {
+      ws->nlp->set_seed(q0);
+    }
+    Problem* nlp = Ipopt::GetRawPtr(ws->nlp);
+    // At least 50 ms per seed, as before: a seed cut off at once would be a wasted set-up.
+    nlp->set_deadline(std::chrono::steady_clock::now() +
+                      std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                          std::chrono::duration<double>(std::max(0.05, req.time_budget_s - elapsed))));
+    const Ipopt::ApplicationReturnStatus status =
+        ws->optimized ? ws->app->ReOptimizeTNLP(ws->nlp) : ws->app->OptimizeTNLP(ws->nlp);
+    ws->optimized = true;
     ++best.seeds_tried;
     double stab = 0;
     const Eigen::VectorXd q = nlp->solution();

@@ -55,6 +55,7 @@ class IkService final : public afford::Component {
           if (!(x.tsr.bounds(i, 0) <= x.tsr.bounds(i, 1)))
             throw std::invalid_argument("TSR bounds: min > max or NaN");
         }
+        for (const auto& h : t.pose_hints()) x.pose_hints.push_back(afford::msg::from_msg(h));
         req.targets.push_back(x);
       }
       if (r.stability_margin_m() > 0) req.stability_margin_m = r.stability_margin_m();

@@ -12,6 +12,8 @@
 // Objective: weighted distance to the rest posture. Solutions in self-collision are refused and the
 // next seed is tried.
 #include <chrono>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -28,13 +30,20 @@ struct Target {
   std::string end_effector;  ///< e.g. "right_hand"
   affordances::Tsr tsr;      ///< in the stance frame
   std::string name;          ///< for residual reports ("h12 hold right_hand")
+  /// End-effector poses X_SE proposed by the reachability maps (Sec. 3.3; a hypothesis's best
+  /// poses), best first: each becomes a seed (a damped-least-squares solution towards it).
+  std::vector<Eigen::Isometry3d> pose_hints;
 };
+
+/// The target that utilises an affordance hypothesis: its end effector and TSR, named
+/// "h<id> <affordance> <end effector>", seeded by its best poses from the maps.
+Target target_of(const affordances::Hypothesis& h);
 
 struct Request {
   std::vector<Target> targets;
   double stability_margin_m = 0.02;  ///< the support polygon is shrunk by this
   double time_budget_s = 2.0;        ///< over all seeds
-  int max_seeds = 12;                ///< rest posture first, then random ones
+  int max_seeds = 12;                ///< DLS, pose hints, rest posture, extra, then random ones
   uint64_t seed = 1;                 ///< random seeds' stream
   std::vector<Eigen::VectorXd>
       extra_seeds;  ///< tried after the rest posture (e.g. from the maps' poses)
@@ -64,11 +73,17 @@ struct Options {
   std::string left_foot = "left_foot", right_foot = "right_foot";
   double position_tolerance_m = 1e-3;
   double orientation_tolerance_rad = 1e-2;
+  /// Ipopt options set after afford's own ("name=value", e.g. "limited_memory_max_history=12"):
+  /// for tuning; an unknown name or bad value makes solve() throw std::invalid_argument.
+  std::vector<std::string> ipopt_options;
 };
 
 class WholeBodyIk {
  public:
   WholeBodyIk(const robot::Robot& robot, Options options = {});
+  ~WholeBodyIk();
+  WholeBodyIk(const WholeBodyIk&) = delete;
+  WholeBodyIk& operator=(const WholeBodyIk&) = delete;
   /// Never throws for an infeasible request: it comes back as Status::infeasible with the best
   /// residuals found within the time budget. Throws std::invalid_argument for an unknown end
   /// effector or a TSR with rotation bounds other than fixed or free-about-z.
@@ -97,6 +112,16 @@ class WholeBodyIk {
   Eigen::Isometry3d right_X_LE_;
   std::vector<Eigen::Vector3d> contacts_S_, left_contacts_S_;
   bool steps_right_foot(const Request& request) const;
+
+  // Ipopt applications kept between solves (solve() is const and may run on several threads:
+  // each call takes a workspace out of the pool and puts it back).
+  struct Workspace;
+  static constexpr size_t kMaxWorkspaces = 16;
+  static constexpr size_t kMaxHintsPerTarget = 3;  // each costs a DLS solve (~0.1 ms)
+  std::unique_ptr<Workspace> acquire(bool right_fixed, int rows) const;
+  void release(std::unique_ptr<Workspace> ws) const;
+  mutable std::mutex pool_mutex_;
+  mutable std::vector<std::unique_ptr<Workspace>> pool_;
 };
 
 }  // namespace afford::ik
