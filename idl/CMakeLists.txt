@@ -11,6 +11,7 @@ afford_add_idl(afford_msgs FILES
   afford/msg/affordances.idl
   afford/msg/ik.idl
   afford/msg/ft.idl
+  afford/msg/statechart.idl
 )
 
 # Eigen conversions of the geometry types (header only).

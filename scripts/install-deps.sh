@@ -28,6 +28,8 @@ PACKAGES=(
   # HAL: CAN tools; the QEMU VM of ../shared/tools/vcan-vm that runs the SocketCAN tests (this
   # kernel has no AF_CAN)
   can-utils qemu-system-x86 kmod cpio xz-utils
+  # Statecharts: SCXML files are read with tinyxml2
+  libtinyxml2-dev
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

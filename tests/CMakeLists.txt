@@ -133,3 +133,7 @@ add_test(NAME ft_vcan_vm_test
 # Serial: the VM's emulated CPUs are the host's cores; other tests beside it make it stall.
 set_tests_properties(ft_vcan_vm_test PROPERTIES LABELS "e2e;socketcan" TIMEOUT 600 SKIP_RETURN_CODE 77
                                                 RUN_SERIAL TRUE)
+
+# Statecharts: the SCXML engine.
+afford_test(statechart_test unit SOURCES statecharts/statechart_test.cpp LIBS afford_statechart)
+afford_test(statechart_process_test integration DDS SOURCES statecharts/statechart_process_test.cpp LIBS afford_core)

@@ -1,0 +1,13 @@
+# Statecharts: the SCXML engine (afford_statechart) and, later, the statechart component and the
+# verification statechart (issue 9).
+find_library(TINYXML2_LIB tinyxml2 REQUIRED)
+find_path(TINYXML2_INCLUDE tinyxml2.h REQUIRED)
+
+add_library(afford_statechart STATIC engine/src/expression.cpp engine/src/statechart.cpp)
+target_include_directories(afford_statechart PUBLIC engine/include PRIVATE ${TINYXML2_INCLUDE})
+target_link_libraries(afford_statechart PRIVATE ${TINYXML2_LIB} fmt::fmt)
+afford_target_warnings(afford_statechart)
+
+add_executable(afford-statechart component/statechart_main.cpp)
+target_link_libraries(afford-statechart PRIVATE afford_statechart afford_core fmt::fmt)
+afford_target_warnings(afford-statechart)
