@@ -137,3 +137,10 @@ set_tests_properties(ft_vcan_vm_test PROPERTIES LABELS "e2e;socketcan" TIMEOUT 6
 # Statecharts: the SCXML engine.
 afford_test(statechart_test unit SOURCES statecharts/statechart_test.cpp LIBS afford_statechart)
 afford_test(statechart_process_test integration DDS SOURCES statecharts/statechart_process_test.cpp LIBS afford_core)
+
+# Simulation: the contact model of verification.
+afford_test(contact_test unit SOURCES sim/contact_test.cpp LIBS afford_sim)
+target_compile_definitions(contact_test PRIVATE AFFORD_SCENES_DIR="${AFFORD_SCENES_DIR}")
+afford_test(verification_test unit SOURCES statecharts/verification_test.cpp LIBS afford_statechart afford_sim)
+target_compile_definitions(verification_test PRIVATE AFFORD_SCENES_DIR="${AFFORD_SCENES_DIR}"
+                                                     AFFORD_STATECHARTS_DIR="${PROJECT_SOURCE_DIR}/statecharts")

@@ -1,7 +1,7 @@
 # Simulators: scenes, ray casting and the RGB-D camera (afford-sim-camera).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
-add_library(afford_sim STATIC src/scene.cpp src/raycast.cpp src/camera.cpp)
+add_library(afford_sim STATIC src/scene.cpp src/raycast.cpp src/camera.cpp src/contact.cpp)
 target_include_directories(afford_sim PUBLIC include)
 target_link_libraries(afford_sim PUBLIC Eigen3::Eigen afford_util PRIVATE fmt::fmt yaml-cpp)
 afford_target_warnings(afford_sim)
