@@ -135,9 +135,14 @@ class StatechartComponent final : public afford::Component {
       publish(session);
     }
     if (!session.running()) AFFORD_LOG_INFO("statechart finished in {}", fmt::join(session.active(), "/"));
+    // The last transitions must reach their readers before the writers go.
+    transition_pub_.flush(kFlushTimeout);
+    state_pub_.flush(kFlushTimeout);
   }
 
  private:
+  static constexpr std::chrono::milliseconds kFlushTimeout{2000};
+
   void post(sc::Event e) {
     std::lock_guard lock(mutex_);
     queue_.push_back(std::move(e));

@@ -78,7 +78,7 @@ TEST(StatechartProcess, EventsInTransitionsOut) {
       30s));
   {
     std::lock_guard lock(log.m);
-    EXPECT_EQ(log.states.back().active(), std::vector<std::string>{"idle"});
+    EXPECT_EQ(log.states.front().active(), std::vector<std::string>{"idle"});
     EXPECT_EQ(log.states.back().statechart(), "push1");
   }
   auto send = [&](const std::string& name, const std::string& to = "") {
@@ -109,9 +109,9 @@ TEST(StatechartProcess, EventsInTransitionsOut) {
   EXPECT_EQ(t.source(), "pushing");
   EXPECT_EQ(t.event(), "wrench");
   EXPECT_EQ(t.active(), std::vector<std::string>{"verified"});
-  int initial = 0;
-  for (const auto& x : log.transitions) initial += x.source().empty() && x.target() == "idle";
-  EXPECT_EQ(initial, 1) << "the initial entry is published too";
+  // The initial entry counts as a transition (the transitions topic is volatile: a reader that
+  // matched late misses it; the state topic keeps it for late joiners).
+  EXPECT_EQ(log.states.front().transitions(), 1u);
   EXPECT_EQ(chart.wait(10s), 0) << "a top-level final ends the component";
 }
 
