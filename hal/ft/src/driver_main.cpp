@@ -212,12 +212,17 @@ class FtDriverComponent final : public afford::Component {
         next_status = after + status_period;
       }
     }
+    // Requests still in flight are answered (or time out) before the counts are final.
+    const auto drain_until = Clock::now() + std::chrono::milliseconds(kDrainMs);
+    while (socket_ && driver_->outstanding() > 0 && Clock::now() < drain_until)
+      driver_->service(std::min(drain_until, Clock::now() + period_), on_sample);
     publish_status(Clock::now());
     write_summary(Clock::now() - start);
   }
 
  private:
   static constexpr size_t kMaxLatencies = 10'000'000;  // a summary over 2.7 h at 1 kHz
+  static constexpr int kDrainMs = 100;                 // answers still in flight at the end
 
   void open_socket() {
     can::SocketOptions so;
@@ -380,6 +385,7 @@ class FtDriverComponent final : public afford::Component {
                         {"samples", c.samples},
                         {"sample_rate_hz", s > 0 ? c.samples / s : 0.0},
                         {"missing_answers", c.missing_answers},
+                        {"outstanding", driver_->outstanding()},
                         {"late_frames", c.late_frames},
                         {"foreign_frames", c.foreign_frames},
                         {"unknown_opcode", c.unknown_opcode},
