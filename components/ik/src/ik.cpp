@@ -37,7 +37,6 @@ bool set_ipopt_option(Ipopt::OptionsList& list, const std::string& o) {
   return list.SetStringValue(name, value);
 }
 
-
 using robot::Jacobian3;
 using robot::Jacobian6;
 // A "flat on the surface" axis may not flip: z'.z >= cos 60 deg.
@@ -328,8 +327,8 @@ class Problem : public Ipopt::TNLP {
 }  // namespace
 
 // One Ipopt application with its problem, reused across solves of the same structure: creating
-// an application and its MUMPS instance costs about as much as a whole solve (MUMPS's
-// initialisation walks its structure with Fortran string compares), and ReOptimizeTNLP skips it.
+// an application, reading its options and starting MUMPS cost about 1 ms per solve, which
+// ReOptimizeTNLP skips.
 struct WholeBodyIk::Workspace {
   bool right_fixed = true;
   int rows = 0;
@@ -523,7 +522,8 @@ Result WholeBodyIk::solve(const Request& req) const {
   const robot::SupportPolygon poly = robot::shrink(
       robot::support_polygon(right_fixed ? contacts_S_ : left_contacts_S_), req.stability_margin_m);
   // Seeds: a damped-least-squares solution (cheap, often nearly right; Ipopt then enforces the
-  // bounds and inequalities exactly), the rest posture, the caller's, then random ones.
+  // bounds and inequalities exactly), towards the maps' proposed poses, the rest posture, the
+  // caller's, then random ones.
   Eigen::VectorXd q_dls;
   damped_least_squares(req, q_dls, kSeedIterations);
   std::vector<Eigen::VectorXd> seeds = {q_dls};
