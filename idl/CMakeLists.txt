@@ -12,6 +12,7 @@ afford_add_idl(afford_msgs FILES
   afford/msg/ik.idl
   afford/msg/ft.idl
   afford/msg/statechart.idl
+  afford/msg/robot.idl
 )
 
 # Eigen conversions of the geometry types (header only).

@@ -144,3 +144,6 @@ target_compile_definitions(contact_test PRIVATE AFFORD_SCENES_DIR="${AFFORD_SCEN
 afford_test(verification_test unit SOURCES statecharts/verification_test.cpp LIBS afford_statechart afford_sim)
 target_compile_definitions(verification_test PRIVATE AFFORD_SCENES_DIR="${AFFORD_SCENES_DIR}"
                                                      AFFORD_STATECHARTS_DIR="${PROJECT_SOURCE_DIR}/statecharts")
+afford_test(robot_sim_test unit SOURCES sim/robot_sim_test.cpp LIBS afford_sim)
+target_compile_definitions(robot_sim_test PRIVATE AFFORD_ROBOT_MODELS_DIR="${AFFORD_ROBOT_MODELS_DIR}")
+afford_test(robot_process_test integration DDS SOURCES sim/robot_process_test.cpp LIBS afford_core afford_msgs_eigen)
