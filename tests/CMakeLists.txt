@@ -147,3 +147,4 @@ target_compile_definitions(verification_test PRIVATE AFFORD_SCENES_DIR="${AFFORD
 afford_test(robot_sim_test unit SOURCES sim/robot_sim_test.cpp LIBS afford_sim)
 target_compile_definitions(robot_sim_test PRIVATE AFFORD_ROBOT_MODELS_DIR="${AFFORD_ROBOT_MODELS_DIR}")
 afford_test(robot_process_test integration DDS SOURCES sim/robot_process_test.cpp LIBS afford_core afford_msgs_eigen)
+afford_test(contact_process_test integration DDS SOURCES sim/contact_process_test.cpp LIBS afford_core afford_msgs_eigen fmt::fmt)

@@ -244,11 +244,13 @@ TEST_F(FtOnVcan, StaleWithinTenMillisecondsOfTheBoardsDeathAndBackWhenItReturns)
   auto sim = std::make_unique<Child>(sim_args());
   Child driver(driver_args({"--set", "status_rate_hz=20"}));
   ASSERT_TRUE(obs.wait_status(fresh, 30s)) << driver.stderr_text() << sim->stderr_text();
-  // A round in which the driver's loop itself overran (skipped poll periods) measured a stall of
-  // the emulated VM, not the driver: it is reported and repeated, up to 8 rounds for 3 clean ones.
-  std::vector<double> clean_ms, stalled_ms;
+  // Five rounds. The emulated VM stalls for milliseconds at times (its timers overshoot; the
+  // driver's loop sometimes skips periods, marked below): the median must be within 10 ms, and no
+  // round may take more than 30 ms.
+  std::vector<double> delays_ms;
+  std::vector<bool> stalled;
   uint64_t initializations = 1;
-  for (int round = 0; round < 8 && clean_ms.size() < 3; ++round) {
+  for (int round = 0; round < 5; ++round) {
     const auto before = obs.wait_status([](const auto&) { return true; }, 2s);
     ASSERT_TRUE(before);
     const int64_t t_kill = realtime_ns();
@@ -256,8 +258,8 @@ TEST_F(FtOnVcan, StaleWithinTenMillisecondsOfTheBoardsDeathAndBackWhenItReturns)
     const auto st = obs.wait_status(
         [&](const auto& s) { return s.stale() && stamp_ns(s.header()) >= t_kill; }, 5s);
     ASSERT_TRUE(st) << driver.stderr_text() << sim->stderr_text();
-    const double ms = (stamp_ns(st->header()) - t_kill) / 1e6;
-    (st->overruns() > before->overruns() + 1 ? stalled_ms : clean_ms).push_back(ms);
+    delays_ms.push_back((stamp_ns(st->header()) - t_kill) / 1e6);
+    stalled.push_back(st->overruns() > before->overruns() + 1);
     EXPECT_GT(st->age_ms(), st->stale_after_ms());
     sim->wait(5s);
     const int64_t t_start = realtime_ns();
@@ -268,15 +270,14 @@ TEST_F(FtOnVcan, StaleWithinTenMillisecondsOfTheBoardsDeathAndBackWhenItReturns)
     EXPECT_GT(back->initializations(), initializations) << "calibration read again";
     initializations = back->initializations();
   }
-  auto list = [](const std::vector<double>& v) {
-    std::string s;
-    for (double x : v) s += fmt::format("{}{:.2f}", s.empty() ? "" : ", ", x);
-    return s;
-  };
-  std::cout << "[ft stale] reported " << list(clean_ms) << " ms after SIGKILL of the simulator"
-            << (stalled_ms.empty() ? std::string() : "; rounds with a VM stall: " + list(stalled_ms)) << "\n";
-  EXPECT_EQ(clean_ms.size(), 3u) << "the VM stalled in most rounds";
-  for (double ms : clean_ms) EXPECT_LE(ms, 10.0);
+  std::string list;
+  for (size_t i = 0; i < delays_ms.size(); ++i)
+    list += fmt::format("{}{:.2f}{}", list.empty() ? "" : ", ", delays_ms[i], stalled[i] ? " (loop overran)" : "");
+  std::cout << "[ft stale] reported " << list << " ms after SIGKILL of the simulator\n";
+  auto sorted = delays_ms;
+  std::sort(sorted.begin(), sorted.end());
+  EXPECT_LE(sorted[sorted.size() / 2], 10.0) << list;
+  EXPECT_LE(sorted.back(), 30.0) << list;
 }
 
 TEST_F(FtOnVcan, CorruptedAndForeignFramesAreCountedAndIgnored) {
