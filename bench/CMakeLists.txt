@@ -21,14 +21,14 @@ afford_target_warnings(reachability_bench)
 find_package(PCL 1.13 REQUIRED COMPONENTS common io filters features segmentation surface sample_consensus search kdtree)
 add_executable(perception_bench perception_bench.cpp)
 target_include_directories(perception_bench SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
-target_link_libraries(perception_bench PRIVATE afford_perception afford_sim CLI11::CLI11 fmt::fmt pcl_common pcl_io
+target_link_libraries(perception_bench PRIVATE afford_perception_sim CLI11::CLI11 fmt::fmt pcl_common pcl_io
                       pcl_filters pcl_features pcl_segmentation pcl_surface pcl_sample_consensus pcl_search pcl_kdtree)
 target_compile_definitions(perception_bench PRIVATE AFFORD_SCENES_DIR="${AFFORD_SCENES_DIR}"
                                                     AFFORD_REALDATA_DIR="${PROJECT_SOURCE_DIR}/../shared/realdata")
 afford_target_warnings(perception_bench)
 
 add_executable(affordances_bench affordances_bench.cpp)
-target_link_libraries(affordances_bench PRIVATE afford_affordances afford_sim CLI11::CLI11 fmt::fmt)
+target_link_libraries(affordances_bench PRIVATE afford_affordances afford_perception_sim CLI11::CLI11 fmt::fmt)
 target_compile_definitions(affordances_bench PRIVATE AFFORD_SCENES_DIR="${AFFORD_SCENES_DIR}"
                                                      AFFORD_ROBOT_MODELS_DIR="${AFFORD_ROBOT_MODELS_DIR}")
 afford_target_warnings(affordances_bench)

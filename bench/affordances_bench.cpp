@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include <afford/affordances/hypotheses.hpp>
+#include <afford/perception/sim_view.hpp>
 #include <afford/reachability/generator.hpp>
 #include <afford/sim/camera.hpp>
 #include <afford/sim/raycast.hpp>
@@ -53,14 +54,10 @@ int main(int argc, char** argv) {
         afford::sim::Scene::load(std::string(AFFORD_SCENES_DIR) + "/" + name + ".yaml");
     const afford::sim::RayCaster rc(scene);
     const auto& cam = scene.camera("robot_head");
-    const auto frame = afford::sim::Camera().render(rc, cam.X_WC, 3);
-    afford::perception::Cloud cloud;
-    cloud.width = static_cast<uint32_t>(frame.width);
-    cloud.height = static_cast<uint32_t>(frame.height);
-    cloud.points_S = frame.points_C;
+    const auto cloud = afford::perception::to_cloud(afford::sim::Camera().render(rc, cam.X_WC, 3));
     afford::perception::Segmenter seg;
     const auto prims =
-        seg.segment(cloud, -(cam.X_WC.linear().transpose() * scene.gravity_W)).primitives;
+        seg.segment(cloud, afford::perception::up_in_camera(scene, cam.X_WC)).primitives;
     Eigen::Isometry3d X_WS = Eigen::Isometry3d::Identity();
     X_WS.translation() = Eigen::Vector3d(xy.x(), xy.y(), 0.0);
     const Eigen::Isometry3d X_SC = X_WS.inverse() * cam.X_WC;

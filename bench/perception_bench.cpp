@@ -25,6 +25,7 @@
 #include <pcl/surface/convex_hull.h>
 #include <CLI/CLI.hpp>
 
+#include <afford/perception/sim_view.hpp>
 #include <afford/perception/io.hpp>
 #include <afford/perception/segmentation.hpp>
 #include <afford/sim/camera.hpp>
@@ -221,13 +222,10 @@ int main(int argc, char** argv) {
     const afford::sim::RayCaster rc(scene);
     const afford::sim::Camera cam;
     for (const auto& v : scene.cameras) {
-      const auto f = cam.render(rc, v.X_WC, 7);
       Input in;
       in.name = fmt::format("{} {}", s, v.name);
-      in.cloud.width = static_cast<uint32_t>(f.width);
-      in.cloud.height = static_cast<uint32_t>(f.height);
-      in.cloud.points_S = f.points_C;
-      in.up = -(v.X_WC.linear().transpose() * scene.gravity_W).normalized();
+      in.cloud = afford::perception::to_cloud(cam.render(rc, v.X_WC, 7), "");
+      in.up = afford::perception::up_in_camera(scene, v.X_WC);
       inputs.push_back(std::move(in));
     }
   }

@@ -11,6 +11,7 @@
 #include <afford/affordances/hypotheses.hpp>
 #include <afford/core/exit_codes.hpp>
 #include <afford/ik/ik.hpp>
+#include <afford/perception/sim_view.hpp>
 #include <afford/perception/segmentation.hpp>
 #include <afford/sim/camera.hpp>
 #include <afford/sim/raycast.hpp>
@@ -38,14 +39,10 @@ int solve(const Options& o) {
   if (o.stance.size() != 2) throw std::invalid_argument("--stance takes x,y");
   const auto scene = sim::Scene::load(o.scene);
   const auto& cam = scene.camera(o.camera);
-  const auto frame = sim::Camera().render(sim::RayCaster(scene), cam.X_WC, o.seed);
-  perception::Cloud cloud;
-  cloud.width = static_cast<uint32_t>(frame.width);
-  cloud.height = static_cast<uint32_t>(frame.height);
-  cloud.points_S = frame.points_C;
+  const auto cloud =
+      perception::to_cloud(sim::Camera().render(sim::RayCaster(scene), cam.X_WC, o.seed));
   perception::Segmenter seg;
-  const auto prims =
-      seg.segment(cloud, -(cam.X_WC.linear().transpose() * scene.gravity_W)).primitives;
+  const auto prims = seg.segment(cloud, perception::up_in_camera(scene, cam.X_WC)).primitives;
   Eigen::Isometry3d X_WS = Eigen::Isometry3d::Identity();
   X_WS.translation() = Eigen::Vector3d(o.stance[0], o.stance[1], 0.0);
   const Eigen::Isometry3d X_SC = X_WS.inverse() * cam.X_WC;

@@ -16,6 +16,7 @@
 #include <afford/core/json_introspection.hpp>
 #include <afford/msg/affordances_traits.hpp>
 #include <afford/msg/perception_traits.hpp>
+#include <afford/perception/sim_view.hpp>
 #include <afford/perception/io.hpp>
 #include <afford/perception/messages.hpp>
 #include <afford/perception/params.hpp>
@@ -158,11 +159,7 @@ int render(const RenderOptions& o) {
   noise.enabled = !o.no_noise;
   const sim::Camera cam({}, noise);
   const auto frame = cam.render(caster, scene.camera(o.camera).X_WC, o.seed);
-  per::Cloud c;
-  c.width = static_cast<uint32_t>(frame.width);
-  c.height = static_cast<uint32_t>(frame.height);
-  c.points_S = frame.points_C;
-  per::save_pcd(c, o.out);
+  per::save_pcd(per::to_cloud(frame), o.out);
   const Eigen::Vector3d g_C = scene.camera(o.camera).X_WC.linear().transpose() * scene.gravity_W;
   fmt::print("wrote {} ({} x {}); gravity in the camera frame: {:.4f},{:.4f},{:.4f}\n", o.out,
              frame.width, frame.height, g_C.x(), g_C.y(), g_C.z());

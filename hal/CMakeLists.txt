@@ -13,11 +13,11 @@ target_link_libraries(afford_ft PUBLIC afford_can afford_util Eigen3::Eigen PRIV
 afford_target_warnings(afford_ft)
 
 add_executable(afford-ft-driver ft/src/driver_main.cpp)
-target_link_libraries(afford-ft-driver PRIVATE afford_ft afford_core)
+target_link_libraries(afford-ft-driver PRIVATE afford_ft afford_core afford_msgs_eigen)
 afford_target_warnings(afford-ft-driver)
 
 add_executable(afford-ft-sim ft/src/sim_main.cpp)
-target_link_libraries(afford-ft-sim PRIVATE afford_ft afford_core)
+target_link_libraries(afford-ft-sim PRIVATE afford_ft afford_core afford_msgs_eigen)
 afford_target_warnings(afford-ft-sim)
 
 set(AFFORD_FT_DIR ${CMAKE_CURRENT_SOURCE_DIR}/ft CACHE INTERNAL "hal/ft sources (board files)")

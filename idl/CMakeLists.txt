@@ -15,6 +15,9 @@ afford_add_idl(afford_msgs FILES
   afford/msg/robot.idl
 )
 
+# Time stamps of the headers (header only, idl/include).
+target_include_directories(afford_msgs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+
 # Eigen conversions of the geometry types (header only).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 add_library(afford_msgs_eigen INTERFACE)

@@ -9,5 +9,5 @@ target_link_libraries(afford_statechart PRIVATE ${TINYXML2_LIB} fmt::fmt)
 afford_target_warnings(afford_statechart)
 
 add_executable(afford-statechart component/statechart_main.cpp)
-target_link_libraries(afford-statechart PRIVATE afford_statechart afford_core fmt::fmt)
+target_link_libraries(afford-statechart PRIVATE afford_statechart afford_core afford_msgs_eigen fmt::fmt)
 afford_target_warnings(afford-statechart)

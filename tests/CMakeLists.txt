@@ -78,7 +78,7 @@ target_compile_definitions(reachability_service_test PRIVATE AFFORD_ROBOT_MODELS
 # Perception: accuracy on the shipped scenes, real scans, bad input.
 add_library(afford_scene_accuracy STATIC perception/scene_accuracy.cpp)
 target_include_directories(afford_scene_accuracy PUBLIC perception)
-target_link_libraries(afford_scene_accuracy PUBLIC afford_perception afford_sim PRIVATE fmt::fmt)
+target_link_libraries(afford_scene_accuracy PUBLIC afford_perception_sim PRIVATE fmt::fmt)
 afford_target_warnings(afford_scene_accuracy)
 afford_test(perception_accuracy_test unit SOURCES perception/perception_accuracy_test.cpp
             LIBS afford_scene_accuracy fmt::fmt TIMEOUT 300)
@@ -125,7 +125,7 @@ target_compile_definitions(ik_service_test PRIVATE AFFORD_ROBOT_MODELS_DIR="${AF
 # on real SocketCAN inside the vcan VM (this kernel has no AF_CAN; the test skips only where the
 # VM cannot start).
 afford_test(ft_protocol_test unit SOURCES hal/ft_protocol_test.cpp LIBS afford_ft)
-afford_test(ft_vcan_test e2e DDS SOURCES hal/ft_vcan_test.cpp LIBS afford_ft afford_core)
+afford_test(ft_vcan_test e2e DDS SOURCES hal/ft_vcan_test.cpp LIBS afford_ft afford_core afford_msgs_eigen)
 set_tests_properties(ft_vcan_test PROPERTIES LABELS "e2e;socketcan")
 add_test(NAME ft_vcan_vm_test
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hal/run_in_vcan_vm.sh ${PROJECT_SOURCE_DIR}/../shared/tools/vcan-vm

@@ -21,3 +21,7 @@ afford_target_warnings(afford_perception_msg)
 add_executable(afford-perception src/perception_main.cpp)
 target_link_libraries(afford-perception PRIVATE afford_perception_msg afford_core fmt::fmt)
 afford_target_warnings(afford-perception)
+
+# Rendered scene views as perception input (header only; for the CLI, benchmarks and tests).
+add_library(afford_perception_sim INTERFACE)
+target_link_libraries(afford_perception_sim INTERFACE afford_perception afford_sim)

@@ -12,7 +12,9 @@
 #include <afford/core/component.hpp>
 #include <afford/core/log.hpp>
 #include <afford/msg/common_traits.hpp>
+#include <afford/msg/eigen_conversions.hpp>
 #include <afford/msg/statechart_traits.hpp>
+#include <afford/msg/time.hpp>
 #include <afford/statechart/statechart.hpp>
 
 namespace {
@@ -20,12 +22,6 @@ namespace {
 namespace sc = afford::statechart;
 using Clock = sc::Session::Clock;
 
-void stamp(afford::msg::Header& h, uint64_t seq) {
-  const auto s = afford::now_stamp();
-  h.stamp().sec(s.sec);
-  h.stamp().nanosec(s.nanosec);
-  h.seq(seq);
-}
 
 // "name=value": a number where it parses as one, else text.
 sc::Value parse_value(const std::string& text) {
@@ -86,11 +82,10 @@ class StatechartComponent final : public afford::Component {
       wrench_sub_ = ctx.node().subscribe<afford::msg::WrenchStamped>(
           wrench_topic,
           [this](const afford::msg::WrenchStamped& m) {
-            const auto& f = m.wrench().force();
-            const auto& t = m.wrench().torque();
+            const auto w = afford::msg::from_msg(m.wrench());
             post({"wrench",
-                  {{"fx", f.x()}, {"fy", f.y()}, {"fz", f.z()}, {"tx", t.x()}, {"ty", t.y()}, {"tz", t.z()},
-                   {"force", std::sqrt(f.x() * f.x() + f.y() * f.y() + f.z() * f.z())}}});
+                  {{"fx", w[0]}, {"fy", w[1]}, {"fz", w[2]}, {"tx", w[3]}, {"ty", w[4]}, {"tz", w[5]},
+                   {"force", w.head<3>().norm()}}});
           },
           afford::Qos::sensor(50));
     }
@@ -104,7 +99,7 @@ class StatechartComponent final : public afford::Component {
       ++transitions_;
       last_event_ = event;
       afford::msg::StatechartTransition m;
-      stamp(m.header(), transitions_);
+      afford::msg::stamp(m.header(), transitions_);
       m.statechart(name_);
       m.source(from);
       m.target(to);
@@ -160,7 +155,7 @@ class StatechartComponent final : public afford::Component {
     pending_transitions_.clear();
     afford::msg::StatechartState st;
     st.statechart(name_);
-    stamp(st.header(), transitions_);
+    afford::msg::stamp(st.header(), transitions_);
     st.document(file_);
     st.active(active);
     st.running(session.running());

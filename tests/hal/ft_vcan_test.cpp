@@ -24,7 +24,9 @@
 #include <afford/core/service.hpp>
 #include <afford/hal/can/socket.hpp>
 #include <afford/hal/ft/driver.hpp>
+#include <afford/msg/eigen_conversions.hpp>
 #include <afford/msg/ft_traits.hpp>
+#include <afford/msg/time.hpp>
 
 #include "test_support.hpp"
 
@@ -42,14 +44,10 @@ constexpr const char* kBus = "vcan0";
 const std::array<double, 6> kWrench{12.5, -3.25, -40.0, 0.75, -0.2, 0.05};
 const char* kWrenchParam = "wrench=[12.5, -3.25, -40.0, 0.75, -0.2, 0.05]";
 
-int64_t realtime_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
+using afford::msg::realtime_ns;
 
 int64_t stamp_ns(const afford::msg::Header& h) {
-  return static_cast<int64_t>(h.stamp().sec()) * 1'000'000'000 + h.stamp().nanosec();
+  return afford::msg::to_ns(h.stamp());
 }
 
 class FtOnVcan : public ::testing::Test {
@@ -73,9 +71,8 @@ struct Observer {
         "afford/ft/wrench",
         [this](const afford::msg::WrenchStamped& m) {
           std::lock_guard lock(mutex);
-          const auto& f = m.wrench().force();
-          const auto& t = m.wrench().torque();
-          last_wrench = {f.x(), f.y(), f.z(), t.x(), t.y(), t.z()};
+          const auto w = afford::msg::from_msg(m.wrench());
+          for (int i = 0; i < 6; ++i) last_wrench[i] = w[i];
           if (wrenches > 0 && m.header().seq() != last_seq + 1) ++seq_gaps;
           last_seq = m.header().seq();
           ++wrenches;

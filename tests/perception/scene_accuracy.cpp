@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 #include <Eigen/Eigenvalues>
 
+#include <afford/perception/sim_view.hpp>
 #include <afford/sim/raycast.hpp>
 
 namespace afford::test {
@@ -21,17 +22,13 @@ perception::Cloud render_cloud(const sim::Scene& scene, const std::string& camer
   const sim::RayCaster caster(scene);
   const sim::Camera cam;
   sim::DepthFrame f = cam.render(caster, scene.camera(camera).X_WC, seed);
-  perception::Cloud c;
-  c.width = static_cast<uint32_t>(f.width);
-  c.height = static_cast<uint32_t>(f.height);
-  c.points_S = f.points_C;
-  c.frame_id = "camera_optical";
+  perception::Cloud c = perception::to_cloud(f);
   if (frame_out) *frame_out = std::move(f);
   return c;
 }
 
 Eigen::Vector3d up_in_camera(const sim::Scene& scene, const std::string& camera) {
-  return -(scene.camera(camera).X_WC.linear().transpose() * scene.gravity_W).normalized();
+  return perception::up_in_camera(scene, scene.camera(camera).X_WC);
 }
 
 ViewReport check_view(const sim::Scene& scene, const std::string& camera,

@@ -222,6 +222,8 @@ TEST(StatechartParse, FaultsNameTheLine) {
       {":2:", "delay '5 parsecs'"});
   bad("<scxml><state id=\"a\"><onentry>\n<assign location=\"x\" expr=\"1\"/></onentry></state></scxml>",
       {":2:", "no <data> declares"});
+  bad("<scxml><state id=\"a\"><onentry><if cond=\"true\"><log/><else/>\n<assign location=\"x\" expr=\"1\"/></if></onentry></state></scxml>",
+      {"bad.scxml:2:", "no <data> declares"});  // inside an <if> branch: the element's own line
   bad("<scxml datamodel=\"ecmascript\"><state id=\"a\"/></scxml>", {"datamodel 'ecmascript'"});
   bad("<scxml><state id=\"a\" initial=\"b\"/><state id=\"b\"/></scxml>", {"not a child of state 'a'"});
   bad("<scxml><state id=\"a\">", {"malformed XML"});

@@ -64,6 +64,14 @@ TEST(Parameters, RangeOneOfAndNonFinite) {
   expect_error([&] { p.declare<double>("y", 0, ""); }, {"finite"});
 }
 
+TEST(Parameters, ListSizes) {
+  auto p = Parameters::load("", {"point=[1, 2]", "maybe=[]", "ok=[1, 2, 3]"});
+  expect_error([&] { p.declare<std::vector<double>>("point", {}, "", {.sizes = {3}}); },
+               {"'point'", "has 2 elements, expected 3"});
+  EXPECT_TRUE(p.declare<std::vector<double>>("maybe", {1, 2, 3}, "", {.sizes = {0, 3}}).empty());
+  EXPECT_EQ(p.declare<std::vector<double>>("ok", {}, "", {.sizes = {0, 3}}).size(), 3u);
+}
+
 TEST(Parameters, MalformedInput) {
   const auto bad = write_file("a: [1, 2\nb: 3\n");
   expect_error([&] { Parameters::load(bad, {}); }, {bad, "malformed YAML"});

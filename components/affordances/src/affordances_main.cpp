@@ -16,10 +16,6 @@ namespace {
 
 namespace aff = afford::affordances;
 
-std::string three(const std::vector<double>& v) {
-  return v.size() == 3 ? std::string() : std::string("give 3 numbers");
-}
-
 class Affordances final : public afford::Component {
  public:
   void configure(afford::ComponentContext& ctx) override {
@@ -42,10 +38,10 @@ class Affordances final : public afford::Component {
     // The camera in the stance frame until the robot state topic provides it (issue 9).
     const auto cam_p = p.declare<std::vector<double>>("camera_position_m", {0.05, 0.0, 1.55},
                                                       "camera position in the stance frame (m)",
-                                                      {.custom = three});
+                                                      {.sizes = {3}});
     const auto cam_t = p.declare<std::vector<double>>("camera_look_at_m", {1.0, 0.0, 0.9},
                                                       "point the camera looks at, stance frame (m)",
-                                                      {.custom = three});
+                                                      {.sizes = {3}});
     const auto in_topic =
         p.declare<std::string>("primitives_topic", "afford/perception/primitives", "input topic");
     const auto out_topic =

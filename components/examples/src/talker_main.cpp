@@ -6,6 +6,7 @@
 #include <afford/core/log.hpp>
 #include <afford/examples/trajectory.hpp>
 #include <afford/msg/common_traits.hpp>
+#include <afford/msg/time.hpp>
 
 namespace {
 
@@ -36,10 +37,7 @@ class Talker final : public afford::Component {
     ctx.every(std::chrono::nanoseconds(static_cast<int64_t>(1e9 / rate_hz_)), [&] {
       const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const auto c = afford::examples::circle_pose(t, radius_m_, height_m_, omega_);
-      const auto stamp = afford::now_stamp();
-      m.header().stamp().sec(stamp.sec);
-      m.header().stamp().nanosec(stamp.nanosec);
-      m.header().seq(seq++);
+      afford::msg::stamp(m.header(), seq++);
       m.pose().position().x(c.p_WP_W[0]);
       m.pose().position().y(c.p_WP_W[1]);
       m.pose().position().z(c.p_WP_W[2]);

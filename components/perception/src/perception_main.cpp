@@ -22,10 +22,6 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kImuSmoothing =
     0.1;  // exponential average of the accelerometer (time constant ~10 samples)
 
-std::string three_or_none(const std::vector<double>& v) {
-  return v.empty() || v.size() == 3 ? std::string() : std::string("give 3 numbers (or none)");
-}
-
 class Perception final : public afford::Component {
  public:
   void configure(afford::ComponentContext& ctx) override {
@@ -34,11 +30,11 @@ class Perception final : public afford::Component {
     const auto gravity = p.declare<std::vector<double>>(
         "gravity", {},
         "gravity in the cloud's frame (m/s^2, any length); empty: from the IMU topic",
-        {.custom = three_or_none});
+        {.sizes = {0, 3}});
     const auto imu_rpy = p.declare<std::vector<double>>(
         "imu_rpy_deg", {0, 0, 0},
         "IMU orientation in the cloud's frame, R_CI (roll pitch yaw, deg)",
-        {.custom = three_or_none});
+        {.sizes = {0, 3}});
     imu_max_age_s_ =
         p.declare<double>("imu_max_age_s", 1.0,
                           "refuse frames when the last IMU sample is older (s)", {.min = 0.001});

@@ -11,6 +11,7 @@
 #include <afford/core/log.hpp>
 #include <afford/core/random.hpp>
 #include <afford/msg/sensors_traits.hpp>
+#include <afford/msg/time.hpp>
 #include <afford/sim/camera.hpp>
 #include <afford/sim/raycast.hpp>
 #include <afford/sim/scene.hpp>
@@ -24,16 +25,6 @@ Eigen::Matrix3d rpy(const std::vector<double>& v) {
   return afford::rpy_to_matrix(v[0] * kDeg, v[1] * kDeg, v[2] * kDeg);
 }
 
-std::string three(const std::vector<double>& v) {
-  return v.size() == 3 ? std::string() : std::string("give 3 numbers");
-}
-
-void stamp(afford::msg::Header& h, uint64_t seq) {
-  const auto s = afford::now_stamp();
-  h.stamp().sec(s.sec);
-  h.stamp().nanosec(s.nanosec);
-  h.seq(seq);
-}
 
 class SimCamera final : public afford::Component {
  public:
@@ -80,7 +71,7 @@ class SimCamera final : public afford::Component {
                                    {.min = 0});
     const auto imu_rpy = p.declare<std::vector<double>>(
         "imu_rpy_deg", {0, 0, 0}, "IMU orientation in the camera frame, R_CI (roll pitch yaw, deg)",
-        {.custom = three});
+        {.sizes = {3}});
     seed_ = static_cast<uint64_t>(p.declare<int64_t>("seed", 1, "noise seed", {.min = 0}));
     frames_ = p.declare<int64_t>("frames", 0, "stop after this many clouds (0: run until stopped)",
                                  {.min = 0});
@@ -129,7 +120,7 @@ class SimCamera final : public afford::Component {
     uint64_t seq = 0;
     ctx.every(std::chrono::nanoseconds(static_cast<int64_t>(1e9 / rate_hz_)), [&] {
       const auto frame = camera_->render(*caster_, X_WC_, seed_ + seq);
-      stamp(m.header(), seq);
+      afford::msg::stamp(m.header(), seq);
       m.width(static_cast<uint32_t>(frame.width));
       m.height(static_cast<uint32_t>(frame.height));
       m.is_dense(false);
@@ -162,7 +153,7 @@ class SimCamera final : public afford::Component {
     auto next = std::chrono::steady_clock::now();
     while (!stop_imu_ && !ctx.stop_requested()) {
       auto rng = afford::SplitMix64::for_item(seed_ ^ 0x1a2b3c, seq);
-      stamp(m.header(), seq);
+      afford::msg::stamp(m.header(), seq);
       m.linear_acceleration().x(a_I.x() + imu_sigma_ * rng.normal());
       m.linear_acceleration().y(a_I.y() + imu_sigma_ * rng.normal());
       m.linear_acceleration().z(a_I.z() + imu_sigma_ * rng.normal());

@@ -24,7 +24,7 @@ class SimContact final : public afford::Component {
     eef_ = p.declare<std::string>("end_effector", "right_hand", "the hand that touches (its TCP is the contact point)");
     const auto offset = p.declare<std::vector<double>>(
         "sensor_offset", {0.0, 0.0, 0.0}, "the sensor's origin in the TCP frame (m): the wrench's reference point",
-        {.custom = [](const std::vector<double>& v) { return v.size() == 3 ? std::string() : std::string("give 3 numbers"); }});
+        {.sizes = {3}});
     sim::ContactParams cp;
     cp.contact_stiffness_n_per_m = p.declare<double>("contact_stiffness", cp.contact_stiffness_n_per_m,
                                                      "hand-surface contact stiffness (N/m)", {.min = 1});
@@ -71,8 +71,7 @@ class SimContact final : public afford::Component {
     afford::msg::WrenchStamped m;
     m.header() = s.header();
     m.header().frame_id(frame_id_);
-    m.wrench().force(afford::msg::to_msg(Eigen::Vector3d(w.head<3>())));
-    m.wrench().torque(afford::msg::to_msg(Eigen::Vector3d(w.tail<3>())));
+    m.wrench(afford::msg::wrench_to_msg(w));
     pub_.publish(m);
   }
 

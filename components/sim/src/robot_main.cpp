@@ -8,6 +8,7 @@
 #include <afford/core/log.hpp>
 #include <afford/msg/eigen_conversions.hpp>
 #include <afford/msg/robot_traits.hpp>
+#include <afford/msg/time.hpp>
 #include <afford/sim/robot_sim.hpp>
 
 namespace {
@@ -31,7 +32,7 @@ class SimRobot final : public afford::Component {
     const auto robot_file = p.declare<std::string>("robot", AFFORD_DEFAULT_ROBOT, "robot description YAML");
     const auto stance = p.declare<std::vector<double>>(
         "stance", {0.0, 0.0, 0.0}, "stance frame in the world: x, y (m), yaw (deg)",
-        {.custom = [](const std::vector<double>& v) { return v.size() == 3 ? std::string() : std::string("give 3 numbers"); }});
+        {.sizes = {3}});
     rate_hz_ = p.declare<double>("rate_hz", 100.0, "simulation and state rate (Hz)", {.min = 1, .max = 2000});
     const double speed_scale =
         p.declare<double>("speed_scale", 0.5, "fraction of the URDF joint speed limits used", {.min = 0.01, .max = 1});
@@ -83,18 +84,16 @@ class SimRobot final : public afford::Component {
     ctx.every(std::chrono::nanoseconds(static_cast<int64_t>(1e9 / rate_hz_)), [&] {
       std::lock_guard lock(mutex_);
       sim_->step(dt);
-      const auto s = afford::now_stamp();
-      st.header().stamp().sec(s.sec);
-      st.header().stamp().nanosec(s.nanosec);
-      st.header().seq(seq++);
+      afford::msg::stamp(st.header(), seq++);
       st.X_WS(afford::msg::to_msg(sim_->X_WS()));
       st.positions(std::vector<double>(sim_->q().data(), sim_->q().data() + sim_->q().size()));
       st.velocities(std::vector<double>(sim_->qd().data(), sim_->qd().data() + sim_->qd().size()));
       st.end_effectors().clear();
-      for (const auto& e : robot_->description.end_effectors) {
+      const auto poses = sim_->tcp_poses();
+      for (size_t k = 0; k < poses.size(); ++k) {
         afford::msg::EndEffectorPose p;
-        p.name(e.name);
-        p.X_WE(afford::msg::to_msg(sim_->X_WE(e.name)));
+        p.name(robot_->description.end_effectors[k].name);
+        p.X_WE(afford::msg::to_msg(poses[k]));
         st.end_effectors().push_back(p);
       }
       st.motion(to_string(sim_->motion()));

@@ -93,6 +93,14 @@ Eigen::Isometry3d RobotSim::X_WE(const std::string& end_effector) const {
   return robot::frame_pose(robot_.model, data_, eef.link) * eef.X_LE;
 }
 
+std::vector<Eigen::Isometry3d> RobotSim::tcp_poses() const {
+  robot::forward_kinematics(robot_.model, data_, q_, root_);
+  std::vector<Eigen::Isometry3d> out;
+  for (const auto& e : robot_.description.end_effectors)
+    out.push_back(robot::frame_pose(robot_.model, data_, e.link) * e.X_LE);
+  return out;
+}
+
 void RobotSim::step(double dt) {
   if (!(dt > 0)) return;
   const int n = robot_.model.dof();

@@ -23,7 +23,9 @@
 #include <afford/core/service.hpp>
 #include <afford/hal/can/socket.hpp>
 #include <afford/hal/ft/driver.hpp>
+#include <afford/msg/eigen_conversions.hpp>
 #include <afford/msg/ft_traits.hpp>
+#include <afford/msg/time.hpp>
 
 namespace {
 
@@ -31,26 +33,8 @@ namespace can = afford::hal::can;
 namespace ft = afford::hal::ft;
 using Clock = std::chrono::steady_clock;
 
-int64_t realtime_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
-
-void set_stamp(afford::msg::Header& h, int64_t ns, uint64_t seq) {
-  h.stamp().sec(static_cast<int32_t>(ns / 1'000'000'000));
-  h.stamp().nanosec(static_cast<uint32_t>(ns % 1'000'000'000));
-  h.seq(seq);
-}
-
-void set_wrench(afford::msg::Wrench& m, const ft::Vector6& w) {
-  m.force().x(w[0]);
-  m.force().y(w[1]);
-  m.force().z(w[2]);
-  m.torque().x(w[3]);
-  m.torque().y(w[4]);
-  m.torque().z(w[5]);
-}
+using afford::msg::realtime_ns;
+using afford::msg::wrench_to_msg;
 
 afford::msg::CanBusState to_msg(can::BusState s) {
   switch (s) {
@@ -154,8 +138,8 @@ class FtDriverComponent final : public afford::Component {
     m.header().frame_id(frame_id_);
     const auto on_sample = [&](const ft::Sample& s) {
       last_good_ = Clock::now();
-      set_stamp(m.header(), s.stamp_ns ? s.stamp_ns : realtime_ns(), driver_->counters().samples);
-      set_wrench(m.wrench(), s.wrench_si);
+      afford::msg::stamp(m.header(), driver_->counters().samples, s.stamp_ns ? s.stamp_ns : realtime_ns());
+      m.wrench(wrench_to_msg(s.wrench_si));
       wrench_pub_.publish(m);
       if (s.stamp_ns) {
         const double lat_us = (realtime_ns() - s.stamp_ns) / 1e3;
@@ -237,9 +221,8 @@ class FtDriverComponent final : public afford::Component {
       driver_->mark_bus(can::BusState::unknown);
       ++reconnects_;
       AFFORD_LOG_INFO("CAN interface {} open again", interface_);
-      set_error("");
     } catch (const can::CanError& e) {
-      set_error(e.what());
+      note_error(e.what());
     }
   }
 
@@ -251,17 +234,16 @@ class FtDriverComponent final : public afford::Component {
                       options_.base_id, i.serial, i.firmware.text(), i.calibration_index,
                       ft::to_string(i.calibration.force_unit), ft::to_string(i.calibration.torque_unit),
                       i.calibration.counts_per_force, i.calibration.counts_per_torque);
-      set_error("");
       last_good_ = Clock::now();
       if (tare_at_start_ && driver_->counters().initializations == 1) driver_->start_tare(tare_samples_);
     } catch (const ft::DriverError& e) {
-      if (set_error(e.what())) AFFORD_LOG_WARN("{}", e.what());
+      if (note_error(e.what())) AFFORD_LOG_WARN("{}", e.what());
     }
     check_bus_events();
   }
 
   void note_send_failure() {
-    if (socket_ && !socket_->last_error().empty()) set_error("send: " + socket_->last_error());
+    if (socket_ && !socket_->last_error().empty()) note_error("send: " + socket_->last_error());
   }
 
   // A lost interface (ENETDOWN, ENODEV) closes the socket; reconnect() opens it again.
@@ -269,16 +251,17 @@ class FtDriverComponent final : public afford::Component {
     if (!socket_ || driver_->counters().bus_state != can::BusState::down) return;
     AFFORD_LOG_WARN("CAN interface {} lost ({}): reconnecting every {} ms", interface_,
                     socket_->last_error(), reconnect_ms_);
-    set_error("interface lost: " + socket_->last_error());
+    note_error("interface lost: " + socket_->last_error());
     socket_.reset();
   }
 
-  // Returns true when the error text changed (log once per change, not per cycle).
-  bool set_error(const std::string& e) {
+  // Records the last problem (the status keeps it after recovery, as a diagnosis); true when it
+  // differs from the one before (log once per change, not per cycle).
+  bool note_error(const std::string& e) {
     std::lock_guard lock(mutex_);
     if (e == last_error_) return false;
-    if (!e.empty()) last_error_ = e;
-    return !e.empty();
+    last_error_ = e;
+    return true;
   }
 
   afford::msg::FtTareReply tare(const afford::msg::FtTareRequest& r) {
@@ -291,7 +274,7 @@ class FtDriverComponent final : public afford::Component {
       throw std::runtime_error(fmt::format(
           "tare of {} samples did not finish within {:.1f} s: is the sensor answering?", n, budget.count()));
     afford::msg::FtTareReply rep;
-    set_wrench(rep.bias(), tare_bias_);
+    rep.bias(wrench_to_msg(tare_bias_));
     rep.samples(static_cast<uint32_t>(n));
     return rep;
   }
@@ -320,7 +303,7 @@ class FtDriverComponent final : public afford::Component {
     const auto& c = driver_->counters();
     const auto& i = driver_->info();
     afford::msg::FtSensorStatus st;
-    set_stamp(st.header(), realtime_ns(), ++status_seq_);
+    afford::msg::stamp(st.header(), ++status_seq_);
     st.header().frame_id(frame_id_);
     st.can_interface(interface_);
     st.base_id(options_.base_id);
@@ -366,7 +349,7 @@ class FtDriverComponent final : public afford::Component {
     window_latency_us_.clear();
     st.latency_median_us(med);
     st.latency_p99_us(p99);
-    set_wrench(st.bias(), driver_->bias());
+    st.bias(wrench_to_msg(driver_->bias()));
     status_pub_.publish(st);
   }
 

@@ -12,6 +12,7 @@
 #include <afford/hal/can/socket.hpp>
 #include <afford/hal/ft/board_sim.hpp>
 #include <afford/msg/common_traits.hpp>
+#include <afford/msg/eigen_conversions.hpp>
 
 namespace {
 
@@ -37,9 +38,7 @@ class FtSim final : public afford::Component {
         }});
     const auto wrench = p.declare<std::vector<double>>(
         "wrench", {0, 0, 0, 0, 0, 0}, "the constant wrench: fx fy fz (N) tx ty tz (N m)",
-        {.custom = [](const std::vector<double>& v) {
-          return v.size() == 6 ? std::string() : std::string("give 6 numbers");
-        }});
+        {.sizes = {6}});
     const auto profile_file = p.declare<std::string>("profile", "", "wrench profile file (source: profile)");
     const auto input_topic = p.declare<std::string>(
         "input_topic", "afford/sim/ft/applied_wrench",
@@ -87,10 +86,7 @@ class FtSim final : public afford::Component {
       input_ = ctx.node().subscribe<afford::msg::WrenchStamped>(
           input_topic,
           [this](const afford::msg::WrenchStamped& m) {
-            const auto& f = m.wrench().force();
-            const auto& t = m.wrench().torque();
-            ft::Vector6 w;
-            w << f.x(), f.y(), f.z(), t.x(), t.y(), t.z();
+            const ft::Vector6 w = afford::msg::from_msg(m.wrench());
             if (!w.allFinite()) {
               AFFORD_LOG_WARN("ignoring a non-finite wrench on the input topic");
               return;

@@ -193,10 +193,19 @@ class ScxmlParser {
   }
 
   std::vector<std::shared_ptr<const Statechart::Action>> actions(const tinyxml2::XMLElement* parent) {
+    return action_run(parent->FirstChildElement(), false);
+  }
+
+  static bool is_branch(const tinyxml2::XMLElement* e) {
+    const std::string n = e->Name();
+    return n == "elseif" || n == "else";
+  }
+
+  // The actions from `e` on through its siblings; inside an <if>, up to its next <elseif>/<else>.
+  std::vector<std::shared_ptr<const Statechart::Action>> action_run(const tinyxml2::XMLElement* e, bool in_if) {
     std::vector<std::shared_ptr<const Statechart::Action>> out;
-    for (const auto* e = parent->FirstChildElement(); e; e = e->NextSiblingElement()) {
+    for (; e && !(in_if && is_branch(e)); e = e->NextSiblingElement()) {
       const std::string n = e->Name();
-      if ((n == "elseif" || n == "else") && std::string(parent->Name()) == "if") continue;  // handled by <if>
       auto a = std::make_shared<Statechart::Action>();
       a->line = e->GetLineNum();
       if (n == "raise") {
@@ -235,22 +244,14 @@ class ScxmlParser {
         a->kind = Statechart::Action::Kind::if_;
         // Children up to the first <elseif>/<else> belong to the first branch, and so on.
         std::optional<Expression> cond = expression(e, attr(e, "cond", true));
-        tinyxml2::XMLDocument scratch;
-        auto* branch = scratch.NewElement("if");
-        auto flush = [&] {
-          a->branches.emplace_back(cond, actions(branch));
-          branch->DeleteChildren();
-        };
-        for (const auto* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) {
-          const std::string cn = c->Name();
-          if (cn == "elseif" || cn == "else") {
-            flush();
-            cond = cn == "elseif" ? std::optional<Expression>(expression(c, attr(c, "cond", true))) : std::nullopt;
-          } else {
-            branch->InsertEndChild(c->DeepClone(&scratch));
-          }
+        for (const auto* c = e->FirstChildElement();;) {
+          a->branches.emplace_back(cond, action_run(c, true));
+          while (c && !is_branch(c)) c = c->NextSiblingElement();
+          if (!c) break;
+          cond = std::string(c->Name()) == "elseif" ? std::optional<Expression>(expression(c, attr(c, "cond", true)))
+                                                     : std::nullopt;
+          c = c->NextSiblingElement();
         }
-        flush();
       } else {
         unsupported(e, "executable content");
       }

@@ -46,4 +46,18 @@ inline Eigen::Isometry3d from_msg(const Pose& p) {
   return X;
 }
 
+/// A wrench as [F; T] (N, N m).
+inline Wrench wrench_to_msg(const Eigen::Matrix<double, 6, 1>& w) {
+  Wrench m;
+  m.force(to_msg(Eigen::Vector3d(w.head<3>())));
+  m.torque(to_msg(Eigen::Vector3d(w.tail<3>())));
+  return m;
+}
+
+inline Eigen::Matrix<double, 6, 1> from_msg(const Wrench& m) {
+  Eigen::Matrix<double, 6, 1> w;
+  w << from_msg(m.force()), from_msg(m.torque());
+  return w;
+}
+
 }  // namespace afford::msg

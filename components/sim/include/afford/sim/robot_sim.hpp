@@ -45,6 +45,8 @@ class RobotSim {
   /// Sets the configuration at once (start-up, tests); clamped to the limits.
   void set_q(const Eigen::VectorXd& q);
   Eigen::Isometry3d X_WE(const std::string& end_effector) const;
+  /// Every end effector's TCP in the world, in the description's order (one FK for all).
+  std::vector<Eigen::Isometry3d> tcp_poses() const;
   const Eigen::Isometry3d& X_WS() const { return X_WS_; }
   /// True when the last Cartesian step could not follow the velocity (a limit or singularity).
   bool cartesian_blocked() const { return blocked_; }

@@ -1,0 +1,28 @@
+#pragma once
+// Time stamps of the IDL types: nanoseconds since the epoch (CLOCK_REALTIME, the clock of kernel
+// receive timestamps and of afford::now_stamp) to and from common.idl's Time and Header.
+#include <chrono>
+#include <cstdint>
+
+#include <afford/msg/common.h>
+
+namespace afford::msg {
+
+inline int64_t realtime_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+inline int64_t to_ns(const Time& t) {
+  return static_cast<int64_t>(t.sec()) * 1'000'000'000 + t.nanosec();
+}
+
+/// Sets the header's stamp (ns since the epoch; default: now) and sequence number.
+inline void stamp(Header& h, uint64_t seq, int64_t ns = realtime_ns()) {
+  h.stamp().sec(static_cast<int32_t>(ns / 1'000'000'000));
+  h.stamp().nanosec(static_cast<uint32_t>(ns % 1'000'000'000));
+  h.seq(seq);
+}
+
+}  // namespace afford::msg
