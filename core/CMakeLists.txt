@@ -4,7 +4,8 @@ target_include_directories(afford_type_support INTERFACE ${CMAKE_CURRENT_SOURCE_
 target_link_libraries(afford_type_support INTERFACE nlohmann_json::nlohmann_json)
 
 # DDS-free utilities every library may use (algorithms included): logging, parameters.
-add_library(afford_util STATIC src/log.cpp src/params.cpp src/rate_meter.cpp)
+# shm_cleanup: file locks only, no Fast DDS headers (the tests' process helper uses it too).
+add_library(afford_util STATIC src/log.cpp src/params.cpp src/rate_meter.cpp src/shm_cleanup.cpp)
 target_include_directories(afford_util PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(afford_util PUBLIC fmt::fmt yaml-cpp)
 afford_target_warnings(afford_util)

@@ -3,6 +3,7 @@ include(GoogleTest)
 add_library(afford_test_support STATIC support/test_support.cpp)
 target_include_directories(afford_test_support PUBLIC support)
 target_compile_definitions(afford_test_support PUBLIC AFFORD_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+target_link_libraries(afford_test_support PUBLIC afford_util)
 afford_target_warnings(afford_test_support)
 
 # afford_test(NAME LABEL SOURCES... [LIBS ...]): one gtest binary, registered with CTest under LABEL.
@@ -28,6 +29,7 @@ endfunction()
 afford_test(params_test unit SOURCES unit/params_test.cpp LIBS afford_util)
 afford_test(introspection_test unit SOURCES unit/introspection_test.cpp LIBS afford_core afford_cli_support)
 afford_test(transport_test unit SOURCES unit/transport_test.cpp LIBS afford_core)
+afford_test(shm_clean_stale_test unit SOURCES unit/shm_clean_stale_test.cpp LIBS afford_util)
 add_test(NAME idl_introspect_test
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/unit/idl_introspect_test.py
                  ${PROJECT_SOURCE_DIR}/scripts/idl_introspect.py)

@@ -3,8 +3,11 @@
 
 #include "test_support.hpp"
 
+#include <afford/core/shm_cleanup.hpp>
+
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
   afford::testing::claim_domain();
+  afford::shm::clean_stale();  // what crashed runs before this one left in /dev/shm
   return RUN_ALL_TESTS();
 }

@@ -1,5 +1,7 @@
 #include "test_support.hpp"
 
+#include <afford/core/shm_cleanup.hpp>
+
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
@@ -104,10 +106,11 @@ Child::Child(const std::vector<std::string>& argv, const std::map<std::string, s
 }
 
 Child::~Child() {
-  if (running()) {
-    ::kill(pid_, SIGKILL);
-    wait(std::chrono::milliseconds(5000));
-  }
+  // SIGTERM first: a component that ends normally deletes its DDS entities; SIGKILL would leave
+  // its shared-memory segments in /dev/shm (64 MiB each, they add up over a test suite).
+  if (running()) stop(std::chrono::milliseconds(3000));
+  // What a child killed by a signal (by the test or by the grace running out) left behind.
+  if (exited_ && WIFSIGNALED(status_)) afford::shm::clean_stale();
   ::unlink(out_path_.c_str());
   ::unlink(err_path_.c_str());
 }

@@ -35,8 +35,9 @@ int claim_domain();
 /// Path of an executable of the build (bin/ next to the test binaries).
 std::string bin(const std::string& name);
 
-/// A child process. Its stdout and stderr go to files read by output(); the destructor sends
-/// SIGKILL if it still runs, so a failing test never leaves a process behind.
+/// A child process. Its stdout and stderr go to files read by output(); the destructor stops it
+/// if it still runs (SIGTERM, SIGKILL after 3 s), so a failing test never leaves a process behind,
+/// and removes the shared-memory files of a child that died by a signal.
 class Child {
  public:
   Child(const std::vector<std::string>& argv, const std::map<std::string, std::string>& env = {});

@@ -1,0 +1,24 @@
+#pragma once
+// Removal of the shared-memory files that Fast DDS leaves in /dev/shm when a process dies without
+// deleting its participant (SIGKILL, a crash). Each Fast DDS segment and port has an "_el" lock
+// file that its owner holds locked (flock) while it lives; a lock nobody holds marks a dead owner.
+// This is what `fastdds shm clean` (fastdds-tools) does, here without Python so that the launcher
+// and the tests can run it after every crash. fast_datasharing_* files carry no owner lock and are
+// left alone.
+#include <chrono>
+#include <string>
+#include <vector>
+
+namespace afford::shm {
+
+struct CleanReport {
+  std::vector<std::string> removed;  // file names (without the directory)
+  int segments_in_use = 0;           // locks held by a living process
+};
+
+/// Removes the segments and ports of dead Fast DDS processes from `dir`. Files younger than
+/// `min_age` are left: a starting process creates the file a moment before it takes the lock.
+CleanReport clean_stale(const std::string& dir = "/dev/shm",
+                        std::chrono::milliseconds min_age = std::chrono::milliseconds(2000));
+
+}  // namespace afford::shm

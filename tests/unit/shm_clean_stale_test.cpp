@@ -1,0 +1,82 @@
+// afford::shm::clean_stale: removes the Fast DDS segment and port files whose "_el" lock no living
+// process holds, keeps locked, young and foreign files. A temporary folder plays /dev/shm.
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include <afford/core/shm_cleanup.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Dir {
+  Dir() : path(fs::temp_directory_path() / ("afford-shm-test-" + std::to_string(::getpid()))) {
+    fs::create_directories(path);
+  }
+  ~Dir() { fs::remove_all(path); }
+  void file(const std::string& name, bool old = true) {
+    std::ofstream(path / name) << "x";
+    if (old) {  // an hour ago: past any minimum age
+      const timespec t[2] = {{::time(nullptr) - 3600, 0}, {::time(nullptr) - 3600, 0}};
+      ::utimensat(AT_FDCWD, (path / name).c_str(), t, 0);
+    }
+  }
+  bool has(const std::string& name) const { return fs::exists(path / name); }
+  fs::path path;
+};
+
+TEST(ShmCleanup, RemovesOnlyWhatDeadOwnersLeft) {
+  Dir d;
+  d.file("fastrtps_0123456789abcdef");  // a dead process's segment
+  d.file("fastrtps_0123456789abcdef_el");
+  d.file("fastrtps_fedcba9876543210");  // a living one's
+  d.file("fastrtps_fedcba9876543210_el");
+  d.file("fastrtps_port7411");  // a dead port
+  d.file("fastrtps_port7411_el");
+  d.file("sem.fastrtps_port7411_mutex");
+  d.file("fastrtps_aaaaaaaaaaaaaaaa");  // just created, not locked yet
+  d.file("fastrtps_aaaaaaaaaaaaaaaa_el", /*old=*/false);
+  d.file("fast_datasharing_01.0f.00_0.0.1.3");  // no owner lock: never touched
+  d.file("someone_else");
+
+  // The living owner: a lock held on its own open file description.
+  const int fd = ::open((d.path / "fastrtps_fedcba9876543210_el").c_str(), O_RDWR);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+
+  const auto r = afford::shm::clean_stale(d.path.string(), std::chrono::milliseconds(60000));
+  ::close(fd);
+
+  std::vector<std::string> removed = r.removed;
+  std::sort(removed.begin(), removed.end());
+  EXPECT_EQ(removed,
+            (std::vector<std::string>{"fastrtps_0123456789abcdef", "fastrtps_0123456789abcdef_el",
+                                      "fastrtps_port7411", "fastrtps_port7411_el",
+                                      "sem.fastrtps_port7411_mutex"}));
+  EXPECT_EQ(r.segments_in_use, 2);  // the locked one and the young one
+  for (const auto* kept :
+       {"fastrtps_fedcba9876543210", "fastrtps_fedcba9876543210_el", "fastrtps_aaaaaaaaaaaaaaaa",
+        "fastrtps_aaaaaaaaaaaaaaaa_el", "fast_datasharing_01.0f.00_0.0.1.3", "someone_else"})
+    EXPECT_TRUE(d.has(kept)) << kept;
+
+  // Once the owner is gone (its lock released), a second pass takes it.
+  const auto r2 = afford::shm::clean_stale(d.path.string(), std::chrono::milliseconds(60000));
+  EXPECT_EQ(r2.removed.size(), 2u);
+  EXPECT_FALSE(d.has("fastrtps_fedcba9876543210"));
+}
+
+TEST(ShmCleanup, MissingFolderIsNoError) {
+  const auto r = afford::shm::clean_stale("/nonexistent/afford-shm");
+  EXPECT_TRUE(r.removed.empty());
+  EXPECT_EQ(r.segments_in_use, 0);
+}
+
+}  // namespace
