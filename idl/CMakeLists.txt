@@ -13,6 +13,7 @@ afford_add_idl(afford_msgs FILES
   afford/msg/ft.idl
   afford/msg/statechart.idl
   afford/msg/robot.idl
+  afford/msg/verification.idl
 )
 
 # Time stamps of the headers (header only, idl/include).

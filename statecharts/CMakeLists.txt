@@ -11,3 +11,10 @@ afford_target_warnings(afford_statechart)
 add_executable(afford-statechart component/statechart_main.cpp)
 target_link_libraries(afford-statechart PRIVATE afford_statechart afford_core afford_msgs_eigen fmt::fmt)
 afford_target_warnings(afford-statechart)
+
+# Verification (Sec. 5): the host of verification.scxml (library) and its component afford-verify.
+add_library(afford_verification STATIC verification/src/verifier.cpp)
+target_include_directories(afford_verification PUBLIC verification/include)
+target_link_libraries(afford_verification PUBLIC afford_statechart afford_ik afford_affordances PRIVATE fmt::fmt)
+afford_target_warnings(afford_verification)
+set(AFFORD_STATECHARTS_DIR ${CMAKE_CURRENT_SOURCE_DIR} CACHE INTERNAL "shipped statecharts")

@@ -143,9 +143,11 @@ afford_test(statechart_process_test integration DDS SOURCES statecharts/statecha
 # Simulation: the contact model of verification.
 afford_test(contact_test unit SOURCES sim/contact_test.cpp LIBS afford_sim)
 target_compile_definitions(contact_test PRIVATE AFFORD_SCENES_DIR="${AFFORD_SCENES_DIR}")
-afford_test(verification_test unit SOURCES statecharts/verification_test.cpp LIBS afford_statechart afford_sim)
+afford_test(verification_test integration SOURCES statecharts/verification_test.cpp
+            LIBS afford_verification afford_sim afford_scene_accuracy afford_perception TIMEOUT 300)
 target_compile_definitions(verification_test PRIVATE AFFORD_SCENES_DIR="${AFFORD_SCENES_DIR}"
-                                                     AFFORD_STATECHARTS_DIR="${PROJECT_SOURCE_DIR}/statecharts")
+  AFFORD_STATECHARTS_DIR="${AFFORD_STATECHARTS_DIR}" AFFORD_ROBOT_MODELS_DIR="${AFFORD_ROBOT_MODELS_DIR}"
+  AFFORD_RULES_DIR="${AFFORD_RULES_DIR}")
 afford_test(robot_sim_test unit SOURCES sim/robot_sim_test.cpp LIBS afford_sim)
 target_compile_definitions(robot_sim_test PRIVATE AFFORD_ROBOT_MODELS_DIR="${AFFORD_ROBOT_MODELS_DIR}")
 afford_test(robot_process_test integration DDS SOURCES sim/robot_process_test.cpp LIBS afford_core afford_msgs_eigen)

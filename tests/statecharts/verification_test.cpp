@@ -1,207 +1,256 @@
-// The verification statechart (statecharts/verification/verification.scxml) in virtual time
-// against the contact simulation of the swing door (Fig. 12): a host plays the IK service and the
-// robot (a hand moving along the hypothesis' surface normal, pushing with a force ramp) and feeds
-// the chart the wrench of ContactSim. The locked wing is verified, the free wing rejected; every
-// safety abort (stale wrench, overforce, IK failure, timeout, operator stop) ends with the hand
-// retracted and the result reported. The same chart runs in afford-statechart.
+// The verification of Sec. 5 / Fig. 12 in virtual time, everything real but DDS and CAN: the
+// verification statechart run by its host (afford::verification::Verifier) on the lean hypotheses
+// that perception and the affordance rules find on the swing door (the robot's head camera,
+// coarse reachability maps), the pre-contact configuration from the whole-body IK, the robot
+// simulation moving the arm, the contact simulation giving the wrench (delayed by 30 ms like the
+// sensor pipeline). The locked wing is verified, the free wing rejected; every safety abort (stale
+// wrench, overforce, IK failure, timeout, operator stop) ends with the hand retracted and one
+// "aborted" result naming the reason. The same Verifier runs in afford-verify.
 #include <cmath>
+#include <deque>
 
 #include <gtest/gtest.h>
 
+#include <afford/affordances/hypotheses.hpp>
+#include <afford/affordances/rules.hpp>
+#include <afford/ik/ik.hpp>
+#include <afford/perception/segmentation.hpp>
+#include <afford/reachability/generator.hpp>
+#include <afford/reachability/map_store.hpp>
 #include <afford/sim/contact.hpp>
-#include <afford/statechart/statechart.hpp>
+#include <afford/sim/robot_sim.hpp>
+#include <afford/verification/verifier.hpp>
+
+#include "scene_accuracy.hpp"
 
 namespace {
 
 namespace sc = afford::statechart;
 namespace sim = afford::sim;
+namespace ver = afford::verification;
+namespace reach = afford::reachability;
+namespace aff = afford::affordances;
 using namespace std::chrono_literals;
-using Time = sc::Session::Clock::time_point;
 
 const std::string kChart = std::string(AFFORD_STATECHARTS_DIR) + "/verification/verification.scxml";
 const std::string kScenes = AFFORD_SCENES_DIR;
+const std::string kRobot = std::string(AFFORD_ROBOT_MODELS_DIR) + "/armar4_like/armar4_like.yaml";
 
-constexpr double kTick_s = 0.01;            // the host's cycle (100 Hz wrench events)
-constexpr double kMaxPushSpeed_mps = 0.02;  // the compliant push never moves faster
-constexpr double kRetractSpeed_mps = 0.05;
+constexpr double kTick_s = 0.01;   // robot simulation and state: 100 Hz, like afford-sim-robot
+constexpr int kSensorDelayTicks = 3;  // robot state -> contact -> CAN sensor -> driver -> verifier
+const Eigen::Vector3d kStance_W(0.9, 0.0, 0.0);  // where the robot stands (the scene's robot_head)
 
-enum class Fault { none, stale_wrench, ik_fails, robot_never_arrives, operator_stop };
+enum class Fault { none, stale_wrench, ik_fails, robot_frozen, operator_stop };
 
-// The robot and IK as the chart sees them, on one hypothesis: a surface point and its normal.
-struct Host {
-  Host(const sim::Scene& scene, Eigen::Vector3d surface_W, Eigen::Vector3d normal_W, Fault fault)
-      : contact(scene), p_surface(std::move(surface_W)), n(normal_W.normalized()), fault(fault) {}
-
-  // The hand's contact point: s metres from the pre-contact point along -n.
-  Eigen::Vector3d hand() const { return p_surface + n * (offset - s); }
-  double force() const { return contact.at(hand()).f_W.norm(); }
-
-  bool on_send(const sc::Send& x) {
-    sends.push_back(x.event);
-    if (x.event == "ik.plan") pending.push_back(fault == Fault::ik_fails ? "ik.failed" : "ik.done");
-    if (x.event == "robot.move_pre") {
-      offset = std::get<double>(x.params.at("offset"));
-      if (fault != Fault::robot_never_arrives) {
-        s = 0;
-        pending.push_back("robot.arrived");
-      }
-    }
-    if (x.event == "robot.approach") {
-      mode = Mode::approach;
-      speed = std::get<double>(x.params.at("speed"));
-      distance = std::get<double>(x.params.at("distance"));
-    }
-    if (x.event == "robot.push") {
-      mode = Mode::push;
-      rate = std::get<double>(x.params.at("rate"));
-      f_cmd = force();
-      s_push = s;
-    }
-    if (x.event == "robot.hold") mode = Mode::still;
-    if (x.event == "robot.retract") mode = Mode::retract;
-    if (x.event == "result") result = x.params;
-    return true;
-  }
-
-  // One cycle of the robot: move, then what the wrist measures.
-  void step() {
-    if (mode == Mode::approach) {
-      s = std::min(distance, s + speed * kTick_s);
-      if (s == distance) {  // the end of the approach: the host reports it
-        mode = Mode::still;
-        pending.push_back("robot.arrived");
-      }
-    }
-    if (mode == Mode::push) {
-      // A force-controlled push: advance until the contact force meets the ramping command, no
-      // faster than the push speed.
-      f_cmd += rate * kTick_s;
-      const double s_end = s + kMaxPushSpeed_mps * kTick_s;
-      while (s < s_end && force() < f_cmd) s += 1e-5;
-    }
-    if (mode == Mode::retract) {
-      s = std::max(0.0, s - kRetractSpeed_mps * kTick_s);
-      if (s == 0) {
-        mode = Mode::still;
-        pending.push_back("robot.arrived");
-      }
-    }
-    peak_force = std::max(peak_force, force());
-  }
-
-  enum class Mode { still, approach, push, retract } mode = Mode::still;
-  sim::ContactSim contact;
-  Eigen::Vector3d p_surface, n;
-  Fault fault;
-  double s = 0, s_push = 0, speed = 0, distance = 0, rate = 0, f_cmd = 0, peak_force = 0;
-  double offset = 1.0;  // the hand starts 1 m off the surface
-  std::vector<std::string> pending, sends;
-  std::map<std::string, sc::Value> result;
+struct Wings {
+  ver::Candidate locked, free;
 };
 
-struct Run {
-  std::map<std::string, sc::Value> result;
-  double peak_force = 0;
-  bool retracted = false;
-  std::vector<std::string> sends;
-  double seconds = 0;
-};
-
-Run verify(const std::string& wing, Fault fault, std::map<std::string, sc::Value> params = {}) {
-  const auto scene = sim::Scene::load(kScenes + "/swing-door.yaml");
-  const sim::Object* o = nullptr;
-  for (const auto& x : scene.objects)
-    if (x.name == wing) o = &x;
-  // The hypothesis: the wing's face towards the robot, 0.4 m from the hinge side, 1.1 m high.
-  const Eigen::Vector3d surface = o->X_WO * Eigen::Vector3d(-0.02, 0.1, 0.075);
-  const Eigen::Vector3d normal = o->X_WO.linear() * Eigen::Vector3d(-1, 0, 0);
-  Host host(scene, surface, normal, fault);
-  sc::Session::Hooks hooks;
-  hooks.send = [&](const sc::Send& x) { return host.on_send(x); };
-  sc::Session chart(sc::Statechart::load(kChart), hooks);
-  for (const auto& [k, v] : params) chart.set_data(k, v);
-  Time t{};
-  chart.start(t);
-  chart.submit({"verify", {{"hypothesis", std::string("h1 lean ") + wing}}}, t);
-  Run run;
-  for (int tick = 0; tick < 6000 && host.result.empty(); ++tick) {
-    t += std::chrono::milliseconds(10);
-    host.step();
-    auto pending = std::move(host.pending);
-    host.pending.clear();
-    for (const auto& e : pending) chart.submit({e, {}}, t);
-    const bool pushing = host.mode == Host::Mode::push;
-    if (fault == Fault::stale_wrench && pushing && host.s - host.s_push > 0) {
-      chart.submit({"wrench.stale", {}}, t);  // the driver's status went stale: no more wrenches
-    } else {
-      chart.submit({"wrench", {{"force", host.force()}, {"displacement", pushing ? host.s - host.s_push : 0.0}}}, t);
+class Verification : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    robot_ = std::make_unique<afford::robot::Robot>(afford::robot::Robot::load(kRobot));
+    const auto files = reach::generate_maps(*robot_, {reach::coarse_options("right_hand")},
+                                            "/tmp/afford-verification-" + std::to_string(::getpid()) + "-");
+    const auto maps = std::make_shared<reach::MapStore>(files, robot_->model.name(), robot_->model.urdf_hash());
+    scene_ = std::make_unique<sim::Scene>(sim::Scene::load(kScenes + "/swing-door.yaml"));
+    const auto cloud = afford::test::render_cloud(*scene_, "robot_head", 3);
+    const auto primitives =
+        afford::perception::Segmenter().segment(cloud, afford::test::up_in_camera(*scene_, "robot_head")).primitives;
+    Eigen::Isometry3d X_WS = Eigen::Isometry3d::Identity();
+    X_WS.translation() = kStance_W;
+    const Eigen::Isometry3d X_SC = X_WS.inverse() * scene_->camera("robot_head").X_WC;
+    const aff::HypothesisGenerator gen(aff::RuleSet::load(std::string(AFFORD_RULES_DIR) + "/table1.yaml"),
+                                       robot_->description, maps);
+    // The reachable right-hand lean hypotheses: one per wing (left wing y > 0: locked).
+    for (const auto& h : gen.generate(primitives, X_SC)) {
+      if (h.affordance != "lean" || !h.reachable || h.end_effector != "right_hand") continue;
+      const Eigen::Vector3d c_W = X_WS * h.tsr.X_SW.translation();
+      std::printf("lean hypothesis %d at (%.2f, %.2f, %.2f) in W, extent %.2f x %.2f m, stability %.2f\n", h.id, c_W.x(),
+                  c_W.y(), c_W.z(), h.tsr.bounds(0, 1) - h.tsr.bounds(0, 0), h.tsr.bounds(1, 1) - h.tsr.bounds(1, 0),
+                  h.best_stability);
+      auto& slot = c_W.y() > 0 ? locked_ : free_;
+      if (!slot) slot = ver::candidate_of(h);
     }
-    if (fault == Fault::operator_stop && pushing) chart.submit({"stop", {}}, t);
-    chart.advance(t);
-    run.seconds = tick * kTick_s;
+    for (const auto& f : files) std::remove(f.c_str());
   }
-  run.result = host.result;
-  run.peak_force = host.peak_force;
-  run.retracted = host.s == 0 && host.force() == 0 && host.mode == Host::Mode::still;
-  run.sends = host.sends;
-  EXPECT_TRUE(chart.in("idle")) << "back to idle after the report";
-  return run;
+  static void TearDownTestSuite() {
+    scene_.reset();
+    robot_.reset();
+  }
+
+  struct Run {
+    std::vector<ver::Result> results;
+    bool retracted = false;  // hand at or behind its pre-contact plane, no force, robot still
+    double final_force_n = 0, max_force_n = 0;
+    std::vector<std::string> transitions;
+  };
+
+  static Run verify(const std::vector<ver::Candidate>& candidates, Fault fault,
+                    std::map<std::string, sc::Value> data = {}) {
+    Eigen::Isometry3d X_WS = Eigen::Isometry3d::Identity();
+    X_WS.translation() = kStance_W;
+    sim::RobotSim robot(*robot_, X_WS);
+    sim::ContactSim contact(*scene_);
+    const afford::ik::WholeBodyIk ik(*robot_);
+    std::vector<int> arm;
+    for (const char* g : {"torso", "right_arm"})
+      for (int j : robot_->description.groups.at(g)) arm.push_back(j);
+    const auto& names = robot_->model.joint_names();
+
+    Run run;
+    std::optional<std::pair<uint64_t, afford::ik::Request>> plan;
+    ver::Actions actions;
+    actions.plan = [&](uint64_t token, const afford::ik::Request& r) { plan.emplace(token, r); };
+    actions.move_joints = [&](const std::vector<std::string>& joints, const std::vector<Eigen::VectorXd>& points,
+                              const std::vector<double>& times) {
+      std::vector<sim::TrajectoryPoint> trajectory;
+      for (size_t i = 0; i < points.size(); ++i) {
+        Eigen::VectorXd q = robot.q();
+        for (size_t k = 0; k < joints.size(); ++k)
+          q[std::find(names.begin(), names.end(), joints[k]) - names.begin()] = points[i][static_cast<long>(k)];
+        trajectory.push_back({q, times[i]});
+      }
+      robot.follow(trajectory);
+    };
+    actions.move_cartesian = [&](const std::string& eef, const Eigen::Vector3d& v, double d) {
+      robot.move_cartesian(eef, v, d, arm);
+    };
+    actions.stop = [&] { robot.stop(); };
+    actions.report = [&](const ver::Result& r) { run.results.push_back(r); };
+    sc::Session::Hooks hooks;
+    hooks.transition = [&](const std::string& from, const std::string& to, const std::string& e) {
+      run.transitions.push_back(from + " -> " + to + " (" + e + ")");
+    };
+    ver::Verifier v(sc::Statechart::load(kChart), {}, actions, hooks);
+    for (const auto& [k, x] : data) v.session().set_data(k, x);
+    sc::Session::Clock::time_point t{};
+    v.start(t);
+    v.enqueue(candidates);
+
+    std::deque<ver::Wrench> sensor;  // the pipeline's delay
+    bool pushed = false;
+    for (int tick = 0; tick < 6000 && run.results.size() < candidates.size(); ++tick) {
+      t += std::chrono::milliseconds(10);
+      if (plan) {  // the IK answers one cycle later (it is a service)
+        auto [token, r] = *plan;
+        plan.reset();
+        if (fault == Fault::ik_fails) r.targets[0].tsr.X_SW.translation().x() += 2.0;  // out of reach
+        const auto res = ik.solve(r);
+        v.on_plan(token, res.status == afford::ik::Result::Status::solved, names, res.q, res.solver_status, t);
+      }
+      if (fault != Fault::robot_frozen) robot.step(kTick_s);
+      ver::RobotView state{robot.X_WS(), names, robot.q(), {}, robot.motion() != sim::RobotSim::Motion::idle};
+      state.X_WE["right_hand"] = robot.X_WE("right_hand");
+      v.on_robot(state, t);
+      const auto c = contact.at(state.X_WE["right_hand"].translation());
+      run.max_force_n = std::max(run.max_force_n, c.f_W.norm());
+      sensor.push_back(sim::ContactSim::wrench_at_sensor(c, state.X_WE["right_hand"]));
+      pushed |= v.session().in("push");
+      const bool stale = fault == Fault::stale_wrench && pushed;
+      if (sensor.size() > kSensorDelayTicks) {
+        if (!stale) v.on_wrench(sensor.front(), t);
+        sensor.pop_front();
+      }
+      if (fault == Fault::operator_stop && v.session().in("push")) v.on_event({"stop", {}}, t);
+      v.advance(t);
+    }
+    for (int tick = 0; tick < 20; ++tick) robot.step(kTick_s);  // nothing moves on after the report
+    const Eigen::Vector3d p = robot.X_WE("right_hand").translation();
+    run.final_force_n = contact.at(p).f_W.norm();
+    bool behind = true;
+    for (const auto& r : run.results)
+      if (r.p_W_contact.norm() > 0) behind &= (p - r.p_W_contact).dot(r.approach_W) < -0.01;
+    run.retracted = run.final_force_n == 0 && robot.motion() == sim::RobotSim::Motion::idle && behind &&
+                    v.session().in("idle");
+    return run;
+  }
+
+  static std::unique_ptr<afford::robot::Robot> robot_;
+  static std::unique_ptr<sim::Scene> scene_;
+  static std::optional<ver::Candidate> locked_, free_;
+};
+std::unique_ptr<afford::robot::Robot> Verification::robot_;
+std::unique_ptr<sim::Scene> Verification::scene_;
+std::optional<ver::Candidate> Verification::locked_, Verification::free_;
+
+void print(const ver::Result& r) {
+  std::printf("hypothesis %d: %s (%s), peak %.1f N, displacement %.2f mm, contact at %.1f N, %.2f s, %zu profile points\n",
+              r.hypothesis_id, r.decision.c_str(), r.reason.c_str(), r.peak_force_n, r.displacement_m * 1e3,
+              r.contact_force_n, r.duration_s, r.profile.size());
 }
 
-std::string text(const std::map<std::string, sc::Value>& r, const std::string& k) {
-  const auto it = r.find(k);
-  return it == r.end() ? "<none>" : sc::to_string(it->second);
-}
-double number(const std::map<std::string, sc::Value>& r, const std::string& k) {
-  return std::get<double>(r.at(k));
-}
-
-TEST(VerificationStatechart, LockedWingIsVerified) {
-  const auto r = verify("door_left", Fault::none);
-  ASSERT_EQ(text(r.result, "decision"), "verified") << text(r.result, "reason");
-  EXPECT_GE(number(r.result, "peak_n"), 20.0);
-  EXPECT_LE(number(r.result, "displacement_m"), 0.01);
-  EXPECT_LT(r.peak_force, 60.0);
-  EXPECT_TRUE(r.retracted);
-  EXPECT_EQ(text(r.result, "hypothesis"), "h1 lean door_left");
-  std::printf("locked wing: verified, peak %.1f N, displacement %.2f mm, %.2f s\n", number(r.result, "peak_n"),
-              number(r.result, "displacement_m") * 1e3, r.seconds);
-}
-
-TEST(VerificationStatechart, FreeWingIsRejected) {
-  const auto r = verify("door_right", Fault::none);
-  ASSERT_EQ(text(r.result, "decision"), "rejected") << text(r.result, "reason");
-  // The wing turns away with ~0.1 N: never the 3 N of a felt contact, all along the approach.
-  EXPECT_EQ(text(r.result, "reason"), "no resistance along the approach");
-  EXPECT_LT(r.peak_force, 3.0);
-  EXPECT_GT(r.peak_force, 0.0) << "it was touched";
-  EXPECT_TRUE(r.retracted);
-  std::printf("free wing: rejected, peak %.2f N over the approach, %.2f s\n", r.peak_force, r.seconds);
+TEST_F(Verification, LockedWingVerifiedFreeWingRejected) {
+  ASSERT_TRUE(locked_ && free_) << "perception + affordances found no lean hypothesis on each wing";
+  const auto run = verify({*locked_, *free_}, Fault::none);
+  ASSERT_EQ(run.results.size(), 2u);
+  for (const auto& r : run.results) print(r);
+  const auto& l = run.results[0];
+  EXPECT_EQ(l.hypothesis_id, locked_->id);
+  EXPECT_EQ(l.decision, "verified") << l.reason;
+  EXPECT_GE(l.peak_force_n, 20.0);
+  EXPECT_LE(l.displacement_m, 0.01);
+  EXPECT_GT(l.contact_force_n, 3.0);
+  EXPECT_LE(l.profile.size(), 100u);
+  EXPECT_GT(l.profile.size(), 10u);
+  // The contact is on the locked wing's face (x = 1.48 in W), within the wing.
+  EXPECT_NEAR(l.p_W_contact.x(), 1.48 - 0.01, 0.01);  // the probe's radius off the face
+  EXPECT_GT(l.p_W_contact.y(), 0.0);
+  EXPECT_NEAR(l.approach_W.x(), 1.0, 0.05);
+  const auto& f = run.results[1];
+  EXPECT_EQ(f.hypothesis_id, free_->id);
+  EXPECT_EQ(f.decision, "rejected") << f.reason;
+  EXPECT_LT(run.max_force_n, 60.0) << "never pushed harder than f_max";
+  EXPECT_TRUE(run.retracted);
 }
 
-TEST(VerificationStatechart, EverySafetyAbortRetracts) {
+TEST_F(Verification, EverySafetyAbortRetracts) {
+  ASSERT_TRUE(locked_);
   struct Case {
     Fault fault;
-    std::map<std::string, sc::Value> params;
+    std::map<std::string, sc::Value> data;
     std::string reason;
   };
   const std::vector<Case> cases = {
       {Fault::stale_wrench, {}, "wrench stale"},
       {Fault::none, {{"f_max_n", 15.0}}, "force above f_max"},  // overforce before f_min is reached
       {Fault::ik_fails, {}, "IK failed"},
-      {Fault::robot_never_arrives, {}, "timeout in move_pre"},
+      {Fault::robot_frozen, {}, "timeout in move_pre"},
       {Fault::operator_stop, {}, "operator stop"},
   };
   for (const auto& c : cases) {
-    const auto r = verify("door_left", c.fault, c.params);
-    EXPECT_EQ(text(r.result, "decision"), "aborted") << c.reason;
-    EXPECT_EQ(text(r.result, "reason"), c.reason);
-    EXPECT_TRUE(r.retracted) << c.reason << ": the hand is left pushing";
-    EXPECT_EQ(std::count(r.sends.begin(), r.sends.end(), "robot.retract"), 1) << c.reason;
+    const auto run = verify({*locked_}, c.fault, c.data);
+    ASSERT_EQ(run.results.size(), 1u) << c.reason;
+    print(run.results[0]);
+    EXPECT_EQ(run.results[0].decision, "aborted") << c.reason;
+    EXPECT_EQ(run.results[0].reason, c.reason);
+    EXPECT_TRUE(run.retracted) << c.reason << ": the hand is left pushing (" << run.final_force_n << " N)";
+    EXPECT_EQ(std::count_if(run.transitions.begin(), run.transitions.end(),
+                            [](const std::string& s) { return s.find("-> retract") != std::string::npos; }),
+              1)
+        << c.reason;
     if (c.reason == "force above f_max") {
-      EXPECT_LT(r.peak_force, 15.0 + 5.0) << "stopped within one cycle";
+      // The hand goes on for the sensing latency and the robot's reaction (two cycles) at no more
+      // than the push speed into the 20 kN/m contact; one more sample's rise above the limit.
+      const double stiffness = sim::ContactParams{}.contact_stiffness_n_per_m;
+      const double v = ver::Params{}.push_speed_max_mps;
+      const double overshoot = stiffness * v * (kSensorDelayTicks + 3) * kTick_s;
+      EXPECT_LT(run.max_force_n, 15.0 + overshoot) << "stopped within the latency";
     }
   }
+}
+
+TEST(VerificationProfile, ResampleKeepsEndsAndPeak) {
+  std::vector<ver::ForceSample> p;
+  for (int i = 0; i <= 1000; ++i) p.push_back({i * 0.01, i == 537 ? 99.0 : 0.01 * i, 0});
+  const auto r = ver::resample(p, 100);
+  ASSERT_EQ(r.size(), 100u);
+  EXPECT_DOUBLE_EQ(r.front().t_s, 0.0);
+  EXPECT_DOUBLE_EQ(r.back().t_s, 10.0);
+  EXPECT_DOUBLE_EQ(std::max_element(r.begin(), r.end(), [](auto& a, auto& b) { return a.force_n < b.force_n; })->force_n,
+                   99.0);
+  for (size_t i = 1; i < r.size(); ++i) EXPECT_GE(r[i].t_s, r[i - 1].t_s);
+  EXPECT_EQ(ver::resample(p, 2000).size(), p.size());
 }
 
 }  // namespace

@@ -467,7 +467,7 @@ bool WholeBodyIk::damped_least_squares(const Request& req, Eigen::VectorXd& q,
   Eigen::VectorXd e(rows);
   constexpr double kDamping2 = 1e-4;  // lambda^2 of the damped pseudo-inverse
   constexpr double kCoMGain = 0.5;    // fraction of the way back to the polygon's centre per step
-  q = robot_.description.rest_posture;
+  if (q.size() != m.dof()) q = robot_.description.rest_posture;  // else: the caller's start
   for (int it = 0; it < max_iterations; ++it) {
     robot::forward_kinematics(m, d, q, root_);
     for (size_t k = 0; k < tasks.size(); ++k) {
@@ -524,9 +524,13 @@ Result WholeBodyIk::solve(const Request& req) const {
   // Seeds: a damped-least-squares solution (cheap, often nearly right; Ipopt then enforces the
   // bounds and inequalities exactly), towards the maps' proposed poses, the rest posture, the
   // caller's, then random ones.
-  Eigen::VectorXd q_dls;
+  if (req.initial.size() != 0 && (req.initial.size() != m.dof() || !req.initial.allFinite()))
+    throw std::invalid_argument(
+        fmt::format("the initial configuration has {} values, the robot {} joints", req.initial.size(), m.dof()));
+  Eigen::VectorXd q_dls = req.initial;
   damped_least_squares(req, q_dls, kSeedIterations);
   std::vector<Eigen::VectorXd> seeds = {q_dls};
+  if (req.initial.size() != 0) seeds.push_back(req.initial);
   // The maps' proposed poses (Sec. 3.3): a damped-least-squares seed towards each, in turn.
   for (size_t k = 0; k < req.targets.size(); ++k) {
     const auto& hints = req.targets[k].pose_hints;

@@ -47,6 +47,10 @@ struct Request {
   uint64_t seed = 1;                 ///< random seeds' stream
   std::vector<Eigen::VectorXd>
       extra_seeds;  ///< tried after the rest posture (e.g. from the maps' poses)
+  /// Optional (empty or dof values): where the robot is, for a motion that should stay near it
+  /// (the next pose of a sequence). The damped-least-squares seed starts here instead of at the
+  /// rest posture, and this configuration is the second seed.
+  Eigen::VectorXd initial;
 };
 
 struct Residual {
@@ -91,7 +95,8 @@ class WholeBodyIk {
   /// A plain damped-least-squares Jacobian IK (the benchmark's baseline, and the first seed of
   /// solve()): every target's TSR centre pose X_SW * T_we and the right sole (when fixed) as
   /// stacked 6D errors, the CoM's horizontal position pulled back inside the shrunk polygon when it
-  /// leaves it, joint limits by clamping, from the rest posture. Returns whether q satisfies every
+  /// leaves it, joint limits by clamping, from q when it holds dof values, else from the rest
+  /// posture. Returns whether q satisfies every
   /// residual.
   bool damped_least_squares(const Request& request, Eigen::VectorXd& q,
                             int max_iterations = 300) const;

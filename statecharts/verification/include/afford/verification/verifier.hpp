@@ -1,0 +1,211 @@
+#pragma once
+// The host of the verification statechart (statecharts/verification/verification.scxml): it runs
+// the chart on one hypothesis after the other and carries out what the chart sends: the IK request
+// for the pre-contact configuration, the joint motion there, the guarded approach along the surface
+// normal, the force-controlled push (an admittance law on the measured force), the hold and the
+// retract; it turns wrenches and robot states into the chart's events ("wrench" with force and
+// displacement, "wrench.stale", "robot.arrived", "ik.done" / "ik.failed") and reports each try.
+//
+// No DDS here: the process (afford-verify) wires Actions and the on_* inputs to topics and the IK
+// service; the tests wire them to RobotSim, ContactSim and WholeBodyIk in virtual time.
+//
+// Frames: W world, S stance (RobotState.X_WS); the hypotheses' TSRs are in S. Units: m, s, N, rad.
+#include <deque>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <afford/affordances/hypotheses.hpp>
+#include <afford/ik/ik.hpp>
+#include <afford/statechart/statechart.hpp>
+
+namespace afford::verification {
+
+using Clock = statechart::Session::Clock;
+using Wrench = Eigen::Matrix<double, 6, 1>;  ///< force (N), torque (N m) at the wrist sensor
+
+/// A hypothesis to verify (affordances::Hypothesis or the AffordanceHypothesis message).
+struct Candidate {
+  int id = 0;
+  std::string affordance;    ///< "lean", "support"
+  std::string end_effector;  ///< e.g. "right_hand"
+  affordances::Tsr tsr;      ///< in S; the region frame's z is the surface normal
+  std::vector<Eigen::Isometry3d> pose_hints;  ///< X_SE, best first (Sec. 3.3)
+};
+
+/// The surface point a try pushes (in S): the medoid of the candidate's pose hints, or, without
+/// hints, the hand's position (then moved onto the region).
+Eigen::Vector3d push_point(const Candidate& c, const Eigen::Vector3d& p_S_hand);
+
+/// The candidate of a hypothesis of the affordance library (pose hints: its best poses).
+Candidate candidate_of(const affordances::Hypothesis& h);
+
+struct Params {
+  /// Every Cartesian command runs this long unless renewed (renewed at every robot state): a
+  /// verifier that dies or stalls leaves an arm that stops by itself.
+  double command_horizon_s = 0.05;
+  /// Push: v = admittance * (F_cmd - |F|) along the approach, F_cmd ramping at the chart's rate.
+  /// 5e-4 m/(N s) against the 20 kN/m contact of the simulation is a 0.1 s time constant, slow
+  /// enough for ~30 ms of sensing latency.
+  double admittance_mps_per_n = 5e-4;
+  double push_speed_max_mps = 0.02;  ///< the push never moves faster
+  double retract_speed_mps = 0.05;
+  /// No wrench for this long while trying counts as a stale wrench (a dead driver publishes no
+  /// status either). 0.1 s: 100 sensor periods at 1 kHz, 10 at the emulated VM's worst.
+  double wrench_timeout_s = 0.1;
+  /// Pre-contact targets stay this far inside a plane's extent, so the palm meets the surface and
+  /// not its edge (a hand is ~0.1 m wide).
+  double edge_margin_m = 0.1;
+  double arrive_tolerance_rad = 0.01;  ///< joints within this of the target: arrived
+  /// The joint motion to the pre-contact configuration is timed for this speed of the joint that
+  /// moves most (the robot's own limits still apply).
+  double joint_speed_radps = 0.5;
+  double retract_tolerance_m = 1e-3;   ///< back at the pre-contact plane within this
+  double ik_time_budget_s = 2.0;
+  /// The hand goes to the pre-contact pose through a via pose this much further off the same
+  /// surface point (an IK solution of its own): a joint-space motion bulges, and from the via
+  /// pose on it runs nearly along the normal, so it does not sweep through the surface or what is
+  /// beside it.
+  double via_offset_m = 0.2;
+  size_t profile_points = 100;  ///< the force profile of a result is resampled to at most this
+};
+
+/// What the verifier reads of the robot state.
+struct RobotView {
+  Eigen::Isometry3d X_WS = Eigen::Isometry3d::Identity();
+  std::vector<std::string> joint_names;
+  Eigen::VectorXd q;
+  std::map<std::string, Eigen::Isometry3d> X_WE;  ///< every TCP in the world
+  bool moving = false;                            ///< a trajectory or Cartesian motion runs
+};
+
+struct ForceSample {
+  double t_s = 0, force_n = 0, displacement_m = 0;
+};
+
+struct Result {
+  int hypothesis_id = 0;
+  std::string affordance, end_effector, decision, reason;
+  double peak_force_n = 0, displacement_m = 0, contact_force_n = 0, duration_s = 0;
+  Eigen::Vector3d p_W_contact = Eigen::Vector3d::Zero();
+  Eigen::Vector3d approach_W = Eigen::Vector3d::Zero();
+  std::vector<ForceSample> profile;
+};
+
+/// What the verifier does to the world. Every one must be set.
+struct Actions {
+  /// Start an IK solve; answer with Verifier::on_plan(token, ...) (later, from any thread that
+  /// also makes the other calls).
+  std::function<void(uint64_t token, const ik::Request& request)> plan;
+  /// Move the named joints through the points (values of `joints`), arriving at each at its time
+  /// from now (or later: the robot's speed limits).
+  std::function<void(const std::vector<std::string>& joints, const std::vector<Eigen::VectorXd>& points,
+                     const std::vector<double>& times_s)>
+      move_joints;
+  /// Move a TCP at v_W for duration_s (0: stop), orientation held.
+  std::function<void(const std::string& end_effector, const Eigen::Vector3d& v_W, double duration_s)> move_cartesian;
+  /// Stop any joint motion.
+  std::function<void()> stop;
+  std::function<void(const Result&)> report;
+};
+
+class Verifier {
+ public:
+  /// hooks: the chart's transition/log/configuration hooks for the host to publish (send is the
+  /// verifier's own). Throws std::invalid_argument for an incomplete Actions.
+  Verifier(std::shared_ptr<const statechart::Statechart> chart, Params params, Actions actions,
+           statechart::Session::Hooks hooks = {});
+
+  statechart::Session& session() { return session_; }
+  const statechart::Session& session() const { return session_; }
+  void start(Clock::time_point now);
+
+  /// Queues hypotheses; they are tried one after the other once a robot state has come.
+  void enqueue(std::vector<Candidate> candidates);
+  size_t queued() const { return queue_.size(); }
+  /// A try is under way (from the verify event to the report).
+  bool busy() const { return current_.has_value(); }
+
+  void on_robot(const RobotView& state, Clock::time_point now);
+  void on_wrench(const Wrench& w_S, Clock::time_point now);
+  /// The sensor's driver says its samples are stale.
+  void on_sensor_stale(Clock::time_point now);
+  /// The answer to Actions::plan. q: values of `joints` (the pre-contact configuration).
+  void on_plan(uint64_t token, bool solved, const std::vector<std::string>& joints, const Eigen::VectorXd& q,
+               const std::string& message, Clock::time_point now);
+  /// Why the last send the verifier could not carry out failed ("" if none).
+  const std::string& last_error() const { return last_error_; }
+  /// Operator and other events for the chart ("stop").
+  void on_event(statechart::Event e, Clock::time_point now);
+  /// Timers, the stale-wrench watch and the next hypothesis; call at least every few ms.
+  void advance(Clock::time_point now);
+
+  /// The pre-contact IK target of a candidate: its TSR moved `offset_m` off the surface towards
+  /// the hand at p_S_hand, kept edge_margin inside a plane's extent; the pose hints moved alike.
+  /// Also gives the unit surface normal n_S pointing towards the hand. With p_S_at, the target's
+  /// position is fixed to the region's point under p_S_at (free rotation about the normal kept).
+  ik::Target pre_contact_target(const Candidate& c, double offset_m, const Eigen::Vector3d& p_S_hand,
+                                Eigen::Vector3d* n_S, const Eigen::Vector3d* p_S_at = nullptr) const;
+
+ private:
+  enum class Mode { none, joints, approach, push, hold, retract, retract_joints };
+  struct Try {
+    Candidate candidate;
+    Clock::time_point started;
+    uint64_t plan_token = 0;
+    double offset_m = 0;
+    Eigen::Vector3d p_S_hand = Eigen::Vector3d::Zero(), p_S_surface = Eigen::Vector3d::Zero();
+    std::vector<std::string> joints;
+    Eigen::VectorXd q_via, q_pre;  ///< q_via empty until the via pose is solved
+    Eigen::Vector3d n_S = Eigen::Vector3d::Zero();
+    std::optional<Eigen::Vector3d> p_W_pre;  ///< the TCP at the pre-contact pose, once there
+    Eigen::Vector3d d_W = Eigen::Vector3d::Zero();  ///< approach direction (unit, towards the surface)
+    std::optional<Eigen::Vector3d> p_W_contact;
+    double contact_force_n = 0;
+    Mode mode = Mode::none;
+    double approach_speed = 0, approach_distance = 0, push_rate = 0, f_push_start = 0;
+    Clock::time_point push_started;
+    bool stale_sent = false;
+    std::vector<ForceSample> profile;
+  };
+
+  bool on_send(const statechart::Send& s);
+  /// Events made while the session runs (from on_send) wait in pending_ until the session call
+  /// returns (the session is not re-entrant); flush() submits them.
+  void submit(statechart::Event e);
+  void flush();
+  const Eigen::Isometry3d* tcp() const;  ///< of the current try's end effector
+  double travel() const;                 ///< (p_TCP - p_pre) . d: how far past the pre-contact pose
+  void command(Clock::time_point now);   ///< the Cartesian command of the mode, renewed
+  void finish(const statechart::Send& s);
+  /// initial: the configuration to stay near (the robot's, then the via pose's), in the order of
+  /// the robot state's joints (the IK and the robot load the same description).
+  void request_plan(const ik::Target& target, const Eigen::VectorXd& initial);
+  double joint_time(const Eigen::VectorXd& from, const Eigen::VectorXd& to) const;
+
+  Params params_;
+  Actions actions_;
+  statechart::Session session_;
+  std::vector<Candidate> queue_;
+  std::optional<Try> current_;
+  std::optional<RobotView> robot_;
+  Clock::time_point now_{};
+  std::optional<Clock::time_point> last_wrench_;
+  double force_n_ = 0;
+  uint64_t next_token_ = 1;
+  bool started_ = false, in_session_ = false;
+  std::deque<statechart::Event> pending_;
+  std::string last_error_;
+};
+
+/// The force profile resampled to at most n points evenly spaced in time (the last value at or
+/// before each point; the peak of the profile is kept).
+std::vector<ForceSample> resample(const std::vector<ForceSample>& profile, size_t n);
+
+}  // namespace afford::verification

@@ -1,0 +1,416 @@
+#include <afford/verification/verifier.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <limits>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace afford::verification {
+namespace {
+
+namespace sc = statechart;
+
+double seconds(Clock::duration d) {
+  return std::chrono::duration<double>(d).count();
+}
+
+double number(const sc::Send& s, const std::string& name) {
+  const auto it = s.params.find(name);
+  if (it == s.params.end() || !std::holds_alternative<double>(it->second))
+    throw std::invalid_argument(fmt::format("the chart's '{}' has no number '{}'", s.event, name));
+  return std::get<double>(it->second);
+}
+
+std::string text(const sc::Send& s, const std::string& name) {
+  const auto it = s.params.find(name);
+  return it == s.params.end() ? std::string() : sc::to_string(it->second);
+}
+
+}  // namespace
+
+Candidate candidate_of(const affordances::Hypothesis& h) {
+  Candidate c{h.id, h.affordance, h.end_effector, h.tsr, {}};
+  for (const auto& b : h.best) c.pose_hints.push_back(b.X_SE);
+  return c;
+}
+
+std::vector<ForceSample> resample(const std::vector<ForceSample>& profile, size_t n) {
+  if (profile.size() <= n || n < 2) return profile;
+  std::vector<ForceSample> out;
+  const double t0 = profile.front().t_s, t1 = profile.back().t_s;
+  size_t k = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const double t = t0 + (t1 - t0) * static_cast<double>(i) / static_cast<double>(n - 1);
+    while (k + 1 < profile.size() && profile[k + 1].t_s <= t) ++k;
+    out.push_back(profile[k]);
+  }
+  // The peak must survive the resampling: it decided the try.
+  const auto peak = std::max_element(profile.begin(), profile.end(),
+                                     [](const auto& a, const auto& b) { return a.force_n < b.force_n; });
+  auto nearest = std::min_element(out.begin(), out.end(), [&](const auto& a, const auto& b) {
+    return std::abs(a.t_s - peak->t_s) < std::abs(b.t_s - peak->t_s);
+  });
+  *nearest = *peak;
+  return out;
+}
+
+Verifier::Verifier(std::shared_ptr<const sc::Statechart> chart, Params params, Actions actions,
+                   sc::Session::Hooks hooks)
+    : params_(params), actions_(std::move(actions)), session_(std::move(chart), [&] {
+        hooks.send = [this](const sc::Send& s) { return on_send(s); };
+        return hooks;
+      }()) {
+  if (!actions_.plan || !actions_.move_joints || !actions_.move_cartesian || !actions_.stop || !actions_.report)
+    throw std::invalid_argument("verification: every action (plan, move_joints, move_cartesian, stop, report) is needed");
+}
+
+void Verifier::start(Clock::time_point now) {
+  now_ = now;
+  session_.start(now);
+  started_ = true;
+  flush();
+}
+
+void Verifier::enqueue(std::vector<Candidate> candidates) {
+  queue_.insert(queue_.end(), std::make_move_iterator(candidates.begin()), std::make_move_iterator(candidates.end()));
+}
+
+void Verifier::submit(sc::Event e) {
+  pending_.push_back(std::move(e));
+}
+
+void Verifier::flush() {
+  if (in_session_) return;  // the outer call flushes
+  in_session_ = true;
+  while (!pending_.empty()) {
+    auto e = std::move(pending_.front());
+    pending_.pop_front();
+    session_.submit(std::move(e), now_);
+  }
+  in_session_ = false;
+}
+
+const Eigen::Isometry3d* Verifier::tcp() const {
+  if (!robot_ || !current_) return nullptr;
+  const auto it = robot_->X_WE.find(current_->candidate.end_effector);
+  return it == robot_->X_WE.end() ? nullptr : &it->second;
+}
+
+double Verifier::travel() const {
+  const auto* X = tcp();
+  if (!X || !current_ || !current_->p_W_pre) return 0;
+  return (X->translation() - *current_->p_W_pre).dot(current_->d_W);
+}
+
+ik::Target Verifier::pre_contact_target(const Candidate& c, double offset_m, const Eigen::Vector3d& p_S_hand,
+                                        Eigen::Vector3d* n_S, const Eigen::Vector3d* p_S_at) const {
+  ik::Target t;
+  t.end_effector = c.end_effector;
+  t.name = fmt::format("h{} {} pre-contact", c.id, c.affordance);
+  t.tsr = c.tsr;
+  Eigen::Vector3d n = c.tsr.X_SW.linear().col(2);
+  // Perception orients normals towards the camera, but a hand below a table or a TSR from
+  // elsewhere may see the other side: the normal that matters points towards the hand.
+  if (n.dot(p_S_hand - c.tsr.X_SW.translation()) < 0) n = -n;
+  const Eigen::Translation3d off(n * offset_m);
+  t.tsr.X_SW = off * c.tsr.X_SW;
+  for (int axis = 0; axis < 2; ++axis) {
+    auto lo = t.tsr.bounds(axis, 0), hi = t.tsr.bounds(axis, 1);
+    if (hi - lo > 2 * params_.edge_margin_m) {
+      lo += params_.edge_margin_m;
+      hi -= params_.edge_margin_m;
+    } else {
+      lo = hi = 0.5 * (lo + hi);
+    }
+    t.tsr.bounds(axis, 0) = lo;
+    t.tsr.bounds(axis, 1) = hi;
+  }
+  if (p_S_at) {  // the region's point under p_S_at, a single position
+    const Eigen::Vector3d p_W = c.tsr.X_SW.inverse() * *p_S_at;
+    for (int axis = 0; axis < 3; ++axis) {
+      const double x = std::clamp(p_W[axis], t.tsr.bounds(axis, 0), t.tsr.bounds(axis, 1));
+      t.tsr.bounds(axis, 0) = t.tsr.bounds(axis, 1) = x;
+    }
+  }
+  for (const auto& X : c.pose_hints) t.pose_hints.push_back(off * X);
+  if (n_S) *n_S = n;
+  return t;
+}
+
+Eigen::Vector3d push_point(const Candidate& c, const Eigen::Vector3d& p_S_hand) {
+  if (c.pose_hints.empty()) return p_S_hand;
+  // The medoid of the best poses (Sec. 3.3): the maps' best pose alone often lies on an edge of
+  // the surface (nearest the robot), where a palm would slip off or touch what is beside it; the
+  // medoid is a pose of the k best in the middle of the others.
+  size_t best = 0;
+  double best_sum = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < c.pose_hints.size(); ++i) {
+    double sum = 0;
+    for (const auto& X : c.pose_hints) sum += (X.translation() - c.pose_hints[i].translation()).norm();
+    if (sum < best_sum - 1e-12) {
+      best_sum = sum;
+      best = i;
+    }
+  }
+  return c.pose_hints[best].translation();
+}
+
+bool Verifier::on_send(const sc::Send& s) {
+  if (!current_) return false;
+  auto& c = *current_;
+  try {
+    if (s.event == "ik.plan") {
+      const auto* X = tcp();
+      if (!X) throw std::invalid_argument(fmt::format("no state of end effector '{}' yet", c.candidate.end_effector));
+      const Eigen::Vector3d p_S_hand = robot_->X_WS.inverse() * X->translation();
+      c.offset_m = number(s, "offset");
+      c.q_via.resize(0);
+      c.p_S_hand = p_S_hand;
+      c.p_S_surface = push_point(c.candidate, p_S_hand);
+      // First the via pose, then the pre-contact pose on the same point.
+      request_plan(
+          pre_contact_target(c.candidate, c.offset_m + params_.via_offset_m, p_S_hand, &c.n_S, &c.p_S_surface),
+          robot_->q);
+    } else if (s.event == "robot.move_pre") {
+      if (c.joints.empty()) throw std::invalid_argument("robot.move_pre before a plan");
+      c.mode = Mode::joints;
+      Eigen::VectorXd q_now(static_cast<long>(c.joints.size()));
+      for (size_t k = 0; k < c.joints.size(); ++k) {
+        const auto it = std::find(robot_->joint_names.begin(), robot_->joint_names.end(), c.joints[k]);
+        if (it == robot_->joint_names.end())
+          throw std::invalid_argument(fmt::format("the robot state has no joint '{}'", c.joints[k]));
+        q_now[static_cast<long>(k)] = robot_->q[it - robot_->joint_names.begin()];
+      }
+      const double t_via = joint_time(q_now, c.q_via);
+      actions_.move_joints(c.joints, {c.q_via, c.q_pre}, {t_via, t_via + joint_time(c.q_via, c.q_pre)});
+    } else if (s.event == "robot.approach") {
+      c.mode = Mode::approach;
+      c.approach_speed = number(s, "speed");
+      c.approach_distance = number(s, "distance");
+      command(now_);
+    } else if (s.event == "robot.push") {
+      c.mode = Mode::push;
+      c.push_rate = number(s, "rate");
+      c.f_push_start = force_n_;
+      c.push_started = now_;
+      c.contact_force_n = force_n_;
+      if (const auto* X = tcp()) c.p_W_contact = X->translation();
+      command(now_);
+    } else if (s.event == "robot.hold") {
+      c.mode = Mode::hold;
+      command(now_);
+    } else if (s.event == "robot.retract") {
+      c.mode = Mode::retract;
+      actions_.stop();  // a joint motion under way ends here
+      command(now_);
+    } else if (s.event == "result") {
+      finish(s);
+    } else {
+      return false;
+    }
+  } catch (const std::exception& e) {
+    // The chart sees error.communication; the reason is logged by the host via the chart's hooks.
+    last_error_ = e.what();
+    return false;
+  }
+  return true;
+}
+
+void Verifier::request_plan(const ik::Target& target, const Eigen::VectorXd& initial) {
+  ik::Request r;
+  r.targets.push_back(target);
+  r.time_budget_s = params_.ik_time_budget_s;
+  r.initial = initial;
+  current_->plan_token = next_token_++;
+  actions_.plan(current_->plan_token, r);
+}
+
+double Verifier::joint_time(const Eigen::VectorXd& from, const Eigen::VectorXd& to) const {
+  // A time the robot can keep (at least one robot cycle, so that points' times increase).
+  constexpr double kMinSegment_s = 0.01;
+  return std::max(kMinSegment_s, (to - from).cwiseAbs().maxCoeff() / params_.joint_speed_radps);
+}
+
+void Verifier::command(Clock::time_point now) {
+  if (!current_) return;
+  auto& c = *current_;
+  const auto& eef = c.candidate.end_effector;
+  switch (c.mode) {
+    case Mode::none:
+    case Mode::joints:
+      return;
+    case Mode::hold:
+      actions_.move_cartesian(eef, Eigen::Vector3d::Zero(), 0.0);
+      c.mode = Mode::none;
+      return;
+    case Mode::approach:
+      if (travel() >= c.approach_distance) {
+        actions_.move_cartesian(eef, Eigen::Vector3d::Zero(), 0.0);
+        c.mode = Mode::none;
+        submit({"robot.arrived", {}});
+        return;
+      }
+      actions_.move_cartesian(eef, c.d_W * c.approach_speed, params_.command_horizon_s);
+      return;
+    case Mode::push: {
+      const double f_cmd = c.f_push_start + c.push_rate * seconds(now - c.push_started);
+      const double v = std::clamp(params_.admittance_mps_per_n * (f_cmd - force_n_), -params_.push_speed_max_mps,
+                                  params_.push_speed_max_mps);
+      actions_.move_cartesian(eef, c.d_W * v, params_.command_horizon_s);
+      return;
+    }
+    case Mode::retract_joints:
+      return;  // on_robot reports the arrival at the via pose
+    case Mode::retract: {
+      // Back to the pre-contact plane along the approach (or where the hand is, when it never got
+      // past it), then by joints to the via pose, from where the next try's motion starts.
+      if (!c.p_W_pre || travel() <= params_.retract_tolerance_m) {
+        actions_.move_cartesian(eef, Eigen::Vector3d::Zero(), 0.0);
+        if (c.p_W_pre && c.q_via.size() > 0) {
+          c.mode = Mode::retract_joints;
+          actions_.move_joints(c.joints, {c.q_via}, {joint_time(c.q_pre, c.q_via)});
+          return;
+        }
+        c.mode = Mode::none;
+        submit({"robot.arrived", {}});
+        return;
+      }
+      actions_.move_cartesian(eef, -c.d_W * params_.retract_speed_mps, params_.command_horizon_s);
+      return;
+    }
+  }
+}
+
+void Verifier::on_robot(const RobotView& state, Clock::time_point now) {
+  now_ = now;
+  robot_ = state;
+  if (current_) {
+    auto& c = *current_;
+    const auto at = [&](const Eigen::VectorXd& goal) {
+      double err = 0;
+      for (size_t k = 0; k < c.joints.size(); ++k) {
+        const auto it = std::find(state.joint_names.begin(), state.joint_names.end(), c.joints[k]);
+        if (it != state.joint_names.end())
+          err = std::max(err, std::abs(state.q[it - state.joint_names.begin()] - goal[static_cast<long>(k)]));
+      }
+      return err <= params_.arrive_tolerance_rad;
+    };
+    if (c.mode == Mode::joints && !state.moving && at(c.q_pre)) {
+      c.mode = Mode::none;
+      if (const auto* X = tcp()) {
+        c.p_W_pre = X->translation();
+        c.d_W = -(state.X_WS.linear() * c.n_S);
+      }
+      submit({"robot.arrived", {}});
+    }
+    if (c.mode == Mode::retract_joints && !state.moving && at(c.q_via)) {
+      c.mode = Mode::none;
+      submit({"robot.arrived", {}});
+    }
+    command(now);
+  }
+  flush();
+}
+
+void Verifier::on_wrench(const Wrench& w_S, Clock::time_point now) {
+  now_ = now;
+  last_wrench_ = now;
+  force_n_ = w_S.head<3>().norm();
+  if (current_) {
+    auto& c = *current_;
+    const bool pushing = c.mode == Mode::push || session_.in("push");
+    const double displacement =
+        pushing && c.p_W_contact && tcp() ? std::max(0.0, (tcp()->translation() - *c.p_W_contact).dot(c.d_W)) : 0.0;
+    if (c.mode == Mode::approach || pushing)
+      c.profile.push_back({seconds(now - c.started), force_n_, displacement});
+    submit({"wrench",
+            {{"force", force_n_},
+             {"displacement", displacement},
+             {"fx", w_S[0]},
+             {"fy", w_S[1]},
+             {"fz", w_S[2]},
+             {"tx", w_S[3]},
+             {"ty", w_S[4]},
+             {"tz", w_S[5]}}});
+  }
+  flush();
+}
+
+void Verifier::on_sensor_stale(Clock::time_point now) {
+  now_ = now;
+  if (current_ && !current_->stale_sent && session_.in("trying")) {
+    current_->stale_sent = true;
+    submit({"wrench.stale", {}});
+  }
+  flush();
+}
+
+void Verifier::on_plan(uint64_t token, bool solved, const std::vector<std::string>& joints, const Eigen::VectorXd& q,
+                       const std::string& message, Clock::time_point now) {
+  now_ = now;
+  if (!current_ || token != current_->plan_token) return;  // an answer to an abandoned try
+  auto& c = *current_;
+  if (solved && joints.size() == static_cast<size_t>(q.size()) && c.q_via.size() == 0) {
+    // The via pose is solved: now the pre-contact pose on the same point, seeded with it.
+    c.joints = joints;
+    c.q_via = q;
+    request_plan(pre_contact_target(c.candidate, c.offset_m, c.p_S_hand, &c.n_S, &c.p_S_surface), q);
+  } else if (solved && joints.size() == static_cast<size_t>(q.size())) {
+    c.q_pre = q;
+    submit({"ik.done", {}});
+  } else {
+    submit({"ik.failed", {{"message", message}}});
+  }
+  flush();
+}
+
+void Verifier::on_event(sc::Event e, Clock::time_point now) {
+  now_ = now;
+  submit(std::move(e));
+  flush();
+}
+
+void Verifier::advance(Clock::time_point now) {
+  now_ = now;
+  if (!started_) return;
+  if (current_ && session_.in("trying") && !current_->stale_sent &&
+      (!last_wrench_ || seconds(now - *last_wrench_) > params_.wrench_timeout_s) &&
+      seconds(now - current_->started) > params_.wrench_timeout_s) {
+    current_->stale_sent = true;
+    submit({"wrench.stale", {{"age_s", last_wrench_ ? seconds(now - *last_wrench_) : -1.0}}});
+  }
+  session_.advance(now);
+  flush();
+  if (!current_ && !queue_.empty() && robot_ && session_.in("idle")) {
+    current_.emplace();
+    current_->candidate = std::move(queue_.front());
+    queue_.erase(queue_.begin());
+    current_->started = now;
+    submit({"verify", {{"hypothesis", fmt::format("{}", current_->candidate.id)}}});
+    flush();
+  }
+}
+
+void Verifier::finish(const sc::Send& s) {
+  auto& c = *current_;
+  Result r;
+  r.hypothesis_id = c.candidate.id;
+  r.affordance = c.candidate.affordance;
+  r.end_effector = c.candidate.end_effector;
+  r.decision = text(s, "decision");
+  r.reason = text(s, "reason");
+  r.peak_force_n = number(s, "peak_n");
+  r.displacement_m = number(s, "displacement_m");
+  r.contact_force_n = c.contact_force_n;
+  if (c.p_W_contact) r.p_W_contact = *c.p_W_contact;
+  r.approach_W = c.d_W;
+  r.duration_s = seconds(now_ - c.started);
+  r.profile = resample(c.profile, params_.profile_points);
+  current_.reset();
+  actions_.report(r);
+}
+
+}  // namespace afford::verification
