@@ -23,6 +23,7 @@
 #include <afford/core/type_registry.hpp>
 
 #include "ik_cmd.hpp"
+#include "verify_cmd.hpp"
 #include "perception_cmd.hpp"
 #include "reachability_cmd.hpp"
 #include "robot_cmd.hpp"
@@ -310,6 +311,7 @@ int main(int argc, char** argv) {
   afford::cli::add_reachability_commands(app, rc, g_stop);
   afford::cli::add_perception_commands(app, rc);
   afford::cli::add_ik_commands(app, rc);
+  afford::cli::add_verify_commands(app, rc, g_stop, domain);
 
   try {
     app.parse(argc, argv);
@@ -320,7 +322,8 @@ int main(int argc, char** argv) {
     return afford::kExitFailure;
   }
   if (app.got_subcommand("robot") || app.got_subcommand("reachability") || app.got_subcommand("perceive") ||
-      app.got_subcommand("sim") || app.got_subcommand("ik")) {
+      app.got_subcommand("sim") || app.got_subcommand("ik") || app.got_subcommand("verify") ||
+      app.got_subcommand("statechart")) {
     return rc;
   }
   try {

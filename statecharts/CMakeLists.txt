@@ -18,3 +18,10 @@ target_include_directories(afford_verification PUBLIC verification/include)
 target_link_libraries(afford_verification PUBLIC afford_statechart afford_ik afford_affordances PRIVATE fmt::fmt)
 afford_target_warnings(afford_verification)
 set(AFFORD_STATECHARTS_DIR ${CMAKE_CURRENT_SOURCE_DIR} CACHE INTERNAL "shipped statecharts")
+
+add_executable(afford-verify verification/src/verify_main.cpp)
+target_link_libraries(afford-verify PRIVATE afford_verification afford_ik_msg afford_affordances_msg afford_core
+                                            afford_msgs_eigen fmt::fmt)
+target_compile_definitions(afford-verify PRIVATE
+  AFFORD_DEFAULT_VERIFICATION_CHART="${CMAKE_CURRENT_SOURCE_DIR}/verification/verification.scxml")
+afford_target_warnings(afford-verify)

@@ -152,3 +152,14 @@ afford_test(robot_sim_test unit SOURCES sim/robot_sim_test.cpp LIBS afford_sim)
 target_compile_definitions(robot_sim_test PRIVATE AFFORD_ROBOT_MODELS_DIR="${AFFORD_ROBOT_MODELS_DIR}")
 afford_test(robot_process_test integration DDS SOURCES sim/robot_process_test.cpp LIBS afford_core afford_msgs_eigen)
 afford_test(contact_process_test integration DDS SOURCES sim/contact_process_test.cpp LIBS afford_core afford_msgs_eigen fmt::fmt)
+
+# The swing-door experiment (Fig. 12) end to end, forces over SocketCAN: inside the vcan VM.
+afford_test(swing_door_test e2e DDS SOURCES statecharts/swing_door_test.cpp LIBS afford_can afford_core TIMEOUT 400)
+set_tests_properties(swing_door_test PROPERTIES LABELS "e2e;socketcan")
+target_compile_definitions(swing_door_test PRIVATE AFFORD_SCENES_DIR="${AFFORD_SCENES_DIR}")
+add_test(NAME swing_door_vm_test
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/statecharts/swing_door_vm_test.sh
+                 ${PROJECT_SOURCE_DIR}/../shared/tools/vcan-vm ${CMAKE_BINARY_DIR}
+                 ${AFFORD_ROBOT_MODELS_DIR}/armar4_like/armar4_like.yaml)
+set_tests_properties(swing_door_vm_test PROPERTIES LABELS "e2e;socketcan" TIMEOUT 600 SKIP_RETURN_CODE 77
+                                                   RUN_SERIAL TRUE)

@@ -17,21 +17,13 @@
 #include <afford/msg/time.hpp>
 #include <afford/statechart/statechart.hpp>
 
+#include "chart_topics.hpp"
+
 namespace {
 
 namespace sc = afford::statechart;
 using Clock = sc::Session::Clock;
 
-
-// "name=value": a number where it parses as one, else text.
-sc::Value parse_value(const std::string& text) {
-  char* end = nullptr;
-  const double d = std::strtod(text.c_str(), &end);
-  if (!text.empty() && end && *end == '\0') return d;
-  if (text == "true") return true;
-  if (text == "false") return false;
-  return text;
-}
 
 class StatechartComponent final : public afford::Component {
  public:
@@ -54,21 +46,9 @@ class StatechartComponent final : public afford::Component {
     } catch (const sc::ScxmlError& e) {
       throw afford::ParameterError(e.what());
     }
-    for (const auto& d : data) {
-      const auto eq = d.find('=');
-      if (eq == std::string::npos || eq == 0)
-        throw afford::ParameterError(fmt::format("data '{}': give name=value", d));
-      const auto name = d.substr(0, eq);
-      bool declared = false;
-      for (const auto& [k, v] : chart_->data()) declared |= k == name;
-      if (!declared)
-        throw afford::ParameterError(fmt::format("data '{}': {} declares no <data id=\"{}\">", d, file_, name));
-      data_overrides_.emplace_back(name, parse_value(d.substr(eq + 1)));
-    }
+    data_overrides_ = sc::parse_data(*chart_, data);
     name_ = ctx.name();
-    state_pub_ = ctx.node().publish<afford::msg::StatechartState>(state_topic, afford::Qos::state());
-    transition_pub_ =
-        ctx.node().publish<afford::msg::StatechartTransition>(transitions_topic, afford::Qos::events());
+    topics_ = std::make_unique<sc::ChartTopics>(ctx.node(), name_, file_, state_topic, transitions_topic);
     events_sub_ = ctx.node().subscribe<afford::msg::StatechartEvent>(
         events_topic,
         [this](const afford::msg::StatechartEvent& m) {
@@ -96,15 +76,7 @@ class StatechartComponent final : public afford::Component {
     sc::Session::Hooks hooks;
     hooks.log = [](const std::string& label, const std::string& text) { AFFORD_LOG_INFO("[{}] {}", label, text); };
     hooks.transition = [this](const std::string& from, const std::string& to, const std::string& event) {
-      ++transitions_;
-      last_event_ = event;
-      afford::msg::StatechartTransition m;
-      afford::msg::stamp(m.header(), transitions_);
-      m.statechart(name_);
-      m.source(from);
-      m.target(to);
-      m.event(event);
-      pending_transitions_.push_back(std::move(m));
+      topics_->on_transition(from, to, event);
     };
     hooks.send = [](const sc::Send& s) {
       // Actions of other components are bound by the statecharts that need them (verification);
@@ -116,7 +88,7 @@ class StatechartComponent final : public afford::Component {
     for (const auto& [k, v] : data_overrides_) session.set_data(k, v);
     std::unique_lock lock(mutex_);
     session.start(Clock::now());
-    publish(session);
+    topics_->publish(session);
     while (!ctx.stop_requested() && session.running()) {
       const auto deadline = session.next_timer().value_or(Clock::now() + std::chrono::milliseconds(100));
       cv_.wait_until(lock, std::min(deadline, Clock::now() + std::chrono::milliseconds(100)),
@@ -127,56 +99,27 @@ class StatechartComponent final : public afford::Component {
         session.submit(std::move(e), Clock::now());
       }
       session.advance(Clock::now());
-      publish(session);
+      topics_->publish(session);
     }
     if (!session.running()) AFFORD_LOG_INFO("statechart finished in {}", fmt::join(session.active(), "/"));
-    // The last transitions must reach their readers before the writers go.
-    transition_pub_.flush(kFlushTimeout);
-    state_pub_.flush(kFlushTimeout);
+    topics_->flush();
   }
 
  private:
-  static constexpr std::chrono::milliseconds kFlushTimeout{2000};
-
   void post(sc::Event e) {
     std::lock_guard lock(mutex_);
     queue_.push_back(std::move(e));
     cv_.notify_one();
   }
 
-  // Called with mutex_ held, after the session ran.
-  void publish(const sc::Session& session) {
-    if (pending_transitions_.empty() && published_once_) return;
-    const auto active = session.active();
-    for (auto& t : pending_transitions_) {
-      t.active(active);
-      transition_pub_.publish(t);
-    }
-    pending_transitions_.clear();
-    afford::msg::StatechartState st;
-    st.statechart(name_);
-    afford::msg::stamp(st.header(), transitions_);
-    st.document(file_);
-    st.active(active);
-    st.running(session.running());
-    st.transitions(transitions_);
-    st.last_event(last_event_);
-    state_pub_.publish(st);
-    published_once_ = true;
-  }
-
-  std::string file_, name_, last_event_;
+  std::string file_, name_;
   std::shared_ptr<const sc::Statechart> chart_;
   std::vector<std::pair<std::string, sc::Value>> data_overrides_;
-  afford::Publisher<afford::msg::StatechartState> state_pub_;
-  afford::Publisher<afford::msg::StatechartTransition> transition_pub_;
+  std::unique_ptr<sc::ChartTopics> topics_;
   afford::Subscription events_sub_, wrench_sub_;
   std::mutex mutex_;
   std::condition_variable cv_;
   std::deque<sc::Event> queue_;
-  std::vector<afford::msg::StatechartTransition> pending_transitions_;
-  uint64_t transitions_ = 0;
-  bool published_once_ = false;
 };
 
 }  // namespace

@@ -197,9 +197,12 @@ TEST_F(Verification, LockedWingVerifiedFreeWingRejected) {
   EXPECT_NEAR(l.p_W_contact.x(), 1.48 - 0.01, 0.01);  // the probe's radius off the face
   EXPECT_GT(l.p_W_contact.y(), 0.0);
   EXPECT_NEAR(l.approach_W.x(), 1.0, 0.05);
+  EXPECT_NEAR(l.p_W_target.x(), 1.48, 0.02) << "aimed at the face";
+  EXPECT_LT((l.p_W_target - l.p_W_contact).norm(), 0.03) << "touched where it aimed";
   const auto& f = run.results[1];
   EXPECT_EQ(f.hypothesis_id, free_->id);
   EXPECT_EQ(f.decision, "rejected") << f.reason;
+  EXPECT_LT(f.p_W_target.y(), -0.1) << "aimed at the free wing";
   EXPECT_LT(run.max_force_n, 60.0) << "never pushed harder than f_max";
   EXPECT_TRUE(run.retracted);
 }

@@ -1,8 +1,33 @@
 #include <afford/affordances/messages.hpp>
 
+#include <stdexcept>
+
 #include <afford/msg/eigen_conversions.hpp>
 
 namespace afford::affordances {
+
+msg::TaskSpaceRegion to_msg(const Tsr& tsr) {
+  msg::TaskSpaceRegion m;
+  m.X_SW(msg::to_msg(tsr.X_SW));
+  m.T_we(msg::to_msg(tsr.T_we));
+  for (int i = 0; i < 6; ++i) {
+    m.bounds()[2 * i] = tsr.bounds(i, 0);
+    m.bounds()[2 * i + 1] = tsr.bounds(i, 1);
+  }
+  return m;
+}
+
+Tsr from_msg(const msg::TaskSpaceRegion& m) {
+  Tsr t;
+  t.X_SW = msg::from_msg(m.X_SW());
+  t.T_we = msg::from_msg(m.T_we());
+  for (int i = 0; i < 6; ++i) {
+    t.bounds(i, 0) = m.bounds()[2 * i];
+    t.bounds(i, 1) = m.bounds()[2 * i + 1];
+    if (!(t.bounds(i, 0) <= t.bounds(i, 1))) throw std::invalid_argument("TSR bounds: min > max or NaN");
+  }
+  return t;
+}
 
 msg::AffordanceHypotheses to_msg(const std::vector<Hypothesis>& hs, const msg::Header& source,
                                  const Eigen::Isometry3d& X_SC, double processing_ms) {
@@ -27,12 +52,7 @@ msg::AffordanceHypotheses to_msg(const std::vector<Hypothesis>& hs, const msg::H
       m.best_poses().push_back(msg::to_msg(b.X_SE));
       m.best_qualities().push_back(b.quality);
     }
-    m.tsr().X_SW(msg::to_msg(h.tsr.X_SW));
-    m.tsr().T_we(msg::to_msg(h.tsr.T_we));
-    for (int i = 0; i < 6; ++i) {
-      m.tsr().bounds()[2 * i] = h.tsr.bounds(i, 0);
-      m.tsr().bounds()[2 * i + 1] = h.tsr.bounds(i, 1);
-    }
+    m.tsr(to_msg(h.tsr));
     reachable += h.reachable ? 1 : 0;
     out.hypotheses().push_back(std::move(m));
   }

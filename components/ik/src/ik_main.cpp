@@ -4,6 +4,7 @@
 #include <afford/core/log.hpp>
 #include <afford/core/service.hpp>
 #include <afford/ik/ik.hpp>
+#include <afford/ik/messages.hpp>
 #include <afford/msg/eigen_conversions.hpp>
 #include <afford/msg/ik_traits.hpp>
 
@@ -40,33 +41,12 @@ class IkService final : public afford::Component {
 
  private:
   IkReply answer(const IkRequest& r) const {
-    ik::Request req;
-    const int dof = robot_->model.dof();
     try {
-      for (const auto& t : r.targets()) {
-        ik::Target x;
-        x.end_effector = t.end_effector();
-        x.name = t.name().empty() ? t.end_effector() : t.name();
-        x.tsr.X_SW = afford::msg::from_msg(t.tsr().X_SW());
-        x.tsr.T_we = afford::msg::from_msg(t.tsr().T_we());
-        for (int i = 0; i < 6; ++i) {
-          x.tsr.bounds(i, 0) = t.tsr().bounds()[2 * i];
-          x.tsr.bounds(i, 1) = t.tsr().bounds()[2 * i + 1];
-          if (!(x.tsr.bounds(i, 0) <= x.tsr.bounds(i, 1)))
-            throw std::invalid_argument("TSR bounds: min > max or NaN");
-        }
-        for (const auto& h : t.pose_hints()) x.pose_hints.push_back(afford::msg::from_msg(h));
-        req.targets.push_back(x);
-      }
-      if (r.stability_margin_m() > 0) req.stability_margin_m = r.stability_margin_m();
-      if (r.time_budget_s() > 0) req.time_budget_s = std::min(r.time_budget_s(), kMaxBudgetS);
-      for (const auto& s : r.seeds()) {
-        if (static_cast<int>(s.size()) != dof)
-          throw std::invalid_argument(
-              fmt::format("a seed has {} values, the robot {} joints", s.size(), dof));
-        req.extra_seeds.push_back(Eigen::Map<const Eigen::VectorXd>(s.data(), dof));
-      }
+      ik::Request req = ik::from_msg(r, robot_->model.dof());
+      req.time_budget_s = std::min(req.time_budget_s, kMaxBudgetS);
       const ik::Result res = solver_->solve(req);
+      AFFORD_LOG_INFO("{} target(s): {} in {:.0f} ms, {} seed(s), {}", req.targets.size(), ik::to_string(res.status),
+                      res.solve_time_s * 1e3, res.seeds_tried, res.solver_status);
       IkReply rep;
       rep.status(ik::to_string(res.status));
       rep.joint_names(robot_->model.joint_names());

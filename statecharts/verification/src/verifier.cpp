@@ -343,6 +343,7 @@ void Verifier::on_sensor_stale(Clock::time_point now) {
   now_ = now;
   if (current_ && !current_->stale_sent && session_.in("trying")) {
     current_->stale_sent = true;
+    last_error_ = fmt::format("hypothesis {}: the sensor's driver reports stale wrenches", current_->candidate.id);
     submit({"wrench.stale", {}});
   }
   flush();
@@ -357,7 +358,10 @@ void Verifier::on_plan(uint64_t token, bool solved, const std::vector<std::strin
     // The via pose is solved: now the pre-contact pose on the same point, seeded with it.
     c.joints = joints;
     c.q_via = q;
-    request_plan(pre_contact_target(c.candidate, c.offset_m, c.p_S_hand, &c.n_S, &c.p_S_surface), q);
+    const auto target = pre_contact_target(c.candidate, c.offset_m, c.p_S_hand, &c.n_S, &c.p_S_surface);
+    const auto& b = target.tsr.bounds;
+    c.p_S_target = target.tsr.X_SW * Eigen::Vector3d(b(0, 0), b(1, 0), b(2, 0)) - c.n_S * c.offset_m;
+    request_plan(target, q);
   } else if (solved && joints.size() == static_cast<size_t>(q.size())) {
     c.q_pre = q;
     submit({"ik.done", {}});
@@ -380,11 +384,16 @@ void Verifier::advance(Clock::time_point now) {
       (!last_wrench_ || seconds(now - *last_wrench_) > params_.wrench_timeout_s) &&
       seconds(now - current_->started) > params_.wrench_timeout_s) {
     current_->stale_sent = true;
-    submit({"wrench.stale", {{"age_s", last_wrench_ ? seconds(now - *last_wrench_) : -1.0}}});
+    const double age = last_wrench_ ? seconds(now - *last_wrench_) : -1.0;
+    last_error_ = fmt::format("hypothesis {}: no wrench for {:.3f} s (more than {} s)", current_->candidate.id, age,
+                              params_.wrench_timeout_s);
+    submit({"wrench.stale", {{"age_s", age}}});
   }
   session_.advance(now);
   flush();
-  if (!current_ && !queue_.empty() && robot_ && session_.in("idle")) {
+  // A try starts only with a robot state and a live wrench: never push without a sensor.
+  const bool sensor_live = last_wrench_ && seconds(now - *last_wrench_) <= params_.wrench_timeout_s;
+  if (!current_ && !queue_.empty() && robot_ && session_.in("idle") && sensor_live) {
     current_.emplace();
     current_->candidate = std::move(queue_.front());
     queue_.erase(queue_.begin());
@@ -407,6 +416,7 @@ void Verifier::finish(const sc::Send& s) {
   r.contact_force_n = c.contact_force_n;
   if (c.p_W_contact) r.p_W_contact = *c.p_W_contact;
   r.approach_W = c.d_W;
+  if (c.p_S_target && robot_) r.p_W_target = robot_->X_WS * *c.p_S_target;
   r.duration_s = seconds(now_ - c.started);
   r.profile = resample(c.profile, params_.profile_points);
   current_.reset();

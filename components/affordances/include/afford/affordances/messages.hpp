@@ -7,6 +7,10 @@
 
 namespace afford::affordances {
 
+msg::TaskSpaceRegion to_msg(const Tsr& tsr);
+/// Throws std::invalid_argument for bounds with min > max or NaN.
+Tsr from_msg(const msg::TaskSpaceRegion& m);
+
 msg::AffordanceHypotheses to_msg(const std::vector<Hypothesis>& hs, const msg::Header& source,
                                  const Eigen::Isometry3d& X_SC, double processing_ms);
 

@@ -94,6 +94,7 @@ struct Result {
   std::string affordance, end_effector, decision, reason;
   double peak_force_n = 0, displacement_m = 0, contact_force_n = 0, duration_s = 0;
   Eigen::Vector3d p_W_contact = Eigen::Vector3d::Zero();
+  Eigen::Vector3d p_W_target = Eigen::Vector3d::Zero();  ///< the surface point aimed at (zeros: not planned)
   Eigen::Vector3d approach_W = Eigen::Vector3d::Zero();
   std::vector<ForceSample> profile;
 };
@@ -126,11 +127,17 @@ class Verifier {
   const statechart::Session& session() const { return session_; }
   void start(Clock::time_point now);
 
-  /// Queues hypotheses; they are tried one after the other once a robot state has come.
+  /// Queues hypotheses; they are tried one after the other, each once a robot state has come and
+  /// while wrenches come (a try never starts without a live sensor).
   void enqueue(std::vector<Candidate> candidates);
   size_t queued() const { return queue_.size(); }
   /// A try is under way (from the verify event to the report).
   bool busy() const { return current_.has_value(); }
+  /// Hypotheses wait: no robot state yet, or no wrench within wrench_timeout (for the host to say).
+  bool waiting_for_inputs(Clock::time_point now) const {
+    return !current_ && !queue_.empty() &&
+           (!robot_ || !last_wrench_ || now - *last_wrench_ > std::chrono::duration<double>(params_.wrench_timeout_s));
+  }
 
   void on_robot(const RobotView& state, Clock::time_point now);
   void on_wrench(const Wrench& w_S, Clock::time_point now);
@@ -161,6 +168,7 @@ class Verifier {
     uint64_t plan_token = 0;
     double offset_m = 0;
     Eigen::Vector3d p_S_hand = Eigen::Vector3d::Zero(), p_S_surface = Eigen::Vector3d::Zero();
+    std::optional<Eigen::Vector3d> p_S_target;  ///< the surface point pushed, once planned
     std::vector<std::string> joints;
     Eigen::VectorXd q_via, q_pre;  ///< q_via empty until the via pose is solved
     Eigen::Vector3d n_S = Eigen::Vector3d::Zero();

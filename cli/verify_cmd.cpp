@@ -1,0 +1,149 @@
+// afford verify [IDS...]: a VerificationRequest to afford-verify, then its results as they come.
+// afford statechart send EVENT [name=value...]: a StatechartEvent (operator commands such as "stop").
+#include "verify_cmd.hpp"
+
+#include <condition_variable>
+#include <cstdlib>
+#include <mutex>
+
+#include <fmt/format.h>
+
+#include <afford/core/exit_codes.hpp>
+#include <afford/core/node.hpp>
+#include <afford/msg/statechart_traits.hpp>
+#include <afford/msg/time.hpp>
+#include <afford/msg/verification_traits.hpp>
+
+namespace afford::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+Node::Options node_options(int domain) {
+  Node::Options o;
+  o.name = "afford-cli";
+  if (domain >= 0) o.domain_id = domain;
+  return o;
+}
+
+// Waits for a reader of the publisher's topic (bounded, Ctrl-C ends it); false if none came.
+template <class T>
+bool wait_for_reader(Publisher<T>& pub, double wait_s, const std::atomic<bool>& stop) {
+  const auto deadline = Clock::now() + std::chrono::duration<double>(wait_s);
+  while (Clock::now() < deadline && !stop) {
+    if (pub.wait_for_subscriptions(1, std::chrono::milliseconds(100))) return true;
+  }
+  return false;
+}
+
+struct VerifyOptions {
+  std::vector<uint32_t> ids;
+  int count = 0;
+  double wait_s = 5.0, timeout_s = 600.0;
+};
+
+int verify(const VerifyOptions& o, int domain, const std::atomic<bool>& stop) {
+  Node node(node_options(domain));
+  std::mutex m;
+  std::condition_variable cv;
+  int got = 0;
+  auto sub = node.subscribe<msg::VerificationResult>(
+      "afford/verification/result",
+      [&](const msg::VerificationResult& r) {
+        std::lock_guard lock(m);
+        ++got;
+        fmt::print("hypothesis {} ({} {}): {} ({}), peak {:.1f} N, displacement {:.1f} mm, contact {:.1f} N at ({:.3f}, "
+                   "{:.3f}, {:.3f}), {:.1f} s\n",
+                   r.hypothesis_id(), r.affordance(), r.end_effector(), r.decision(), r.reason(), r.peak_force_n(),
+                   r.displacement_m() * 1e3, r.contact_force_n(), r.p_W_contact().x(), r.p_W_contact().y(),
+                   r.p_W_contact().z(), r.duration_s());
+        std::fflush(stdout);
+        cv.notify_all();
+      },
+      Qos::events());
+  auto pub = node.publish<msg::VerificationRequest>("afford/verification/request", Qos::events());
+  if (!wait_for_reader(pub, o.wait_s, stop)) {
+    fmt::print(stderr, "afford verify: no afford-verify on the domain within {:.0f} s\n", o.wait_s);
+    return kExitFailure;
+  }
+  msg::VerificationRequest req;
+  msg::stamp(req.header(), 1);
+  req.hypothesis_ids(o.ids);
+  pub.publish(req);
+  // Without --count: as many results as ids asked for, or until the timeout / Ctrl-C for "all".
+  const int want = o.count > 0 ? o.count : static_cast<int>(o.ids.size());
+  const auto deadline = Clock::now() + std::chrono::duration<double>(o.timeout_s);
+  std::unique_lock lock(m);
+  while (!stop && Clock::now() < deadline && (want == 0 || got < want))
+    cv.wait_for(lock, std::chrono::milliseconds(100));
+  if (want > 0 && got < want) {
+    fmt::print(stderr, "afford verify: {} of {} results{}\n", got, want, stop ? "" : " before the timeout");
+    return kExitFailure;
+  }
+  return kExitOk;
+}
+
+struct SendOptions {
+  std::string event, to;
+  std::vector<std::string> data;
+  double wait_s = 5.0;
+};
+
+int send(const SendOptions& o, int domain, const std::atomic<bool>& stop) {
+  msg::StatechartEvent e;
+  msg::stamp(e.header(), 1);
+  e.statechart(o.to);
+  e.name(o.event);
+  for (const auto& d : o.data) {
+    const auto eq = d.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      fmt::print(stderr, "afford statechart send: '{}': give name=value\n", d);
+      return kExitUsage;
+    }
+    msg::EventDatum x;
+    x.name(d.substr(0, eq));
+    const auto text = d.substr(eq + 1);
+    char* end = nullptr;
+    const double v = std::strtod(text.c_str(), &end);
+    x.is_text(text.empty() || !end || *end != '\0');
+    if (x.is_text())
+      x.text(text);
+    else
+      x.number(v);
+    e.data().push_back(x);
+  }
+  Node node(node_options(domain));
+  auto pub = node.publish<msg::StatechartEvent>("afford/statechart/events", Qos::events());
+  if (!wait_for_reader(pub, o.wait_s, stop)) {
+    fmt::print(stderr, "afford statechart send: no statechart on the domain within {:.0f} s\n", o.wait_s);
+    return kExitFailure;
+  }
+  pub.publish(e);
+  pub.flush(std::chrono::milliseconds(2000));  // reliable: it must arrive before we go
+  return kExitOk;
+}
+
+}  // namespace
+
+void add_verify_commands(CLI::App& app, int& rc, const std::atomic<bool>& stop, const int& domain) {
+  auto vo = std::make_shared<VerifyOptions>();
+  auto* v = app.add_subcommand("verify", "ask afford-verify to verify hypotheses by touch; print the results");
+  v->add_option("ids", vo->ids, "hypothesis ids of the latest AffordanceHypotheses (none: every reachable "
+                                "lean/support hypothesis)");
+  v->add_option("-n,--count", vo->count, "exit after N results (default: one per id; without ids: until Ctrl-C)");
+  v->add_option("--wait", vo->wait_s, "seconds to wait for afford-verify")->capture_default_str();
+  v->add_option("--timeout", vo->timeout_s, "seconds to wait for the results")->capture_default_str();
+  v->callback([vo, &rc, &stop, &domain] { rc = verify(*vo, domain, stop); });
+
+  auto so = std::make_shared<SendOptions>();
+  auto* sc = app.add_subcommand("statechart", "talk to running statecharts");
+  sc->require_subcommand(1);
+  auto* s = sc->add_subcommand("send", "send an event (e.g. stop) to running statecharts");
+  s->add_option("event", so->event, "event name, e.g. stop")->required();
+  s->add_option("data", so->data, "event data: name=value (numbers where they parse)");
+  s->add_option("--to", so->to, "the statechart instance (default: every one)");
+  s->add_option("--wait", so->wait_s, "seconds to wait for a statechart")->capture_default_str();
+  s->callback([so, &rc, &stop, &domain] { rc = send(*so, domain, stop); });
+}
+
+}  // namespace afford::cli

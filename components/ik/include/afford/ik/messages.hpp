@@ -1,0 +1,13 @@
+#pragma once
+// IK requests and results as the IDL messages (afford/msg/ik.idl); for processes and tools only.
+#include <afford/ik/ik.hpp>
+#include <afford/msg/ik.h>
+
+namespace afford::ik {
+
+msg::IkRequest to_msg(const Request& r);
+/// dof: the robot's joint count (seeds and the initial configuration must have it). Throws
+/// std::invalid_argument naming what is wrong (bounds, sizes, non-finite values).
+Request from_msg(const msg::IkRequest& m, int dof);
+
+}  // namespace afford::ik

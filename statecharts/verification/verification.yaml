@@ -1,0 +1,31 @@
+# afford-verify's parameters for the swing-door experiment (Fig. 12), with their defaults:
+#   afford-verify --params statecharts/verification/verification.yaml
+# Units: N, m, s. The chart is the shipped verification.scxml unless `chart` names another.
+# The chart's <data> (verification.scxml documents each one):
+data:
+  - f_contact_n=3          # contact is felt above this force
+  - f_min_n=20             # a surface that resists this is verified
+  - f_max_n=60             # never push harder: abort
+  - d_max_m=0.01           # more give than this while pushing: rejected
+  - pre_contact_m=0.05     # the pre-contact pose: this far off the surface
+  - approach_beyond_m=0.02 # approach this far past it before giving up
+  - approach_speed_mps=0.01
+  - push_rate_nps=20       # force ramp of the push
+  - plan_timeout_s=5
+  - move_timeout_s=15
+  - approach_timeout_s=10
+  - push_timeout_s=5
+  - retract_timeout_s=15
+# The host (afford::verification::Params):
+admittance: 0.0005         # push speed per N of force error (m/(N s))
+push_speed_max: 0.02       # m/s
+retract_speed: 0.05        # m/s
+command_horizon_s: 0.05    # a Cartesian command runs this long unless renewed
+wrench_timeout: 0.1        # no wrench this long while trying: stale
+edge_margin: 0.1           # push this far inside a plane's extent
+via_offset: 0.2            # the via pose, further off the surface than the pre-contact pose
+joint_speed: 0.5           # rad/s the joint motions are timed for
+ik_time_budget: 2.0        # s per IK request
+affordances: [lean, support]
+auto_verify: false         # true: verify every reachable hypothesis of the first message, unasked
+exit_when_done: false

@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# ctest swing_door_vm_test: makes the coarse right-hand stability map the affordances need on the
+# host (native speed, ~5 s, cached in the build folder), then runs swing_door_test inside the vcan VM.
+#   swing_door_vm_test.sh VM_DIR BUILD_DIR ROBOT_YAML
+set -euo pipefail
+vm_dir=$1 build=$2 robot=$3
+map=$build/test-data/swing-door-right_hand-coarse.map
+if [ ! -f "$map" ]; then
+  mkdir -p "$(dirname "$map")"
+  # The grid of reachability::coarse_options: 10 cm cells, 3x3 directions per cube face, 6 twists.
+  "$build/bin/afford" reachability generate --robot "$robot" --eef right_hand --samples 1500000 \
+    --cell 0.1 --dir-per-face 3 --twist-bins 6 --min -0.6 -1.0 0.0 --max 1.2 1.0 2.0 -j 2 -q -o "$map.part"
+  mv "$map.part" "$map"
+fi
+exec bash "$(dirname "$0")/../hal/run_in_vcan_vm.sh" "$vm_dir" "$build" \
+  env AFFORD_TEST_MAP="$map" "$build/bin/swing_door_test" --gtest_brief=1
