@@ -163,3 +163,7 @@ add_test(NAME swing_door_vm_test
                  ${AFFORD_ROBOT_MODELS_DIR}/armar4_like/armar4_like.yaml)
 set_tests_properties(swing_door_vm_test PROPERTIES LABELS "e2e;socketcan" TIMEOUT 600 SKIP_RETURN_CODE 77
                                                    RUN_SERIAL TRUE)
+afford_test(verify_process_test integration DDS SOURCES statecharts/verify_process_test.cpp
+            LIBS afford_reachability afford_core afford_msgs_eigen TIMEOUT 300)
+target_compile_definitions(verify_process_test PRIVATE AFFORD_ROBOT_MODELS_DIR="${AFFORD_ROBOT_MODELS_DIR}"
+                                                       AFFORD_SCENES_DIR="${AFFORD_SCENES_DIR}")

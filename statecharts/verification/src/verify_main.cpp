@@ -269,15 +269,26 @@ class VerifyComponent final : public afford::Component {
       asked_ = true;
       enqueue_default("the first hypotheses");
     }
+    if (waiting_request_) {  // a request that came before any hypotheses
+      auto r = std::move(*waiting_request_);
+      waiting_request_.reset();
+      handle(r);
+    }
   }
 
   void on_request(const afford::msg::VerificationRequest& m) {
     std::lock_guard lock(mutex_);
     asked_ = true;
     if (latest_.empty()) {
-      AFFORD_LOG_WARN("verification request: no hypotheses have come yet");
+      AFFORD_LOG_INFO("verification request: it waits for the first hypotheses");
+      waiting_request_ = m;
       return;
     }
+    handle(m);
+  }
+
+  // mutex_ held.
+  void handle(const afford::msg::VerificationRequest& m) {
     if (m.hypothesis_ids().empty()) return enqueue_default("a request");
     std::vector<ver::Candidate> out;
     for (uint32_t id : m.hypothesis_ids()) {
@@ -327,6 +338,7 @@ class VerifyComponent final : public afford::Component {
   static constexpr std::chrono::seconds kWaitNotePeriod{5};
   Clock::time_point last_wait_note_{};
   std::vector<std::pair<ver::Candidate, bool>> latest_;  // the latest hypotheses, reachable or not
+  std::optional<afford::msg::VerificationRequest> waiting_request_;
   int results_ = 0, verified_ = 0, rejected_ = 0, aborted_ = 0;
   afford::Publisher<afford::msg::JointTrajectory> trajectory_pub_;
   afford::Publisher<afford::msg::CartesianVelocity> cartesian_pub_;
