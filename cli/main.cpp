@@ -24,6 +24,7 @@
 
 #include "ik_cmd.hpp"
 #include "verify_cmd.hpp"
+#include "scenario_cmd.hpp"
 #include "perception_cmd.hpp"
 #include "reachability_cmd.hpp"
 #include "robot_cmd.hpp"
@@ -312,6 +313,7 @@ int main(int argc, char** argv) {
   afford::cli::add_perception_commands(app, rc);
   afford::cli::add_ik_commands(app, rc);
   afford::cli::add_verify_commands(app, rc, g_stop, domain);
+  afford::cli::add_scenario_commands(app, rc, g_stop, afford::cli::own_bin_dir());
 
   try {
     app.parse(argc, argv);
@@ -323,7 +325,7 @@ int main(int argc, char** argv) {
   }
   if (app.got_subcommand("robot") || app.got_subcommand("reachability") || app.got_subcommand("perceive") ||
       app.got_subcommand("sim") || app.got_subcommand("ik") || app.got_subcommand("verify") ||
-      app.got_subcommand("statechart")) {
+      app.got_subcommand("statechart") || app.got_subcommand("scenario")) {
     return rc;
   }
   try {

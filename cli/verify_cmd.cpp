@@ -1,5 +1,6 @@
 // afford verify [IDS...]: a VerificationRequest to afford-verify, then its results as they come.
-// afford statechart send EVENT [name=value...]: a StatechartEvent (operator commands such as "stop").
+// afford statechart send EVENT [name=value...]: a StatechartEvent (operator commands such as
+// "stop").
 #include "verify_cmd.hpp"
 
 #include <condition_variable>
@@ -52,11 +53,13 @@ int verify(const VerifyOptions& o, int domain, const std::atomic<bool>& stop) {
       [&](const msg::VerificationResult& r) {
         std::lock_guard lock(m);
         ++got;
-        fmt::print("hypothesis {} ({} {}): {} ({}), peak {:.1f} N, displacement {:.1f} mm, contact {:.1f} N at ({:.3f}, "
-                   "{:.3f}, {:.3f}), {:.1f} s\n",
-                   r.hypothesis_id(), r.affordance(), r.end_effector(), r.decision(), r.reason(), r.peak_force_n(),
-                   r.displacement_m() * 1e3, r.contact_force_n(), r.p_W_contact().x(), r.p_W_contact().y(),
-                   r.p_W_contact().z(), r.duration_s());
+        fmt::print(
+            "hypothesis {} ({} {}): {} ({}), peak {:.1f} N, displacement {:.1f} mm, contact {:.1f} "
+            "N at ({:.3f}, "
+            "{:.3f}, {:.3f}), {:.1f} s\n",
+            r.hypothesis_id(), r.affordance(), r.end_effector(), r.decision(), r.reason(),
+            r.peak_force_n(), r.displacement_m() * 1e3, r.contact_force_n(), r.p_W_contact().x(),
+            r.p_W_contact().y(), r.p_W_contact().z(), r.duration_s());
         std::fflush(stdout);
         cv.notify_all();
       },
@@ -77,7 +80,8 @@ int verify(const VerifyOptions& o, int domain, const std::atomic<bool>& stop) {
   while (!stop && Clock::now() < deadline && (want == 0 || got < want))
     cv.wait_for(lock, std::chrono::milliseconds(100));
   if (want > 0 && got < want) {
-    fmt::print(stderr, "afford verify: {} of {} results{}\n", got, want, stop ? "" : " before the timeout");
+    fmt::print(stderr, "afford verify: {} of {} results{}\n", got, want,
+               stop ? "" : " before the timeout");
     return kExitFailure;
   }
   return kExitOk;
@@ -115,7 +119,8 @@ int send(const SendOptions& o, int domain, const std::atomic<bool>& stop) {
   Node node(node_options(domain));
   auto pub = node.publish<msg::StatechartEvent>("afford/statechart/events", Qos::events());
   if (!wait_for_reader(pub, o.wait_s, stop)) {
-    fmt::print(stderr, "afford statechart send: no statechart on the domain within {:.0f} s\n", o.wait_s);
+    fmt::print(stderr, "afford statechart send: no statechart on the domain within {:.0f} s\n",
+               o.wait_s);
     return kExitFailure;
   }
   pub.publish(e);
@@ -127,12 +132,16 @@ int send(const SendOptions& o, int domain, const std::atomic<bool>& stop) {
 
 void add_verify_commands(CLI::App& app, int& rc, const std::atomic<bool>& stop, const int& domain) {
   auto vo = std::make_shared<VerifyOptions>();
-  auto* v = app.add_subcommand("verify", "ask afford-verify to verify hypotheses by touch; print the results");
-  v->add_option("ids", vo->ids, "hypothesis ids of the latest AffordanceHypotheses (none: every reachable "
-                                "lean/support hypothesis)");
-  v->add_option("-n,--count", vo->count, "exit after N results (default: one per id; without ids: until Ctrl-C)");
+  auto* v = app.add_subcommand(
+      "verify", "ask afford-verify to verify hypotheses by touch; print the results");
+  v->add_option("ids", vo->ids,
+                "hypothesis ids of the latest AffordanceHypotheses (none: every reachable "
+                "lean/support hypothesis)");
+  v->add_option("-n,--count", vo->count,
+                "exit after N results (default: one per id; without ids: until Ctrl-C)");
   v->add_option("--wait", vo->wait_s, "seconds to wait for afford-verify")->capture_default_str();
-  v->add_option("--timeout", vo->timeout_s, "seconds to wait for the results")->capture_default_str();
+  v->add_option("--timeout", vo->timeout_s, "seconds to wait for the results")
+      ->capture_default_str();
   v->callback([vo, &rc, &stop, &domain] { rc = verify(*vo, domain, stop); });
 
   auto so = std::make_shared<SendOptions>();

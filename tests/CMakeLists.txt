@@ -167,3 +167,9 @@ afford_test(verify_process_test integration DDS SOURCES statecharts/verify_proce
             LIBS afford_reachability afford_core afford_msgs_eigen TIMEOUT 300)
 target_compile_definitions(verify_process_test PRIVATE AFFORD_ROBOT_MODELS_DIR="${AFFORD_ROBOT_MODELS_DIR}"
                                                        AFFORD_SCENES_DIR="${AFFORD_SCENES_DIR}")
+
+# Scenarios: files and the launcher.
+afford_test(scenario_test unit SOURCES scenarios/scenario_test.cpp LIBS afford_scenario)
+add_test(NAME scenario_launch_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/scenario_launch_test.sh
+                                          ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(scenario_launch_test PROPERTIES LABELS e2e TIMEOUT 180)

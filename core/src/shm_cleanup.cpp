@@ -6,7 +6,9 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
 #include <regex>
+#include <set>
 
 namespace afford::shm {
 namespace {
@@ -31,33 +33,79 @@ bool young(const fs::path& f, std::chrono::milliseconds min_age) {
   return std::chrono::system_clock::now() - mtime < min_age;
 }
 
+// Every file of `dir` some living process has mapped (/proc/*/maps). Fast DDS maps its segments,
+// ports and the ports' semaphores while it uses them, so an unmapped one has no user. Processes
+// whose maps cannot be read (another user's without privileges; a container's init) are taken
+// not to use Fast DDS: run as the user of the components, or as root.
+std::set<std::string> mapped_files(const fs::path& dir) {
+  std::set<std::string> out;
+  std::error_code ec;
+  const std::string prefix = fs::weakly_canonical(dir, ec).string() + "/";
+  for (const auto& p : fs::directory_iterator("/proc", ec)) {
+    const auto name = p.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream maps(p.path() / "maps");
+    for (std::string line; std::getline(maps, line);) {
+      const auto at = line.find(prefix);
+      if (at == std::string::npos) continue;
+      auto file = line.substr(at + prefix.size());
+      if (const auto sp = file.find(' '); sp != std::string::npos) file.resize(sp);  // " (deleted)"
+      out.insert(file);
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 CleanReport clean_stale(const std::string& dir, std::chrono::milliseconds min_age) {
-  // Names as Fast DDS 2.9 makes them (and as /usr/share/fastdds/shm/clean.py matches them):
-  // segment "fastrtps_<16 hex>" + "_el"; port "fastrtps_port<N>" + "_el" or "_sl" +
-  // "sem.<port>_mutex".
-  static const std::regex segment_lock("^fastrtps_[0-9a-z]{16}_el$");
-  static const std::regex port_lock("^fastrtps_port[0-9]{1,5}_(el|sl)$");
+  // Names as Fast DDS 2.9 makes them: segment "fastrtps_<16 hex>" with lock "_el"; port
+  // "fastrtps_port<N>" (lock "_el" / "_sl" where it has one) with semaphore
+  // "sem.fastrtps_port<N>_mutex"; data-sharing pools "fast_datasharing_*".
+  static const std::regex base_re(
+      "^(fastrtps_[0-9a-z]{16}|fastrtps_port[0-9]{1,5}|fast_datasharing_.+)$");
+  static const std::regex lock_re("^(fastrtps_[0-9a-z]{16}|fastrtps_port[0-9]{1,5})_(el|sl)$");
+  static const std::regex sem_re("^sem\\.(fastrtps_port[0-9]{1,5})_mutex$");
   CleanReport report;
   std::error_code ec;
-  std::vector<fs::path> locks;
-  for (const auto& entry : fs::directory_iterator(dir, ec)) {
-    const auto name = entry.path().filename().string();
-    if (std::regex_match(name, segment_lock) || std::regex_match(name, port_lock))
-      locks.push_back(entry.path());
-  }
-  for (const auto& lock : locks) {
-    if (young(lock, min_age) || locked(lock)) {
-      ++report.segments_in_use;
-      continue;
+  if (!fs::is_directory(dir, ec)) return report;
+  const auto mapped = mapped_files(dir);
+  std::set<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir, ec)) names.insert(e.path().filename().string());
+  const fs::path d(dir);
+  const auto lock_of = [&](const std::string& base, bool& has_lock) {
+    has_lock = false;
+    for (const char* suffix : {"_el", "_sl"}) {
+      if (!names.count(base + suffix)) continue;
+      has_lock = true;
+      // A lock file just made: its process may take the lock a moment later.
+      if (young(d / (base + suffix), min_age) || locked(d / (base + suffix))) return true;
     }
-    const auto name = lock.filename().string();
-    const auto base = name.substr(0, name.size() - 3);  // without "_el" / "_sl"
-    std::vector<std::string> files = {base, name};
-    if (base.rfind("fastrtps_port", 0) == 0) files.push_back("sem." + base + "_mutex");
-    for (const auto& f : files)
-      if (fs::remove(fs::path(dir) / f, ec)) report.removed.push_back(f);
+    return false;
+  };
+  const auto remove = [&](const std::string& f) {
+    if (fs::remove(d / f, ec)) report.removed.push_back(f);
+  };
+  std::smatch m;
+  for (const auto& name : names) {
+    if (std::regex_match(name, base_re)) {
+      bool has_lock = false;
+      const bool in_use = young(d / name, min_age) || mapped.count(name) || lock_of(name, has_lock);
+      if (in_use) {
+        ++report.segments_in_use;
+        continue;
+      }
+      remove(name);
+      for (const char* suffix : {"_el", "_sl"})
+        if (names.count(name + suffix)) remove(name + suffix);
+    } else if (std::regex_match(name, m, lock_re)) {
+      // A lock whose segment is gone (removed above, or never made): unlocked ones go.
+      if (!names.count(m[1].str()) && !young(d / name, min_age) && !locked(d / name)) remove(name);
+    } else if (std::regex_match(name, m, sem_re)) {
+      // A port's semaphore: goes with its port, when no one maps it.
+      if (!fs::exists(d / m[1].str()) && !mapped.count(name) && !young(d / name, min_age))
+        remove(name);
+    }
   }
   return report;
 }

@@ -20,17 +20,19 @@ namespace afford::statechart {
 /// The `data` parameter of a chart component: "name=value" items, each naming a <data> of the
 /// chart; a value is a number where it parses as one, true/false, else text. Throws
 /// ParameterError naming the item at fault.
-inline std::vector<std::pair<std::string, Value>> parse_data(const Statechart& chart,
-                                                             const std::vector<std::string>& items) {
+inline std::vector<std::pair<std::string, Value>> parse_data(
+    const Statechart& chart, const std::vector<std::string>& items) {
   std::vector<std::pair<std::string, Value>> out;
   for (const auto& d : items) {
     const auto eq = d.find('=');
-    if (eq == std::string::npos || eq == 0) throw ParameterError(fmt::format("data '{}': give name=value", d));
+    if (eq == std::string::npos || eq == 0)
+      throw ParameterError(fmt::format("data '{}': give name=value", d));
     const auto name = d.substr(0, eq);
     bool declared = false;
     for (const auto& [k, v] : chart.data()) declared |= k == name;
     if (!declared)
-      throw ParameterError(fmt::format("data '{}': {} declares no <data id=\"{}\">", d, chart.source(), name));
+      throw ParameterError(
+          fmt::format("data '{}': {} declares no <data id=\"{}\">", d, chart.source(), name));
     const auto text = d.substr(eq + 1);
     char* end = nullptr;
     const double x = std::strtod(text.c_str(), &end);
@@ -46,8 +48,8 @@ inline std::vector<std::pair<std::string, Value>> parse_data(const Statechart& c
 
 class ChartTopics {
  public:
-  ChartTopics(Node& node, std::string instance, std::string document, const std::string& state_topic,
-              const std::string& transitions_topic)
+  ChartTopics(Node& node, std::string instance, std::string document,
+              const std::string& state_topic, const std::string& transitions_topic)
       : instance_(std::move(instance)), document_(std::move(document)) {
     state_pub_ = node.publish<msg::StatechartState>(state_topic, Qos::state());
     transition_pub_ = node.publish<msg::StatechartTransition>(transitions_topic, Qos::events());

@@ -24,23 +24,24 @@ namespace {
 namespace sc = afford::statechart;
 using Clock = sc::Session::Clock;
 
-
 class StatechartComponent final : public afford::Component {
  public:
   void configure(afford::ComponentContext& ctx) override {
     auto& p = ctx.params();
-    file_ = p.declare<std::string>("chart", "", "SCXML file to run", {.custom = [](const std::string& s) {
-                                      return s.empty() ? std::string("give an SCXML file") : std::string();
-                                    }});
+    file_ = p.declare<std::string>(
+        "chart", "", "SCXML file to run", {.custom = [](const std::string& s) {
+          return s.empty() ? std::string("give an SCXML file") : std::string();
+        }});
     const auto data = p.declare<std::vector<std::string>>(
         "data", {}, "initial values of the chart's <data> (name=value), after their expressions");
-    const auto events_topic =
-        p.declare<std::string>("events_topic", "afford/statechart/events", "events in (StatechartEvent)");
-    const auto wrench_topic =
-        p.declare<std::string>("wrench_topic", "", "WrenchStamped topic whose samples become 'wrench' events");
-    const auto state_topic = p.declare<std::string>("state_topic", "afford/statechart/state", "configuration out");
-    const auto transitions_topic =
-        p.declare<std::string>("transitions_topic", "afford/statechart/transitions", "transitions out");
+    const auto events_topic = p.declare<std::string>("events_topic", "afford/statechart/events",
+                                                     "events in (StatechartEvent)");
+    const auto wrench_topic = p.declare<std::string>(
+        "wrench_topic", "", "WrenchStamped topic whose samples become 'wrench' events");
+    const auto state_topic =
+        p.declare<std::string>("state_topic", "afford/statechart/state", "configuration out");
+    const auto transitions_topic = p.declare<std::string>(
+        "transitions_topic", "afford/statechart/transitions", "transitions out");
     try {
       chart_ = sc::Statechart::load(file_);
     } catch (const sc::ScxmlError& e) {
@@ -48,13 +49,15 @@ class StatechartComponent final : public afford::Component {
     }
     data_overrides_ = sc::parse_data(*chart_, data);
     name_ = ctx.name();
-    topics_ = std::make_unique<sc::ChartTopics>(ctx.node(), name_, file_, state_topic, transitions_topic);
+    topics_ =
+        std::make_unique<sc::ChartTopics>(ctx.node(), name_, file_, state_topic, transitions_topic);
     events_sub_ = ctx.node().subscribe<afford::msg::StatechartEvent>(
         events_topic,
         [this](const afford::msg::StatechartEvent& m) {
           if (!m.statechart().empty() && m.statechart() != name_) return;
           sc::Event e{m.name(), {}};
-          for (const auto& d : m.data()) e.data[d.name()] = d.is_text() ? sc::Value(d.text()) : sc::Value(d.number());
+          for (const auto& d : m.data())
+            e.data[d.name()] = d.is_text() ? sc::Value(d.text()) : sc::Value(d.number());
           post(std::move(e));
         },
         afford::Qos::events());
@@ -64,18 +67,27 @@ class StatechartComponent final : public afford::Component {
           [this](const afford::msg::WrenchStamped& m) {
             const auto w = afford::msg::from_msg(m.wrench());
             post({"wrench",
-                  {{"fx", w[0]}, {"fy", w[1]}, {"fz", w[2]}, {"tx", w[3]}, {"ty", w[4]}, {"tz", w[5]},
+                  {{"fx", w[0]},
+                   {"fy", w[1]},
+                   {"fz", w[2]},
+                   {"tx", w[3]},
+                   {"ty", w[4]},
+                   {"tz", w[5]},
                    {"force", w.head<3>().norm()}}});
           },
           afford::Qos::sensor(50));
     }
-    AFFORD_LOG_INFO("statechart '{}' from {} ({} states)", chart_->name(), file_, chart_->states().size());
+    AFFORD_LOG_INFO("statechart '{}' from {} ({} states)", chart_->name(), file_,
+                    chart_->states().size());
   }
 
   void run(afford::ComponentContext& ctx) override {
     sc::Session::Hooks hooks;
-    hooks.log = [](const std::string& label, const std::string& text) { AFFORD_LOG_INFO("[{}] {}", label, text); };
-    hooks.transition = [this](const std::string& from, const std::string& to, const std::string& event) {
+    hooks.log = [](const std::string& label, const std::string& text) {
+      AFFORD_LOG_INFO("[{}] {}", label, text);
+    };
+    hooks.transition = [this](const std::string& from, const std::string& to,
+                              const std::string& event) {
       topics_->on_transition(from, to, event);
     };
     hooks.send = [](const sc::Send& s) {
@@ -90,7 +102,8 @@ class StatechartComponent final : public afford::Component {
     session.start(Clock::now());
     topics_->publish(session);
     while (!ctx.stop_requested() && session.running()) {
-      const auto deadline = session.next_timer().value_or(Clock::now() + std::chrono::milliseconds(100));
+      const auto deadline =
+          session.next_timer().value_or(Clock::now() + std::chrono::milliseconds(100));
       cv_.wait_until(lock, std::min(deadline, Clock::now() + std::chrono::milliseconds(100)),
                      [&] { return !queue_.empty(); });
       while (!queue_.empty()) {
@@ -101,7 +114,8 @@ class StatechartComponent final : public afford::Component {
       session.advance(Clock::now());
       topics_->publish(session);
     }
-    if (!session.running()) AFFORD_LOG_INFO("statechart finished in {}", fmt::join(session.active(), "/"));
+    if (!session.running())
+      AFFORD_LOG_INFO("statechart finished in {}", fmt::join(session.active(), "/"));
     topics_->flush();
   }
 
@@ -125,7 +139,8 @@ class StatechartComponent final : public afford::Component {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return afford::run_component(argc, argv, "afford-statechart",
-                               "Runs an SCXML statechart; events from DDS, its states and transitions to DDS",
-                               [] { return std::make_unique<StatechartComponent>(); });
+  return afford::run_component(
+      argc, argv, "afford-statechart",
+      "Runs an SCXML statechart; events from DDS, its states and transitions to DDS",
+      [] { return std::make_unique<StatechartComponent>(); });
 }

@@ -1,6 +1,7 @@
 // afford-statechart as a process over DDS: events from the events topic and from a wrench topic
 // drive the chart; its transitions and configuration come back on their topics (what
-// `afford topic echo afford/statechart/transitions` shows). Bad charts and data are refused at start.
+// `afford topic echo afford/statechart/transitions` shows). Bad charts and data are refused at
+// start.
 #include <condition_variable>
 #include <fstream>
 #include <mutex>
@@ -63,7 +64,8 @@ TEST(StatechartProcess, EventsInTransitionsOut) {
         log.cv.notify_all();
       },
       afford::Qos::state());
-  auto events = node.publish<afford::msg::StatechartEvent>("afford/statechart/events", afford::Qos::events());
+  auto events =
+      node.publish<afford::msg::StatechartEvent>("afford/statechart/events", afford::Qos::events());
   auto wrench = node.publish<afford::msg::WrenchStamped>("test/wrench", afford::Qos::sensor());
   Child chart({bin("afford-statechart"), "--name", "push1", "--set", "chart=" + file, "--set",
                "wrench_topic=test/wrench", "--set", "data=[f_min=20]"});
@@ -72,7 +74,8 @@ TEST(StatechartProcess, EventsInTransitionsOut) {
       [](const auto& eps) {
         int readers = 0;
         for (const auto& e : eps)
-          readers += !e.is_writer && (e.topic == "afford/statechart/events" || e.topic == "test/wrench");
+          readers +=
+              !e.is_writer && (e.topic == "afford/statechart/events" || e.topic == "test/wrench");
         return readers == 2;
       },
       30s));
@@ -89,7 +92,9 @@ TEST(StatechartProcess, EventsInTransitionsOut) {
   };
   send("go", "someone_else");  // not for this chart
   send("go");
-  ASSERT_TRUE(log.wait([&] { return !log.transitions.empty() && log.transitions.back().target() == "pushing"; }, 10s))
+  ASSERT_TRUE(log.wait(
+      [&] { return !log.transitions.empty() && log.transitions.back().target() == "pushing"; },
+      10s))
       << chart.stderr_text();
   // 15 N is below f_min = 20 (the --set data beat the chart's 100); 25 N verifies.
   afford::msg::WrenchStamped w;
@@ -116,12 +121,14 @@ TEST(StatechartProcess, EventsInTransitionsOut) {
 }
 
 TEST(StatechartProcess, BadChartOrDataIsAConfigurationError) {
-  const auto bad = afford::testing::write_temp_file("<scxml><state id=\"a\">\n<transition target=\"b\"/></state></scxml>", ".scxml");
+  const auto bad = afford::testing::write_temp_file(
+      "<scxml><state id=\"a\">\n<transition target=\"b\"/></state></scxml>", ".scxml");
   auto r = afford::testing::run({bin("afford-statechart"), "--set", "chart=" + bad}, 30s);
   EXPECT_EQ(r.exit_code, afford::kExitConfig);
   EXPECT_NE(r.err.find(":2: transition target 'b'"), std::string::npos) << r.err;
   const auto good = afford::testing::write_temp_file(kChart, ".scxml");
-  r = afford::testing::run({bin("afford-statechart"), "--set", "chart=" + good, "--set", "data=[nope=1]"}, 30s);
+  r = afford::testing::run(
+      {bin("afford-statechart"), "--set", "chart=" + good, "--set", "data=[nope=1]"}, 30s);
   EXPECT_EQ(r.exit_code, afford::kExitConfig);
   EXPECT_NE(r.err.find("no <data id=\"nope\">"), std::string::npos) << r.err;
 }

@@ -37,7 +37,8 @@ TEST(StatechartExpression, PrecedenceTypesAndErrors) {
   using afford::testing::expect_throw_with;
   expect_throw_with<sc::ExpressionError>([] { eval("1 +"); }, {"'1 +'", "ends early"});
   expect_throw_with<sc::ExpressionError>([] { eval("(1"); }, {"')' expected"});
-  expect_throw_with<sc::ExpressionError>([] { eval("missing > 1"); }, {"unknown variable 'missing'"});
+  expect_throw_with<sc::ExpressionError>([] { eval("missing > 1"); },
+                                         {"unknown variable 'missing'"});
   expect_throw_with<sc::ExpressionError>([] { eval("'a' * 2"); }, {"needs numbers"});
   expect_throw_with<sc::ExpressionError>([] { eval("1 / 0"); }, {"division by zero"});
   EXPECT_TRUE(sc::event_matches("error", "error.execution"));
@@ -98,7 +99,9 @@ struct Recorder {
   std::vector<std::string> log, transitions, sends;
   sc::Session::Hooks hooks(bool accept_sends = true) {
     sc::Session::Hooks h;
-    h.log = [this](const std::string& label, const std::string& text) { log.push_back(label + " " + text); };
+    h.log = [this](const std::string& label, const std::string& text) {
+      log.push_back(label + " " + text);
+    };
     h.transition = [this](const std::string& a, const std::string& b, const std::string& e) {
       transitions.push_back(a + ">" + b + (e.empty() ? "" : " on " + e));
     };
@@ -123,7 +126,8 @@ TEST(StatechartSession, HierarchyGuardsAndFinalStates) {
   EXPECT_EQ(s.active(), std::vector<std::string>{"idle"});
   s.submit({"go", {}}, t0);
   EXPECT_EQ(s.active(), (std::vector<std::string>{"verify", "pushing"}));
-  EXPECT_EQ(r.log, (std::vector<std::string>{"enter idle", "exit idle", "enter verify", "enter pushing"}));
+  EXPECT_EQ(r.log,
+            (std::vector<std::string>{"enter idle", "exit idle", "enter verify", "enter pushing"}));
   EXPECT_EQ(*s.data("pushes"), sc::Value(1.0));
   ASSERT_TRUE(s.next_timer());
   EXPECT_EQ(*s.next_timer(), t0 + 2s);
@@ -198,7 +202,8 @@ TEST(StatechartSession, ErrorsInExpressionsRaiseErrorExecution) {
       <else/><log label="branch" expr="'other'"/></if>
     </onentry>
   </state>
-</scxml>)SCXML", "inline");
+</scxml>)SCXML",
+                                           "inline");
   Recorder r;
   sc::Session s(chart, r.hooks());
   s.start(T{});
@@ -217,18 +222,24 @@ TEST(StatechartParse, FaultsNameTheLine) {
       {"bad.scxml:2:", "target 'nowhere'"});
   bad("<scxml><state id=\"a\"/>\n<state id=\"a\"/></scxml>", {"bad.scxml:2:", "'a' used twice"});
   bad("<scxml>\n<parallel id=\"p\"/></scxml>", {"bad.scxml:2:", "<parallel> is not supported"});
-  bad("<scxml><state id=\"a\">\n<transition cond=\"1 +\" target=\"a\"/></state></scxml>", {":2:", "ends early"});
-  bad("<scxml><state id=\"a\"><onentry>\n<send event=\"t\" delay=\"5 parsecs\"/></onentry></state></scxml>",
+  bad("<scxml><state id=\"a\">\n<transition cond=\"1 +\" target=\"a\"/></state></scxml>",
+      {":2:", "ends early"});
+  bad("<scxml><state id=\"a\"><onentry>\n<send event=\"t\" delay=\"5 "
+      "parsecs\"/></onentry></state></scxml>",
       {":2:", "delay '5 parsecs'"});
-  bad("<scxml><state id=\"a\"><onentry>\n<assign location=\"x\" expr=\"1\"/></onentry></state></scxml>",
+  bad("<scxml><state id=\"a\"><onentry>\n<assign location=\"x\" "
+      "expr=\"1\"/></onentry></state></scxml>",
       {":2:", "no <data> declares"});
-  bad("<scxml><state id=\"a\"><onentry><if cond=\"true\"><log/><else/>\n<assign location=\"x\" expr=\"1\"/></if></onentry></state></scxml>",
+  bad("<scxml><state id=\"a\"><onentry><if cond=\"true\"><log/><else/>\n<assign location=\"x\" "
+      "expr=\"1\"/></if></onentry></state></scxml>",
       {"bad.scxml:2:", "no <data> declares"});  // inside an <if> branch: the element's own line
   bad("<scxml datamodel=\"ecmascript\"><state id=\"a\"/></scxml>", {"datamodel 'ecmascript'"});
-  bad("<scxml><state id=\"a\" initial=\"b\"/><state id=\"b\"/></scxml>", {"not a child of state 'a'"});
+  bad("<scxml><state id=\"a\" initial=\"b\"/><state id=\"b\"/></scxml>",
+      {"not a child of state 'a'"});
   bad("<scxml><state id=\"a\">", {"malformed XML"});
   bad("<notscxml/>", {"root element must be <scxml>"});
-  expect_throw_with<sc::ScxmlError>([] { sc::Statechart::load("/nonexistent.scxml"); }, {"cannot read"});
+  expect_throw_with<sc::ScxmlError>([] { sc::Statechart::load("/nonexistent.scxml"); },
+                                    {"cannot read"});
 }
 
 }  // namespace

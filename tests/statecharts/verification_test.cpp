@@ -36,7 +36,7 @@ const std::string kChart = std::string(AFFORD_STATECHARTS_DIR) + "/verification/
 const std::string kScenes = AFFORD_SCENES_DIR;
 const std::string kRobot = std::string(AFFORD_ROBOT_MODELS_DIR) + "/armar4_like/armar4_like.yaml";
 
-constexpr double kTick_s = 0.01;   // robot simulation and state: 100 Hz, like afford-sim-robot
+constexpr double kTick_s = 0.01;      // robot simulation and state: 100 Hz, like afford-sim-robot
 constexpr int kSensorDelayTicks = 3;  // robot state -> contact -> CAN sensor -> driver -> verifier
 const Eigen::Vector3d kStance_W(0.9, 0.0, 0.0);  // where the robot stands (the scene's robot_head)
 
@@ -50,25 +50,30 @@ class Verification : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     robot_ = std::make_unique<afford::robot::Robot>(afford::robot::Robot::load(kRobot));
-    const auto files = reach::generate_maps(*robot_, {reach::coarse_options("right_hand")},
-                                            "/tmp/afford-verification-" + std::to_string(::getpid()) + "-");
-    const auto maps = std::make_shared<reach::MapStore>(files, robot_->model.name(), robot_->model.urdf_hash());
+    const auto files =
+        reach::generate_maps(*robot_, {reach::coarse_options("right_hand")},
+                             "/tmp/afford-verification-" + std::to_string(::getpid()) + "-");
+    const auto maps =
+        std::make_shared<reach::MapStore>(files, robot_->model.name(), robot_->model.urdf_hash());
     scene_ = std::make_unique<sim::Scene>(sim::Scene::load(kScenes + "/swing-door.yaml"));
     const auto cloud = afford::test::render_cloud(*scene_, "robot_head", 3);
-    const auto primitives =
-        afford::perception::Segmenter().segment(cloud, afford::test::up_in_camera(*scene_, "robot_head")).primitives;
+    const auto primitives = afford::perception::Segmenter()
+                                .segment(cloud, afford::test::up_in_camera(*scene_, "robot_head"))
+                                .primitives;
     Eigen::Isometry3d X_WS = Eigen::Isometry3d::Identity();
     X_WS.translation() = kStance_W;
     const Eigen::Isometry3d X_SC = X_WS.inverse() * scene_->camera("robot_head").X_WC;
-    const aff::HypothesisGenerator gen(aff::RuleSet::load(std::string(AFFORD_RULES_DIR) + "/table1.yaml"),
-                                       robot_->description, maps);
+    const aff::HypothesisGenerator gen(
+        aff::RuleSet::load(std::string(AFFORD_RULES_DIR) + "/table1.yaml"), robot_->description,
+        maps);
     // The reachable right-hand lean hypotheses: one per wing (left wing y > 0: locked).
     for (const auto& h : gen.generate(primitives, X_SC)) {
       if (h.affordance != "lean" || !h.reachable || h.end_effector != "right_hand") continue;
       const Eigen::Vector3d c_W = X_WS * h.tsr.X_SW.translation();
-      std::printf("lean hypothesis %d at (%.2f, %.2f, %.2f) in W, extent %.2f x %.2f m, stability %.2f\n", h.id, c_W.x(),
-                  c_W.y(), c_W.z(), h.tsr.bounds(0, 1) - h.tsr.bounds(0, 0), h.tsr.bounds(1, 1) - h.tsr.bounds(1, 0),
-                  h.best_stability);
+      std::printf(
+          "lean hypothesis %d at (%.2f, %.2f, %.2f) in W, extent %.2f x %.2f m, stability %.2f\n",
+          h.id, c_W.x(), c_W.y(), c_W.z(), h.tsr.bounds(0, 1) - h.tsr.bounds(0, 0),
+          h.tsr.bounds(1, 1) - h.tsr.bounds(1, 0), h.best_stability);
       auto& slot = c_W.y() > 0 ? locked_ : free_;
       if (!slot) slot = ver::candidate_of(h);
     }
@@ -102,13 +107,15 @@ class Verification : public ::testing::Test {
     std::optional<std::pair<uint64_t, afford::ik::Request>> plan;
     ver::Actions actions;
     actions.plan = [&](uint64_t token, const afford::ik::Request& r) { plan.emplace(token, r); };
-    actions.move_joints = [&](const std::vector<std::string>& joints, const std::vector<Eigen::VectorXd>& points,
+    actions.move_joints = [&](const std::vector<std::string>& joints,
+                              const std::vector<Eigen::VectorXd>& points,
                               const std::vector<double>& times) {
       std::vector<sim::TrajectoryPoint> trajectory;
       for (size_t i = 0; i < points.size(); ++i) {
         Eigen::VectorXd q = robot.q();
         for (size_t k = 0; k < joints.size(); ++k)
-          q[std::find(names.begin(), names.end(), joints[k]) - names.begin()] = points[i][static_cast<long>(k)];
+          q[std::find(names.begin(), names.end(), joints[k]) - names.begin()] =
+              points[i][static_cast<long>(k)];
         trajectory.push_back({q, times[i]});
       }
       robot.follow(trajectory);
@@ -135,12 +142,15 @@ class Verification : public ::testing::Test {
       if (plan) {  // the IK answers one cycle later (it is a service)
         auto [token, r] = *plan;
         plan.reset();
-        if (fault == Fault::ik_fails) r.targets[0].tsr.X_SW.translation().x() += 2.0;  // out of reach
+        if (fault == Fault::ik_fails)
+          r.targets[0].tsr.X_SW.translation().x() += 2.0;  // out of reach
         const auto res = ik.solve(r);
-        v.on_plan(token, res.status == afford::ik::Result::Status::solved, names, res.q, res.solver_status, t);
+        v.on_plan(token, res.status == afford::ik::Result::Status::solved, names, res.q,
+                  res.solver_status, t);
       }
       if (fault != Fault::robot_frozen) robot.step(kTick_s);
-      ver::RobotView state{robot.X_WS(), names, robot.q(), {}, robot.motion() != sim::RobotSim::Motion::idle};
+      ver::RobotView state{
+          robot.X_WS(), names, robot.q(), {}, robot.motion() != sim::RobotSim::Motion::idle};
       state.X_WE["right_hand"] = robot.X_WE("right_hand");
       v.on_robot(state, t);
       const auto c = contact.at(state.X_WE["right_hand"].translation());
@@ -161,8 +171,8 @@ class Verification : public ::testing::Test {
     bool behind = true;
     for (const auto& r : run.results)
       if (r.p_W_contact.norm() > 0) behind &= (p - r.p_W_contact).dot(r.approach_W) < -0.01;
-    run.retracted = run.final_force_n == 0 && robot.motion() == sim::RobotSim::Motion::idle && behind &&
-                    v.session().in("idle");
+    run.retracted = run.final_force_n == 0 && robot.motion() == sim::RobotSim::Motion::idle &&
+                    behind && v.session().in("idle");
     return run;
   }
 
@@ -175,9 +185,11 @@ std::unique_ptr<sim::Scene> Verification::scene_;
 std::optional<ver::Candidate> Verification::locked_, Verification::free_;
 
 void print(const ver::Result& r) {
-  std::printf("hypothesis %d: %s (%s), peak %.1f N, displacement %.2f mm, contact at %.1f N, %.2f s, %zu profile points\n",
-              r.hypothesis_id, r.decision.c_str(), r.reason.c_str(), r.peak_force_n, r.displacement_m * 1e3,
-              r.contact_force_n, r.duration_s, r.profile.size());
+  std::printf(
+      "hypothesis %d: %s (%s), peak %.1f N, displacement %.2f mm, contact at %.1f N, %.2f s, %zu "
+      "profile points\n",
+      r.hypothesis_id, r.decision.c_str(), r.reason.c_str(), r.peak_force_n, r.displacement_m * 1e3,
+      r.contact_force_n, r.duration_s, r.profile.size());
 }
 
 TEST_F(Verification, LockedWingVerifiedFreeWingRejected) {
@@ -227,9 +239,11 @@ TEST_F(Verification, EverySafetyAbortRetracts) {
     print(run.results[0]);
     EXPECT_EQ(run.results[0].decision, "aborted") << c.reason;
     EXPECT_EQ(run.results[0].reason, c.reason);
-    EXPECT_TRUE(run.retracted) << c.reason << ": the hand is left pushing (" << run.final_force_n << " N)";
-    EXPECT_EQ(std::count_if(run.transitions.begin(), run.transitions.end(),
-                            [](const std::string& s) { return s.find("-> retract") != std::string::npos; }),
+    EXPECT_TRUE(run.retracted) << c.reason << ": the hand is left pushing (" << run.final_force_n
+                               << " N)";
+    EXPECT_EQ(std::count_if(
+                  run.transitions.begin(), run.transitions.end(),
+                  [](const std::string& s) { return s.find("-> retract") != std::string::npos; }),
               1)
         << c.reason;
     if (c.reason == "force above f_max") {
@@ -250,8 +264,10 @@ TEST(VerificationProfile, ResampleKeepsEndsAndPeak) {
   ASSERT_EQ(r.size(), 100u);
   EXPECT_DOUBLE_EQ(r.front().t_s, 0.0);
   EXPECT_DOUBLE_EQ(r.back().t_s, 10.0);
-  EXPECT_DOUBLE_EQ(std::max_element(r.begin(), r.end(), [](auto& a, auto& b) { return a.force_n < b.force_n; })->force_n,
-                   99.0);
+  EXPECT_DOUBLE_EQ(
+      std::max_element(r.begin(), r.end(), [](auto& a, auto& b) { return a.force_n < b.force_n; })
+          ->force_n,
+      99.0);
   for (size_t i = 1; i < r.size(); ++i) EXPECT_GE(r[i].t_s, r[i - 1].t_s);
   EXPECT_EQ(ver::resample(p, 2000).size(), p.size());
 }

@@ -32,8 +32,9 @@ class VerifyProcess : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     const auto robot = afford::robot::Robot::load(kRobot);
-    map_ = afford::reachability::generate_maps(robot, {afford::reachability::coarse_options("right_hand")},
-                                               "/tmp/afford-verify-process-" + std::to_string(::getpid()) + "-")[0];
+    map_ = afford::reachability::generate_maps(
+        robot, {afford::reachability::coarse_options("right_hand")},
+        "/tmp/afford-verify-process-" + std::to_string(::getpid()) + "-")[0];
   }
   static void TearDownTestSuite() { std::remove(map_.c_str()); }
 
@@ -78,25 +79,29 @@ class VerifyProcess : public ::testing::Test {
         afford::Qos::sensor(10));
 
     Child robot({bin("afford-sim-robot"), "--set", "stance=[0.9, 0, 0]"});
-    auto contact = std::make_unique<Child>(std::vector<std::string>{bin("afford-sim-contact"), "--set", "scene=" + kScene});
+    auto contact = std::make_unique<Child>(
+        std::vector<std::string>{bin("afford-sim-contact"), "--set", "scene=" + kScene});
     Child ik({bin("afford-ik")});
     Child affordances({bin("afford-affordances"), "--set", "maps=[" + map_ + "]"});
     Child perception({bin("afford-perception")});
-    Child camera({bin("afford-sim-camera"), "--set", "scene=" + kScene, "--set", "camera=robot_head", "--set",
-                  "rate_hz=1"});
+    Child camera({bin("afford-sim-camera"), "--set", "scene=" + kScene, "--set",
+                  "camera=robot_head", "--set", "rate_hz=1"});
     Child verify({bin("afford-verify"), "--set", "wrench_topic=afford/sim/ft/applied_wrench"});
     // As a user would: ask for every reachable lean/support hypothesis, wait for two results.
     Child ask({bin("afford"), "verify", "--count", "2", "--wait", "20", "--timeout", "120"});
 
     const auto logs = [&] {
-      return "verify:\n" + verify.stdout_text() + verify.stderr_text() + "\nask:\n" + ask.stdout_text() +
-             ask.stderr_text();
+      return "verify:\n" + verify.stdout_text() + verify.stderr_text() + "\nask:\n" +
+             ask.stdout_text() + ask.stderr_text();
     };
     {
       std::unique_lock lock(m);
-      ASSERT_TRUE(cv.wait_for(lock, 90s, [&] {
-        return std::count(seen.transitions.begin(), seen.transitions.end(), "approach->push") > 0;
-      })) << "no push\n"
+      ASSERT_TRUE(cv.wait_for(lock, 90s,
+                              [&] {
+                                return std::count(seen.transitions.begin(), seen.transitions.end(),
+                                                  "approach->push") > 0;
+                              }))
+          << "no push\n"
           << logs();
     }
     if (fault == Fault::operator_stop) {
@@ -110,7 +115,8 @@ class VerifyProcess : public ::testing::Test {
       return !seen.results.empty() && seen.results.back().decision() == "aborted";
     })) << logs();
     const auto aborted = seen.results.back();
-    EXPECT_EQ(aborted.reason(), fault == Fault::operator_stop ? "operator stop" : "wrench stale") << logs();
+    EXPECT_EQ(aborted.reason(), fault == Fault::operator_stop ? "operator stop" : "wrench stale")
+        << logs();
     // Retracted: the hand is behind the point it touched, along the approach.
     const Eigen::Vector3d touched = afford::msg::from_msg(aborted.p_W_contact());
     const Eigen::Vector3d approach = afford::msg::from_msg(aborted.approach_W());

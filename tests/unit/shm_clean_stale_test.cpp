@@ -1,7 +1,8 @@
-// afford::shm::clean_stale: removes the Fast DDS segment and port files whose "_el" lock no living
-// process holds, keeps locked, young and foreign files. A temporary folder plays /dev/shm.
+// afford::shm::clean_stale: removes the Fast DDS files no living process maps or holds the lock of,
+// keeps locked, mapped, young and foreign files. A temporary folder plays /dev/shm.
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -44,9 +45,16 @@ TEST(ShmCleanup, RemovesOnlyWhatDeadOwnersLeft) {
   d.file("sem.fastrtps_port7411_mutex");
   d.file("fastrtps_aaaaaaaaaaaaaaaa");  // just created, not locked yet
   d.file("fastrtps_aaaaaaaaaaaaaaaa_el", /*old=*/false);
-  d.file("fast_datasharing_01.0f.00_0.0.1.3");  // no owner lock: never touched
+  d.file("fast_datasharing_01.0f.00_0.0.1.3");  // a dead pool (no lock, mapped by no one)
+  d.file("fastrtps_port7413");  // a living port: mapped by this process (no lock file, as in 2.9)
+  d.file("sem.fastrtps_port7413_mutex");
   d.file("someone_else");
 
+  // A user of the port: it maps it.
+  const int pfd = ::open((d.path / "fastrtps_port7413").c_str(), O_RDWR);
+  ASSERT_GE(pfd, 0);
+  void* map = ::mmap(nullptr, 1, PROT_READ, MAP_SHARED, pfd, 0);
+  ASSERT_NE(map, MAP_FAILED);
   // The living owner: a lock held on its own open file description.
   const int fd = ::open((d.path / "fastrtps_fedcba9876543210_el").c_str(), O_RDWR);
   ASSERT_GE(fd, 0);
@@ -57,19 +65,21 @@ TEST(ShmCleanup, RemovesOnlyWhatDeadOwnersLeft) {
 
   std::vector<std::string> removed = r.removed;
   std::sort(removed.begin(), removed.end());
-  EXPECT_EQ(removed,
-            (std::vector<std::string>{"fastrtps_0123456789abcdef", "fastrtps_0123456789abcdef_el",
-                                      "fastrtps_port7411", "fastrtps_port7411_el",
-                                      "sem.fastrtps_port7411_mutex"}));
-  EXPECT_EQ(r.segments_in_use, 2);  // the locked one and the young one
-  for (const auto* kept :
-       {"fastrtps_fedcba9876543210", "fastrtps_fedcba9876543210_el", "fastrtps_aaaaaaaaaaaaaaaa",
-        "fastrtps_aaaaaaaaaaaaaaaa_el", "fast_datasharing_01.0f.00_0.0.1.3", "someone_else"})
+  EXPECT_EQ(removed, (std::vector<std::string>{
+                         "fast_datasharing_01.0f.00_0.0.1.3", "fastrtps_0123456789abcdef",
+                         "fastrtps_0123456789abcdef_el", "fastrtps_port7411",
+                         "fastrtps_port7411_el", "sem.fastrtps_port7411_mutex"}));
+  EXPECT_EQ(r.segments_in_use, 3);  // the locked one, the mapped port and the young one
+  for (const auto* kept : {"fastrtps_fedcba9876543210", "fastrtps_fedcba9876543210_el",
+                           "fastrtps_aaaaaaaaaaaaaaaa", "fastrtps_aaaaaaaaaaaaaaaa_el",
+                           "fastrtps_port7413", "sem.fastrtps_port7413_mutex", "someone_else"})
     EXPECT_TRUE(d.has(kept)) << kept;
+  ::munmap(map, 1);
+  ::close(pfd);
 
   // Once the owner is gone (its lock released), a second pass takes it.
   const auto r2 = afford::shm::clean_stale(d.path.string(), std::chrono::milliseconds(60000));
-  EXPECT_EQ(r2.removed.size(), 2u);
+  EXPECT_EQ(r2.removed.size(), 4u);  // the segment and its lock, the port and its semaphore
   EXPECT_FALSE(d.has("fastrtps_fedcba9876543210"));
 }
 

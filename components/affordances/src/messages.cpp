@@ -24,7 +24,8 @@ Tsr from_msg(const msg::TaskSpaceRegion& m) {
   for (int i = 0; i < 6; ++i) {
     t.bounds(i, 0) = m.bounds()[2 * i];
     t.bounds(i, 1) = m.bounds()[2 * i + 1];
-    if (!(t.bounds(i, 0) <= t.bounds(i, 1))) throw std::invalid_argument("TSR bounds: min > max or NaN");
+    if (!(t.bounds(i, 0) <= t.bounds(i, 1)))
+      throw std::invalid_argument("TSR bounds: min > max or NaN");
   }
   return t;
 }

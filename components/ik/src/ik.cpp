@@ -30,7 +30,8 @@ bool set_ipopt_option(Ipopt::OptionsList& list, const std::string& o) {
   const std::string name = o.substr(0, eq), value = o.substr(eq + 1);
   char* end = nullptr;
   const long i = std::strtol(value.c_str(), &end, 10);
-  if (end && *end == '\0' && !value.empty() && list.SetIntegerValue(name, static_cast<Ipopt::Index>(i)))
+  if (end && *end == '\0' && !value.empty() &&
+      list.SetIntegerValue(name, static_cast<Ipopt::Index>(i)))
     return true;
   const double x = std::strtod(value.c_str(), &end);
   if (end && *end == '\0' && !value.empty() && list.SetNumericValue(name, x)) return true;
@@ -138,7 +139,8 @@ class Problem : public Ipopt::TNLP {
                              Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number,
                              Ipopt::Number, Ipopt::Number, Ipopt::Index, const Ipopt::IpoptData*,
                              Ipopt::IpoptCalculatedQuantities*) override {
-    return std::chrono::steady_clock::now() < deadline_;  // false: Ipopt stops (User_Requested_Stop)
+    return std::chrono::steady_clock::now() <
+           deadline_;  // false: Ipopt stops (User_Requested_Stop)
   }
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
@@ -526,7 +528,8 @@ Result WholeBodyIk::solve(const Request& req) const {
   // caller's, then random ones.
   if (req.initial.size() != 0 && (req.initial.size() != m.dof() || !req.initial.allFinite()))
     throw std::invalid_argument(
-        fmt::format("the initial configuration has {} values, the robot {} joints", req.initial.size(), m.dof()));
+        fmt::format("the initial configuration has {} values, the robot {} joints",
+                    req.initial.size(), m.dof()));
   Eigen::VectorXd q_dls = req.initial;
   damped_least_squares(req, q_dls, kSeedIterations);
   std::vector<Eigen::VectorXd> seeds = {q_dls};
@@ -536,8 +539,8 @@ Result WholeBodyIk::solve(const Request& req) const {
     const auto& hints = req.targets[k].pose_hints;
     for (size_t h = 0; h < std::min(hints.size(), kMaxHintsPerTarget); ++h) {
       if (!hints[h].matrix().allFinite())
-        throw std::invalid_argument(fmt::format("target '{}': pose hint {} is not finite",
-                                                req.targets[k].name, h));
+        throw std::invalid_argument(
+            fmt::format("target '{}': pose hint {} is not finite", req.targets[k].name, h));
       Request towards = req;
       towards.targets[k].tsr.X_SW = hints[h] * req.targets[k].tsr.T_we.inverse();
       Eigen::VectorXd q;
@@ -548,7 +551,8 @@ Result WholeBodyIk::solve(const Request& req) const {
   seeds.push_back(robot_.description.rest_posture);
   seeds.insert(seeds.end(), req.extra_seeds.begin(), req.extra_seeds.end());
   auto rng = SplitMix64::for_item(req.seed, 0);
-  const int fixed_seeds = static_cast<int>(seeds.size()) - 1;  // the random ones fill up to max_seeds
+  const int fixed_seeds =
+      static_cast<int>(seeds.size()) - 1;  // the random ones fill up to max_seeds
   while (static_cast<int>(seeds.size()) < std::max(req.max_seeds, fixed_seeds) + 1) {
     Eigen::VectorXd q(m.dof());
     for (int j = 0; j < m.dof(); ++j) {
@@ -606,7 +610,8 @@ Result WholeBodyIk::solve(const Request& req) const {
         o.SetIntegerValue("max_iter", 300);
         for (const auto& x : options_.ipopt_options) {
           if (!set_ipopt_option(o, x))
-            throw std::invalid_argument(fmt::format("Ipopt option '{}': expected a known name=value", x));
+            throw std::invalid_argument(
+                fmt::format("Ipopt option '{}': expected a known name=value", x));
         }
         if (ws->app->Initialize() != Ipopt::Solve_Succeeded)
           throw std::runtime_error("Ipopt could not be initialised");
@@ -616,9 +621,10 @@ Result WholeBodyIk::solve(const Request& req) const {
     }
     Problem* nlp = Ipopt::GetRawPtr(ws->nlp);
     // At least 50 ms per seed, as before: a seed cut off at once would be a wasted set-up.
-    nlp->set_deadline(std::chrono::steady_clock::now() +
-                      std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                          std::chrono::duration<double>(std::max(0.05, req.time_budget_s - elapsed))));
+    nlp->set_deadline(
+        std::chrono::steady_clock::now() +
+        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+            std::chrono::duration<double>(std::max(0.05, req.time_budget_s - elapsed))));
     const Ipopt::ApplicationReturnStatus status =
         ws->optimized ? ws->app->ReOptimizeTNLP(ws->nlp) : ws->app->OptimizeTNLP(ws->nlp);
     ws->optimized = true;

@@ -45,8 +45,9 @@ class IkService final : public afford::Component {
       ik::Request req = ik::from_msg(r, robot_->model.dof());
       req.time_budget_s = std::min(req.time_budget_s, kMaxBudgetS);
       const ik::Result res = solver_->solve(req);
-      AFFORD_LOG_INFO("{} target(s): {} in {:.0f} ms, {} seed(s), {}", req.targets.size(), ik::to_string(res.status),
-                      res.solve_time_s * 1e3, res.seeds_tried, res.solver_status);
+      AFFORD_LOG_INFO("{} target(s): {} in {:.0f} ms, {} seed(s), {}", req.targets.size(),
+                      ik::to_string(res.status), res.solve_time_s * 1e3, res.seeds_tried,
+                      res.solver_status);
       IkReply rep;
       rep.status(ik::to_string(res.status));
       rep.joint_names(robot_->model.joint_names());

@@ -40,7 +40,8 @@ Request from_msg(const msg::IkRequest& m, int dof) {
   if (m.time_budget_s() > 0) r.time_budget_s = m.time_budget_s();
   const auto configuration = [dof](const std::vector<double>& v, const char* what) {
     if (static_cast<int>(v.size()) != dof)
-      throw std::invalid_argument(fmt::format("{} has {} values, the robot {} joints", what, v.size(), dof));
+      throw std::invalid_argument(
+          fmt::format("{} has {} values, the robot {} joints", what, v.size(), dof));
     return Eigen::Map<const Eigen::VectorXd>(v.data(), dof).eval();
   };
   for (const auto& s : m.seeds()) r.extra_seeds.push_back(configuration(s, "a seed"));

@@ -48,8 +48,9 @@ std::vector<ForceSample> resample(const std::vector<ForceSample>& profile, size_
     out.push_back(profile[k]);
   }
   // The peak must survive the resampling: it decided the try.
-  const auto peak = std::max_element(profile.begin(), profile.end(),
-                                     [](const auto& a, const auto& b) { return a.force_n < b.force_n; });
+  const auto peak =
+      std::max_element(profile.begin(), profile.end(),
+                       [](const auto& a, const auto& b) { return a.force_n < b.force_n; });
   auto nearest = std::min_element(out.begin(), out.end(), [&](const auto& a, const auto& b) {
     return std::abs(a.t_s - peak->t_s) < std::abs(b.t_s - peak->t_s);
   });
@@ -63,8 +64,10 @@ Verifier::Verifier(std::shared_ptr<const sc::Statechart> chart, Params params, A
         hooks.send = [this](const sc::Send& s) { return on_send(s); };
         return hooks;
       }()) {
-  if (!actions_.plan || !actions_.move_joints || !actions_.move_cartesian || !actions_.stop || !actions_.report)
-    throw std::invalid_argument("verification: every action (plan, move_joints, move_cartesian, stop, report) is needed");
+  if (!actions_.plan || !actions_.move_joints || !actions_.move_cartesian || !actions_.stop ||
+      !actions_.report)
+    throw std::invalid_argument(
+        "verification: every action (plan, move_joints, move_cartesian, stop, report) is needed");
 }
 
 void Verifier::start(Clock::time_point now) {
@@ -75,7 +78,8 @@ void Verifier::start(Clock::time_point now) {
 }
 
 void Verifier::enqueue(std::vector<Candidate> candidates) {
-  queue_.insert(queue_.end(), std::make_move_iterator(candidates.begin()), std::make_move_iterator(candidates.end()));
+  queue_.insert(queue_.end(), std::make_move_iterator(candidates.begin()),
+                std::make_move_iterator(candidates.end()));
 }
 
 void Verifier::submit(sc::Event e) {
@@ -105,8 +109,9 @@ double Verifier::travel() const {
   return (X->translation() - *current_->p_W_pre).dot(current_->d_W);
 }
 
-ik::Target Verifier::pre_contact_target(const Candidate& c, double offset_m, const Eigen::Vector3d& p_S_hand,
-                                        Eigen::Vector3d* n_S, const Eigen::Vector3d* p_S_at) const {
+ik::Target Verifier::pre_contact_target(const Candidate& c, double offset_m,
+                                        const Eigen::Vector3d& p_S_hand, Eigen::Vector3d* n_S,
+                                        const Eigen::Vector3d* p_S_at) const {
   ik::Target t;
   t.end_effector = c.end_effector;
   t.name = fmt::format("h{} {} pre-contact", c.id, c.affordance);
@@ -149,7 +154,8 @@ Eigen::Vector3d push_point(const Candidate& c, const Eigen::Vector3d& p_S_hand) 
   double best_sum = std::numeric_limits<double>::infinity();
   for (size_t i = 0; i < c.pose_hints.size(); ++i) {
     double sum = 0;
-    for (const auto& X : c.pose_hints) sum += (X.translation() - c.pose_hints[i].translation()).norm();
+    for (const auto& X : c.pose_hints)
+      sum += (X.translation() - c.pose_hints[i].translation()).norm();
     if (sum < best_sum - 1e-12) {
       best_sum = sum;
       best = i;
@@ -164,28 +170,33 @@ bool Verifier::on_send(const sc::Send& s) {
   try {
     if (s.event == "ik.plan") {
       const auto* X = tcp();
-      if (!X) throw std::invalid_argument(fmt::format("no state of end effector '{}' yet", c.candidate.end_effector));
+      if (!X)
+        throw std::invalid_argument(
+            fmt::format("no state of end effector '{}' yet", c.candidate.end_effector));
       const Eigen::Vector3d p_S_hand = robot_->X_WS.inverse() * X->translation();
       c.offset_m = number(s, "offset");
       c.q_via.resize(0);
       c.p_S_hand = p_S_hand;
       c.p_S_surface = push_point(c.candidate, p_S_hand);
       // First the via pose, then the pre-contact pose on the same point.
-      request_plan(
-          pre_contact_target(c.candidate, c.offset_m + params_.via_offset_m, p_S_hand, &c.n_S, &c.p_S_surface),
-          robot_->q);
+      request_plan(pre_contact_target(c.candidate, c.offset_m + params_.via_offset_m, p_S_hand,
+                                      &c.n_S, &c.p_S_surface),
+                   robot_->q);
     } else if (s.event == "robot.move_pre") {
       if (c.joints.empty()) throw std::invalid_argument("robot.move_pre before a plan");
       c.mode = Mode::joints;
       Eigen::VectorXd q_now(static_cast<long>(c.joints.size()));
       for (size_t k = 0; k < c.joints.size(); ++k) {
-        const auto it = std::find(robot_->joint_names.begin(), robot_->joint_names.end(), c.joints[k]);
+        const auto it =
+            std::find(robot_->joint_names.begin(), robot_->joint_names.end(), c.joints[k]);
         if (it == robot_->joint_names.end())
-          throw std::invalid_argument(fmt::format("the robot state has no joint '{}'", c.joints[k]));
+          throw std::invalid_argument(
+              fmt::format("the robot state has no joint '{}'", c.joints[k]));
         q_now[static_cast<long>(k)] = robot_->q[it - robot_->joint_names.begin()];
       }
       const double t_via = joint_time(q_now, c.q_via);
-      actions_.move_joints(c.joints, {c.q_via, c.q_pre}, {t_via, t_via + joint_time(c.q_via, c.q_pre)});
+      actions_.move_joints(c.joints, {c.q_via, c.q_pre},
+                           {t_via, t_via + joint_time(c.q_via, c.q_pre)});
     } else if (s.event == "robot.approach") {
       c.mode = Mode::approach;
       c.approach_speed = number(s, "speed");
@@ -257,8 +268,8 @@ void Verifier::command(Clock::time_point now) {
       return;
     case Mode::push: {
       const double f_cmd = c.f_push_start + c.push_rate * seconds(now - c.push_started);
-      const double v = std::clamp(params_.admittance_mps_per_n * (f_cmd - force_n_), -params_.push_speed_max_mps,
-                                  params_.push_speed_max_mps);
+      const double v = std::clamp(params_.admittance_mps_per_n * (f_cmd - force_n_),
+                                  -params_.push_speed_max_mps, params_.push_speed_max_mps);
       actions_.move_cartesian(eef, c.d_W * v, params_.command_horizon_s);
       return;
     }
@@ -294,7 +305,8 @@ void Verifier::on_robot(const RobotView& state, Clock::time_point now) {
       for (size_t k = 0; k < c.joints.size(); ++k) {
         const auto it = std::find(state.joint_names.begin(), state.joint_names.end(), c.joints[k]);
         if (it != state.joint_names.end())
-          err = std::max(err, std::abs(state.q[it - state.joint_names.begin()] - goal[static_cast<long>(k)]));
+          err = std::max(
+              err, std::abs(state.q[it - state.joint_names.begin()] - goal[static_cast<long>(k)]));
       }
       return err <= params_.arrive_tolerance_rad;
     };
@@ -323,7 +335,9 @@ void Verifier::on_wrench(const Wrench& w_S, Clock::time_point now) {
     auto& c = *current_;
     const bool pushing = c.mode == Mode::push || session_.in("push");
     const double displacement =
-        pushing && c.p_W_contact && tcp() ? std::max(0.0, (tcp()->translation() - *c.p_W_contact).dot(c.d_W)) : 0.0;
+        pushing && c.p_W_contact && tcp()
+            ? std::max(0.0, (tcp()->translation() - *c.p_W_contact).dot(c.d_W))
+            : 0.0;
     if (c.mode == Mode::approach || pushing)
       c.profile.push_back({seconds(now - c.started), force_n_, displacement});
     submit({"wrench",
@@ -343,14 +357,16 @@ void Verifier::on_sensor_stale(Clock::time_point now) {
   now_ = now;
   if (current_ && !current_->stale_sent && session_.in("trying")) {
     current_->stale_sent = true;
-    last_error_ = fmt::format("hypothesis {}: the sensor's driver reports stale wrenches", current_->candidate.id);
+    last_error_ = fmt::format("hypothesis {}: the sensor's driver reports stale wrenches",
+                              current_->candidate.id);
     submit({"wrench.stale", {}});
   }
   flush();
 }
 
-void Verifier::on_plan(uint64_t token, bool solved, const std::vector<std::string>& joints, const Eigen::VectorXd& q,
-                       const std::string& message, Clock::time_point now) {
+void Verifier::on_plan(uint64_t token, bool solved, const std::vector<std::string>& joints,
+                       const Eigen::VectorXd& q, const std::string& message,
+                       Clock::time_point now) {
   now_ = now;
   if (!current_ || token != current_->plan_token) return;  // an answer to an abandoned try
   auto& c = *current_;
@@ -358,9 +374,11 @@ void Verifier::on_plan(uint64_t token, bool solved, const std::vector<std::strin
     // The via pose is solved: now the pre-contact pose on the same point, seeded with it.
     c.joints = joints;
     c.q_via = q;
-    const auto target = pre_contact_target(c.candidate, c.offset_m, c.p_S_hand, &c.n_S, &c.p_S_surface);
+    const auto target =
+        pre_contact_target(c.candidate, c.offset_m, c.p_S_hand, &c.n_S, &c.p_S_surface);
     const auto& b = target.tsr.bounds;
-    c.p_S_target = target.tsr.X_SW * Eigen::Vector3d(b(0, 0), b(1, 0), b(2, 0)) - c.n_S * c.offset_m;
+    c.p_S_target =
+        target.tsr.X_SW * Eigen::Vector3d(b(0, 0), b(1, 0), b(2, 0)) - c.n_S * c.offset_m;
     request_plan(target, q);
   } else if (solved && joints.size() == static_cast<size_t>(q.size())) {
     c.q_pre = q;
@@ -385,8 +403,8 @@ void Verifier::advance(Clock::time_point now) {
       seconds(now - current_->started) > params_.wrench_timeout_s) {
     current_->stale_sent = true;
     const double age = last_wrench_ ? seconds(now - *last_wrench_) : -1.0;
-    last_error_ = fmt::format("hypothesis {}: no wrench for {:.3f} s (more than {} s)", current_->candidate.id, age,
-                              params_.wrench_timeout_s);
+    last_error_ = fmt::format("hypothesis {}: no wrench for {:.3f} s (more than {} s)",
+                              current_->candidate.id, age, params_.wrench_timeout_s);
     submit({"wrench.stale", {{"age_s", age}}});
   }
   session_.advance(now);

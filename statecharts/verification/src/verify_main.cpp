@@ -44,45 +44,60 @@ class VerifyComponent final : public afford::Component {
  public:
   void configure(afford::ComponentContext& ctx) override {
     auto& p = ctx.params();
-    const auto file = p.declare<std::string>("chart", AFFORD_DEFAULT_VERIFICATION_CHART, "the verification SCXML");
+    const auto file = p.declare<std::string>("chart", AFFORD_DEFAULT_VERIFICATION_CHART,
+                                             "the verification SCXML");
     const auto data = p.declare<std::vector<std::string>>(
-        "data", {}, "the chart's parameters (name=value: f_min_n, f_max_n, d_max_m, approach_speed_mps, ...)");
-    affordances_ = p.declare<std::vector<std::string>>("affordances", {"lean", "support"},
-                                                       "affordances verified when a request names no hypothesis");
-    auto_verify_ = p.declare<bool>("auto_verify", false,
-                                   "verify every reachable hypothesis of the first hypotheses message, unasked");
-    exit_when_done_ = p.declare<bool>("exit_when_done", false, "end (exit 0) once the queue is done");
+        "data", {},
+        "the chart's parameters (name=value: f_min_n, f_max_n, d_max_m, approach_speed_mps, ...)");
+    affordances_ = p.declare<std::vector<std::string>>(
+        "affordances", {"lean", "support"},
+        "affordances verified when a request names no hypothesis");
+    auto_verify_ = p.declare<bool>(
+        "auto_verify", false,
+        "verify every reachable hypothesis of the first hypotheses message, unasked");
+    exit_when_done_ =
+        p.declare<bool>("exit_when_done", false, "end (exit 0) once the queue is done");
     ver::Params vp;
-    vp.command_horizon_s = p.declare<double>("command_horizon_s", vp.command_horizon_s,
-                                             "each Cartesian command runs this long unless renewed (s)", {.min = 0.01});
-    vp.admittance_mps_per_n = p.declare<double>("admittance", vp.admittance_mps_per_n,
-                                                "push: speed per N of force error (m/(N s))", {.min = 0});
-    vp.push_speed_max_mps =
-        p.declare<double>("push_speed_max", vp.push_speed_max_mps, "the push never moves faster (m/s)", {.min = 0});
-    vp.retract_speed_mps = p.declare<double>("retract_speed", vp.retract_speed_mps, "m/s", {.min = 0.001});
-    vp.wrench_timeout_s = p.declare<double>("wrench_timeout", vp.wrench_timeout_s,
-                                            "no wrench for this long while trying: stale (s)", {.min = 0.001});
-    vp.edge_margin_m = p.declare<double>("edge_margin", vp.edge_margin_m, "push this far inside a plane (m)", {.min = 0});
-    vp.via_offset_m = p.declare<double>("via_offset", vp.via_offset_m,
-                                        "via pose this much further off the surface than the pre-contact pose (m)",
-                                        {.min = 0});
+    vp.command_horizon_s = p.declare<double>(
+        "command_horizon_s", vp.command_horizon_s,
+        "each Cartesian command runs this long unless renewed (s)", {.min = 0.01});
+    vp.admittance_mps_per_n =
+        p.declare<double>("admittance", vp.admittance_mps_per_n,
+                          "push: speed per N of force error (m/(N s))", {.min = 0});
+    vp.push_speed_max_mps = p.declare<double>("push_speed_max", vp.push_speed_max_mps,
+                                              "the push never moves faster (m/s)", {.min = 0});
+    vp.retract_speed_mps =
+        p.declare<double>("retract_speed", vp.retract_speed_mps, "m/s", {.min = 0.001});
+    vp.wrench_timeout_s =
+        p.declare<double>("wrench_timeout", vp.wrench_timeout_s,
+                          "no wrench for this long while trying: stale (s)", {.min = 0.001});
+    vp.edge_margin_m = p.declare<double>("edge_margin", vp.edge_margin_m,
+                                         "push this far inside a plane (m)", {.min = 0});
+    vp.via_offset_m = p.declare<double>(
+        "via_offset", vp.via_offset_m,
+        "via pose this much further off the surface than the pre-contact pose (m)", {.min = 0});
     vp.joint_speed_radps =
-        p.declare<double>("joint_speed", vp.joint_speed_radps, "joint motions are timed for this (rad/s)", {.min = 0.01});
-    vp.ik_time_budget_s = p.declare<double>("ik_time_budget", vp.ik_time_budget_s, "s", {.min = 0.01});
-    const auto hyp_topic =
-        p.declare<std::string>("hypotheses_topic", "afford/affordances/hypotheses", "AffordanceHypotheses in");
-    const auto request_topic =
-        p.declare<std::string>("request_topic", "afford/verification/request", "VerificationRequest in");
-    const auto result_topic =
-        p.declare<std::string>("result_topic", "afford/verification/result", "VerificationResult out");
-    const auto wrench_topic = p.declare<std::string>("wrench_topic", "afford/ft/wrench", "WrenchStamped in (the driver)");
-    const auto status_topic = p.declare<std::string>("status_topic", "afford/ft/status", "FtSensorStatus in");
+        p.declare<double>("joint_speed", vp.joint_speed_radps,
+                          "joint motions are timed for this (rad/s)", {.min = 0.01});
+    vp.ik_time_budget_s =
+        p.declare<double>("ik_time_budget", vp.ik_time_budget_s, "s", {.min = 0.01});
+    const auto hyp_topic = p.declare<std::string>(
+        "hypotheses_topic", "afford/affordances/hypotheses", "AffordanceHypotheses in");
+    const auto request_topic = p.declare<std::string>(
+        "request_topic", "afford/verification/request", "VerificationRequest in");
+    const auto result_topic = p.declare<std::string>("result_topic", "afford/verification/result",
+                                                     "VerificationResult out");
+    const auto wrench_topic =
+        p.declare<std::string>("wrench_topic", "afford/ft/wrench", "WrenchStamped in (the driver)");
+    const auto status_topic =
+        p.declare<std::string>("status_topic", "afford/ft/status", "FtSensorStatus in");
     const auto ik_service = p.declare<std::string>("ik_service", "afford/ik/solve", "IK service");
-    const auto events_topic =
-        p.declare<std::string>("events_topic", "afford/statechart/events", "events in (operator: stop)");
-    const auto state_topic = p.declare<std::string>("state_topic", "afford/statechart/state", "configuration out");
-    const auto transitions_topic =
-        p.declare<std::string>("transitions_topic", "afford/statechart/transitions", "transitions out");
+    const auto events_topic = p.declare<std::string>("events_topic", "afford/statechart/events",
+                                                     "events in (operator: stop)");
+    const auto state_topic =
+        p.declare<std::string>("state_topic", "afford/statechart/state", "configuration out");
+    const auto transitions_topic = p.declare<std::string>(
+        "transitions_topic", "afford/statechart/transitions", "transitions out");
 
     std::shared_ptr<const sc::Statechart> chart;
     try {
@@ -94,10 +109,12 @@ class VerifyComponent final : public afford::Component {
     name_ = ctx.name();
     auto& node = ctx.node();
     topics_ = std::make_unique<sc::ChartTopics>(node, name_, file, state_topic, transitions_topic);
-    trajectory_pub_ = node.publish<afford::msg::JointTrajectory>("afford/robot/trajectory", afford::Qos::events());
-    cartesian_pub_ =
-        node.publish<afford::msg::CartesianVelocity>("afford/robot/cartesian_velocity", afford::Qos::events());
-    result_pub_ = node.publish<afford::msg::VerificationResult>(result_topic, afford::Qos::events());
+    trajectory_pub_ = node.publish<afford::msg::JointTrajectory>("afford/robot/trajectory",
+                                                                 afford::Qos::events());
+    cartesian_pub_ = node.publish<afford::msg::CartesianVelocity>("afford/robot/cartesian_velocity",
+                                                                  afford::Qos::events());
+    result_pub_ =
+        node.publish<afford::msg::VerificationResult>(result_topic, afford::Qos::events());
     ik_ = std::make_unique<afford::ServiceClient<IkRequest, IkReply>>(node, ik_service);
 
     ver::Actions a;
@@ -106,7 +123,8 @@ class VerifyComponent final : public afford::Component {
       plan_future_ = ik_->call_async(afford::ik::to_msg(r), plan_request_id_);
       plan_pending_ = true;
     };
-    a.move_joints = [this](const std::vector<std::string>& joints, const std::vector<Eigen::VectorXd>& points,
+    a.move_joints = [this](const std::vector<std::string>& joints,
+                           const std::vector<Eigen::VectorXd>& points,
                            const std::vector<double>& times) {
       afford::msg::JointTrajectory m;
       afford::msg::stamp(m.header(), ++commands_);
@@ -135,19 +153,24 @@ class VerifyComponent final : public afford::Component {
     };
     a.report = [this](const ver::Result& r) { report(r); };
     sc::Session::Hooks hooks;
-    hooks.transition = [this](const std::string& from, const std::string& to, const std::string& event) {
+    hooks.transition = [this](const std::string& from, const std::string& to,
+                              const std::string& event) {
       topics_->on_transition(from, to, event);
       AFFORD_LOG_INFO("{} -> {}{}", from.empty() ? "(start)" : from, to.empty() ? "(internal)" : to,
                       event.empty() ? "" : " on " + event);
     };
-    hooks.log = [](const std::string& label, const std::string& text) { AFFORD_LOG_INFO("[{}] {}", label, text); };
+    hooks.log = [](const std::string& label, const std::string& text) {
+      AFFORD_LOG_INFO("[{}] {}", label, text);
+    };
     verifier_ = std::make_unique<ver::Verifier>(chart, vp, std::move(a), std::move(hooks));
     for (const auto& [k, v] : overrides) verifier_->session().set_data(k, v);
 
     subs_.push_back(node.subscribe<afford::msg::AffordanceHypotheses>(
-        hyp_topic, [this](const afford::msg::AffordanceHypotheses& m) { on_hypotheses(m); }, afford::Qos::events(50)));
+        hyp_topic, [this](const afford::msg::AffordanceHypotheses& m) { on_hypotheses(m); },
+        afford::Qos::events(50)));
     subs_.push_back(node.subscribe<afford::msg::VerificationRequest>(
-        request_topic, [this](const afford::msg::VerificationRequest& m) { on_request(m); }, afford::Qos::events()));
+        request_topic, [this](const afford::msg::VerificationRequest& m) { on_request(m); },
+        afford::Qos::events()));
     subs_.push_back(node.subscribe<afford::msg::WrenchStamped>(
         wrench_topic,
         [this](const afford::msg::WrenchStamped& m) {
@@ -164,19 +187,22 @@ class VerifyComponent final : public afford::Component {
         },
         afford::Qos::state()));
     subs_.push_back(node.subscribe<afford::msg::RobotState>(
-        "afford/robot/state", [this](const afford::msg::RobotState& m) { on_robot(m); }, afford::Qos::sensor(10)));
+        "afford/robot/state", [this](const afford::msg::RobotState& m) { on_robot(m); },
+        afford::Qos::sensor(10)));
     subs_.push_back(node.subscribe<afford::msg::StatechartEvent>(
         events_topic,
         [this](const afford::msg::StatechartEvent& m) {
           if (!m.statechart().empty() && m.statechart() != name_) return;
           sc::Event e{m.name(), {}};
-          for (const auto& d : m.data()) e.data[d.name()] = d.is_text() ? sc::Value(d.text()) : sc::Value(d.number());
+          for (const auto& d : m.data())
+            e.data[d.name()] = d.is_text() ? sc::Value(d.text()) : sc::Value(d.number());
           std::lock_guard lock(mutex_);
           verifier_->on_event(std::move(e), Clock::now());
         },
         afford::Qos::events()));
-    AFFORD_LOG_INFO("verification chart '{}' from {}; verifies {} hypotheses{}", chart->name(), file,
-                    fmt::join(affordances_, "/"), auto_verify_ ? " (all reachable, unasked)" : " on request");
+    AFFORD_LOG_INFO("verification chart '{}' from {}; verifies {} hypotheses{}", chart->name(),
+                    file, fmt::join(affordances_, "/"),
+                    auto_verify_ ? " (all reachable, unasked)" : " on request");
   }
 
   void run(afford::ComponentContext& ctx) override {
@@ -187,21 +213,25 @@ class VerifyComponent final : public afford::Component {
     }
     while (!ctx.wait_for_stop(kLoopPeriod)) {
       std::lock_guard lock(mutex_);
-      if (plan_pending_ && plan_future_.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
+      if (plan_pending_ &&
+          plan_future_.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
         plan_pending_ = false;
         const auto r = plan_future_.get();
         const bool solved = r.status == afford::CallStatus::ok && r.reply.status() == "solved";
-        const std::string why = r.status != afford::CallStatus::ok ? r.error : r.reply.solver_status();
+        const std::string why =
+            r.status != afford::CallStatus::ok ? r.error : r.reply.solver_status();
         if (!solved) AFFORD_LOG_WARN("IK for the pre-contact pose: {}", why);
         verifier_->on_plan(plan_token_, solved, r.reply.joint_names(),
-                           Eigen::Map<const Eigen::VectorXd>(r.reply.q().data(), static_cast<long>(r.reply.q().size())),
+                           Eigen::Map<const Eigen::VectorXd>(r.reply.q().data(),
+                                                             static_cast<long>(r.reply.q().size())),
                            why, Clock::now());
       }
       const auto now = Clock::now();
       verifier_->advance(now);
       if (verifier_->waiting_for_inputs(now) && now - last_wait_note_ > kWaitNotePeriod) {
         last_wait_note_ = now;
-        AFFORD_LOG_INFO("{} hypotheses wait for the robot state and a live wrench", verifier_->queued());
+        AFFORD_LOG_INFO("{} hypotheses wait for the robot state and a live wrench",
+                        verifier_->queued());
       }
       if (!verifier_->last_error().empty() && verifier_->last_error() != reported_error_) {
         reported_error_ = verifier_->last_error();
@@ -212,7 +242,8 @@ class VerifyComponent final : public afford::Component {
       if (exit_when_done_ && asked_ && !verifier_->busy() && verifier_->queued() == 0) break;
     }
     if (plan_pending_) ik_->abandon(plan_request_id_);
-    AFFORD_LOG_INFO("{} results: {} verified, {} rejected, {} aborted", results_, verified_, rejected_, aborted_);
+    AFFORD_LOG_INFO("{} results: {} verified, {} rejected, {} aborted", results_, verified_,
+                    rejected_, aborted_);
     topics_->flush();
     result_pub_.flush(std::chrono::milliseconds(2000));
   }
@@ -224,9 +255,10 @@ class VerifyComponent final : public afford::Component {
     verified_ += r.decision == "verified";
     rejected_ += r.decision == "rejected";
     aborted_ += r.decision == "aborted";
-    AFFORD_LOG_INFO("hypothesis {} ({} {}): {} ({}), peak {:.1f} N, displacement {:.1f} mm, {:.1f} s", r.hypothesis_id,
-                    r.affordance, r.end_effector, r.decision, r.reason, r.peak_force_n, r.displacement_m * 1e3,
-                    r.duration_s);
+    AFFORD_LOG_INFO(
+        "hypothesis {} ({} {}): {} ({}), peak {:.1f} N, displacement {:.1f} mm, {:.1f} s",
+        r.hypothesis_id, r.affordance, r.end_effector, r.decision, r.reason, r.peak_force_n,
+        r.displacement_m * 1e3, r.duration_s);
     afford::msg::VerificationResult m;
     afford::msg::stamp(m.header(), results_);
     m.header().frame_id("world");
@@ -257,8 +289,11 @@ class VerifyComponent final : public afford::Component {
     latest_.clear();
     for (const auto& h : m.hypotheses()) {
       try {
-        ver::Candidate c{static_cast<int>(h.id()), h.affordance(), h.end_effector(),
-                         afford::affordances::from_msg(h.tsr()), {}};
+        ver::Candidate c{static_cast<int>(h.id()),
+                         h.affordance(),
+                         h.end_effector(),
+                         afford::affordances::from_msg(h.tsr()),
+                         {}};
         for (const auto& x : h.best_poses()) c.pose_hints.push_back(afford::msg::from_msg(x));
         latest_.push_back({std::move(c), h.reachable()});
       } catch (const std::invalid_argument& e) {
@@ -292,8 +327,9 @@ class VerifyComponent final : public afford::Component {
     if (m.hypothesis_ids().empty()) return enqueue_default("a request");
     std::vector<ver::Candidate> out;
     for (uint32_t id : m.hypothesis_ids()) {
-      const auto it = std::find_if(latest_.begin(), latest_.end(),
-                                   [&](const auto& x) { return x.first.id == static_cast<int>(id); });
+      const auto it = std::find_if(latest_.begin(), latest_.end(), [&](const auto& x) {
+        return x.first.id == static_cast<int>(id);
+      });
       if (it == latest_.end())
         AFFORD_LOG_WARN("verification request: the latest hypotheses have no id {}", id);
       else
@@ -307,11 +343,13 @@ class VerifyComponent final : public afford::Component {
   void enqueue_default(const char* why) {
     std::vector<ver::Candidate> out;
     for (const auto& [c, reachable] : latest_)
-      if (reachable && std::find(affordances_.begin(), affordances_.end(), c.affordance) != affordances_.end())
+      if (reachable &&
+          std::find(affordances_.begin(), affordances_.end(), c.affordance) != affordances_.end())
         out.push_back(c);
     std::vector<int> ids;
     for (const auto& c : out) ids.push_back(c.id);
-    AFFORD_LOG_INFO("verifying {} reachable hypotheses of {}: {}", out.size(), why, fmt::join(ids, ", "));
+    AFFORD_LOG_INFO("verifying {} reachable hypotheses of {}: {}", out.size(), why,
+                    fmt::join(ids, ", "));
     verifier_->enqueue(std::move(out));
   }
 
@@ -319,7 +357,8 @@ class VerifyComponent final : public afford::Component {
     ver::RobotView v;
     v.X_WS = afford::msg::from_msg(m.X_WS());
     v.joint_names = m.joint_names();
-    v.q = Eigen::Map<const Eigen::VectorXd>(m.positions().data(), static_cast<long>(m.positions().size()));
+    v.q = Eigen::Map<const Eigen::VectorXd>(m.positions().data(),
+                                            static_cast<long>(m.positions().size()));
     for (const auto& e : m.end_effectors()) v.X_WE[e.name()] = afford::msg::from_msg(e.X_WE());
     v.moving = m.motion() != "idle";
     std::lock_guard lock(mutex_);
@@ -350,7 +389,8 @@ class VerifyComponent final : public afford::Component {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return afford::run_component(argc, argv, "afford-verify",
-                               "Force-based verification of lean/support hypotheses (the verification statechart)",
-                               [] { return std::make_unique<VerifyComponent>(); });
+  return afford::run_component(
+      argc, argv, "afford-verify",
+      "Force-based verification of lean/support hypotheses (the verification statechart)",
+      [] { return std::make_unique<VerifyComponent>(); });
 }

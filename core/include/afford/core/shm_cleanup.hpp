@@ -16,8 +16,10 @@ struct CleanReport {
   int segments_in_use = 0;           // locks held by a living process
 };
 
-/// Removes the segments and ports of dead Fast DDS processes from `dir`. Files younger than
-/// `min_age` are left: a starting process creates the file a moment before it takes the lock.
+/// Removes the segments, ports, semaphores and data-sharing pools no living process uses from
+/// `dir`. Files younger than `min_age` are left: a starting process creates a file a moment
+/// before it maps or locks it (and a file in use is written, which keeps its time recent).
+/// Processes whose /proc/PID/maps cannot be read are taken not to use these files.
 CleanReport clean_stale(const std::string& dir = "/dev/shm",
                         std::chrono::milliseconds min_age = std::chrono::milliseconds(2000));
 

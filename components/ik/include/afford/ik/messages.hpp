@@ -1,7 +1,7 @@
 #pragma once
 // IK requests and results as the IDL messages (afford/msg/ik.idl); for processes and tools only.
-#include <afford/ik/ik.hpp>
 #include <afford/msg/ik.h>
+#include <afford/ik/ik.hpp>
 
 namespace afford::ik {
 

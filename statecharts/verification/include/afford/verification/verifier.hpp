@@ -33,9 +33,9 @@ using Wrench = Eigen::Matrix<double, 6, 1>;  ///< force (N), torque (N m) at the
 /// A hypothesis to verify (affordances::Hypothesis or the AffordanceHypothesis message).
 struct Candidate {
   int id = 0;
-  std::string affordance;    ///< "lean", "support"
-  std::string end_effector;  ///< e.g. "right_hand"
-  affordances::Tsr tsr;      ///< in S; the region frame's z is the surface normal
+  std::string affordance;                     ///< "lean", "support"
+  std::string end_effector;                   ///< e.g. "right_hand"
+  affordances::Tsr tsr;                       ///< in S; the region frame's z is the surface normal
   std::vector<Eigen::Isometry3d> pose_hints;  ///< X_SE, best first (Sec. 3.3)
 };
 
@@ -66,7 +66,7 @@ struct Params {
   /// The joint motion to the pre-contact configuration is timed for this speed of the joint that
   /// moves most (the robot's own limits still apply).
   double joint_speed_radps = 0.5;
-  double retract_tolerance_m = 1e-3;   ///< back at the pre-contact plane within this
+  double retract_tolerance_m = 1e-3;  ///< back at the pre-contact plane within this
   double ik_time_budget_s = 2.0;
   /// The hand goes to the pre-contact pose through a via pose this much further off the same
   /// surface point (an IK solution of its own): a joint-space motion bulges, and from the via
@@ -94,7 +94,8 @@ struct Result {
   std::string affordance, end_effector, decision, reason;
   double peak_force_n = 0, displacement_m = 0, contact_force_n = 0, duration_s = 0;
   Eigen::Vector3d p_W_contact = Eigen::Vector3d::Zero();
-  Eigen::Vector3d p_W_target = Eigen::Vector3d::Zero();  ///< the surface point aimed at (zeros: not planned)
+  Eigen::Vector3d p_W_target =
+      Eigen::Vector3d::Zero();  ///< the surface point aimed at (zeros: not planned)
   Eigen::Vector3d approach_W = Eigen::Vector3d::Zero();
   std::vector<ForceSample> profile;
 };
@@ -106,11 +107,14 @@ struct Actions {
   std::function<void(uint64_t token, const ik::Request& request)> plan;
   /// Move the named joints through the points (values of `joints`), arriving at each at its time
   /// from now (or later: the robot's speed limits).
-  std::function<void(const std::vector<std::string>& joints, const std::vector<Eigen::VectorXd>& points,
+  std::function<void(const std::vector<std::string>& joints,
+                     const std::vector<Eigen::VectorXd>& points,
                      const std::vector<double>& times_s)>
       move_joints;
   /// Move a TCP at v_W for duration_s (0: stop), orientation held.
-  std::function<void(const std::string& end_effector, const Eigen::Vector3d& v_W, double duration_s)> move_cartesian;
+  std::function<void(const std::string& end_effector, const Eigen::Vector3d& v_W,
+                     double duration_s)>
+      move_cartesian;
   /// Stop any joint motion.
   std::function<void()> stop;
   std::function<void(const Result&)> report;
@@ -136,7 +140,8 @@ class Verifier {
   /// Hypotheses wait: no robot state yet, or no wrench within wrench_timeout (for the host to say).
   bool waiting_for_inputs(Clock::time_point now) const {
     return !current_ && !queue_.empty() &&
-           (!robot_ || !last_wrench_ || now - *last_wrench_ > std::chrono::duration<double>(params_.wrench_timeout_s));
+           (!robot_ || !last_wrench_ ||
+            now - *last_wrench_ > std::chrono::duration<double>(params_.wrench_timeout_s));
   }
 
   void on_robot(const RobotView& state, Clock::time_point now);
@@ -144,8 +149,8 @@ class Verifier {
   /// The sensor's driver says its samples are stale.
   void on_sensor_stale(Clock::time_point now);
   /// The answer to Actions::plan. q: values of `joints` (the pre-contact configuration).
-  void on_plan(uint64_t token, bool solved, const std::vector<std::string>& joints, const Eigen::VectorXd& q,
-               const std::string& message, Clock::time_point now);
+  void on_plan(uint64_t token, bool solved, const std::vector<std::string>& joints,
+               const Eigen::VectorXd& q, const std::string& message, Clock::time_point now);
   /// Why the last send the verifier could not carry out failed ("" if none).
   const std::string& last_error() const { return last_error_; }
   /// Operator and other events for the chart ("stop").
@@ -157,8 +162,9 @@ class Verifier {
   /// the hand at p_S_hand, kept edge_margin inside a plane's extent; the pose hints moved alike.
   /// Also gives the unit surface normal n_S pointing towards the hand. With p_S_at, the target's
   /// position is fixed to the region's point under p_S_at (free rotation about the normal kept).
-  ik::Target pre_contact_target(const Candidate& c, double offset_m, const Eigen::Vector3d& p_S_hand,
-                                Eigen::Vector3d* n_S, const Eigen::Vector3d* p_S_at = nullptr) const;
+  ik::Target pre_contact_target(const Candidate& c, double offset_m,
+                                const Eigen::Vector3d& p_S_hand, Eigen::Vector3d* n_S,
+                                const Eigen::Vector3d* p_S_at = nullptr) const;
 
  private:
   enum class Mode { none, joints, approach, push, hold, retract, retract_joints };
@@ -173,7 +179,8 @@ class Verifier {
     Eigen::VectorXd q_via, q_pre;  ///< q_via empty until the via pose is solved
     Eigen::Vector3d n_S = Eigen::Vector3d::Zero();
     std::optional<Eigen::Vector3d> p_W_pre;  ///< the TCP at the pre-contact pose, once there
-    Eigen::Vector3d d_W = Eigen::Vector3d::Zero();  ///< approach direction (unit, towards the surface)
+    Eigen::Vector3d d_W =
+        Eigen::Vector3d::Zero();  ///< approach direction (unit, towards the surface)
     std::optional<Eigen::Vector3d> p_W_contact;
     double contact_force_n = 0;
     Mode mode = Mode::none;

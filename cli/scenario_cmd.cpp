@@ -1,0 +1,311 @@
+// afford scenario start FILE [--host NAME]: the launcher of one host (starts, supervises, stops);
+// afford scenario stop FILE [--host NAME]: stops a scenario's launchers from any PC (over DDS);
+// afford scenario status FILE: every component of every host, from the DDS heartbeats.
+#include "scenario_cmd.hpp"
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include <fmt/format.h>
+
+#include <afford/core/exit_codes.hpp>
+#include <afford/core/monitor.hpp>
+#include <afford/core/node.hpp>
+#include <afford/core/shm_cleanup.hpp>
+#include <afford/msg/system_traits.hpp>
+#include <afford/msg/time.hpp>
+#include <afford/scenario/scenario.hpp>
+#include <afford/scenario/supervisor.hpp>
+
+namespace afford::cli {
+namespace {
+
+namespace fs = std::filesystem;
+namespace sn = afford::scenario;
+using Clock = std::chrono::steady_clock;
+
+constexpr std::chrono::milliseconds kPollPeriod{50};
+// The final clean-up: files last written this long ago (the segments of the participants that just
+// ended were written until their end; a starting process maps its new files within microseconds).
+constexpr std::chrono::milliseconds kFinalCleanMinAge{200};
+constexpr std::chrono::milliseconds kFinalCleanDelay{250};
+const char* kCommandTopic = "afford/system/scenario_command";
+
+struct Options {
+  std::string file, host;
+  double wait_s = 3.0;
+};
+
+std::string local_hostname() {
+  char buf[256] = {};
+  ::gethostname(buf, sizeof buf - 1);
+  return buf;
+}
+
+// The host this command acts for: --host, else the only one, else the one named like this machine.
+std::string pick_host(const sn::Scenario& s, const std::string& given) {
+  if (!given.empty()) {
+    if (!s.host(given))
+      throw sn::ScenarioError(fmt::format("{}: no host '{}' in the scenario", s.file, given));
+    return given;
+  }
+  if (s.hosts.size() == 1) return s.hosts.front().name;
+  if (s.host(local_hostname())) return local_hostname();
+  throw sn::ScenarioError(fmt::format("{} names {} hosts: give --host (this machine is '{}')",
+                                      s.file, s.hosts.size(), local_hostname()));
+}
+
+// The launcher and the tools talk DDS like the scenario's components of that host.
+Node::Options node_options(const sn::Scenario& s, const std::string& host,
+                           const std::string& name) {
+  sn::Component probe;
+  probe.host = host;
+  for (const auto& [k, v] : s.environment(probe)) ::setenv(k.c_str(), v.c_str(), 1);
+  Node::Options o;
+  o.name = name;
+  return o;
+}
+
+bool alive_and_active(const ComponentMonitor& mon, const std::string& name) {
+  for (const auto& e : mon.snapshot())
+    if (e.status.name() == name)
+      return e.liveness == ComponentMonitor::Liveness::alive &&
+             e.status.state() == msg::COMPONENT_ACTIVE;
+  return false;
+}
+
+std::string timestamp() {
+  const std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y%m%d-%H%M%S", std::localtime(&t));
+  return buf;
+}
+
+int start(const Options& o, const std::atomic<bool>& stop, const std::string& bin_dir) {
+  const auto s = sn::Scenario::load(o.file, bin_dir);
+  const auto host = pick_host(s, o.host);
+  const auto mine = s.on_host(host);
+  if (mine.empty()) {
+    fmt::print(stderr, "{}: no component runs on host '{}'\n", o.file, host);
+    return kExitConfig;
+  }
+  const fs::path base = fs::path(s.run_dir) / s.name;
+  fs::create_directories(base);
+  // One launcher per scenario and host: a pid file that names a living launcher refuses a second.
+  const fs::path pid_file = base / (host + ".pid");
+  if (std::ifstream in(pid_file); in) {
+    pid_t other = 0;
+    in >> other;
+    if (other > 0 && ::kill(other, 0) == 0) {
+      fmt::print(stderr, "scenario '{}' already runs on host '{}' (launcher pid {}, {})\n", s.name,
+                 host, other, pid_file.string());
+      return kExitFailure;
+    }
+  }
+  std::ofstream(pid_file) << ::getpid() << "\n";
+  const fs::path logs = base / (timestamp() + "-" + host);
+
+  int rc = kExitOk;
+  bool killed_any = false;
+  {
+    Node node(node_options(s, host, "afford-scenario-" + s.name + "-" + host));
+    ComponentMonitor monitor(node);
+    std::atomic<bool> commanded{false};
+    auto commands = node.subscribe<msg::ScenarioCommand>(
+        kCommandTopic,
+        [&](const msg::ScenarioCommand& c) {
+          if (c.scenario() == s.name && (c.host().empty() || c.host() == host) &&
+              c.command() == "stop")
+            commanded = true;
+        },
+        Qos::events());
+    fmt::print("scenario '{}' on host '{}': {} components, logs in {}\n", s.name, host, mine.size(),
+               logs.string());
+    std::fflush(stdout);
+    sn::Supervisor::Options so;
+    so.host = host;
+    so.log_dir = logs.string();
+    so.up = [&](const std::string& name) { return alive_and_active(monitor, name); };
+    so.report = [](const std::string& line) {
+      fmt::print("{}\n", line);
+      std::fflush(stdout);
+    };
+    {
+      sn::Supervisor sup(s, so);
+      while (!stop && !commanded) {
+        sup.poll(Clock::now());
+        if (sup.done()) break;
+        std::this_thread::sleep_for(kPollPeriod);
+      }
+      if (stop || commanded)
+        fmt::print("stopping scenario '{}' on host '{}'{}\n", s.name, host,
+                   commanded ? " (asked over DDS)" : "");
+      sup.stop();
+      for (const auto& st : sup.status())
+        if (st.state == sn::Supervisor::State::failed) rc = kExitFailure;
+      killed_any = sup.killed_any();
+    }
+  }
+  // A killed component leaves Fast DDS ports (and their semaphores) that the others keep mapped
+  // while they run: once every participant of this host's scenario is gone, nothing maps them.
+  if (killed_any) {
+    std::this_thread::sleep_for(kFinalCleanDelay);
+    const auto r = afford::shm::clean_stale("/dev/shm", kFinalCleanMinAge);
+    if (!r.removed.empty())
+      fmt::print("removed {} shared-memory files left by killed components\n", r.removed.size());
+  }
+  fs::remove(pid_file);
+  return rc;
+}
+
+int stop_cmd(const Options& o, const std::string& bin_dir) {
+  const auto s = sn::Scenario::load(o.file, bin_dir);
+  const std::string host = o.host.empty() ? "" : pick_host(s, o.host);
+  Node node(node_options(s, host.empty() ? s.hosts.front().name : host, "afford-cli"));
+  ComponentMonitor monitor(node);
+  auto pub = node.publish<msg::ScenarioCommand>(kCommandTopic, Qos::events());
+  msg::ScenarioCommand c;
+  msg::stamp(c.header(), 1);
+  c.scenario(s.name);
+  c.host(host);
+  c.command("stop");
+  const bool reached =
+      pub.wait_for_subscriptions(1, std::chrono::milliseconds(static_cast<int>(o.wait_s * 1000)));
+  if (reached) {
+    // Give every launcher (one per host) its discovery time too, then tell them all.
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    pub.publish(c);
+    pub.flush(std::chrono::milliseconds(2000));
+  }
+  // This PC's launcher also by its pid file (no DDS needed).
+  for (const auto& h : s.hosts) {
+    if (!host.empty() && h.name != host) continue;
+    std::ifstream in(fs::path(s.run_dir) / s.name / (h.name + ".pid"));
+    pid_t pid = 0;
+    if (in >> pid && pid > 0 && ::kill(pid, SIGTERM) == 0)
+      fmt::print("sent SIGTERM to the launcher of '{}' (pid {})\n", h.name, pid);
+  }
+  if (!reached)
+    fmt::print("no launcher of '{}' answered over DDS within {:.0f} s\n", s.name, o.wait_s);
+  // Done when no component of the scenario (of that host) is alive any more.
+  const auto names = [&] {
+    std::vector<std::string> n;
+    for (const auto& x : s.components)
+      if (!x.task && (host.empty() || x.host == host)) n.push_back(x.name);
+    return n;
+  }();
+  const bool ended = monitor.wait_until(
+      [&](const std::vector<ComponentMonitor::Entry>& es) {
+        for (const auto& e : es)
+          if (e.liveness == ComponentMonitor::Liveness::alive &&
+              std::find(names.begin(), names.end(), e.status.name()) != names.end())
+            return false;
+        return true;
+      },
+      std::chrono::milliseconds(15000));
+  fmt::print("{}\n", ended ? "stopped" : "some components still run after 15 s");
+  return ended ? kExitOk : kExitFailure;
+}
+
+int status_cmd(const Options& o, const std::string& bin_dir) {
+  const auto s = sn::Scenario::load(o.file, bin_dir);
+  Node node(
+      node_options(s, o.host.empty() ? s.hosts.front().name : pick_host(s, o.host), "afford-cli"));
+  ComponentMonitor monitor(node);
+  // Discovery has no end marker: listen until every component of the file has been heard of, or
+  // for the whole wait (a discovery round is ~10 ms, an unlucky one ~2.6 s).
+  std::vector<std::string> expected_names;
+  for (const auto& c : s.components)
+    if (!c.task) expected_names.push_back(c.name);
+  monitor.wait_until(
+      [&](const std::vector<ComponentMonitor::Entry>& es) {
+        for (const auto& n : expected_names)
+          if (std::none_of(es.begin(), es.end(),
+                           [&](const auto& e) { return e.status.name() == n; }))
+            return false;
+        return true;
+      },
+      std::chrono::milliseconds(static_cast<int>(o.wait_s * 1000)));
+  const auto entries = monitor.snapshot();
+  fmt::print("scenario '{}' ({} hosts)\n{:<20} {:<12} {:<10} {:<14} {:>8} {:>10}  {}\n", s.name,
+             s.hosts.size(), "component", "host", "liveness", "state", "pid", "uptime_s",
+             "last error");
+  int up = 0, expected = 0;
+  for (const auto& c : s.components) {
+    if (c.task) {
+      fmt::print("{:<20} {:<12} {:<10} {:<14} {:>8} {:>10}  {}\n", c.name, c.host, "-", "(task)",
+                 "-", "-", "");
+      continue;
+    }
+    ++expected;
+    const auto it = std::find_if(entries.begin(), entries.end(),
+                                 [&](const auto& e) { return e.status.name() == c.name; });
+    if (it == entries.end()) {
+      fmt::print("{:<20} {:<12} {:<10} {:<14} {:>8} {:>10}  {}\n", c.name, c.host, "absent", "-",
+                 "-", "-", "");
+      continue;
+    }
+    up += it->liveness == ComponentMonitor::Liveness::alive;
+    fmt::print("{:<20} {:<12} {:<10} {:<14} {:>8} {:>10.1f}  {}\n", c.name, it->status.host(),
+               to_string(it->liveness), to_string(it->status.state()), it->status.pid(),
+               it->status.uptime_s(), it->status.last_error());
+  }
+  fmt::print("{} of {} components alive\n", up, expected);
+  return up == expected ? kExitOk : kExitFailure;
+}
+
+template <class F>
+int guarded(F f) {
+  try {
+    return f();
+  } catch (const sn::ScenarioError& e) {
+    fmt::print(stderr, "afford scenario: {}\n", e.what());
+    return kExitConfig;
+  }
+}
+
+}  // namespace
+
+std::string own_bin_dir() {
+  std::error_code ec;
+  const auto exe = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string() : exe.parent_path().string();
+}
+
+void add_scenario_commands(CLI::App& app, int& rc, const std::atomic<bool>& stop,
+                           const std::string& bin_dir) {
+  auto* sc =
+      app.add_subcommand("scenario", "deploy scenarios: components over one or several robot PCs");
+  sc->require_subcommand(1);
+  auto o = std::make_shared<Options>();
+  const auto common = [&](CLI::App* c, const char* host_help) {
+    c->add_option("file", o->file, "scenario file (YAML)")->required()->check(CLI::ExistingFile);
+    c->add_option("--host", o->host, host_help);
+  };
+  auto* start_c = sc->add_subcommand(
+      "start", "start this host's components in order and supervise them (Ctrl-C stops)");
+  common(start_c,
+         "which host of the scenario this PC is (default: the only one, or this machine's name)");
+  start_c->callback(
+      [o, &rc, &stop, bin_dir] { rc = guarded([&] { return start(*o, stop, bin_dir); }); });
+  auto* stop_c = sc->add_subcommand(
+      "stop", "stop a scenario's components (SIGTERM, then SIGKILL) from any PC");
+  common(stop_c, "stop only this host (default: every host)");
+  stop_c->add_option("--wait", o->wait_s, "seconds to wait for the launchers")
+      ->capture_default_str();
+  stop_c->callback([o, &rc, bin_dir] { rc = guarded([&] { return stop_cmd(*o, bin_dir); }); });
+  auto* status_c =
+      sc->add_subcommand("status", "every component of every host, from its DDS heartbeat");
+  common(status_c, "the host whose DDS settings to use (default: the first)");
+  status_c->add_option("--wait", o->wait_s, "at most this long to listen for heartbeats (s)")
+      ->capture_default_str();
+  status_c->callback([o, &rc, bin_dir] { rc = guarded([&] { return status_cmd(*o, bin_dir); }); });
+}
+
+}  // namespace afford::cli

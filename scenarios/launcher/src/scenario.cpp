@@ -1,0 +1,349 @@
+#include <afford/scenario/scenario.hpp>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <functional>
+#include <set>
+
+#include <afford/core/yaml_checks.hpp>
+
+namespace afford::scenario {
+namespace {
+
+namespace fs = std::filesystem;
+namespace y = afford::yaml;
+
+template <class... A>
+[[noreturn]] void fail(const std::string& file, const YAML::Node& n, const std::string& what) {
+  y::fail<ScenarioError>(file, n, what);
+}
+
+std::string text(const std::string& file, const YAML::Node& n, const std::string& what) {
+  if (!n || !n.IsScalar()) fail(file, n, what + " must be a text");
+  return n.as<std::string>();
+}
+
+std::vector<std::string> texts(const std::string& file, const YAML::Node& n,
+                               const std::string& what) {
+  if (!n.IsSequence()) fail(file, n, what + " must be a list");
+  std::vector<std::string> out;
+  for (const auto& x : n) out.push_back(text(file, x, what + " item"));
+  return out;
+}
+
+std::map<std::string, std::string> scalar_map(const std::string& file, const YAML::Node& n,
+                                              const std::string& what) {
+  if (!n.IsMap()) fail(file, n, what + " must be a map");
+  std::map<std::string, std::string> out;
+  for (const auto& kv : n) {
+    // A value goes to --set key=value as YAML text: lists and maps keep their YAML form.
+    YAML::Emitter e;
+    e << YAML::Flow << kv.second;
+    out[kv.first.as<std::string>()] =
+        kv.second.IsScalar() ? kv.second.as<std::string>() : std::string(e.c_str());
+  }
+  return out;
+}
+
+// ${scenario_dir} (the file's folder) and ${bin_dir} in texts, so that files name their data
+// relative to themselves.
+// ${cache_dir}: $XDG_CACHE_HOME/afford (else ~/.cache/afford, else /tmp/afford-cache), made on
+// first use: what a scenario makes once and keeps (reachability maps).
+std::string cache_dir() {
+  const char* xdg = std::getenv("XDG_CACHE_HOME");
+  const char* home = std::getenv("HOME");
+  const fs::path d = xdg && *xdg     ? fs::path(xdg) / "afford"
+                     : home && *home ? fs::path(home) / ".cache" / "afford"
+                                     : fs::path("/tmp/afford-cache");
+  std::error_code ec;
+  fs::create_directories(d, ec);
+  return d.string();
+}
+
+std::string expand(std::string s, const std::string& dir, const std::string& bin_dir) {
+  if (s.find("${cache_dir}") != std::string::npos) {
+    const auto c = cache_dir();
+    for (size_t at = s.find("${cache_dir}"); at != std::string::npos;
+         at = s.find("${cache_dir}", at + c.size()))
+      s.replace(at, 12, c);
+  }
+  for (const auto& [k, v] :
+       {std::pair<std::string, std::string>{"${scenario_dir}", dir}, {"${bin_dir}", bin_dir}}) {
+    for (size_t at = s.find(k); at != std::string::npos; at = s.find(k, at + v.size()))
+      s.replace(at, k.size(), v);
+  }
+  return s;
+}
+
+bool executable(const fs::path& p) {
+  std::error_code ec;
+  return fs::is_regular_file(p, ec) && ::access(p.c_str(), X_OK) == 0;
+}
+
+std::string resolve_executable(const std::string& exe, const std::string& dir,
+                               const std::string& bin_dir) {
+  if (exe.find('/') != std::string::npos) {
+    const fs::path p = fs::path(exe).is_absolute() ? fs::path(exe) : fs::path(dir) / exe;
+    return executable(p) ? p.lexically_normal().string() : std::string();
+  }
+  if (!bin_dir.empty() && executable(fs::path(bin_dir) / exe))
+    return (fs::path(bin_dir) / exe).string();
+  if (const char* path = std::getenv("PATH")) {
+    std::string all(path);
+    for (size_t a = 0; a <= all.size();) {
+      const size_t b = std::min(all.find(':', a), all.size());
+      const fs::path p = fs::path(all.substr(a, b - a)) / exe;
+      if (b > a && executable(p)) return p.string();
+      a = b + 1;
+    }
+  }
+  return {};
+}
+
+Restart parse_restart(const std::string& file, const YAML::Node& n) {
+  const auto s = text(file, n, "restart");
+  if (s == "never") return Restart::never;
+  if (s == "on-failure") return Restart::on_failure;
+  if (s == "always") return Restart::always;
+  fail(file, n, "restart must be never, on-failure or always, not '" + s + "'");
+}
+
+}  // namespace
+
+const char* to_string(Restart r) {
+  switch (r) {
+    case Restart::never:
+      return "never";
+    case Restart::on_failure:
+      return "on-failure";
+    case Restart::always:
+      return "always";
+  }
+  return "?";
+}
+
+std::vector<std::string> Component::argv() const {
+  std::vector<std::string> a{path};
+  if (!task) {  // afford components: instance name and parameters
+    a.insert(a.end(), {"--name", name});
+    if (!params_file.empty()) a.insert(a.end(), {"--params", params_file});
+    for (const auto& [k, v] : params) a.insert(a.end(), {"--set", k + "=" + v});
+  }
+  a.insert(a.end(), args.begin(), args.end());
+  return a;
+}
+
+Scenario Scenario::load(const std::string& file, const std::string& bin_dir) {
+  const auto root =
+      y::parse_text<ScenarioError>(y::read_text<ScenarioError>(file, "scenario"), file);
+  if (!root || !root.IsMap()) throw ScenarioError(file + ": a scenario must be a YAML map");
+  y::check_keys<ScenarioError>(file, root,
+                               {"scenario", "description", "dds", "hosts", "components", "run_dir"},
+                               "the scenario");
+  Scenario s;
+  s.file = file;
+  s.dir = fs::absolute(fs::path(file)).parent_path().lexically_normal().string();
+  if (!root["scenario"])
+    throw ScenarioError(file + ":1: the scenario needs a name (scenario: NAME)");
+  s.name = text(file, root["scenario"], "scenario");
+  if (s.name.empty() || s.name.find_first_of("/ \t") != std::string::npos)
+    fail(file, root["scenario"], "the scenario's name must be a non-empty word");
+  if (root["description"]) s.description = text(file, root["description"], "description");
+  s.run_dir = root["run_dir"] ? expand(text(file, root["run_dir"], "run_dir"), s.dir, bin_dir)
+                              : "/tmp/afford-runs";
+
+  if (const auto d = root["dds"]) {
+    y::check_keys<ScenarioError>(file, d, {"domain", "transport"}, "dds");
+    if (d["domain"]) {
+      const double x = y::number<ScenarioError>(file, d["domain"], "dds.domain");
+      if (x < 0 || x > 232 || x != static_cast<int>(x))
+        fail(file, d["domain"], "dds.domain must be 0..232");
+      s.dds.domain = static_cast<int>(x);
+    }
+    if (d["transport"]) {
+      s.dds.transport = text(file, d["transport"], "dds.transport");
+      for (const auto& t :
+           {std::string("shm,udp"), std::string("udp"), std::string("shm"), std::string("udp,shm")})
+        if (t == s.dds.transport) goto transport_ok;
+      fail(file, d["transport"], "dds.transport must be shm,udp, udp or shm");
+    transport_ok:;
+    }
+  }
+
+  if (const auto h = root["hosts"]) {
+    if (!h.IsMap() || h.size() == 0) fail(file, h, "hosts must be a map of host names");
+    for (const auto& kv : h) {
+      Host x;
+      x.name = kv.first.as<std::string>();
+      x.line = kv.first.Mark().line + 1;
+      if (kv.second && !kv.second.IsNull()) {
+        y::check_keys<ScenarioError>(file, kv.second, {"address"}, "host '" + x.name + "'");
+        if (kv.second["address"]) x.address = text(file, kv.second["address"], "address");
+      }
+      s.hosts.push_back(x);
+    }
+    const bool any = std::any_of(s.hosts.begin(), s.hosts.end(),
+                                 [](const Host& x) { return !x.address.empty(); });
+    const bool all = std::all_of(s.hosts.begin(), s.hosts.end(),
+                                 [](const Host& x) { return !x.address.empty(); });
+    if (any != all) fail(file, h, "give every host an address, or none (a single-host scenario)");
+    s.dds.multi_host = all;
+    if (all && s.dds.transport == "shm")
+      fail(file, h, "hosts with addresses need UDP (dds.transport: shm,udp)");
+  } else {
+    s.hosts.push_back({"localhost", "", 0});
+  }
+
+  const auto comps = root["components"];
+  if (!comps || !comps.IsSequence() || comps.size() == 0)
+    throw ScenarioError(file + ": the scenario needs a list of components");
+  std::map<std::string, const YAML::Node> nodes;
+  std::vector<Component> in_file;
+  for (const auto& n : comps) {
+    y::check_keys<ScenarioError>(file, n,
+                                 {"name", "executable", "host", "params", "params_file", "args",
+                                  "env", "after", "task", "restart", "max_restarts", "backoff_s"},
+                                 "a component");
+    Component c;
+    c.line = n.Mark().line + 1;
+    if (!n["name"]) fail(file, n, "a component needs a name");
+    c.name = text(file, n["name"], "name");
+    if (c.name.empty() || c.name.find_first_of("/ \t") != std::string::npos)
+      fail(file, n["name"], "a component's name must be a non-empty word");
+    if (nodes.count(c.name))
+      fail(file, n["name"],
+           fmt::format("duplicate component name '{}' (also on line {})", c.name,
+                       nodes.at(c.name).Mark().line + 1));
+    nodes.emplace(c.name, n);
+    if (!n["executable"]) fail(file, n, fmt::format("component '{}' needs an executable", c.name));
+    c.executable = expand(text(file, n["executable"], "executable"), s.dir, bin_dir);
+    c.path = resolve_executable(c.executable, s.dir, bin_dir);
+    if (c.path.empty())
+      fail(
+          file, n["executable"],
+          fmt::format("component '{}': executable '{}' not found (nor executable) in {} or on PATH",
+                      c.name, c.executable, bin_dir.empty() ? "the build" : bin_dir));
+    c.host = n["host"] ? text(file, n["host"], "host") : s.hosts.front().name;
+    if (!s.host(c.host))
+      fail(file, n["host"] ? n["host"] : n,
+           fmt::format("component '{}': no host '{}' in hosts", c.name, c.host));
+    if (n["params"]) {
+      c.params = scalar_map(file, n["params"], "params");
+      for (auto& [k, v] : c.params) v = expand(v, s.dir, bin_dir);
+    }
+    if (n["params_file"]) {
+      const auto f = expand(text(file, n["params_file"], "params_file"), s.dir, bin_dir);
+      const fs::path p = fs::path(f).is_absolute() ? fs::path(f) : fs::path(s.dir) / f;
+      if (!fs::is_regular_file(p))
+        fail(file, n["params_file"], fmt::format("params_file '{}' not found", p.string()));
+      c.params_file = p.lexically_normal().string();
+    }
+    if (n["args"]) {
+      c.args = texts(file, n["args"], "args");
+      for (auto& a : c.args) a = expand(a, s.dir, bin_dir);
+    }
+    if (n["env"]) c.env = scalar_map(file, n["env"], "env");
+    if (n["after"]) c.after = texts(file, n["after"], "after");
+    if (n["task"]) c.task = n["task"].as<bool>();
+    if (n["restart"])
+      c.restart = parse_restart(file, n["restart"]);
+    else if (c.task)
+      c.restart = Restart::never;
+    if (n["max_restarts"]) {
+      const double x = y::number<ScenarioError>(file, n["max_restarts"], "max_restarts");
+      if (x < 0 || x != static_cast<int>(x))
+        fail(file, n["max_restarts"], "max_restarts must be a whole number >= 0");
+      c.max_restarts = static_cast<int>(x);
+    }
+    if (n["backoff_s"]) {
+      const auto b = n["backoff_s"];
+      if (!b.IsSequence() || b.size() != 2)
+        fail(file, b, "backoff_s must be [initial, max] in seconds");
+      const double lo = y::number<ScenarioError>(file, b[0], "backoff_s"),
+                   hi = y::number<ScenarioError>(file, b[1], "backoff_s");
+      if (!(lo > 0 && hi >= lo))
+        fail(file, b, "backoff_s must be [initial, max] with 0 < initial <= max");
+      c.backoff_initial = std::chrono::milliseconds(static_cast<int64_t>(lo * 1000));
+      c.backoff_max = std::chrono::milliseconds(static_cast<int64_t>(hi * 1000));
+    }
+    in_file.push_back(std::move(c));
+  }
+  // Dependencies: known names, tasks waited for on their own host (a task has no heartbeat), no
+  // cycles; then a start order (depth-first, the file's order among equals).
+  for (const auto& c : in_file) {
+    const auto& n = nodes.at(c.name);
+    for (const auto& a : c.after) {
+      const auto it = std::find_if(in_file.begin(), in_file.end(),
+                                   [&](const Component& x) { return x.name == a; });
+      if (it == in_file.end())
+        fail(file, n["after"], fmt::format("component '{}' waits for unknown '{}'", c.name, a));
+      if (a == c.name)
+        fail(file, n["after"], fmt::format("component '{}' waits for itself", c.name));
+      if (it->task && it->host != c.host)
+        fail(file, n["after"],
+             fmt::format("component '{}' waits for task '{}' of another host (a task's end is seen "
+                         "only on its own host)",
+                         c.name, a));
+    }
+  }
+  std::map<std::string, int> mark;  // 0 new, 1 on the path, 2 done
+  std::vector<std::string> path;
+  std::function<void(const Component&)> visit = [&](const Component& c) {
+    if (mark[c.name] == 2) return;
+    if (mark[c.name] == 1) {
+      const auto from = std::find(path.begin(), path.end(), c.name);
+      std::vector<std::string> cycle(from, path.end());
+      cycle.push_back(c.name);
+      fail(file, nodes.at(c.name), fmt::format("dependency cycle: {}", fmt::join(cycle, " -> ")));
+    }
+    mark[c.name] = 1;
+    path.push_back(c.name);
+    for (const auto& a : c.after)
+      visit(*std::find_if(in_file.begin(), in_file.end(),
+                          [&](const Component& x) { return x.name == a; }));
+    path.pop_back();
+    mark[c.name] = 2;
+    s.components.push_back(c);
+  };
+  for (const auto& c : in_file) visit(c);
+  return s;
+}
+
+const Component* Scenario::find(const std::string& name) const {
+  for (const auto& c : components)
+    if (c.name == name) return &c;
+  return nullptr;
+}
+
+const Host* Scenario::host(const std::string& name) const {
+  for (const auto& h : hosts)
+    if (h.name == name) return &h;
+  return nullptr;
+}
+
+std::vector<const Component*> Scenario::on_host(const std::string& h) const {
+  std::vector<const Component*> out;
+  for (const auto& c : components)
+    if (c.host == h) out.push_back(&c);
+  return out;
+}
+
+std::map<std::string, std::string> Scenario::environment(const Component& c) const {
+  std::map<std::string, std::string> env = c.env;
+  if (dds.domain) env["AFFORD_DOMAIN"] = std::to_string(*dds.domain);
+  env["AFFORD_TRANSPORT"] = dds.transport;
+  if (dds.multi_host) {
+    // UDP on this host's address (and loopback for the local tools); discovery by unicast to every
+    // host, so nothing multicasts out of other interfaces.
+    env["AFFORD_INTERFACES"] = host(c.host)->address + ",127.0.0.1";
+    std::vector<std::string> peers;
+    for (const auto& h : hosts) peers.push_back(h.address);
+    env["AFFORD_PEERS"] = fmt::format("{}", fmt::join(peers, ","));
+  }
+  return env;
+}
+
+}  // namespace afford::scenario

@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# `afford scenario start|status|stop` on a two-component scenario: the listener starts after the
+# talker's heartbeat; a talker killed with SIGKILL is reported (exit status, log tail) and restarted
+# and the listener receives again; `stop` ends everything (launcher exit 0), leaves no process and
+# no shared-memory file (a private /dev/shm, so parallel tests cannot hide or fake one).
+set -euo pipefail
+bin=$1
+if ! unshare --mount true 2>/dev/null; then
+  echo "SKIPPED: cannot create a mount namespace here (needs root)"; exit 0
+fi
+source "$(dirname "$0")/lib.sh"
+claim_domain
+unshare --mount --propagation private bash -s "$bin" "$LOGDIR" <<'INNER'
+set -euo pipefail
+bin=$1 logs=$2
+# Room for every participant's 64 MiB segment (launcher, components, the CLI calls): a full tmpfs
+# turns page faults into SIGBUS.
+mount -t tmpfs -o size=4g afford-shm /dev/shm
+cat >"$logs/demo.yaml" <<YAML
+scenario: launch-test
+run_dir: $logs/runs
+components:
+  - name: listener
+    executable: afford-example-listener
+    after: [talker]
+  - name: talker
+    executable: afford-example-talker
+    params: {rate_hz: 50}
+    restart: on-failure
+    backoff_s: [0.2, 2.0]
+YAML
+"$bin/afford" scenario start "$logs/demo.yaml" >"$logs/launcher.log" 2>&1 & launcher=$!
+fail() { echo "FAIL: $*"; echo "--- launcher:"; cat "$logs/launcher.log"; exit 1; }
+# Bounded polls on conditions that have no event to wait for (at most 30 s each).
+until_ok() { local what=$1; shift; for _ in $(seq 60); do "$@" >/dev/null 2>&1 && return 0; sleep 0.5; done; fail "$what"; }
+until_ok "both components up" "$bin/afford" scenario status "$logs/demo.yaml" --wait 5
+grep -q "talker: started" "$logs/launcher.log" || fail "no start line"
+# The order: the talker before the listener.
+[ "$(grep -n 'talker: started' "$logs/launcher.log" | cut -d: -f1)" -lt \
+  "$(grep -n 'listener: started' "$logs/launcher.log" | cut -d: -f1)" ] || fail "listener started before the talker"
+"$bin/afford" scenario status "$logs/demo.yaml" --wait 5 | tee "$logs/status1.txt"
+talker=$(grep 'talker: started' "$logs/launcher.log" | head -1 | sed 's/.*pid \([0-9]*\).*/\1/')
+kill -KILL "$talker"
+until_ok "the talker restarted" grep -q "talker: started (pid [0-9]*, start 2)" "$logs/launcher.log"
+grep -q "talker: crashed: killed by signal 9" "$logs/launcher.log" || fail "the crash was not reported with its status"
+grep -q "restart 1 of 5" "$logs/launcher.log" || fail "no restart count"
+until_ok "the pipeline goes on after the restart" "$bin/afford" topic echo afford/examples/pose -n 2 --wait 5
+until_ok "both components up again" "$bin/afford" scenario status "$logs/demo.yaml" --wait 5
+pids=$(grep -o 'pid [0-9]*' "$logs/launcher.log" | cut -d' ' -f2 | sort -u)
+"$bin/afford" scenario stop "$logs/demo.yaml" | tee "$logs/stop.txt"
+rc=0; wait $launcher || rc=$?
+[ $rc -eq 0 ] || fail "launcher exit $rc"
+for p in $pids; do ! kill -0 "$p" 2>/dev/null || fail "process $p still runs"; done
+left=$(ls /dev/shm)
+[ -z "$left" ] || fail "left in /dev/shm: $left"
+ls "$logs/runs/launch-test/"*/talker.log >/dev/null || fail "no per-component log"
+grep -c "=== start" "$logs"/runs/launch-test/*/talker.log | grep -q 2 || fail "the talker's log lacks its two starts"
+echo "--- launcher:"; cat "$logs/launcher.log"
+echo "PASS: ordered start, crash reported and restarted, clean stop: no process, nothing in /dev/shm"
+INNER

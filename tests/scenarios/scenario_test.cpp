@@ -1,0 +1,126 @@
+// Scenario files: what a good one becomes (start order, parameters, environment per host) and
+// every malformed one refused with the line at fault, before anything starts.
+#include <gtest/gtest.h>
+
+#include <afford/scenario/scenario.hpp>
+
+#include "test_support.hpp"
+
+namespace {
+
+namespace sn = afford::scenario;
+using afford::testing::expect_throw_with;
+
+const std::string kBin = AFFORD_BIN_DIR;
+
+std::string file(const std::string& text) {
+  return afford::testing::write_temp_file(text, ".yaml");
+}
+
+TEST(Scenario, StartOrderParametersAndEnvironment) {
+  const auto f = file(R"(scenario: demo
+description: two PCs
+dds: {domain: 17, transport: "shm,udp"}
+hosts:
+  pc1: {address: 10.20.0.1}
+  pc2: {address: 10.20.0.2}
+components:
+  - name: listener
+    executable: afford-example-listener
+    host: pc2
+    after: [talker]
+    params: {rate_hz: 5, names: [a, b]}
+    env: {AFFORD_LOG_LEVEL: debug}
+  - name: talker
+    executable: afford-example-talker
+    host: pc1
+    restart: always
+    max_restarts: 2
+    backoff_s: [0.1, 1.0]
+)");
+  const auto s = sn::Scenario::load(f, kBin);
+  EXPECT_EQ(s.name, "demo");
+  ASSERT_EQ(s.components.size(), 2u);
+  EXPECT_EQ(s.components[0].name, "talker") << "what is waited for starts first";
+  EXPECT_EQ(s.components[1].name, "listener");
+  EXPECT_EQ(s.components[0].path, kBin + "/afford-example-talker");
+  EXPECT_EQ(s.components[0].restart, sn::Restart::always);
+  EXPECT_EQ(s.components[0].max_restarts, 2);
+  EXPECT_EQ(s.components[0].backoff_initial, std::chrono::milliseconds(100));
+  const auto argv = s.components[1].argv();
+  EXPECT_EQ(argv[1], "--name");
+  EXPECT_EQ(argv[2], "listener");
+  EXPECT_NE(std::find(argv.begin(), argv.end(), "names=[a, b]"), argv.end())
+      << "lists keep their YAML form";
+  EXPECT_NE(std::find(argv.begin(), argv.end(), "rate_hz=5"), argv.end());
+  ASSERT_EQ(s.on_host("pc1").size(), 1u);
+  const auto env = s.environment(s.components[1]);
+  EXPECT_EQ(env.at("AFFORD_DOMAIN"), "17");
+  EXPECT_EQ(env.at("AFFORD_INTERFACES"), "10.20.0.2,127.0.0.1");
+  EXPECT_EQ(env.at("AFFORD_PEERS"), "10.20.0.1,10.20.0.2");
+  EXPECT_EQ(env.at("AFFORD_LOG_LEVEL"), "debug");
+}
+
+TEST(Scenario, SingleHostStaysOnLoopback) {
+  const auto s = sn::Scenario::load(
+      file("scenario: one\ncomponents:\n  - {name: t, executable: afford-example-talker}\n"), kBin);
+  ASSERT_EQ(s.hosts.size(), 1u);
+  EXPECT_EQ(s.components[0].host, "localhost");
+  const auto env = s.environment(s.components[0]);
+  EXPECT_EQ(env.count("AFFORD_PEERS"), 0u);
+  EXPECT_EQ(env.count("AFFORD_INTERFACES"), 0u) << "the framework's default: 127.0.0.1 only";
+}
+
+TEST(Scenario, MalformedFilesAreRefusedWithTheLine) {
+  struct Case {
+    std::string text;
+    std::vector<std::string> message;
+  };
+  const std::vector<Case> cases = {
+      {"scenario: x\ncomponents:\n  - {name: a, executable: afford-example-talker, restrat: "
+       "always}\n",
+       {":3:", "unknown key 'restrat'"}},
+      {"scenario: x\ncomponents:\n  - {name: a, executable: no-such-program-anywhere}\n",
+       {":3:", "executable 'no-such-program-anywhere' not found"}},
+      {"scenario: x\ncomponents:\n  - {name: a, executable: afford-example-talker}\n  - {name: a, "
+       "executable: "
+       "afford-example-listener}\n",
+       {":4:", "duplicate component name 'a' (also on line 3)"}},
+      {"scenario: x\ncomponents:\n  - {name: a, executable: afford-example-talker, after: [c]}\n"
+       "  - {name: b, executable: afford-example-talker, after: [a]}\n"
+       "  - {name: c, executable: afford-example-talker, after: [b]}\n",
+       {"dependency cycle: a -> c -> b -> a"}},
+      {"scenario: x\ncomponents:\n  - {name: a, executable: afford-example-talker, after: [zz]}\n",
+       {":3:", "waits for unknown 'zz'"}},
+      {"scenario: x\ncomponents:\n  - {name: a, executable: afford-example-talker, host: pc9}\n",
+       {"no host 'pc9'"}},
+      {"scenario: x\ncomponents:\n  - {name: a, executable: afford-example-talker, restart: "
+       "sometimes}\n",
+       {":3:", "restart must be never, on-failure or always"}},
+      {"scenario: x\ndds: {domain: 300}\ncomponents:\n  - {name: a, executable: "
+       "afford-example-talker}\n",
+       {":2:", "dds.domain must be 0..232"}},
+      {"scenario: x\nhosts:\n  pc1: {address: 10.0.0.1}\n  pc2: {}\ncomponents:\n  - {name: a, "
+       "executable: "
+       "afford-example-talker}\n",
+       {"give every host an address, or none"}},
+      {"scenario: x\ncomponents: [\n", {":", "malformed YAML"}},
+      {"scenario: x\ncomponents: []\n", {"needs a list of components"}},
+  };
+  for (const auto& c : cases) {
+    const auto f = file(c.text);
+    auto parts = c.message;
+    parts.push_back(f);
+    try {
+      sn::Scenario::load(f, kBin);
+      ADD_FAILURE() << "accepted:\n" << c.text;
+    } catch (const sn::ScenarioError& e) {
+      for (const auto& p : parts)
+        EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
+    }
+  }
+  expect_throw_with<sn::ScenarioError>([] { sn::Scenario::load("/nonexistent.yaml", kBin); },
+                                       {"cannot read scenario '/nonexistent.yaml'"});
+}
+
+}  // namespace
