@@ -38,7 +38,7 @@ constexpr std::chrono::milliseconds kFinalCleanDelay{250};
 const char* kCommandTopic = "afford/system/scenario_command";
 
 struct Options {
-  std::string file, host;
+  std::string file, host, run_dir;
   double wait_s = 3.0;
 };
 
@@ -88,7 +88,8 @@ std::string timestamp() {
 }
 
 int start(const Options& o, const std::atomic<bool>& stop, const std::string& bin_dir) {
-  const auto s = sn::Scenario::load(o.file, bin_dir);
+  auto s = sn::Scenario::load(o.file, bin_dir);
+  if (!o.run_dir.empty()) s.run_dir = o.run_dir;
   const auto host = pick_host(s, o.host);
   const auto mine = s.on_host(host);
   if (mine.empty()) {
@@ -141,6 +142,17 @@ int start(const Options& o, const std::atomic<bool>& stop, const std::string& bi
       while (!stop && !commanded) {
         sup.poll(Clock::now());
         if (sup.done()) break;
+        if (sup.scenario_over()) {
+          // Its output is the scenario's result (the demos' planner, the verification): show it.
+          for (const auto* c : mine) {
+            if (!c->ends_scenario) continue;
+            fmt::print("--- {} ({}):\n", c->name, sup.log_path(c->name));
+            std::ifstream in(sup.log_path(c->name));
+            for (std::string line; std::getline(in, line);) fmt::print("{}\n", line);
+          }
+          fmt::print("--- a component that ends the scenario has ended\n");
+          break;
+        }
         std::this_thread::sleep_for(kPollPeriod);
       }
       if (stop || commanded)
@@ -292,6 +304,8 @@ void add_scenario_commands(CLI::App& app, int& rc, const std::atomic<bool>& stop
       "start", "start this host's components in order and supervise them (Ctrl-C stops)");
   common(start_c,
          "which host of the scenario this PC is (default: the only one, or this machine's name)");
+  start_c->add_option("--run-dir", o->run_dir,
+                      "where the logs go (default: the file's run_dir, else /tmp/afford-runs)");
   start_c->callback(
       [o, &rc, &stop, bin_dir] { rc = guarded([&] { return start(*o, stop, bin_dir); }); });
   auto* stop_c = sc->add_subcommand(

@@ -173,3 +173,6 @@ afford_test(scenario_test unit SOURCES scenarios/scenario_test.cpp LIBS afford_s
 add_test(NAME scenario_launch_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/scenario_launch_test.sh
                                           ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(scenario_launch_test PROPERTIES LABELS e2e TIMEOUT 180)
+add_test(NAME staircase_scenario_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/staircase_scenario_test.sh
+                                             ${CMAKE_BINARY_DIR}/bin ${AFFORD_SCENARIOS_DIR} ${CMAKE_BINARY_DIR}/test-data/cache)
+set_tests_properties(staircase_scenario_test PROPERTIES LABELS e2e TIMEOUT 240)

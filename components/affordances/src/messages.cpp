@@ -30,6 +30,24 @@ Tsr from_msg(const msg::TaskSpaceRegion& m) {
   return t;
 }
 
+Hypothesis from_msg(const msg::AffordanceHypothesis& m) {
+  Hypothesis h;
+  h.id = static_cast<int>(m.id());
+  h.primitive = static_cast<int>(m.primitive_id());
+  h.affordance = m.affordance();
+  h.end_effector = m.end_effector();
+  h.rule = m.rule();
+  h.surface_points = static_cast<int>(m.surface_points());
+  h.best_stability = m.best_stability();
+  h.reachable = m.reachable();
+  h.maps = m.maps();
+  for (size_t i = 0; i < m.best_poses().size(); ++i)
+    h.best.push_back({msg::from_msg(m.best_poses()[i]),
+                      i < m.best_qualities().size() ? m.best_qualities()[i] : 0.0, -1});
+  h.tsr = from_msg(m.tsr());
+  return h;
+}
+
 msg::AffordanceHypotheses to_msg(const std::vector<Hypothesis>& hs, const msg::Header& source,
                                  const Eigen::Isometry3d& X_SC, double processing_ms) {
   msg::AffordanceHypotheses out;

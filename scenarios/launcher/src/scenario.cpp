@@ -203,10 +203,11 @@ Scenario Scenario::load(const std::string& file, const std::string& bin_dir) {
   std::map<std::string, const YAML::Node> nodes;
   std::vector<Component> in_file;
   for (const auto& n : comps) {
-    y::check_keys<ScenarioError>(file, n,
-                                 {"name", "executable", "host", "params", "params_file", "args",
-                                  "env", "after", "task", "restart", "max_restarts", "backoff_s"},
-                                 "a component");
+    y::check_keys<ScenarioError>(
+        file, n,
+        {"name", "executable", "host", "params", "params_file", "args", "env", "after", "task",
+         "restart", "max_restarts", "backoff_s", "ends_scenario"},
+        "a component");
     Component c;
     c.line = n.Mark().line + 1;
     if (!n["name"]) fail(file, n, "a component needs a name");
@@ -248,6 +249,7 @@ Scenario Scenario::load(const std::string& file, const std::string& bin_dir) {
     if (n["env"]) c.env = scalar_map(file, n["env"], "env");
     if (n["after"]) c.after = texts(file, n["after"], "after");
     if (n["task"]) c.task = n["task"].as<bool>();
+    if (n["ends_scenario"]) c.ends_scenario = n["ends_scenario"].as<bool>();
     if (n["restart"])
       c.restart = parse_restart(file, n["restart"]);
     else if (c.task)

@@ -132,6 +132,7 @@ void Supervisor::start(size_t i, Clock::time_point now) {
     if (eq != std::string::npos) env[kv.substr(0, eq)] = kv.substr(eq + 1);
   }
   for (const auto& [k, v] : scenario_.environment(c)) env[k] = v;
+  env["AFFORD_RUN_DIR"] = options_.log_dir;  // where a component may write its results
   std::vector<std::string> env_strings;
   for (const auto& [k, v] : env) env_strings.push_back(k + "=" + v);
   std::vector<char*> cargv, cenv;
@@ -200,12 +201,14 @@ void Supervisor::poll(Clock::time_point now) {
     const bool again = c.restart == Restart::always || (c.restart == Restart::on_failure && !ok);
     if (ok && !again) {
       st.state = State::finished;
+      scenario_over_ |= c.ends_scenario;
       say(fmt::format("{}: finished ({})", c.name, st.last_exit));
       continue;
     }
     const std::string tail = ok ? std::string() : "\n" + log_tail(c.name);
     if (!again || st.restarts >= c.max_restarts) {
       st.state = State::failed;
+      scenario_over_ |= c.ends_scenario;
       say(fmt::format("{}: {}{}; not restarted ({}){}", c.name,
                       ok ? "ended" : "crashed: ", st.last_exit,
                       again ? fmt::format("{} restarts in a row", st.restarts)

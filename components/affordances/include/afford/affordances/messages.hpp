@@ -11,6 +11,10 @@ msg::TaskSpaceRegion to_msg(const Tsr& tsr);
 /// Throws std::invalid_argument for bounds with min > max or NaN.
 Tsr from_msg(const msg::TaskSpaceRegion& m);
 
+/// A hypothesis from its message (best poses with their qualities; the surface point indices are
+/// not in the message: -1). Throws std::invalid_argument for a malformed TSR.
+Hypothesis from_msg(const msg::AffordanceHypothesis& m);
+
 msg::AffordanceHypotheses to_msg(const std::vector<Hypothesis>& hs, const msg::Header& source,
                                  const Eigen::Isometry3d& X_SC, double processing_ms);
 

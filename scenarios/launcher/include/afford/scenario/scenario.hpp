@@ -40,6 +40,8 @@ struct Component {
   std::vector<std::string>
       after;          ///< started once these are up (their heartbeat, or a task's exit 0)
   bool task = false;  ///< runs to completion (exit 0) instead of serving; no heartbeat
+  bool ends_scenario =
+      false;  ///< when it ends for good (finished or failed), its host's scenario stops
   Restart restart = Restart::on_failure;
   int max_restarts = 5;  ///< in a row; then it is left failed
   std::chrono::milliseconds backoff_initial{500}, backoff_max{8000};  ///< doubled per restart

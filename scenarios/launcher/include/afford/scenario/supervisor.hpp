@@ -20,8 +20,9 @@ class Supervisor {
  public:
   using Clock = std::chrono::steady_clock;
   struct Options {
-    std::string host;     ///< which host's components
-    std::string log_dir;  ///< one <component>.log each (created)
+    std::string host;  ///< which host's components
+    std::string
+        log_dir;  ///< one <component>.log each (created); components get it as AFFORD_RUN_DIR
     std::chrono::milliseconds stop_grace{5000};
     /// Whether a component's heartbeat is alive (any host); components waited for are "up" then.
     std::function<bool(const std::string& component)> up;
@@ -56,6 +57,8 @@ class Supervisor {
   /// Whether a component ended by a signal this run (it may have left files in /dev/shm that only
   /// a clean-up after every participant of the host has gone can take: see the launcher).
   bool killed_any() const { return killed_any_; }
+  /// A component marked ends_scenario has ended for good: the launcher stops the rest.
+  bool scenario_over() const { return scenario_over_; }
   /// The last lines of a component's log.
   std::string log_tail(const std::string& component) const;
   std::string log_path(const std::string& component) const;
@@ -71,7 +74,7 @@ class Supervisor {
   std::vector<const Component*> components_;
   std::vector<Status> status_;
   std::vector<Clock::time_point> restart_at_, started_at_;
-  bool killed_any_ = false;
+  bool killed_any_ = false, scenario_over_ = false;
 };
 
 const char* to_string(Supervisor::State s);

@@ -1,0 +1,86 @@
+#include <afford/planner/goals.hpp>
+
+#include <algorithm>
+#include <cstdlib>
+
+#include <fmt/format.h>
+
+namespace afford::planner {
+namespace {
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  for (size_t a = 0; a <= s.size();) {
+    const size_t b = std::min(s.find(sep, a), s.size());
+    out.push_back(s.substr(a, b - a));
+    a = b + 1;
+  }
+  return out;
+}
+
+double to_number(const std::string& s, const std::string& goal) {
+  char* end = nullptr;
+  const double x = std::strtod(s.c_str(), &end);
+  if (s.empty() || !end || *end != '\0')
+    throw std::invalid_argument(fmt::format("goal '{}': '{}' is not a number", goal, s));
+  return x;
+}
+
+}  // namespace
+
+Goal parse_goal(const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw std::invalid_argument(
+        fmt::format("goal '{}': give NAME=AFFORDANCE:END_EFFECTOR[+...]", text));
+  Goal g;
+  g.name = text.substr(0, eq);
+  for (const auto& t : split(text.substr(eq + 1), '+')) {
+    const auto parts = split(t, ':');
+    if (parts.size() < 2 || parts.size() > 3 || parts[0].empty() || parts[1].empty())
+      throw std::invalid_argument(
+          fmt::format("goal '{}': term '{}': give AFFORDANCE:END_EFFECTOR[:z=MIN..MAX]", text, t));
+    Term x{parts[0], parts[1]};
+    if (parts.size() == 3) {
+      const auto dots = parts[2].find("..");
+      if (parts[2].rfind("z=", 0) != 0 || dots == std::string::npos)
+        throw std::invalid_argument(
+            fmt::format("goal '{}': term '{}': the filter is z=MIN..MAX (m)", text, t));
+      x.z_min = to_number(parts[2].substr(2, dots - 2), text);
+      x.z_max = to_number(parts[2].substr(dots + 2), text);
+      if (!(x.z_min <= x.z_max))
+        throw std::invalid_argument(fmt::format("goal '{}': z MIN > MAX", text));
+    }
+    g.terms.push_back(x);
+  }
+  return g;
+}
+
+std::optional<std::vector<const affordances::Hypothesis*>> choose(
+    const Goal& goal, const std::vector<affordances::Hypothesis>& hs, std::string* why) {
+  std::vector<const affordances::Hypothesis*> out;
+  for (const auto& t : goal.terms) {
+    const affordances::Hypothesis* best = nullptr;
+    const auto better = [](const affordances::Hypothesis& a, const affordances::Hypothesis* b) {
+      if (!b) return true;
+      if (a.reachable != b->reachable) return a.reachable;
+      return a.best_stability > b->best_stability;
+    };
+    for (const auto& h : hs) {
+      const double z = h.tsr.X_SW.translation().z();
+      if (h.affordance != t.affordance || h.end_effector != t.end_effector || z < t.z_min ||
+          z > t.z_max)
+        continue;
+      if (std::find(out.begin(), out.end(), &h) != out.end()) continue;
+      if (better(h, best)) best = &h;
+    }
+    if (!best) {
+      if (why) *why = fmt::format("no {} hypothesis of {} matches", t.affordance, t.end_effector);
+      return std::nullopt;
+    }
+    out.push_back(best);
+  }
+  return out;
+}
+
+}  // namespace afford::planner

@@ -1,0 +1,26 @@
+# The table scene (Fig. 6): the robot at (0.55, 0) facing the table, its head turned right onto
+# it. Camera -> perception -> affordances (a coarse right-hand map, cached); the hypotheses
+# (support on the table top and the seat, lean on the wall, grasp on the objects) are on
+# afford/affordances/hypotheses:  build/bin/afford topic echo afford/affordances/hypotheses -n 1
+scenario: table
+description: camera -> perception -> affordances on the table scene (Fig. 6)
+components:
+  - name: map_right_hand
+    executable: afford
+    task: true
+    args: [reachability, generate, --robot, "${scenario_dir}/../components/robot/models/armar4_like/armar4_like.yaml",
+           --eef, right_hand, --samples, "1500000", --cell, "0.1", --dir-per-face, "3", --twist-bins, "6",
+           --min, "-0.6", "-1.0", "0.0", --max, "1.2", "1.0", "2.0", -j, "2", -q, --resume,
+           -o, "${cache_dir}/armar4_like-right_hand-coarse.afrm"]
+  - name: camera
+    executable: afford-sim-camera
+    params: {scene: "${scenario_dir}/../components/sim/scenes/table.yaml", camera: robot_head, rate_hz: 1}
+  - name: perception
+    executable: afford-perception
+  - name: affordances
+    executable: afford-affordances
+    after: [map_right_hand]
+    params:
+      maps: ["${cache_dir}/armar4_like-right_hand-coarse.afrm"]
+      camera_position_m: [0.05, 0.0, 1.55]
+      camera_look_at_m: [0.95, -0.4, 0.75]

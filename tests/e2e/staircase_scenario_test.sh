@@ -1,0 +1,59 @@
+#!/usr/bin/env bash
+# The staircase demo (scenarios/staircase.yaml) from a clean start, under the launcher: the
+# reachable hypotheses and Fig. 10's configurations in the result file (the right hand's hold on the
+# handrail solved; with the right foot on the first tread solved); perception killed mid-run
+# (SIGKILL) is reported, restarted, and the pipeline goes on to the result; the end leaves no
+# process and nothing in /dev/shm (a private one, so that parallel tests cannot hide or fake a file).
+#   staircase_scenario_test.sh BIN_DIR SCENARIOS_DIR CACHE_DIR
+set -euo pipefail
+bin=$1 scenarios=$2 cache=$3
+if ! unshare --mount true 2>/dev/null; then
+  echo "SKIPPED: cannot create a mount namespace here (needs root)"; exit 0
+fi
+source "$(dirname "$0")/lib.sh"
+claim_domain
+mkdir -p "$cache"
+unshare --mount --propagation private bash -s "$bin" "$scenarios" "$cache" "$LOGDIR" <<'INNER'
+set -euo pipefail
+bin=$1 scenarios=$2 cache=$3 logs=$4
+mount -t tmpfs -o size=4g afford-shm /dev/shm   # room for every participant's 64 MiB segment
+export XDG_CACHE_HOME=$cache                    # the maps are made once per build folder
+"$bin/afford" scenario start "$scenarios/staircase.yaml" --run-dir "$logs/runs" >"$logs/launcher.log" 2>&1 & launcher=$!
+fail() { echo "FAIL: $*"; echo "--- launcher:"; cat "$logs/launcher.log"; exit 1; }
+# Killed mid-run, not at its start: once it works (its log says it is active on DDS); bounded polls.
+for _ in $(seq 100); do grep -q "perception: started" "$logs/launcher.log" && break; sleep 0.1; done
+for _ in $(seq 100); do grep -qs "active on DDS" "$logs"/runs/staircase/*/perception.log && break; sleep 0.1; done
+pid=$(grep "perception: started" "$logs/launcher.log" | head -1 | sed 's/.*pid \([0-9]*\).*/\1/')
+kill -KILL "$pid"
+rc=0; timeout 150 tail --pid=$launcher -f /dev/null || rc=$?
+[ $rc -eq 0 ] || { kill -TERM $launcher; fail "the scenario did not end within 150 s"; }
+wait $launcher || fail "launcher exit $?"
+grep -q "perception: crashed: killed by signal 9" "$logs/launcher.log" || fail "the crash was not reported"
+grep -q "perception: started (pid [0-9]*, start 2)" "$logs/launcher.log" || fail "perception was not restarted"
+result=$(ls "$logs"/runs/staircase/*/planner-result.json) || fail "no result file"
+python3 - "$result" <<'PY' || fail "wrong results"
+import json, sys
+r = json.load(open(sys.argv[1]))
+hs = {h["id"]: h for h in r["hypotheses"]}
+reach = [h for h in hs.values() if h["reachable"]]
+print("%d hypotheses, %d reachable" % (len(hs), len(reach)))
+holds = [h for h in reach if h["affordance"] == "hold" and h["end_effector"] == "right_hand"]
+assert holds, "a reachable hold of the right hand (the handrail)"
+assert any(abs(h["centre_S_m"][2] - 1.08) < 0.1 for h in holds), "the handrail is ~1.08 m high"
+goals = {g["name"]: g for g in r["goals"]}
+for name in ("grasp", "grasp_and_step"):
+    g = goals[name]
+    print("%s: %s, stability index %.2f" % (name, g["status"], g["stability_index"]))
+    assert g["status"] == "solved", name
+    assert len(g["q"]) == len(g["joint_names"]) == 31
+step = hs[goals["grasp_and_step"]["hypotheses"][1]]
+assert step["affordance"] == "support" and step["end_effector"] == "right_foot"
+assert abs(step["centre_S_m"][2] - 0.17) < 0.03, "the first tread (0.17 m)"
+PY
+pids=$(grep -o 'pid [0-9]*' "$logs/launcher.log" | cut -d' ' -f2 | sort -u)
+for p in $pids; do ! kill -0 "$p" 2>/dev/null || fail "process $p still runs"; done
+left=$(ls /dev/shm)
+[ -z "$left" ] || fail "left in /dev/shm: $left"
+cat "$logs/launcher.log"
+echo "PASS: staircase results, perception restarted, nothing left behind"
+INNER
