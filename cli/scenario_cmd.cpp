@@ -168,7 +168,7 @@ int start(const Options& o, const std::atomic<bool>& stop, const std::string& bi
   // while they run: once every participant of this host's scenario is gone, nothing maps them.
   if (killed_any) {
     std::this_thread::sleep_for(kFinalCleanDelay);
-    const auto r = afford::shm::clean_stale("/dev/shm", kFinalCleanMinAge);
+    const auto r = afford::shm::clean_stale("/dev/shm", kFinalCleanMinAge, /*own_maps=*/false);
     if (!r.removed.empty())
       fmt::print("removed {} shared-memory files left by killed components\n", r.removed.size());
   }

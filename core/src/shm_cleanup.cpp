@@ -37,13 +37,14 @@ bool young(const fs::path& f, std::chrono::milliseconds min_age) {
 // ports and the ports' semaphores while it uses them, so an unmapped one has no user. Processes
 // whose maps cannot be read (another user's without privileges; a container's init) are taken
 // not to use Fast DDS: run as the user of the components, or as root.
-std::set<std::string> mapped_files(const fs::path& dir) {
+std::set<std::string> mapped_files(const fs::path& dir, bool own_maps) {
+  const std::string self = std::to_string(::getpid());
   std::set<std::string> out;
   std::error_code ec;
   const std::string prefix = fs::weakly_canonical(dir, ec).string() + "/";
   for (const auto& p : fs::directory_iterator("/proc", ec)) {
     const auto name = p.path().filename().string();
-    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    if (name.find_first_not_of("0123456789") != std::string::npos || (!own_maps && name == self)) continue;
     std::ifstream maps(p.path() / "maps");
     for (std::string line; std::getline(maps, line);) {
       const auto at = line.find(prefix);
@@ -58,7 +59,7 @@ std::set<std::string> mapped_files(const fs::path& dir) {
 
 }  // namespace
 
-CleanReport clean_stale(const std::string& dir, std::chrono::milliseconds min_age) {
+CleanReport clean_stale(const std::string& dir, std::chrono::milliseconds min_age, bool own_maps) {
   // Names as Fast DDS 2.9 makes them: segment "fastrtps_<16 hex>" with lock "_el"; port
   // "fastrtps_port<N>" (lock "_el" / "_sl" where it has one) with semaphore
   // "sem.fastrtps_port<N>_mutex"; data-sharing pools "fast_datasharing_*".
@@ -69,7 +70,7 @@ CleanReport clean_stale(const std::string& dir, std::chrono::milliseconds min_ag
   CleanReport report;
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) return report;
-  const auto mapped = mapped_files(dir);
+  const auto mapped = mapped_files(dir, own_maps);
   std::set<std::string> names;
   for (const auto& e : fs::directory_iterator(dir, ec)) names.insert(e.path().filename().string());
   const fs::path d(dir);

@@ -19,7 +19,11 @@ bin=$1 scenarios=$2 cache=$3 logs=$4
 mount -t tmpfs -o size=4g afford-shm /dev/shm   # room for every participant's 64 MiB segment
 export XDG_CACHE_HOME=$cache                    # the maps are made once per build folder
 "$bin/afford" scenario start "$scenarios/staircase.yaml" --run-dir "$logs/runs" >"$logs/launcher.log" 2>&1 & launcher=$!
-fail() { echo "FAIL: $*"; echo "--- launcher:"; cat "$logs/launcher.log"; exit 1; }
+fail() {
+  echo "FAIL: $*"; echo "--- launcher:"; cat "$logs/launcher.log"
+  for f in "$logs"/runs/staircase/*/*.log; do echo "--- $f:"; tail -15 "$f"; done
+  exit 1
+}
 # Killed mid-run, not at its start: once it works (its log says it is active on DDS); bounded polls.
 for _ in $(seq 100); do grep -q "perception: started" "$logs/launcher.log" && break; sleep 0.1; done
 for _ in $(seq 100); do grep -qs "active on DDS" "$logs"/runs/staircase/*/perception.log && break; sleep 0.1; done
@@ -53,7 +57,7 @@ PY
 pids=$(grep -o 'pid [0-9]*' "$logs/launcher.log" | cut -d' ' -f2 | sort -u)
 for p in $pids; do ! kill -0 "$p" 2>/dev/null || fail "process $p still runs"; done
 left=$(ls /dev/shm)
-[ -z "$left" ] || fail "left in /dev/shm: $left"
+[ -z "$left" ] || { date +%T.%N; ls -la --time-style=full-iso /dev/shm; fail "left in /dev/shm: $left"; }
 cat "$logs/launcher.log"
 echo "PASS: staircase results, perception restarted, nothing left behind"
 INNER
