@@ -3,6 +3,9 @@
 // afford scenario status FILE: every component of every host, from the DDS heartbeats.
 #include "scenario_cmd.hpp"
 
+#include <arpa/inet.h>
+#include <ifaddrs.h>
+#include <netinet/in.h>
 #include <signal.h>
 #include <unistd.h>
 
@@ -10,6 +13,7 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <thread>
 
 #include <fmt/format.h>
@@ -59,6 +63,26 @@ std::string pick_host(const sn::Scenario& s, const std::string& given) {
   if (s.host(local_hostname())) return local_hostname();
   throw sn::ScenarioError(fmt::format("{} names {} hosts: give --host (this machine is '{}')",
                                       s.file, s.hosts.size(), local_hostname()));
+}
+
+// The host this PC is, for the tools (status, stop): the one whose address is on a local interface;
+// else the one named like this machine; else the first.
+std::string local_host(const sn::Scenario& s) {
+  std::set<std::string> mine;
+  ifaddrs* list = nullptr;
+  if (::getifaddrs(&list) == 0) {
+    for (auto* a = list; a; a = a->ifa_next) {
+      if (!a->ifa_addr || a->ifa_addr->sa_family != AF_INET) continue;
+      char buf[INET_ADDRSTRLEN] = {};
+      ::inet_ntop(AF_INET, &reinterpret_cast<sockaddr_in*>(a->ifa_addr)->sin_addr, buf, sizeof buf);
+      mine.insert(buf);
+    }
+    ::freeifaddrs(list);
+  }
+  for (const auto& h : s.hosts)
+    if (!h.address.empty() && mine.count(h.address)) return h.name;
+  if (s.host(local_hostname())) return local_hostname();
+  return s.hosts.front().name;
 }
 
 // The launcher and the tools talk DDS like the scenario's components of that host.
@@ -177,9 +201,10 @@ int start(const Options& o, const std::atomic<bool>& stop, const std::string& bi
 }
 
 int stop_cmd(const Options& o, const std::string& bin_dir) {
-  const auto s = sn::Scenario::load(o.file, bin_dir);
+  auto s = sn::Scenario::load(o.file, bin_dir);
+  if (!o.run_dir.empty()) s.run_dir = o.run_dir;
   const std::string host = o.host.empty() ? "" : pick_host(s, o.host);
-  Node node(node_options(s, host.empty() ? s.hosts.front().name : host, "afford-cli"));
+  Node node(node_options(s, local_host(s), "afford-cli"));
   ComponentMonitor monitor(node);
   auto pub = node.publish<msg::ScenarioCommand>(kCommandTopic, Qos::events());
   msg::ScenarioCommand c;
@@ -227,8 +252,7 @@ int stop_cmd(const Options& o, const std::string& bin_dir) {
 
 int status_cmd(const Options& o, const std::string& bin_dir) {
   const auto s = sn::Scenario::load(o.file, bin_dir);
-  Node node(
-      node_options(s, o.host.empty() ? s.hosts.front().name : pick_host(s, o.host), "afford-cli"));
+  Node node(node_options(s, local_host(s), "afford-cli"));
   ComponentMonitor monitor(node);
   // Discovery has no end marker: listen until every component of the file has been heard of, or
   // for the whole wait (a discovery round is ~10 ms, an unlucky one ~2.6 s).
@@ -264,9 +288,11 @@ int status_cmd(const Options& o, const std::string& bin_dir) {
       continue;
     }
     up += it->liveness == ComponentMonitor::Liveness::alive;
-    fmt::print("{:<20} {:<12} {:<10} {:<14} {:>8} {:>10.1f}  {}\n", c.name, it->status.host(),
+    // host: the scenario's; the heartbeat's machine name after it, then the last error.
+    fmt::print("{:<20} {:<12} {:<10} {:<14} {:>8} {:>10.1f}  {}{}\n", c.name, c.host,
                to_string(it->liveness), to_string(it->status.state()), it->status.pid(),
-               it->status.uptime_s(), it->status.last_error());
+               it->status.uptime_s(), it->status.host(),
+               it->status.last_error().empty() ? "" : ", " + it->status.last_error());
   }
   fmt::print("{} of {} components alive\n", up, expected);
   return up == expected ? kExitOk : kExitFailure;
@@ -316,7 +342,7 @@ void add_scenario_commands(CLI::App& app, int& rc, const std::atomic<bool>& stop
   stop_c->callback([o, &rc, bin_dir] { rc = guarded([&] { return stop_cmd(*o, bin_dir); }); });
   auto* status_c =
       sc->add_subcommand("status", "every component of every host, from its DDS heartbeat");
-  common(status_c, "the host whose DDS settings to use (default: the first)");
+  common(status_c, "unused (the host of this PC is found from its addresses)");
   status_c->add_option("--wait", o->wait_s, "at most this long to listen for heartbeats (s)")
       ->capture_default_str();
   status_c->callback([o, &rc, bin_dir] { rc = guarded([&] { return status_cmd(*o, bin_dir); }); });

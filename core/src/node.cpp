@@ -37,6 +37,9 @@ namespace frtps = eprosima::fastrtps::rtps;
 namespace afford {
 namespace {
 
+// Participants per host that unicast discovery (initial peers) reaches; see NodeImpl.
+constexpr uint32_t kMaxParticipantsPerHost = 32;
+
 Guid to_guid(const fdds::InstanceHandle_t& h) {
   Guid g{};
   const frtps::octet* v = h.value;
@@ -246,6 +249,10 @@ NodeImpl::NodeImpl(const Node::Options& options) : name(options.name) {
     pq.transport().user_transports.push_back(udp);
     pq.transport().send_socket_buffer_size = t.udp_buffer_bytes;
     pq.transport().listen_socket_buffer_size = t.udp_buffer_bytes;
+    // Initial peers without a port are reached at the well-known ports of participant ids
+    // 0..range-1 on each peer; Fast DDS's default (4) leaves the 5th participant of a robot PC
+    // undiscovered by those of another PC. A scenario host runs a dozen or so.
+    if (!t.peers.empty()) udp->maxInitialPeersRange = kMaxParticipantsPerHost;
     for (const auto& peer : t.peers) {
       frtps::Locator_t loc;
       const auto colon = peer.find(':');

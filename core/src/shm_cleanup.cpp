@@ -44,7 +44,8 @@ std::set<std::string> mapped_files(const fs::path& dir, bool own_maps) {
   const std::string prefix = fs::weakly_canonical(dir, ec).string() + "/";
   for (const auto& p : fs::directory_iterator("/proc", ec)) {
     const auto name = p.path().filename().string();
-    if (name.find_first_not_of("0123456789") != std::string::npos || (!own_maps && name == self)) continue;
+    if (name.find_first_not_of("0123456789") != std::string::npos || (!own_maps && name == self))
+      continue;
     std::ifstream maps(p.path() / "maps");
     for (std::string line; std::getline(maps, line);) {
       const auto at = line.find(prefix);

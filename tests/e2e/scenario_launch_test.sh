@@ -30,7 +30,7 @@ components:
     backoff_s: [0.2, 2.0]
 YAML
 "$bin/afford" scenario start "$logs/demo.yaml" >"$logs/launcher.log" 2>&1 & launcher=$!
-fail() { echo "FAIL: $*"; echo "--- launcher:"; cat "$logs/launcher.log"; exit 1; }
+fail() { echo "FAIL: $*"; echo "--- launcher:"; cat "$logs/launcher.log"; kill -TERM $launcher 2>/dev/null; wait $launcher; exit 1; }
 # Bounded polls on conditions that have no event to wait for (at most 30 s each).
 until_ok() { local what=$1; shift; for _ in $(seq 60); do "$@" >/dev/null 2>&1 && return 0; sleep 0.5; done; fail "$what"; }
 until_ok "both components up" "$bin/afford" scenario status "$logs/demo.yaml" --wait 5

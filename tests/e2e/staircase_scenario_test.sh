@@ -22,6 +22,7 @@ export XDG_CACHE_HOME=$cache                    # the maps are made once per bui
 fail() {
   echo "FAIL: $*"; echo "--- launcher:"; cat "$logs/launcher.log"
   for f in "$logs"/runs/staircase/*/*.log; do echo "--- $f:"; tail -15 "$f"; done
+  kill -TERM $launcher 2>/dev/null; wait $launcher
   exit 1
 }
 # Killed mid-run, not at its start: once it works (its log says it is active on DDS); bounded polls.
