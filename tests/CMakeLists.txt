@@ -170,6 +170,7 @@ target_compile_definitions(verify_process_test PRIVATE AFFORD_ROBOT_MODELS_DIR="
 
 # Scenarios: files and the launcher.
 afford_test(scenario_test unit SOURCES scenarios/scenario_test.cpp LIBS afford_scenario)
+target_compile_definitions(scenario_test PRIVATE AFFORD_SCENARIOS_DIR="${AFFORD_SCENARIOS_DIR}")
 add_test(NAME scenario_launch_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/scenario_launch_test.sh
                                           ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(scenario_launch_test PROPERTIES LABELS e2e TIMEOUT 180)

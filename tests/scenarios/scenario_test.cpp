@@ -124,3 +124,27 @@ TEST(Scenario, MalformedFilesAreRefusedWithTheLine) {
 }
 
 }  // namespace
+
+namespace {
+
+// Every shipped scenario loads (executables found, files there, no cycle), and its tasks come
+// before what waits for them.
+TEST(Scenario, ShippedScenariosLoad) {
+  for (const char* name : {"staircase", "table", "swing-door"}) {
+    const auto s =
+        sn::Scenario::load(std::string(AFFORD_SCENARIOS_DIR) + "/" + name + ".yaml", kBin);
+    EXPECT_EQ(s.name, name);
+    std::vector<std::string> started;
+    for (const auto& c : s.components) {
+      for (const auto& a : c.after)
+        EXPECT_NE(std::find(started.begin(), started.end(), a), started.end())
+            << name << ": " << c.name << " before " << a;
+      started.push_back(c.name);
+    }
+    EXPECT_TRUE(
+        std::any_of(s.components.begin(), s.components.end(), [](const auto& c) { return c.task; }))
+        << name << " makes its maps";
+  }
+}
+
+}  // namespace
