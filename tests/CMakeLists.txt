@@ -156,13 +156,13 @@ afford_test(contact_process_test integration DDS SOURCES sim/contact_process_tes
 # The swing-door experiment (Fig. 12) end to end, forces over SocketCAN: inside the vcan VM.
 afford_test(swing_door_test e2e DDS SOURCES statecharts/swing_door_test.cpp LIBS afford_can afford_core TIMEOUT 400)
 set_tests_properties(swing_door_test PROPERTIES LABELS "e2e;socketcan")
-target_compile_definitions(swing_door_test PRIVATE AFFORD_SCENES_DIR="${AFFORD_SCENES_DIR}")
+target_compile_definitions(swing_door_test PRIVATE AFFORD_SCENARIOS_DIR="${AFFORD_SCENARIOS_DIR}")
 add_test(NAME swing_door_vm_test
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/statecharts/swing_door_vm_test.sh
                  ${PROJECT_SOURCE_DIR}/../shared/tools/vcan-vm ${CMAKE_BINARY_DIR}
                  ${AFFORD_ROBOT_MODELS_DIR}/armar4_like/armar4_like.yaml)
 set_tests_properties(swing_door_vm_test PROPERTIES LABELS "e2e;socketcan" TIMEOUT 600 SKIP_RETURN_CODE 77
-                                                   RUN_SERIAL TRUE)
+                                                   RUN_SERIAL TRUE RESOURCE_LOCK afford_map_cache)
 afford_test(verify_process_test integration DDS SOURCES statecharts/verify_process_test.cpp
             LIBS afford_reachability afford_core afford_msgs_eigen TIMEOUT 300)
 target_compile_definitions(verify_process_test PRIVATE AFFORD_ROBOT_MODELS_DIR="${AFFORD_ROBOT_MODELS_DIR}"

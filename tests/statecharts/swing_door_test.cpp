@@ -1,16 +1,21 @@
-// The swing-door experiment of Fig. 12 end to end, every component a process, the forces over real
-// SocketCAN: the simulated head camera on the swing door -> afford-perception -> afford-affordances
-// (a coarse right-hand stability map) -> afford-verify (the verification statechart) with afford-ik
-// for the pre-contact poses, afford-sim-robot moving the arm, afford-sim-contact turning the hand's
-// contact into the wrench at the wrist, afford-ft-sim encoding it on vcan0 as the ATI board does,
-// afford-ft-driver reading it back. The locked wing is verified, the free wing rejected, and the
-// chart's transitions can be followed on afford/statechart/transitions. Runs inside the vcan VM
-// (ctest: swing_door_vm_test, which makes the map on the host first); skips without CAN.
+// The swing-door experiment of Fig. 12 end to end: scenarios/swing-door.yaml under the scenario
+// launcher, every component a process, the forces over real SocketCAN: the simulated head camera
+// on the swing door -> afford-perception -> afford-affordances (a coarse right-hand stability map)
+// -> afford-verify (the verification statechart) with afford-ik for the pre-contact poses,
+// afford-sim-robot moving the arm, afford-sim-contact turning the hand's contact into the wrench at
+// the wrist, afford-ft-sim encoding it on vcan0 as the ATI board does, afford-ft-driver reading it
+// back. The locked wing is verified, the free wing rejected, the chart's transitions can be
+// followed on afford/statechart/transitions, and the scenario ends with the verification. Runs
+// inside the vcan VM (ctest: swing_door_vm_test, which makes the map on the host first); skips
+// without CAN.
 #include <net/if.h>
 
 #include <condition_variable>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <mutex>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -29,21 +34,14 @@ using afford::testing::Child;
 
 constexpr const char* kBus = "vcan0";
 
-std::string scene() {
-  return std::string(AFFORD_SCENES_DIR) + "/swing-door.yaml";
-}
-
 TEST(SwingDoor, LockedWingVerifiedFreeWingRejectedOverCan) {
   if (!afford::hal::can::Socket::kernel_supports_can())
     GTEST_SKIP()
         << "this kernel has no SocketCAN: run through ctest's swing_door_vm_test (the vcan VM)";
   if (if_nametoindex(kBus) == 0)
     GTEST_SKIP() << "no " << kBus << " here (`ip link add vcan0 type vcan`)";
-  const char* map = std::getenv("AFFORD_TEST_MAP");
-  ASSERT_TRUE(map && *map)
-      << "AFFORD_TEST_MAP: the right hand's stability map (swing_door_vm_test makes it)";
-  // UDP on localhost, no shared memory: nine processes' 64 MiB segments do not fit the VM's
-  // /dev/shm (half of its 1 GiB). Children inherit the setting.
+  // UDP on localhost, no shared memory: the 64 MiB segments of a dozen participants do not fit the
+  // VM's /dev/shm (half of its 1 GiB).
   setenv("AFFORD_TRANSPORT", "udp", 1);
 
   afford::Node node(afford::Node::Options{"swing-door-test", std::nullopt, std::nullopt});
@@ -67,56 +65,50 @@ TEST(SwingDoor, LockedWingVerifiedFreeWingRejectedOverCan) {
       },
       afford::Qos::events());
 
-  const std::string can = std::string("interface=") + kBus;
-  Child robot({bin("afford-sim-robot"), "--set", "stance=[0.9, 0, 0]"});
-  Child contact({bin("afford-sim-contact"), "--set", "scene=" + scene()});
-  Child board({bin("afford-ft-sim"), "--set", can, "--set", "source=topic"});
-  // The emulated CPUs stall for tens of milliseconds at times (50-60 ms gaps seen with nine
-  // processes): a 5 ms staleness threshold (right on a real kernel) would abort tries for pauses
-  // that are the emulator's, so the driver's and the verifier's thresholds are 0.3 s here; the
-  // stale aborts themselves are tested in verify_process_test and verification_test. 500 Hz
-  // leaves the emulator time.
-  Child driver({bin("afford-ft-driver"), "--set", can, "--set", "stale_after_ms=300", "--set",
-                "rate_hz=500"});
-  Child ik({bin("afford-ik")});
-  Child affordances({bin("afford-affordances"), "--set", std::string("maps=[") + map + "]"});
-  Child perception({bin("afford-perception")});
-  Child camera({bin("afford-sim-camera"), "--set", "scene=" + scene(), "--set", "camera=robot_head",
-                "--set", "rate_hz=0.5"});
-  // Ipopt runs 20 to 100 times slower on the emulated CPUs than natively (a solve of 60-140 ms
-  // here takes seconds there; perception: 0.4-0.8 s a frame there, 40 ms here): give the two
-  // solves of a try the time.
-  Child verify({bin("afford-verify"), "--set", "auto_verify=true", "--set", "exit_when_done=true",
-                "--set", "ik_time_budget=60", "--set", "data=[plan_timeout_s=150]", "--set",
-                "wrench_timeout=0.3"});
+  // The scenario as a user deploys it (scenarios/swing-door.yaml), with overrides for the emulator:
+  // its CPUs stall for tens of milliseconds at times (50-60 ms gaps seen), so the driver's and the
+  // verifier's staleness thresholds are 0.3 s here instead of 5 ms / 0.1 s (the stale aborts
+  // themselves are tested in verify_process_test and verification_test); 500 Hz polling leaves it
+  // time; Ipopt runs 20-100 times slower there than natively (a 60-140 ms solve takes seconds;
+  // perception 0.4-0.8 s a frame instead of 40 ms; a solve of 130 ms here took 30 s there, the
+  // camera rendering beside it): the IK gets 120 s, the plan state 300 s, the camera renders a
+  // frame every 10 s (the first one is all the verification needs).
+  const std::string run_dir = "/tmp/afford-swing-door-" + std::to_string(::getpid());
+  Child launcher({bin("afford"), "scenario",
+                  "start",       std::string(AFFORD_SCENARIOS_DIR) + "/swing-door.yaml",
+                  "--run-dir",   run_dir,
+                  "--set",       "dds.transport=udp",
+                  "--set",       "ft_driver.stale_after_ms=300",
+                  "--set",       "ft_driver.rate_hz=500",
+                  "--set",       "ik.max_time_budget=150",
+                  "--set",       "verify.ik_time_budget=120",
+                  "--set",       "verify.wrench_timeout=0.3",
+                  "--set",       "verify.data=[plan_timeout_s=300]",
+                  "--set",       "camera.rate_hz=0.1"});
 
   {
     std::unique_lock lock(m);
     // Two tries of ~15 s each on the emulated CPUs, after perception and the IK's start.
-    cv.wait_for(lock, 300s, [&] { return results.size() >= 2; });
+    cv.wait_for(lock, 420s, [&] { return results.size() >= 2; });
   }
-  const int rc = verify.wait(30s);
+  const int rc = launcher.wait(60s);
   const auto logs = [&] {
-    std::string out;
-    for (const auto& [name, c] :
-         std::vector<std::pair<std::string, Child*>>{{"verify", &verify},
-                                                     {"ik", &ik},
-                                                     {"driver", &driver},
-                                                     {"board", &board},
-                                                     {"robot", &robot},
-                                                     {"contact", &contact},
-                                                     {"affordances", &affordances},
-                                                     {"perception", &perception},
-                                                     {"camera", &camera}}) {
-      const auto text = c->stdout_text() + c->stderr_text();
-      out += "--- " + name + ":\n" +
-             (text.size() > 3000 ? "..." + text.substr(text.size() - 3000) : text) + "\n";
+    std::string out = "--- launcher:\n" + launcher.stdout_text() + launcher.stderr_text();
+    for (const auto& f : std::filesystem::recursive_directory_iterator(run_dir)) {
+      if (f.path().extension() != ".log") continue;
+      std::ifstream in(f.path());
+      std::stringstream text;
+      text << in.rdbuf();
+      const auto t = text.str();
+      out += "--- " + f.path().filename().string() + ":\n" +
+             (t.size() > 3000 ? "..." + t.substr(t.size() - 3000) : t);
     }
     return out;
   };
   std::lock_guard lock(m);
   ASSERT_GE(results.size(), 2u) << logs();
-  EXPECT_EQ(rc, 0) << "afford-verify ends when its queue is done\n" << logs();
+  EXPECT_EQ(rc, 0) << "afford-verify ends when its queue is done, and the scenario with it\n"
+                   << logs();
   int locked = 0, free = 0;
   for (const auto& r : results) {
     std::printf(

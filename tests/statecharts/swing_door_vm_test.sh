@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # ctest swing_door_vm_test: makes the coarse right-hand stability map the affordances need on the
-# host (native speed, ~5 s, cached in the build folder), then runs swing_door_test inside the vcan VM.
+# host (native speed, ~4 s, cached in the build folder where scenarios/swing-door.yaml's task finds
+# it: the emulated CPUs would take minutes), then runs swing_door_test inside the vcan VM.
 #   swing_door_vm_test.sh VM_DIR BUILD_DIR ROBOT_YAML
 set -euo pipefail
 vm_dir=$1 build=$2 robot=$3
-map=$build/test-data/swing-door-right_hand-coarse.map
+cache=$build/test-data/cache   # XDG_CACHE_HOME: the scenario's ${cache_dir} is $cache/afford
+map=$cache/afford/armar4_like-right_hand-coarse.afrm
 if [ ! -f "$map" ]; then
   mkdir -p "$(dirname "$map")"
   # The grid of reachability::coarse_options: 10 cm cells, 3x3 directions per cube face, 6 twists.
@@ -13,4 +15,4 @@ if [ ! -f "$map" ]; then
   mv "$map.part" "$map"
 fi
 exec bash "$(dirname "$0")/../hal/run_in_vcan_vm.sh" "$vm_dir" "$build" \
-  env AFFORD_TEST_MAP="$map" "$build/bin/swing_door_test" --gtest_brief=1
+  env XDG_CACHE_HOME="$cache" "$build/bin/swing_door_test" --gtest_brief=1

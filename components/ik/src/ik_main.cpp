@@ -21,6 +21,10 @@ class IkService final : public afford::Component {
     const auto robot_file =
         p.declare<std::string>("robot", AFFORD_DEFAULT_ROBOT, "robot description YAML");
     const auto service = p.declare<std::string>("service", "afford/ik/solve", "service name");
+    max_budget_s_ =
+        p.declare<double>("max_time_budget", max_budget_s_,
+                          "the most time a request may ask for (s): it holds a handler thread",
+                          {.min = 0.01, .max = 3600});
     const int threads =
         p.declare<int>("threads", 1, "requests solved at once", {.min = 1, .max = 16});
     ik::Options o;
@@ -43,7 +47,7 @@ class IkService final : public afford::Component {
   IkReply answer(const IkRequest& r) const {
     try {
       ik::Request req = ik::from_msg(r, robot_->model.dof());
-      req.time_budget_s = std::min(req.time_budget_s, kMaxBudgetS);
+      req.time_budget_s = std::min(req.time_budget_s, max_budget_s_);
       const ik::Result res = solver_->solve(req);
       AFFORD_LOG_INFO("{} target(s): {} in {:.0f} ms, {} seed(s), {}", req.targets.size(),
                       ik::to_string(res.status), res.solve_time_s * 1e3, res.seeds_tried,
@@ -72,7 +76,7 @@ class IkService final : public afford::Component {
     }
   }
 
-  static constexpr double kMaxBudgetS = 30.0;  // a request cannot hold a handler thread longer
+  double max_budget_s_ = 30.0;  // a request cannot hold a handler thread longer
   std::unique_ptr<afford::robot::Robot> robot_;
   std::unique_ptr<ik::WholeBodyIk> solver_;
   std::unique_ptr<afford::ServiceServer<IkRequest, IkReply>> server_;
