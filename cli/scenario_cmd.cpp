@@ -376,6 +376,7 @@ void add_scenario_commands(CLI::App& app, int& rc, const std::atomic<bool>& stop
   common(stop_c, "stop only this host (default: every host)");
   stop_c->add_option("--wait", o->wait_s, "seconds to wait for the launchers")
       ->capture_default_str();
+  stop_c->add_option("--run-dir", o->run_dir, "the launchers' --run-dir (their pid files on this PC)");
   stop_c->callback([o, &rc, bin_dir] { rc = guarded([&] { return stop_cmd(*o, bin_dir); }); });
   auto* status_c =
       sc->add_subcommand("status", "every component of every host, from its DDS heartbeat");
