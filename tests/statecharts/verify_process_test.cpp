@@ -86,7 +86,10 @@ class VerifyProcess : public ::testing::Test {
     Child perception({bin("afford-perception")});
     Child camera({bin("afford-sim-camera"), "--set", "scene=" + kScene, "--set",
                   "camera=robot_head", "--set", "rate_hz=1"});
-    Child verify({bin("afford-verify"), "--set", "wrench_topic=afford/sim/ft/applied_wrench"});
+    // A loaded CI machine (2 cores, tests in parallel) delays the 100 Hz wrench by more than the
+    // default 0.1 s now and then; 0.5 s still finds the dead source of the second test at once.
+    Child verify({bin("afford-verify"), "--set", "wrench_topic=afford/sim/ft/applied_wrench", "--set",
+                  "wrench_timeout=0.5"});
     // As a user would: ask for every reachable lean/support hypothesis, wait for two results.
     Child ask({bin("afford"), "verify", "--count", "2", "--wait", "20", "--timeout", "120"});
 
