@@ -16,7 +16,6 @@ namespace {
 namespace fs = std::filesystem;
 namespace y = afford::yaml;
 
-template <class... A>
 [[noreturn]] void fail(const std::string& file, const YAML::Node& n, const std::string& what) {
   y::fail<ScenarioError>(file, n, what);
 }
