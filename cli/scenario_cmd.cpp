@@ -47,38 +47,6 @@ struct Options {
   double wait_s = 3.0;
 };
 
-// --set overrides for one run (an experiment's variant, a test's environment), checked like the
-// file: an unknown component is an error.
-void apply_sets(sn::Scenario& s, const std::vector<std::string>& sets) {
-  for (const auto& x : sets) {
-    const auto dot = x.find('.'), eq = x.find('=');
-    if (dot == std::string::npos || eq == std::string::npos || dot > eq || dot == 0 ||
-        eq == dot + 1)
-      throw sn::ScenarioError(fmt::format("--set '{}': give COMPONENT.KEY=VALUE", x));
-    const auto who = x.substr(0, dot), key = x.substr(dot + 1, eq - dot - 1),
-               value = x.substr(eq + 1);
-    if (who == "dds" && key == "transport") {
-      if (value != "shm,udp" && value != "udp" && value != "shm" && value != "udp,shm")
-        throw sn::ScenarioError(fmt::format("--set '{}': the transport is shm,udp, udp or shm", x));
-      s.dds.transport = value;
-      continue;
-    }
-    if (who == "dds" && key == "domain") {
-      char* end = nullptr;
-      const long d = std::strtol(value.c_str(), &end, 10);
-      if (value.empty() || *end != '\0' || d < 0 || d > 232)
-        throw sn::ScenarioError(fmt::format("--set '{}': the domain is 0..232", x));
-      s.dds.domain = static_cast<int>(d);
-      continue;
-    }
-    auto it = std::find_if(s.components.begin(), s.components.end(),
-                           [&](const auto& c) { return c.name == who; });
-    if (it == s.components.end())
-      throw sn::ScenarioError(fmt::format("--set '{}': {} has no component '{}'", x, s.file, who));
-    it->params[key] = value;
-  }
-}
-
 std::string local_hostname() {
   char buf[256] = {};
   ::gethostname(buf, sizeof buf - 1);
@@ -147,7 +115,7 @@ std::string timestamp() {
 int start(const Options& o, const std::atomic<bool>& stop, const std::string& bin_dir) {
   auto s = sn::Scenario::load(o.file, bin_dir);
   if (!o.run_dir.empty()) s.run_dir = o.run_dir;
-  apply_sets(s, o.sets);
+  s.apply_overrides(o.sets);
   const auto host = pick_host(s, o.host);
   const auto mine = s.on_host(host);
   if (mine.empty()) {
@@ -376,7 +344,8 @@ void add_scenario_commands(CLI::App& app, int& rc, const std::atomic<bool>& stop
   common(stop_c, "stop only this host (default: every host)");
   stop_c->add_option("--wait", o->wait_s, "seconds to wait for the launchers")
       ->capture_default_str();
-  stop_c->add_option("--run-dir", o->run_dir, "the launchers' --run-dir (their pid files on this PC)");
+  stop_c->add_option("--run-dir", o->run_dir,
+                     "the launchers' --run-dir (their pid files on this PC)");
   stop_c->callback([o, &rc, bin_dir] { rc = guarded([&] { return stop_cmd(*o, bin_dir); }); });
   auto* status_c =
       sc->add_subcommand("status", "every component of every host, from its DDS heartbeat");

@@ -75,11 +75,9 @@ CleanReport clean_stale(const std::string& dir, std::chrono::milliseconds min_ag
   std::set<std::string> names;
   for (const auto& e : fs::directory_iterator(dir, ec)) names.insert(e.path().filename().string());
   const fs::path d(dir);
-  const auto lock_of = [&](const std::string& base, bool& has_lock) {
-    has_lock = false;
+  const auto locked_by_owner = [&](const std::string& base) {
     for (const char* suffix : {"_el", "_sl"}) {
       if (!names.count(base + suffix)) continue;
-      has_lock = true;
       // A lock file just made: its process may take the lock a moment later.
       if (young(d / (base + suffix), min_age) || locked(d / (base + suffix))) return true;
     }
@@ -91,8 +89,7 @@ CleanReport clean_stale(const std::string& dir, std::chrono::milliseconds min_ag
   std::smatch m;
   for (const auto& name : names) {
     if (std::regex_match(name, base_re)) {
-      bool has_lock = false;
-      const bool in_use = young(d / name, min_age) || mapped.count(name) || lock_of(name, has_lock);
+      const bool in_use = young(d / name, min_age) || mapped.count(name) || locked_by_owner(name);
       if (in_use) {
         ++report.segments_in_use;
         continue;

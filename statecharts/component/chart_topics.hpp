@@ -3,6 +3,7 @@
 // configuration (StatechartState, keyed by instance) and every transition (StatechartTransition),
 // so that an experiment can be followed with `afford topic echo afford/statechart/transitions`.
 #include <chrono>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,17 @@ inline std::vector<std::pair<std::string, Value>> parse_data(
       out.emplace_back(name, text);
   }
   return out;
+}
+
+/// An event for the chart instance `instance` from its message, or nullopt when the message is for
+/// another instance ("" = every one).
+inline std::optional<Event> event_from_msg(const msg::StatechartEvent& m,
+                                           const std::string& instance) {
+  if (!m.statechart().empty() && m.statechart() != instance) return std::nullopt;
+  Event e{m.name(), {}};
+  for (const auto& d : m.data())
+    e.data[d.name()] = d.is_text() ? Value(d.text()) : Value(d.number());
+  return e;
 }
 
 class ChartTopics {

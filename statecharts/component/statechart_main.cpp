@@ -54,11 +54,7 @@ class StatechartComponent final : public afford::Component {
     events_sub_ = ctx.node().subscribe<afford::msg::StatechartEvent>(
         events_topic,
         [this](const afford::msg::StatechartEvent& m) {
-          if (!m.statechart().empty() && m.statechart() != name_) return;
-          sc::Event e{m.name(), {}};
-          for (const auto& d : m.data())
-            e.data[d.name()] = d.is_text() ? sc::Value(d.text()) : sc::Value(d.number());
-          post(std::move(e));
+          if (auto e = sc::event_from_msg(m, name_)) post(std::move(*e));
         },
         afford::Qos::events());
     if (!wrench_topic.empty()) {

@@ -148,3 +148,23 @@ TEST(Scenario, ShippedScenariosLoad) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Scenario, OverridesForOneRunAreCheckedLikeTheFile) {
+  auto s = sn::Scenario::load(
+      file("scenario: o\ncomponents:\n  - {name: t, executable: afford-example-talker}\n"), kBin);
+  s.apply_overrides({"t.rate_hz=5", "dds.transport=udp", "dds.domain=12"});
+  EXPECT_EQ(s.components[0].params.at("rate_hz"), "5");
+  EXPECT_EQ(s.dds.transport, "udp");
+  EXPECT_EQ(*s.dds.domain, 12);
+  expect_throw_with<sn::ScenarioError>([&] { s.apply_overrides({"x.rate_hz=5"}); },
+                                       {"no component 'x'"});
+  expect_throw_with<sn::ScenarioError>([&] { s.apply_overrides({"dds.transport=tcp"}); },
+                                       {"dds.transport must be shm,udp, udp or shm"});
+  expect_throw_with<sn::ScenarioError>([&] { s.apply_overrides({"dds.domain=300"}); }, {"0..232"});
+  expect_throw_with<sn::ScenarioError>([&] { s.apply_overrides({"rate_hz=5"}); },
+                                       {"give COMPONENT.KEY=VALUE"});
+}
+
+}  // namespace

@@ -110,7 +110,42 @@ Restart parse_restart(const std::string& file, const YAML::Node& n) {
   fail(file, n, "restart must be never, on-failure or always, not '" + s + "'");
 }
 
+constexpr int kMaxDomain = 232;  // DDS domain ids Fast DDS accepts with its default port mapping
+constexpr const char* kTransportsHelp = "dds.transport must be shm,udp, udp or shm";
+
 }  // namespace
+
+bool valid_transport(const std::string& t) {
+  return t == "shm,udp" || t == "udp,shm" || t == "udp" || t == "shm";
+}
+
+void Scenario::apply_overrides(const std::vector<std::string>& sets) {
+  for (const auto& x : sets) {
+    const auto dot = x.find('.'), eq = x.find('=');
+    if (dot == std::string::npos || eq == std::string::npos || dot > eq || dot == 0 ||
+        eq == dot + 1)
+      throw ScenarioError(fmt::format("--set '{}': give COMPONENT.KEY=VALUE", x));
+    const auto who = x.substr(0, dot), key = x.substr(dot + 1, eq - dot - 1),
+               value = x.substr(eq + 1);
+    if (who == "dds" && key == "transport") {
+      if (!valid_transport(value))
+        throw ScenarioError(fmt::format("--set '{}': {}", x, kTransportsHelp));
+      dds.transport = value;
+    } else if (who == "dds" && key == "domain") {
+      char* end = nullptr;
+      const long d = std::strtol(value.c_str(), &end, 10);
+      if (value.empty() || *end != '\0' || d < 0 || d > kMaxDomain)
+        throw ScenarioError(fmt::format("--set '{}': dds.domain must be 0..{}", x, kMaxDomain));
+      dds.domain = static_cast<int>(d);
+    } else {
+      const auto it = std::find_if(components.begin(), components.end(),
+                                   [&](const auto& c) { return c.name == who; });
+      if (it == components.end())
+        throw ScenarioError(fmt::format("--set '{}': {} has no component '{}'", x, file, who));
+      it->params[key] = value;
+    }
+  }
+}
 
 const char* to_string(Restart r) {
   switch (r) {
@@ -158,17 +193,13 @@ Scenario Scenario::load(const std::string& file, const std::string& bin_dir) {
     y::check_keys<ScenarioError>(file, d, {"domain", "transport"}, "dds");
     if (d["domain"]) {
       const double x = y::number<ScenarioError>(file, d["domain"], "dds.domain");
-      if (x < 0 || x > 232 || x != static_cast<int>(x))
-        fail(file, d["domain"], "dds.domain must be 0..232");
+      if (x < 0 || x > kMaxDomain || x != static_cast<int>(x))
+        fail(file, d["domain"], fmt::format("dds.domain must be 0..{}", kMaxDomain));
       s.dds.domain = static_cast<int>(x);
     }
     if (d["transport"]) {
       s.dds.transport = text(file, d["transport"], "dds.transport");
-      for (const auto& t :
-           {std::string("shm,udp"), std::string("udp"), std::string("shm"), std::string("udp,shm")})
-        if (t == s.dds.transport) goto transport_ok;
-      fail(file, d["transport"], "dds.transport must be shm,udp, udp or shm");
-    transport_ok:;
+      if (!valid_transport(s.dds.transport)) fail(file, d["transport"], kTransportsHelp);
     }
   }
 

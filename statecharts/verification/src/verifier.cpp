@@ -398,8 +398,7 @@ void Verifier::on_event(sc::Event e, Clock::time_point now) {
 void Verifier::advance(Clock::time_point now) {
   now_ = now;
   if (!started_) return;
-  if (current_ && session_.in("trying") && !current_->stale_sent &&
-      (!last_wrench_ || seconds(now - *last_wrench_) > params_.wrench_timeout_s) &&
+  if (current_ && session_.in("trying") && !current_->stale_sent && !sensor_live(now) &&
       seconds(now - current_->started) > params_.wrench_timeout_s) {
     current_->stale_sent = true;
     const double age = last_wrench_ ? seconds(now - *last_wrench_) : -1.0;
@@ -410,8 +409,7 @@ void Verifier::advance(Clock::time_point now) {
   session_.advance(now);
   flush();
   // A try starts only with a robot state and a live wrench: never push without a sensor.
-  const bool sensor_live = last_wrench_ && seconds(now - *last_wrench_) <= params_.wrench_timeout_s;
-  if (!current_ && !queue_.empty() && robot_ && session_.in("idle") && sensor_live) {
+  if (!current_ && !queue_.empty() && robot_ && session_.in("idle") && sensor_live(now)) {
     current_.emplace();
     current_->candidate = std::move(queue_.front());
     queue_.erase(queue_.begin());

@@ -192,12 +192,10 @@ class VerifyComponent final : public afford::Component {
     subs_.push_back(node.subscribe<afford::msg::StatechartEvent>(
         events_topic,
         [this](const afford::msg::StatechartEvent& m) {
-          if (!m.statechart().empty() && m.statechart() != name_) return;
-          sc::Event e{m.name(), {}};
-          for (const auto& d : m.data())
-            e.data[d.name()] = d.is_text() ? sc::Value(d.text()) : sc::Value(d.number());
+          auto e = sc::event_from_msg(m, name_);
+          if (!e) return;
           std::lock_guard lock(mutex_);
-          verifier_->on_event(std::move(e), Clock::now());
+          verifier_->on_event(std::move(*e), Clock::now());
         },
         afford::Qos::events()));
     AFFORD_LOG_INFO("verification chart '{}' from {}; verifies {} hypotheses{}", chart->name(),
@@ -289,13 +287,7 @@ class VerifyComponent final : public afford::Component {
     latest_.clear();
     for (const auto& h : m.hypotheses()) {
       try {
-        ver::Candidate c{static_cast<int>(h.id()),
-                         h.affordance(),
-                         h.end_effector(),
-                         afford::affordances::from_msg(h.tsr()),
-                         {}};
-        for (const auto& x : h.best_poses()) c.pose_hints.push_back(afford::msg::from_msg(x));
-        latest_.push_back({std::move(c), h.reachable()});
+        latest_.push_back({ver::candidate_of(afford::affordances::from_msg(h)), h.reachable()});
       } catch (const std::invalid_argument& e) {
         AFFORD_LOG_WARN("hypothesis {} ignored: {}", h.id(), e.what());
       }

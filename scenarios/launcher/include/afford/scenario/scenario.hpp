@@ -19,6 +19,9 @@ class ScenarioError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// The values of dds.transport (AFFORD_TRANSPORT): shm,udp, udp or shm.
+bool valid_transport(const std::string& transport);
+
 enum class Restart { never, on_failure, always };
 const char* to_string(Restart r);
 
@@ -69,6 +72,10 @@ struct Scenario {
   /// names, unknown hosts or dependencies, dependency cycles and bad values are ScenarioErrors
   /// naming the line. bin_dir: where afford's executables are (the `afford` tool's folder).
   static Scenario load(const std::string& file, const std::string& bin_dir);
+
+  /// Overrides for one run, checked like the file (`afford scenario start --set`):
+  /// COMPONENT.KEY=VALUE sets a parameter, dds.transport=... and dds.domain=N the DDS settings.
+  void apply_overrides(const std::vector<std::string>& sets);
 
   const Component* find(const std::string& name) const;
   const Host* host(const std::string& name) const;

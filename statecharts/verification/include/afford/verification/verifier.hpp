@@ -139,9 +139,7 @@ class Verifier {
   bool busy() const { return current_.has_value(); }
   /// Hypotheses wait: no robot state yet, or no wrench within wrench_timeout (for the host to say).
   bool waiting_for_inputs(Clock::time_point now) const {
-    return !current_ && !queue_.empty() &&
-           (!robot_ || !last_wrench_ ||
-            now - *last_wrench_ > std::chrono::duration<double>(params_.wrench_timeout_s));
+    return !current_ && !queue_.empty() && (!robot_ || !sensor_live(now));
   }
 
   void on_robot(const RobotView& state, Clock::time_point now);
@@ -190,6 +188,11 @@ class Verifier {
     std::vector<ForceSample> profile;
   };
 
+  /// A wrench came within wrench_timeout.
+  bool sensor_live(Clock::time_point now) const {
+    return last_wrench_ &&
+           now - *last_wrench_ <= std::chrono::duration<double>(params_.wrench_timeout_s);
+  }
   bool on_send(const statechart::Send& s);
   /// Events made while the session runs (from on_send) wait in pending_ until the session call
   /// returns (the session is not re-entrant); flush() submits them.
