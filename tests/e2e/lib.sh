@@ -34,3 +34,34 @@ cleanup() {
   rm -rf "$LOGDIR"
 }
 trap cleanup EXIT
+
+# Skips the test (exit 0, saying why) where this shell may not make mount namespaces.
+require_mount_namespace() {
+  unshare --mount true 2>/dev/null || { echo "SKIPPED: cannot create a mount namespace here (needs root)"; exit 0; }
+}
+
+# in_private_shm SIZE ARGS... <<'SCRIPT': runs the bash script on stdin with ARGS in a mount namespace
+# of its own over a fresh tmpfs /dev/shm of SIZE, so that files of tests running in parallel can
+# neither hide nor fake a leftover. SIZE must hold every participant's segment (64 MiB each): a full
+# tmpfs turns Fast DDS's page faults into SIGBUS.
+in_private_shm() {
+  local size=$1; shift
+  unshare --mount --propagation private bash -c 'mount -t tmpfs -o size="$0" afford-shm /dev/shm && exec bash -s "$@"' \
+    "$size" "$@"
+}
+
+# veth_link NS_A IF_A ADDR_A NS_B IF_B ADDR_B: joins two existing network namespaces by a veth pair
+# (addresses in CIDR form), with IPv6 off and loopback up in both.
+veth_link() {
+  ip link add "$2" type veth peer name "$5"
+  ip link set "$2" netns "$1"
+  ip link set "$5" netns "$4"
+  local n dev addr
+  for n in "$1 $2 $3" "$4 $5 $6"; do
+    read -r n dev addr <<<"$n"
+    ip netns exec "$n" sysctl -qw net.ipv6.conf.all.disable_ipv6=1 net.ipv6.conf.default.disable_ipv6=1
+    ip netns exec "$n" ip link set lo up
+    ip netns exec "$n" ip addr add "$addr" dev "$dev"
+    ip netns exec "$n" ip link set "$dev" up
+  done
+}

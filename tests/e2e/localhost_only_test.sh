@@ -12,17 +12,7 @@ fi
 source "$(dirname "$0")/lib.sh"
 trap 'ip netns del "$ns" 2>/dev/null || true; ip netns del "$ns-peer" 2>/dev/null || true; cleanup' EXIT
 ip netns add "$ns-peer"
-ip link add "veth-$$" type veth peer name "vpeer-$$"
-ip link set "veth-$$" netns "$ns"
-ip link set "vpeer-$$" netns "$ns-peer"
-for n in "$ns" "$ns-peer"; do
-  ip netns exec "$n" sysctl -qw net.ipv6.conf.all.disable_ipv6=1 net.ipv6.conf.default.disable_ipv6=1
-  ip netns exec "$n" ip link set lo up
-done
-ip netns exec "$ns" ip addr add 10.213.0.1/24 dev "veth-$$"
-ip netns exec "$ns" ip link set "veth-$$" up
-ip netns exec "$ns-peer" ip addr add 10.213.0.2/24 dev "vpeer-$$"
-ip netns exec "$ns-peer" ip link set "vpeer-$$" up
+veth_link "$ns" "veth-$$" 10.213.0.1/24 "$ns-peer" "vpeer-$$" 10.213.0.2/24
 # Multicast needs a route in a namespace without a default route.
 ip netns exec "$ns" ip route add 224.0.0.0/4 dev "veth-$$"
 export AFFORD_DOMAIN=7  # the namespace is private: no other test shares its network

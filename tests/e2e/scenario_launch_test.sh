@@ -5,17 +5,12 @@
 # no shared-memory file (a private /dev/shm, so parallel tests cannot hide or fake one).
 set -euo pipefail
 bin=$1
-if ! unshare --mount true 2>/dev/null; then
-  echo "SKIPPED: cannot create a mount namespace here (needs root)"; exit 0
-fi
 source "$(dirname "$0")/lib.sh"
+require_mount_namespace
 claim_domain
-unshare --mount --propagation private bash -s "$bin" "$LOGDIR" <<'INNER'
+in_private_shm 4g "$bin" "$LOGDIR" <<'INNER'
 set -euo pipefail
 bin=$1 logs=$2
-# Room for every participant's 64 MiB segment (launcher, components, the CLI calls): a full tmpfs
-# turns page faults into SIGBUS.
-mount -t tmpfs -o size=4g afford-shm /dev/shm
 cat >"$logs/demo.yaml" <<YAML
 scenario: launch-test
 run_dir: $logs/runs

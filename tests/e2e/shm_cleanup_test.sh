@@ -4,15 +4,12 @@
 # running in parallel cannot hide or fake a leftover.
 set -euo pipefail
 bin=$1
-if ! unshare --mount true 2>/dev/null; then
-  echo "SKIPPED: cannot create a mount namespace here (needs root)"; exit 0
-fi
 source "$(dirname "$0")/lib.sh"
+require_mount_namespace
 claim_domain
-unshare --mount --propagation private bash -s "$bin" "$LOGDIR" <<'INNER'
+in_private_shm 512m "$bin" "$LOGDIR" <<'INNER'
 set -euo pipefail
 bin=$1 logs=$2
-mount -t tmpfs -o size=512m afford-shm /dev/shm
 "$bin/afford-example-listener" --name shm-listener >"$logs/l.log" 2>&1 & l=$!
 "$bin/afford-example-talker" --name shm-talker --set rate_hz=200 >"$logs/t.log" 2>&1 & t=$!
 # The talker's samples reach the listener over shared memory: wait until it has received some.

@@ -7,16 +7,13 @@
 #   staircase_scenario_test.sh BIN_DIR SCENARIOS_DIR CACHE_DIR
 set -euo pipefail
 bin=$1 scenarios=$2 cache=$3
-if ! unshare --mount true 2>/dev/null; then
-  echo "SKIPPED: cannot create a mount namespace here (needs root)"; exit 0
-fi
 source "$(dirname "$0")/lib.sh"
+require_mount_namespace
 claim_domain
 mkdir -p "$cache"
-unshare --mount --propagation private bash -s "$bin" "$scenarios" "$cache" "$LOGDIR" <<'INNER'
+in_private_shm 4g "$bin" "$scenarios" "$cache" "$LOGDIR" <<'INNER'
 set -euo pipefail
 bin=$1 scenarios=$2 cache=$3 logs=$4
-mount -t tmpfs -o size=4g afford-shm /dev/shm   # room for every participant's 64 MiB segment
 export XDG_CACHE_HOME=$cache                    # the maps are made once per build folder
 "$bin/afford" scenario start "$scenarios/staircase.yaml" --run-dir "$logs/runs" >"$logs/launcher.log" 2>&1 & launcher=$!
 fail() {

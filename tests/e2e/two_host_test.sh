@@ -15,16 +15,7 @@ fi
 source "$(dirname "$0")/lib.sh"
 trap 'kill_launchers; ip netns del "$ns-1" 2>/dev/null || true; ip netns del "$ns-2" 2>/dev/null || true; cleanup' EXIT
 ip netns add "$ns-2"
-ip link add "v2h1-$$" type veth peer name "v2h2-$$"
-ip link set "v2h1-$$" netns "$ns-1"
-ip link set "v2h2-$$" netns "$ns-2"
-for i in 1 2; do
-  n="$ns-$i"
-  ip netns exec "$n" sysctl -qw net.ipv6.conf.all.disable_ipv6=1 net.ipv6.conf.default.disable_ipv6=1
-  ip netns exec "$n" ip link set lo up
-  ip netns exec "$n" ip addr add "10.231.77.$i/24" dev "v2h$i-$$"
-  ip netns exec "$n" ip link set "v2h$i-$$" up
-done
+veth_link "$ns-1" "v2h1-$$" 10.231.77.1/24 "$ns-2" "v2h2-$$" 10.231.77.2/24
 export AFFORD_DOMAIN=9  # the namespaces are private: no other test shares their network
 export XDG_CACHE_HOME=$cache
 mkdir -p "$cache"
