@@ -54,8 +54,10 @@ class FtOnVcan : public ::testing::Test {
  protected:
   void SetUp() override {
     if (!can::Socket::kernel_supports_can())
-      GTEST_SKIP() << "this kernel has no SocketCAN: run through ctest's ft_vcan_vm_test (the vcan VM)";
-    if (if_nametoindex(kBus) == 0) GTEST_SKIP() << "no " << kBus << " here (`ip link add vcan0 type vcan`)";
+      GTEST_SKIP()
+          << "this kernel has no SocketCAN: run through ctest's ft_vcan_vm_test (the vcan VM)";
+    if (if_nametoindex(kBus) == 0)
+      GTEST_SKIP() << "no " << kBus << " here (`ip link add vcan0 type vcan`)";
     // UDP on localhost only, no shared memory: these tests SIGKILL processes in the middle of
     // 1 kHz traffic, and a process killed while it holds a Fast DDS shared-memory port's lock can
     // leave later participants of the domain hanging at start (seen here: a driver that never
@@ -74,10 +76,12 @@ struct Observer {
           const auto w = afford::msg::from_msg(m.wrench());
           for (int i = 0; i < 6; ++i) last_wrench[i] = w[i];
           if (wrenches > 0 && m.header().seq() != last_seq + 1) ++seq_gaps;
+          if (wrenches == 0) first_seq = m.header().seq();
           last_seq = m.header().seq();
           ++wrenches;
           double worst = 0;
-          for (int i = 0; i < 6; ++i) worst = std::max(worst, std::abs(last_wrench[i] - expected[i]) / tolerance[i]);
+          for (int i = 0; i < 6; ++i)
+            worst = std::max(worst, std::abs(last_wrench[i] - expected[i]) / tolerance[i]);
           worst_ratio = std::max(worst_ratio, worst);
         },
         afford::Qos::sensor(100));
@@ -92,7 +96,8 @@ struct Observer {
   }
   // Waits for a status for which pred holds; returns it.
   std::optional<afford::msg::FtSensorStatus> wait_status(
-      const std::function<bool(const afford::msg::FtSensorStatus&)>& pred, std::chrono::milliseconds timeout) {
+      const std::function<bool(const afford::msg::FtSensorStatus&)>& pred,
+      std::chrono::milliseconds timeout) {
     std::unique_lock lock(mutex);
     std::optional<afford::msg::FtSensorStatus> hit;
     cv.wait_for(lock, timeout, [&] {
@@ -121,7 +126,7 @@ struct Observer {
   std::condition_variable cv;
   std::vector<afford::msg::FtSensorStatus> statuses;
   size_t scanned = 0;
-  uint64_t wrenches = 0, last_seq = 0, seq_gaps = 0;
+  uint64_t wrenches = 0, first_seq = 0, last_seq = 0, seq_gaps = 0;
   std::array<double, 6> last_wrench{}, expected{}, tolerance{1, 1, 1, 1, 1, 1};
   double worst_ratio = 0;
   afford::Subscription wrench_sub, status_sub;
@@ -134,7 +139,8 @@ ft::Vector6 quantisation() {
 }
 
 std::vector<std::string> sim_args(std::vector<std::string> extra = {}) {
-  std::vector<std::string> a{bin("afford-ft-sim"), "--set", std::string("interface=") + kBus, "--set", kWrenchParam};
+  std::vector<std::string> a{bin("afford-ft-sim"), "--set", std::string("interface=") + kBus,
+                             "--set", kWrenchParam};
   a.insert(a.end(), extra.begin(), extra.end());
   return a;
 }
@@ -206,8 +212,8 @@ TEST_F(FtOnVcan, OneKilohertzForTenSecondsWithoutLoss) {
   Child sim(sim_args());
   // The emulated VM stalls for tens of milliseconds at times: answers that late still count as
   // answered here (200 ms), so that "missing" means lost, not delayed by the emulator.
-  Child driver(driver_args({"--set", "rate_hz=1000", "--set", "duration_s=10", "--set", "answer_timeout_ms=200",
-                            "--set", "summary_file=" + summary}));
+  Child driver(driver_args({"--set", "rate_hz=1000", "--set", "duration_s=10", "--set",
+                            "answer_timeout_ms=200", "--set", "summary_file=" + summary}));
   ASSERT_EQ(driver.wait(60s), 0) << driver.stderr_text() << sim.stderr_text();
   std::ifstream in(summary);
   ASSERT_TRUE(in) << driver.stderr_text() << sim.stderr_text();
@@ -227,12 +233,29 @@ TEST_F(FtOnVcan, OneKilohertzForTenSecondsWithoutLoss) {
   // and those periods are neither polled nor overruns.)
   EXPECT_NEAR(static_cast<double>(polls + overruns), periods, periods * 0.03) << j.dump();
   EXPECT_GT(periods, 9000.0) << "start-up took more than a second";
-  std::cout << "[ft 1 kHz] achieved " << samples / 10.0 << " samples/s, " << overruns << " periods skipped\n";
+  std::cout << "[ft 1 kHz] achieved " << samples / 10.0 << " samples/s, " << overruns
+            << " periods skipped\n";
+  // The last wrenches may still be on their way through the reader's receive thread.
+  eventually(
+      [&] {
+        std::lock_guard lock(obs.mutex);
+        return obs.last_seq >= samples;
+      },
+      2s);
   std::lock_guard lock(obs.mutex);
-  std::cout << "[ft 1 kHz] DDS reader got " << obs.wrenches << " wrenches, " << obs.seq_gaps
+  std::cout << "[ft 1 kHz] DDS reader got " << obs.wrenches << " wrenches (samples "
+            << obs.first_seq << " to " << obs.last_seq << "), " << obs.seq_gaps
             << " gaps, worst error " << obs.worst_ratio << " of the quantisation bound\n";
   EXPECT_LE(obs.worst_ratio, 1.0);
-  EXPECT_GE(obs.wrenches, samples * 99 / 100) << "the reader lost wrenches";
+  // The driver publishes from its first poll on, whether or not anyone listens: the samples before
+  // discovery matched the reader's and the driver's endpoints never reach it (best effort, as a
+  // sensor stream is; in the emulated VM under load discovery took up to 2.6 s). From the match
+  // to the driver's last sample, every wrench must arrive.
+  ASSERT_GT(obs.wrenches, 0u);
+  EXPECT_EQ(obs.wrenches, obs.last_seq - obs.first_seq + 1)
+      << "the reader lost wrenches after the match";
+  EXPECT_EQ(obs.last_seq, samples) << "the last wrenches did not arrive";
+  EXPECT_GE(obs.wrenches, samples / 2) << "discovery took more than half of the run";
 }
 
 TEST_F(FtOnVcan, StaleWithinTenMillisecondsOfTheBoardsDeathAndBackWhenItReturns) {
@@ -269,7 +292,8 @@ TEST_F(FtOnVcan, StaleWithinTenMillisecondsOfTheBoardsDeathAndBackWhenItReturns)
   }
   std::string list;
   for (size_t i = 0; i < delays_ms.size(); ++i)
-    list += fmt::format("{}{:.2f}{}", list.empty() ? "" : ", ", delays_ms[i], stalled[i] ? " (loop overran)" : "");
+    list += fmt::format("{}{:.2f}{}", list.empty() ? "" : ", ", delays_ms[i],
+                        stalled[i] ? " (loop overran)" : "");
   std::cout << "[ft stale] reported " << list << " ms after SIGKILL of the simulator\n";
   auto sorted = delays_ms;
   std::sort(sorted.begin(), sorted.end());
@@ -315,7 +339,8 @@ TEST_F(FtOnVcan, TareOverDdsAndTheBusGoingDownAndUp) {
   Child sim(sim_args());
   Child driver(driver_args({"--set", "status_rate_hz=20"}));
   ASSERT_TRUE(obs.wait_status(fresh, 30s)) << driver.stderr_text() << sim.stderr_text();
-  afford::ServiceClient<afford::msg::FtTareRequest, afford::msg::FtTareReply> tare(node, "afford/ft/tare");
+  afford::ServiceClient<afford::msg::FtTareRequest, afford::msg::FtTareReply> tare(
+      node, "afford/ft/tare");
   afford::msg::FtTareRequest req;
   req.samples(50);
   const auto r = tare.call(req, 20s);
@@ -340,7 +365,8 @@ TEST_F(FtOnVcan, TareOverDdsAndTheBusGoingDownAndUp) {
       [](const auto& s) { return s.stale() && s.bus_state() == afford::msg::CAN_BUS_DOWN; }, 10s);
   EXPECT_TRUE(down) << driver.stderr_text() << sim.stderr_text();
   ASSERT_EQ(std::system("ip link set vcan0 up"), 0);
-  const auto back = obs.wait_status([](const auto& s) { return fresh(s) && s.reconnects() > 0; }, 20s);
+  const auto back =
+      obs.wait_status([](const auto& s) { return fresh(s) && s.reconnects() > 0; }, 20s);
   ASSERT_TRUE(back) << driver.stderr_text() << sim.stderr_text();
   EXPECT_EQ(back->bus_state(), afford::msg::CAN_BUS_ACTIVE);
 }
