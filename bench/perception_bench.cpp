@@ -25,9 +25,9 @@
 #include <pcl/surface/convex_hull.h>
 #include <CLI/CLI.hpp>
 
-#include <afford/perception/sim_view.hpp>
 #include <afford/perception/io.hpp>
 #include <afford/perception/segmentation.hpp>
+#include <afford/perception/sim_view.hpp>
 #include <afford/sim/camera.hpp>
 #include <afford/sim/raycast.hpp>
 #include <afford/sim/scene.hpp>

@@ -24,7 +24,8 @@ GenerationOptions options(int threads, uint64_t samples) {
   return o;
 }
 
-// One iteration = 2M samples (the end-of-run count of filled cells, a scan of the map, is amortised) into a fresh map; items/s = samples/s.
+// One iteration = 2M samples (the end-of-run count of filled cells, a scan of the map, is
+// amortised) into a fresh map; items/s = samples/s.
 void BM_Generate(benchmark::State& st) {
   const int threads = static_cast<int>(st.range(0));
   const Generator gen(robot(), options(threads, 2'000'000));
@@ -34,8 +35,8 @@ void BM_Generate(benchmark::State& st) {
     gen.run(map);
   }
   st.SetItemsProcessed(static_cast<int64_t>(st.iterations()) * 2'000'000);
-  st.counters["samples_per_s_per_thread"] =
-      benchmark::Counter(static_cast<double>(st.iterations()) * 2'000'000 / threads, benchmark::Counter::kIsRate);
+  st.counters["samples_per_s_per_thread"] = benchmark::Counter(
+      static_cast<double>(st.iterations()) * 2'000'000 / threads, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_Generate)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 
@@ -57,8 +58,10 @@ std::vector<Eigen::Isometry3d> random_poses(const Grid& g, int n) {
   for (int i = 0; i < n; ++i) {
     Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
     const auto& s = g.spec();
-    X.translation() = s.min_m + (s.max_m - s.min_m).cwiseProduct(Eigen::Vector3d(u(rng), u(rng), u(rng)));
-    X.linear() = Eigen::Quaterniond(nd(rng), nd(rng), nd(rng), nd(rng)).normalized().toRotationMatrix();
+    X.translation() =
+        s.min_m + (s.max_m - s.min_m).cwiseProduct(Eigen::Vector3d(u(rng), u(rng), u(rng)));
+    X.linear() =
+        Eigen::Quaterniond(nd(rng), nd(rng), nd(rng), nd(rng)).normalized().toRotationMatrix();
     out.push_back(X);
   }
   return out;

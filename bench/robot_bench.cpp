@@ -50,7 +50,8 @@ struct Fixture {
       kdl_qs.push_back(tq);
       std::vector<double> cq;
       for (const auto& seg : hand_chain.segments) {
-        if (seg.getJoint().getType() != KDL::Joint::None) cq.push_back(q[model.joint_index(seg.getJoint().getName())]);
+        if (seg.getJoint().getType() != KDL::Joint::None)
+          cq.push_back(q[model.joint_index(seg.getJoint().getName())]);
       }
       kdl_chain_qs.push_back(cq);
     }
@@ -133,8 +134,8 @@ void BM_afford_LegClosure(benchmark::State& st) {
 BENCHMARK(BM_afford_LegClosure);
 
 // KDL has no whole-tree CoM: the natural KDL code walks the tree with Segment::pose.
-void kdl_tree_com(const KDL::SegmentMap::const_iterator& it, const KDL::Frame& X_BP, const std::vector<double>& q,
-                  KDL::Vector& mc, double& m) {
+void kdl_tree_com(const KDL::SegmentMap::const_iterator& it, const KDL::Frame& X_BP,
+                  const std::vector<double>& q, KDL::Vector& mc, double& m) {
   const auto& el = it->second;
   const double qi = el.segment.getJoint().getType() == KDL::Joint::None ? 0.0 : q[el.q_nr];
   const KDL::Frame X_BL = X_BP * el.segment.pose(qi);
@@ -151,7 +152,8 @@ void BM_KDL_TreeFK_CoM(benchmark::State& st) {
   for (auto _ : st) {
     KDL::Vector mc = KDL::Vector::Zero();
     double m = 0;
-    kdl_tree_com(root, KDL::Frame::Identity(), f.kdl_qs[static_cast<std::size_t>(c++ & (kConfigs - 1))], mc, m);
+    kdl_tree_com(root, KDL::Frame::Identity(),
+                 f.kdl_qs[static_cast<std::size_t>(c++ & (kConfigs - 1))], mc, m);
     benchmark::DoNotOptimize(mc);
   }
 }

@@ -11,8 +11,8 @@
 #include <afford/affordances/hypotheses.hpp>
 #include <afford/core/exit_codes.hpp>
 #include <afford/ik/ik.hpp>
-#include <afford/perception/sim_view.hpp>
 #include <afford/perception/segmentation.hpp>
+#include <afford/perception/sim_view.hpp>
 #include <afford/sim/camera.hpp>
 #include <afford/sim/raycast.hpp>
 #include <afford/sim/scene.hpp>

@@ -23,11 +23,11 @@
 #include <afford/core/type_registry.hpp>
 
 #include "ik_cmd.hpp"
-#include "verify_cmd.hpp"
-#include "scenario_cmd.hpp"
 #include "perception_cmd.hpp"
 #include "reachability_cmd.hpp"
 #include "robot_cmd.hpp"
+#include "scenario_cmd.hpp"
+#include "verify_cmd.hpp"
 #include "yaml_print.hpp"
 
 namespace {
@@ -44,8 +44,8 @@ std::unique_ptr<afford::Node> make_node(int domain) {
   return std::make_unique<afford::Node>(o);
 }
 
-// Discovery has no end marker: like `ros2 topic list`, listen for the whole wait (an early exit on a
-// quiet spell missed endpoints on a loaded machine), then report what was found.
+// Discovery has no end marker: like `ros2 topic list`, listen for the whole wait (an early exit on
+// a quiet spell missed endpoints on a loaded machine), then report what was found.
 std::vector<EndpointInfo> settle(afford::Node& node, std::chrono::milliseconds wait) {
   node.wait_for_endpoints([](const auto&) { return g_stop.load(); }, wait);
   return node.endpoints();
@@ -323,9 +323,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "afford: %s\n", e.what());
     return afford::kExitFailure;
   }
-  if (app.got_subcommand("robot") || app.got_subcommand("reachability") || app.got_subcommand("perceive") ||
-      app.got_subcommand("sim") || app.got_subcommand("ik") || app.got_subcommand("verify") ||
-      app.got_subcommand("statechart") || app.got_subcommand("scenario")) {
+  if (app.got_subcommand("robot") || app.got_subcommand("reachability") ||
+      app.got_subcommand("perceive") || app.got_subcommand("sim") || app.got_subcommand("ik") ||
+      app.got_subcommand("verify") || app.got_subcommand("statechart") ||
+      app.got_subcommand("scenario")) {
     return rc;
   }
   try {

@@ -16,11 +16,11 @@
 #include <afford/core/json_introspection.hpp>
 #include <afford/msg/affordances_traits.hpp>
 #include <afford/msg/perception_traits.hpp>
-#include <afford/perception/sim_view.hpp>
 #include <afford/perception/io.hpp>
 #include <afford/perception/messages.hpp>
 #include <afford/perception/params.hpp>
 #include <afford/perception/segmentation.hpp>
+#include <afford/perception/sim_view.hpp>
 #include <afford/sim/camera.hpp>
 #include <afford/sim/raycast.hpp>
 #include <afford/sim/scene.hpp>

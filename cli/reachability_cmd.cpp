@@ -5,13 +5,13 @@
 
 #include <unistd.h>
 
-#include <cstdio>
-#include <sstream>
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
-#include <optional>
 #include <fstream>
 #include <iostream>
+#include <optional>
+#include <sstream>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -46,7 +46,8 @@ std::string human(double v) {
 std::string duration(double s) {
   if (!std::isfinite(s) || s < 0) return "?";
   const auto t = static_cast<long long>(s);
-  return t >= 3600 ? fmt::format("{}h{:02}m", t / 3600, t / 60 % 60) : fmt::format("{}m{:02}s", t / 60, t % 60);
+  return t >= 3600 ? fmt::format("{}h{:02}m", t / 3600, t / 60 % 60)
+                   : fmt::format("{}m{:02}s", t / 60, t % 60);
 }
 
 int generate(const GenerateArgs& a, const std::atomic<bool>& stop) {
@@ -59,7 +60,8 @@ int generate(const GenerateArgs& a, const std::atomic<bool>& stop) {
   o.samples = a.samples;
   o.max_seconds = a.minutes * 60;
   o.stance_width_m = a.stance_width_m;
-  if (a.min_m.size() != 3 || a.max_m.size() != 3) throw std::invalid_argument("--min and --max take x,y,z");
+  if (a.min_m.size() != 3 || a.max_m.size() != 3)
+    throw std::invalid_argument("--min and --max take x,y,z");
   o.grid.min_m = Eigen::Vector3d(a.min_m[0], a.min_m[1], a.min_m[2]);
   o.grid.max_m = Eigen::Vector3d(a.max_m[0], a.max_m[1], a.max_m[2]);
   o.grid.cell_m = a.cell_m;
@@ -70,19 +72,23 @@ int generate(const GenerateArgs& a, const std::atomic<bool>& stop) {
     if (a.resume && std::filesystem::exists(a.out)) {
       auto m = ReachabilityMap::load(a.out);
       gen.check_resumable(m);
-      std::fprintf(stderr, "resuming %s at sample %llu\n", a.out.c_str(), static_cast<unsigned long long>(m.header().samples));
+      std::fprintf(stderr, "resuming %s at sample %llu\n", a.out.c_str(),
+                   static_cast<unsigned long long>(m.header().samples));
       return m;
     }
     if (std::filesystem::exists(a.out)) {
-      throw MapError(fmt::format("{} exists: give --resume to continue it, or another --out", a.out));
+      throw MapError(
+          fmt::format("{} exists: give --resume to continue it, or another --out", a.out));
     }
     return gen.make_map();
   }();
   const Grid& g = map.grid();
   const auto dims = g.position_dims();
-  std::fprintf(stderr, "%s: %d x %d x %d positions (%.3f m) x %d orientations = %s cells (%.0f MB), %d thread(s)\n",
-               map.header().note.c_str(), dims[0], dims[1], dims[2], o.grid.cell_m, g.orientation_cells(),
-               human(static_cast<double>(g.size())).c_str(), static_cast<double>(g.size()) / 1e6, o.threads);
+  std::fprintf(
+      stderr,
+      "%s: %d x %d x %d positions (%.3f m) x %d orientations = %s cells (%.0f MB), %d thread(s)\n",
+      map.header().note.c_str(), dims[0], dims[1], dims[2], o.grid.cell_m, g.orientation_cells(),
+      human(static_cast<double>(g.size())).c_str(), static_cast<double>(g.size()) / 1e6, o.threads);
   std::ofstream log;
   double log_offset_s = 0;  // a resumed run continues the log's clock
   if (!a.fill_log.empty()) {
@@ -102,29 +108,36 @@ int generate(const GenerateArgs& a, const std::atomic<bool>& stop) {
   const bool tty = ::isatty(STDERR_FILENO) != 0;
   const auto report = [&](const Progress& p) {
     if (log) {
-      log << fmt::format("{:.2f},{},{},{:.0f}\n", log_offset_s + p.elapsed_s, p.samples, p.filled, p.samples_per_s)
+      log << fmt::format("{:.2f},{},{},{:.0f}\n", log_offset_s + p.elapsed_s, p.samples, p.filled,
+                         p.samples_per_s)
           << std::flush;
     }
     if (a.quiet) return;
-    const double frac = p.target > 0 ? static_cast<double>(p.samples) / static_cast<double>(p.target) : 0;
-    const double eta_s = p.samples_per_s > 0 ? static_cast<double>(p.target - p.samples) / p.samples_per_s : NAN;
-    const double time_left = o.max_seconds > 0 ? std::min(eta_s, o.max_seconds - p.elapsed_s) : eta_s;
+    const double frac =
+        p.target > 0 ? static_cast<double>(p.samples) / static_cast<double>(p.target) : 0;
+    const double eta_s =
+        p.samples_per_s > 0 ? static_cast<double>(p.target - p.samples) / p.samples_per_s : NAN;
+    const double time_left =
+        o.max_seconds > 0 ? std::min(eta_s, o.max_seconds - p.elapsed_s) : eta_s;
     const int width = 30, bar = static_cast<int>(frac * width);
-    std::fprintf(stderr, "%s[%s%s] %5.1f%%  %s samples  %s/s  %s cells filled  ETA %s   %s", tty ? "\r" : "",
-                 std::string(static_cast<std::size_t>(bar), '#').c_str(),
+    std::fprintf(stderr, "%s[%s%s] %5.1f%%  %s samples  %s/s  %s cells filled  ETA %s   %s",
+                 tty ? "\r" : "", std::string(static_cast<std::size_t>(bar), '#').c_str(),
                  std::string(static_cast<std::size_t>(width - bar), ' ').c_str(), 100 * frac,
                  human(static_cast<double>(p.samples)).c_str(), human(p.samples_per_s).c_str(),
-                 human(static_cast<double>(p.filled)).c_str(), duration(time_left).c_str(), tty ? "" : "\n");
+                 human(static_cast<double>(p.filled)).c_str(), duration(time_left).c_str(),
+                 tty ? "" : "\n");
   };
   const Progress p = gen.run(map, &stop, report);
   if (tty && !a.quiet) std::fprintf(stderr, "\n");
   map.save(a.out);
-  std::fprintf(stderr, "%s %s: %llu samples (%llu dropped: leg not closable or self-colliding; %llu unstable), "
-               "%llu cells filled (%.2f%%), %.1f s\n",
-               stop.load() ? "stopped; saved" : "saved", a.out.c_str(), static_cast<unsigned long long>(p.samples),
-               static_cast<unsigned long long>(p.dropped), static_cast<unsigned long long>(p.unstable),
-               static_cast<unsigned long long>(p.filled), 100.0 * static_cast<double>(p.filled) / static_cast<double>(g.size()),
-               p.elapsed_s);
+  std::fprintf(
+      stderr,
+      "%s %s: %llu samples (%llu dropped: leg not closable or self-colliding; %llu unstable), "
+      "%llu cells filled (%.2f%%), %.1f s\n",
+      stop.load() ? "stopped; saved" : "saved", a.out.c_str(),
+      static_cast<unsigned long long>(p.samples), static_cast<unsigned long long>(p.dropped),
+      static_cast<unsigned long long>(p.unstable), static_cast<unsigned long long>(p.filled),
+      100.0 * static_cast<double>(p.filled) / static_cast<double>(g.size()), p.elapsed_s);
   return kExitOk;
 }
 
@@ -155,16 +168,17 @@ int info(const std::string& path, bool json) {
     std::cout << j.dump(2) << "\n";
     return kExitOk;
   }
-  std::cout << fmt::format("{}: {} map of '{}' for robot {} (URDF {:016x})\n", path, to_string(h.kind), h.end_effector,
-                           h.robot_name, h.urdf_hash);
-  std::cout << fmt::format("  frame {} (soles {:.3f} m apart), seed {}, {} samples\n", h.frame, h.stance_width_m, h.seed,
-                           h.samples);
-  std::cout << fmt::format("  grid: x [{}, {}] y [{}, {}] z [{}, {}] m, cells of {} m: {} x {} x {} positions;\n"
-                           "        {} directions ({} per cube face edge) x {} twists = {} orientations; {} cells\n",
-                           h.grid.min_m.x(), h.grid.max_m.x(), h.grid.min_m.y(), h.grid.max_m.y(), h.grid.min_m.z(),
-                           h.grid.max_m.z(), h.grid.cell_m, dims[0], dims[1], dims[2],
-                           6 * h.grid.dir_per_face * h.grid.dir_per_face, h.grid.dir_per_face, h.grid.twist_bins,
-                           m.grid().orientation_cells(), m.grid().size());
+  std::cout << fmt::format("{}: {} map of '{}' for robot {} (URDF {:016x})\n", path,
+                           to_string(h.kind), h.end_effector, h.robot_name, h.urdf_hash);
+  std::cout << fmt::format("  frame {} (soles {:.3f} m apart), seed {}, {} samples\n", h.frame,
+                           h.stance_width_m, h.seed, h.samples);
+  std::cout << fmt::format(
+      "  grid: x [{}, {}] y [{}, {}] z [{}, {}] m, cells of {} m: {} x {} x {} positions;\n"
+      "        {} directions ({} per cube face edge) x {} twists = {} orientations; {} cells\n",
+      h.grid.min_m.x(), h.grid.max_m.x(), h.grid.min_m.y(), h.grid.max_m.y(), h.grid.min_m.z(),
+      h.grid.max_m.z(), h.grid.cell_m, dims[0], dims[1], dims[2],
+      6 * h.grid.dir_per_face * h.grid.dir_per_face, h.grid.dir_per_face, h.grid.twist_bins,
+      m.grid().orientation_cells(), m.grid().size());
   // The box of positions with any filled cell: what the grid's bounds must cover.
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = Eigen::Vector3d::Constant(-1e9);
   const int n_orient = m.grid().orientation_cells();
@@ -177,11 +191,14 @@ int info(const std::string& path, bool json) {
     }
   }
   if (filled > 0) {
-    std::cout << fmt::format("  filled positions span x [{:.3f}, {:.3f}] y [{:.3f}, {:.3f}] z [{:.3f}, {:.3f}] m (cell centres)\n",
-                             lo.x(), hi.x(), lo.y(), hi.y(), lo.z(), hi.z());
+    std::cout << fmt::format(
+        "  filled positions span x [{:.3f}, {:.3f}] y [{:.3f}, {:.3f}] z [{:.3f}, {:.3f}] m (cell "
+        "centres)\n",
+        lo.x(), hi.x(), lo.y(), hi.y(), lo.z(), hi.z());
   }
-  std::cout << fmt::format("  filled: {} cells ({:.3f}%)\n  quality histogram (0-0.1 ... 0.9-1):", filled,
-                           100.0 * static_cast<double>(filled) / static_cast<double>(m.grid().size()));
+  std::cout << fmt::format(
+      "  filled: {} cells ({:.3f}%)\n  quality histogram (0-0.1 ... 0.9-1):", filled,
+      100.0 * static_cast<double>(filled) / static_cast<double>(m.grid().size()));
   for (auto c : hist) std::cout << " " << c;
   std::cout << "\n";
   return kExitOk;
@@ -194,15 +211,18 @@ std::vector<double> parse_list(const std::string& s, std::size_t n, const std::s
   while (std::getline(ss, item, ',')) {
     char* end = nullptr;
     const double x = std::strtod(item.c_str(), &end);
-    if (item.empty() || *end != '\0' || !std::isfinite(x)) throw std::invalid_argument(fmt::format("{}: '{}' is not a number", what, item));
+    if (item.empty() || *end != '\0' || !std::isfinite(x))
+      throw std::invalid_argument(fmt::format("{}: '{}' is not a number", what, item));
     v.push_back(x);
   }
-  if (v.size() != n) throw std::invalid_argument(fmt::format("{}: expected {} comma-separated numbers", what, n));
+  if (v.size() != n)
+    throw std::invalid_argument(fmt::format("{}: expected {} comma-separated numbers", what, n));
   return v;
 }
 
 // Omega of Eq. 5 from the command line: --axis x|y|z and --direction x,y,z.
-OrientationSet orientation_set(const Grid& grid, const std::string& axis, const std::string& direction) {
+OrientationSet orientation_set(const Grid& grid, const std::string& axis,
+                               const std::string& direction) {
   const auto d = parse_list(direction, 3, "--direction x,y,z");
   const int a = axis == "x" ? 0 : axis == "y" ? 1 : axis == "z" ? 2 : -1;
   if (a < 0) throw std::invalid_argument("--axis must be x, y or z");
@@ -255,9 +275,11 @@ int slice(const SliceArgs& a) {
   if (a.normal.size() != 1) throw std::invalid_argument("--normal must be x, y or z");
   const auto img = render_slice(m, a.normal[0], a.value, set ? &*set : nullptr, a.scale);
   write_png(a.out, img);
-  const auto reached = std::count_if(img.quality.begin(), img.quality.end(), [](double q) { return q > 0; });
-  std::fprintf(stderr, "wrote %s: %d x %d px, %d x %d cells at %s = %.3f m, %ld reached\n", a.out.c_str(), img.width,
-               img.height, img.cells_u, img.cells_v, a.normal.c_str(), a.value, static_cast<long>(reached));
+  const auto reached =
+      std::count_if(img.quality.begin(), img.quality.end(), [](double q) { return q > 0; });
+  std::fprintf(stderr, "wrote %s: %d x %d px, %d x %d cells at %s = %.3f m, %ld reached\n",
+               a.out.c_str(), img.width, img.height, img.cells_u, img.cells_v, a.normal.c_str(),
+               a.value, static_cast<long>(reached));
   return kExitOk;
 }
 
@@ -272,37 +294,47 @@ void add_reachability_commands(CLI::App& app, int& rc, const std::atomic<bool>& 
   r->require_subcommand(1);
 
   auto g = std::make_shared<GenerateArgs>();
-  auto* gen = r->add_subcommand("generate", "sample whole-body configurations into a map (Ctrl-C saves)");
-  gen->add_option("--robot", g->robot, "robot description YAML (with its urdf)")->required()->check(CLI::ExistingFile);
+  auto* gen =
+      r->add_subcommand("generate", "sample whole-body configurations into a map (Ctrl-C saves)");
+  gen->add_option("--robot", g->robot, "robot description YAML (with its urdf)")
+      ->required()
+      ->check(CLI::ExistingFile);
   gen->add_option("-o,--out", g->out, "map file to write")->required();
   gen->add_option("--eef", g->eef, "end effector")->capture_default_str();
   gen->add_option("--kind", g->kind, "stability or manipulability")->capture_default_str();
   gen->add_option("--seed", g->seed, "random seed")->capture_default_str();
-  gen->add_option("--samples", g->samples, "total samples the map should have")->capture_default_str();
+  gen->add_option("--samples", g->samples, "total samples the map should have")
+      ->capture_default_str();
   gen->add_option("--minutes", g->minutes, "stop after this many minutes (0: no limit)");
   gen->add_option("-j,--threads", g->threads, "threads")->capture_default_str();
   gen->add_option("--cell", g->cell_m, "position cell edge (m)")->capture_default_str();
-  gen->add_option("--dir-per-face", g->dir_per_face, "orientation: cube-map cells per face edge")->capture_default_str();
+  gen->add_option("--dir-per-face", g->dir_per_face, "orientation: cube-map cells per face edge")
+      ->capture_default_str();
   gen->add_option("--twist-bins", g->twist_bins, "orientation: twist bins")->capture_default_str();
   gen->add_option("--min", g->min_m, "lower position bounds x y z (m)")->expected(3);
   gen->add_option("--max", g->max_m, "upper position bounds x y z (m)")->expected(3);
-  gen->add_option("--stance-width", g->stance_width_m, "distance between the soles (m; 0: as at rest)");
-  gen->add_option("--fill-log", g->fill_log, "CSV of fill level over time (elapsed_s,samples,filled)");
+  gen->add_option("--stance-width", g->stance_width_m,
+                  "distance between the soles (m; 0: as at rest)");
+  gen->add_option("--fill-log", g->fill_log,
+                  "CSV of fill level over time (elapsed_s,samples,filled)");
   gen->add_flag("--resume", g->resume, "continue the map in --out");
   gen->add_flag("-q,--quiet", g->quiet, "no progress bar");
   gen->callback([g, &rc, &stop] { rc = guarded([&] { return generate(*g, stop); }); });
 
   auto merge_in = std::make_shared<std::vector<std::string>>();
   auto merge_out = std::make_shared<std::string>();
-  auto* merge = r->add_subcommand("merge", "cell-wise maximum of maps (of one robot, end effector, grid)");
+  auto* merge =
+      r->add_subcommand("merge", "cell-wise maximum of maps (of one robot, end effector, grid)");
   merge->add_option("maps", *merge_in, "map files")->required()->check(CLI::ExistingFile);
   merge->add_option("-o,--out", *merge_out, "result")->required();
   merge->callback([merge_in, merge_out, &rc] {
     rc = guarded([&] {
       ReachabilityMap m = ReachabilityMap::load(merge_in->front());
-      for (std::size_t i = 1; i < merge_in->size(); ++i) m.merge(ReachabilityMap::load((*merge_in)[i]));
+      for (std::size_t i = 1; i < merge_in->size(); ++i)
+        m.merge(ReachabilityMap::load((*merge_in)[i]));
       m.save(*merge_out);
-      std::fprintf(stderr, "merged %zu maps: %llu cells filled\n", merge_in->size(), static_cast<unsigned long long>(m.filled()));
+      std::fprintf(stderr, "merged %zu maps: %llu cells filled\n", merge_in->size(),
+                   static_cast<unsigned long long>(m.filled()));
       return kExitOk;
     });
   });
@@ -314,7 +346,9 @@ void add_reachability_commands(CLI::App& app, int& rc, const std::atomic<bool>& 
   auto* fuse = r->add_subcommand("fuse", "fuse maps: product (Eq. 3), weighted or min");
   fuse->add_option("maps", *fuse_in, "map files")->required()->check(CLI::ExistingFile);
   fuse->add_option("-o,--out", *fuse_out, "result")->required();
-  fuse->add_option("--op", *fuse_op, "product, weighted or min")->check(CLI::IsMember({"product", "weighted", "min"}))->capture_default_str();
+  fuse->add_option("--op", *fuse_op, "product, weighted or min")
+      ->check(CLI::IsMember({"product", "weighted", "min"}))
+      ->capture_default_str();
   fuse->add_option("--weights", *fuse_w, "weights of --op weighted, one per map");
   fuse->callback([=, &rc] {
     rc = guarded([&] {
@@ -341,25 +375,32 @@ void add_reachability_commands(CLI::App& app, int& rc, const std::atomic<bool>& 
   auto* slc = r->add_subcommand("slice", "PNG heat map of a plane through a map (like Fig. 3/4)");
   slc->add_option("map", sl->map, "map file")->required();
   slc->add_option("-o,--out", sl->out, "PNG file")->required();
-  slc->add_option("--normal", sl->normal, "the plane's normal axis: x, y or z")->capture_default_str();
-  slc->add_option("--at", sl->value, "the plane's coordinate along the normal (m)")->capture_default_str();
-  slc->add_option("--axis", sl->axis, "best over an orientation set: TCP axis x, y or z along --direction (default: all orientations)");
+  slc->add_option("--normal", sl->normal, "the plane's normal axis: x, y or z")
+      ->capture_default_str();
+  slc->add_option("--at", sl->value, "the plane's coordinate along the normal (m)")
+      ->capture_default_str();
+  slc->add_option("--axis", sl->axis,
+                  "best over an orientation set: TCP axis x, y or z along --direction (default: "
+                  "all orientations)");
   slc->add_option("--direction", sl->direction, "x,y,z")->capture_default_str();
   slc->add_option("--scale", sl->scale, "pixels per cell")->capture_default_str();
   slc->callback([sl, &rc] { rc = guarded([&] { return slice(*sl); }); });
 
   auto q = std::make_shared<QueryArgs>();
-  auto* qry = r->add_subcommand("query", "quality of a pose, or Eq. 5 at a point with an axis along a direction");
+  auto* qry = r->add_subcommand(
+      "query", "quality of a pose, or Eq. 5 at a point with an axis along a direction");
   qry->add_option("map", q->map, "map file")->required();
   auto* pose = qry->add_option("--pose", q->pose, "x,y,z,qx,qy,qz,qw in the stance frame");
   auto* point = qry->add_option("--point", q->point, "x,y,z in the stance frame (Eq. 5)");
   pose->excludes(point);
-  qry->add_option("--axis", q->axis, "TCP axis aligned with --direction: x, y or z")->capture_default_str();
+  qry->add_option("--axis", q->axis, "TCP axis aligned with --direction: x, y or z")
+      ->capture_default_str();
   qry->add_option("--direction", q->direction, "x,y,z")->capture_default_str();
   qry->add_flag("--json", q->json, "JSON output");
   qry->callback([q, &rc] {
     rc = guarded([&] {
-      if (q->pose.empty() && q->point.empty()) throw std::invalid_argument("give --pose or --point");
+      if (q->pose.empty() && q->point.empty())
+        throw std::invalid_argument("give --pose or --point");
       return query(*q);
     });
   });

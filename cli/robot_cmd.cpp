@@ -70,9 +70,10 @@ nlohmann::ordered_json pose_json(const Eigen::Isometry3d& X) {
   const Eigen::Quaterniond qt(X.linear());
   return {{"position", {X.translation().x(), X.translation().y(), X.translation().z()}},
           {"quaternion_xyzw", {qt.x(), qt.y(), qt.z(), qt.w()}},
-          {"rotation", {{X.linear()(0, 0), X.linear()(0, 1), X.linear()(0, 2)},
-                        {X.linear()(1, 0), X.linear()(1, 1), X.linear()(1, 2)},
-                        {X.linear()(2, 0), X.linear()(2, 1), X.linear()(2, 2)}}}};
+          {"rotation",
+           {{X.linear()(0, 0), X.linear()(0, 1), X.linear()(0, 2)},
+            {X.linear()(1, 0), X.linear()(1, 1), X.linear()(1, 2)},
+            {X.linear()(2, 0), X.linear()(2, 1), X.linear()(2, 2)}}}};
 }
 
 // The root: a frame name, or a foot of the description standing at the world origin.
@@ -116,15 +117,18 @@ int info(const Options& o) {
     auto& joints = j["joints"] = nlohmann::ordered_json::array();
     for (int i = 0; i < m.dof(); ++i) {
       const auto& lim = m.limits()[static_cast<std::size_t>(i)];
-      joints.push_back({{"name", m.joint_names()[static_cast<std::size_t>(i)]},
-                        {"lower", std::isfinite(lim.lower) ? nlohmann::ordered_json(lim.lower) : nullptr},
-                        {"upper", std::isfinite(lim.upper) ? nlohmann::ordered_json(lim.upper) : nullptr},
-                        {"velocity", std::isfinite(lim.velocity) ? nlohmann::ordered_json(lim.velocity) : nullptr}});
+      joints.push_back(
+          {{"name", m.joint_names()[static_cast<std::size_t>(i)]},
+           {"lower", std::isfinite(lim.lower) ? nlohmann::ordered_json(lim.lower) : nullptr},
+           {"upper", std::isfinite(lim.upper) ? nlohmann::ordered_json(lim.upper) : nullptr},
+           {"velocity",
+            std::isfinite(lim.velocity) ? nlohmann::ordered_json(lim.velocity) : nullptr}});
     }
     if (l.description) {
       auto& eefs = j["end_effectors"] = nlohmann::ordered_json::array();
       for (const auto& e : l.description->end_effectors) {
-        eefs.push_back({{"name", e.name}, {"kind", e.kind == EndEffector::Kind::foot ? "foot" : "hand"},
+        eefs.push_back({{"name", e.name},
+                        {"kind", e.kind == EndEffector::Kind::foot ? "foot" : "hand"},
                         {"link", m.links()[static_cast<std::size_t>(e.link)].name}});
       }
     }
@@ -138,27 +142,31 @@ int info(const Options& o) {
     std::cout << j.dump(2) << "\n";
     return kExitOk;
   }
-  std::cout << fmt::format("robot {} ({})\n  {} DOF, {} links, total mass {:.3f} kg\n", m.name(), m.source(),
-                           m.dof(), m.num_links(), m.total_mass());
+  std::cout << fmt::format("robot {} ({})\n  {} DOF, {} links, total mass {:.3f} kg\n", m.name(),
+                           m.source(), m.dof(), m.num_links(), m.total_mass());
   std::cout << fmt::format("  {:<24} {:>10} {:>10} {:>10}\n", "joint", "lower", "upper", "vel");
   for (int i = 0; i < m.dof(); ++i) {
     const auto& lim = m.limits()[static_cast<std::size_t>(i)];
-    std::cout << fmt::format("  {:<24} {:>10.4f} {:>10.4f} {:>10.3f}\n", m.joint_names()[static_cast<std::size_t>(i)],
-                             lim.lower, lim.upper, lim.velocity);
+    std::cout << fmt::format("  {:<24} {:>10.4f} {:>10.4f} {:>10.3f}\n",
+                             m.joint_names()[static_cast<std::size_t>(i)], lim.lower, lim.upper,
+                             lim.velocity);
   }
   if (l.description) {
     std::cout << "  end effectors:\n";
     for (const auto& e : l.description->end_effectors) {
-      std::cout << fmt::format("    {:<12} {:<5} on {}\n", e.name, e.kind == EndEffector::Kind::foot ? "foot" : "hand",
+      std::cout << fmt::format("    {:<12} {:<5} on {}\n", e.name,
+                               e.kind == EndEffector::Kind::foot ? "foot" : "hand",
                                m.links()[static_cast<std::size_t>(e.link)].name);
     }
   }
   std::cout << fmt::format("  at the rest posture{}: CoM ({:.4f}, {:.4f}, {:.4f}) m\n",
-                           l.description ? " (first foot's sole at the origin)" : "", com.x(), com.y(), com.z());
+                           l.description ? " (first foot's sole at the origin)" : "", com.x(),
+                           com.y(), com.z());
   if (s.available) {
     std::cout << fmt::format("  support polygon: {} vertices, {:.4f} m^2; stability index {:.3f}\n",
                              s.polygon.vertices.size(), s.polygon.area, s.index);
-    for (const auto& p : s.polygon.vertices) std::cout << fmt::format("    ({:.4f}, {:.4f})\n", p.x(), p.y());
+    for (const auto& p : s.polygon.vertices)
+      std::cout << fmt::format("    ({:.4f}, {:.4f})\n", p.x(), p.y());
   } else {
     std::cout << "  support polygon: give --description with the feet's contact points\n";
   }
@@ -171,7 +179,8 @@ int fk(const Options& o) {
   Eigen::VectorXd q = posture(l);
   for (const auto& a : o.q) {
     const auto eq = a.find('=');
-    if (eq == std::string::npos) throw ModelError(fmt::format("--q '{}': expected NAME=VALUE (radians or metres)", a));
+    if (eq == std::string::npos)
+      throw ModelError(fmt::format("--q '{}': expected NAME=VALUE (radians or metres)", a));
     const int j = m.joint_index(a.substr(0, eq));
     const std::string v = a.substr(eq + 1);
     char* end = nullptr;
@@ -181,8 +190,8 @@ int fk(const Options& o) {
     }
     const auto& lim = m.limits()[static_cast<std::size_t>(j)];
     if (x < lim.lower || x > lim.upper) {
-      std::fprintf(stderr, "warning: %s = %g is outside its limits [%g, %g]\n", a.substr(0, eq).c_str(), x, lim.lower,
-                   lim.upper);
+      std::fprintf(stderr, "warning: %s = %g is outside its limits [%g, %g]\n",
+                   a.substr(0, eq).c_str(), x, lim.lower, lim.upper);
     }
     q[j] = x;
   }
@@ -218,8 +227,10 @@ int fk(const Options& o) {
   std::cout << fmt::format("pose of {} with {} fixed at the origin:\n", o.frame, root_name);
   std::cout << fmt::format("  position   ({:.6f}, {:.6f}, {:.6f}) m\n", X_WF.translation().x(),
                            X_WF.translation().y(), X_WF.translation().z());
-  std::cout << fmt::format("  quaternion (x {:.6f}, y {:.6f}, z {:.6f}, w {:.6f})\n", qt.x(), qt.y(), qt.z(), qt.w());
-  std::cout << fmt::format("centre of mass ({:.6f}, {:.6f}, {:.6f}) m\n", com.x(), com.y(), com.z());
+  std::cout << fmt::format("  quaternion (x {:.6f}, y {:.6f}, z {:.6f}, w {:.6f})\n", qt.x(),
+                           qt.y(), qt.z(), qt.w());
+  std::cout << fmt::format("centre of mass ({:.6f}, {:.6f}, {:.6f}) m\n", com.x(), com.y(),
+                           com.z());
   if (s.available) {
     std::cout << fmt::format("stability index {:.4f} (support polygon of {} vertices)\n", s.index,
                              s.polygon.vertices.size());
@@ -227,7 +238,9 @@ int fk(const Options& o) {
   return kExitOk;
 }
 
-int guarded(const std::function<int()>& f) { return cli::guarded<ModelError>("afford robot", f); }
+int guarded(const std::function<int()>& f) {
+  return cli::guarded<ModelError>("afford robot", f);
+}
 
 }  // namespace
 
@@ -235,18 +248,23 @@ void add_robot_commands(CLI::App& app, int& rc) {
   auto* robot = app.add_subcommand("robot", "inspect robot models (URDF + description)");
   robot->require_subcommand(1);
   auto o = std::make_shared<Options>();
-  auto* i = robot->add_subcommand("info", "DOF, joints and limits, mass, end effectors, support polygon");
+  auto* i =
+      robot->add_subcommand("info", "DOF, joints and limits, mass, end effectors, support polygon");
   i->add_option("urdf", o->urdf, "URDF file")->required()->check(CLI::ExistingFile);
-  i->add_option("-d,--description", o->description, "robot description YAML")->check(CLI::ExistingFile);
+  i->add_option("-d,--description", o->description, "robot description YAML")
+      ->check(CLI::ExistingFile);
   i->add_flag("--json", o->json, "JSON output");
   i->callback([o, &rc] { rc = guarded([&] { return info(*o); }); });
 
-  auto* f = robot->add_subcommand("fk", "pose of a frame, CoM and stability index for a configuration");
+  auto* f =
+      robot->add_subcommand("fk", "pose of a frame, CoM and stability index for a configuration");
   f->add_option("urdf", o->urdf, "URDF file")->required()->check(CLI::ExistingFile);
-  f->add_option("-d,--description", o->description, "robot description YAML")->check(CLI::ExistingFile);
+  f->add_option("-d,--description", o->description, "robot description YAML")
+      ->check(CLI::ExistingFile);
   f->add_option("--q", o->q, "joint value NAME=VALUE (rad or m), repeatable; others: rest posture");
   f->add_option("--frame", o->frame, "link or end effector whose pose to print")->required();
-  f->add_option("--root", o->root, "link or end effector fixed at the world origin (default: URDF root)");
+  f->add_option("--root", o->root,
+                "link or end effector fixed at the world origin (default: URDF root)");
   f->add_flag("--json", o->json, "JSON output");
   f->callback([o, &rc] { rc = guarded([&] { return fk(*o); }); });
 }

@@ -9,5 +9,6 @@ namespace afford::cli {
 std::string own_bin_dir();
 /// Adds `afford scenario start|stop|status FILE [--host NAME]`; the callbacks store the exit code
 /// in rc; stop (Ctrl-C, SIGTERM) ends a running `start` cleanly.
-void add_scenario_commands(CLI::App& app, int& rc, const std::atomic<bool>& stop, const std::string& bin_dir);
+void add_scenario_commands(CLI::App& app, int& rc, const std::atomic<bool>& stop,
+                           const std::string& bin_dir);
 }  // namespace afford::cli

@@ -12,6 +12,8 @@ PACKAGES=(
   libstb-dev
   # Tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
+  # The format check of the sources (ctest: format_check)
+  clang-format
   # Robot models: URDF parsing (urdfdom); KDL only as the test oracle of the kinematics
   liburdfdom-dev liburdfdom-headers-dev libconsole-bridge-dev liborocos-kdl-dev libkdl-parser-dev
   # Test oracle only: another vendor's DDS to prove that users' own DDS apps can subscribe

@@ -26,6 +26,10 @@ function(afford_test name label)
   set_tests_properties(${name} PROPERTIES LABELS ${label} TIMEOUT ${ARG_TIMEOUT})
 endfunction()
 
+# The C++ sources as .clang-format says (skips without Debian 12's clang-format or outside git).
+add_test(NAME format_check COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-format.sh)
+set_tests_properties(format_check PROPERTIES LABELS unit TIMEOUT 120 SKIP_RETURN_CODE 77)
+
 afford_test(params_test unit SOURCES unit/params_test.cpp LIBS afford_util)
 afford_test(introspection_test unit SOURCES unit/introspection_test.cpp LIBS afford_core afford_cli_support)
 afford_test(transport_test unit SOURCES unit/transport_test.cpp LIBS afford_core)

@@ -192,7 +192,8 @@ T Parameters::declare(const std::string& name, const T& default_value,
   if constexpr (requires { value.size(); } && !std::is_same_v<T, std::string>) {
     if (!check.sizes.empty() &&
         std::find(check.sizes.begin(), check.sizes.end(), value.size()) == check.sizes.end()) {
-      throw fail(fmt::format("has {} elements, expected {}", value.size(), fmt::join(check.sizes, " or ")));
+      throw fail(fmt::format("has {} elements, expected {}", value.size(),
+                             fmt::join(check.sizes, " or ")));
     }
   }
   if (check.custom) {

@@ -124,12 +124,16 @@ TEST(FtProtocol, FramesThatAreNoValidAnswerAreClassified) {
 }
 
 TEST(FtProtocol, BoardSideDecodesRequestsOnly) {
-  auto req = [](const can::Frame& f) { return std::get<ft::Request>(ft::decode_request(kBase, f)); };
+  auto req = [](const can::Frame& f) {
+    return std::get<ft::Request>(ft::decode_request(kBase, f));
+  };
   EXPECT_EQ(req(ft::request_gauges(kBase)).op, ft::Opcode::gauges);
   EXPECT_EQ(req(ft::request_calibration_row(kBase, 5)).argument, 5);
   EXPECT_EQ(req(ft::request_set_active_calibration(kBase, 2)).op, ft::Opcode::active_calibration);
   // An answer frame (0x0 with 8 bytes) is not a request; 0x1 exists only as an answer.
-  auto bad = [](const can::Frame& f) { return std::get<ft::DecodeError>(ft::decode_request(kBase, f)); };
+  auto bad = [](const can::Frame& f) {
+    return std::get<ft::DecodeError>(ft::decode_request(kBase, f));
+  };
   EXPECT_EQ(bad(ft::encode(kBase, ft::GaugesEven{})), ft::DecodeError::wrong_dlc);
   EXPECT_EQ(bad(ft::encode(kBase, ft::GaugesOdd{})), ft::DecodeError::unknown_opcode);
   auto row = ft::request_calibration_row(kBase, 1);
@@ -188,7 +192,8 @@ TEST(FtCalibration, InverseRoundTripsWithinQuantisation) {
   for (uint64_t i = 0; i < 200; ++i) {
     auto rng = afford::SplitMix64::for_item(7, i);
     ft::Vector6 w;
-    for (int k = 0; k < 6; ++k) w[k] = (k < 3 ? 100.0 : 3.0) * (2 * rng.uniform() - 1);  // within range on all axes at once
+    for (int k = 0; k < 6; ++k)
+      w[k] = (k < 3 ? 100.0 : 3.0) * (2 * rng.uniform() - 1);  // within range on all axes at once
     bool saturated = true;
     const auto g = c.gauges_for(w, &saturated);
     EXPECT_FALSE(saturated);
@@ -233,7 +238,8 @@ TEST(CanErrorFrames, DecodeIntoTypedEvents) {
   EXPECT_EQ(ev[0].tx_errors, 130);
   EXPECT_EQ(ev[0].rx_errors, 4);
   EXPECT_EQ(ev[1].kind, can::ErrorKind::no_ack);
-  EXPECT_EQ(can::decode_error_frame(CAN_ERR_RESTARTED, {}, 0).at(0).kind, can::ErrorKind::restarted);
+  EXPECT_EQ(can::decode_error_frame(CAN_ERR_RESTARTED, {}, 0).at(0).kind,
+            can::ErrorKind::restarted);
 
   auto s = can::BusState::active;
   s = can::next_state(s, can::ErrorKind::controller_warning);
@@ -258,7 +264,8 @@ ft::Vector6 test_wrench() {
 }
 
 void expect_within(const ft::Vector6& got, const ft::Vector6& want, const ft::Vector6& tol) {
-  for (int i = 0; i < 6; ++i) EXPECT_LE(std::abs(got[i] - want[i]), tol[i] * (1 + 1e-6)) << "axis " << i;
+  for (int i = 0; i < 6; ++i)
+    EXPECT_LE(std::abs(got[i] - want[i]), tol[i] * (1 + 1e-6)) << "axis " << i;
 }
 
 TEST(FtDriver, ReadsTheBoardAndTurnsGaugesIntoTheWrench) {
@@ -271,7 +278,8 @@ TEST(FtDriver, ReadsTheBoardAndTurnsGaugesIntoTheWrench) {
   EXPECT_EQ(d.info().calibration.matrix, ft::example_calibration().matrix);
   EXPECT_EQ(d.info().calibration.counts_per_force, 1000000);
   ft::Sample s;
-  ASSERT_EQ(d.poll(Clock::now() + std::chrono::milliseconds(1), s), ft::FtDriver::PollResult::sample);
+  ASSERT_EQ(d.poll(Clock::now() + std::chrono::milliseconds(1), s),
+            ft::FtDriver::PollResult::sample);
   const auto q = ft::example_calibration().quantisation_si();
   expect_within(s.wrench_si, bus.wrench, q);
   EXPECT_GT(s.stamp_ns, 0);
@@ -295,9 +303,11 @@ TEST(FtDriver, SecondCalibrationAndUnitsOfTheBoard) {
   EXPECT_EQ(d.info().calibration_index, 1);
   EXPECT_EQ(d.info().calibration.force_unit, ft::ForceUnit::lbf);
   ft::Sample s;
-  ASSERT_EQ(d.poll(Clock::now() + std::chrono::milliseconds(1), s), ft::FtDriver::PollResult::sample);
+  ASSERT_EQ(d.poll(Clock::now() + std::chrono::milliseconds(1), s),
+            ft::FtDriver::PollResult::sample);
   expect_within(s.wrench_si, bus.wrench, c2.quantisation_si());
-  // Calibration 2 does not exist: the board acknowledges the one still active, and the driver says so.
+  // Calibration 2 does not exist: the board acknowledges the one still active, and the driver says
+  // so.
   o.calibration_index = 2;
   ft::FtDriver d2(bus, o);
   afford::testing::expect_throw_with<ft::DriverError>([&] { d2.initialize(); },
@@ -343,7 +353,8 @@ TEST(FtDriver, SilentBoardIsCountedAndStale) {
   ft::FtDriver d(bus, {});
   d.initialize();
   ft::Sample s;
-  ASSERT_EQ(d.poll(Clock::now() + std::chrono::milliseconds(1), s), ft::FtDriver::PollResult::sample);
+  ASSERT_EQ(d.poll(Clock::now() + std::chrono::milliseconds(1), s),
+            ft::FtDriver::PollResult::sample);
   bus.powered = false;
   for (int i = 0; i < 3; ++i)
     EXPECT_EQ(d.poll(Clock::now(), s), ft::FtDriver::PollResult::no_answer);
@@ -351,7 +362,8 @@ TEST(FtDriver, SilentBoardIsCountedAndStale) {
   EXPECT_TRUE(d.stale(Clock::now() + std::chrono::milliseconds(6)));
   // It comes back: polling and (after a reboot) initialising work again.
   bus.powered = true;
-  EXPECT_EQ(d.poll(Clock::now() + std::chrono::milliseconds(1), s), ft::FtDriver::PollResult::sample);
+  EXPECT_EQ(d.poll(Clock::now() + std::chrono::milliseconds(1), s),
+            ft::FtDriver::PollResult::sample);
   d.initialize();
   EXPECT_EQ(d.counters().initializations, 2u);
 }
@@ -389,7 +401,8 @@ TEST(FtDriver, CorruptForeignAndLateFramesAreCountedNotUsed) {
     foreign.id = 0x123;
     foreign.dlc = 8;
     bus.rx.push_back(foreign);
-    if (d.poll(Clock::now() + std::chrono::microseconds(200), s) == ft::FtDriver::PollResult::sample) {
+    if (d.poll(Clock::now() + std::chrono::microseconds(200), s) ==
+        ft::FtDriver::PollResult::sample) {
       ++samples;
       expect_within(s.wrench_si, bus.wrench, q);  // a corrupted frame never makes a wrong wrench
     }
@@ -411,7 +424,8 @@ TEST(FtDriver, CorruptForeignAndLateFramesAreCountedNotUsed) {
   EXPECT_EQ(d2.poll(Clock::now(), s), ft::FtDriver::PollResult::no_answer);
   slow.release_held();
   slow.hold_answers = false;
-  EXPECT_EQ(d2.poll(Clock::now() + std::chrono::milliseconds(1), s), ft::FtDriver::PollResult::sample);
+  EXPECT_EQ(d2.poll(Clock::now() + std::chrono::milliseconds(1), s),
+            ft::FtDriver::PollResult::sample);
   EXPECT_EQ(d2.counters().late_frames, 2u);
 }
 
@@ -429,7 +443,8 @@ TEST(FtDriver, PipelinedPollsPairAnswersInOrderAndTimeOut) {
   // The second answer of the middle request is lost on the way.
   bus.rx.erase(bus.rx.begin() + 3);
   std::vector<ft::Sample> got;
-  d.service(Clock::now() + std::chrono::milliseconds(1), [&](const ft::Sample& s) { got.push_back(s); });
+  d.service(Clock::now() + std::chrono::milliseconds(1),
+            [&](const ft::Sample& s) { got.push_back(s); });
   EXPECT_EQ(got.size(), 2u);
   EXPECT_EQ(d.counters().missing_answers, 1u);
   EXPECT_EQ(d.outstanding(), 0u);
@@ -451,14 +466,16 @@ TEST(FtDriver, StatusErrorBitsAreReportedAndTheSampleWithheld) {
   d.initialize();
   bus.board.set_status(ft::status_bit::kTemperature);
   ft::Sample s;
-  EXPECT_EQ(d.poll(Clock::now() + std::chrono::milliseconds(1), s), ft::FtDriver::PollResult::status_error);
+  EXPECT_EQ(d.poll(Clock::now() + std::chrono::milliseconds(1), s),
+            ft::FtDriver::PollResult::status_error);
   EXPECT_EQ(d.counters().status_errors, 1u);
   EXPECT_EQ(d.counters().last_status, ft::status_bit::kTemperature | ft::status_bit::kError);
   EXPECT_EQ(d.counters().samples, 0u);
   // A saturated gauge raises its bit too.
   bus.board.set_status(0);
   bus.wrench[0] = 5000;
-  EXPECT_EQ(d.poll(Clock::now() + std::chrono::milliseconds(1), s), ft::FtDriver::PollResult::status_error);
+  EXPECT_EQ(d.poll(Clock::now() + std::chrono::milliseconds(1), s),
+            ft::FtDriver::PollResult::status_error);
   EXPECT_EQ(d.counters().last_status, ft::status_bit::kGaugeSaturated | ft::status_bit::kError);
 }
 
@@ -492,28 +509,35 @@ calibrations:
     counts_per_torque: 100
     force_unit: lbf
     torque_unit: lbf-in
-)", ".yaml");
+)",
+                                    ".yaml");
   const auto b = ft::BoardConfig::load(good);
   EXPECT_EQ(b.serial, "W1234");
   EXPECT_EQ(b.base_id, 33);
   EXPECT_EQ(b.calibrations.at(0).matrix(5, 0), -1);
   EXPECT_EQ(b.calibrations.at(0).torque_unit, ft::TorqueUnit::lbf_in);
   expect_throw_with<ft::ConfigError>(
-      [&] { ft::BoardConfig::load(write_temp_file("calibrations:\n  - matrix: [[1]]\n", ".yaml")); },
+      [&] {
+        ft::BoardConfig::load(write_temp_file("calibrations:\n  - matrix: [[1]]\n", ".yaml"));
+      },
       {":2:", "6 rows"});
   expect_throw_with<ft::ConfigError>(
-      [&] { ft::BoardConfig::load(write_temp_file("serail: X\n", ".yaml")); }, {":1:", "unknown key 'serail'"});
+      [&] { ft::BoardConfig::load(write_temp_file("serail: X\n", ".yaml")); },
+      {":1:", "unknown key 'serail'"});
   expect_throw_with<ft::ConfigError>([&] { ft::BoardConfig::load("/nonexistent.yaml"); },
                                      {"cannot read board file"});
-  const auto prof = ft::WrenchProfile::load(write_temp_file(
-      "loop: true\nkeyframes:\n  - {t: 0, wrench: [0, 0, 0, 0, 0, 0]}\n  - {t: 2, wrench: [10, 0, -20, 0, 0, 1]}\n",
-      ".yaml"));
+  const auto prof = ft::WrenchProfile::load(
+      write_temp_file("loop: true\nkeyframes:\n  - {t: 0, wrench: [0, 0, 0, 0, 0, 0]}\n  - {t: 2, "
+                      "wrench: [10, 0, -20, 0, 0, 1]}\n",
+                      ".yaml"));
   EXPECT_NEAR(prof.at(1.0)[0], 5.0, 1e-12);
   EXPECT_NEAR(prof.at(3.0)[2], -10.0, 1e-12);  // looped: t = 1
   expect_throw_with<ft::ConfigError>(
       [&] {
-        ft::WrenchProfile::load(write_temp_file(
-            "keyframes:\n  - {t: 1, wrench: [0, 0, 0, 0, 0, 0]}\n  - {t: 1, wrench: [0, 0, 0, 0, 0, 0]}\n", ".yaml"));
+        ft::WrenchProfile::load(
+            write_temp_file("keyframes:\n  - {t: 1, wrench: [0, 0, 0, 0, 0, 0]}\n  - {t: 1, "
+                            "wrench: [0, 0, 0, 0, 0, 0]}\n",
+                            ".yaml"));
       },
       {":3:", "increase"});
 }

@@ -45,7 +45,9 @@ GenerationOptions options(uint64_t samples, int threads = 1) {
   return o;
 }
 
-std::string tmp(const std::string& name) { return "/tmp/afford-reach-test-" + std::to_string(::getpid()) + "-" + name; }
+std::string tmp(const std::string& name) {
+  return "/tmp/afford-reach-test-" + std::to_string(::getpid()) + "-" + name;
+}
 
 TEST(Grid, EveryCellCentreMapsBackToItsCell) {
   const Grid g(small_grid());
@@ -194,7 +196,8 @@ TEST(Generation, FootMapStandsOnTheOtherSoleAlone) {
     if (!s.valid || s.quality <= 0) continue;
     robot::forward_kinematics(m, data, s.q, robot::Root{lf.link, X_SL * lf.X_LE.inverse()});
     // Stored only when the CoM is over the standing sole, with Eq. 2 on that sole alone.
-    EXPECT_NEAR(robot::stability_index(polygon, robot::center_of_mass(m, data).head<2>()), s.quality, 1e-12);
+    EXPECT_NEAR(robot::stability_index(polygon, robot::center_of_mass(m, data).head<2>()),
+                s.quality, 1e-12);
     EXPECT_EQ(map.grid().index(robot::frame_pose(m, data, rf.link) * rf.X_LE), s.cell);
     ++stored;
   }
@@ -225,7 +228,8 @@ TEST(Merge, OrderIndependentAndAssociative) {
   EXPECT_EQ(ab_c.cells(), a_bc.cells());
   EXPECT_EQ(ab_c.header().samples, 24000u);
   for (std::size_t i = 0; i < ab_c.cells().size(); ++i) {
-    ASSERT_EQ(ab_c.cells()[i], std::max({maps[0].cells()[i], maps[1].cells()[i], maps[2].cells()[i]}));
+    ASSERT_EQ(ab_c.cells()[i],
+              std::max({maps[0].cells()[i], maps[1].cells()[i], maps[2].cells()[i]}));
   }
   GenerationOptions other = options(100);
   other.end_effector = "left_hand";
@@ -273,7 +277,10 @@ TEST(Queries, Eq5OnAMapWithKnownContent) {
   EXPECT_EQ(best_quality(map, p, up), 0.0);
   // Fill one of those cells and one cell the set does not contain.
   const int64_t pi = g.position_index(p);
-  const auto at = [&](int o) { return static_cast<std::size_t>(pi) * static_cast<std::size_t>(g.orientation_cells()) + static_cast<std::size_t>(o); };
+  const auto at = [&](int o) {
+    return static_cast<std::size_t>(pi) * static_cast<std::size_t>(g.orientation_cells()) +
+           static_cast<std::size_t>(o);
+  };
   map.cells()[at(up.cells()[2])] = 100;
   Eigen::Matrix3d down = Eigen::Matrix3d::Identity();
   down.col(1) *= -1;
@@ -287,7 +294,8 @@ TEST(Queries, Eq5OnAMapWithKnownContent) {
   // Another position: nothing there.
   EXPECT_EQ(best_quality(map, p + Eigen::Vector3d(0.1, 0, 0), up), 0.0);
   // Eq. 6 over points, and the best-k poses.
-  const std::vector<Eigen::Vector3d> pts{p + Eigen::Vector3d(0.1, 0, 0), p, Eigen::Vector3d(9, 9, 9)};
+  const std::vector<Eigen::Vector3d> pts{p + Eigen::Vector3d(0.1, 0, 0), p,
+                                         Eigen::Vector3d(9, 9, 9)};
   const auto qs = best_qualities(map, pts, up);
   EXPECT_EQ(qs, (std::vector<double>{0.0, 100 / 255.0, 0.0}));
   const auto poses = best_poses(map, pts, up, 6);
@@ -296,9 +304,11 @@ TEST(Queries, Eq5OnAMapWithKnownContent) {
   EXPECT_LT((poses[0].X_SE.linear().col(2) - Eigen::Vector3d::UnitZ()).norm(), 1e-9);
   // y_eef along a horizontal handrail direction: a full circle of orientations.
   const OrientationSet rail(g, AxisAlignment{1, Eigen::Vector3d(1, 1, 0)});
-  for (const auto& R : rail.rotations()) EXPECT_LT((R.col(1) - Eigen::Vector3d(1, 1, 0).normalized()).norm(), 1e-9);
+  for (const auto& R : rail.rotations())
+    EXPECT_LT((R.col(1) - Eigen::Vector3d(1, 1, 0).normalized()).norm(), 1e-9);
   EXPECT_GE(rail.cells().size(), 6u);
-  EXPECT_THROW(OrientationSet(g, AxisAlignment{3, Eigen::Vector3d::UnitZ()}), std::invalid_argument);
+  EXPECT_THROW(OrientationSet(g, AxisAlignment{3, Eigen::Vector3d::UnitZ()}),
+               std::invalid_argument);
   EXPECT_THROW(OrientationSet(g, AxisAlignment{0, Eigen::Vector3d::Zero()}), std::invalid_argument);
 }
 
@@ -307,7 +317,8 @@ TEST(Slice, HeatMapOfAKnownCell) {
   const Grid& g = map.grid();
   const Eigen::Vector3d p(0.25, -0.35, 1.05);
   const int64_t pi = g.position_index(p);
-  map.cells()[static_cast<std::size_t>(pi) * static_cast<std::size_t>(g.orientation_cells()) + 7] = 255;
+  map.cells()[static_cast<std::size_t>(pi) * static_cast<std::size_t>(g.orientation_cells()) + 7] =
+      255;
   const auto img = render_slice(map, 'z', 1.05, nullptr, 4);
   EXPECT_EQ(img.cells_u, 12);
   EXPECT_EQ(img.cells_v, 14);
@@ -356,14 +367,18 @@ TEST(Storage, RoundTripAndEveryKindOfBadFile) {
     return p;
   };
   using afford::testing::expect_throw_with;
-  const auto truncated = write("truncated.afrm", std::vector<char>(bytes.begin(), bytes.end() - 100));
+  const auto truncated =
+      write("truncated.afrm", std::vector<char>(bytes.begin(), bytes.end() - 100));
   expect_throw_with<MapError>([&] { ReachabilityMap::load(truncated); }, {truncated, "truncated"});
   auto flipped = bytes;
   flipped[flipped.size() / 2] ^= 0x40;
   const auto corrupt = write("corrupt.afrm", flipped);
   expect_throw_with<MapError>([&] { ReachabilityMap::load(corrupt); }, {corrupt, "checksum"});
-  const auto foreign = write("foreign.afrm", std::vector<char>{'P', 'K', 3, 4, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0});
-  expect_throw_with<MapError>([&] { ReachabilityMap::load(foreign); }, {foreign, "not an afford reachability map"});
+  const auto foreign =
+      write("foreign.afrm", std::vector<char>{'P', 'K', 3, 4, 0, 0, 0, 0, 0, 0, 0, 0,
+                                              0,   0,   0, 0, 0, 0, 0, 0, 0, 0, 0, 0});
+  expect_throw_with<MapError>([&] { ReachabilityMap::load(foreign); },
+                              {foreign, "not an afford reachability map"});
   auto newer = bytes;
   newer[8] = 9;  // format version
   const auto version = write("version.afrm", newer);

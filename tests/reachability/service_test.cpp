@@ -38,13 +38,16 @@ std::string make_map() {
 
 TEST(ReachabilityService, AnswersLikeTheLibraryAndRefusesBadRequests) {
   const std::string file = make_map();
-  afford::testing::Child service({afford::testing::bin("afford-reachability"), "--set", "maps=[" + file + "]", "--set",
+  afford::testing::Child service({afford::testing::bin("afford-reachability"), "--set",
+                                  "maps=[" + file + "]", "--set",
                                   "robot_urdf=" + kModels + "/armar4_like/armar4_like.urdf"});
   afford::Node node(afford::Node::Options{"test", std::nullopt, std::nullopt});
-  afford::ServiceClient<ReachabilityQueryRequest, ReachabilityQueryReply> client(node, "afford/reachability/query");
+  afford::ServiceClient<ReachabilityQueryRequest, ReachabilityQueryReply> client(
+      node, "afford/reachability/query");
   ASSERT_TRUE(client.wait_for_server(20s)) << service.stderr_text();
 
-  // A table top 0.9 m high in front of the robot, palm on it (Table 1: z_eef along the normal n = +z).
+  // A table top 0.9 m high in front of the robot, palm on it (Table 1: z_eef along the normal n =
+  // +z).
   reach::BatchQuery q;
   q.end_effector = "right_hand";
   for (double x = 0.1; x <= 0.5; x += 0.05) {
@@ -92,7 +95,8 @@ TEST(ReachabilityService, AnswersLikeTheLibraryAndRefusesBadRequests) {
 
 TEST(ReachabilityService, BadMapFileIsAConfigurationError) {
   const std::string bad = afford::testing::write_temp_file("not a map", ".afrm");
-  const auto r = afford::testing::run({afford::testing::bin("afford-reachability"), "--set", "maps=[" + bad + "]"}, 20s);
+  const auto r = afford::testing::run(
+      {afford::testing::bin("afford-reachability"), "--set", "maps=[" + bad + "]"}, 20s);
   EXPECT_EQ(r.exit_code, afford::kExitFailure);
   EXPECT_NE(r.err.find("not an afford reachability map"), std::string::npos) << r.err;
   const auto none = afford::testing::run({afford::testing::bin("afford-reachability")}, 20s);

@@ -29,7 +29,9 @@ const std::string kModels = AFFORD_ROBOT_MODELS_DIR;
 const std::string kDescriptions = AFFORD_TEST_DESCRIPTIONS_DIR;
 const std::string kRealRobots = AFFORD_REALDATA_DIR "/robots";
 
-std::string bundled_urdf() { return kModels + "/armar4_like/armar4_like.urdf"; }
+std::string bundled_urdf() {
+  return kModels + "/armar4_like/armar4_like.urdf";
+}
 
 struct RobotCase {
   std::string urdf;
@@ -39,20 +41,28 @@ struct RobotCase {
 
 std::vector<RobotCase> cases() {
   return {
-      {bundled_urdf(), kModels + "/armar4_like/armar4_like.yaml",
+      {bundled_urdf(),
+       kModels + "/armar4_like/armar4_like.yaml",
        {{"pelvis", "r_tcp"}, {"pelvis", "l_sole"}, {"pelvis", "head_camera"}, {"l_sole", "r_tcp"}}},
-      {kRealRobots + "/jvrc1.urdf", kDescriptions + "/jvrc1.yaml",
+      {kRealRobots + "/jvrc1.urdf",
+       kDescriptions + "/jvrc1.yaml",
        {{"base_link", "r_wrist"}, {"base_link", "l_ankle"}, {"l_ankle", "r_wrist"}}},
-      {kRealRobots + "/talos_full_v2.urdf", kDescriptions + "/talos.yaml",
-       {{"base_link", "gripper_left_base_link"}, {"base_link", "right_sole_link"},
+      {kRealRobots + "/talos_full_v2.urdf",
+       kDescriptions + "/talos.yaml",
+       {{"base_link", "gripper_left_base_link"},
+        {"base_link", "right_sole_link"},
         {"left_sole_link", "gripper_right_base_link"}}},
-      {kRealRobots + "/g1_29dof_rev_1_0.urdf", kDescriptions + "/g1.yaml",
-       {{"pelvis", "left_rubber_hand"}, {"pelvis", "right_ankle_roll_link"},
+      {kRealRobots + "/g1_29dof_rev_1_0.urdf",
+       kDescriptions + "/g1.yaml",
+       {{"pelvis", "left_rubber_hand"},
+        {"pelvis", "right_ankle_roll_link"},
         {"left_ankle_roll_link", "right_rubber_hand"}}},
   };
 }
 
-bool exists(const std::string& p) { return std::filesystem::exists(p); }
+bool exists(const std::string& p) {
+  return std::filesystem::exists(p);
+}
 
 Eigen::VectorXd random_q(const RobotModel& m, std::mt19937& rng) {
   Eigen::VectorXd q(m.dof());
@@ -74,7 +84,8 @@ Eigen::Isometry3d from_kdl(const KDL::Frame& f) {
   return X;
 }
 
-// Joint values of a KDL chain from ours: KDL has no mimic joints, so a mimic gets its computed value.
+// Joint values of a KDL chain from ours: KDL has no mimic joints, so a mimic gets its computed
+// value.
 KDL::JntArray kdl_q(const KDL::Chain& chain, const RobotModel& m, const Eigen::VectorXd& q,
                     std::vector<std::pair<int, double>>& column_of) {
   KDL::JntArray jq(chain.getNrOfJoints());
@@ -99,7 +110,8 @@ class AgainstKdl : public ::testing::TestWithParam<int> {};
 
 TEST_P(AgainstKdl, ForwardKinematicsAndJacobians) {
   const auto c = cases()[static_cast<std::size_t>(GetParam())];
-  if (!exists(c.urdf)) GTEST_SKIP() << c.urdf << " is missing (../shared/realdata beside the clone)";
+  if (!exists(c.urdf))
+    GTEST_SKIP() << c.urdf << " is missing (../shared/realdata beside the clone)";
   const RobotModel m = RobotModel::from_urdf_file(c.urdf);
   KDL::Tree tree;
   ASSERT_TRUE(kdl_parser::treeFromFile(c.urdf, tree));
@@ -125,7 +137,9 @@ TEST_P(AgainstKdl, ForwardKinematicsAndJacobians) {
       ASSERT_GE(jac.JntToJac(jq, Jk), 0);
       Eigen::MatrixXd Jref = Eigen::MatrixXd::Zero(6, m.dof());
       for (std::size_t k = 0; k < cols.size(); ++k) {
-        for (int r = 0; r < 6; ++r) Jref(r, cols[k].first) += cols[k].second * Jk(static_cast<unsigned>(r), static_cast<unsigned>(k));
+        for (int r = 0; r < 6; ++r)
+          Jref(r, cols[k].first) +=
+              cols[k].second * Jk(static_cast<unsigned>(r), static_cast<unsigned>(k));
       }
       Jacobian6 J;
       frame_jacobian(m, d, t, J);
@@ -179,9 +193,12 @@ TEST_P(FiniteDifferences, FrameAndComJacobiansWithAFootFixed) {
       const Eigen::Vector3d cm = center_of_mass(m, d2);
       const Eigen::Vector3d v = (Xp * p_LP - Xm * p_LP) / (2 * h);
       const Eigen::Vector3d w = rot_diff(Xp.linear(), Xm.linear()) / (2 * h);
-      EXPECT_LT((J.col(i).head<3>() - v).norm(), 1e-6) << m.joint_names()[static_cast<std::size_t>(i)];
-      EXPECT_LT((J.col(i).tail<3>() - w).norm(), 1e-6) << m.joint_names()[static_cast<std::size_t>(i)];
-      EXPECT_LT((Jc.col(i) - (cp - cm) / (2 * h)).norm(), 1e-6) << m.joint_names()[static_cast<std::size_t>(i)];
+      EXPECT_LT((J.col(i).head<3>() - v).norm(), 1e-6)
+          << m.joint_names()[static_cast<std::size_t>(i)];
+      EXPECT_LT((J.col(i).tail<3>() - w).norm(), 1e-6)
+          << m.joint_names()[static_cast<std::size_t>(i)];
+      EXPECT_LT((Jc.col(i) - (cp - cm) / (2 * h)).norm(), 1e-6)
+          << m.joint_names()[static_cast<std::size_t>(i)];
     }
   }
 }
@@ -231,16 +248,19 @@ TEST(RobotModels, BundledHumanoid) {
   EXPECT_NEAR(r.model.total_mass(), 70.4, 0.5);
   RobotData d(r.model);
   const auto& lf = r.description.end_effector("left_foot");
-  forward_kinematics(r.model, d, Eigen::VectorXd::Zero(r.model.dof()), Root{lf.link, Eigen::Isometry3d::Identity()});
+  forward_kinematics(r.model, d, Eigen::VectorXd::Zero(r.model.dof()),
+                     Root{lf.link, Eigen::Isometry3d::Identity()});
   // Standing straight: the head's top is about 1.75 m above the sole; both soles on z = 0.
   const auto& rf = r.description.end_effector("right_foot");
   EXPECT_NEAR(frame_pose(r.model, d, rf.link).translation().z(), 0.0, 1e-12);
   EXPECT_NEAR(frame_pose(r.model, d, rf.link).translation().y(), -0.2, 1e-12);
-  const double head_top = (frame_pose(r.model, d, r.model.link_index("head")) * Eigen::Vector3d(0, 0, 0.2)).z();
+  const double head_top =
+      (frame_pose(r.model, d, r.model.link_index("head")) * Eigen::Vector3d(0, 0, 0.2)).z();
   EXPECT_NEAR(head_top, 1.73, 0.05);
   // The TCP axes follow Fig. 7: at q = 0 the left palm faces the body (-y), so z_eef = +y, and the
   // fingers (x_eef) point down.
-  const Eigen::Matrix3d R = frame_pose(r.model, d, r.description.end_effector("left_hand").link).linear();
+  const Eigen::Matrix3d R =
+      frame_pose(r.model, d, r.description.end_effector("left_hand").link).linear();
   EXPECT_LT((R.col(2) - Eigen::Vector3d::UnitY()).norm(), 1e-9);
   EXPECT_LT((R.col(0) + Eigen::Vector3d::UnitZ()).norm(), 1e-9);
 }
@@ -312,8 +332,10 @@ TEST(Manipulability, PlanarTwoLinkArmClosedForm) {
   Jacobian6 J;
   frame_jacobian(m, d, m.link_index("tip"), J);
   const Eigen::MatrixXd Jxy = J.topRows<2>();
-  const double mid = extended_manipulability(Jxy, joint_limit_weights(m.limits(), Eigen::Vector2d(0, M_PI / 2), {0, 1}));
-  const double near = extended_manipulability(Jxy, joint_limit_weights(m.limits(), Eigen::Vector2d(2.95, M_PI / 2), {0, 1}));
+  const double mid = extended_manipulability(
+      Jxy, joint_limit_weights(m.limits(), Eigen::Vector2d(0, M_PI / 2), {0, 1}));
+  const double near = extended_manipulability(
+      Jxy, joint_limit_weights(m.limits(), Eigen::Vector2d(2.95, M_PI / 2), {0, 1}));
   EXPECT_GT(mid, 0.0);
   EXPECT_LE(mid, 1.0);
   EXPECT_LT(near, mid);
@@ -322,9 +344,11 @@ TEST(Manipulability, PlanarTwoLinkArmClosedForm) {
 }
 
 PlacedShape box(Eigen::Vector3d p, Eigen::Vector3d size, double yaw = 0) {
-  return {CollisionShape::Kind::box, Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix(), p, size};
+  return {CollisionShape::Kind::box,
+          Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix(), p, size};
 }
-PlacedShape capsule(Eigen::Vector3d p, double r, double len, const Eigen::Matrix3d& R = Eigen::Matrix3d::Identity()) {
+PlacedShape capsule(Eigen::Vector3d p, double r, double len,
+                    const Eigen::Matrix3d& R = Eigen::Matrix3d::Identity()) {
   return {CollisionShape::Kind::capsule, R, p, {r, len, 0}};
 }
 PlacedShape sphere(Eigen::Vector3d p, double r) {
@@ -344,15 +368,18 @@ TEST(Collision, ConvexPairsAgainstClosedForms) {
   EXPECT_TRUE(intersect(capsule({0, 0, 0}, 0.2, 1), capsule({0.39, 0, 0}, 0.2, 1)));
   EXPECT_FALSE(intersect(capsule({0, 0, 0}, 0.2, 1), capsule({0.41, 0, 0}, 0.2, 1)));
   // Crossed capsules: one along z, one along x, 0.3 above the first one's top end cap.
-  const Eigen::Matrix3d along_x = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Eigen::Matrix3d along_x =
+      Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
   EXPECT_TRUE(intersect(capsule({0, 0, 0}, 0.1, 1), capsule({0, 0, 0.5 + 0.19}, 0.1, 2, along_x)));
   EXPECT_FALSE(intersect(capsule({0, 0, 0}, 0.1, 1), capsule({0, 0, 0.5 + 0.21}, 0.1, 2, along_x)));
   // Sphere against a box face and a box corner.
   EXPECT_TRUE(intersect(box({0, 0, 0}, {1, 1, 1}), sphere({0.5 + 0.29, 0, 0}, 0.3)));
   EXPECT_FALSE(intersect(box({0, 0, 0}, {1, 1, 1}), sphere({0.5 + 0.31, 0, 0}, 0.3)));
   const double corner = 0.5 + 0.3 / std::sqrt(3.0);
-  EXPECT_TRUE(intersect(box({0, 0, 0}, {1, 1, 1}), sphere({corner - 0.01, corner - 0.01, corner - 0.01}, 0.3)));
-  EXPECT_FALSE(intersect(box({0, 0, 0}, {1, 1, 1}), sphere({corner + 0.01, corner + 0.01, corner + 0.01}, 0.3)));
+  EXPECT_TRUE(intersect(box({0, 0, 0}, {1, 1, 1}),
+                        sphere({corner - 0.01, corner - 0.01, corner - 0.01}, 0.3)));
+  EXPECT_FALSE(intersect(box({0, 0, 0}, {1, 1, 1}),
+                         sphere({corner + 0.01, corner + 0.01, corner + 0.01}, 0.3)));
   // Containment.
   EXPECT_TRUE(intersect(box({0, 0, 0}, {2, 2, 2}), sphere({0.1, 0.2, 0.3}, 0.1)));
 }
@@ -364,8 +391,9 @@ TEST(Collision, BundledRobotRestIsFreeAndAHandInTheChestIsNot) {
   RobotData d(r.model);
   forward_kinematics(r.model, d, r.description.rest_posture);
   std::pair<int, int> hit{-1, -1};
-  EXPECT_FALSE(sc.in_collision(r.model, d, &hit)) << r.model.links()[static_cast<std::size_t>(std::max(hit.first, 0))].name
-                                                  << " / " << r.model.links()[static_cast<std::size_t>(std::max(hit.second, 0))].name;
+  EXPECT_FALSE(sc.in_collision(r.model, d, &hit))
+      << r.model.links()[static_cast<std::size_t>(std::max(hit.first, 0))].name << " / "
+      << r.model.links()[static_cast<std::size_t>(std::max(hit.second, 0))].name;
   forward_kinematics(r.model, d, Eigen::VectorXd::Zero(r.model.dof()));
   EXPECT_FALSE(sc.in_collision(r.model, d));
   // Right arm swung across the body: upper arm forward and inward, forearm bent into the chest.
@@ -411,7 +439,8 @@ TEST_P(LegClosure, PlacesTheSwingFootAtFkTargets) {
       const double hi = GetParam() == 0 ? lim.upper : std::min(lim.upper, q_true[j] + 0.4);
       q_true[j] = std::uniform_real_distribution<double>(lo, hi)(rng);
     }
-    if (GetParam() == 0) q_true[m.joint_index("r_knee")] = std::max(q_true[m.joint_index("r_knee")], 0.05);
+    if (GetParam() == 0)
+      q_true[m.joint_index("r_knee")] = std::max(q_true[m.joint_index("r_knee")], 0.05);
     forward_kinematics(m, d, q_true, root);
     const Eigen::Isometry3d target = frame_pose(m, d, rf.link) * rf.X_LE;
     Eigen::VectorXd q = r.description.rest_posture;
@@ -470,39 +499,53 @@ void expect_model_error(F f, std::initializer_list<std::string> parts) {
 TEST(BadInput, UrdfErrorsNameFileAndElement) {
   const auto broken = write("broken.urdf", "<robot name='x'><link name='a'></robot>");
   expect_model_error([&] { RobotModel::from_urdf_file(broken); }, {broken, "not a valid URDF"});
-  const auto massless = write("massless.urdf",
-                              "<robot name='x'><link name='a'/><link name='b'/><joint name='j' type='revolute'>"
-                              "<parent link='a'/><child link='b'/><axis xyz='0 0 1'/>"
-                              "<limit lower='-1' upper='1' effort='1' velocity='1'/></joint></robot>");
+  const auto massless =
+      write("massless.urdf",
+            "<robot name='x'><link name='a'/><link name='b'/><joint name='j' type='revolute'>"
+            "<parent link='a'/><child link='b'/><axis xyz='0 0 1'/>"
+            "<limit lower='-1' upper='1' effort='1' velocity='1'/></joint></robot>");
   expect_model_error([&] { RobotModel::from_urdf_file(massless); }, {massless, "<inertial>"});
-  const auto nomass = write("nomass.urdf", "<robot name='x'><link name='a'><inertial><origin xyz='0 0 0'/>"
-                                           "<inertia ixx='1' ixy='0' ixz='0' iyy='1' iyz='0' izz='1'/>"
-                                           "</inertial></link></robot>");
+  const auto nomass = write("nomass.urdf",
+                            "<robot name='x'><link name='a'><inertial><origin xyz='0 0 0'/>"
+                            "<inertia ixx='1' ixy='0' ixz='0' iyy='1' iyz='0' izz='1'/>"
+                            "</inertial></link></robot>");
   expect_model_error([&] { RobotModel::from_urdf_file(nomass); }, {nomass});
-  const auto nolimit = write("nolimit.urdf",
-                             "<robot name='x'><link name='a'><inertial><mass value='1'/><inertia ixx='1' ixy='0'"
-                             " ixz='0' iyy='1' iyz='0' izz='1'/></inertial></link><link name='b'/><joint name='j'"
-                             " type='prismatic'><parent link='a'/><child link='b'/><axis xyz='0 0 1'/></joint></robot>");
+  const auto nolimit = write(
+      "nolimit.urdf",
+      "<robot name='x'><link name='a'><inertial><mass value='1'/><inertia ixx='1' ixy='0'"
+      " ixz='0' iyy='1' iyz='0' izz='1'/></inertial></link><link name='b'/><joint name='j'"
+      " type='prismatic'><parent link='a'/><child link='b'/><axis xyz='0 0 1'/></joint></robot>");
   expect_model_error([&] { RobotModel::from_urdf_file(nolimit); }, {nolimit});
-  expect_model_error([&] { RobotModel::from_urdf_file("/nonexistent.urdf"); }, {"/nonexistent.urdf"});
+  expect_model_error([&] { RobotModel::from_urdf_file("/nonexistent.urdf"); },
+                     {"/nonexistent.urdf"});
 }
 
 TEST(BadInput, DescriptionErrorsNameFileLineAndElement) {
   const std::string urdf = bundled_urdf();
-  const auto unknown_link = write("d1.yaml", "robot: armar4_like\nend_effectors:\n  left_hand: {kind: hand, link: l_palm}\n");
-  expect_model_error([&] { Robot::load(urdf, unknown_link); }, {unknown_link + ":3", "no link 'l_palm'", "armar4_like"});
+  const auto unknown_link = write(
+      "d1.yaml", "robot: armar4_like\nend_effectors:\n  left_hand: {kind: hand, link: l_palm}\n");
+  expect_model_error([&] { Robot::load(urdf, unknown_link); },
+                     {unknown_link + ":3", "no link 'l_palm'", "armar4_like"});
   const auto unknown_key = write("d2.yaml", "robot: armar4_like\nend_effector: {}\n");
-  expect_model_error([&] { Robot::load(urdf, unknown_key); }, {unknown_key + ":2", "unknown key 'end_effector'"});
+  expect_model_error([&] { Robot::load(urdf, unknown_key); },
+                     {unknown_key + ":2", "unknown key 'end_effector'"});
   const auto wrong_robot = write("d3.yaml", "robot: talos\n");
-  expect_model_error([&] { Robot::load(urdf, wrong_robot); }, {"for robot 'talos'", "'armar4_like'"});
+  expect_model_error([&] { Robot::load(urdf, wrong_robot); },
+                     {"for robot 'talos'", "'armar4_like'"});
   const auto bad_rest = write("d4.yaml", "robot: armar4_like\nrest_posture:\n  l_knee: -1.0\n");
-  expect_model_error([&] { Robot::load(urdf, bad_rest); }, {bad_rest + ":3", "outside the joint's limits"});
-  const auto bad_joint = write("d5.yaml", "robot: armar4_like\ngroups:\n  arm: [l_elbow, l_wrist]\n");
-  expect_model_error([&] { Robot::load(urdf, bad_joint); }, {bad_joint + ":3", "no independent joint 'l_wrist'"});
-  const auto few_contacts = write("d6.yaml", "robot: armar4_like\nend_effectors:\n  f: {kind: foot, link: l_sole, contacts: [[0,0,0]]}\n");
+  expect_model_error([&] { Robot::load(urdf, bad_rest); },
+                     {bad_rest + ":3", "outside the joint's limits"});
+  const auto bad_joint =
+      write("d5.yaml", "robot: armar4_like\ngroups:\n  arm: [l_elbow, l_wrist]\n");
+  expect_model_error([&] { Robot::load(urdf, bad_joint); },
+                     {bad_joint + ":3", "no independent joint 'l_wrist'"});
+  const auto few_contacts = write(
+      "d6.yaml",
+      "robot: armar4_like\nend_effectors:\n  f: {kind: foot, link: l_sole, contacts: [[0,0,0]]}\n");
   expect_model_error([&] { Robot::load(urdf, few_contacts); }, {few_contacts, "at least 3"});
   const Robot r = Robot::load(kModels + "/armar4_like/armar4_like.yaml");
-  expect_model_error([&] { r.description.end_effector("tail"); }, {"no end effector 'tail'", "left_hand"});
+  expect_model_error([&] { r.description.end_effector("tail"); },
+                     {"no end effector 'tail'", "left_hand"});
   expect_model_error([&] { r.model.link_index("wing"); }, {"no link or frame 'wing'"});
   RobotData d(r.model);
   EXPECT_THROW(forward_kinematics(r.model, d, Eigen::VectorXd::Zero(3)), std::invalid_argument);

@@ -1,5 +1,6 @@
 // afford-sim-robot + afford-sim-contact over DDS: the right hand driven 5 cm into a wall 3 cm in
-// front of it; the wrench at the sensor grows to the contact's force, pointing back out of the wall.
+// front of it; the wrench at the sensor grows to the contact's force, pointing back out of the
+// wall.
 #include <condition_variable>
 #include <mutex>
 
@@ -42,7 +43,8 @@ TEST(SimContactProcess, HandPushedIntoAWallFeelsIt) {
         cv.notify_all();
       },
       afford::Qos::sensor(10));
-  auto cart = node.publish<afford::msg::CartesianVelocity>("afford/robot/cartesian_velocity", afford::Qos::events());
+  auto cart = node.publish<afford::msg::CartesianVelocity>("afford/robot/cartesian_velocity",
+                                                           afford::Qos::events());
   Child robot({bin("afford-sim-robot")});
   Eigen::Isometry3d X_WE = Eigen::Isometry3d::Identity();
   {
@@ -54,23 +56,27 @@ TEST(SimContactProcess, HandPushedIntoAWallFeelsIt) {
   const Eigen::Vector3d p = X_WE.translation();
   // A wall whose face is 3 cm in front of the hand (world +x), probe radius 1 cm.
   const auto scene = afford::testing::write_temp_file(
-      fmt::format("name: wall\nobjects:\n  - {{name: wall, shape: box, size: [0.1, 2.0, 2.0], position: [{}, {}, {}]}}\n",
+      fmt::format("name: wall\nobjects:\n  - {{name: wall, shape: box, size: [0.1, 2.0, 2.0], "
+                  "position: [{}, {}, {}]}}\n",
                   p.x() + 0.03 + 0.05, p.y(), p.z()),
       ".yaml");
   Child contact({bin("afford-sim-contact"), "--set", "scene=" + scene});
   {
     std::unique_lock lock(m);
-    ASSERT_TRUE(cv.wait_for(lock, 30s, [&] { return wrench.has_value(); })) << contact.stderr_text();
+    ASSERT_TRUE(cv.wait_for(lock, 30s, [&] { return wrench.has_value(); }))
+        << contact.stderr_text();
     EXPECT_EQ(afford::msg::from_msg(wrench->wrench().force()).norm(), 0.0) << "not touching yet";
   }
   ASSERT_TRUE(cart.wait_for_subscriptions(1, 30s));
   afford::msg::CartesianVelocity c;
   c.end_effector("right_hand");
   c.linear_mps().x(0.05);
-  c.duration_s(0.42);  // 2.1 cm: 1.1 cm into the 1 cm probe's reach of the wall -> 20 kN/m x 1 mm = 20 N
+  c.duration_s(
+      0.42);  // 2.1 cm: 1.1 cm into the 1 cm probe's reach of the wall -> 20 kN/m x 1 mm = 20 N
   cart.publish(c);
   std::unique_lock lock(m);
-  ASSERT_TRUE(cv.wait_for(lock, 20s, [&] { return state && state->motion() == "idle" && peak > 10; }))
+  ASSERT_TRUE(
+      cv.wait_for(lock, 20s, [&] { return state && state->motion() == "idle" && peak > 10; }))
       << contact.stderr_text() << robot.stderr_text();
   cv.wait_for(lock, 500ms);  // the last states after the motion ended
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();

@@ -112,7 +112,8 @@ TEST(ContactSim, WrenchAtTheWristSensor) {
   EXPECT_NEAR(w[3], -1.0, 1e-12);
   EXPECT_NEAR(w[4], 0.0, 1e-12);
   EXPECT_NEAR(w[5], 0.0, 1e-12);
-  EXPECT_EQ(sim::ContactSim::wrench_at_sensor(sim::Contact{}, X_WS), (Eigen::Matrix<double, 6, 1>::Zero()));
+  EXPECT_EQ(sim::ContactSim::wrench_at_sensor(sim::Contact{}, X_WS),
+            (Eigen::Matrix<double, 6, 1>::Zero()));
 }
 
 }  // namespace

@@ -21,7 +21,8 @@ struct States {
   std::mutex m;
   std::condition_variable cv;
   std::optional<afford::msg::RobotState> last;
-  bool wait(const std::function<bool(const afford::msg::RobotState&)>& pred, std::chrono::milliseconds t) {
+  bool wait(const std::function<bool(const afford::msg::RobotState&)>& pred,
+            std::chrono::milliseconds t) {
     std::unique_lock lock(m);
     return cv.wait_for(lock, t, [&] { return last && pred(*last); });
   }
@@ -45,8 +46,10 @@ TEST(SimRobotProcess, CartesianApproachTrajectoryAndRefusals) {
         states.cv.notify_all();
       },
       afford::Qos::sensor(10));
-  auto cart = node.publish<afford::msg::CartesianVelocity>("afford/robot/cartesian_velocity", afford::Qos::events());
-  auto traj = node.publish<afford::msg::JointTrajectory>("afford/robot/trajectory", afford::Qos::events());
+  auto cart = node.publish<afford::msg::CartesianVelocity>("afford/robot/cartesian_velocity",
+                                                           afford::Qos::events());
+  auto traj =
+      node.publish<afford::msg::JointTrajectory>("afford/robot/trajectory", afford::Qos::events());
   Child robot({bin("afford-sim-robot"), "--set", "stance=[0.9, 0.0, 0.0]"});
   ASSERT_TRUE(states.wait([](const auto&) { return true; }, 30s)) << robot.stderr_text();
   ASSERT_TRUE(cart.wait_for_subscriptions(1, 30s));
@@ -86,12 +89,18 @@ TEST(SimRobotProcess, CartesianApproachTrajectoryAndRefusals) {
       if (s.joint_names()[k] == j) return s.positions()[k];
     return std::nan("");
   };
-  ASSERT_TRUE(states.wait([&](const auto& s) { return s.motion() == "idle" && std::abs(at(s, "r_elbow") + 0.9) < 1e-6; }, 20s))
+  ASSERT_TRUE(states.wait(
+      [&](const auto& s) {
+        return s.motion() == "idle" && std::abs(at(s, "r_elbow") + 0.9) < 1e-6;
+      },
+      20s))
       << robot.stderr_text();
   // Refused: a joint the robot does not have.
   t.joint_names({"tail"});
   traj.publish(t);
-  ASSERT_TRUE(states.wait([](const auto& s) { return s.last_error().find("no joint 'tail'") != std::string::npos; }, 10s));
+  ASSERT_TRUE(states.wait(
+      [](const auto& s) { return s.last_error().find("no joint 'tail'") != std::string::npos; },
+      10s));
   EXPECT_EQ(robot.stop(), 0);
 }
 

@@ -55,7 +55,8 @@ TEST(RobotSim, CartesianMotionMovesOnlyTheArm) {
   for (int i = 0; i < 100; ++i) s.step(0.01);
   EXPECT_EQ(s.motion(), sim::RobotSim::Motion::idle);
   const auto X1 = s.X_WE("right_hand");
-  EXPECT_NEAR((X1.translation() - X0.translation() - Eigen::Vector3d(0.05, 0, 0)).norm(), 0.0, 1e-3);
+  EXPECT_NEAR((X1.translation() - X0.translation() - Eigen::Vector3d(0.05, 0, 0)).norm(), 0.0,
+              1e-3);
   EXPECT_LT(Eigen::AngleAxisd(X1.linear() * X0.linear().transpose()).angle(), 1e-3);
   for (int j = 0; j < r.model.dof(); ++j) {
     if (std::find(arm.begin(), arm.end(), j) != arm.end()) continue;
@@ -71,17 +72,27 @@ TEST(RobotSim, BadCommandsAreRefused) {
   const auto& r = robot();
   sim::RobotSim s(r, stance());
   using afford::testing::expect_throw_with;
-  expect_throw_with<std::invalid_argument>([&] { s.follow({{Eigen::VectorXd::Zero(3), 1.0}}); }, {"point 0", "31"});
+  expect_throw_with<std::invalid_argument>(
+      [&] {
+        s.follow({{Eigen::VectorXd::Zero(3), 1.0}});
+      },
+      {"point 0", "31"});
   Eigen::VectorXd q = s.q();
   q[0] = 100;
   expect_throw_with<std::invalid_argument>([&] { s.follow({{q, 1.0}}); }, {"outside"});
   q = s.q();
-  expect_throw_with<std::invalid_argument>([&] { s.follow({{q, 1.0}, {q, 0.5}}); }, {"point 1", "increase"});
+  expect_throw_with<std::invalid_argument>(
+      [&] {
+        s.follow({{q, 1.0}, {q, 0.5}});
+      },
+      {"point 1", "increase"});
   q[3] = std::nan("");
   EXPECT_THROW(s.follow({{q, 1.0}}), std::invalid_argument);
   EXPECT_THROW(s.move_cartesian("tentacle", Eigen::Vector3d::Zero(), 1.0, {1}), rb::ModelError);
-  EXPECT_THROW(s.move_cartesian("right_hand", Eigen::Vector3d(std::nan(""), 0, 0), 1.0, {1}), std::invalid_argument);
-  EXPECT_THROW(s.move_cartesian("right_hand", Eigen::Vector3d::Zero(), 1.0, {}), std::invalid_argument);
+  EXPECT_THROW(s.move_cartesian("right_hand", Eigen::Vector3d(std::nan(""), 0, 0), 1.0, {1}),
+               std::invalid_argument);
+  EXPECT_THROW(s.move_cartesian("right_hand", Eigen::Vector3d::Zero(), 1.0, {}),
+               std::invalid_argument);
   EXPECT_EQ(s.motion(), sim::RobotSim::Motion::idle) << "a refused command changes nothing";
 }
 

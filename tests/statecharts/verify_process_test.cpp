@@ -90,8 +90,9 @@ class VerifyProcess : public ::testing::Test {
     // default 0.1 s now and then; 0.5 s still finds the dead source of the second test at once.
     // A slow force ramp (2 N/s: ~7 s from contact to f_min) so that the stop, sent by a new process
     // that first discovers the chart (10 ms typically, 2.6 s at worst), comes while pushing.
-    Child verify({bin("afford-verify"), "--set", "wrench_topic=afford/sim/ft/applied_wrench", "--set",
-                  "wrench_timeout=0.5", "--set", "data=[push_rate_nps=2, push_timeout_s=30]"});
+    Child verify({bin("afford-verify"), "--set", "wrench_topic=afford/sim/ft/applied_wrench",
+                  "--set", "wrench_timeout=0.5", "--set",
+                  "data=[push_rate_nps=2, push_timeout_s=30]"});
     // As a user would: ask for every reachable lean/support hypothesis, wait for two results.
     Child ask({bin("afford"), "verify", "--count", "2", "--wait", "20", "--timeout", "120"});
 

@@ -21,7 +21,8 @@ void expect_throw_with(F f, std::initializer_list<std::string> parts) {
     f();
     ADD_FAILURE() << "no exception thrown";
   } catch (const E& e) {
-    for (const auto& p : parts) EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
+    for (const auto& p : parts)
+      EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
   }
 }
 

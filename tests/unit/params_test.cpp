@@ -12,7 +12,9 @@ namespace {
 using afford::ParameterError;
 using afford::Parameters;
 
-std::string write_file(const std::string& text) { return afford::testing::write_temp_file(text, ".yaml"); }
+std::string write_file(const std::string& text) {
+  return afford::testing::write_temp_file(text, ".yaml");
+}
 
 template <class F>
 void expect_error(F f, std::initializer_list<std::string> parts) {

@@ -36,9 +36,9 @@ class Affordances final : public afford::Component {
         p.declare<int>("best_k", o.best_k, "best end-effector poses per hypothesis (Sec. 3.3)",
                        {.min = 0, .max = 1000});
     // The camera in the stance frame until the robot state topic provides it (issue 9).
-    const auto cam_p = p.declare<std::vector<double>>("camera_position_m", {0.05, 0.0, 1.55},
-                                                      "camera position in the stance frame (m)",
-                                                      {.sizes = {3}});
+    const auto cam_p =
+        p.declare<std::vector<double>>("camera_position_m", {0.05, 0.0, 1.55},
+                                       "camera position in the stance frame (m)", {.sizes = {3}});
     const auto cam_t = p.declare<std::vector<double>>("camera_look_at_m", {1.0, 0.0, 0.9},
                                                       "point the camera looks at, stance frame (m)",
                                                       {.sizes = {3}});

@@ -33,8 +33,7 @@ class Perception final : public afford::Component {
         {.sizes = {0, 3}});
     const auto imu_rpy = p.declare<std::vector<double>>(
         "imu_rpy_deg", {0, 0, 0},
-        "IMU orientation in the cloud's frame, R_CI (roll pitch yaw, deg)",
-        {.sizes = {0, 3}});
+        "IMU orientation in the cloud's frame, R_CI (roll pitch yaw, deg)", {.sizes = {0, 3}});
     imu_max_age_s_ =
         p.declare<double>("imu_max_age_s", 1.0,
                           "refuse frames when the last IMU sample is older (s)", {.min = 0.001});

@@ -24,7 +24,8 @@ struct Face {
 // an 18-degree cell. About 4x faster than std::atan, which dominated a single-pose query.
 inline double atan_unit(double x) {
   const double x2 = x * x;
-  return x * (0.9998660 + x2 * (-0.3302995 + x2 * (0.1801410 + x2 * (-0.0851330 + x2 * 0.0208351))));
+  return x *
+         (0.9998660 + x2 * (-0.3302995 + x2 * (0.1801410 + x2 * (-0.0851330 + x2 * 0.0208351))));
 }
 
 // atan2 from atan_unit by octant: the same accuracy over (-pi, pi].
@@ -36,10 +37,14 @@ inline double atan2_fast(double y, double x) {
   return y < 0 ? -a : a;
 }
 
-inline int face_id(int k, double sign) { return 2 * k + (sign < 0 ? 1 : 0); }
+inline int face_id(int k, double sign) {
+  return 2 * k + (sign < 0 ? 1 : 0);
+}
 
 // A reference direction perpendicular to each face's normal, for the twist angle.
-inline Eigen::Vector3d face_reference(int k) { return Eigen::Vector3d::Unit((k + 1) % 3); }
+inline Eigen::Vector3d face_reference(int k) {
+  return Eigen::Vector3d::Unit((k + 1) % 3);
+}
 
 }  // namespace
 
@@ -51,20 +56,23 @@ void GridSpec::validate() const {
     throw std::invalid_argument("reachability grid: every max bound must exceed its min bound");
   }
   if (cell_m < 0.005 || cell_m > 1.0) {
-    throw std::invalid_argument(fmt::format("reachability grid: cell size {} m is outside [0.005, 1] m", cell_m));
+    throw std::invalid_argument(
+        fmt::format("reachability grid: cell size {} m is outside [0.005, 1] m", cell_m));
   }
   if (dir_per_face < 1 || dir_per_face > 64 || twist_bins < 1 || twist_bins > 360) {
-    throw std::invalid_argument("reachability grid: orientation bins out of range (1..64 per face, 1..360 twist)");
+    throw std::invalid_argument(
+        "reachability grid: orientation bins out of range (1..64 per face, 1..360 twist)");
   }
   const Grid g(*this);
   if (g.size() > kMaxCells) {
-    throw std::invalid_argument(fmt::format("reachability grid: {} cells exceed the limit of {}", g.size(), kMaxCells));
+    throw std::invalid_argument(
+        fmt::format("reachability grid: {} cells exceed the limit of {}", g.size(), kMaxCells));
   }
 }
 
 bool GridSpec::operator==(const GridSpec& o) const {
-  return min_m == o.min_m && max_m == o.max_m && cell_m == o.cell_m && dir_per_face == o.dir_per_face &&
-         twist_bins == o.twist_bins;
+  return min_m == o.min_m && max_m == o.max_m && cell_m == o.cell_m &&
+         dir_per_face == o.dir_per_face && twist_bins == o.twist_bins;
 }
 
 Grid::Grid(const GridSpec& s) : spec_(s) {
@@ -79,7 +87,8 @@ Grid::Grid(const GridSpec& s) : spec_(s) {
 int64_t Grid::position_index(const Eigen::Vector3d& p) const {
   const Eigen::Vector3d r = (p - spec_.min_m) / spec_.cell_m;
   if (!(r.x() >= 0 && r.y() >= 0 && r.z() >= 0)) return -1;  // also rejects NaN
-  const auto ix = static_cast<int64_t>(r.x()), iy = static_cast<int64_t>(r.y()), iz = static_cast<int64_t>(r.z());
+  const auto ix = static_cast<int64_t>(r.x()), iy = static_cast<int64_t>(r.y()),
+             iz = static_cast<int64_t>(r.z());
   if (ix >= nx_ || iy >= ny_ || iz >= nz_) return -1;
   return (ix * ny_ + iy) * nz_ + iz;
 }
@@ -92,7 +101,8 @@ int Grid::orientation_index(const Eigen::Matrix3d& R) const {
   const double sign = d[k] < 0 ? -1.0 : 1.0;
   const int u = (k + 1) % 3, v = (k + 2) % 3;
   const double inv = 1.0 / std::abs(d[k]);
-  const double a = atan_unit(std::clamp(d[u] * inv, -1.0, 1.0)), b = atan_unit(std::clamp(d[v] * inv, -1.0, 1.0));
+  const double a = atan_unit(std::clamp(d[u] * inv, -1.0, 1.0)),
+               b = atan_unit(std::clamp(d[v] * inv, -1.0, 1.0));
   const int n = spec_.dir_per_face;
   const int iu = std::min(n - 1, static_cast<int>((a + kQuarterPi) / (2 * kQuarterPi) * n));
   const int iv = std::min(n - 1, static_cast<int>((b + kQuarterPi) / (2 * kQuarterPi) * n));
@@ -108,7 +118,8 @@ int Grid::orientation_index(const Eigen::Matrix3d& R) const {
 
 Eigen::Vector3d Grid::position_center(int64_t p) const {
   const int64_t iz = p % nz_, iy = (p / nz_) % ny_, ix = p / (static_cast<int64_t>(ny_) * nz_);
-  return spec_.min_m + spec_.cell_m * Eigen::Vector3d(static_cast<double>(ix) + 0.5, static_cast<double>(iy) + 0.5,
+  return spec_.min_m + spec_.cell_m * Eigen::Vector3d(static_cast<double>(ix) + 0.5,
+                                                      static_cast<double>(iy) + 0.5,
                                                       static_cast<double>(iz) + 0.5);
 }
 
@@ -118,7 +129,8 @@ Eigen::Matrix3d Grid::orientation_center(int o) const {
   const int k = f / 2;
   const double sign = (f % 2) ? -1.0 : 1.0;
   const int u = (k + 1) % 3, v = (k + 2) % 3;
-  const double a = -kQuarterPi + (iu + 0.5) * (2 * kQuarterPi) / n, b = -kQuarterPi + (iv + 0.5) * (2 * kQuarterPi) / n;
+  const double a = -kQuarterPi + (iu + 0.5) * (2 * kQuarterPi) / n,
+               b = -kQuarterPi + (iv + 0.5) * (2 * kQuarterPi) / n;
   Eigen::Vector3d d;
   d[k] = sign;
   d[u] = std::tan(a);

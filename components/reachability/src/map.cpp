@@ -44,14 +44,16 @@ class Writer {
 
 class Reader {
  public:
-  Reader(const uint8_t* p, std::size_t n, std::string file) : p_(p), n_(n), file_(std::move(file)) {}
+  Reader(const uint8_t* p, std::size_t n, std::string file)
+      : p_(p), n_(n), file_(std::move(file)) {}
   uint8_t u8() { return take<uint8_t>(); }
   uint32_t u32() { return take<uint32_t>(); }
   uint64_t u64() { return take<uint64_t>(); }
   double f64() { return take<double>(); }
   std::string str() {
     const uint32_t len = u32();
-    if (len > n_ - pos_ || len > 4096) throw MapError(fmt::format("{}: corrupted header (a string of {} bytes)", file_, len));
+    if (len > n_ - pos_ || len > 4096)
+      throw MapError(fmt::format("{}: corrupted header (a string of {} bytes)", file_, len));
     std::string s(reinterpret_cast<const char*>(p_ + pos_), len);
     pos_ += len;
     return s;
@@ -123,11 +125,16 @@ MapHeader read_header(Reader& r, const std::string& file) {
 
 const char* to_string(QualityKind k) {
   switch (k) {
-    case QualityKind::stability: return "stability";
-    case QualityKind::manipulability: return "manipulability";
-    case QualityKind::fused_product: return "fused-product";
-    case QualityKind::fused_weighted: return "fused-weighted";
-    default: return "fused-min";
+    case QualityKind::stability:
+      return "stability";
+    case QualityKind::manipulability:
+      return "manipulability";
+    case QualityKind::fused_product:
+      return "fused-product";
+    case QualityKind::fused_weighted:
+      return "fused-weighted";
+    default:
+      return "fused-min";
   }
 }
 
@@ -136,10 +143,12 @@ QualityKind quality_kind_from_string(const std::string& s) {
                  QualityKind::fused_weighted, QualityKind::fused_min}) {
     if (s == to_string(k)) return k;
   }
-  throw std::invalid_argument(fmt::format("unknown quality kind '{}' (stability, manipulability)", s));
+  throw std::invalid_argument(
+      fmt::format("unknown quality kind '{}' (stability, manipulability)", s));
 }
 
-ReachabilityMap::ReachabilityMap(MapHeader header) : header_(std::move(header)), grid_(header_.grid) {
+ReachabilityMap::ReachabilityMap(MapHeader header)
+    : header_(std::move(header)), grid_(header_.grid) {
   header_.grid.validate();
   cells_.assign(grid_.size(), 0);
 }
@@ -157,14 +166,16 @@ void ReachabilityMap::raise(uint64_t index, uint8_t q) {
 }
 
 uint64_t ReachabilityMap::filled() const {
-  return static_cast<uint64_t>(cells_.size() - static_cast<std::size_t>(std::count(cells_.begin(), cells_.end(), 0)));
+  return static_cast<uint64_t>(
+      cells_.size() - static_cast<std::size_t>(std::count(cells_.begin(), cells_.end(), 0)));
 }
 
 std::vector<uint64_t> ReachabilityMap::histogram(int bins) const {
   std::vector<uint64_t> h(static_cast<std::size_t>(bins), 0);
   for (uint8_t v : cells_) {
     if (v == 0) continue;
-    h[std::min<std::size_t>(static_cast<std::size_t>((v - 1) * bins / 255), static_cast<std::size_t>(bins - 1))]++;
+    h[std::min<std::size_t>(static_cast<std::size_t>((v - 1) * bins / 255),
+                            static_cast<std::size_t>(bins - 1))]++;
   }
   return h;
 }
@@ -173,10 +184,12 @@ void ReachabilityMap::check_compatible(const ReachabilityMap& o, const std::stri
   const auto& a = header_;
   const auto& b = o.header_;
   if (a.robot_name != b.robot_name || a.urdf_hash != b.urdf_hash) {
-    throw MapError(fmt::format("{}: maps of different robots ({} and {})", what, a.robot_name, b.robot_name));
+    throw MapError(
+        fmt::format("{}: maps of different robots ({} and {})", what, a.robot_name, b.robot_name));
   }
   if (a.end_effector != b.end_effector) {
-    throw MapError(fmt::format("{}: maps of different end effectors ({} and {})", what, a.end_effector, b.end_effector));
+    throw MapError(fmt::format("{}: maps of different end effectors ({} and {})", what,
+                               a.end_effector, b.end_effector));
   }
   if (!(a.grid == b.grid) || a.frame != b.frame || a.stance_width_m != b.stance_width_m) {
     throw MapError(fmt::format("{}: maps on different grids or stances", what));
@@ -186,12 +199,13 @@ void ReachabilityMap::check_compatible(const ReachabilityMap& o, const std::stri
 void ReachabilityMap::merge(const ReachabilityMap& o) {
   check_compatible(o, "merge");
   if (header_.kind != o.header_.kind) {
-    throw MapError(fmt::format("merge: maps of different quality kinds ({} and {})", to_string(header_.kind),
-                               to_string(o.header_.kind)));
+    throw MapError(fmt::format("merge: maps of different quality kinds ({} and {})",
+                               to_string(header_.kind), to_string(o.header_.kind)));
   }
   for (std::size_t i = 0; i < cells_.size(); ++i) cells_[i] = std::max(cells_[i], o.cells_[i]);
   header_.samples += o.header_.samples;
-  if (header_.seed != o.header_.seed) header_.seed = 0;  // a mix of seeds: no single seed describes it
+  if (header_.seed != o.header_.seed)
+    header_.seed = 0;  // a mix of seeds: no single seed describes it
 }
 
 void ReachabilityMap::save(const std::string& path) const {
@@ -203,8 +217,10 @@ void ReachabilityMap::save(const std::string& path) const {
   w.u32(static_cast<uint32_t>(h.buf.size()));
   w.raw(h.buf.data(), h.buf.size());
   std::vector<uint8_t> z(ZSTD_compressBound(cells_.size()));
-  const std::size_t zn = ZSTD_compress(z.data(), z.size(), cells_.data(), cells_.size(), kZstdLevel);
-  if (ZSTD_isError(zn)) throw MapError(fmt::format("{}: compression failed: {}", path, ZSTD_getErrorName(zn)));
+  const std::size_t zn =
+      ZSTD_compress(z.data(), z.size(), cells_.data(), cells_.size(), kZstdLevel);
+  if (ZSTD_isError(zn))
+    throw MapError(fmt::format("{}: compression failed: {}", path, ZSTD_getErrorName(zn)));
   w.u64(cells_.size());
   w.u64(zn);
   w.raw(z.data(), zn);
@@ -213,7 +229,8 @@ void ReachabilityMap::save(const std::string& path) const {
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw MapError(fmt::format("cannot write '{}'", tmp));
-    out.write(reinterpret_cast<const char*>(w.buf.data()), static_cast<std::streamsize>(w.buf.size()));
+    out.write(reinterpret_cast<const char*>(w.buf.data()),
+              static_cast<std::streamsize>(w.buf.size()));
     if (!out) throw MapError(fmt::format("cannot write '{}' (disk full?)", tmp));
   }
   std::filesystem::rename(tmp, path);  // a reader never sees half a file
@@ -230,7 +247,8 @@ ReachabilityMap ReachabilityMap::load(const std::string& path) {
   for (int i = 0; i < 8; ++i) r.u8();
   const uint32_t version = r.u32();
   if (version != kVersion) {
-    throw MapError(fmt::format("{}: map format version {}, this build reads version {}", path, version, kVersion));
+    throw MapError(fmt::format("{}: map format version {}, this build reads version {}", path,
+                               version, kVersion));
   }
   const uint32_t hlen = r.u32();
   if (hlen > buf.size() - r.pos()) throw MapError(fmt::format("{}: truncated file (header)", path));
@@ -240,25 +258,30 @@ ReachabilityMap ReachabilityMap::load(const std::string& path) {
   const uint64_t raw = r.u64();
   const uint64_t zn = r.u64();
   if (zn + 8 != buf.size() - r.pos()) {
-    throw MapError(fmt::format("{}: truncated or extended file ({} bytes of payload and checksum expected, {} present)",
-                               path, zn + 8, buf.size() - r.pos()));
+    throw MapError(fmt::format(
+        "{}: truncated or extended file ({} bytes of payload and checksum expected, {} present)",
+        path, zn + 8, buf.size() - r.pos()));
   }
   const std::size_t payload = r.pos();
   uint64_t stored;
   std::memcpy(&stored, buf.data() + payload + zn, 8);
-  if (stored != fnv1a(buf.data(), payload + zn)) throw MapError(fmt::format("{}: checksum mismatch: the file is corrupted", path));
+  if (stored != fnv1a(buf.data(), payload + zn))
+    throw MapError(fmt::format("{}: checksum mismatch: the file is corrupted", path));
   ReachabilityMap m(std::move(header));
   if (raw != m.cells_.size()) {
-    throw MapError(fmt::format("{}: payload of {} cells for a grid of {}", path, raw, m.cells_.size()));
+    throw MapError(
+        fmt::format("{}: payload of {} cells for a grid of {}", path, raw, m.cells_.size()));
   }
-  const std::size_t got = ZSTD_decompress(m.cells_.data(), m.cells_.size(), buf.data() + payload, zn);
+  const std::size_t got =
+      ZSTD_decompress(m.cells_.data(), m.cells_.size(), buf.data() + payload, zn);
   if (ZSTD_isError(got) || got != raw) throw MapError(fmt::format("{}: corrupted payload", path));
   return m;
 }
 
 namespace {
 
-ReachabilityMap fused(const std::vector<const ReachabilityMap*>& maps, QualityKind kind, const std::string& what) {
+ReachabilityMap fused(const std::vector<const ReachabilityMap*>& maps, QualityKind kind,
+                      const std::string& what) {
   if (maps.empty()) throw MapError(what + ": no maps given");
   for (std::size_t i = 1; i < maps.size(); ++i) maps[0]->check_compatible(*maps[i], what);
   MapHeader h = maps[0]->header();
@@ -280,11 +303,13 @@ ReachabilityMap fuse_product(const std::vector<const ReachabilityMap*>& maps) {
   return out;
 }
 
-ReachabilityMap fuse_weighted(const std::vector<const ReachabilityMap*>& maps, const std::vector<double>& w) {
+ReachabilityMap fuse_weighted(const std::vector<const ReachabilityMap*>& maps,
+                              const std::vector<double>& w) {
   if (w.size() != maps.size()) throw MapError("weighted fusion: one weight per map is needed");
   double sum = 0;
   for (double x : w) {
-    if (!(x >= 0) || !std::isfinite(x)) throw MapError("weighted fusion: weights must be finite and >= 0");
+    if (!(x >= 0) || !std::isfinite(x))
+      throw MapError("weighted fusion: weights must be finite and >= 0");
     sum += x;
   }
   if (sum <= 0) throw MapError("weighted fusion: the weights sum to 0");

@@ -12,13 +12,16 @@ constexpr int kMaxBestK = 10'000;
 MapStore::MapStore(const std::vector<std::string>& files, const std::string& robot, uint64_t hash) {
   for (const auto& f : files) {
     auto m = std::make_shared<const ReachabilityMap>(ReachabilityMap::load(f));
-    if (!robot.empty() && (m->header().robot_name != robot || (hash != 0 && m->header().urdf_hash != hash))) {
-      throw MapError(fmt::format("{}: a map of robot '{}', not of '{}'", f, m->header().robot_name, robot));
+    if (!robot.empty() &&
+        (m->header().robot_name != robot || (hash != 0 && m->header().urdf_hash != hash))) {
+      throw MapError(
+          fmt::format("{}: a map of robot '{}', not of '{}'", f, m->header().robot_name, robot));
     }
     for (const auto& e : maps_) {
-      if (e.map->header().end_effector == m->header().end_effector && e.map->header().kind == m->header().kind) {
-        throw MapError(fmt::format("{} and {}: two {} maps of '{}'", e.file, f, to_string(m->header().kind),
-                                   m->header().end_effector));
+      if (e.map->header().end_effector == m->header().end_effector &&
+          e.map->header().kind == m->header().kind) {
+        throw MapError(fmt::format("{} and {}: two {} maps of '{}'", e.file, f,
+                                   to_string(m->header().kind), m->header().end_effector));
       }
     }
     maps_.push_back({f, std::move(m)});
@@ -42,14 +45,16 @@ BatchResult MapStore::query(const BatchQuery& q) const {
     }
   }
   if (!chosen) {
-    throw std::invalid_argument(fmt::format("no {}map of end effector '{}' (loaded: {})",
-                                            q.kind.empty() ? "" : q.kind + " ", q.end_effector,
-                                            have.empty() ? "none" : fmt::format("{}", fmt::join(have, ", "))));
+    throw std::invalid_argument(fmt::format(
+        "no {}map of end effector '{}' (loaded: {})", q.kind.empty() ? "" : q.kind + " ",
+        q.end_effector, have.empty() ? "none" : fmt::format("{}", fmt::join(have, ", "))));
   }
   if (q.points_S.size() > kMaxPoints) {
-    throw std::invalid_argument(fmt::format("{} points exceed the limit of {} per request", q.points_S.size(), kMaxPoints));
+    throw std::invalid_argument(
+        fmt::format("{} points exceed the limit of {} per request", q.points_S.size(), kMaxPoints));
   }
-  if (q.best_k < 0 || q.best_k > kMaxBestK) throw std::invalid_argument(fmt::format("best_k must be in 0..{}", kMaxBestK));
+  if (q.best_k < 0 || q.best_k > kMaxBestK)
+    throw std::invalid_argument(fmt::format("best_k must be in 0..{}", kMaxBestK));
   for (const auto& p : q.points_S) {
     if (!p.allFinite()) throw std::invalid_argument("a surface point is not finite");
   }

@@ -7,9 +7,11 @@
 namespace afford::reachability {
 
 OrientationSet::OrientationSet(const Grid& grid, const AxisAlignment& a) {
-  if (a.axis < 0 || a.axis > 2) throw std::invalid_argument("AxisAlignment: axis must be 0 (x), 1 (y) or 2 (z)");
+  if (a.axis < 0 || a.axis > 2)
+    throw std::invalid_argument("AxisAlignment: axis must be 0 (x), 1 (y) or 2 (z)");
   const double norm = a.direction_S.norm();
-  if (!(norm > 1e-9) || !a.direction_S.allFinite()) throw std::invalid_argument("AxisAlignment: direction must be non-zero and finite");
+  if (!(norm > 1e-9) || !a.direction_S.allFinite())
+    throw std::invalid_argument("AxisAlignment: direction must be non-zero and finite");
   const Eigen::Vector3d n = a.direction_S / norm;
   // A rotation taking the TCP axis onto n, then the free rotation about n.
   const Eigen::Matrix3d R0 =
@@ -28,11 +30,14 @@ OrientationSet::OrientationSet(const Grid& grid, const AxisAlignment& a) {
   }
 }
 
-double best_quality(const ReachabilityMap& map, const Eigen::Vector3d& p, const OrientationSet& set, int* best) {
+double best_quality(const ReachabilityMap& map, const Eigen::Vector3d& p, const OrientationSet& set,
+                    int* best) {
   if (best) *best = -1;
   const int64_t pi = map.grid().position_index(p);
   if (pi < 0) return 0.0;
-  const uint8_t* base = map.cells().data() + static_cast<std::size_t>(pi) * static_cast<std::size_t>(map.grid().orientation_cells());
+  const uint8_t* base =
+      map.cells().data() +
+      static_cast<std::size_t>(pi) * static_cast<std::size_t>(map.grid().orientation_cells());
   uint8_t v = 0;
   const auto& cells = set.cells();
   for (std::size_t k = 0; k < cells.size(); ++k) {
@@ -45,7 +50,8 @@ double best_quality(const ReachabilityMap& map, const Eigen::Vector3d& p, const 
   return ReachabilityMap::dequantize(v);
 }
 
-std::vector<double> best_qualities(const ReachabilityMap& map, const std::vector<Eigen::Vector3d>& points,
+std::vector<double> best_qualities(const ReachabilityMap& map,
+                                   const std::vector<Eigen::Vector3d>& points,
                                    const OrientationSet& set) {
   std::vector<double> out;
   out.reserve(points.size());
@@ -53,14 +59,16 @@ std::vector<double> best_qualities(const ReachabilityMap& map, const std::vector
   return out;
 }
 
-std::vector<PoseCandidate> best_poses(const ReachabilityMap& map, const std::vector<Eigen::Vector3d>& points,
+std::vector<PoseCandidate> best_poses(const ReachabilityMap& map,
+                                      const std::vector<Eigen::Vector3d>& points,
                                       const OrientationSet& set, int k) {
   std::vector<PoseCandidate> all;
   const int n_orient = map.grid().orientation_cells();
   for (std::size_t i = 0; i < points.size(); ++i) {
     const int64_t pi = map.grid().position_index(points[i]);
     if (pi < 0) continue;
-    const uint8_t* base = map.cells().data() + static_cast<std::size_t>(pi) * static_cast<std::size_t>(n_orient);
+    const uint8_t* base =
+        map.cells().data() + static_cast<std::size_t>(pi) * static_cast<std::size_t>(n_orient);
     for (std::size_t c = 0; c < set.cells().size(); ++c) {
       const uint8_t v = base[set.cells()[c]];
       if (v == 0) continue;

@@ -24,14 +24,17 @@ constexpr uint8_t kUnreached = 230;  // light grey
 
 }  // namespace
 
-SliceImage render_slice(const ReachabilityMap& map, char normal, double value, const OrientationSet* set, int scale) {
+SliceImage render_slice(const ReachabilityMap& map, char normal, double value,
+                        const OrientationSet* set, int scale) {
   const int k = normal == 'x' ? 0 : normal == 'y' ? 1 : normal == 'z' ? 2 : -1;
   if (k < 0) throw std::invalid_argument("slice: the normal must be x, y or z");
-  if (scale < 1 || scale > 64) throw std::invalid_argument("slice: scale must be in 1..64 pixels per cell");
+  if (scale < 1 || scale > 64)
+    throw std::invalid_argument("slice: scale must be in 1..64 pixels per cell");
   const Grid& g = map.grid();
   const auto& s = g.spec();
   if (!(value >= s.min_m[k] && value < s.max_m[k])) {
-    throw std::invalid_argument(fmt::format("slice: {} = {} m is outside the map [{}, {})", normal, value, s.min_m[k], s.max_m[k]));
+    throw std::invalid_argument(fmt::format("slice: {} = {} m is outside the map [{}, {})", normal,
+                                            value, s.min_m[k], s.max_m[k]));
   }
   // Image axes: u to the right, v up (rows from the top), over the two other axes.
   const int u = k == 0 ? 1 : 0, v = k == 2 ? 1 : 2;
@@ -42,7 +45,8 @@ SliceImage render_slice(const ReachabilityMap& map, char normal, double value, c
   img.width = img.cells_u * scale;
   img.height = img.cells_v * scale;
   img.rgb.assign(static_cast<std::size_t>(img.width) * static_cast<std::size_t>(img.height) * 3, 0);
-  img.quality.assign(static_cast<std::size_t>(img.cells_u) * static_cast<std::size_t>(img.cells_v), 0.0);
+  img.quality.assign(static_cast<std::size_t>(img.cells_u) * static_cast<std::size_t>(img.cells_v),
+                     0.0);
   const int n_orient = g.orientation_cells();
   for (int row = 0; row < img.cells_v; ++row) {
     const int iv = img.cells_v - 1 - row;
@@ -56,16 +60,20 @@ SliceImage render_slice(const ReachabilityMap& map, char normal, double value, c
         q = best_quality(map, p, *set);
       } else {
         const int64_t pi = g.position_index(p);
-        const uint8_t* c = map.cells().data() + static_cast<std::size_t>(pi) * static_cast<std::size_t>(n_orient);
+        const uint8_t* c =
+            map.cells().data() + static_cast<std::size_t>(pi) * static_cast<std::size_t>(n_orient);
         q = ReachabilityMap::dequantize(*std::max_element(c, c + n_orient));
       }
-      img.quality[static_cast<std::size_t>(row) * static_cast<std::size_t>(img.cells_u) + static_cast<std::size_t>(iu)] = q;
+      img.quality[static_cast<std::size_t>(row) * static_cast<std::size_t>(img.cells_u) +
+                  static_cast<std::size_t>(iu)] = q;
       uint8_t px[3] = {kUnreached, kUnreached, kUnreached};
       if (q > 0) color(q, px);
       for (int y = 0; y < scale; ++y) {
         for (int x = 0; x < scale; ++x) {
-          const std::size_t o = (static_cast<std::size_t>(row * scale + y) * static_cast<std::size_t>(img.width) +
-                                 static_cast<std::size_t>(iu * scale + x)) * 3;
+          const std::size_t o =
+              (static_cast<std::size_t>(row * scale + y) * static_cast<std::size_t>(img.width) +
+               static_cast<std::size_t>(iu * scale + x)) *
+              3;
           std::copy(px, px + 3, img.rgb.begin() + static_cast<std::ptrdiff_t>(o));
         }
       }

@@ -35,7 +35,9 @@ Eigen::Vector3d minkowski(const PlacedShape& a, const PlacedShape& b, const Eige
   return support(a, d) - support(b, -d);
 }
 
-bool same_direction(const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return a.dot(b) > 0; }
+bool same_direction(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return a.dot(b) > 0;
+}
 
 // The simplex update of GJK's boolean version: keeps the sub-simplex closest to the origin and
 // returns the next search direction; true when the tetrahedron contains the origin.
@@ -98,9 +100,12 @@ bool do_simplex(std::vector<Eigen::Vector3d>& s, Eigen::Vector3d& d) {
 
 double bounding_radius(const CollisionShape& s) {
   switch (s.kind) {
-    case CollisionShape::Kind::box: return 0.5 * s.size.norm();
-    case CollisionShape::Kind::sphere: return s.size.x();
-    default: return s.size.x() + 0.5 * s.size.y();
+    case CollisionShape::Kind::box:
+      return 0.5 * s.size.norm();
+    case CollisionShape::Kind::sphere:
+      return s.size.x();
+    default:
+      return s.size.x() + 0.5 * s.size.y();
   }
 }
 
@@ -113,7 +118,8 @@ bool intersect(const PlacedShape& a, const PlacedShape& b) {
   s.reserve(4);
   s.push_back(minkowski(a, b, d));
   d = -s.back();
-  // Convex shapes: GJK converges in a handful of iterations; the bound only guards degenerate input.
+  // Convex shapes: GJK converges in a handful of iterations; the bound only guards degenerate
+  // input.
   for (int iter = 0; iter < 64; ++iter) {
     if (d.squaredNorm() < 1e-30) return true;
     const Eigen::Vector3d p = minkowski(a, b, d);
@@ -135,7 +141,8 @@ SelfCollision::SelfCollision(const RobotModel& model, const RobotDescription& de
   }
   // The nearest ancestor with shapes: links without shapes are transparent for adjacency.
   const auto shaped_parent = [&](int l) {
-    for (int p = links[static_cast<std::size_t>(l)].parent; p >= 0; p = links[static_cast<std::size_t>(p)].parent) {
+    for (int p = links[static_cast<std::size_t>(l)].parent; p >= 0;
+         p = links[static_cast<std::size_t>(p)].parent) {
       if (!shapes_of_link_[static_cast<std::size_t>(p)].empty()) return p;
     }
     return -1;
@@ -151,12 +158,14 @@ SelfCollision::SelfCollision(const RobotModel& model, const RobotDescription& de
     if (shapes_of_link_[i].empty()) continue;
     for (std::size_t j = i + 1; j < links.size(); ++j) {
       if (shapes_of_link_[j].empty()) continue;
-      if (!skip.count({static_cast<int>(i), static_cast<int>(j)})) pairs_.emplace_back(static_cast<int>(i), static_cast<int>(j));
+      if (!skip.count({static_cast<int>(i), static_cast<int>(j)}))
+        pairs_.emplace_back(static_cast<int>(i), static_cast<int>(j));
     }
   }
 }
 
-bool SelfCollision::in_collision(const RobotModel& model, const RobotData& data, std::pair<int, int>* first) const {
+bool SelfCollision::in_collision(const RobotModel& model, const RobotData& data,
+                                 std::pair<int, int>* first) const {
   // World poses of the links with shapes, once.
   thread_local std::vector<Eigen::Isometry3d> X;
   X.resize(shapes_of_link_.size());

@@ -30,8 +30,8 @@ namespace {
 [[noreturn]] void fail(const std::string& file, const YAML::Node& n, const std::string& what) {
   yaml::fail<ModelError>(file, n, what);
 }
-void check_keys(const std::string& file, const YAML::Node& map, const std::set<std::string>& allowed,
-                const std::string& where) {
+void check_keys(const std::string& file, const YAML::Node& map,
+                const std::set<std::string>& allowed, const std::string& where) {
   yaml::check_keys<ModelError>(file, map, allowed, where);
 }
 Eigen::Vector3d vec3(const std::string& file, const YAML::Node& n, const std::string& what) {
@@ -48,16 +48,19 @@ RobotDescription RobotDescription::load(const std::string& path) {
   RobotDescription d;
   d.source = path;
   auto raw = std::make_shared<Raw>();
-  check_keys(path, root, {"robot", "urdf", "end_effectors", "rest_posture", "groups", "self_collision"},
+  check_keys(path, root,
+             {"robot", "urdf", "end_effectors", "rest_posture", "groups", "self_collision"},
              "the robot description");
   if (!root["robot"]) fail(path, root, "missing key 'robot' (the URDF's robot name)");
   d.robot_name = str(path, root["robot"], "robot");
   if (root["urdf"]) {
     const std::filesystem::path u = str(path, root["urdf"], "urdf");
-    d.urdf_path = u.is_absolute() ? u.string() : (std::filesystem::path(path).parent_path() / u).string();
+    d.urdf_path =
+        u.is_absolute() ? u.string() : (std::filesystem::path(path).parent_path() / u).string();
   }
   if (const auto eefs = root["end_effectors"]) {
-    if (!eefs.IsMap()) fail(path, eefs, "end_effectors must be a map of name: {kind, link, tcp, contacts}");
+    if (!eefs.IsMap())
+      fail(path, eefs, "end_effectors must be a map of name: {kind, link, tcp, contacts}");
     for (const auto& kv : eefs) {
       Raw::Eef e;
       e.name = kv.first.as<std::string>();
@@ -66,7 +69,8 @@ RobotDescription RobotDescription::load(const std::string& path) {
       const std::string where = fmt::format("end effector '{}'", e.name);
       check_keys(path, n, {"kind", "link", "tcp", "contacts"}, where);
       e.kind = str(path, n["kind"], where + " kind");
-      if (e.kind != "hand" && e.kind != "foot") fail(path, n["kind"], where + ": kind must be hand or foot");
+      if (e.kind != "hand" && e.kind != "foot")
+        fail(path, n["kind"], where + ": kind must be hand or foot");
       e.link = str(path, n["link"], where + " link");
       e.X_LE.setIdentity();
       if (const auto tcp = n["tcp"]) {
@@ -96,8 +100,9 @@ RobotDescription RobotDescription::load(const std::string& path) {
     for (const auto& kv : rest) {
       double v;
       if (!YAML::convert<double>::decode(kv.second, v) || !std::isfinite(v)) {
-        fail(path, kv.second, fmt::format("rest_posture '{}' must be a finite number (radians)",
-                                          kv.first.as<std::string>()));
+        fail(path, kv.second,
+             fmt::format("rest_posture '{}' must be a finite number (radians)",
+                         kv.first.as<std::string>()));
       }
       raw->rest.push_back({kv.first.as<std::string>(), {v, kv.first.Mark().line + 1}});
     }
@@ -117,7 +122,8 @@ RobotDescription RobotDescription::load(const std::string& path) {
       if (!pairs.IsSequence()) fail(path, pairs, "allowed_pairs must be a list of [link, link]");
       for (const auto& p : pairs) {
         if (!p.IsSequence() || p.size() != 2) fail(path, p, "an allowed pair is [link, link]");
-        raw->allowed.push_back({{str(path, p[0], "link"), str(path, p[1], "link")}, p.Mark().line + 1});
+        raw->allowed.push_back(
+            {{str(path, p[0], "link"), str(path, p[1], "link")}, p.Mark().line + 1});
       }
     }
   }
@@ -127,10 +133,12 @@ RobotDescription RobotDescription::load(const std::string& path) {
 
 void RobotDescription::bind(const RobotModel& model) {
   const auto at = [&](int line, const std::string& what) {
-    return ModelError(fmt::format("{}:{}: {} (robot '{}' from {})", source, line, what, model.name(), model.source()));
+    return ModelError(fmt::format("{}:{}: {} (robot '{}' from {})", source, line, what,
+                                  model.name(), model.source()));
   };
   if (robot_name != model.name()) {
-    throw at(1, fmt::format("the description is for robot '{}', the URDF is '{}'", robot_name, model.name()));
+    throw at(1, fmt::format("the description is for robot '{}', the URDF is '{}'", robot_name,
+                            model.name()));
   }
   end_effectors.clear();
   for (const auto& e : raw->eefs) {
@@ -138,7 +146,8 @@ void RobotDescription::bind(const RobotModel& model) {
     eef.name = e.name;
     eef.kind = e.kind == "foot" ? EndEffector::Kind::foot : EndEffector::Kind::hand;
     const auto link = model.find_link(e.link);
-    if (!link) throw at(e.line, fmt::format("end effector '{}': the URDF has no link '{}'", e.name, e.link));
+    if (!link)
+      throw at(e.line, fmt::format("end effector '{}': the URDF has no link '{}'", e.name, e.link));
     eef.link = *link;
     eef.X_LE = e.X_LE;
     eef.contacts_E = e.contacts;
@@ -160,8 +169,8 @@ void RobotDescription::bind(const RobotModel& model) {
     }
     const auto& l = model.limits()[static_cast<std::size_t>(j)];
     if (value < l.lower - 1e-9 || value > l.upper + 1e-9) {
-      throw at(line, fmt::format("rest_posture: {} = {} is outside the joint's limits [{}, {}]", joint, value,
-                                 l.lower, l.upper));
+      throw at(line, fmt::format("rest_posture: {} = {} is outside the joint's limits [{}, {}]",
+                                 joint, value, l.lower, l.upper));
     }
     rest_posture[j] = value;
   }
@@ -172,7 +181,8 @@ void RobotDescription::bind(const RobotModel& model) {
       try {
         idx.push_back(model.joint_index(joint));
       } catch (const ModelError&) {
-        throw at(jl.second, fmt::format("group '{}': the URDF has no independent joint '{}'", name, joint));
+        throw at(jl.second,
+                 fmt::format("group '{}': the URDF has no independent joint '{}'", name, joint));
       }
     }
     groups[name] = idx;
@@ -181,7 +191,8 @@ void RobotDescription::bind(const RobotModel& model) {
   for (const auto& [pair, line] : raw->allowed) {
     const auto a = model.find_link(pair.first), b = model.find_link(pair.second);
     if (!a || !b) {
-      throw at(line, fmt::format("self_collision: the URDF has no link '{}'", a ? pair.second : pair.first));
+      throw at(line, fmt::format("self_collision: the URDF has no link '{}'",
+                                 a ? pair.second : pair.first));
     }
     allowed_collision_pairs.emplace_back(*a, *b);
   }

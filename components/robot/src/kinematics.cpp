@@ -32,7 +32,7 @@ namespace {
 
 void detail::fast_sincos(double x, double& s, double& c) {
   constexpr double kTwoOverPi = 0.63661977236758134308;
-  constexpr double kPio2Hi = 1.57079632673412561417;  // pi/2 to 33 bits
+  constexpr double kPio2Hi = 1.57079632673412561417;      // pi/2 to 33 bits
   constexpr double kPio2Lo = 6.07710050650619224932e-11;  // pi/2 - kPio2Hi
   // Round to nearest by the 1.5 * 2^52 trick (std::nearbyint is a libm call without SSE4.1).
   constexpr double kRound = 6755399441055744.0;
@@ -43,10 +43,13 @@ void detail::fast_sincos(double x, double& s, double& c) {
   // independent pairs instead of one long Horner chain, whose latency bounded the whole FK.
   constexpr double s0 = 1, s1 = -1.0 / 6, s2 = 1.0 / 120, s3 = -1.0 / 5040, s4 = 1.0 / 362880,
                    s5 = -1.0 / 39916800, s6 = 1.0 / 6227020800, s7 = -1.0 / 1307674368000;
-  constexpr double c0 = 1, c1 = -0.5, c2 = 1.0 / 24, c3 = -1.0 / 720, c4 = 1.0 / 40320, c5 = -1.0 / 3628800,
-                   c6 = 1.0 / 479001600, c7 = -1.0 / 87178291200, c8 = 1.0 / 20922789888000;
-  const double sr = r * ((s0 + s1 * r2) + r4 * (s2 + s3 * r2) + r8 * ((s4 + s5 * r2) + r4 * (s6 + s7 * r2)));
-  const double cr = (c0 + c1 * r2) + r4 * (c2 + c3 * r2) + r8 * ((c4 + c5 * r2) + r4 * (c6 + c7 * r2) + r8 * c8);
+  constexpr double c0 = 1, c1 = -0.5, c2 = 1.0 / 24, c3 = -1.0 / 720, c4 = 1.0 / 40320,
+                   c5 = -1.0 / 3628800, c6 = 1.0 / 479001600, c7 = -1.0 / 87178291200,
+                   c8 = 1.0 / 20922789888000;
+  const double sr =
+      r * ((s0 + s1 * r2) + r4 * (s2 + s3 * r2) + r8 * ((s4 + s5 * r2) + r4 * (s6 + s7 * r2)));
+  const double cr =
+      (c0 + c1 * r2) + r4 * (c2 + c3 * r2) + r8 * ((c4 + c5 * r2) + r4 * (c6 + c7 * r2) + r8 * c8);
   // Quadrant without branches (random joint angles would mispredict a switch half the time).
   const auto quadrant = static_cast<long long>(n);
   const bool swap = (quadrant & 1) != 0;
@@ -83,12 +86,14 @@ inline void rotate_about_axis(const Eigen::Matrix3d& R, const KinematicStep& l, 
 
 }  // namespace
 
-void forward_kinematics(const RobotModel& model, RobotData& d, const Eigen::VectorXd& q, const Root& root) {
+void forward_kinematics(const RobotModel& model, RobotData& d, const Eigen::VectorXd& q,
+                        const Root& root) {
   if (q.size() != model.dof()) {
-    throw std::invalid_argument(
-        fmt::format("robot '{}': q has {} values, the model has {} joints", model.name(), q.size(), model.dof()));
+    throw std::invalid_argument(fmt::format("robot '{}': q has {} values, the model has {} joints",
+                                            model.name(), q.size(), model.dof()));
   }
-  if (!q.allFinite()) throw std::invalid_argument(fmt::format("robot '{}': q has a non-finite value", model.name()));
+  if (!q.allFinite())
+    throw std::invalid_argument(fmt::format("robot '{}': q has a non-finite value", model.name()));
   const auto& steps = model.steps();
   const std::size_t n = steps.size();
   // Every joint's sine and cosine first: independent of each other, they pipeline, where inside
@@ -111,10 +116,13 @@ void forward_kinematics(const RobotModel& model, RobotData& d, const Eigen::Vect
       const Eigen::Matrix3d& R_BJ = l.R_PJ_is_identity ? d.R_BL[p] : R_tmp;
       d.p_BL[i] = mul(d.R_BL[p], l.p_PJ) + d.p_BL[p];
       switch (l.joint_type) {
-        case JointType::fixed: d.R_BL[i] = R_BJ; break;
+        case JointType::fixed:
+          d.R_BL[i] = R_BJ;
+          break;
         case JointType::revolute:
         case JointType::continuous:
-          d.a_B[i] = l.axis_k >= 0 ? Eigen::Vector3d(l.axis_sign * R_BJ.col(l.axis_k)) : mul(R_BJ, l.axis_J);
+          d.a_B[i] = l.axis_k >= 0 ? Eigen::Vector3d(l.axis_sign * R_BJ.col(l.axis_k))
+                                   : mul(R_BJ, l.axis_J);
           rotate_about_axis(R_BJ, l, d.sin_q[i], d.cos_q[i], d.R_BL[i]);
           break;
         case JointType::prismatic:
@@ -184,7 +192,8 @@ void com_jacobian(const RobotModel& model, RobotData& d, Jacobian3& J) {
   for (std::size_t i = 0; i < n; ++i) {
     const double m = steps[i].mass;
     d.subtree_mass[i] = m;
-    d.subtree_mc_B[i] = m > 0 ? Eigen::Vector3d(m * (mul(d.R_BL[i], steps[i].com_L) + d.p_BL[i])) : Eigen::Vector3d::Zero();
+    d.subtree_mc_B[i] = m > 0 ? Eigen::Vector3d(m * (mul(d.R_BL[i], steps[i].com_L) + d.p_BL[i]))
+                              : Eigen::Vector3d::Zero();
   }
   for (std::size_t i = n; i-- > 1;) {
     const int p = links[i].parent;
@@ -202,7 +211,8 @@ void com_jacobian(const RobotModel& model, RobotData& d, Jacobian3& J) {
     // The moving part: the joint's subtree, or with the root inside it, everything else (reversed).
     const bool root_inside = model.is_ancestor(static_cast<int>(j), r);
     const double m = root_inside ? M - d.subtree_mass[j] : d.subtree_mass[j];
-    const Eigen::Vector3d mc = root_inside ? Eigen::Vector3d(mc_total - d.subtree_mc_B[j]) : d.subtree_mc_B[j];
+    const Eigen::Vector3d mc =
+        root_inside ? Eigen::Vector3d(mc_total - d.subtree_mc_B[j]) : d.subtree_mc_B[j];
     const double sign = (root_inside ? -1.0 : 1.0) * (l.is_mimic ? l.mimic_multiplier : 1.0) / M;
     const Eigen::Vector3d& z = d.a_B[j];
     if (l.joint_type == JointType::prismatic) {

@@ -12,8 +12,8 @@ double yoshikawa(const Eigen::MatrixXd& J) {
   return d > 0 ? std::sqrt(d) : 0.0;
 }
 
-Eigen::VectorXd joint_limit_weights(const std::vector<JointLimits>& limits, const Eigen::VectorXd& q,
-                                    const std::vector<int>& joints) {
+Eigen::VectorXd joint_limit_weights(const std::vector<JointLimits>& limits,
+                                    const Eigen::VectorXd& q, const std::vector<int>& joints) {
   Eigen::VectorXd w(static_cast<Eigen::Index>(joints.size()));
   for (std::size_t k = 0; k < joints.size(); ++k) {
     const auto& l = limits[static_cast<std::size_t>(joints[k])];

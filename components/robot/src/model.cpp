@@ -63,7 +63,8 @@ RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::strin
     if (!urdf) {
       std::string why;
       for (const auto& m : handler.messages) why += (why.empty() ? "" : "; ") + m;
-      throw ModelError(fmt::format("{}: not a valid URDF: {}", source, why.empty() ? "parse error" : why));
+      throw ModelError(
+          fmt::format("{}: not a valid URDF: {}", source, why.empty() ? "parse error" : why));
     }
   }
   RobotModel m;
@@ -90,10 +91,18 @@ RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::strin
       l.X_PJ = to_iso(j->parent_to_joint_origin_transform);
       Eigen::Vector3d axis(j->axis.x, j->axis.y, j->axis.z);
       switch (j->type) {
-        case urdf::Joint::REVOLUTE: l.joint_type = JointType::revolute; break;
-        case urdf::Joint::CONTINUOUS: l.joint_type = JointType::continuous; break;
-        case urdf::Joint::PRISMATIC: l.joint_type = JointType::prismatic; break;
-        default: l.joint_type = JointType::fixed; break;  // fixed; floating/planar as fixed, as KDL does
+        case urdf::Joint::REVOLUTE:
+          l.joint_type = JointType::revolute;
+          break;
+        case urdf::Joint::CONTINUOUS:
+          l.joint_type = JointType::continuous;
+          break;
+        case urdf::Joint::PRISMATIC:
+          l.joint_type = JointType::prismatic;
+          break;
+        default:
+          l.joint_type = JointType::fixed;
+          break;  // fixed; floating/planar as fixed, as KDL does
       }
       if (l.joint_type != JointType::fixed) {
         if (axis.norm() < 1e-9) {
@@ -109,14 +118,15 @@ RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::strin
           JointLimits lim;
           if (l.joint_type != JointType::continuous) {
             if (!j->limits) {
-              throw ModelError(fmt::format("{}: joint '{}' ({}) has no <limit>", source, j->name,
-                                           l.joint_type == JointType::revolute ? "revolute" : "prismatic"));
+              throw ModelError(
+                  fmt::format("{}: joint '{}' ({}) has no <limit>", source, j->name,
+                              l.joint_type == JointType::revolute ? "revolute" : "prismatic"));
             }
             lim.lower = j->limits->lower;
             lim.upper = j->limits->upper;
             if (!(lim.lower <= lim.upper)) {
-              throw ModelError(fmt::format("{}: joint '{}' has lower limit {} above upper limit {}", source,
-                                           j->name, lim.lower, lim.upper));
+              throw ModelError(fmt::format("{}: joint '{}' has lower limit {} above upper limit {}",
+                                           source, j->name, lim.lower, lim.upper));
             }
           }
           if (j->limits) {
@@ -132,7 +142,8 @@ RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::strin
     }
     if (const auto& in = ul->inertial) {
       if (!std::isfinite(in->mass) || in->mass < 0) {
-        throw ModelError(fmt::format("{}: link '{}' has an invalid mass {}", source, ul->name, in->mass));
+        throw ModelError(
+            fmt::format("{}: link '{}' has an invalid mass {}", source, ul->name, in->mass));
       }
       const Eigen::Isometry3d X_LI = to_iso(in->origin);
       Eigen::Matrix3d I;
@@ -140,7 +151,8 @@ RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::strin
       l.mass = in->mass;
       l.com_L = X_LI.translation();
       l.inertia_L = X_LI.linear() * I * X_LI.linear().transpose();
-      if (!I.allFinite()) throw ModelError(fmt::format("{}: link '{}' has a non-finite inertia", source, ul->name));
+      if (!I.allFinite())
+        throw ModelError(fmt::format("{}: link '{}' has a non-finite inertia", source, ul->name));
     }
     for (const auto& c : ul->collision_array) {
       if (!c || !c->geometry) continue;
@@ -183,18 +195,21 @@ RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::strin
     m.total_mass_ += l.mass;
     m.links_.push_back(std::move(l));
     // Reverse so that children keep their URDF order when popped.
-    for (auto it = ul->child_links.rbegin(); it != ul->child_links.rend(); ++it) stack.push_back({*it, index});
+    for (auto it = ul->child_links.rbegin(); it != ul->child_links.rend(); ++it)
+      stack.push_back({*it, index});
   }
   for (const auto& [li, mimic] : mimics) {
     auto it = m.joint_index_.find(mimic->joint_name);
     if (it == m.joint_index_.end()) {
-      throw ModelError(fmt::format("{}: joint '{}' mimics '{}', which is not an independent joint", source,
-                                   m.links_[static_cast<std::size_t>(li)].joint_name, mimic->joint_name));
+      throw ModelError(fmt::format("{}: joint '{}' mimics '{}', which is not an independent joint",
+                                   source, m.links_[static_cast<std::size_t>(li)].joint_name,
+                                   mimic->joint_name));
     }
     m.links_[static_cast<std::size_t>(li)].q_index = it->second;
   }
   if (m.total_mass_ <= 0) {
-    throw ModelError(fmt::format("{}: no link has an <inertial> with mass: the CoM is undefined", source));
+    throw ModelError(
+        fmt::format("{}: no link has an <inertial> with mass: the CoM is undefined", source));
   }
   // Which links the tree walk must compute: the root, moving links, and fixed links that have a
   // moving link below them. The others (fixed leaves) are lazy.
@@ -206,9 +221,23 @@ RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::strin
   }
   for (std::size_t i = 0; i < m.links_.size(); ++i) {
     const Link& l = m.links_[i];
-    KinematicStep st{l.R_PJ, l.p_PJ, l.axis_J, l.com_L, l.mass, l.axis_sign, l.mimic_multiplier, l.mimic_offset,
-                     l.parent, l.q_index, l.joint_type, l.axis_k, l.R_PJ_is_identity, l.is_mimic,
-                     !needed[i], static_cast<int>(i), Eigen::Isometry3d::Identity()};
+    KinematicStep st{l.R_PJ,
+                     l.p_PJ,
+                     l.axis_J,
+                     l.com_L,
+                     l.mass,
+                     l.axis_sign,
+                     l.mimic_multiplier,
+                     l.mimic_offset,
+                     l.parent,
+                     l.q_index,
+                     l.joint_type,
+                     l.axis_k,
+                     l.R_PJ_is_identity,
+                     l.is_mimic,
+                     !needed[i],
+                     static_cast<int>(i),
+                     Eigen::Isometry3d::Identity()};
     if (st.lazy) {
       const KinematicStep& parent = m.steps_[static_cast<std::size_t>(l.parent)];
       st.anchor = parent.lazy ? parent.anchor : l.parent;
@@ -237,7 +266,8 @@ RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::strin
 int RobotModel::link_index(const std::string& name) const {
   auto it = link_index_.find(name);
   if (it == link_index_.end()) {
-    throw ModelError(fmt::format("robot '{}' ({}) has no link or frame '{}'", name_, source_, name));
+    throw ModelError(
+        fmt::format("robot '{}' ({}) has no link or frame '{}'", name_, source_, name));
   }
   return it->second;
 }

@@ -25,7 +25,6 @@ Eigen::Matrix3d rpy(const std::vector<double>& v) {
   return afford::rpy_to_matrix(v[0] * kDeg, v[1] * kDeg, v[2] * kDeg);
 }
 
-
 class SimCamera final : public afford::Component {
  public:
   void configure(afford::ComponentContext& ctx) override {

@@ -19,8 +19,9 @@ double signed_distance(const Object& o, const Eigen::Isometry3d& X_WO, const Eig
     case Shape::box:
     case Shape::plane: {
       // A plane is a box of no thickness (its x, y edges given).
-      const Eigen::Vector3d h = o.shape == Shape::box ? Eigen::Vector3d(o.size / 2)
-                                                      : Eigen::Vector3d(o.size.x() / 2, o.size.y() / 2, 0.0);
+      const Eigen::Vector3d h = o.shape == Shape::box
+                                    ? Eigen::Vector3d(o.size / 2)
+                                    : Eigen::Vector3d(o.size.x() / 2, o.size.y() / 2, 0.0);
       const Eigen::Vector3d q = p.cwiseAbs() - h;
       if (q.maxCoeff() > 0) {
         const Eigen::Vector3d outside = q.cwiseMax(0.0);
@@ -38,8 +39,9 @@ double signed_distance(const Object& o, const Eigen::Isometry3d& X_WO, const Eig
       const Eigen::Vector2d r(p.x(), p.y());
       const double radial = r.norm() - o.radius;
       const double axial = std::abs(p.z()) - o.length / 2;
-      const Eigen::Vector3d radial_dir =
-          r.norm() > 1e-12 ? Eigen::Vector3d(r.x(), r.y(), 0).normalized() : Eigen::Vector3d::UnitX();
+      const Eigen::Vector3d radial_dir = r.norm() > 1e-12
+                                             ? Eigen::Vector3d(r.x(), r.y(), 0).normalized()
+                                             : Eigen::Vector3d::UnitX();
       const Eigen::Vector3d axial_dir(0, 0, p.z() >= 0 ? 1.0 : -1.0);
       if (radial > 0 && axial > 0) {
         d = std::hypot(radial, axial);
@@ -96,7 +98,8 @@ Contact ContactSim::against(const Object& o, const Eigen::Vector3d& p_W) const {
     if (ph.kind == Physics::Kind::movable) {
       X.pretranslate(s * dir_W);
     } else {
-      const Eigen::Isometry3d turn = Eigen::Translation3d(hinge_W) * Eigen::AngleAxisd(sign * s, axis_W) *
+      const Eigen::Isometry3d turn = Eigen::Translation3d(hinge_W) *
+                                     Eigen::AngleAxisd(sign * s, axis_W) *
                                      Eigen::Translation3d(-hinge_W);
       X = turn * X;
     }
@@ -110,8 +113,9 @@ Contact ContactSim::against(const Object& o, const Eigen::Vector3d& p_W) const {
     // torque about the hinge in the turning direction.
     double push = 0;
     if (c.touching)
-      push = ph.kind == Physics::Kind::movable ? (-c.f_W).dot(dir_W)
-                                               : sign * ((c.p_W - hinge_W).cross(-c.f_W)).dot(axis_W);
+      push = ph.kind == Physics::Kind::movable
+                 ? (-c.f_W).dot(dir_W)
+                 : sign * ((c.p_W - hinge_W).cross(-c.f_W)).dot(axis_W);
     if (out) *out = c;
     return push - ph.stiffness * s;
   };
@@ -144,7 +148,8 @@ Contact ContactSim::at(const Eigen::Vector3d& p_W) const {
   return best;
 }
 
-Eigen::Matrix<double, 6, 1> ContactSim::wrench_at_sensor(const Contact& c, const Eigen::Isometry3d& X_WS) {
+Eigen::Matrix<double, 6, 1> ContactSim::wrench_at_sensor(const Contact& c,
+                                                         const Eigen::Isometry3d& X_WS) {
   Eigen::Matrix<double, 6, 1> w = Eigen::Matrix<double, 6, 1>::Zero();
   if (!c.touching) return w;
   const Eigen::Matrix3d R_SW = X_WS.linear().transpose();

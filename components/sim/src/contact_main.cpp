@@ -18,19 +18,24 @@ class SimContact final : public afford::Component {
  public:
   void configure(afford::ComponentContext& ctx) override {
     auto& p = ctx.params();
-    const auto scene_file = p.declare<std::string>("scene", "", "scene file", {.custom = [](const std::string& s) {
-                                                      return s.empty() ? std::string("give a scene file") : std::string();
-                                                    }});
-    eef_ = p.declare<std::string>("end_effector", "right_hand", "the hand that touches (its TCP is the contact point)");
+    const auto scene_file = p.declare<std::string>(
+        "scene", "", "scene file", {.custom = [](const std::string& s) {
+          return s.empty() ? std::string("give a scene file") : std::string();
+        }});
+    eef_ = p.declare<std::string>("end_effector", "right_hand",
+                                  "the hand that touches (its TCP is the contact point)");
     const auto offset = p.declare<std::vector<double>>(
-        "sensor_offset", {0.0, 0.0, 0.0}, "the sensor's origin in the TCP frame (m): the wrench's reference point",
-        {.sizes = {3}});
+        "sensor_offset", {0.0, 0.0, 0.0},
+        "the sensor's origin in the TCP frame (m): the wrench's reference point", {.sizes = {3}});
     sim::ContactParams cp;
-    cp.contact_stiffness_n_per_m = p.declare<double>("contact_stiffness", cp.contact_stiffness_n_per_m,
-                                                     "hand-surface contact stiffness (N/m)", {.min = 1});
-    cp.probe_radius_m = p.declare<double>("probe_radius", cp.probe_radius_m, "contact probe radius (m)", {.min = 0});
+    cp.contact_stiffness_n_per_m =
+        p.declare<double>("contact_stiffness", cp.contact_stiffness_n_per_m,
+                          "hand-surface contact stiffness (N/m)", {.min = 1});
+    cp.probe_radius_m = p.declare<double>("probe_radius", cp.probe_radius_m,
+                                          "contact probe radius (m)", {.min = 0});
     frame_id_ = p.declare<std::string>("frame_id", "ft_sensor", "frame of the wrench");
-    const auto out_topic = p.declare<std::string>("wrench_topic", "afford/sim/ft/applied_wrench", "wrench out");
+    const auto out_topic =
+        p.declare<std::string>("wrench_topic", "afford/sim/ft/applied_wrench", "wrench out");
     try {
       scene_ = std::make_unique<sim::Scene>(sim::Scene::load(scene_file));
     } catch (const sim::SceneError& e) {
@@ -40,9 +45,10 @@ class SimContact final : public afford::Component {
     p_ES_ = Eigen::Vector3d(offset[0], offset[1], offset[2]);
     pub_ = ctx.node().publish<afford::msg::WrenchStamped>(out_topic, afford::Qos::sensor(10));
     sub_ = ctx.node().subscribe<afford::msg::RobotState>(
-        "afford/robot/state", [this](const afford::msg::RobotState& s) { on_state(s); }, afford::Qos::sensor(10));
-    AFFORD_LOG_INFO("contact of {} with '{}' ({} objects), {:.0f} N/m", eef_, scene_->name, scene_->objects.size(),
-                    cp.contact_stiffness_n_per_m);
+        "afford/robot/state", [this](const afford::msg::RobotState& s) { on_state(s); },
+        afford::Qos::sensor(10));
+    AFFORD_LOG_INFO("contact of {} with '{}' ({} objects), {:.0f} N/m", eef_, scene_->name,
+                    scene_->objects.size(), cp.contact_stiffness_n_per_m);
   }
 
  private:
@@ -87,7 +93,8 @@ class SimContact final : public afford::Component {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return afford::run_component(argc, argv, "afford-sim-contact",
-                               "Contact of the robot's hand with the scene: the wrench at the wrist sensor",
-                               [] { return std::make_unique<SimContact>(); });
+  return afford::run_component(
+      argc, argv, "afford-sim-contact",
+      "Contact of the robot's hand with the scene: the wrench at the wrist sensor",
+      [] { return std::make_unique<SimContact>(); });
 }

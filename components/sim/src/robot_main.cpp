@@ -18,9 +18,12 @@ namespace rb = afford::robot;
 
 const char* to_string(sim::RobotSim::Motion m) {
   switch (m) {
-    case sim::RobotSim::Motion::idle: return "idle";
-    case sim::RobotSim::Motion::trajectory: return "trajectory";
-    case sim::RobotSim::Motion::cartesian: return "cartesian";
+    case sim::RobotSim::Motion::idle:
+      return "idle";
+    case sim::RobotSim::Motion::trajectory:
+      return "trajectory";
+    case sim::RobotSim::Motion::cartesian:
+      return "cartesian";
   }
   return "?";
 }
@@ -29,13 +32,16 @@ class SimRobot final : public afford::Component {
  public:
   void configure(afford::ComponentContext& ctx) override {
     auto& p = ctx.params();
-    const auto robot_file = p.declare<std::string>("robot", AFFORD_DEFAULT_ROBOT, "robot description YAML");
+    const auto robot_file =
+        p.declare<std::string>("robot", AFFORD_DEFAULT_ROBOT, "robot description YAML");
     const auto stance = p.declare<std::vector<double>>(
         "stance", {0.0, 0.0, 0.0}, "stance frame in the world: x, y (m), yaw (deg)",
         {.sizes = {3}});
-    rate_hz_ = p.declare<double>("rate_hz", 100.0, "simulation and state rate (Hz)", {.min = 1, .max = 2000});
+    rate_hz_ = p.declare<double>("rate_hz", 100.0, "simulation and state rate (Hz)",
+                                 {.min = 1, .max = 2000});
     const double speed_scale =
-        p.declare<double>("speed_scale", 0.5, "fraction of the URDF joint speed limits used", {.min = 0.01, .max = 1});
+        p.declare<double>("speed_scale", 0.5, "fraction of the URDF joint speed limits used",
+                          {.min = 0.01, .max = 1});
     const auto groups = p.declare<std::vector<std::string>>(
         "cartesian_groups", {"right_hand=torso,right_arm", "left_hand=torso,left_arm"},
         "joint groups that move each end effector in Cartesian motions (eef=group,group)");
@@ -46,7 +52,8 @@ class SimRobot final : public afford::Component {
     }
     for (const auto& g : groups) {
       const auto eq = g.find('=');
-      if (eq == std::string::npos) throw afford::ParameterError(fmt::format("cartesian_groups '{}': give eef=group,...", g));
+      if (eq == std::string::npos)
+        throw afford::ParameterError(fmt::format("cartesian_groups '{}': give eef=group,...", g));
       std::vector<int> joints;
       std::string rest = g.substr(eq + 1);
       for (size_t a = 0; a <= rest.size();) {
@@ -54,7 +61,8 @@ class SimRobot final : public afford::Component {
         const auto name = rest.substr(a, b - a);
         const auto it = robot_->description.groups.find(name);
         if (it == robot_->description.groups.end())
-          throw afford::ParameterError(fmt::format("cartesian_groups '{}': no group '{}' in {}", g, name, robot_file));
+          throw afford::ParameterError(
+              fmt::format("cartesian_groups '{}': no group '{}' in {}", g, name, robot_file));
         joints.insert(joints.end(), it->second.begin(), it->second.end());
         a = b + 1;
       }
@@ -62,17 +70,20 @@ class SimRobot final : public afford::Component {
     }
     Eigen::Isometry3d X_WS = Eigen::Isometry3d::Identity();
     X_WS.translation() = Eigen::Vector3d(stance[0], stance[1], 0.0);
-    X_WS.linear() = Eigen::AngleAxisd(stance[2] * M_PI / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    X_WS.linear() =
+        Eigen::AngleAxisd(stance[2] * M_PI / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     sim_ = std::make_unique<sim::RobotSim>(*robot_, X_WS, speed_scale);
-    state_pub_ = ctx.node().publish<afford::msg::RobotState>("afford/robot/state", afford::Qos::sensor(10));
+    state_pub_ =
+        ctx.node().publish<afford::msg::RobotState>("afford/robot/state", afford::Qos::sensor(10));
     traj_sub_ = ctx.node().subscribe<afford::msg::JointTrajectory>(
-        "afford/robot/trajectory", [this](const afford::msg::JointTrajectory& m) { on_trajectory(m); },
-        afford::Qos::events());
+        "afford/robot/trajectory",
+        [this](const afford::msg::JointTrajectory& m) { on_trajectory(m); }, afford::Qos::events());
     cart_sub_ = ctx.node().subscribe<afford::msg::CartesianVelocity>(
-        "afford/robot/cartesian_velocity", [this](const afford::msg::CartesianVelocity& m) { on_cartesian(m); },
+        "afford/robot/cartesian_velocity",
+        [this](const afford::msg::CartesianVelocity& m) { on_cartesian(m); },
         afford::Qos::events());
-    AFFORD_LOG_INFO("{} ({} joints) standing at ({:.2f}, {:.2f}), yaw {:.0f} deg", robot_->model.name(),
-                    robot_->model.dof(), stance[0], stance[1], stance[2]);
+    AFFORD_LOG_INFO("{} ({} joints) standing at ({:.2f}, {:.2f}), yaw {:.0f} deg",
+                    robot_->model.name(), robot_->model.dof(), stance[0], stance[1], stance[2]);
   }
 
   void run(afford::ComponentContext& ctx) override {
@@ -126,7 +137,8 @@ class SimRobot final : public afford::Component {
     for (size_t i = 0; i < m.points().size(); ++i) {
       const auto& p = m.points()[i];
       if (p.positions().size() != index.size())
-        return refuse(fmt::format("trajectory point {}: {} positions for {} joints", i, p.positions().size(), index.size()));
+        return refuse(fmt::format("trajectory point {}: {} positions for {} joints", i,
+                                  p.positions().size(), index.size()));
       sim::TrajectoryPoint tp{points.empty() ? sim_->q() : points.back().q, p.time_from_start_s()};
       for (size_t k = 0; k < index.size(); ++k) tp.q[index[k]] = p.positions()[k];
       points.push_back(tp);
@@ -143,9 +155,11 @@ class SimRobot final : public afford::Component {
     std::lock_guard lock(mutex_);
     const auto it = cartesian_joints_.find(m.end_effector());
     if (it == cartesian_joints_.end())
-      return refuse(fmt::format("Cartesian motion of '{}': no cartesian_groups for it", m.end_effector()));
+      return refuse(
+          fmt::format("Cartesian motion of '{}': no cartesian_groups for it", m.end_effector()));
     try {
-      sim_->move_cartesian(m.end_effector(), afford::msg::from_msg(m.linear_mps()), m.duration_s(), it->second);
+      sim_->move_cartesian(m.end_effector(), afford::msg::from_msg(m.linear_mps()), m.duration_s(),
+                           it->second);
       last_error_.clear();
     } catch (const std::exception& e) {
       refuse(e.what());
@@ -165,7 +179,8 @@ class SimRobot final : public afford::Component {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return afford::run_component(argc, argv, "afford-sim-robot",
-                               "Simulated robot: joint trajectories and Cartesian TCP motion within limits",
-                               [] { return std::make_unique<SimRobot>(); });
+  return afford::run_component(
+      argc, argv, "afford-sim-robot",
+      "Simulated robot: joint trajectories and Cartesian TCP motion within limits",
+      [] { return std::make_unique<SimRobot>(); });
 }

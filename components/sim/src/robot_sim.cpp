@@ -3,8 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include <Eigen/Cholesky>
 #include <fmt/format.h>
+#include <Eigen/Cholesky>
 
 #include <afford/robot/stance.hpp>
 
@@ -19,7 +19,8 @@ constexpr double kDefaultSpeed = 1.0;     // rad/s where the URDF gives no speed
 
 RobotSim::RobotSim(const robot::Robot& robot, const Eigen::Isometry3d& X_WS, double speed_scale)
     : robot_(robot), X_WS_(X_WS), speed_scale_(speed_scale), data_(robot.model) {
-  if (!(speed_scale > 0 && speed_scale <= 1)) throw std::invalid_argument("speed_scale must be in (0, 1]");
+  if (!(speed_scale > 0 && speed_scale <= 1))
+    throw std::invalid_argument("speed_scale must be in (0, 1]");
   const auto stance = robot::double_support_stance(robot);
   const auto& lf = robot.description.end_effector("left_foot");
   root_ = robot::Root{lf.link, X_WS * stance.X_S_left * lf.X_LE.inverse()};
@@ -35,7 +36,8 @@ RobotSim::RobotSim(const robot::Robot& robot, const Eigen::Isometry3d& X_WS, dou
 
 void RobotSim::set_q(const Eigen::VectorXd& q) {
   if (q.size() != robot_.model.dof() || !q.allFinite())
-    throw std::invalid_argument(fmt::format("a configuration has {} finite values", robot_.model.dof()));
+    throw std::invalid_argument(
+        fmt::format("a configuration has {} finite values", robot_.model.dof()));
   q_ = q;
   for (int j = 0; j < q_.size(); ++j)
     q_[j] = std::clamp(q_[j], robot_.model.limits()[j].lower, robot_.model.limits()[j].upper);
@@ -47,14 +49,16 @@ void RobotSim::follow(std::vector<TrajectoryPoint> points) {
   for (size_t i = 0; i < points.size(); ++i) {
     const auto& p = points[i];
     if (p.q.size() != robot_.model.dof() || !p.q.allFinite())
-      throw std::invalid_argument(fmt::format("trajectory point {}: give {} finite joint values", i, robot_.model.dof()));
+      throw std::invalid_argument(
+          fmt::format("trajectory point {}: give {} finite joint values", i, robot_.model.dof()));
     if (!(p.time_from_start_s > t_prev) && !(i == 0 && p.time_from_start_s >= 0))
       throw std::invalid_argument(fmt::format("trajectory point {}: times must increase", i));
     for (int j = 0; j < p.q.size(); ++j) {
       const auto& l = robot_.model.limits()[j];
       if (p.q[j] < l.lower - 1e-9 || p.q[j] > l.upper + 1e-9)
-        throw std::invalid_argument(fmt::format("trajectory point {}: {} = {:.4f} outside [{:.4f}, {:.4f}]", i,
-                                                names[j], p.q[j], l.lower, l.upper));
+        throw std::invalid_argument(
+            fmt::format("trajectory point {}: {} = {:.4f} outside [{:.4f}, {:.4f}]", i, names[j],
+                        p.q[j], l.lower, l.upper));
     }
     t_prev = p.time_from_start_s;
   }
@@ -65,13 +69,15 @@ void RobotSim::follow(std::vector<TrajectoryPoint> points) {
   motion_ = points.empty() ? Motion::idle : Motion::trajectory;
 }
 
-void RobotSim::move_cartesian(const std::string& end_effector, const Eigen::Vector3d& v_W, double duration_s,
-                              const std::vector<int>& joints) {
+void RobotSim::move_cartesian(const std::string& end_effector, const Eigen::Vector3d& v_W,
+                              double duration_s, const std::vector<int>& joints) {
   (void)robot_.description.end_effector(end_effector);  // throws ModelError for an unknown one
-  if (!v_W.allFinite() || !(duration_s >= 0)) throw std::invalid_argument("a Cartesian motion needs a finite velocity and duration");
+  if (!v_W.allFinite() || !(duration_s >= 0))
+    throw std::invalid_argument("a Cartesian motion needs a finite velocity and duration");
   if (joints.empty()) throw std::invalid_argument("a Cartesian motion needs joints to move");
   for (int j : joints)
-    if (j < 0 || j >= robot_.model.dof()) throw std::invalid_argument(fmt::format("joint index {} out of range", j));
+    if (j < 0 || j >= robot_.model.dof())
+      throw std::invalid_argument(fmt::format("joint index {} out of range", j));
   for (size_t k = 0; k < robot_.description.end_effectors.size(); ++k)
     if (robot_.description.end_effectors[k].name == end_effector) eef_ = static_cast<int>(k);
   v_W_ = v_W;
@@ -112,10 +118,13 @@ void RobotSim::step(double dt) {
     while (i + 1 < points_.size() && points_[i].time_from_start_s < t_) ++i;
     const auto& a = points_[i - 1];
     const auto& b = points_[i];
-    const double s = std::clamp((t_ - a.time_from_start_s) / (b.time_from_start_s - a.time_from_start_s), 0.0, 1.0);
+    const double s = std::clamp(
+        (t_ - a.time_from_start_s) / (b.time_from_start_s - a.time_from_start_s), 0.0, 1.0);
     const Eigen::VectorXd q_d = a.q + s * (b.q - a.q);
-    for (int j = 0; j < n; ++j) q_next[j] = q_[j] + std::clamp(q_d[j] - q_[j], -v_max_[j] * dt, v_max_[j] * dt);
-    if (t_ >= points_.back().time_from_start_s && (q_next - points_.back().q).cwiseAbs().maxCoeff() < 1e-9)
+    for (int j = 0; j < n; ++j)
+      q_next[j] = q_[j] + std::clamp(q_d[j] - q_[j], -v_max_[j] * dt, v_max_[j] * dt);
+    if (t_ >= points_.back().time_from_start_s &&
+        (q_next - points_.back().q).cwiseAbs().maxCoeff() < 1e-9)
       motion_ = Motion::idle;
   } else if (motion_ == Motion::cartesian) {
     const auto& eef = robot_.description.end_effectors[eef_];
@@ -132,12 +141,14 @@ void RobotSim::step(double dt) {
     v.tail<3>() = kOrientationGain * err.angle() * err.axis();
     Eigen::MatrixXd Js(6, joints_.size());
     for (size_t k = 0; k < joints_.size(); ++k) Js.col(static_cast<long>(k)) = J.col(joints_[k]);
-    const Eigen::Matrix<double, 6, 6> A = Js * Js.transpose() + kDamping * Eigen::Matrix<double, 6, 6>::Identity();
+    const Eigen::Matrix<double, 6, 6> A =
+        Js * Js.transpose() + kDamping * Eigen::Matrix<double, 6, 6>::Identity();
     Eigen::VectorXd qd_sub = Js.transpose() * A.ldlt().solve(v);
     // Uniform scaling keeps the direction when a joint would exceed its speed.
     double scale = 1;
     for (size_t k = 0; k < joints_.size(); ++k)
-      scale = std::min(scale, v_max_[joints_[k]] / std::max(std::abs(qd_sub[static_cast<long>(k)]), 1e-12));
+      scale = std::min(
+          scale, v_max_[joints_[k]] / std::max(std::abs(qd_sub[static_cast<long>(k)]), 1e-12));
     qd_sub *= scale;
     blocked_ = scale < 1;
     for (size_t k = 0; k < joints_.size(); ++k) {

@@ -13,8 +13,8 @@ void check(const Frame& f) {
   if (f.dlc > kMaxDlc) throw std::invalid_argument(fmt::format("CAN frame DLC {} > 8", f.dlc));
   const uint32_t max_id = f.extended ? kMaxExtendedId : kMaxStandardId;
   if (f.id > max_id)
-    throw std::invalid_argument(fmt::format("CAN identifier 0x{:X} does not fit {} bits", f.id,
-                                            f.extended ? 29 : 11));
+    throw std::invalid_argument(
+        fmt::format("CAN identifier 0x{:X} does not fit {} bits", f.id, f.extended ? 29 : 11));
 }
 
 std::string to_string(const Frame& f) {
@@ -26,42 +26,66 @@ std::string to_string(const Frame& f) {
 
 const char* to_string(ErrorKind k) {
   switch (k) {
-    case ErrorKind::tx_timeout: return "tx_timeout";
-    case ErrorKind::lost_arbitration: return "lost_arbitration";
-    case ErrorKind::controller_warning: return "error_warning";
-    case ErrorKind::controller_passive: return "error_passive";
-    case ErrorKind::controller_active: return "error_active";
-    case ErrorKind::rx_overflow: return "rx_overflow";
-    case ErrorKind::tx_overflow: return "tx_overflow";
-    case ErrorKind::protocol_violation: return "protocol_violation";
-    case ErrorKind::transceiver: return "transceiver";
-    case ErrorKind::no_ack: return "no_ack";
-    case ErrorKind::bus_off: return "bus_off";
-    case ErrorKind::bus_error: return "bus_error";
-    case ErrorKind::restarted: return "restarted";
-    case ErrorKind::interface_down: return "interface_down";
+    case ErrorKind::tx_timeout:
+      return "tx_timeout";
+    case ErrorKind::lost_arbitration:
+      return "lost_arbitration";
+    case ErrorKind::controller_warning:
+      return "error_warning";
+    case ErrorKind::controller_passive:
+      return "error_passive";
+    case ErrorKind::controller_active:
+      return "error_active";
+    case ErrorKind::rx_overflow:
+      return "rx_overflow";
+    case ErrorKind::tx_overflow:
+      return "tx_overflow";
+    case ErrorKind::protocol_violation:
+      return "protocol_violation";
+    case ErrorKind::transceiver:
+      return "transceiver";
+    case ErrorKind::no_ack:
+      return "no_ack";
+    case ErrorKind::bus_off:
+      return "bus_off";
+    case ErrorKind::bus_error:
+      return "bus_error";
+    case ErrorKind::restarted:
+      return "restarted";
+    case ErrorKind::interface_down:
+      return "interface_down";
   }
   return "?";
 }
 
 const char* to_string(BusState s) {
   switch (s) {
-    case BusState::unknown: return "unknown";
-    case BusState::active: return "active";
-    case BusState::warning: return "warning";
-    case BusState::passive: return "passive";
-    case BusState::bus_off: return "bus_off";
-    case BusState::down: return "down";
+    case BusState::unknown:
+      return "unknown";
+    case BusState::active:
+      return "active";
+    case BusState::warning:
+      return "warning";
+    case BusState::passive:
+      return "passive";
+    case BusState::bus_off:
+      return "bus_off";
+    case BusState::down:
+      return "down";
   }
   return "?";
 }
 
 const char* to_string(SendStatus s) {
   switch (s) {
-    case SendStatus::ok: return "ok";
-    case SendStatus::queue_full: return "queue_full";
-    case SendStatus::bus_down: return "bus_down";
-    case SendStatus::error: return "error";
+    case SendStatus::ok:
+      return "ok";
+    case SendStatus::queue_full:
+      return "queue_full";
+    case SendStatus::bus_down:
+      return "bus_down";
+    case SendStatus::error:
+      return "error";
   }
   return "?";
 }
@@ -94,13 +118,19 @@ std::vector<ErrorEvent> decode_error_frame(uint32_t cls, const std::array<uint8_
 
 BusState next_state(BusState s, ErrorKind e) {
   switch (e) {
-    case ErrorKind::controller_warning: return s == BusState::passive ? s : BusState::warning;
-    case ErrorKind::controller_passive: return BusState::passive;
+    case ErrorKind::controller_warning:
+      return s == BusState::passive ? s : BusState::warning;
+    case ErrorKind::controller_passive:
+      return BusState::passive;
     case ErrorKind::controller_active:
-    case ErrorKind::restarted: return BusState::active;
-    case ErrorKind::bus_off: return BusState::bus_off;
-    case ErrorKind::interface_down: return BusState::down;
-    default: return s;
+    case ErrorKind::restarted:
+      return BusState::active;
+    case ErrorKind::bus_off:
+      return BusState::bus_off;
+    case ErrorKind::interface_down:
+      return BusState::down;
+    default:
+      return s;
   }
 }
 

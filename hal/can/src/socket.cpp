@@ -24,7 +24,8 @@ std::string errno_text(int e) {
 
 timespec to_timespec(std::chrono::nanoseconds t) {
   if (t < std::chrono::nanoseconds::zero()) t = std::chrono::nanoseconds::zero();
-  return timespec{static_cast<time_t>(t.count() / 1'000'000'000), static_cast<long>(t.count() % 1'000'000'000)};
+  return timespec{static_cast<time_t>(t.count() / 1'000'000'000),
+                  static_cast<long>(t.count() % 1'000'000'000)};
 }
 
 bool is_down_errno(int e) {
@@ -62,8 +63,8 @@ Socket::Socket(const std::string& interface, const SocketOptions& options)
                                  interface, errno_text(errno), interface));
     auto opt = [&](int level, int name, const void* v, socklen_t n, const char* what) {
       if (::setsockopt(fd_, level, name, v, n) != 0)
-        throw CanError(fmt::format("CAN interface '{}': setting {}: {}", interface, what,
-                                   errno_text(errno)));
+        throw CanError(
+            fmt::format("CAN interface '{}': setting {}: {}", interface, what, errno_text(errno)));
     };
     const int on = 1;
     opt(SOL_SOCKET, SO_TIMESTAMPNS, &on, sizeof on, "SO_TIMESTAMPNS");
@@ -79,7 +80,8 @@ Socket::Socket(const std::string& interface, const SocketOptions& options)
     addr.can_family = AF_CAN;
     addr.can_ifindex = static_cast<int>(index);
     if (::bind(fd_, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0)
-      throw CanError(fmt::format("binding to CAN interface '{}': {}", interface, errno_text(errno)));
+      throw CanError(
+          fmt::format("binding to CAN interface '{}': {}", interface, errno_text(errno)));
   } catch (...) {
     close_fd();
     throw;
@@ -124,7 +126,8 @@ void Socket::set_filters(const std::vector<Filter>& filters) {
     can_filter k{};
     k.can_id = x.extended ? (x.id | CAN_EFF_FLAG) : x.id;
     // Matching the EFF flag keeps standard filters from passing extended frames.
-    k.can_mask = (x.mask & (x.extended ? CAN_EFF_MASK : CAN_SFF_MASK)) | CAN_EFF_FLAG | CAN_RTR_FLAG;
+    k.can_mask =
+        (x.mask & (x.extended ? CAN_EFF_MASK : CAN_SFF_MASK)) | CAN_EFF_FLAG | CAN_RTR_FLAG;
     f.push_back(k);
   }
   // No filter: pass everything (an empty filter list would pass nothing).
@@ -162,8 +165,8 @@ SendStatus Socket::send(const Frame& f) {
       ++stats_.send_retries;
       pollfd p{fd_, POLLOUT, 0};
       ::poll(&p, 1, 0);
-      std::this_thread::sleep_for(std::min<std::chrono::nanoseconds>(
-          std::chrono::microseconds(50), deadline - now));
+      std::this_thread::sleep_for(
+          std::min<std::chrono::nanoseconds>(std::chrono::microseconds(50), deadline - now));
       continue;
     }
     ++stats_.send_failures;

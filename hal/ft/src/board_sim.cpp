@@ -19,7 +19,8 @@ TorqueUnit torque_unit_named(const std::string& file, const YAML::Node& n) {
   const auto s = yaml::str<ConfigError>(file, n, "torque_unit");
   for (uint8_t c = 1; c <= 6; ++c)
     if (s == to_string(static_cast<TorqueUnit>(c))) return static_cast<TorqueUnit>(c);
-  yaml::fail<ConfigError>(file, n, "torque_unit must be one of lbf-in, lbf-ft, N-m, N-mm, kgf-cm, kN-m");
+  yaml::fail<ConfigError>(file, n,
+                          "torque_unit must be one of lbf-in, lbf-ft, N-m, N-mm, kgf-cm, kN-m");
 }
 
 int32_t positive_int(const std::string& file, const YAML::Node& n, const std::string& what) {
@@ -32,9 +33,10 @@ int32_t positive_int(const std::string& file, const YAML::Node& n, const std::st
 }  // namespace
 
 BoardConfig BoardConfig::load(const std::string& path) {
-  const auto root = yaml::parse_text<ConfigError>(yaml::read_text<ConfigError>(path, "board file"), path);
-  yaml::check_keys<ConfigError>(path, root, {"base_id", "serial", "firmware", "status", "calibrations"},
-                                "the board file");
+  const auto root =
+      yaml::parse_text<ConfigError>(yaml::read_text<ConfigError>(path, "board file"), path);
+  yaml::check_keys<ConfigError>(
+      path, root, {"base_id", "serial", "firmware", "status", "calibrations"}, "the board file");
   BoardConfig c;
   c.calibrations.clear();
   if (root["base_id"]) {
@@ -45,22 +47,29 @@ BoardConfig BoardConfig::load(const std::string& path) {
   }
   if (root["serial"]) {
     c.serial = yaml::str<ConfigError>(path, root["serial"], "serial");
-    if (c.serial.size() > 8) yaml::fail<ConfigError>(path, root["serial"], "serial has at most 8 characters");
+    if (c.serial.size() > 8)
+      yaml::fail<ConfigError>(path, root["serial"], "serial has at most 8 characters");
   }
   if (const auto fw = root["firmware"]) {
     if (!fw.IsSequence() || fw.size() != 3)
       yaml::fail<ConfigError>(path, fw, "firmware must be [major, minor, build]");
-    c.firmware.major = static_cast<uint8_t>(yaml::number<ConfigError>(path, fw[0], "firmware major"));
-    c.firmware.minor = static_cast<uint8_t>(yaml::number<ConfigError>(path, fw[1], "firmware minor"));
-    c.firmware.build = static_cast<uint16_t>(yaml::number<ConfigError>(path, fw[2], "firmware build"));
+    c.firmware.major =
+        static_cast<uint8_t>(yaml::number<ConfigError>(path, fw[0], "firmware major"));
+    c.firmware.minor =
+        static_cast<uint8_t>(yaml::number<ConfigError>(path, fw[1], "firmware minor"));
+    c.firmware.build =
+        static_cast<uint16_t>(yaml::number<ConfigError>(path, fw[2], "firmware build"));
   }
-  if (root["status"]) c.status = static_cast<uint16_t>(yaml::number<ConfigError>(path, root["status"], "status"));
+  if (root["status"])
+    c.status = static_cast<uint16_t>(yaml::number<ConfigError>(path, root["status"], "status"));
   const auto cals = root["calibrations"];
   if (!cals || !cals.IsSequence() || cals.size() == 0 || cals.size() > kMaxCalibrations)
-    yaml::fail<ConfigError>(path, cals ? cals : root, "calibrations must be a list of 1 to 16 calibrations");
+    yaml::fail<ConfigError>(path, cals ? cals : root,
+                            "calibrations must be a list of 1 to 16 calibrations");
   for (const auto& n : cals) {
-    yaml::check_keys<ConfigError>(path, n, {"matrix", "counts_per_force", "counts_per_torque", "force_unit", "torque_unit"},
-                                  "a calibration");
+    yaml::check_keys<ConfigError>(
+        path, n, {"matrix", "counts_per_force", "counts_per_torque", "force_unit", "torque_unit"},
+        "a calibration");
     Calibration k;
     const auto m = n["matrix"];
     if (!m || !m.IsSequence() || m.size() != 6)
@@ -69,7 +78,8 @@ BoardConfig BoardConfig::load(const std::string& path) {
       if (!m[i].IsSequence() || m[i].size() != 6)
         yaml::fail<ConfigError>(path, m[i], fmt::format("matrix row {} must have 6 numbers", i));
       for (int j = 0; j < 6; ++j)
-        k.matrix(i, j) = static_cast<float>(yaml::number<ConfigError>(path, m[i][j], "a matrix element"));
+        k.matrix(i, j) =
+            static_cast<float>(yaml::number<ConfigError>(path, m[i][j], "a matrix element"));
     }
     k.counts_per_force = positive_int(path, n["counts_per_force"], "counts_per_force");
     k.counts_per_torque = positive_int(path, n["counts_per_torque"], "counts_per_torque");
@@ -113,26 +123,33 @@ std::vector<can::Frame> BoardSim::answer(const can::Frame& request, const Vector
         status |= status_bit::kGaugeSaturated;
       }
       if (status) status |= status_bit::kError;
-      return {encode(b, GaugesEven{status, {g[0], g[2], g[4]}}), encode(b, GaugesOdd{{g[1], g[3], g[5]}})};
+      return {encode(b, GaugesEven{status, {g[0], g[2], g[4]}}),
+              encode(b, GaugesOdd{{g[1], g[3], g[5]}})};
     }
     case Opcode::calibration_row: {
       std::vector<can::Frame> out;
       for (uint8_t part = 0; part < 3; ++part)
-        out.push_back(encode(b, CalibrationPart{part,
-                                                {static_cast<float>(cal.matrix(req.argument, 2 * part)),
-                                                 static_cast<float>(cal.matrix(req.argument, 2 * part + 1))}}));
+        out.push_back(encode(
+            b, CalibrationPart{part,
+                               {static_cast<float>(cal.matrix(req.argument, 2 * part)),
+                                static_cast<float>(cal.matrix(req.argument, 2 * part + 1))}}));
       return out;
     }
-    case Opcode::serial: return {encode(b, Serial{config_.serial})};
+    case Opcode::serial:
+      return {encode(b, Serial{config_.serial})};
     case Opcode::active_calibration:
       // An index the board does not have is refused by acknowledging the one still active.
       if (req.argument < config_.calibrations.size()) active_ = req.argument;
       return {encode(b, ActiveCalibration{active_})};
-    case Opcode::counts: return {encode(b, Counts{cal.counts_per_force, cal.counts_per_torque})};
+    case Opcode::counts:
+      return {encode(b, Counts{cal.counts_per_force, cal.counts_per_torque})};
     case Opcode::units:
-      return {encode(b, Units{static_cast<uint8_t>(cal.force_unit), static_cast<uint8_t>(cal.torque_unit)})};
-    case Opcode::firmware: return {encode(b, config_.firmware)};
-    default: return {};
+      return {encode(
+          b, Units{static_cast<uint8_t>(cal.force_unit), static_cast<uint8_t>(cal.torque_unit)})};
+    case Opcode::firmware:
+      return {encode(b, config_.firmware)};
+    default:
+      return {};
   }
 }
 
@@ -176,7 +193,8 @@ WrenchProfile::WrenchProfile(std::vector<Keyframe> keyframes, bool loop)
 }
 
 WrenchProfile WrenchProfile::load(const std::string& path) {
-  const auto root = yaml::parse_text<ConfigError>(yaml::read_text<ConfigError>(path, "wrench profile"), path);
+  const auto root =
+      yaml::parse_text<ConfigError>(yaml::read_text<ConfigError>(path, "wrench profile"), path);
   yaml::check_keys<ConfigError>(path, root, {"loop", "keyframes"}, "the wrench profile");
   const bool loop = root["loop"] && root["loop"].as<bool>();
   const auto ks = root["keyframes"];
@@ -190,7 +208,8 @@ WrenchProfile WrenchProfile::load(const std::string& path) {
     const auto w = k["wrench"];
     if (!w || !w.IsSequence() || w.size() != 6)
       yaml::fail<ConfigError>(path, w ? w : k, "wrench must be [fx, fy, fz, tx, ty, tz] (N, N m)");
-    for (int i = 0; i < 6; ++i) kf.wrench[i] = yaml::number<ConfigError>(path, w[i], "a wrench value");
+    for (int i = 0; i < 6; ++i)
+      kf.wrench[i] = yaml::number<ConfigError>(path, w[i], "a wrench value");
     if (!keys.empty() && !(kf.t_s > keys.back().t_s))
       yaml::fail<ConfigError>(path, k["t"], "keyframe times must increase");
     keys.push_back(kf);

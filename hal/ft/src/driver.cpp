@@ -34,21 +34,29 @@ Answer FtDriver::dispatch(const can::Event& e, bool poll_waiting) {
   }
   const auto& f = std::get<can::Frame>(e);
   // Any frame received means the bus carries traffic again.
-  if (counters_.bus_state == can::BusState::unknown || counters_.bus_state == can::BusState::bus_off ||
-      counters_.bus_state == can::BusState::down)
+  if (counters_.bus_state == can::BusState::unknown ||
+      counters_.bus_state == can::BusState::bus_off || counters_.bus_state == can::BusState::down)
     counters_.bus_state = can::BusState::active;
   Answer a = decode_answer(options_.base_id, f);
   if (const auto* d = as<DecodeError>(a)) {
     switch (*d) {
-      case DecodeError::foreign: ++counters_.foreign_frames; break;
-      case DecodeError::unknown_opcode: ++counters_.unknown_opcode; break;
-      case DecodeError::wrong_dlc: ++counters_.wrong_dlc; break;
-      case DecodeError::remote_frame: ++counters_.remote_frames; break;
+      case DecodeError::foreign:
+        ++counters_.foreign_frames;
+        break;
+      case DecodeError::unknown_opcode:
+        ++counters_.unknown_opcode;
+        break;
+      case DecodeError::wrong_dlc:
+        ++counters_.wrong_dlc;
+        break;
+      case DecodeError::remote_frame:
+        ++counters_.remote_frames;
+        break;
     }
     return a;
   }
   if (!poll_waiting && (as<GaugesEven>(a) || as<GaugesOdd>(a))) {
-    ++counters_.late_frames;  // gauge answers outside polling (e.g. during start-up)
+    ++counters_.late_frames;      // gauge answers outside polling (e.g. during start-up)
     return DecodeError::foreign;  // consumed
   }
   return a;
@@ -101,9 +109,10 @@ void FtDriver::initialize() {
   const auto ack = query<ActiveCalibration>(
       request_set_active_calibration(b, options_.calibration_index), "the active calibration");
   if (ack.index != options_.calibration_index)
-    throw DriverError(fmt::format("board 0x{:02X} (serial {}) did not activate calibration {} "
-                                  "(it answered {}): is there such a calibration?",
-                                  b, info.serial, options_.calibration_index, ack.index));
+    throw DriverError(
+        fmt::format("board 0x{:02X} (serial {}) did not activate calibration {} "
+                    "(it answered {}): is there such a calibration?",
+                    b, info.serial, options_.calibration_index, ack.index));
   info.calibration_index = ack.index;
   for (uint8_t row = 0; row < 6; ++row) {
     // A row comes in three frames (0x2, 0x3, 0x4); a request is repeated until all three came.
@@ -210,7 +219,8 @@ int FtDriver::service(Clock::time_point until, const SampleCallback& on_sample) 
     }
     const Answer a = dispatch(*ev, true);
     bool status_error = false;
-    if (on_gauges(a, std::get_if<can::Frame>(&*ev) ? std::get<can::Frame>(*ev).stamp_ns : 0, s, status_error)) {
+    if (on_gauges(a, std::get_if<can::Frame>(&*ev) ? std::get<can::Frame>(*ev).stamp_ns : 0, s,
+                  status_error)) {
       ++n;
       if (on_sample) on_sample(s);
     }
@@ -229,7 +239,8 @@ FtDriver::PollResult FtDriver::poll(Clock::time_point deadline, Sample& out) {
     if (!ev) continue;
     const Answer a = dispatch(*ev, true);
     bool status_error = false;
-    if (on_gauges(a, std::get_if<can::Frame>(&*ev) ? std::get<can::Frame>(*ev).stamp_ns : 0, out, status_error))
+    if (on_gauges(a, std::get_if<can::Frame>(&*ev) ? std::get<can::Frame>(*ev).stamp_ns : 0, out,
+                  status_error))
       return PollResult::sample;
     if (status_error) return PollResult::status_error;
   }
@@ -280,7 +291,8 @@ void FtDriver::set_low_pass(double cutoff_hz, double sample_rate_hz) {
   if (!(cutoff_hz >= 0) || !(sample_rate_hz > 0))
     throw std::invalid_argument("low-pass cutoff must be >= 0 and the sample rate > 0");
   // Exact discretisation of a first-order lag: alpha = 1 - exp(-2 pi fc / fs).
-  alpha_ = cutoff_hz == 0 ? 1.0 : 1.0 - std::exp(-2.0 * std::numbers::pi * cutoff_hz / sample_rate_hz);
+  alpha_ =
+      cutoff_hz == 0 ? 1.0 : 1.0 - std::exp(-2.0 * std::numbers::pi * cutoff_hz / sample_rate_hz);
 }
 
 bool FtDriver::stale(Clock::time_point now) const {

@@ -38,12 +38,18 @@ using afford::msg::wrench_to_msg;
 
 afford::msg::CanBusState to_msg(can::BusState s) {
   switch (s) {
-    case can::BusState::unknown: return afford::msg::CAN_BUS_UNKNOWN;
-    case can::BusState::active: return afford::msg::CAN_BUS_ACTIVE;
-    case can::BusState::warning: return afford::msg::CAN_BUS_WARNING;
-    case can::BusState::passive: return afford::msg::CAN_BUS_PASSIVE;
-    case can::BusState::bus_off: return afford::msg::CAN_BUS_OFF;
-    case can::BusState::down: return afford::msg::CAN_BUS_DOWN;
+    case can::BusState::unknown:
+      return afford::msg::CAN_BUS_UNKNOWN;
+    case can::BusState::active:
+      return afford::msg::CAN_BUS_ACTIVE;
+    case can::BusState::warning:
+      return afford::msg::CAN_BUS_WARNING;
+    case can::BusState::passive:
+      return afford::msg::CAN_BUS_PASSIVE;
+    case can::BusState::bus_off:
+      return afford::msg::CAN_BUS_OFF;
+    case can::BusState::down:
+      return afford::msg::CAN_BUS_DOWN;
   }
   return afford::msg::CAN_BUS_UNKNOWN;
 }
@@ -52,7 +58,8 @@ afford::msg::CanBusState to_msg(can::BusState s) {
 std::pair<double, double> median_p99(std::vector<double>& v) {
   if (v.empty()) return {0, 0};
   auto at = [&](double q) {
-    const auto k = static_cast<size_t>(std::min<double>(v.size() - 1, std::floor(q * (v.size() - 1))));
+    const auto k =
+        static_cast<size_t>(std::min<double>(v.size() - 1, std::floor(q * (v.size() - 1))));
     std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
     return v[k];
   };
@@ -66,17 +73,18 @@ class FtDriverComponent final : public afford::Component {
     auto& p = ctx.params();
     interface_ = p.declare<std::string>("interface", "can0", "SocketCAN interface of the sensor");
     ft::DriverOptions o;
-    o.base_id = static_cast<uint8_t>(
-        p.declare<int>("base_id", ft::kDefaultBaseId, "the board's CAN base id (7 bits)",
-                       {.min = 0, .max = ft::kMaxBaseId}));
+    o.base_id = static_cast<uint8_t>(p.declare<int>("base_id", ft::kDefaultBaseId,
+                                                    "the board's CAN base id (7 bits)",
+                                                    {.min = 0, .max = ft::kMaxBaseId}));
     o.calibration_index = static_cast<uint8_t>(p.declare<int>(
         "calibration_index", 0, "board calibration to activate", {.min = 0, .max = 15}));
-    rate_hz_ = p.declare<double>("rate_hz", 1000.0, "gauge poll rate (Hz)", {.min = 1, .max = 20000});
+    rate_hz_ =
+        p.declare<double>("rate_hz", 1000.0, "gauge poll rate (Hz)", {.min = 1, .max = 20000});
     const double answer_timeout_ms = p.declare<double>(
-        "answer_timeout_ms", 20.0, "a request unanswered this long is missing (ms; polls are pipelined)",
-        {.min = 0.01});
-    stale_after_ms_ = p.declare<double>(
-        "stale_after_ms", 5.0, "a wrench older than this is stale (ms)", {.min = 0.1});
+        "answer_timeout_ms", 20.0,
+        "a request unanswered this long is missing (ms; polls are pipelined)", {.min = 0.01});
+    stale_after_ms_ = p.declare<double>("stale_after_ms", 5.0,
+                                        "a wrench older than this is stale (ms)", {.min = 0.1});
     o.stale_after = std::chrono::microseconds(static_cast<int64_t>(stale_after_ms_ * 1000));
     o.query_timeout = std::chrono::milliseconds(p.declare<int>(
         "query_timeout_ms", 20, "start-up queries: wait for each answer (ms)", {.min = 1}));
@@ -92,27 +100,35 @@ class FtDriverComponent final : public afford::Component {
         "kernel_filter", false,
         "let the kernel drop other nodes' frames (less load; foreign frames are then not counted)");
     frame_id_ = p.declare<std::string>("frame_id", "ft_sensor", "frame of the wrench");
-    const auto wrench_topic = p.declare<std::string>("wrench_topic", "afford/ft/wrench", "wrench topic");
-    const auto status_topic = p.declare<std::string>("status_topic", "afford/ft/status", "status topic");
-    const auto tare_service = p.declare<std::string>("tare_service", "afford/ft/tare", "tare service");
-    status_rate_hz_ = p.declare<double>("status_rate_hz", 10.0, "status rate (Hz)", {.min = 0.1, .max = 1000});
+    const auto wrench_topic =
+        p.declare<std::string>("wrench_topic", "afford/ft/wrench", "wrench topic");
+    const auto status_topic =
+        p.declare<std::string>("status_topic", "afford/ft/status", "status topic");
+    const auto tare_service =
+        p.declare<std::string>("tare_service", "afford/ft/tare", "tare service");
+    status_rate_hz_ =
+        p.declare<double>("status_rate_hz", 10.0, "status rate (Hz)", {.min = 0.1, .max = 1000});
     rt_priority_ = p.declare<int>("realtime_priority", 0,
                                   "SCHED_FIFO priority of the poll loop (0: normal scheduling)",
                                   {.min = 0, .max = 99});
-    reconnect_ms_ = p.declare<int>("reconnect_ms", 100, "retry period of a lost interface (ms)", {.min = 1});
-    duration_s_ = p.declare<double>("duration_s", 0.0, "stop after this long (s; 0: run until stopped)",
-                                    {.min = 0});
-    summary_file_ = p.declare<std::string>("summary_file", "",
-                                           "write the run's counters and latencies here at exit (JSON)");
+    reconnect_ms_ =
+        p.declare<int>("reconnect_ms", 100, "retry period of a lost interface (ms)", {.min = 1});
+    duration_s_ = p.declare<double>("duration_s", 0.0,
+                                    "stop after this long (s; 0: run until stopped)", {.min = 0});
+    summary_file_ = p.declare<std::string>(
+        "summary_file", "", "write the run's counters and latencies here at exit (JSON)");
     period_ = std::chrono::nanoseconds(static_cast<int64_t>(1e9 / rate_hz_));
     o.answer_timeout = std::chrono::microseconds(static_cast<int64_t>(answer_timeout_ms * 1000));
     options_ = o;
     open_socket();  // a missing interface at start is a configuration error of the robot PC
     driver_ = std::make_unique<ft::FtDriver>(*socket_, o);
     driver_->set_low_pass(low_pass_hz_, rate_hz_);
-    wrench_pub_ = ctx.node().publish<afford::msg::WrenchStamped>(wrench_topic, afford::Qos::sensor(20));
-    status_pub_ = ctx.node().publish<afford::msg::FtSensorStatus>(status_topic, afford::Qos::state());
-    tare_ = std::make_unique<afford::ServiceServer<afford::msg::FtTareRequest, afford::msg::FtTareReply>>(
+    wrench_pub_ =
+        ctx.node().publish<afford::msg::WrenchStamped>(wrench_topic, afford::Qos::sensor(20));
+    status_pub_ =
+        ctx.node().publish<afford::msg::FtSensorStatus>(status_topic, afford::Qos::state());
+    tare_ = std::make_unique<
+        afford::ServiceServer<afford::msg::FtTareRequest, afford::msg::FtTareReply>>(
         ctx.node(), tare_service, [this](const afford::msg::FtTareRequest& r) { return tare(r); });
     AFFORD_LOG_INFO("sensor 0x{:02X} on {} at {} Hz (answers within {} ms, stale after {} ms)",
                     o.base_id, interface_, rate_hz_, answer_timeout_ms, stale_after_ms_);
@@ -129,7 +145,8 @@ class FtDriverComponent final : public afford::Component {
     const auto start = Clock::now();
     auto next_poll = start;
     auto next_status = start;
-    const auto status_period = std::chrono::nanoseconds(static_cast<int64_t>(1e9 / status_rate_hz_));
+    const auto status_period =
+        std::chrono::nanoseconds(static_cast<int64_t>(1e9 / status_rate_hz_));
     auto next_init = start;
     auto next_reconnect = start;
     bool was_stale = true;
@@ -138,7 +155,8 @@ class FtDriverComponent final : public afford::Component {
     m.header().frame_id(frame_id_);
     const auto on_sample = [&](const ft::Sample& s) {
       last_good_ = Clock::now();
-      afford::msg::stamp(m.header(), driver_->counters().samples, s.stamp_ns ? s.stamp_ns : realtime_ns());
+      afford::msg::stamp(m.header(), driver_->counters().samples,
+                         s.stamp_ns ? s.stamp_ns : realtime_ns());
       m.wrench(wrench_to_msg(s.wrench_si));
       wrench_pub_.publish(m);
       if (s.stamp_ns) {
@@ -152,7 +170,8 @@ class FtDriverComponent final : public afford::Component {
       const auto now = Clock::now();
       if (duration_s_ > 0 && now - start >= std::chrono::duration<double>(duration_s_)) break;
       const bool polling = socket_ && driver_->initialized() &&
-                           now - last_good_ <= std::chrono::duration<double, std::milli>(reinit_after_ms_ + stale_after_ms_);
+                           now - last_good_ <= std::chrono::duration<double, std::milli>(
+                                                   reinit_after_ms_ + stale_after_ms_);
       if (!socket_) {
         if (now >= next_reconnect) {
           next_reconnect = now + std::chrono::milliseconds(reconnect_ms_);
@@ -166,7 +185,8 @@ class FtDriverComponent final : public afford::Component {
         if (first_poll_ == Clock::time_point{}) first_poll_ = now;
         handle_tare_request();
         if (!driver_->request()) note_send_failure();
-        // Absolute schedule: a late cycle does not shift the ones after it; missed ones are skipped.
+        // Absolute schedule: a late cycle does not shift the ones after it; missed ones are
+        // skipped.
         next_poll += period_;
         if (next_poll <= now) {
           const auto behind = (now - next_poll) / period_ + 1;
@@ -187,7 +207,8 @@ class FtDriverComponent final : public afford::Component {
       const auto bus = driver_->counters().bus_state;
       if (stale != was_stale || bus != last_bus || after >= next_status) {
         if (stale && !was_stale)
-          AFFORD_LOG_WARN("wrench stale: no healthy sample for {:.1f} ms", driver_->age_s(after) * 1e3);
+          AFFORD_LOG_WARN("wrench stale: no healthy sample for {:.1f} ms",
+                          driver_->age_s(after) * 1e3);
         if (!stale && was_stale) AFFORD_LOG_INFO("wrench fresh again");
         if (bus != last_bus) AFFORD_LOG_INFO("CAN bus state: {}", can::to_string(bus));
         was_stale = stale;
@@ -230,12 +251,14 @@ class FtDriverComponent final : public afford::Component {
     try {
       driver_->initialize();
       const auto& i = driver_->info();
-      AFFORD_LOG_INFO("board 0x{:02X}: serial {}, firmware {}, calibration {} ({}, {}; {} / {} counts)",
-                      options_.base_id, i.serial, i.firmware.text(), i.calibration_index,
-                      ft::to_string(i.calibration.force_unit), ft::to_string(i.calibration.torque_unit),
-                      i.calibration.counts_per_force, i.calibration.counts_per_torque);
+      AFFORD_LOG_INFO(
+          "board 0x{:02X}: serial {}, firmware {}, calibration {} ({}, {}; {} / {} counts)",
+          options_.base_id, i.serial, i.firmware.text(), i.calibration_index,
+          ft::to_string(i.calibration.force_unit), ft::to_string(i.calibration.torque_unit),
+          i.calibration.counts_per_force, i.calibration.counts_per_torque);
       last_good_ = Clock::now();
-      if (tare_at_start_ && driver_->counters().initializations == 1) driver_->start_tare(tare_samples_);
+      if (tare_at_start_ && driver_->counters().initializations == 1)
+        driver_->start_tare(tare_samples_);
     } catch (const ft::DriverError& e) {
       if (note_error(e.what())) AFFORD_LOG_WARN("{}", e.what());
     }
@@ -271,8 +294,9 @@ class FtDriverComponent final : public afford::Component {
     tare_done_ = false;
     const auto budget = std::chrono::duration<double>(2.0 * n / rate_hz_ + 1.0);
     if (!tare_cv_.wait_for(lock, budget, [&] { return tare_done_; }))
-      throw std::runtime_error(fmt::format(
-          "tare of {} samples did not finish within {:.1f} s: is the sensor answering?", n, budget.count()));
+      throw std::runtime_error(
+          fmt::format("tare of {} samples did not finish within {:.1f} s: is the sensor answering?",
+                      n, budget.count()));
     afford::msg::FtTareReply rep;
     rep.bias(wrench_to_msg(tare_bias_));
     rep.samples(static_cast<uint32_t>(n));
@@ -295,7 +319,8 @@ class FtDriverComponent final : public afford::Component {
     tare_done_ = true;
     tare_bias_ = driver_->bias();
     AFFORD_LOG_INFO("tare: bias F = ({:.3f}, {:.3f}, {:.3f}) N, T = ({:.4f}, {:.4f}, {:.4f}) N m",
-                    tare_bias_[0], tare_bias_[1], tare_bias_[2], tare_bias_[3], tare_bias_[4], tare_bias_[5]);
+                    tare_bias_[0], tare_bias_[1], tare_bias_[2], tare_bias_[3], tare_bias_[4],
+                    tare_bias_[5]);
     tare_cv_.notify_all();
   }
 
@@ -358,31 +383,33 @@ class FtDriverComponent final : public afford::Component {
     auto lat = all_latency_us_;
     const auto [med, p99] = median_p99(lat);
     const double s = std::chrono::duration<double>(ran).count();
-    const double polling_s = first_poll_ == Clock::time_point{}
-                                 ? 0.0
-                                 : std::chrono::duration<double>(Clock::now() - first_poll_).count();
-    nlohmann::json j = {{"rate_hz", rate_hz_},
-                        {"duration_s", s},
-                        {"polling_s", polling_s},  // from the first poll (after start-up) to the end
-                        {"polls", c.polls},
-                        {"samples", c.samples},
-                        {"sample_rate_hz", s > 0 ? c.samples / s : 0.0},
-                        {"missing_answers", c.missing_answers},
-                        {"outstanding", driver_->outstanding()},
-                        {"late_frames", c.late_frames},
-                        {"foreign_frames", c.foreign_frames},
-                        {"unknown_opcode", c.unknown_opcode},
-                        {"wrong_dlc", c.wrong_dlc},
-                        {"status_errors", c.status_errors},
-                        {"send_failures", c.send_failures},
-                        {"bus_errors", c.bus_errors},
-                        {"reconnects", reconnects_},
-                        {"overruns", overruns_},
-                        {"initializations", c.initializations},
-                        {"kernel_drops", socket_ ? socket_->stats().kernel_drops : 0},
-                        {"latency_median_us", med},
-                        {"latency_p99_us", p99},
-                        {"latency_samples", lat.size()}};
+    const double polling_s =
+        first_poll_ == Clock::time_point{}
+            ? 0.0
+            : std::chrono::duration<double>(Clock::now() - first_poll_).count();
+    nlohmann::json j = {
+        {"rate_hz", rate_hz_},
+        {"duration_s", s},
+        {"polling_s", polling_s},  // from the first poll (after start-up) to the end
+        {"polls", c.polls},
+        {"samples", c.samples},
+        {"sample_rate_hz", s > 0 ? c.samples / s : 0.0},
+        {"missing_answers", c.missing_answers},
+        {"outstanding", driver_->outstanding()},
+        {"late_frames", c.late_frames},
+        {"foreign_frames", c.foreign_frames},
+        {"unknown_opcode", c.unknown_opcode},
+        {"wrong_dlc", c.wrong_dlc},
+        {"status_errors", c.status_errors},
+        {"send_failures", c.send_failures},
+        {"bus_errors", c.bus_errors},
+        {"reconnects", reconnects_},
+        {"overruns", overruns_},
+        {"initializations", c.initializations},
+        {"kernel_drops", socket_ ? socket_->stats().kernel_drops : 0},
+        {"latency_median_us", med},
+        {"latency_p99_us", p99},
+        {"latency_samples", lat.size()}};
     AFFORD_LOG_INFO("summary: {}", j.dump());
     if (summary_file_.empty()) return;
     std::ofstream out(summary_file_);
@@ -402,7 +429,8 @@ class FtDriverComponent final : public afford::Component {
   std::unique_ptr<ft::FtDriver> driver_;
   afford::Publisher<afford::msg::WrenchStamped> wrench_pub_;
   afford::Publisher<afford::msg::FtSensorStatus> status_pub_;
-  std::unique_ptr<afford::ServiceServer<afford::msg::FtTareRequest, afford::msg::FtTareReply>> tare_;
+  std::unique_ptr<afford::ServiceServer<afford::msg::FtTareRequest, afford::msg::FtTareReply>>
+      tare_;
   std::vector<double> window_latency_us_, all_latency_us_;
   uint64_t status_seq_ = 0, reconnects_ = 0, last_status_samples_ = 0, overruns_ = 0;
   Clock::time_point last_status_time_{}, last_good_{}, first_poll_{};

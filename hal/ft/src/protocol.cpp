@@ -6,8 +6,8 @@
 #include <numbers>
 #include <stdexcept>
 
-#include <Eigen/LU>
 #include <fmt/format.h>
+#include <Eigen/LU>
 
 namespace afford::hal::ft {
 namespace {
@@ -44,16 +44,24 @@ uint32_t get32(const can::Frame& f, int at) {
 // Answer lengths by opcode; requests are 0 bytes except those with an argument (1 byte).
 uint8_t answer_dlc(Opcode op) {
   switch (op) {
-    case Opcode::gauges: return 8;
-    case Opcode::gauges_odd: return 6;
+    case Opcode::gauges:
+      return 8;
+    case Opcode::gauges_odd:
+      return 6;
     case Opcode::calibration_row:
     case Opcode::calibration_row_b:
-    case Opcode::calibration_row_c: return 8;
-    case Opcode::serial: return 8;
-    case Opcode::active_calibration: return 1;
-    case Opcode::counts: return 8;
-    case Opcode::units: return 2;
-    case Opcode::firmware: return 4;
+    case Opcode::calibration_row_c:
+      return 8;
+    case Opcode::serial:
+      return 8;
+    case Opcode::active_calibration:
+      return 1;
+    case Opcode::counts:
+      return 8;
+    case Opcode::units:
+      return 2;
+    case Opcode::firmware:
+      return 4;
   }
   return 0;
 }
@@ -66,26 +74,40 @@ bool known_opcode(uint8_t op) {
 
 const char* to_string(Opcode op) {
   switch (op) {
-    case Opcode::gauges: return "gauges";
-    case Opcode::gauges_odd: return "gauges_odd";
-    case Opcode::calibration_row: return "calibration_row";
-    case Opcode::calibration_row_b: return "calibration_row_b";
-    case Opcode::calibration_row_c: return "calibration_row_c";
-    case Opcode::serial: return "serial";
-    case Opcode::active_calibration: return "active_calibration";
-    case Opcode::counts: return "counts";
-    case Opcode::units: return "units";
-    case Opcode::firmware: return "firmware";
+    case Opcode::gauges:
+      return "gauges";
+    case Opcode::gauges_odd:
+      return "gauges_odd";
+    case Opcode::calibration_row:
+      return "calibration_row";
+    case Opcode::calibration_row_b:
+      return "calibration_row_b";
+    case Opcode::calibration_row_c:
+      return "calibration_row_c";
+    case Opcode::serial:
+      return "serial";
+    case Opcode::active_calibration:
+      return "active_calibration";
+    case Opcode::counts:
+      return "counts";
+    case Opcode::units:
+      return "units";
+    case Opcode::firmware:
+      return "firmware";
   }
   return "?";
 }
 
 const char* to_string(DecodeError e) {
   switch (e) {
-    case DecodeError::foreign: return "foreign";
-    case DecodeError::unknown_opcode: return "unknown_opcode";
-    case DecodeError::wrong_dlc: return "wrong_dlc";
-    case DecodeError::remote_frame: return "remote_frame";
+    case DecodeError::foreign:
+      return "foreign";
+    case DecodeError::unknown_opcode:
+      return "unknown_opcode";
+    case DecodeError::wrong_dlc:
+      return "wrong_dlc";
+    case DecodeError::remote_frame:
+      return "remote_frame";
   }
   return "?";
 }
@@ -112,48 +134,72 @@ std::string status_text(uint16_t status) {
 
 double to_newton(ForceUnit u) {
   switch (u) {
-    case ForceUnit::lbf: return 4.4482216152605;  // exact, by definition of the pound-force
-    case ForceUnit::newton: return 1.0;
-    case ForceUnit::klbf: return 4448.2216152605;
-    case ForceUnit::kilonewton: return 1000.0;
-    case ForceUnit::kgf: return 9.80665;  // standard gravity, exact
-    case ForceUnit::gf: return 9.80665e-3;
+    case ForceUnit::lbf:
+      return 4.4482216152605;  // exact, by definition of the pound-force
+    case ForceUnit::newton:
+      return 1.0;
+    case ForceUnit::klbf:
+      return 4448.2216152605;
+    case ForceUnit::kilonewton:
+      return 1000.0;
+    case ForceUnit::kgf:
+      return 9.80665;  // standard gravity, exact
+    case ForceUnit::gf:
+      return 9.80665e-3;
   }
   throw std::invalid_argument(fmt::format("unknown ATI force unit code {}", static_cast<int>(u)));
 }
 
 double to_newton_metre(TorqueUnit u) {
   switch (u) {
-    case TorqueUnit::lbf_in: return 4.4482216152605 * 0.0254;
-    case TorqueUnit::lbf_ft: return 4.4482216152605 * 0.3048;
-    case TorqueUnit::newton_metre: return 1.0;
-    case TorqueUnit::newton_millimetre: return 1e-3;
-    case TorqueUnit::kgf_cm: return 9.80665e-2;
-    case TorqueUnit::kilonewton_metre: return 1000.0;
+    case TorqueUnit::lbf_in:
+      return 4.4482216152605 * 0.0254;
+    case TorqueUnit::lbf_ft:
+      return 4.4482216152605 * 0.3048;
+    case TorqueUnit::newton_metre:
+      return 1.0;
+    case TorqueUnit::newton_millimetre:
+      return 1e-3;
+    case TorqueUnit::kgf_cm:
+      return 9.80665e-2;
+    case TorqueUnit::kilonewton_metre:
+      return 1000.0;
   }
   throw std::invalid_argument(fmt::format("unknown ATI torque unit code {}", static_cast<int>(u)));
 }
 
 const char* to_string(ForceUnit u) {
   switch (u) {
-    case ForceUnit::lbf: return "lbf";
-    case ForceUnit::newton: return "N";
-    case ForceUnit::klbf: return "klbf";
-    case ForceUnit::kilonewton: return "kN";
-    case ForceUnit::kgf: return "kgf";
-    case ForceUnit::gf: return "gf";
+    case ForceUnit::lbf:
+      return "lbf";
+    case ForceUnit::newton:
+      return "N";
+    case ForceUnit::klbf:
+      return "klbf";
+    case ForceUnit::kilonewton:
+      return "kN";
+    case ForceUnit::kgf:
+      return "kgf";
+    case ForceUnit::gf:
+      return "gf";
   }
   return "?";
 }
 
 const char* to_string(TorqueUnit u) {
   switch (u) {
-    case TorqueUnit::lbf_in: return "lbf-in";
-    case TorqueUnit::lbf_ft: return "lbf-ft";
-    case TorqueUnit::newton_metre: return "N-m";
-    case TorqueUnit::newton_millimetre: return "N-mm";
-    case TorqueUnit::kgf_cm: return "kgf-cm";
-    case TorqueUnit::kilonewton_metre: return "kN-m";
+    case TorqueUnit::lbf_in:
+      return "lbf-in";
+    case TorqueUnit::lbf_ft:
+      return "lbf-ft";
+    case TorqueUnit::newton_metre:
+      return "N-m";
+    case TorqueUnit::newton_millimetre:
+      return "N-mm";
+    case TorqueUnit::kgf_cm:
+      return "kgf-cm";
+    case TorqueUnit::kilonewton_metre:
+      return "kN-m";
   }
   return "?";
 }
@@ -204,7 +250,8 @@ can::Frame encode(uint8_t base, const GaugesOdd& a) {
 }
 can::Frame encode(uint8_t base, const CalibrationPart& a) {
   if (a.part > 2) throw std::invalid_argument("calibration part > 2");
-  auto f = frame(base, static_cast<Opcode>(static_cast<uint8_t>(Opcode::calibration_row) + a.part), 8);
+  auto f =
+      frame(base, static_cast<Opcode>(static_cast<uint8_t>(Opcode::calibration_row) + a.part), 8);
   put32(f, 0, std::bit_cast<uint32_t>(a.values[0]));
   put32(f, 4, std::bit_cast<uint32_t>(a.values[1]));
   return f;
@@ -274,11 +321,14 @@ Answer decode_answer(uint8_t base, const can::Frame& f) {
       a.text.resize(std::strlen(a.text.c_str()));  // drop trailing NULs
       return a;
     }
-    case Opcode::active_calibration: return ActiveCalibration{f.data[0]};
+    case Opcode::active_calibration:
+      return ActiveCalibration{f.data[0]};
     case Opcode::counts:
       return Counts{static_cast<int32_t>(get32(f, 0)), static_cast<int32_t>(get32(f, 4))};
-    case Opcode::units: return Units{f.data[0], f.data[1]};
-    case Opcode::firmware: return FirmwareVersion{f.data[0], f.data[1], get16(f, 2)};
+    case Opcode::units:
+      return Units{f.data[0], f.data[1]};
+    case Opcode::firmware:
+      return FirmwareVersion{f.data[0], f.data[1], get16(f, 2)};
   }
   return DecodeError::unknown_opcode;
 }
@@ -302,16 +352,18 @@ RequestOrError decode_request(uint8_t base, const can::Frame& f) {
     case 0x6:
       if (f.dlc != 1 || f.data[0] >= kMaxCalibrations) return DecodeError::wrong_dlc;
       return Request{Opcode::active_calibration, f.data[0]};
-    default: return DecodeError::unknown_opcode;
+    default:
+      return DecodeError::unknown_opcode;
   }
 }
 
 void Calibration::check() const {
-  if (!matrix.allFinite()) throw std::invalid_argument("calibration matrix has NaN or infinite values");
+  if (!matrix.allFinite())
+    throw std::invalid_argument("calibration matrix has NaN or infinite values");
   if (counts_per_force <= 0 || counts_per_torque <= 0)
-    throw std::invalid_argument(fmt::format(
-        "counts per force / torque must be positive (got {} / {})", counts_per_force,
-        counts_per_torque));
+    throw std::invalid_argument(
+        fmt::format("counts per force / torque must be positive (got {} / {})", counts_per_force,
+                    counts_per_torque));
   (void)to_newton(force_unit);
   (void)to_newton_metre(torque_unit);
   const Eigen::FullPivLU<Eigen::Matrix<double, 6, 6>> lu(matrix);

@@ -27,39 +27,47 @@ class FtSim final : public afford::Component {
     interface_ = p.declare<std::string>("interface", "can0", "SocketCAN interface to answer on");
     const auto board_file = p.declare<std::string>(
         "board", "", "board file: serial, firmware, calibrations (docs/hal.md; empty: built-in)");
-    const int base_id = p.declare<int>("base_id", -1, "CAN base id (-1: the board file's, else 0x20)",
-                                       {.min = -1, .max = ft::kMaxBaseId});
-    source_ = p.declare<std::string>(
-        "source", "constant", "where the wrench comes from: constant, profile or topic",
-        {.custom = [](const std::string& s) {
-          return s == "constant" || s == "profile" || s == "topic"
-                     ? std::string()
-                     : std::string("give constant, profile or topic");
-        }});
+    const int base_id =
+        p.declare<int>("base_id", -1, "CAN base id (-1: the board file's, else 0x20)",
+                       {.min = -1, .max = ft::kMaxBaseId});
+    source_ = p.declare<std::string>("source", "constant",
+                                     "where the wrench comes from: constant, profile or topic",
+                                     {.custom = [](const std::string& s) {
+                                       return s == "constant" || s == "profile" || s == "topic"
+                                                  ? std::string()
+                                                  : std::string("give constant, profile or topic");
+                                     }});
     const auto wrench = p.declare<std::vector<double>>(
         "wrench", {0, 0, 0, 0, 0, 0}, "the constant wrench: fx fy fz (N) tx ty tz (N m)",
         {.sizes = {6}});
-    const auto profile_file = p.declare<std::string>("profile", "", "wrench profile file (source: profile)");
+    const auto profile_file =
+        p.declare<std::string>("profile", "", "wrench profile file (source: profile)");
     const auto input_topic = p.declare<std::string>(
         "input_topic", "afford/sim/ft/applied_wrench",
         "WrenchStamped in the sensor frame (source: topic), e.g. from the contact simulation");
-    noise_force_ = p.declare<double>("noise.force_n", 0.0, "force noise per axis, sigma (N)", {.min = 0});
-    noise_torque_ = p.declare<double>("noise.torque_nm", 0.0, "torque noise per axis, sigma (N m)", {.min = 0});
+    noise_force_ =
+        p.declare<double>("noise.force_n", 0.0, "force noise per axis, sigma (N)", {.min = 0});
+    noise_torque_ =
+        p.declare<double>("noise.torque_nm", 0.0, "torque noise per axis, sigma (N m)", {.min = 0});
     ft::Faults f;
-    f.drop = p.declare<double>("faults.drop", 0.0, "probability an answer frame is dropped", {.min = 0, .max = 1});
+    f.drop = p.declare<double>("faults.drop", 0.0, "probability an answer frame is dropped",
+                               {.min = 0, .max = 1});
     f.corrupt = p.declare<double>("faults.corrupt", 0.0,
                                   "probability an answer frame gets a wrong DLC or unknown opcode",
                                   {.min = 0, .max = 1});
-    f.delay = p.declare<double>("faults.delay", 0.0, "probability the answers to a request are delayed",
-                                {.min = 0, .max = 1});
+    f.delay =
+        p.declare<double>("faults.delay", 0.0, "probability the answers to a request are delayed",
+                          {.min = 0, .max = 1});
     f.delay_by = std::chrono::microseconds(
         p.declare<int>("faults.delay_us", 0, "by how long (us)", {.min = 0, .max = 10'000'000}));
-    seed_ = static_cast<uint64_t>(p.declare<int64_t>("seed", 1, "noise and fault seed", {.min = 0}));
+    seed_ =
+        static_cast<uint64_t>(p.declare<int64_t>("seed", 1, "noise and fault seed", {.min = 0}));
     f.seed = seed_ ^ 0x5eedfa17ULL;
     const int status = p.declare<int>("status", 0, "status bits reported in every gauge answer",
                                       {.min = 0, .max = 0xFFFF});
     try {
-      ft::BoardConfig config = board_file.empty() ? ft::BoardConfig{} : ft::BoardConfig::load(board_file);
+      ft::BoardConfig config =
+          board_file.empty() ? ft::BoardConfig{} : ft::BoardConfig::load(board_file);
       if (base_id >= 0) config.base_id = static_cast<uint8_t>(base_id);
       config.status = static_cast<uint16_t>(status);
       board_ = std::make_unique<ft::BoardSim>(config);
@@ -67,7 +75,8 @@ class FtSim final : public afford::Component {
       ft::Vector6 w;
       for (int i = 0; i < 6; ++i) w[i] = wrench[i];
       if (source_ == "profile") {
-        if (profile_file.empty()) throw afford::ParameterError("source profile needs a profile file");
+        if (profile_file.empty())
+          throw afford::ParameterError("source profile needs a profile file");
         profile_ = ft::WrenchProfile::load(profile_file);
       } else {
         profile_ = ft::WrenchProfile::constant(w);
@@ -120,10 +129,11 @@ class FtSim final : public afford::Component {
       }
     }
     const auto& c = board_->counters();
-    AFFORD_LOG_INFO("answered {} requests ({} malformed, {} saturated); faults: {} dropped, {} "
-                    "corrupted, {} delayed",
-                    c.requests, c.malformed, c.saturated, faults_->dropped(), faults_->corrupted(),
-                    faults_->delayed());
+    AFFORD_LOG_INFO(
+        "answered {} requests ({} malformed, {} saturated); faults: {} dropped, {} "
+        "corrupted, {} delayed",
+        c.requests, c.malformed, c.saturated, faults_->dropped(), faults_->corrupted(),
+        faults_->delayed());
   }
 
  private:

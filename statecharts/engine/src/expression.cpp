@@ -60,7 +60,8 @@ class Parser {
     i_ += op.size();
     return true;
   }
-  static NodePtr make(Kind k, std::string name, NodePtr a = nullptr, NodePtr b = nullptr, Value v = 0.0) {
+  static NodePtr make(Kind k, std::string name, NodePtr a = nullptr, NodePtr b = nullptr,
+                      Value v = 0.0) {
     auto n = std::make_shared<Expression::Node>();
     n->kind = k;
     n->name = std::move(name);
@@ -129,7 +130,9 @@ class Parser {
     }
     if (std::isalpha(static_cast<unsigned char>(c)) || c == '_') {
       size_t j = i_;
-      while (j < t_.size() && (std::isalnum(static_cast<unsigned char>(t_[j])) || t_[j] == '_' || t_[j] == '.')) ++j;
+      while (j < t_.size() &&
+             (std::isalnum(static_cast<unsigned char>(t_[j])) || t_[j] == '_' || t_[j] == '.'))
+        ++j;
       const std::string id = t_.substr(i_, j - i_);
       i_ = j;
       if (id == "true") return make(Kind::literal, "", nullptr, nullptr, true);
@@ -137,7 +140,8 @@ class Parser {
       if (id == "In") {
         if (!eat("(")) fail("In needs ('state id')");
         skip();
-        if (i_ >= t_.size() || (t_[i_] != '\'' && t_[i_] != '"')) fail("In needs a quoted state id");
+        if (i_ >= t_.size() || (t_[i_] != '\'' && t_[i_] != '"'))
+          fail("In needs a quoted state id");
         const char q = t_[i_];
         const size_t end = t_.find(q, i_ + 1);
         if (end == std::string::npos) fail("unterminated string");
@@ -157,18 +161,22 @@ class Parser {
 
 double number(const Value& v, const std::string& op, const std::string& text) {
   if (const auto* d = std::get_if<double>(&v)) return *d;
-  throw ExpressionError(fmt::format("expression '{}': '{}' needs numbers, got '{}'", text, op, to_string(v)));
+  throw ExpressionError(
+      fmt::format("expression '{}': '{}' needs numbers, got '{}'", text, op, to_string(v)));
 }
 
 Value eval(const Expression::Node& n, const Scope& s, const std::string& text) {
   switch (n.kind) {
-    case Kind::literal: return n.value;
+    case Kind::literal:
+      return n.value;
     case Kind::variable: {
       const Value* v = s.lookup ? s.lookup(n.name) : nullptr;
-      if (!v) throw ExpressionError(fmt::format("expression '{}': unknown variable '{}'", text, n.name));
+      if (!v)
+        throw ExpressionError(fmt::format("expression '{}': unknown variable '{}'", text, n.name));
       return *v;
     }
-    case Kind::in_state: return s.in_state ? s.in_state(n.name) : false;
+    case Kind::in_state:
+      return s.in_state ? s.in_state(n.name) : false;
     case Kind::unary: {
       const Value a = eval(*n.a, s, text);
       if (n.name == "!") return !truthy(a);
@@ -181,7 +189,8 @@ Value eval(const Expression::Node& n, const Scope& s, const std::string& text) {
       const Value a = eval(*n.a, s, text), b = eval(*n.b, s, text);
       if (op == "==") return a == b;
       if (op == "!=") return a != b;
-      if (op == "+" && (std::holds_alternative<std::string>(a) || std::holds_alternative<std::string>(b)))
+      if (op == "+" &&
+          (std::holds_alternative<std::string>(a) || std::holds_alternative<std::string>(b)))
         return to_string(a) + to_string(b);
       const double x = number(a, op, text), y = number(b, op, text);
       if (op == "+") return x + y;

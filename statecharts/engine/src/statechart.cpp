@@ -18,7 +18,8 @@ struct Statechart::Action {
   std::optional<Expression> delay_expr, expr;
   std::vector<std::pair<std::string, Expression>> params;
   // if: (cond or none for else, actions) in order
-  std::vector<std::pair<std::optional<Expression>, std::vector<std::shared_ptr<const Action>>>> branches;
+  std::vector<std::pair<std::optional<Expression>, std::vector<std::shared_ptr<const Action>>>>
+      branches;
   int line = 0;
 };
 
@@ -27,9 +28,11 @@ bool event_matches(const std::string& descriptor, const std::string& name) {
   std::string token;
   while (in >> token) {
     if (token == "*") return true;
-    if (token.size() > 2 && token.compare(token.size() - 2, 2, ".*") == 0) token.resize(token.size() - 2);
+    if (token.size() > 2 && token.compare(token.size() - 2, 2, ".*") == 0)
+      token.resize(token.size() - 2);
     if (name == token) return true;
-    if (name.size() > token.size() && name.compare(0, token.size(), token) == 0 && name[token.size()] == '.')
+    if (name.size() > token.size() && name.compare(0, token.size(), token) == 0 &&
+        name[token.size()] == '.')
       return true;
   }
   return false;
@@ -62,12 +65,15 @@ class ScxmlParser {
   void parse(const std::string& xml) {
     tinyxml2::XMLDocument doc;
     if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS)
-      throw ScxmlError(fmt::format("{}:{}: malformed XML: {}", src_, doc.ErrorLineNum(), doc.ErrorStr()));
+      throw ScxmlError(
+          fmt::format("{}:{}: malformed XML: {}", src_, doc.ErrorLineNum(), doc.ErrorStr()));
     const auto* root = doc.RootElement();
     if (!root || std::string(root->Name()) != "scxml")
       fail(root, "the root element must be <scxml>");
-    if (const char* dm = root->Attribute("datamodel"); dm && std::string(dm) != "afford" && std::string(dm) != "null")
-      fail(root, fmt::format("datamodel '{}' is not supported (use \"afford\", docs/statecharts.md)", dm));
+    if (const char* dm = root->Attribute("datamodel");
+        dm && std::string(dm) != "afford" && std::string(dm) != "null")
+      fail(root, fmt::format(
+                     "datamodel '{}' is not supported (use \"afford\", docs/statecharts.md)", dm));
     c_.name_ = root->Attribute("name") ? root->Attribute("name") : "";
     for (const auto* e = root->FirstChildElement(); e; e = e->NextSiblingElement()) {
       const std::string n = e->Name();
@@ -82,14 +88,16 @@ class ScxmlParser {
     // Targets and initial attributes refer to ids: resolve them now that every state is known.
     for (auto& [state, t, id, line] : pending_targets_) {
       const int k = c_.find(id);
-      if (k < 0) throw ScxmlError(fmt::format("{}:{}: transition target '{}' is not a state", src_, line, id));
+      if (k < 0)
+        throw ScxmlError(
+            fmt::format("{}:{}: transition target '{}' is not a state", src_, line, id));
       c_.states_[state].transitions[t].target = k;
     }
     for (auto& [state, id, line] : pending_initials_) {
       const int k = c_.find(id);
       if (k < 0 || !descendant(k, state))
-        throw ScxmlError(fmt::format("{}:{}: initial '{}' is not a child of state '{}'", src_, line, id,
-                                     c_.states_[state].id));
+        throw ScxmlError(fmt::format("{}:{}: initial '{}' is not a child of state '{}'", src_, line,
+                                     id, c_.states_[state].id));
       c_.states_[state].initial = k;
     }
     if (const char* init = root->Attribute("initial")) {
@@ -107,7 +115,8 @@ class ScxmlParser {
     throw ScxmlError(fmt::format("{}:{}: {}", src_, e ? e->GetLineNum() : 0, what));
   }
   [[noreturn]] void unsupported(const tinyxml2::XMLElement* e, const std::string& in) const {
-    fail(e, fmt::format("<{}> is not supported in {} (docs/statecharts.md lists the SCXML subset)", e->Name(), in));
+    fail(e, fmt::format("<{}> is not supported in {} (docs/statecharts.md lists the SCXML subset)",
+                        e->Name(), in));
   }
   std::string attr(const tinyxml2::XMLElement* e, const char* name, bool required = false) const {
     const char* v = e->Attribute(name);
@@ -149,7 +158,8 @@ class ScxmlParser {
     c_.states_[k].final = std::string(e->Name()) == "final";
     c_.states_[k].line = e->GetLineNum();
     if (parent >= 0) c_.states_[parent].children.push_back(k);
-    if (const char* init = e->Attribute("initial")) pending_initials_.push_back({k, init, e->GetLineNum()});
+    if (const char* init = e->Attribute("initial"))
+      pending_initials_.push_back({k, init, e->GetLineNum()});
     for (const auto* x = e->FirstChildElement(); x; x = x->NextSiblingElement()) {
       const std::string n = x->Name();
       if (c_.states_[k].final && n != "onentry" && n != "onexit") unsupported(x, "<final>");
@@ -188,11 +198,13 @@ class ScxmlParser {
     if (target.find(' ') != std::string::npos) fail(e, "one target per transition is supported");
     t.actions = actions(e);
     auto& ts = c_.states_[state].transitions;
-    if (!target.empty()) pending_targets_.push_back({state, static_cast<int>(ts.size()), target, t.line});
+    if (!target.empty())
+      pending_targets_.push_back({state, static_cast<int>(ts.size()), target, t.line});
     ts.push_back(std::move(t));
   }
 
-  std::vector<std::shared_ptr<const Statechart::Action>> actions(const tinyxml2::XMLElement* parent) {
+  std::vector<std::shared_ptr<const Statechart::Action>> actions(
+      const tinyxml2::XMLElement* parent) {
     return action_run(parent->FirstChildElement(), false);
   }
 
@@ -202,7 +214,8 @@ class ScxmlParser {
   }
 
   // The actions from `e` on through its siblings; inside an <if>, up to its next <elseif>/<else>.
-  std::vector<std::shared_ptr<const Statechart::Action>> action_run(const tinyxml2::XMLElement* e, bool in_if) {
+  std::vector<std::shared_ptr<const Statechart::Action>> action_run(const tinyxml2::XMLElement* e,
+                                                                    bool in_if) {
     std::vector<std::shared_ptr<const Statechart::Action>> out;
     for (; e && !(in_if && is_branch(e)); e = e->NextSiblingElement()) {
       const std::string n = e->Name();
@@ -219,7 +232,8 @@ class ScxmlParser {
         a->id = attr(e, "id");
         if (e->Attribute("delay")) {
           a->delay_s = parse_delay(attr(e, "delay"));
-          if (!a->delay_s) fail(e, fmt::format("delay '{}' (give e.g. \"5s\" or \"250ms\")", attr(e, "delay")));
+          if (!a->delay_s)
+            fail(e, fmt::format("delay '{}' (give e.g. \"5s\" or \"250ms\")", attr(e, "delay")));
         }
         if (e->Attribute("delayexpr")) a->delay_expr = expression(e, attr(e, "delayexpr"));
         for (const auto* p = e->FirstChildElement(); p; p = p->NextSiblingElement()) {
@@ -234,7 +248,8 @@ class ScxmlParser {
         a->location = attr(e, "location", true);
         bool declared = false;
         for (const auto& [k, v] : c_.data_) declared |= k == a->location;
-        if (!declared) fail(e, fmt::format("assign to '{}', which no <data> declares", a->location));
+        if (!declared)
+          fail(e, fmt::format("assign to '{}', which no <data> declares", a->location));
         a->expr = expression(e, attr(e, "expr", true));
       } else if (n == "log") {
         a->kind = Statechart::Action::Kind::log;
@@ -248,8 +263,9 @@ class ScxmlParser {
           a->branches.emplace_back(cond, action_run(c, true));
           while (c && !is_branch(c)) c = c->NextSiblingElement();
           if (!c) break;
-          cond = std::string(c->Name()) == "elseif" ? std::optional<Expression>(expression(c, attr(c, "cond", true)))
-                                                     : std::nullopt;
+          cond = std::string(c->Name()) == "elseif"
+                     ? std::optional<Expression>(expression(c, attr(c, "cond", true)))
+                     : std::nullopt;
           c = c->NextSiblingElement();
         }
       } else {
@@ -283,7 +299,8 @@ int Statechart::find(const std::string& id) const {
   return -1;
 }
 
-std::shared_ptr<const Statechart> Statechart::parse(const std::string& xml, const std::string& source) {
+std::shared_ptr<const Statechart> Statechart::parse(const std::string& xml,
+                                                    const std::string& source) {
   auto c = std::shared_ptr<Statechart>(new Statechart());
   c->source_ = source;
   ScxmlParser(*c, source).parse(xml);
@@ -318,7 +335,8 @@ bool Session::in(const std::string& id) const {
 
 std::vector<std::string> Session::active() const {
   std::vector<std::string> out;
-  for (int s = atomic_; s >= 0; s = chart_->states()[s].parent) out.push_back(chart_->states()[s].id);
+  for (int s = atomic_; s >= 0; s = chart_->states()[s].parent)
+    out.push_back(chart_->states()[s].id);
   std::reverse(out.begin(), out.end());
   return out;
 }
@@ -354,8 +372,10 @@ bool Session::eval_cond(const Expression& c, const Event* e) {
   try {
     return truthy(eval(c, e));
   } catch (const ExpressionError& x) {
-    // W3C SCXML 5.9.1: a condition that cannot be evaluated is false, and error.execution is raised.
-    internal_.push_back({"error.execution", {{"message", std::string(x.what())}}, Event::Origin::internal});
+    // W3C SCXML 5.9.1: a condition that cannot be evaluated is false, and error.execution is
+    // raised.
+    internal_.push_back(
+        {"error.execution", {{"message", std::string(x.what())}}, Event::Origin::internal});
     return false;
   }
 }
@@ -371,7 +391,8 @@ void Session::start(Clock::time_point now) {
       data_[id] = eval(*x, nullptr);
     } catch (const ExpressionError& err) {
       data_[id] = 0.0;
-      internal_.push_back({"error.execution", {{"message", std::string(err.what())}}, Event::Origin::internal});
+      internal_.push_back(
+          {"error.execution", {{"message", std::string(err.what())}}, Event::Origin::internal});
     }
   }
   running_ = true;
@@ -423,7 +444,8 @@ void Session::run(Clock::time_point now) {
   // A macrostep: eventless transitions first, then internal events, then one external event.
   for (int guard = 0; running_; ++guard) {
     if (guard > 100000) {  // a chart that never settles (an eventless loop) must not hang us
-      if (hooks_.log) hooks_.log("error", "statechart did not settle after 100000 microsteps; stopped");
+      if (hooks_.log)
+        hooks_.log("error", "statechart did not settle after 100000 microsteps; stopped");
       running_ = false;
       break;
     }
@@ -432,7 +454,9 @@ void Session::run(Clock::time_point now) {
       microstep(*t, source, nullptr, now);
       continue;
     }
-    std::vector<Event>* queue = !internal_.empty() ? &internal_ : !external_.empty() ? &external_ : nullptr;
+    std::vector<Event>* queue = !internal_.empty()   ? &internal_
+                                : !external_.empty() ? &external_
+                                                     : nullptr;
     if (!queue) break;
     const Event e = queue->front();
     queue->erase(queue->begin());
@@ -440,7 +464,8 @@ void Session::run(Clock::time_point now) {
   }
 }
 
-void Session::microstep(const Statechart::Transition& t, int source, const Event* e, Clock::time_point now) {
+void Session::microstep(const Statechart::Transition& t, int source, const Event* e,
+                        Clock::time_point now) {
   const auto& S = chart_->states();
   const std::string event = e ? e->name : "";
   if (t.target < 0) {  // targetless: only its actions
@@ -499,14 +524,16 @@ void Session::enter(int k, const Event* e, Clock::time_point now) {
   if (!S[k].atomic()) enter(S[k].initial, e, now);
 }
 
-void Session::execute(const std::vector<std::shared_ptr<const Statechart::Action>>& actions, const Event* e,
-                      Clock::time_point now) {
+void Session::execute(const std::vector<std::shared_ptr<const Statechart::Action>>& actions,
+                      const Event* e, Clock::time_point now) {
   using Kind = Statechart::Action::Kind;
   for (const auto& ap : actions) {
     const auto& a = *ap;
     try {
       switch (a.kind) {
-        case Kind::raise: internal_.push_back({a.event, {}, Event::Origin::internal}); break;
+        case Kind::raise:
+          internal_.push_back({a.event, {}, Event::Origin::internal});
+          break;
         case Kind::send: {
           Event ev{a.event, {}, Event::Origin::external};
           for (const auto& [name, x] : a.params) ev.data[name] = eval(x, e);
@@ -518,15 +545,18 @@ void Session::execute(const std::vector<std::shared_ptr<const Statechart::Action
             } else if (const auto v = parse_delay(to_string(d))) {
               delay = *v;
             } else {
-              throw ExpressionError(fmt::format("delayexpr '{}' gave '{}', not a time", a.delay_expr->text(), to_string(d)));
+              throw ExpressionError(fmt::format("delayexpr '{}' gave '{}', not a time",
+                                                a.delay_expr->text(), to_string(d)));
             }
           }
           const bool self = a.target.empty() || a.target == "#_internal";
           if (!self) {
             Send s{a.event, a.target, a.type, ev.data};
-            // External sends go out at once (a delay on them is not supported: the host times them).
+            // External sends go out at once (a delay on them is not supported: the host times
+            // them).
             if (!hooks_.send || !hooks_.send(s))
-              internal_.push_back({"error.communication", {{"event", a.event}}, Event::Origin::internal});
+              internal_.push_back(
+                  {"error.communication", {{"event", a.event}}, Event::Origin::internal});
           } else if (a.target == "#_internal" && delay <= 0) {
             ev.origin = Event::Origin::internal;
             internal_.push_back(std::move(ev));
@@ -534,16 +564,20 @@ void Session::execute(const std::vector<std::shared_ptr<const Statechart::Action
             external_.push_back(std::move(ev));
           } else {
             ev.origin = Event::Origin::delayed;
-            timers_.push_back({now + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(delay)),
+            timers_.push_back({now + std::chrono::duration_cast<Clock::duration>(
+                                         std::chrono::duration<double>(delay)),
                                timer_order_++, a.id, std::move(ev)});
           }
           break;
         }
         case Kind::cancel:
-          timers_.erase(std::remove_if(timers_.begin(), timers_.end(), [&](const Timer& t) { return t.id == a.id; }),
+          timers_.erase(std::remove_if(timers_.begin(), timers_.end(),
+                                       [&](const Timer& t) { return t.id == a.id; }),
                         timers_.end());
           break;
-        case Kind::assign: data_[a.location] = eval(*a.expr, e); break;
+        case Kind::assign:
+          data_[a.location] = eval(*a.expr, e);
+          break;
         case Kind::log:
           if (hooks_.log) hooks_.log(a.label, a.expr ? to_string(eval(*a.expr, e)) : std::string());
           break;
@@ -558,9 +592,10 @@ void Session::execute(const std::vector<std::shared_ptr<const Statechart::Action
       }
     } catch (const ExpressionError& x) {
       // W3C SCXML: an error in executable content raises error.execution and ends that block.
-      internal_.push_back({"error.execution",
-                           {{"message", fmt::format("{}:{}: {}", chart_->source(), a.line, x.what())}},
-                           Event::Origin::internal});
+      internal_.push_back(
+          {"error.execution",
+           {{"message", fmt::format("{}:{}: {}", chart_->source(), a.line, x.what())}},
+           Event::Origin::internal});
       return;
     }
   }

@@ -24,7 +24,8 @@ struct ParamCheck {
   std::optional<double> min{};
   std::optional<double> max{};
   std::vector<std::string> one_of{};
-  /// Lists: the allowed numbers of elements (empty: any), e.g. {3} for a point, {0, 3} for "none or a point".
+  /// Lists: the allowed numbers of elements (empty: any), e.g. {3} for a point, {0, 3} for "none or
+  /// a point".
   std::vector<std::size_t> sizes{};
   /// Returns an empty string when the value is fine, else why it is not.
   std::function<std::string(const T&)> custom{};

@@ -22,8 +22,10 @@ struct CleanReport {
 /// Processes whose /proc/PID/maps cannot be read are taken not to use these files.
 /// own_maps: whether this process's own mappings count as use. Fast DDS keeps the segments of the
 /// peers it talked to mapped until the process ends, also after its participants are deleted: a
-/// process that has deleted all of its participants (the scenario launcher at its end) passes false.
+/// process that has deleted all of its participants (the scenario launcher at its end) passes
+/// false.
 CleanReport clean_stale(const std::string& dir = "/dev/shm",
-                        std::chrono::milliseconds min_age = std::chrono::milliseconds(2000), bool own_maps = true);
+                        std::chrono::milliseconds min_age = std::chrono::milliseconds(2000),
+                        bool own_maps = true);
 
 }  // namespace afford::shm

@@ -23,9 +23,9 @@ struct GridSpec {
   // hands, above the ground.
   Eigen::Vector3d min_m{-1.2, -1.3, 0.0};  ///< position bounds in the stance frame, metres
   Eigen::Vector3d max_m{1.3, 1.3, 2.2};
-  double cell_m = 0.05;    ///< position cell edge
-  int dir_per_face = 5;    ///< cube-map cells per face edge (90/5 = 18 degrees)
-  int twist_bins = 18;     ///< bins of the twist about the TCP z axis (20 degrees)
+  double cell_m = 0.05;  ///< position cell edge
+  int dir_per_face = 5;  ///< cube-map cells per face edge (90/5 = 18 degrees)
+  int twist_bins = 18;   ///< bins of the twist about the TCP z axis (20 degrees)
 
   /// Throws std::invalid_argument on non-finite, empty or oversized grids.
   void validate() const;

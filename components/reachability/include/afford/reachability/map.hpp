@@ -15,10 +15,10 @@
 namespace afford::reachability {
 
 enum class QualityKind : uint8_t {
-  stability = 0,        ///< Eq. 2
-  manipulability = 1,   ///< extended manipulability (ref. 19)
-  fused_product = 2,    ///< Eq. 3
-  fused_weighted = 3,   ///< weighted linear combination
+  stability = 0,       ///< Eq. 2
+  manipulability = 1,  ///< extended manipulability (ref. 19)
+  fused_product = 2,   ///< Eq. 3
+  fused_weighted = 3,  ///< weighted linear combination
   fused_min = 4,
 };
 const char* to_string(QualityKind k);
@@ -32,16 +32,17 @@ class MapError : public std::runtime_error {
 
 struct MapHeader {
   std::string robot_name;
-  uint64_t urdf_hash = 0;          ///< RobotModel::urdf_hash of the robot it was made for
-  std::string end_effector;        ///< e.g. "right_hand"
-  std::string frame = "stance";    ///< the frame the poses are in
-  double stance_width_m = 0.2;     ///< distance between the soles' centres in the stance
+  uint64_t urdf_hash = 0;        ///< RobotModel::urdf_hash of the robot it was made for
+  std::string end_effector;      ///< e.g. "right_hand"
+  std::string frame = "stance";  ///< the frame the poses are in
+  double stance_width_m = 0.2;   ///< distance between the soles' centres in the stance
   QualityKind kind = QualityKind::stability;
   GridSpec grid;
-  uint64_t seed = 0;               ///< generation seed
-  uint64_t samples = 0;            ///< samples drawn so far (resuming continues from here)
-  uint64_t sample_offset = 0;      ///< first sample index of this map (maps of one seed split across machines)
-  std::string note;                ///< free text: how it was made
+  uint64_t seed = 0;     ///< generation seed
+  uint64_t samples = 0;  ///< samples drawn so far (resuming continues from here)
+  uint64_t sample_offset =
+      0;             ///< first sample index of this map (maps of one seed split across machines)
+  std::string note;  ///< free text: how it was made
 };
 
 class ReachabilityMap {
@@ -65,7 +66,7 @@ class ReachabilityMap {
   /// Raises a cell to q if q is higher (Eq. 1's max). Thread-safe (atomic per byte).
   void raise(uint64_t index, uint8_t q);
 
-  uint64_t filled() const;             ///< cells with a quality above 0
+  uint64_t filled() const;                               ///< cells with a quality above 0
   std::vector<uint64_t> histogram(int bins = 10) const;  ///< of filled cells' qualities
 
   /// Cell-wise maximum (associative, commutative). Throws MapError if the maps do not match.
@@ -85,7 +86,8 @@ class ReachabilityMap {
 
 /// Fusion of maps of one robot, end effector and grid (Eq. 3 and alternatives).
 ReachabilityMap fuse_product(const std::vector<const ReachabilityMap*>& maps);
-ReachabilityMap fuse_weighted(const std::vector<const ReachabilityMap*>& maps, const std::vector<double>& weights);
+ReachabilityMap fuse_weighted(const std::vector<const ReachabilityMap*>& maps,
+                              const std::vector<double>& weights);
 ReachabilityMap fuse_min(const std::vector<const ReachabilityMap*>& maps);
 
 }  // namespace afford::reachability

@@ -28,7 +28,8 @@ class MapStore {
  public:
   /// Loads every file; throws MapError naming a bad one. With robot_name non-empty, every map must
   /// be of that robot (and URDF hash when given).
-  MapStore(const std::vector<std::string>& files, const std::string& robot_name = "", uint64_t urdf_hash = 0);
+  MapStore(const std::vector<std::string>& files, const std::string& robot_name = "",
+           uint64_t urdf_hash = 0);
   struct Entry {
     std::string file;
     std::shared_ptr<const ReachabilityMap> map;

@@ -30,21 +30,24 @@ class OrientationSet {
 
 /// Eq. 5: max over the set's orientations of the map's quality at position p. `best` (optional)
 /// gets the index into set.cells() of the maximum (-1 when nothing is reached).
-double best_quality(const ReachabilityMap& map, const Eigen::Vector3d& p_S, const OrientationSet& set,
-                    int* best = nullptr);
+double best_quality(const ReachabilityMap& map, const Eigen::Vector3d& p_S,
+                    const OrientationSet& set, int* best = nullptr);
 
 /// Eq. 5 for every point (the input of Eq. 6's threshold test).
-std::vector<double> best_qualities(const ReachabilityMap& map, const std::vector<Eigen::Vector3d>& points_S,
+std::vector<double> best_qualities(const ReachabilityMap& map,
+                                   const std::vector<Eigen::Vector3d>& points_S,
                                    const OrientationSet& set);
 
 struct PoseCandidate {
   Eigen::Isometry3d X_SE;  ///< at the surface point, with the set's rotation of that cell
   double quality;
-  int point;               ///< index of the surface point
+  int point;  ///< index of the surface point
 };
 
-/// Sec. 3.3: the k best poses over all points and orientations, best first (ties: lower point index).
-std::vector<PoseCandidate> best_poses(const ReachabilityMap& map, const std::vector<Eigen::Vector3d>& points_S,
+/// Sec. 3.3: the k best poses over all points and orientations, best first (ties: lower point
+/// index).
+std::vector<PoseCandidate> best_poses(const ReachabilityMap& map,
+                                      const std::vector<Eigen::Vector3d>& points_S,
                                       const OrientationSet& set, int k);
 
 }  // namespace afford::reachability

@@ -19,7 +19,8 @@ struct SliceImage {
 /// cell. Unreached cells are light grey; qualities run blue (low) - green - yellow - red (1).
 /// `set` = nullptr: the best over every orientation. Throws std::invalid_argument when the plane is
 /// outside the map.
-SliceImage render_slice(const ReachabilityMap& map, char normal, double value, const OrientationSet* set, int scale);
+SliceImage render_slice(const ReachabilityMap& map, char normal, double value,
+                        const OrientationSet* set, int scale);
 
 /// Writes the image as PNG; throws std::runtime_error on failure.
 void write_png(const std::string& path, const SliceImage& image);

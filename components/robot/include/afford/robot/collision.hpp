@@ -33,7 +33,8 @@ class SelfCollision {
   /// Pairs of links that are checked.
   const std::vector<std::pair<int, int>>& checked_pairs() const { return pairs_; }
   /// After forward_kinematics: true if any checked pair collides; `first` gets that pair.
-  bool in_collision(const RobotModel& model, const RobotData& data, std::pair<int, int>* first = nullptr) const;
+  bool in_collision(const RobotModel& model, const RobotData& data,
+                    std::pair<int, int>* first = nullptr) const;
 
  private:
   struct Shape {

@@ -43,8 +43,8 @@ struct RobotDescription {
   std::string robot_name;
   std::string urdf_path;  ///< absolute or relative to the working directory
   std::vector<EndEffector> end_effectors;
-  Eigen::VectorXd rest_posture;  ///< size model.dof()
-  std::map<std::string, std::vector<int>> groups;  ///< joint indices
+  Eigen::VectorXd rest_posture;                              ///< size model.dof()
+  std::map<std::string, std::vector<int>> groups;            ///< joint indices
   std::vector<std::pair<int, int>> allowed_collision_pairs;  ///< link indices
 
   /// Reads a description (names are resolved later by bind()). Throws ModelError naming the file,

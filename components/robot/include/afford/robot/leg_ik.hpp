@@ -38,10 +38,12 @@ class LegIK {
 
  private:
   enum class ClosedForm { solved, out_of_reach, other };
-  ClosedForm solve_closed_form(const RobotModel& model, RobotData& data, Eigen::VectorXd& q, const Root& root,
-                               const Eigen::Isometry3d& X_WE, Eigen::VectorXd& seed) const;
+  ClosedForm solve_closed_form(const RobotModel& model, RobotData& data, Eigen::VectorXd& q,
+                               const Root& root, const Eigen::Isometry3d& X_WE,
+                               Eigen::VectorXd& seed) const;
   bool solve_numeric(const RobotModel& model, RobotData& data, Eigen::VectorXd& q, const Root& root,
-                     const Eigen::Isometry3d& X_WE, const Eigen::VectorXd& start, int iterations) const;
+                     const Eigen::Isometry3d& X_WE, const Eigen::VectorXd& start,
+                     int iterations) const;
 
   int foot_link_ = -1;
   int base_link_ = -1;  ///< the pelvis: where the leg hangs from
@@ -52,7 +54,8 @@ class LegIK {
   // Closed-form geometry, in the base link's frame at q = 0.
   Eigen::Vector3d p_base_hip_ = Eigen::Vector3d::Zero();  ///< hip centre (the three hip axes meet)
   double thigh_ = 0, shank_ = 0;                          ///< hip-knee and knee-ankle lengths
-  Eigen::Isometry3d X_ankle_E_ = Eigen::Isometry3d::Identity();  ///< TCP in the ankle-roll link frame
+  Eigen::Isometry3d X_ankle_E_ =
+      Eigen::Isometry3d::Identity();  ///< TCP in the ankle-roll link frame
 };
 
 }  // namespace afford::robot

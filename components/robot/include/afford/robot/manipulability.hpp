@@ -14,8 +14,8 @@ double yoshikawa(const Eigen::MatrixXd& J);
 
 /// Joint-limit penalty weights in (0, 1] (Chan and Dubey's gradient of Tsai's limit function, as
 /// used by Vahrenkamp et al.): 1 far from the limits, towards 0 at them.
-Eigen::VectorXd joint_limit_weights(const std::vector<JointLimits>& limits, const Eigen::VectorXd& q,
-                                    const std::vector<int>& joints);
+Eigen::VectorXd joint_limit_weights(const std::vector<JointLimits>& limits,
+                                    const Eigen::VectorXd& q, const std::vector<int>& joints);
 
 /// Extended manipulability in [0, 1]: the isotropy (smallest over largest singular value) of the
 /// Jacobian with each column scaled by its joint's penalty weight. 0 at a singularity or a limit.

@@ -1,7 +1,7 @@
 #pragma once
 // The robot model: an immutable kinematic tree with inertias and collision shapes, loaded from URDF
-// (urdfdom). Pinocchio's split: RobotModel is shared, read-only, by every thread; each thread owns a
-// RobotData (kinematics.hpp) with the poses it computes.
+// (urdfdom). Pinocchio's split: RobotModel is shared, read-only, by every thread; each thread owns
+// a RobotData (kinematics.hpp) with the poses it computes.
 //
 // Frames and units: every link L has a frame; X_PL is L's pose in its parent P. Positions in
 // metres, angles in radians, masses in kilograms, inertias in kg m^2 about the link's CoM, in the
@@ -33,30 +33,32 @@ enum class JointType { fixed, revolute, continuous, prismatic };
 struct CollisionShape {
   enum class Kind { box, sphere, cylinder, capsule } kind = Kind::box;
   Eigen::Isometry3d X_LS = Eigen::Isometry3d::Identity();  ///< shape frame S in link frame L
-  Eigen::Vector3d size = Eigen::Vector3d::Zero();          ///< box: full extents; sphere: (r,-,-); cylinder/capsule: (r, length, -) along z
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();          ///< box: full extents; sphere: (r,-,-);
+                                                   ///< cylinder/capsule: (r, length, -) along z
 };
 
 struct Link {
   std::string name;
-  int parent = -1;               ///< index of the parent link, -1 for the root
-  std::string joint_name;        ///< the joint from the parent ("" for the root)
+  int parent = -1;         ///< index of the parent link, -1 for the root
+  std::string joint_name;  ///< the joint from the parent ("" for the root)
   JointType joint_type = JointType::fixed;
-  Eigen::Isometry3d X_PJ = Eigen::Isometry3d::Identity();  ///< joint frame in the parent link frame (URDF origin)
-  Eigen::Vector3d axis_J = Eigen::Vector3d::UnitZ();        ///< unit axis in the joint frame
-  int q_index = -1;              ///< index in q of the joint (or of its master for a mimic), -1 if fixed
+  Eigen::Isometry3d X_PJ =
+      Eigen::Isometry3d::Identity();  ///< joint frame in the parent link frame (URDF origin)
+  Eigen::Vector3d axis_J = Eigen::Vector3d::UnitZ();  ///< unit axis in the joint frame
+  int q_index = -1;  ///< index in q of the joint (or of its master for a mimic), -1 if fixed
   double mimic_multiplier = 1, mimic_offset = 0;
   bool is_mimic = false;
-  double mass = 0;                                           ///< kg
-  Eigen::Vector3d com_L = Eigen::Vector3d::Zero();           ///< CoM in the link frame, m
-  Eigen::Matrix3d inertia_L = Eigen::Matrix3d::Zero();       ///< about the CoM, in the link frame
+  double mass = 0;                                      ///< kg
+  Eigen::Vector3d com_L = Eigen::Vector3d::Zero();      ///< CoM in the link frame, m
+  Eigen::Matrix3d inertia_L = Eigen::Matrix3d::Zero();  ///< about the CoM, in the link frame
   std::vector<CollisionShape> collision;
 
   // Derived at load, for the kinematics' inner loop.
   Eigen::Matrix3d R_PJ = Eigen::Matrix3d::Identity();  ///< X_PJ's rotation
   Eigen::Vector3d p_PJ = Eigen::Vector3d::Zero();      ///< X_PJ's translation
   bool R_PJ_is_identity = true;
-  int axis_k = -1;          ///< 0, 1, 2 when axis_J is +-x, +-y, +-z; -1 otherwise
-  double axis_sign = 1.0;   ///< the sign of that axis
+  int axis_k = -1;         ///< 0, 1, 2 when axis_J is +-x, +-y, +-z; -1 otherwise
+  double axis_sign = 1.0;  ///< the sign of that axis
 };
 
 /// The hot part of a link for the kinematics' inner loops, packed (a Link is mostly cold data).
@@ -80,7 +82,9 @@ struct KinematicStep {
   bool lazy;
   int anchor;
   Eigen::Isometry3d X_AL;
-  bool revolute() const { return joint_type == JointType::revolute || joint_type == JointType::continuous; }
+  bool revolute() const {
+    return joint_type == JointType::revolute || joint_type == JointType::continuous;
+  }
   double value(const Eigen::VectorXd& q) const {
     return q_index < 0 ? 0.0 : is_mimic ? mimic_multiplier * q[q_index] + mimic_offset : q[q_index];
   }

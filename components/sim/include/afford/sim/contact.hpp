@@ -28,7 +28,7 @@ struct ContactParams {
 
 struct Contact {
   bool touching = false;
-  std::string object;                            ///< the object touched ("" if none)
+  std::string object;                             ///< the object touched ("" if none)
   Eigen::Vector3d f_W = Eigen::Vector3d::Zero();  ///< force of the object on the hand (N, world)
   Eigen::Vector3d p_W = Eigen::Vector3d::Zero();  ///< contact point on the object's surface
   Eigen::Vector3d n_W = Eigen::Vector3d::Zero();  ///< surface normal there (out of the object)
@@ -46,7 +46,8 @@ class ContactSim {
   Contact at(const Eigen::Vector3d& p_W) const;
   /// The wrench on a force-torque sensor at X_WS from a contact: [F; T] in the sensor frame
   /// (N, N m), torque about the sensor's origin.
-  static Eigen::Matrix<double, 6, 1> wrench_at_sensor(const Contact& c, const Eigen::Isometry3d& X_WS);
+  static Eigen::Matrix<double, 6, 1> wrench_at_sensor(const Contact& c,
+                                                      const Eigen::Isometry3d& X_WS);
 
  private:
   Contact against(const Object& o, const Eigen::Vector3d& p_W) const;

@@ -16,7 +16,7 @@
 namespace afford::sim {
 
 struct TrajectoryPoint {
-  Eigen::VectorXd q;            ///< every joint (model order), within limits
+  Eigen::VectorXd q;             ///< every joint (model order), within limits
   double time_from_start_s = 0;  ///< increasing
 };
 
@@ -33,8 +33,8 @@ class RobotSim {
   /// Moves the TCP of `end_effector` at v_W (m/s, world) for duration_s, orientation held, using
   /// the joints `joints` (model indices) only. Throws std::invalid_argument for an unknown end
   /// effector, a non-finite velocity or no joints.
-  void move_cartesian(const std::string& end_effector, const Eigen::Vector3d& v_W, double duration_s,
-                      const std::vector<int>& joints);
+  void move_cartesian(const std::string& end_effector, const Eigen::Vector3d& v_W,
+                      double duration_s, const std::vector<int>& joints);
   /// Holds the current configuration.
   void stop();
   void step(double dt_s);

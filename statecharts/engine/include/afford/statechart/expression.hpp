@@ -1,7 +1,8 @@
 #pragma once
 // The expression language of afford's SCXML datamodel ("afford", docs/statecharts.md): numbers,
 // 'strings', true/false, data ids, _event.name and _event.data.<field>, In('state'), and
-//   !x  -x  x*y x/y  x+y x-y  x<y x<=y x>y x>=y  x==y x!=y  x&&y  x||y  (C precedence, parentheses).
+//   !x  -x  x*y x/y  x+y x-y  x<y x<=y x>y x>=y  x==y x!=y  x&&y  x||y  (C precedence,
+//   parentheses).
 // Parsed once when the statechart is loaded, evaluated against a Scope at run time.
 #include <functional>
 #include <map>
@@ -26,8 +27,9 @@ class ExpressionError : public std::runtime_error {
 
 /// What an expression can see.
 struct Scope {
-  std::function<const Value*(const std::string& name)> lookup;  ///< data ids, "_event.name", "_event.data.x"
-  std::function<bool(const std::string& state)> in_state;       ///< In('id')
+  std::function<const Value*(const std::string& name)>
+      lookup;  ///< data ids, "_event.name", "_event.data.x"
+  std::function<bool(const std::string& state)> in_state;  ///< In('id')
 };
 
 class Expression {

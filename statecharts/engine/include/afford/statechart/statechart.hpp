@@ -74,7 +74,9 @@ class Statechart {
   const std::vector<State>& states() const { return states_; }
   int initial() const { return initial_; }  ///< top-level state entered at start
   int find(const std::string& id) const;    ///< -1 if none
-  const std::vector<std::pair<std::string, std::optional<Expression>>>& data() const { return data_; }
+  const std::vector<std::pair<std::string, std::optional<Expression>>>& data() const {
+    return data_;
+  }
 
  private:
   friend class ScxmlParser;
@@ -102,7 +104,8 @@ class Session {
     /// After every macrostep that changed the configuration: the active states, outermost first.
     std::function<void(const std::vector<std::string>& active)> configuration;
     /// Every transition taken: source, target ("" if targetless), the event ("" if eventless).
-    std::function<void(const std::string& from, const std::string& to, const std::string& event)> transition;
+    std::function<void(const std::string& from, const std::string& to, const std::string& event)>
+        transition;
     std::function<void(const std::string& label, const std::string& text)> log;
   };
 
@@ -127,10 +130,11 @@ class Session {
 
  private:
   void run(Clock::time_point now);
-  void microstep(const Statechart::Transition& t, int source, const Event* e, Clock::time_point now);
+  void microstep(const Statechart::Transition& t, int source, const Event* e,
+                 Clock::time_point now);
   void enter(int state, const Event* e, Clock::time_point now);
-  void execute(const std::vector<std::shared_ptr<const Statechart::Action>>& actions, const Event* e,
-               Clock::time_point now);
+  void execute(const std::vector<std::shared_ptr<const Statechart::Action>>& actions,
+               const Event* e, Clock::time_point now);
   const Statechart::Transition* select(const Event* e, int* source);
   bool eval_cond(const Expression& c, const Event* e);
   Value eval(const Expression& x, const Event* e);

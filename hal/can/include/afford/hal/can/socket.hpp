@@ -31,8 +31,8 @@ struct SocketOptions {
   /// Empty: every frame. Frames that match no filter never reach the process (and cannot be
   /// counted as foreign).
   std::vector<Filter> filters;
-  bool error_frames = true;   ///< receive error frames (all classes) as ErrorEvents
-  bool receive_own = false;   ///< see the frames this socket sent
+  bool error_frames = true;      ///< receive error frames (all classes) as ErrorEvents
+  bool receive_own = false;      ///< see the frames this socket sent
   int receive_buffer_bytes = 0;  ///< SO_RCVBUF; 0: the kernel's default
   /// How long send() waits for room in a full transmit queue before giving up.
   std::chrono::microseconds send_timeout{1000};

@@ -33,10 +33,10 @@ struct BoardConfig {
 };
 
 struct BoardCounters {
-  uint64_t requests = 0;    ///< valid requests of this board answered
-  uint64_t foreign = 0;     ///< frames for other nodes, ignored
-  uint64_t malformed = 0;   ///< frames with this board's id that are no valid request
-  uint64_t saturated = 0;   ///< gauge answers with a gauge clipped to the int16 range
+  uint64_t requests = 0;   ///< valid requests of this board answered
+  uint64_t foreign = 0;    ///< frames for other nodes, ignored
+  uint64_t malformed = 0;  ///< frames with this board's id that are no valid request
+  uint64_t saturated = 0;  ///< gauge answers with a gauge clipped to the int16 range
 };
 
 class BoardSim {
@@ -58,9 +58,9 @@ class BoardSim {
 
 /// Faults applied to the board's answers.
 struct Faults {
-  double drop = 0;          ///< probability that an answer frame is not sent
-  double corrupt = 0;       ///< probability that it goes out with a wrong DLC or unknown opcode
-  double delay = 0;         ///< probability that the answers to a request are held back...
+  double drop = 0;     ///< probability that an answer frame is not sent
+  double corrupt = 0;  ///< probability that it goes out with a wrong DLC or unknown opcode
+  double delay = 0;    ///< probability that the answers to a request are held back...
   std::chrono::microseconds delay_by{0};  ///< ...by this long
   uint64_t seed = 1;
 };

@@ -67,7 +67,7 @@ struct DriverCounters {
   uint64_t unknown_opcode = 0;
   uint64_t wrong_dlc = 0;
   uint64_t remote_frames = 0;
-  uint64_t status_errors = 0;    ///< answers whose status word had error bits (not published)
+  uint64_t status_errors = 0;  ///< answers whose status word had error bits (not published)
   uint64_t send_failures = 0;
   uint64_t bus_errors = 0;       ///< error events from the controller
   uint64_t initializations = 0;  ///< successful start-up sequences (> 1: re-initialised)
@@ -151,7 +151,7 @@ class FtDriver {
   Vector6 filtered_ = Vector6::Zero();
   bool filter_primed_ = false;
   std::deque<Clock::time_point> outstanding_;  // send times of unanswered requests, oldest first
-  std::optional<GaugesEven> pending_even_;       // first answer of the oldest request
+  std::optional<GaugesEven> pending_even_;     // first answer of the oldest request
   Clock::time_point last_sample_{};
   bool have_sample_ = false;
 };

@@ -86,7 +86,7 @@ struct GaugesEven {  ///< opcode 0x0 answer
   uint16_t status = 0;
   std::array<int16_t, 3> sg{};  ///< SG0, SG2, SG4
 };
-struct GaugesOdd {  ///< opcode 0x1 answer
+struct GaugesOdd {              ///< opcode 0x1 answer
   std::array<int16_t, 3> sg{};  ///< SG1, SG3, SG5
 };
 struct CalibrationPart {  ///< opcodes 0x2..0x4: two elements of the requested row
@@ -138,7 +138,8 @@ RequestOrError decode_request(uint8_t base, const can::Frame& f);
 /// Calibration of the board as the driver reads it: wrench = C * gauges / counts, in the board's
 /// units, then converted to SI.
 struct Calibration {
-  Eigen::Matrix<double, 6, 6> matrix = Eigen::Matrix<double, 6, 6>::Zero();  ///< float32 on the wire
+  Eigen::Matrix<double, 6, 6> matrix =
+      Eigen::Matrix<double, 6, 6>::Zero();  ///< float32 on the wire
   int32_t counts_per_force = 1;
   int32_t counts_per_torque = 1;
   ForceUnit force_unit = ForceUnit::newton;
