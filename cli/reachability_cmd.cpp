@@ -33,7 +33,7 @@ struct GenerateArgs {
   double minutes = 0, cell_m = 0.05, stance_width_m = 0;
   int dir_per_face = 5, twist_bins = 18;
   std::vector<double> min_m{-1.2, -1.3, 0.0}, max_m{1.3, 1.3, 2.2};  // GridSpec's defaults
-  bool resume = false, quiet = false;
+  bool resume = false, quiet = false, coarse = false;
 };
 
 std::string human(double v) {
@@ -317,9 +317,25 @@ void add_reachability_commands(CLI::App& app, int& rc, const std::atomic<bool>& 
                   "distance between the soles (m; 0: as at rest)");
   gen->add_option("--fill-log", g->fill_log,
                   "CSV of fill level over time (elapsed_s,samples,filled)");
+  gen->add_flag("--coarse", g->coarse,
+                "the coarse grid and sample count of demos and tests (10 cm, 324 orientations, "
+                "1.5 M samples; options given beside it win)");
   gen->add_flag("--resume", g->resume, "continue the map in --out");
   gen->add_flag("-q,--quiet", g->quiet, "no progress bar");
-  gen->callback([g, &rc, &stop] { rc = guarded([&] { return generate(*g, stop); }); });
+  gen->callback([g, gen, &rc, &stop] {
+    if (g->coarse) {
+      // reachability::coarse_options, one definition for the library's tests and the scenarios.
+      const GenerationOptions c = coarse_options(g->eef);
+      const auto unset = [gen](const char* option) { return gen->count(option) == 0; };
+      if (unset("--samples")) g->samples = c.samples;
+      if (unset("--cell")) g->cell_m = c.grid.cell_m;
+      if (unset("--dir-per-face")) g->dir_per_face = c.grid.dir_per_face;
+      if (unset("--twist-bins")) g->twist_bins = c.grid.twist_bins;
+      if (unset("--min")) g->min_m = {c.grid.min_m.x(), c.grid.min_m.y(), c.grid.min_m.z()};
+      if (unset("--max")) g->max_m = {c.grid.max_m.x(), c.grid.max_m.y(), c.grid.max_m.z()};
+    }
+    rc = guarded([&] { return generate(*g, stop); });
+  });
 
   auto merge_in = std::make_shared<std::vector<std::string>>();
   auto merge_out = std::make_shared<std::string>();

@@ -91,9 +91,15 @@ Node::Options node_options(const sn::Scenario& s, const std::string& host,
                            const std::string& name) {
   sn::Component probe;
   probe.host = host;
-  for (const auto& [k, v] : s.environment(probe)) ::setenv(k.c_str(), v.c_str(), 1);
+  const auto scenario_env = s.environment(probe);
+  const EnvLookup env = [&scenario_env](const char* k) -> const char* {
+    const auto it = scenario_env.find(k);
+    return it != scenario_env.end() ? it->second.c_str() : std::getenv(k);
+  };
   Node::Options o;
   o.name = name;
+  o.transport = TransportOptions::from_environment(env);
+  o.domain_id = domain_id_from_environment(env);
   return o;
 }
 

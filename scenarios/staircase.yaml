@@ -15,16 +15,14 @@ components:
     executable: afford
     task: true
     args: [reachability, generate, --robot, "${scenario_dir}/../components/robot/models/armar4_like/armar4_like.yaml",
-           --eef, right_hand, --samples, "1500000", --cell, "0.1", --dir-per-face, "3", --twist-bins, "6",
-           --min, "-0.6", "-1.0", "0.0", --max, "1.2", "1.0", "2.0", -j, "2", -q, --resume,
+           --eef, right_hand, --coarse, -j, "2", -q, --resume,
            -o, "${cache_dir}/armar4_like-right_hand-coarse.afrm"]
   - name: map_right_foot
     executable: afford
     task: true
     after: [map_right_hand]   # one at a time: each uses both cores
     args: [reachability, generate, --robot, "${scenario_dir}/../components/robot/models/armar4_like/armar4_like.yaml",
-           --eef, right_foot, --samples, "1500000", --cell, "0.1", --dir-per-face, "3", --twist-bins, "6",
-           --min, "-0.6", "-1.0", "0.0", --max, "1.2", "1.0", "2.0", -j, "2", -q, --resume,
+           --eef, right_foot, --coarse, -j, "2", -q, --resume,
            -o, "${cache_dir}/armar4_like-right_foot-coarse.afrm"]
   - name: camera
     executable: afford-sim-camera

@@ -11,8 +11,7 @@ components:
     executable: afford
     task: true
     args: [reachability, generate, --robot, "${scenario_dir}/../components/robot/models/armar4_like/armar4_like.yaml",
-           --eef, right_hand, --samples, "1500000", --cell, "0.1", --dir-per-face, "3", --twist-bins, "6",
-           --min, "-0.6", "-1.0", "0.0", --max, "1.2", "1.0", "2.0", -j, "2", -q, --resume,
+           --eef, right_hand, --coarse, -j, "2", -q, --resume,
            -o, "${cache_dir}/armar4_like-right_hand-coarse.afrm"]
   - name: robot
     executable: afford-sim-robot

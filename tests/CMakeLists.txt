@@ -167,6 +167,9 @@ add_test(NAME swing_door_vm_test
                  ${AFFORD_ROBOT_MODELS_DIR}/armar4_like/armar4_like.yaml)
 set_tests_properties(swing_door_vm_test PROPERTIES LABELS "e2e;socketcan" TIMEOUT 600 SKIP_RETURN_CODE 77
                                                    RUN_SERIAL TRUE RESOURCE_LOCK afford_map_cache)
+afford_test(verification_params_test unit SOURCES statecharts/verification_params_test.cpp
+            LIBS afford_verification afford_statechart yaml-cpp)
+target_compile_definitions(verification_params_test PRIVATE AFFORD_STATECHARTS_DIR="${AFFORD_STATECHARTS_DIR}")
 afford_test(verify_process_test integration DDS SOURCES statecharts/verify_process_test.cpp
             LIBS afford_reachability afford_core afford_msgs_eigen TIMEOUT 300)
 target_compile_definitions(verify_process_test PRIVATE AFFORD_ROBOT_MODELS_DIR="${AFFORD_ROBOT_MODELS_DIR}"
@@ -185,3 +188,6 @@ set_tests_properties(staircase_scenario_test PROPERTIES LABELS e2e TIMEOUT 240 R
 add_test(NAME two_host_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/two_host_test.sh
                                     ${CMAKE_BINARY_DIR}/bin ${AFFORD_SCENARIOS_DIR} ${CMAKE_BINARY_DIR}/test-data/cache)
 set_tests_properties(two_host_test PROPERTIES LABELS e2e TIMEOUT 240 RESOURCE_LOCK afford_map_cache)
+add_test(NAME table_scenario_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/table_scenario_test.sh
+                                          ${CMAKE_BINARY_DIR}/bin ${AFFORD_SCENARIOS_DIR} ${CMAKE_BINARY_DIR}/test-data/cache)
+set_tests_properties(table_scenario_test PROPERTIES LABELS e2e TIMEOUT 240 RESOURCE_LOCK afford_map_cache)

@@ -30,11 +30,15 @@ void check_ipv4(const std::string& var, const std::string& addr) {
   }
 }
 
+const char* lookup(const EnvLookup& env, const char* name) {
+  return env ? env(name) : std::getenv(name);
+}
+
 }  // namespace
 
-TransportOptions TransportOptions::from_environment() {
+TransportOptions TransportOptions::from_environment(const EnvLookup& env) {
   TransportOptions t;
-  if (const char* v = std::getenv("AFFORD_TRANSPORT")) {
+  if (const char* v = lookup(env, "AFFORD_TRANSPORT")) {
     t.shm = t.udp = false;
     for (const auto& item : split_list(v)) {
       if (item == "shm") {
@@ -48,12 +52,12 @@ TransportOptions TransportOptions::from_environment() {
     }
     if (!t.shm && !t.udp) throw std::invalid_argument("AFFORD_TRANSPORT: no transport given");
   }
-  if (const char* v = std::getenv("AFFORD_INTERFACES")) {
+  if (const char* v = lookup(env, "AFFORD_INTERFACES")) {
     t.interfaces = split_list(v);
     for (const auto& a : t.interfaces) check_ipv4("AFFORD_INTERFACES", a);
     if (t.interfaces.empty()) throw std::invalid_argument("AFFORD_INTERFACES: no interface given");
   }
-  if (const char* v = std::getenv("AFFORD_PEERS")) {
+  if (const char* v = lookup(env, "AFFORD_PEERS")) {
     t.peers = split_list(v);
     for (const auto& p : t.peers) {
       const auto colon = p.find(':');
@@ -68,7 +72,7 @@ TransportOptions TransportOptions::from_environment() {
       }
     }
   }
-  if (const char* v = std::getenv("AFFORD_SHM_SEGMENT_MB")) {
+  if (const char* v = lookup(env, "AFFORD_SHM_SEGMENT_MB")) {
     char* end = nullptr;
     const long mb = std::strtol(v, &end, 10);
     if (*v == '\0' || *end != '\0' || mb < 1 || mb > 1024) {
@@ -80,8 +84,8 @@ TransportOptions TransportOptions::from_environment() {
   return t;
 }
 
-int domain_id_from_environment() {
-  const char* v = std::getenv("AFFORD_DOMAIN");
+int domain_id_from_environment(const EnvLookup& env) {
+  const char* v = lookup(env, "AFFORD_DOMAIN");
   if (v == nullptr || *v == '\0') return 0;
   char* end = nullptr;
   const long d = std::strtol(v, &end, 10);

@@ -9,9 +9,7 @@ cache=$build/test-data/cache   # XDG_CACHE_HOME: the scenario's ${cache_dir} is 
 map=$cache/afford/armar4_like-right_hand-coarse.afrm
 if [ ! -f "$map" ]; then
   mkdir -p "$(dirname "$map")"
-  # The grid of reachability::coarse_options: 10 cm cells, 3x3 directions per cube face, 6 twists.
-  "$build/bin/afford" reachability generate --robot "$robot" --eef right_hand --samples 1500000 \
-    --cell 0.1 --dir-per-face 3 --twist-bins 6 --min -0.6 -1.0 0.0 --max 1.2 1.0 2.0 -j 2 -q -o "$map.part"
+  "$build/bin/afford" reachability generate --robot "$robot" --eef right_hand --coarse -j 2 -q -o "$map.part"
   mv "$map.part" "$map"
 fi
 exec bash "$(dirname "$0")/../hal/run_in_vcan_vm.sh" "$vm_dir" "$build" \

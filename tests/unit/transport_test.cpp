@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <map>
 
 namespace {
 
@@ -50,6 +51,26 @@ TEST(Transport, EnvironmentOverridesAndErrors) {
   EXPECT_THROW(afford::domain_id_from_environment(), std::invalid_argument);
   ::setenv("AFFORD_DOMAIN", "12", 1);
   EXPECT_EQ(afford::domain_id_from_environment(), 12);
+}
+
+TEST(Transport, AGivenEnvironmentWinsOverTheProcesses) {
+  EnvGuard g{"AFFORD_TRANSPORT", "AFFORD_PEERS", "AFFORD_DOMAIN"};
+  ::setenv("AFFORD_TRANSPORT", "shm", 1);
+  ::setenv("AFFORD_DOMAIN", "7", 1);
+  const std::map<std::string, std::string> vars{{"AFFORD_TRANSPORT", "udp"},
+                                                {"AFFORD_PEERS", "10.2.0.1"}};
+  const afford::EnvLookup env = [&vars](const char* k) -> const char* {
+    const auto it = vars.find(k);
+    return it == vars.end() ? nullptr : it->second.c_str();
+  };
+  const auto t = afford::TransportOptions::from_environment(env);
+  EXPECT_FALSE(t.shm);
+  EXPECT_TRUE(t.udp);
+  EXPECT_EQ(t.peers, std::vector<std::string>{"10.2.0.1"});
+  EXPECT_EQ(afford::domain_id_from_environment(env), 0) << "unset in the given environment";
+  EXPECT_EQ(afford::domain_id_from_environment(), 7);
+  EXPECT_TRUE(afford::TransportOptions::from_environment().shm)
+      << "the process environment is untouched";
 }
 
 TEST(RateMeter, PeriodicArrivals) {

@@ -4,10 +4,15 @@
 // of every interface). Multi-host deployments opt in by naming interfaces and peers (a scenario
 // sets them through the environment variables below).
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
 namespace afford {
+
+/// Reads an environment variable: nullptr when unset. Empty: the process environment (getenv). A
+/// launcher passes the environment its components will have, without changing its own.
+using EnvLookup = std::function<const char*(const char* name)>;
 
 struct TransportOptions {
   bool shm = true;  ///< shared memory between processes of one host
@@ -26,10 +31,10 @@ struct TransportOptions {
   /// The defaults overridden by AFFORD_TRANSPORT ("shm,udp", "udp", "shm"), AFFORD_INTERFACES
   /// (comma-separated addresses), AFFORD_PEERS (comma-separated) and AFFORD_SHM_SEGMENT_MB.
   /// Throws std::invalid_argument naming the variable on a malformed value.
-  static TransportOptions from_environment();
+  static TransportOptions from_environment(const EnvLookup& env = {});
 };
 
 /// Domain id from AFFORD_DOMAIN (default 0); throws std::invalid_argument unless 0..232.
-int domain_id_from_environment();
+int domain_id_from_environment(const EnvLookup& env = {});
 
 }  // namespace afford

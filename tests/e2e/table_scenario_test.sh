@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# The table demo (scenarios/table.yaml, Fig. 6) from a clean start, under the launcher: the
+# hypotheses on afford/affordances/hypotheses, read with `afford topic echo` as a user would, hold
+# support, lean and grasp; the right hand (the one map of the scenario) reaches the table top's
+# support (0.76 m) and grasps of the objects on it; `afford scenario stop` ends it, leaving no
+# process and nothing in /dev/shm (a private one).
+#   table_scenario_test.sh BIN_DIR SCENARIOS_DIR CACHE_DIR
+set -euo pipefail
+bin=$1 scenarios=$2 cache=$3
+source "$(dirname "$0")/lib.sh"
+require_mount_namespace
+claim_domain
+mkdir -p "$cache"
+in_private_shm 4g "$bin" "$scenarios" "$cache" "$LOGDIR" <<'INNER'
+set -euo pipefail
+bin=$1 scenarios=$2 cache=$3 logs=$4
+export XDG_CACHE_HOME=$cache                    # the map is made once per build folder
+"$bin/afford" scenario start "$scenarios/table.yaml" --run-dir "$logs/runs" >"$logs/launcher.log" 2>&1 & launcher=$!
+fail() {
+  echo "FAIL: $*"; echo "--- launcher:"; cat "$logs/launcher.log"
+  for f in "$logs"/runs/table/*/*.log; do echo "--- $f:"; tail -15 "$f"; done
+  kill -TERM $launcher 2>/dev/null; wait $launcher
+  exit 1
+}
+# The first hypotheses come after the map (~4 s when not cached) and one camera frame (1 Hz).
+"$bin/afford" topic echo afford/affordances/hypotheses -n 1 --json --full --wait 120 >"$logs/hypotheses.json" ||
+  fail "no hypotheses within 120 s"
+python3 - "$logs/hypotheses.json" <<'PY' || fail "wrong hypotheses"
+import json, sys
+hyps = json.loads(open(sys.argv[1]).readline())
+hs = hyps["hypotheses"]
+print("%d hypotheses, %d reachable" % (len(hs), hyps["reachable_count"]))
+for h in hs:
+    print("  %-8s %-11s primitive %3d reachable %-5s stability %.2f" % (
+        h["affordance"], h["end_effector"], h["primitive_id"], h["reachable"], h["best_stability"]))
+kinds = {h["affordance"] for h in hs}
+for k in ("support", "lean", "grasp"):
+    assert k in kinds, "no %s hypothesis" % k
+# The poses of the best end-effector placements are in the stance frame (z up from the floor).
+def heights(kind, reachable_only):
+    return [p["position"]["z"] for h in hs if h["affordance"] == kind and (h["reachable"] or not reachable_only)
+            for p in h["best_poses"][:1]]
+sup = heights("support", True)
+print("reachable support heights:", ["%.2f" % z for z in sup])
+assert any(abs(z - 0.76) < 0.05 for z in sup), "the table top (0.76 m) is a reachable support"
+grasps = [h for h in hs if h["affordance"] == "grasp" and h["reachable"]]
+assert len(grasps) >= 3, "the right hand reaches at least the can, the mug and the bottle on the table"
+assert all(h["end_effector"] == "right_hand" for h in hs if h["reachable"]), "only the right hand has a map"
+assert hyps["reachable_count"] == sum(h["reachable"] for h in hs)
+PY
+pids=$(grep -o 'pid [0-9]*' "$logs/launcher.log" | cut -d' ' -f2 | sort -u)
+"$bin/afford" scenario stop "$scenarios/table.yaml" --run-dir "$logs/runs" || fail "stop failed"
+rc=0; timeout 30 tail --pid=$launcher -f /dev/null || rc=$?
+[ $rc -eq 0 ] || fail "the launcher did not end within 30 s of stop"
+wait $launcher || fail "launcher exit $?"
+for p in $pids; do ! kill -0 "$p" 2>/dev/null || fail "process $p still runs"; done
+left=$(ls /dev/shm)
+[ -z "$left" ] || fail "left in /dev/shm: $left"
+cat "$logs/launcher.log"
+echo "PASS: table hypotheses over DDS, clean stop"
+INNER
