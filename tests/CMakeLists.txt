@@ -46,6 +46,9 @@ afford_test(process_test integration DDS SOURCES integration/process_test.cpp LI
 add_test(NAME shm_cleanup_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/shm_cleanup_test.sh
                                        ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(shm_cleanup_test PROPERTIES LABELS e2e TIMEOUT 120)
+add_test(NAME shm_room_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/shm_room_test.sh
+                                    ${CMAKE_BINARY_DIR}/bin ${AFFORD_SCENES_DIR})
+set_tests_properties(shm_room_test PROPERTIES LABELS e2e TIMEOUT 180)
 add_test(NAME localhost_only_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/localhost_only_test.sh
                                           ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(localhost_only_test PROPERTIES LABELS e2e TIMEOUT 120)

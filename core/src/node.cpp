@@ -30,6 +30,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include <afford/core/log.hpp>
+#include <afford/core/shm_cleanup.hpp>
 
 namespace fdds = eprosima::fastdds::dds;
 namespace frtps = eprosima::fastrtps::rtps;
@@ -224,14 +225,52 @@ class NodeImpl {
   std::map<std::string, std::pair<fdds::Topic*, int>> topics_;
 };
 
+namespace {
+
+// Fast DDS writes a participant's whole shared-memory segment when it creates it (`du` counts
+// each 64 MiB segment in full), and a tmpfs that cannot hold it turns that write into SIGBUS: a
+// crash at start (seen with a 16 MiB /dev/shm; Docker's default is 64 MiB). Its ports take a
+// few 52 KiB files per host more: 1 MiB of room beyond the segment covers them.
+constexpr const char* kShmDir = "/dev/shm";
+constexpr uint64_t kShmPortsRoomBytes = 1u << 20;
+
+// Shared memory only where /dev/shm has room for this participant's segment (after removing what
+// dead processes left there); else UDP alone, said in the log, or an error naming the problem when
+// shared memory is the only transport. Two participants starting at once may still both count
+// the same room: the check is for the common case, a small or littered /dev/shm.
+void fit_shared_memory(TransportOptions& t, const std::string& name) {
+  const uint64_t need = uint64_t{t.shm_segment_bytes} + kShmPortsRoomBytes;
+  auto room = shm::available_bytes(kShmDir);
+  if (!room || *room >= need) return;  // nothing to examine: Fast DDS reports what it finds
+  const auto cleaned = shm::clean_stale(kShmDir);
+  room = shm::available_bytes(kShmDir);
+  if (!room || *room >= need) {
+    AFFORD_LOG_INFO("{}: removed {} files that dead processes left in {} to make room", name,
+                    cleaned.removed.size(), kShmDir);
+    return;
+  }
+  const auto mib = [](uint64_t b) { return static_cast<double>(b) / (1u << 20); };
+  const std::string problem = fmt::format(
+      "{} has {:.1f} MiB free, a participant's shared-memory segment needs {:.1f} MiB "
+      "(AFFORD_SHM_SEGMENT_MB; give a container more with `docker run --shm-size`)",
+      kShmDir, mib(*room), mib(need));
+  if (!t.udp) throw DdsError(fmt::format("cannot use shared memory: {}", problem));
+  AFFORD_LOG_WARN("{}: {}: shared memory off, UDP on {} only", name, problem,
+                  fmt::join(t.interfaces, ","));
+  t.shm = false;
+}
+
+}  // namespace
+
 NodeImpl::NodeImpl(const Node::Options& options) : name(options.name) {
   domain_id = options.domain_id ? *options.domain_id : domain_id_from_environment();
   if (domain_id < 0 || domain_id > 232) {
     throw DdsError(fmt::format("DDS domain id {} is out of range 0..232", domain_id));
   }
-  const TransportOptions t =
+  TransportOptions t =
       options.transport ? *options.transport : TransportOptions::from_environment();
   if (!t.shm && !t.udp) throw DdsError("no transport enabled (neither shm nor udp)");
+  if (t.shm) fit_shared_memory(t, name);
 
   fdds::DomainParticipantQos pq = fdds::PARTICIPANT_QOS_DEFAULT;
   pq.name(name);

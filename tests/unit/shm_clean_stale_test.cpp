@@ -87,6 +87,7 @@ TEST(ShmCleanup, MissingFolderIsNoError) {
   const auto r = afford::shm::clean_stale("/nonexistent/afford-shm");
   EXPECT_TRUE(r.removed.empty());
   EXPECT_EQ(r.segments_in_use, 0);
+  EXPECT_FALSE(afford::shm::available_bytes("/nonexistent/afford-shm"));
 }
 
 }  // namespace

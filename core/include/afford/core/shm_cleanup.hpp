@@ -6,6 +6,8 @@
 // and the tests can run it after every crash. fast_datasharing_* files carry no owner lock and are
 // left alone.
 #include <chrono>
+#include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,5 +29,8 @@ struct CleanReport {
 CleanReport clean_stale(const std::string& dir = "/dev/shm",
                         std::chrono::milliseconds min_age = std::chrono::milliseconds(2000),
                         bool own_maps = true);
+
+/// Bytes a new file in `dir` can still take (statvfs); nullopt where `dir` cannot be examined.
+std::optional<uint64_t> available_bytes(const std::string& dir = "/dev/shm");
 
 }  // namespace afford::shm
