@@ -19,6 +19,7 @@
 #include <fmt/format.h>
 
 #include <afford/core/exit_codes.hpp>
+#include <afford/core/heartbeat.hpp>
 #include <afford/core/monitor.hpp>
 #include <afford/core/node.hpp>
 #include <afford/core/shm_cleanup.hpp>
@@ -103,6 +104,11 @@ Node::Options node_options(const sn::Scenario& s, const std::string& host,
   return o;
 }
 
+// The launcher's participant and heartbeat name: one launcher per scenario and host.
+std::string launcher_name(const sn::Scenario& s, const std::string& host) {
+  return "afford-scenario-" + s.name + "-" + host;
+}
+
 bool alive_and_active(const ComponentMonitor& mon, const std::string& name) {
   for (const auto& e : mon.snapshot())
     if (e.status.name() == name)
@@ -147,7 +153,11 @@ int start(const Options& o, const std::atomic<bool>& stop, const std::string& bi
   int rc = kExitOk;
   bool killed_any = false;
   {
-    Node node(node_options(s, host, "afford-scenario-" + s.name + "-" + host));
+    Node node(node_options(s, host, launcher_name(s, host)));
+    // The launcher's own heartbeat: `afford scenario status` shows a dead launcher as dead.
+    Heartbeat heartbeat(node, launcher_name(s, host), "afford-scenario");
+    heartbeat.set_state(msg::COMPONENT_ACTIVE);
+    heartbeat.start_thread();
     ComponentMonitor monitor(node);
     std::atomic<bool> commanded{false};
     auto commands = node.subscribe<msg::ScenarioCommand>(
@@ -190,11 +200,13 @@ int start(const Options& o, const std::atomic<bool>& stop, const std::string& bi
       if (stop || commanded)
         fmt::print("stopping scenario '{}' on host '{}'{}\n", s.name, host,
                    commanded ? " (asked over DDS)" : "");
+      heartbeat.set_state(msg::COMPONENT_SHUTTING_DOWN);
       sup.stop();
       for (const auto& st : sup.status())
         if (st.state == sn::Supervisor::State::failed) rc = kExitFailure;
       killed_any = sup.killed_any();
     }
+    heartbeat.finish(rc == kExitOk ? msg::COMPONENT_FINISHED : msg::COMPONENT_FAILED);
   }
   // A killed component leaves Fast DDS ports (and their semaphores) that the others keep mapped
   // while they run: once every participant of this host's scenario is gone, nothing maps them.
@@ -238,11 +250,13 @@ int stop_cmd(const Options& o, const std::string& bin_dir) {
   }
   if (!reached)
     fmt::print("no launcher of '{}' answered over DDS within {:.0f} s\n", s.name, o.wait_s);
-  // Done when no component of the scenario (of that host) is alive any more.
+  // Done when no component of the scenario (of that host) and no launcher is alive any more.
   const auto names = [&] {
     std::vector<std::string> n;
     for (const auto& x : s.components)
       if (!x.task && (host.empty() || x.host == host)) n.push_back(x.name);
+    for (const auto& h : s.hosts)
+      if (host.empty() || h.name == host) n.push_back(launcher_name(s, h.name));
     return n;
   }();
   const bool ended = monitor.wait_until(
@@ -267,6 +281,7 @@ int status_cmd(const Options& o, const std::string& bin_dir) {
   std::vector<std::string> expected_names;
   for (const auto& c : s.components)
     if (!c.task) expected_names.push_back(c.name);
+  for (const auto& h : s.hosts) expected_names.push_back(launcher_name(s, h.name));
   monitor.wait_until(
       [&](const std::vector<ComponentMonitor::Entry>& es) {
         for (const auto& n : expected_names)
@@ -280,7 +295,23 @@ int status_cmd(const Options& o, const std::string& bin_dir) {
   fmt::print("scenario '{}' ({} hosts)\n{:<20} {:<12} {:<10} {:<14} {:>8} {:>10}  {}\n", s.name,
              s.hosts.size(), "component", "host", "liveness", "state", "pid", "uptime_s",
              "last error");
-  int up = 0, expected = 0;
+  int up = 0, expected = 0, launchers_up = 0;
+  const auto find = [&](const std::string& name) {
+    return std::find_if(entries.begin(), entries.end(),
+                        [&](const auto& e) { return e.status.name() == name; });
+  };
+  // One row per host for its launcher (the supervisor of that host's components).
+  for (const auto& h : s.hosts) {
+    const auto it = find(launcher_name(s, h.name));
+    const bool alive = it != entries.end() && it->liveness == ComponentMonitor::Liveness::alive;
+    launchers_up += alive;
+    fmt::print("{:<20} {:<12} {:<10} {:<14} {:>8} {:>10}  {}\n", "(launcher)", h.name,
+               it == entries.end() ? "absent" : to_string(it->liveness),
+               it == entries.end() ? "-" : to_string(it->status.state()),
+               it == entries.end() ? "-" : std::to_string(it->status.pid()),
+               it == entries.end() ? "-" : fmt::format("{:.1f}", it->status.uptime_s()),
+               alive ? it->status.host() : "no supervision: `afford scenario start` on that host");
+  }
   for (const auto& c : s.components) {
     if (c.task) {
       fmt::print("{:<20} {:<12} {:<10} {:<14} {:>8} {:>10}  {}\n", c.name, c.host, "-", "(task)",
@@ -288,8 +319,7 @@ int status_cmd(const Options& o, const std::string& bin_dir) {
       continue;
     }
     ++expected;
-    const auto it = std::find_if(entries.begin(), entries.end(),
-                                 [&](const auto& e) { return e.status.name() == c.name; });
+    const auto it = find(c.name);
     if (it == entries.end()) {
       fmt::print("{:<20} {:<12} {:<10} {:<14} {:>8} {:>10}  {}\n", c.name, c.host, "absent", "-",
                  "-", "-", "");
@@ -302,8 +332,10 @@ int status_cmd(const Options& o, const std::string& bin_dir) {
                it->status.uptime_s(), it->status.host(),
                it->status.last_error().empty() ? "" : ", " + it->status.last_error());
   }
-  fmt::print("{} of {} components alive\n", up, expected);
-  return up == expected ? kExitOk : kExitFailure;
+  const int launchers = static_cast<int>(s.hosts.size());
+  fmt::print("{} of {} components alive, {} of {} launchers\n", up, expected, launchers_up,
+             launchers);
+  return up == expected && launchers_up == launchers ? kExitOk : kExitFailure;
 }
 
 template <class F>

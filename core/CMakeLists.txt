@@ -11,7 +11,8 @@ target_link_libraries(afford_util PUBLIC fmt::fmt yaml-cpp)
 afford_target_warnings(afford_util)
 
 # The component runtime: everything that touches Fast DDS.
-add_library(afford_core STATIC src/signals.cpp src/node.cpp src/transport.cpp src/component.cpp src/monitor.cpp)
+add_library(afford_core STATIC src/signals.cpp src/node.cpp src/transport.cpp src/component.cpp
+            src/heartbeat.cpp src/monitor.cpp)
 target_link_libraries(afford_core PUBLIC afford_util afford_msgs Threads::Threads
                                   PRIVATE fastrtps fastcdr CLI11::CLI11)
 target_compile_definitions(afford_core PRIVATE AFFORD_VERSION="${PROJECT_VERSION}")

@@ -23,12 +23,6 @@
 namespace afford {
 namespace {
 
-std::string host_name() {
-  char buf[256] = {};
-  ::gethostname(buf, sizeof buf - 1);
-  return buf;
-}
-
 void fill_time(msg::Time& t, Stamp s) {
   t.sec(s.sec);
   t.nanosec(s.nanosec);
@@ -71,79 +65,6 @@ class Context final : public ComponentContext {
   std::condition_variable cv_;
   std::atomic<bool> stop_{false};
   std::string last_error_;
-};
-
-// Publishes the ComponentStatus heartbeat: immediately on each state change, then periodically.
-class Heartbeat {
- public:
-  Heartbeat(Context& ctx, std::string_view kind)
-      : ctx_(ctx), start_(std::chrono::steady_clock::now()) {
-    Qos q = Qos::state();
-    q.liveliness_lease_s = kHeartbeatLeaseS;
-    pub_ = ctx.node().publish<msg::ComponentStatus>(kComponentStatusTopic, q);
-    status_.name(ctx.name());
-    status_.kind(std::string(kind));
-    status_.host(host_name());
-    status_.pid(static_cast<int32_t>(::getpid()));
-    status_.version(AFFORD_VERSION);
-    fill_time(status_.started(), now_stamp());
-  }
-  ~Heartbeat() { stop_thread(); }
-
-  void set_state(msg::ComponentState s) {
-    std::lock_guard lock(mutex_);
-    status_.state(s);
-    publish_locked();
-  }
-  void start_thread() {
-    thread_ = std::thread([this] {
-      while (!stopping_.load()) {
-        {
-          std::unique_lock lock(mutex_);
-          if (cv_.wait_for(lock, kHeartbeatPeriod, [&] { return stopping_.load(); })) return;
-          publish_locked();
-        }
-      }
-    });
-  }
-  void stop_thread() {
-    {
-      std::lock_guard lock(mutex_);
-      stopping_ = true;
-    }
-    cv_.notify_all();
-    if (thread_.joinable()) thread_.join();
-  }
-  // The last word of a component: its final state, delivered, then its instance disposed so
-  // monitors tell a clean stop from a crash.
-  void finish(msg::ComponentState final_state) {
-    stop_thread();
-    std::lock_guard lock(mutex_);
-    status_.state(final_state);
-    publish_locked();
-    pub_.flush(std::chrono::milliseconds(500));
-    pub_.dispose(status_);
-    pub_.flush(std::chrono::milliseconds(500));
-  }
-
- private:
-  void publish_locked() {
-    status_.uptime_s(
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count());
-    status_.heartbeat_seq(seq_++);
-    status_.last_error(ctx_.last_error());
-    pub_.publish(status_);
-  }
-
-  Context& ctx_;
-  std::chrono::steady_clock::time_point start_;
-  Publisher<msg::ComponentStatus> pub_;
-  msg::ComponentStatus status_;
-  uint64_t seq_ = 0;
-  std::mutex mutex_;
-  std::condition_variable cv_;
-  std::atomic<bool> stopping_{false};
-  std::thread thread_;
 };
 
 msg::LogLevel to_msg(log::Level l) {
@@ -291,7 +212,8 @@ int run_component(int argc, char** argv, std::string_view kind, std::string_view
     std::unique_ptr<Heartbeat> heartbeat_ptr;
     try {
       log_sink = std::make_shared<DdsLogSink>(ctx->node());
-      heartbeat_ptr = std::make_unique<Heartbeat>(*ctx, kind);
+      heartbeat_ptr = std::make_unique<Heartbeat>(ctx->node(), ctx->name(), std::string(kind),
+                                                  [c = ctx.get()] { return c->last_error(); });
     } catch (const std::exception& e) {
       AFFORD_LOG_ERROR("DDS: cannot create the system topics: {}", e.what());
       ctx_ptr = nullptr;

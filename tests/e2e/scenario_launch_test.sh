@@ -51,5 +51,20 @@ left=$(ls /dev/shm)
 ls "$logs/runs/launch-test/"*/talker.log >/dev/null || fail "no per-component log"
 grep -c "=== start" "$logs"/runs/launch-test/*/talker.log | grep -q 2 || fail "the talker's log lacks its two starts"
 echo "--- launcher:"; cat "$logs/launcher.log"
-echo "PASS: ordered start, crash reported and restarted, clean stop: no process, nothing in /dev/shm"
+grep -q "^(launcher) *localhost *alive *active" "$logs/status1.txt" || fail "status does not show the launcher alive"
+# A launcher killed with SIGKILL leaves its components running unsupervised: status says so.
+"$bin/afford" scenario start "$logs/demo.yaml" >"$logs/launcher2.log" 2>&1 & launcher=$!
+until_ok "both components up under a second launcher" "$bin/afford" scenario status "$logs/demo.yaml" --wait 5
+kill -KILL $launcher; wait $launcher || true
+orphans=$(grep -o 'pid [0-9]*' "$logs/launcher2.log" | cut -d' ' -f2 | sort -u)
+# (A tool started after the launcher's death never hears of it: absent; one that heard it: dead.)
+rc=0; "$bin/afford" scenario status "$logs/demo.yaml" --wait 3 >"$logs/status2.txt" || rc=$?
+grep -qE "^\(launcher\) *localhost *(absent|dead)" "$logs/status2.txt" || fail "status does not see the launcher gone"
+cat "$logs/status2.txt"
+[ $rc -ne 0 ] || fail "status exit 0 without a launcher"
+grep -q "^talker .* alive" "$logs/status2.txt" || fail "the talker should still run"
+grep -q "no supervision" "$logs/status2.txt" || fail "status does not say the components are unsupervised"
+for p in $orphans; do kill -TERM "$p" 2>/dev/null || true; done
+for p in $orphans; do timeout 10 tail --pid="$p" -f /dev/null || fail "process $p did not end"; done
+echo "PASS: ordered start, crash reported and restarted, clean stop: no process, nothing in /dev/shm; a dead launcher shown"
 INNER

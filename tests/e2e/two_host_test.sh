@@ -58,6 +58,7 @@ for _ in $(seq 20); do
 done
 cat "$LOGDIR/status.txt"
 grep -q "^camera *pc1 *alive" "$LOGDIR/status.txt" || fail "status from pc1 does not see pc1's camera"
+grep -q "^(launcher) *pc1 *alive" "$LOGDIR/status.txt" || fail "status from pc1 does not see pc1's launcher"
 rc=0; timeout 150 tail --pid=$pc2 -f /dev/null || rc=$?
 [ $rc -eq 0 ] || fail "pc2's scenario did not end within 150 s"
 wait $pc2 || fail "pc2's launcher failed"

@@ -23,21 +23,17 @@
 #include <string_view>
 
 #include <afford/core/exit_codes.hpp>
+#include <afford/core/heartbeat.hpp>
 #include <afford/core/node.hpp>
 #include <afford/core/params.hpp>
 
 namespace afford {
 
-/// Topics every component uses (docs/topics.md).
-inline constexpr const char* kComponentStatusTopic = "afford/system/component_status";
+/// Topics every component uses (docs/topics.md; kComponentStatusTopic: heartbeat.hpp).
 inline constexpr const char* kParametersTopic = "afford/system/parameters";
 inline constexpr const char* kLogTopic = "afford/system/log";
 /// Log records a component keeps for late-joining readers of kLogTopic.
 inline constexpr int32_t kLogHistory = 100;
-/// A component that stops asserting liveliness for this long is reported dead.
-inline constexpr double kHeartbeatLeaseS = 1.0;
-/// Heartbeat samples (uptime, state) are published this often.
-inline constexpr std::chrono::milliseconds kHeartbeatPeriod{250};  // 4 per lease: jitter-proof
 
 class ComponentContext {
  public:
