@@ -11,17 +11,12 @@ source "$(dirname "$0")/lib.sh"
 require_mount_namespace
 claim_domain
 mkdir -p "$cache"
-in_private_shm 4g "$bin" "$scenarios" "$cache" "$LOGDIR" <<'INNER'
+in_private_shm 4g "$bin" "$scenarios" "$cache" "$LOGDIR" "$(dirname "$0")" <<'INNER'
 set -euo pipefail
 bin=$1 scenarios=$2 cache=$3 logs=$4
+source "$5/scenario_run.sh"
 export XDG_CACHE_HOME=$cache                    # the maps are made once per build folder
-"$bin/afford" scenario start "$scenarios/staircase.yaml" --run-dir "$logs/runs" >"$logs/launcher.log" 2>&1 & launcher=$!
-fail() {
-  echo "FAIL: $*"; echo "--- launcher:"; cat "$logs/launcher.log"
-  for f in "$logs"/runs/staircase/*/*.log; do echo "--- $f:"; tail -15 "$f"; done
-  kill -TERM $launcher 2>/dev/null; wait $launcher
-  exit 1
-}
+start_scenario staircase
 # Killed mid-run, not at its start: once it works (its log says it is active on DDS); bounded polls.
 for _ in $(seq 100); do grep -q "perception: started" "$logs/launcher.log" && break; sleep 0.1; done
 for _ in $(seq 100); do grep -qs "active on DDS" "$logs"/runs/staircase/*/perception.log && break; sleep 0.1; done
@@ -52,10 +47,7 @@ step = hs[goals["grasp_and_step"]["hypotheses"][1]]
 assert step["affordance"] == "support" and step["end_effector"] == "right_foot"
 assert abs(step["centre_S_m"][2] - 0.17) < 0.03, "the first tread (0.17 m)"
 PY
-pids=$(grep -o 'pid [0-9]*' "$logs/launcher.log" | cut -d' ' -f2 | sort -u)
-for p in $pids; do ! kill -0 "$p" 2>/dev/null || fail "process $p still runs"; done
-left=$(ls /dev/shm)
-[ -z "$left" ] || { date +%T.%N; ls -la --time-style=full-iso /dev/shm; fail "left in /dev/shm: $left"; }
+expect_nothing_left
 cat "$logs/launcher.log"
 echo "PASS: staircase results, perception restarted, nothing left behind"
 INNER

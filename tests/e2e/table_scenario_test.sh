@@ -11,17 +11,12 @@ source "$(dirname "$0")/lib.sh"
 require_mount_namespace
 claim_domain
 mkdir -p "$cache"
-in_private_shm 4g "$bin" "$scenarios" "$cache" "$LOGDIR" <<'INNER'
+in_private_shm 4g "$bin" "$scenarios" "$cache" "$LOGDIR" "$(dirname "$0")" <<'INNER'
 set -euo pipefail
 bin=$1 scenarios=$2 cache=$3 logs=$4
+source "$5/scenario_run.sh"
 export XDG_CACHE_HOME=$cache                    # the map is made once per build folder
-"$bin/afford" scenario start "$scenarios/table.yaml" --run-dir "$logs/runs" >"$logs/launcher.log" 2>&1 & launcher=$!
-fail() {
-  echo "FAIL: $*"; echo "--- launcher:"; cat "$logs/launcher.log"
-  for f in "$logs"/runs/table/*/*.log; do echo "--- $f:"; tail -15 "$f"; done
-  kill -TERM $launcher 2>/dev/null; wait $launcher
-  exit 1
-}
+start_scenario table
 # The first hypotheses come after the map (~4 s when not cached) and one camera frame (1 Hz).
 "$bin/afford" topic echo afford/affordances/hypotheses -n 1 --json --full --wait 120 >"$logs/hypotheses.json" ||
   fail "no hypotheses within 120 s"
@@ -37,10 +32,8 @@ kinds = {h["affordance"] for h in hs}
 for k in ("support", "lean", "grasp"):
     assert k in kinds, "no %s hypothesis" % k
 # The poses of the best end-effector placements are in the stance frame (z up from the floor).
-def heights(kind, reachable_only):
-    return [p["position"]["z"] for h in hs if h["affordance"] == kind and (h["reachable"] or not reachable_only)
-            for p in h["best_poses"][:1]]
-sup = heights("support", True)
+sup = [h["best_poses"][0]["position"]["z"] for h in hs
+       if h["affordance"] == "support" and h["reachable"] and h["best_poses"]]
 print("reachable support heights:", ["%.2f" % z for z in sup])
 assert any(abs(z - 0.76) < 0.05 for z in sup), "the table top (0.76 m) is a reachable support"
 grasps = [h for h in hs if h["affordance"] == "grasp" and h["reachable"]]
@@ -48,14 +41,11 @@ assert len(grasps) >= 3, "the right hand reaches at least the can, the mug and t
 assert all(h["end_effector"] == "right_hand" for h in hs if h["reachable"]), "only the right hand has a map"
 assert hyps["reachable_count"] == sum(h["reachable"] for h in hs)
 PY
-pids=$(grep -o 'pid [0-9]*' "$logs/launcher.log" | cut -d' ' -f2 | sort -u)
 "$bin/afford" scenario stop "$scenarios/table.yaml" --run-dir "$logs/runs" || fail "stop failed"
 rc=0; timeout 30 tail --pid=$launcher -f /dev/null || rc=$?
 [ $rc -eq 0 ] || fail "the launcher did not end within 30 s of stop"
 wait $launcher || fail "launcher exit $?"
-for p in $pids; do ! kill -0 "$p" 2>/dev/null || fail "process $p still runs"; done
-left=$(ls /dev/shm)
-[ -z "$left" ] || fail "left in /dev/shm: $left"
+expect_nothing_left
 cat "$logs/launcher.log"
 echo "PASS: table hypotheses over DDS, clean stop"
 INNER

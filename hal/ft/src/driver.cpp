@@ -23,14 +23,14 @@ FtDriver::FtDriver(can::Bus& bus, DriverOptions options) : bus_(&bus), options_(
     throw DriverError(fmt::format("calibration index {} > 15", options_.calibration_index));
 }
 
-Answer FtDriver::dispatch(const can::Event& e, bool poll_waiting) {
+std::optional<Answer> FtDriver::dispatch(const can::Event& e, bool poll_waiting) {
   if (const auto* err = std::get_if<can::ErrorEvent>(&e)) {
     if (err->kind != can::ErrorKind::lost_arbitration) {
       ++counters_.bus_errors;
       counters_.last_bus_error = err->kind;
     }
     counters_.bus_state = can::next_state(counters_.bus_state, err->kind);
-    return DecodeError::foreign;
+    return std::nullopt;
   }
   const auto& f = std::get<can::Frame>(e);
   // Any frame received means the bus carries traffic again.
@@ -53,11 +53,11 @@ Answer FtDriver::dispatch(const can::Event& e, bool poll_waiting) {
         ++counters_.remote_frames;
         break;
     }
-    return a;
+    return std::nullopt;
   }
   if (!poll_waiting && (as<GaugesEven>(a) || as<GaugesOdd>(a))) {
-    ++counters_.late_frames;      // gauge answers outside polling (e.g. during start-up)
-    return DecodeError::foreign;  // consumed
+    ++counters_.late_frames;  // gauge answers outside polling (e.g. during start-up)
+    return std::nullopt;
   }
   return a;
 }
@@ -79,8 +79,8 @@ void FtDriver::exchange(const can::Frame& request, const std::string& what, Acce
     for (auto now = Clock::now(); now < deadline; now = Clock::now()) {
       const auto ev = bus_->receive(deadline - now);
       if (!ev) break;
-      const Answer a = dispatch(*ev, false);
-      if (!as<DecodeError>(a) && accept(a)) return;
+      const auto a = dispatch(*ev, false);
+      if (a && accept(*a)) return;
     }
     why = "no answer";
   }
@@ -217,10 +217,10 @@ int FtDriver::service(Clock::time_point until, const SampleCallback& on_sample) 
       if (Clock::now() >= until) return n;
       continue;
     }
-    const Answer a = dispatch(*ev, true);
+    const auto a = dispatch(*ev, true);
+    if (!a) continue;
     bool status_error = false;
-    if (on_gauges(a, std::get_if<can::Frame>(&*ev) ? std::get<can::Frame>(*ev).stamp_ns : 0, s,
-                  status_error)) {
+    if (on_gauges(*a, std::get<can::Frame>(*ev).stamp_ns, s, status_error)) {
       ++n;
       if (on_sample) on_sample(s);
     }
@@ -237,10 +237,10 @@ FtDriver::PollResult FtDriver::poll(Clock::time_point deadline, Sample& out) {
   for (auto now = Clock::now(); now < deadline && !outstanding_.empty(); now = Clock::now()) {
     const auto ev = bus_->receive(deadline - now);
     if (!ev) continue;
-    const Answer a = dispatch(*ev, true);
+    const auto a = dispatch(*ev, true);
+    if (!a) continue;
     bool status_error = false;
-    if (on_gauges(a, std::get_if<can::Frame>(&*ev) ? std::get<can::Frame>(*ev).stamp_ns : 0, out,
-                  status_error))
+    if (on_gauges(*a, std::get<can::Frame>(*ev).stamp_ns, out, status_error))
       return PollResult::sample;
     if (status_error) return PollResult::status_error;
   }

@@ -125,8 +125,9 @@ class FtDriver {
   void mark_bus(can::BusState s) { counters_.bus_state = s; }
 
  private:
-  // Handles one event; returns the decoded answer of this board, if the event was one.
-  Answer dispatch(const can::Event& e, bool poll_waiting);
+  // Handles one event (counting bus errors, invalid and late frames); returns the decoded answer
+  // of this board when the event is one the caller should see, else nullopt.
+  std::optional<Answer> dispatch(const can::Event& e, bool poll_waiting);
   // Sends `request` (up to query_attempts times) until accept(answer) says the exchange is
   // complete; throws DriverError naming `what` otherwise.
   template <class Accept>
