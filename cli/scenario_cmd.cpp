@@ -48,12 +48,6 @@ struct Options {
   double wait_s = 3.0;
 };
 
-std::string local_hostname() {
-  char buf[256] = {};
-  ::gethostname(buf, sizeof buf - 1);
-  return buf;
-}
-
 // The host this command acts for: --host, else the only one, else the one named like this machine.
 std::string pick_host(const sn::Scenario& s, const std::string& given) {
   if (!given.empty()) {
@@ -62,9 +56,9 @@ std::string pick_host(const sn::Scenario& s, const std::string& given) {
     return given;
   }
   if (s.hosts.size() == 1) return s.hosts.front().name;
-  if (s.host(local_hostname())) return local_hostname();
+  if (s.host(host_name())) return host_name();
   throw sn::ScenarioError(fmt::format("{} names {} hosts: give --host (this machine is '{}')",
-                                      s.file, s.hosts.size(), local_hostname()));
+                                      s.file, s.hosts.size(), host_name()));
 }
 
 // The host this PC is, for the tools (status, stop): the one whose address is on a local interface;
@@ -83,7 +77,7 @@ std::string local_host(const sn::Scenario& s) {
   }
   for (const auto& h : s.hosts)
     if (!h.address.empty() && mine.count(h.address)) return h.name;
-  if (s.host(local_hostname())) return local_hostname();
+  if (s.host(host_name())) return host_name();
   return s.hosts.front().name;
 }
 
