@@ -173,6 +173,8 @@ set_tests_properties(swing_door_vm_test PROPERTIES LABELS "e2e;socketcan" TIMEOU
 afford_test(verification_params_test unit SOURCES statecharts/verification_params_test.cpp
             LIBS afford_verification afford_statechart yaml-cpp)
 target_compile_definitions(verification_params_test PRIVATE AFFORD_STATECHARTS_DIR="${AFFORD_STATECHARTS_DIR}")
+afford_test(verifier_geometry_test unit SOURCES statecharts/verifier_geometry_test.cpp LIBS afford_verification afford_statechart)
+target_compile_definitions(verifier_geometry_test PRIVATE AFFORD_STATECHARTS_DIR="${AFFORD_STATECHARTS_DIR}")
 afford_test(verify_process_test integration DDS SOURCES statecharts/verify_process_test.cpp
             LIBS afford_reachability afford_core afford_msgs_eigen TIMEOUT 300)
 target_compile_definitions(verify_process_test PRIVATE AFFORD_ROBOT_MODELS_DIR="${AFFORD_ROBOT_MODELS_DIR}"

@@ -2,12 +2,16 @@
 // the choices below avoid.
 #include <afford/core/node.hpp>
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <condition_variable>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <thread>
 
@@ -234,10 +238,43 @@ namespace {
 constexpr const char* kShmDir = "/dev/shm";
 constexpr uint64_t kShmPortsRoomBytes = 1u << 20;
 
+// Serialises "is there room?" and the creation of the segment among the processes that share one
+// /dev/shm (a flock on the directory itself: nothing is left behind), so that two starting at once
+// do not both count the same room. Bounded: a process stuck while it holds the lock must not stop
+// the others, so after kShmRoomLockWait a node goes on without it.
+constexpr auto kShmRoomLockWait = std::chrono::seconds(5);
+class ShmRoomLock {
+ public:
+  ShmRoomLock() : fd_(::open(kShmDir, O_RDONLY | O_DIRECTORY | O_CLOEXEC)) {
+    if (fd_ < 0) return;
+    const auto deadline = std::chrono::steady_clock::now() + kShmRoomLockWait;
+    while (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      if (errno != EWOULDBLOCK || std::chrono::steady_clock::now() > deadline) {
+        AFFORD_LOG_WARN("{}: not locked ({}): the room check may race", kShmDir,
+                        errno == EWOULDBLOCK ? fmt::format("held for {} s by another process",
+                                                           kShmRoomLockWait.count())
+                                             : std::string("flock failed"));
+        release();
+        return;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  }
+  ~ShmRoomLock() { release(); }
+  ShmRoomLock(const ShmRoomLock&) = delete;
+  ShmRoomLock& operator=(const ShmRoomLock&) = delete;
+  void release() {
+    if (fd_ >= 0) ::close(fd_);  // also drops the lock
+    fd_ = -1;
+  }
+
+ private:
+  int fd_;
+};
+
 // Shared memory only where /dev/shm has room for this participant's segment (after removing what
 // dead processes left there); else UDP alone, said in the log, or an error naming the problem when
-// shared memory is the only transport. Two participants starting at once may still both count
-// the same room: the check is for the common case, a small or littered /dev/shm.
+// shared memory is the only transport. Called under a ShmRoomLock held until the segment exists.
 void fit_shared_memory(TransportOptions& t, const std::string& name) {
   const uint64_t need = uint64_t{t.shm_segment_bytes} + kShmPortsRoomBytes;
   auto room = shm::available_bytes(kShmDir);
@@ -270,7 +307,11 @@ NodeImpl::NodeImpl(const Node::Options& options) : name(options.name) {
   TransportOptions t =
       options.transport ? *options.transport : TransportOptions::from_environment();
   if (!t.shm && !t.udp) throw DdsError("no transport enabled (neither shm nor udp)");
-  if (t.shm) fit_shared_memory(t, name);
+  std::optional<ShmRoomLock> room_lock;
+  if (t.shm) {
+    room_lock.emplace();
+    fit_shared_memory(t, name);
+  }
 
   fdds::DomainParticipantQos pq = fdds::PARTICIPANT_QOS_DEFAULT;
   pq.name(name);
@@ -303,6 +344,7 @@ NodeImpl::NodeImpl(const Node::Options& options) : name(options.name) {
   }
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   participant = factory->create_participant(domain_id, pq, &discovery, fdds::StatusMask::none());
+  room_lock.reset();  // the segment is made (and written) while the participant is created
   if (participant == nullptr) {
     throw DdsError(fmt::format("cannot create a DDS participant on domain {} (transport {}{}{})",
                                domain_id, t.shm ? "shm" : "", t.shm && t.udp ? "+" : "",

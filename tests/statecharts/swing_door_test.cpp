@@ -66,30 +66,32 @@ TEST(SwingDoor, LockedWingVerifiedFreeWingRejectedOverCan) {
       afford::Qos::events());
 
   // The scenario as a user deploys it (scenarios/swing-door.yaml), with overrides for the emulator:
-  // its CPUs stall for tens of milliseconds at times (50-60 ms gaps seen), so the driver's and the
-  // verifier's staleness thresholds are 0.3 s here instead of 5 ms / 0.1 s (the stale aborts
-  // themselves are tested in verify_process_test and verification_test); 500 Hz polling leaves it
-  // time; Ipopt runs 20-100 times slower there than natively (a 60-140 ms solve takes seconds;
-  // perception 0.4-0.8 s a frame instead of 40 ms; a solve of 130 ms here took 30 s there, the
-  // camera rendering beside it): the IK gets 120 s, the plan state 300 s, the camera renders a
-  // frame every 10 s (the first one is all the verification needs).
+  // its CPUs stall at times (50-60 ms gaps seen, and a 0.305 s one while Ipopt ran in CI), so the
+  // driver's and the verifier's staleness thresholds are 1 s here instead of 5 ms / 0.1 s (the
+  // stale aborts themselves are tested in verify_process_test, verification_test and, for the
+  // driver, ft_vcan_vm_test); 200 Hz polling (the wrench is a chart event each: at 1 kHz the
+  // emulated CPUs skip half the periods anyway) leaves the IK more of them. Ipopt runs 20-600 times
+  // slower there than natively (a 60-140 ms solve takes seconds; perception 0.4-1.3 s a frame
+  // instead of 40 ms; the locked wing's two solves from where the free wing's try left the arm took
+  // 48 s and 84 s in a CI run): the IK gets 200 s a request, the plan state 450 s, the camera
+  // renders a frame every 10 s (the first one is all the verification needs).
   const std::string run_dir = "/tmp/afford-swing-door-" + std::to_string(::getpid());
   Child launcher({bin("afford"), "scenario",
                   "start",       std::string(AFFORD_SCENARIOS_DIR) + "/swing-door.yaml",
                   "--run-dir",   run_dir,
                   "--set",       "dds.transport=udp",
-                  "--set",       "ft_driver.stale_after_ms=300",
-                  "--set",       "ft_driver.rate_hz=500",
-                  "--set",       "ik.max_time_budget=150",
-                  "--set",       "verify.ik_time_budget=120",
-                  "--set",       "verify.wrench_timeout=0.3",
-                  "--set",       "verify.data=[plan_timeout_s=300]",
+                  "--set",       "ft_driver.stale_after_ms=1000",
+                  "--set",       "ft_driver.rate_hz=200",
+                  "--set",       "ik.max_time_budget=250",
+                  "--set",       "verify.ik_time_budget=200",
+                  "--set",       "verify.wrench_timeout=1.0",
+                  "--set",       "verify.data=[plan_timeout_s=450]",
                   "--set",       "camera.rate_hz=0.1"});
 
   {
     std::unique_lock lock(m);
-    // Two tries of ~15 s each on the emulated CPUs, after perception and the IK's start.
-    cv.wait_for(lock, 420s, [&] { return results.size() >= 2; });
+    // Two tries of 15-130 s each on the emulated CPUs, after perception and the IK's start.
+    cv.wait_for(lock, 480s, [&] { return results.size() >= 2; });
   }
   const int rc = launcher.wait(60s);
   const auto logs = [&] {

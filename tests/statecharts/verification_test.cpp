@@ -88,6 +88,7 @@ class Verification : public ::testing::Test {
     std::vector<ver::Result> results;
     bool retracted = false;  // hand at or behind its pre-contact plane, no force, robot still
     double final_force_n = 0, max_force_n = 0;
+    double home_error_rad = 0;  // largest joint difference between the start and the end
     std::vector<std::string> transitions;
   };
 
@@ -96,6 +97,7 @@ class Verification : public ::testing::Test {
     Eigen::Isometry3d X_WS = Eigen::Isometry3d::Identity();
     X_WS.translation() = kStance_W;
     sim::RobotSim robot(*robot_, X_WS);
+    const Eigen::VectorXd q_home = robot.q();
     sim::ContactSim contact(*scene_);
     const afford::ik::WholeBodyIk ik(*robot_);
     std::vector<int> arm;
@@ -168,6 +170,7 @@ class Verification : public ::testing::Test {
     for (int tick = 0; tick < 20; ++tick) robot.step(kTick_s);  // nothing moves on after the report
     const Eigen::Vector3d p = robot.X_WE("right_hand").translation();
     run.final_force_n = contact.at(p).f_W.norm();
+    run.home_error_rad = (robot.q() - q_home).cwiseAbs().maxCoeff();
     bool behind = true;
     for (const auto& r : run.results)
       if (r.p_W_contact.norm() > 0) behind &= (p - r.p_W_contact).dot(r.approach_W) < -0.01;
@@ -187,9 +190,10 @@ std::optional<ver::Candidate> Verification::locked_, Verification::free_;
 void print(const ver::Result& r) {
   std::printf(
       "hypothesis %d: %s (%s), peak %.1f N, displacement %.2f mm, contact at %.1f N, %.2f s, %zu "
-      "profile points\n",
+      "profile points, aimed at (%.3f, %.3f, %.3f) in W\n",
       r.hypothesis_id, r.decision.c_str(), r.reason.c_str(), r.peak_force_n, r.displacement_m * 1e3,
-      r.contact_force_n, r.duration_s, r.profile.size());
+      r.contact_force_n, r.duration_s, r.profile.size(), r.p_W_target.x(), r.p_W_target.y(),
+      r.p_W_target.z());
 }
 
 TEST_F(Verification, LockedWingVerifiedFreeWingRejected) {
@@ -215,8 +219,18 @@ TEST_F(Verification, LockedWingVerifiedFreeWingRejected) {
   EXPECT_EQ(f.hypothesis_id, free_->id);
   EXPECT_EQ(f.decision, "rejected") << f.reason;
   EXPECT_LT(f.p_W_target.y(), -0.1) << "aimed at the free wing";
+  // Both aimed edge_margin (0.1 m) inside what perception saw of the wing (its outline), so inside
+  // the wing itself by as much: the locked wing spans y 0..0.6 m, the free one y -0.6..-0.013 m
+  // (2 cm for the sensor noise on the outline).
+  const double margin = ver::Params{}.edge_margin_m - 0.02;
+  EXPECT_GT(l.p_W_target.y(), margin);
+  EXPECT_LT(l.p_W_target.y(), 0.6 - margin);
+  EXPECT_LT(f.p_W_target.y(), -0.013 - margin);
+  EXPECT_GT(f.p_W_target.y(), -0.6 + margin);
   EXPECT_LT(run.max_force_n, 60.0) << "never pushed harder than f_max";
   EXPECT_TRUE(run.retracted);
+  // Each try ends where its motion began: the next one starts like the first.
+  EXPECT_LT(run.home_error_rad, 0.02);
 }
 
 TEST_F(Verification, EverySafetyAbortRetracts) {
@@ -241,6 +255,7 @@ TEST_F(Verification, EverySafetyAbortRetracts) {
     EXPECT_EQ(run.results[0].reason, c.reason);
     EXPECT_TRUE(run.retracted) << c.reason << ": the hand is left pushing (" << run.final_force_n
                                << " N)";
+    EXPECT_LT(run.home_error_rad, 0.02) << c.reason << ": not back where the try began";
     EXPECT_EQ(std::count_if(
                   run.transitions.begin(), run.transitions.end(),
                   [](const std::string& s) { return s.find("-> retract") != std::string::npos; }),

@@ -139,6 +139,7 @@ std::vector<Hypothesis> HypothesisGenerator::generate(const std::vector<Primitiv
         h.rule = rule.source;
         h.surface_points = static_cast<int>(points.size());
         h.tsr = make_tsr(p, rule, X_SC);
+        if (p.type == PrimitiveType::plane) h.outline_W = p.hull_P;  // W is P (make_tsr)
         if (!maps_) {
           h.maps = "no maps loaded";
         } else if (!points.empty()) {

@@ -1,5 +1,6 @@
 #include <afford/affordances/messages.hpp>
 
+#include <cmath>
 #include <stdexcept>
 
 #include <afford/msg/eigen_conversions.hpp>
@@ -45,6 +46,11 @@ Hypothesis from_msg(const msg::AffordanceHypothesis& m) {
     h.best.push_back({msg::from_msg(m.best_poses()[i]),
                       i < m.best_qualities().size() ? m.best_qualities()[i] : 0.0, -1});
   h.tsr = from_msg(m.tsr());
+  for (const auto& q : m.outline()) {
+    if (!std::isfinite(q.x()) || !std::isfinite(q.y()))
+      throw std::invalid_argument("hypothesis outline: a point is NaN or infinite");
+    h.outline_W.emplace_back(q.x(), q.y());
+  }
   return h;
 }
 
@@ -72,6 +78,12 @@ msg::AffordanceHypotheses to_msg(const std::vector<Hypothesis>& hs, const msg::H
       m.best_qualities().push_back(b.quality);
     }
     m.tsr(to_msg(h.tsr));
+    for (const auto& q : h.outline_W) {
+      msg::Point2 p;
+      p.x(q.x());
+      p.y(q.y());
+      m.outline().push_back(p);
+    }
     reachable += h.reachable ? 1 : 0;
     out.hypotheses().push_back(std::move(m));
   }

@@ -32,7 +32,7 @@ std::string text(const sc::Send& s, const std::string& name) {
 }  // namespace
 
 Candidate candidate_of(const affordances::Hypothesis& h) {
-  Candidate c{h.id, h.affordance, h.end_effector, h.tsr, {}};
+  Candidate c{h.id, h.affordance, h.end_effector, h.tsr, {}, h.outline_W};
   for (const auto& b : h.best) c.pose_hints.push_back(b.X_SE);
   return c;
 }
@@ -134,7 +134,12 @@ ik::Target Verifier::pre_contact_target(const Candidate& c, double offset_m,
     t.tsr.bounds(axis, 1) = hi;
   }
   if (p_S_at) {  // the region's point under p_S_at, a single position
-    const Eigen::Vector3d p_W = c.tsr.X_SW.inverse() * *p_S_at;
+    Eigen::Vector3d p_W = c.tsr.X_SW.inverse() * *p_S_at;
+    // The outline is the surface seen; the extent box around it may reach past the surface's
+    // edge (a wing seen in perspective, cut by the image border). Inside the outline by the
+    // margin is inside the box by as much, as the box encloses it.
+    if (c.outline_W.size() >= 3)
+      p_W.head<2>() = keep_inside(c.outline_W, p_W.head<2>(), params_.edge_margin_m);
     for (int axis = 0; axis < 3; ++axis) {
       const double x = std::clamp(p_W[axis], t.tsr.bounds(axis, 0), t.tsr.bounds(axis, 1));
       t.tsr.bounds(axis, 0) = t.tsr.bounds(axis, 1) = x;
@@ -143,6 +148,37 @@ ik::Target Verifier::pre_contact_target(const Candidate& c, double offset_m,
   for (const auto& X : c.pose_hints) t.pose_hints.push_back(off * X);
   if (n_S) *n_S = n;
   return t;
+}
+
+Eigen::Vector2d keep_inside(const std::vector<Eigen::Vector2d>& outline, const Eigen::Vector2d& p,
+                            double margin_m) {
+  if (outline.size() < 3) return p;
+  // The area centroid (the vertices' mean leans towards where the hull has many short edges).
+  double area2 = 0;
+  Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
+  for (size_t i = 0; i < outline.size(); ++i) {
+    const auto& a = outline[i];
+    const auto& b = outline[(i + 1) % outline.size()];
+    const double cross = a.x() * b.y() - b.x() * a.y();
+    area2 += cross;
+    centroid += cross * (a + b);
+  }
+  if (std::abs(area2) < 1e-12) return p;
+  centroid /= 3.0 * area2;
+  // Along p -> centroid, each edge's distance grows linearly: the least step that makes every
+  // edge margin_m away (counter-clockwise: the inside is left of each edge).
+  const Eigen::Vector2d to_c = centroid - p;
+  double t = 0;
+  for (size_t i = 0; i < outline.size(); ++i) {
+    const Eigen::Vector2d e = outline[(i + 1) % outline.size()] - outline[i];
+    if (e.norm() < 1e-12) continue;
+    const Eigen::Vector2d inward = Eigen::Vector2d(-e.y(), e.x()).normalized();
+    const double d = inward.dot(p - outline[i]);
+    if (d >= margin_m) continue;
+    const double gain = inward.dot(to_c);
+    t = std::max(t, gain > 1e-12 ? (margin_m - d) / gain : 1.0);
+  }
+  return p + std::min(t, 1.0) * to_c;
 }
 
 Eigen::Vector3d push_point(const Candidate& c, const Eigen::Vector3d& p_S_hand) {
@@ -185,16 +221,8 @@ bool Verifier::on_send(const sc::Send& s) {
     } else if (s.event == "robot.move_pre") {
       if (c.joints.empty()) throw std::invalid_argument("robot.move_pre before a plan");
       c.mode = Mode::joints;
-      Eigen::VectorXd q_now(static_cast<long>(c.joints.size()));
-      for (size_t k = 0; k < c.joints.size(); ++k) {
-        const auto it =
-            std::find(robot_->joint_names.begin(), robot_->joint_names.end(), c.joints[k]);
-        if (it == robot_->joint_names.end())
-          throw std::invalid_argument(
-              fmt::format("the robot state has no joint '{}'", c.joints[k]));
-        q_now[static_cast<long>(k)] = robot_->q[it - robot_->joint_names.begin()];
-      }
-      const double t_via = joint_time(q_now, c.q_via);
+      c.q_start = joints_now(c.joints);
+      const double t_via = joint_time(c.q_start, c.q_via);
       actions_.move_joints(c.joints, {c.q_via, c.q_pre},
                            {t_via, t_via + joint_time(c.q_via, c.q_pre)});
     } else if (s.event == "robot.approach") {
@@ -239,6 +267,17 @@ void Verifier::request_plan(const ik::Target& target, const Eigen::VectorXd& ini
   actions_.plan(current_->plan_token, r);
 }
 
+Eigen::VectorXd Verifier::joints_now(const std::vector<std::string>& joints) const {
+  Eigen::VectorXd q(static_cast<long>(joints.size()));
+  for (size_t k = 0; k < joints.size(); ++k) {
+    const auto it = std::find(robot_->joint_names.begin(), robot_->joint_names.end(), joints[k]);
+    if (it == robot_->joint_names.end())
+      throw std::invalid_argument(fmt::format("the robot state has no joint '{}'", joints[k]));
+    q[static_cast<long>(k)] = robot_->q[it - robot_->joint_names.begin()];
+  }
+  return q;
+}
+
 double Verifier::joint_time(const Eigen::VectorXd& from, const Eigen::VectorXd& to) const {
   // A time the robot can keep (at least one robot cycle, so that points' times increase).
   constexpr double kMinSegment_s = 0.01;
@@ -277,12 +316,22 @@ void Verifier::command(Clock::time_point now) {
       return;  // on_robot reports the arrival at the via pose
     case Mode::retract: {
       // Back to the pre-contact plane along the approach (or where the hand is, when it never got
-      // past it), then by joints to the via pose, from where the next try's motion starts.
+      // past it), then by joints through the via pose to where the try's motion began; aborted
+      // during that motion (it met something), straight back by joints to its beginning.
       if (!c.p_W_pre || travel() <= params_.retract_tolerance_m) {
         actions_.move_cartesian(eef, Eigen::Vector3d::Zero(), 0.0);
-        if (c.p_W_pre && c.q_via.size() > 0) {
+        if (c.p_W_pre && c.q_via.size() > 0 && c.q_start.size() > 0) {
           c.mode = Mode::retract_joints;
-          actions_.move_joints(c.joints, {c.q_via}, {joint_time(c.q_pre, c.q_via)});
+          const double t_via = joint_time(c.q_pre, c.q_via);
+          actions_.move_joints(c.joints, {c.q_via, c.q_start},
+                               {t_via, t_via + joint_time(c.q_via, c.q_start)});
+          return;
+        }
+        const Eigen::VectorXd q_now = c.q_start.size() > 0 ? joints_now(c.joints) : c.q_start;
+        if (c.q_start.size() > 0 &&
+            (q_now - c.q_start).cwiseAbs().maxCoeff() > params_.arrive_tolerance_rad) {
+          c.mode = Mode::retract_joints;
+          actions_.move_joints(c.joints, {c.q_start}, {joint_time(q_now, c.q_start)});
           return;
         }
         c.mode = Mode::none;
@@ -318,7 +367,7 @@ void Verifier::on_robot(const RobotView& state, Clock::time_point now) {
       }
       submit({"robot.arrived", {}});
     }
-    if (c.mode == Mode::retract_joints && !state.moving && at(c.q_via)) {
+    if (c.mode == Mode::retract_joints && !state.moving && at(c.q_start)) {
       c.mode = Mode::none;
       submit({"robot.arrived", {}});
     }

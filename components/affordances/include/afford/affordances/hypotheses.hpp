@@ -44,6 +44,9 @@ struct Hypothesis {
   std::vector<reachability::PoseCandidate>
       best;  ///< Sec. 3.3, X_SE in the stance frame, best first
   Tsr tsr;
+  /// Planes: the primitive's convex hull in the xy plane of the TSR frame W (m, counter-clockwise),
+  /// the perceived surface inside the extent box of tsr.bounds. Cylinders: empty.
+  std::vector<Eigen::Vector2d> outline_W;
 };
 
 struct HypothesisOptions {

@@ -37,7 +37,16 @@ struct Candidate {
   std::string end_effector;                   ///< e.g. "right_hand"
   affordances::Tsr tsr;                       ///< in S; the region frame's z is the surface normal
   std::vector<Eigen::Isometry3d> pose_hints;  ///< X_SE, best first (Sec. 3.3)
+  /// Planes: the perceived surface, convex, in the xy plane of tsr's frame W (counter-clockwise);
+  /// empty: only the extent box of tsr.bounds is known.
+  std::vector<Eigen::Vector2d> outline_W;
 };
+
+/// `p` moved towards the centroid of the convex polygon `outline` (counter-clockwise) just until
+/// it is `margin_m` inside every edge; the centroid where the polygon is narrower than that. An
+/// outline of fewer than 3 points leaves p as it is.
+Eigen::Vector2d keep_inside(const std::vector<Eigen::Vector2d>& outline, const Eigen::Vector2d& p,
+                            double margin_m);
 
 /// The surface point a try pushes (in S): the medoid of the candidate's pose hints, or, without
 /// hints, the hand's position (then moved onto the region).
@@ -159,7 +168,8 @@ class Verifier {
   /// The pre-contact IK target of a candidate: its TSR moved `offset_m` off the surface towards
   /// the hand at p_S_hand, kept edge_margin inside a plane's extent; the pose hints moved alike.
   /// Also gives the unit surface normal n_S pointing towards the hand. With p_S_at, the target's
-  /// position is fixed to the region's point under p_S_at (free rotation about the normal kept).
+  /// position is fixed to the region's point under p_S_at (free rotation about the normal kept),
+  /// edge_margin inside the plane's outline where the candidate has one (else its extent box).
   ik::Target pre_contact_target(const Candidate& c, double offset_m,
                                 const Eigen::Vector3d& p_S_hand, Eigen::Vector3d* n_S,
                                 const Eigen::Vector3d* p_S_at = nullptr) const;
@@ -175,6 +185,10 @@ class Verifier {
     std::optional<Eigen::Vector3d> p_S_target;  ///< the surface point pushed, once planned
     std::vector<std::string> joints;
     Eigen::VectorXd q_via, q_pre;  ///< q_via empty until the via pose is solved
+    /// Where the joint motion began (empty before it): every retract ends there, so each try
+    /// starts like the first (an arm left at one wing's via pose swept into the other wing on a
+    /// joint-space line, and its IK started far from the answer).
+    Eigen::VectorXd q_start;
     Eigen::Vector3d n_S = Eigen::Vector3d::Zero();
     std::optional<Eigen::Vector3d> p_W_pre;  ///< the TCP at the pre-contact pose, once there
     Eigen::Vector3d d_W =
@@ -205,6 +219,8 @@ class Verifier {
   /// initial: the configuration to stay near (the robot's, then the via pose's), in the order of
   /// the robot state's joints (the IK and the robot load the same description).
   void request_plan(const ik::Target& target, const Eigen::VectorXd& initial);
+  // The robot state's values of `joints` (throws std::invalid_argument for a joint it lacks).
+  Eigen::VectorXd joints_now(const std::vector<std::string>& joints) const;
   double joint_time(const Eigen::VectorXd& from, const Eigen::VectorXd& to) const;
 
   Params params_;
