@@ -313,7 +313,7 @@ void Verifier::command(Clock::time_point now) {
       return;
     }
     case Mode::retract_joints:
-      return;  // on_robot reports the arrival at the via pose
+      return;  // on_robot reports the arrival where the try began
     case Mode::retract: {
       // Back to the pre-contact plane along the approach (or where the hand is, when it never got
       // past it), then by joints through the via pose to where the try's motion began; aborted
