@@ -458,7 +458,8 @@ void Verifier::advance(Clock::time_point now) {
   session_.advance(now);
   flush();
   // A try starts only with a robot state and a live wrench: never push without a sensor.
-  if (!current_ && !queue_.empty() && robot_ && session_.in("idle") && sensor_live(now)) {
+  if (!current_ && !queue_.empty() && robot_ && session_.in("idle") && sensor_live(now) &&
+      planner_available_) {
     current_.emplace();
     current_->candidate = std::move(queue_.front());
     queue_.erase(queue_.begin());

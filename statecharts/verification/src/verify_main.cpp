@@ -225,10 +225,13 @@ class VerifyComponent final : public afford::Component {
                            why, Clock::now());
       }
       const auto now = Clock::now();
+      // A try starts only once the IK service is matched (discovery takes up to seconds): else
+      // its plan would fail at once with "no server".
+      verifier_->set_planner_available(ik_->server_available());
       verifier_->advance(now);
       if (verifier_->waiting_for_inputs(now) && now - last_wait_note_ > kWaitNotePeriod) {
         last_wait_note_ = now;
-        AFFORD_LOG_INFO("{} hypotheses wait for the robot state and a live wrench",
+        AFFORD_LOG_INFO("{} hypotheses wait for the robot state, a live wrench and the IK service",
                         verifier_->queued());
       }
       if (!verifier_->last_error().empty() && verifier_->last_error() != reported_error_) {

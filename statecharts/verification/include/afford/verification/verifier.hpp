@@ -148,8 +148,11 @@ class Verifier {
   bool busy() const { return current_.has_value(); }
   /// Hypotheses wait: no robot state yet, or no wrench within wrench_timeout (for the host to say).
   bool waiting_for_inputs(Clock::time_point now) const {
-    return !current_ && !queue_.empty() && (!robot_ || !sensor_live(now));
+    return !current_ && !queue_.empty() && (!robot_ || !sensor_live(now) || !planner_available_);
   }
+  /// Whether Actions::plan can be answered now (a host whose IK is a service: a server is
+  /// matched); tries wait while it is not. True unless the host says otherwise.
+  void set_planner_available(bool available) { planner_available_ = available; }
 
   void on_robot(const RobotView& state, Clock::time_point now);
   void on_wrench(const Wrench& w_S, Clock::time_point now);
@@ -223,6 +226,7 @@ class Verifier {
   Eigen::VectorXd joints_now(const std::vector<std::string>& joints) const;
   double joint_time(const Eigen::VectorXd& from, const Eigen::VectorXd& to) const;
 
+  bool planner_available_ = true;
   Params params_;
   Actions actions_;
   statechart::Session session_;
