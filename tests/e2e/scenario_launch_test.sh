@@ -57,6 +57,8 @@ grep -q "^(launcher) *localhost *alive *active" "$logs/status1.txt" || fail "sta
 until_ok "both components up under a second launcher" "$bin/afford" scenario status "$logs/demo.yaml" --wait 5
 kill -KILL $launcher; wait $launcher || true
 orphans=$(grep -o 'pid [0-9]*' "$logs/launcher2.log" | cut -d' ' -f2 | sort -u)
+# No launcher reaps them now: this script does, also when a check below fails.
+trap 'for p in $orphans; do kill -KILL "$p" 2>/dev/null || true; done' EXIT
 # (A tool started after the launcher's death never hears of it: absent; one that heard it: dead.)
 rc=0; "$bin/afford" scenario status "$logs/demo.yaml" --wait 3 >"$logs/status2.txt" || rc=$?
 grep -qE "^\(launcher\) *localhost *(absent|dead)" "$logs/status2.txt" || fail "status does not see the launcher gone"
