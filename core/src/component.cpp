@@ -15,6 +15,7 @@
 #include <afford/core/log.hpp>
 #include <afford/core/signals.hpp>
 #include <afford/msg/system_traits.hpp>
+#include <afford/msg/time.hpp>
 
 #ifndef AFFORD_VERSION
 #define AFFORD_VERSION "unknown"
@@ -22,11 +23,6 @@
 
 namespace afford {
 namespace {
-
-void fill_time(msg::Time& t, Stamp s) {
-  t.sec(s.sec);
-  t.nanosec(s.nanosec);
-}
 
 class Context final : public ComponentContext {
  public:
@@ -96,8 +92,7 @@ class DdsLogSink final : public log::Sink {
   void write(const log::Record& r) override {
     const auto ns =
         std::chrono::duration_cast<std::chrono::nanoseconds>(r.stamp.time_since_epoch()).count();
-    fill_time(rec_.stamp(), Stamp{static_cast<int32_t>(ns / 1'000'000'000),
-                                  static_cast<uint32_t>(ns % 1'000'000'000)});
+    msg::set_time(rec_.stamp(), ns);
     rec_.level(to_msg(r.level));
     rec_.component_name(std::string(r.component));
     rec_.message(std::string(r.message));

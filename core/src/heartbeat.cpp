@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <afford/core/node.hpp>
+#include <afford/msg/time.hpp>
 
 #ifndef AFFORD_VERSION
 #define AFFORD_VERSION "unknown"
@@ -27,9 +28,7 @@ Heartbeat::Heartbeat(Node& node, const std::string& name, const std::string& kin
   status_.host(host_name());
   status_.pid(static_cast<int32_t>(::getpid()));
   status_.version(AFFORD_VERSION);
-  const Stamp now = now_stamp();
-  status_.started().sec(now.sec);
-  status_.started().nanosec(now.nanosec);
+  msg::set_time(status_.started());
 }
 
 Heartbeat::~Heartbeat() {

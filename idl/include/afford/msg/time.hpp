@@ -18,10 +18,15 @@ inline int64_t to_ns(const Time& t) {
   return static_cast<int64_t>(t.sec()) * 1'000'000'000 + t.nanosec();
 }
 
+/// Sets a Time to `ns` since the epoch (default: now).
+inline void set_time(Time& t, int64_t ns = realtime_ns()) {
+  t.sec(static_cast<int32_t>(ns / 1'000'000'000));
+  t.nanosec(static_cast<uint32_t>(ns % 1'000'000'000));
+}
+
 /// Sets the header's stamp (ns since the epoch; default: now) and sequence number.
 inline void stamp(Header& h, uint64_t seq, int64_t ns = realtime_ns()) {
-  h.stamp().sec(static_cast<int32_t>(ns / 1'000'000'000));
-  h.stamp().nanosec(static_cast<uint32_t>(ns % 1'000'000'000));
+  set_time(h.stamp(), ns);
   h.seq(seq);
 }
 
