@@ -23,8 +23,7 @@ add_executable(perception_bench perception_bench.cpp)
 target_include_directories(perception_bench SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(perception_bench PRIVATE afford_perception_sim CLI11::CLI11 fmt::fmt pcl_common pcl_io
                       pcl_filters pcl_features pcl_segmentation pcl_surface pcl_sample_consensus pcl_search pcl_kdtree)
-target_compile_definitions(perception_bench PRIVATE AFFORD_SCENES_DIR="${AFFORD_SCENES_DIR}"
-                                                    AFFORD_REALDATA_DIR="${PROJECT_SOURCE_DIR}/../shared/realdata")
+target_compile_definitions(perception_bench PRIVATE AFFORD_SCENES_DIR="${AFFORD_SCENES_DIR}")
 afford_target_warnings(perception_bench)
 
 add_executable(affordances_bench affordances_bench.cpp)

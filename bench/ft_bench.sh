@@ -2,7 +2,7 @@
 # Force-torque driver + board simulator on vcan0 at increasing poll rates: the highest rate held
 # without loss, and the latency from the answer frame's kernel timestamp to the Wrench sample's
 # publication. Runs where SocketCAN is (inside the vcan VM here):
-#   ../shared/tools/vcan-vm/run-in-vcan-vm.sh $PWD/build bash $PWD/bench/ft_bench.sh build/bin
+#   tools/vcan-vm/run-in-vcan-vm.sh --share $PWD $PWD/build bash $PWD/bench/ft_bench.sh $PWD/build/bin
 # Prints one JSON line per rate and a table; docs/performance.md quotes it.
 set -uo pipefail
 bin=${1:-build/bin}

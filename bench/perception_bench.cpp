@@ -1,12 +1,14 @@
 // Latency of the segmentation (planes and cylinders) on 640x480-class organized clouds: the shipped
-// scenes (rendered with noise) and the real scans, side by side in one run with the two plain PCL
-// pipelines of ../shared/notes/pcl-1.13.md. One thread; median and p95 over --repeat runs per
-// cloud.
+// scenes (rendered with noise) and the real scans ($AFFORD_TEST_DATA/pointclouds, when set), side
+// by side in one run with two plain PCL pipelines (docs/performance.md: organized multi-plane
+// segmentation; region growing + RANSAC). One thread; median and p95 over --repeat runs per cloud.
 //
-//   build/bin/perception_bench [--repeat 21] [--pcl-repeat 5] [--no-region-growing]
+//   AFFORD_TEST_DATA=... build/bin/perception_bench [--repeat 21] [--pcl-repeat 5]
+//   [--no-region-growing]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -207,7 +209,8 @@ int main(int argc, char** argv) {
   CLI::App app{"perception latency: afford vs plain PCL pipelines"};
   int repeat = 21, pcl_repeat = 5;
   bool no_rg = false;
-  std::string scenes = AFFORD_SCENES_DIR, real = AFFORD_REALDATA_DIR;
+  const std::string scenes = AFFORD_SCENES_DIR;
+  const char* real = std::getenv("AFFORD_TEST_DATA");
   app.add_option("--repeat", repeat, "runs of our segmentation per cloud")->capture_default_str();
   app.add_option("--pcl-repeat", pcl_repeat,
                  "runs of PCL's organized multi-plane pipeline per cloud")
@@ -239,10 +242,14 @@ int main(int argc, char** argv) {
       {"stairs_kinect2_0000_cloud.pcd", {-1, 0, 0}},
       {"stairs_kinect2_0001_cloud.pcd", {-1, 0, 0}},
       {"stairs_kinect_1347691665.301914845.pcd", {0.053, -0.621, -0.782}}};
-  for (const auto& [f, up] : scans) {
+  if (!real)
+    fmt::print(stderr,
+               "perception_bench: AFFORD_TEST_DATA is not set: the shipped scenes only "
+               "(the real scans: bash scripts/fetch-test-data.sh)\n");
+  for (const auto& [f, up] : real ? scans : decltype(scans){}) {
     Input in;
     in.name = f;
-    in.cloud = per::load_cloud(real + "/pointclouds/" + f);
+    in.cloud = per::load_cloud(std::string(real) + "/pointclouds/" + f);
     in.up = up;
     inputs.push_back(std::move(in));
   }

@@ -6,13 +6,14 @@
 # would (`afford scenario start`). Everything stays on this machine (loopback + shared memory).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/install-deps.sh
-bash scripts/build.sh >/dev/null
+source scripts/phases.sh
+phase "install" bash scripts/install-deps.sh
+phase "build" bash scripts/build.sh
 bin=build/bin
 export AFFORD_DOMAIN=${AFFORD_DOMAIN:-42}
 run_dir=$(mktemp -d /tmp/afford-demo.XXXXXX)
 echo "== afford scenario start scenarios/staircase.yaml (DDS domain $AFFORD_DOMAIN, logs under $run_dir)"
-"$bin/afford" scenario start scenarios/staircase.yaml --run-dir "$run_dir"
+phase "demo" "$bin/afford" scenario start scenarios/staircase.yaml --run-dir "$run_dir"
 result=$(ls "$run_dir"/staircase/*/planner-result.json)
 echo "== the result file: $result"
 python3 - "$result" <<'PY'
@@ -24,3 +25,4 @@ for g in r["goals"]:
     print("  %-16s %-10s hypotheses %s, stability index %.2f, %d joints" % (
         g["name"], g["status"], g.get("hypotheses"), g.get("stability_index", 0), len(g.get("q", []))))
 PY
+phases_report

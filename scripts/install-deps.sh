@@ -27,8 +27,8 @@ PACKAGES=(
   libpcl-dev libboost-dev
   # Whole-body IK: Ipopt (with MUMPS)
   coinor-libipopt-dev
-  # HAL: CAN tools; the QEMU VM of ../shared/tools/vcan-vm that runs the SocketCAN tests (this
-  # kernel has no AF_CAN)
+  # HAL: CAN tools; the QEMU VM of tools/vcan-vm that runs the SocketCAN tests where the kernel
+  # has no AF_CAN
   can-utils qemu-system-x86 kmod cpio xz-utils
   # Statecharts: SCXML files are read with tinyxml2
   libtinyxml2-dev

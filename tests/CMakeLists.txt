@@ -30,6 +30,11 @@ endfunction()
 add_test(NAME format_check COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-format.sh)
 set_tests_properties(format_check PROPERTIES LABELS unit TIMEOUT 120 SKIP_RETURN_CODE 77)
 
+# The real test data's manifest and scripts/fetch-test-data.sh (no network: --verify and --from).
+add_test(NAME test_data_manifest_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_data_manifest_test.sh
+                                              ${PROJECT_SOURCE_DIR})
+set_tests_properties(test_data_manifest_test PROPERTIES LABELS unit TIMEOUT 60)
+
 afford_test(params_test unit SOURCES unit/params_test.cpp LIBS afford_util)
 afford_test(introspection_test unit SOURCES unit/introspection_test.cpp LIBS afford_core afford_cli_support)
 afford_test(transport_test unit SOURCES unit/transport_test.cpp LIBS afford_core)
@@ -65,14 +70,12 @@ if(OROCOS_KDL_LIB AND KDL_PARSER_LIB)
               LIBS afford_robot ${OROCOS_KDL_LIB} ${KDL_PARSER_LIB})
   target_compile_definitions(robot_kinematics_test PRIVATE
     AFFORD_ROBOT_MODELS_DIR="${AFFORD_ROBOT_MODELS_DIR}"
-    AFFORD_TEST_DESCRIPTIONS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/robot/descriptions"
-    AFFORD_REALDATA_DIR="${PROJECT_SOURCE_DIR}/../shared/realdata")
+    AFFORD_TEST_DESCRIPTIONS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/robot/descriptions")
 else()
   message(WARNING "Orocos KDL / kdl_parser not found: robot_kinematics_test is not built")
 endif()
 add_test(NAME robot_cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/robot/robot_cli_test.sh ${CMAKE_BINARY_DIR}/bin
-                                     ${AFFORD_ROBOT_MODELS_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/robot/descriptions
-                                     ${PROJECT_SOURCE_DIR}/../shared/realdata)
+                                     ${AFFORD_ROBOT_MODELS_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/robot/descriptions)
 set_tests_properties(robot_cli_test PROPERTIES LABELS integration TIMEOUT 60)
 
 afford_test(reachability_test unit SOURCES reachability/reachability_test.cpp LIBS afford_reachability TIMEOUT 300)
@@ -94,16 +97,14 @@ afford_test(perception_accuracy_test unit SOURCES perception/perception_accuracy
 target_compile_definitions(perception_accuracy_test PRIVATE AFFORD_SCENES_DIR="${AFFORD_SCENES_DIR}")
 afford_test(perception_realdata_test unit SOURCES perception/perception_realdata_test.cpp LIBS afford_perception
             TIMEOUT 300)
-target_compile_definitions(perception_realdata_test PRIVATE AFFORD_REALDATA_DIR="${PROJECT_SOURCE_DIR}/../shared/realdata")
 afford_test(perception_input_test unit SOURCES perception/perception_input_test.cpp
             LIBS afford_scene_accuracy afford_perception afford_sim afford_util)
-target_compile_definitions(perception_input_test PRIVATE AFFORD_SCENES_DIR="${AFFORD_SCENES_DIR}"
-                                                         AFFORD_REALDATA_DIR="${PROJECT_SOURCE_DIR}/../shared/realdata")
+target_compile_definitions(perception_input_test PRIVATE AFFORD_SCENES_DIR="${AFFORD_SCENES_DIR}")
 afford_test(perception_process_test integration DDS SOURCES perception/perception_process_test.cpp
             LIBS afford_scene_accuracy afford_perception_msg afford_core TIMEOUT 180)
 target_compile_definitions(perception_process_test PRIVATE AFFORD_SCENES_DIR="${AFFORD_SCENES_DIR}")
 add_test(NAME perceive_cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/perception/perceive_cli_test.sh ${CMAKE_BINARY_DIR}/bin
-                                        ${AFFORD_SCENES_DIR} ${PROJECT_SOURCE_DIR}/../shared/realdata)
+                                        ${AFFORD_SCENES_DIR})
 set_tests_properties(perceive_cli_test PROPERTIES LABELS integration TIMEOUT 120)
 
 # Affordances: rules, hypotheses, Eq. 5/6, TSRs.
@@ -137,11 +138,17 @@ afford_test(ft_protocol_test unit SOURCES hal/ft_protocol_test.cpp LIBS afford_f
 afford_test(ft_vcan_test e2e DDS SOURCES hal/ft_vcan_test.cpp LIBS afford_ft afford_core afford_msgs_eigen)
 set_tests_properties(ft_vcan_test PROPERTIES LABELS "e2e;socketcan")
 add_test(NAME ft_vcan_vm_test
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hal/run_in_vcan_vm.sh ${PROJECT_SOURCE_DIR}/../shared/tools/vcan-vm
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hal/run_in_vcan_vm.sh ${PROJECT_SOURCE_DIR}
                  ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR}/bin/ft_vcan_test --gtest_brief=1)
 # Serial: the VM's emulated CPUs are the host's cores; other tests beside it make it stall.
 set_tests_properties(ft_vcan_vm_test PROPERTIES LABELS "e2e;socketcan" TIMEOUT 600 SKIP_RETURN_CODE 77
                                                 RUN_SERIAL TRUE)
+
+# The vcan VM itself: a guest that never starts its command, hangs or crashes fails (injected faults).
+add_test(NAME vcan_vm_watchdog_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hal/vcan_vm_watchdog_test.sh
+                                            ${PROJECT_SOURCE_DIR})
+set_tests_properties(vcan_vm_watchdog_test PROPERTIES LABELS "e2e;socketcan" TIMEOUT 300 SKIP_RETURN_CODE 77
+                                                      RUN_SERIAL TRUE)
 
 # Statecharts: the SCXML engine.
 afford_test(statechart_test unit SOURCES statecharts/statechart_test.cpp LIBS afford_statechart)
@@ -166,7 +173,7 @@ set_tests_properties(swing_door_test PROPERTIES LABELS "e2e;socketcan")
 target_compile_definitions(swing_door_test PRIVATE AFFORD_SCENARIOS_DIR="${AFFORD_SCENARIOS_DIR}")
 add_test(NAME swing_door_vm_test
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/statecharts/swing_door_vm_test.sh
-                 ${PROJECT_SOURCE_DIR}/../shared/tools/vcan-vm ${CMAKE_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}
                  ${AFFORD_ROBOT_MODELS_DIR}/armar4_like/armar4_like.yaml)
 set_tests_properties(swing_door_vm_test PROPERTIES LABELS "e2e;socketcan" TIMEOUT 600 SKIP_RETURN_CODE 77
                                                    RUN_SERIAL TRUE RESOURCE_LOCK afford_map_cache)

@@ -1,4 +1,4 @@
-// Fast DDS behind afford's Node API. See ../shared/notes/fastdds-2.9.md for the measured traps that
+// Fast DDS behind afford's Node API. docs/fastdds.md lists the measured traps of Fast DDS 2.9 that
 // the choices below avoid.
 #include <afford/core/node.hpp>
 

@@ -1,7 +1,7 @@
 // The force-torque driver and the board simulator as processes on real SocketCAN (vcan0), as the
 // issue's Must show asks: 1 kHz for 10 s without loss and within quantisation, stale within 10 ms
 // of the board's death and recovery when it returns, corrupted and foreign frames counted and
-// ignored, tare over DDS, the interface going down and up. Runs inside ../shared/tools/vcan-vm
+// ignored, tare over DDS, the interface going down and up. Runs inside the vcan VM, tools/vcan-vm
 // (ctest: ft_vcan_vm_test); skips where the kernel has no CAN or there is no vcan0.
 #include <linux/can.h>
 #include <linux/can/error.h>
@@ -309,7 +309,8 @@ TEST_F(FtOnVcan, CorruptedAndForeignFramesAreCountedAndIgnored) {
   obs.expect(kWrench, quantisation());
   Child sim(sim_args({"--set", "faults.corrupt=0.02", "--set", "seed=5"}));
   Child driver(driver_args({"--set", "query_timeout_ms=50"}));
-  ASSERT_TRUE(obs.wait_status(fresh, 30s)) << driver.stderr_text() << sim.stderr_text();
+  const auto st0 = obs.wait_status(fresh, 30s);
+  ASSERT_TRUE(st0) << driver.stderr_text() << sim.stderr_text();
   const uint64_t before = obs.count();
   // 2000 frames of other nodes: standard and extended identifiers, one per millisecond.
   can::Socket other(kBus);
@@ -330,7 +331,16 @@ TEST_F(FtOnVcan, CorruptedAndForeignFramesAreCountedAndIgnored) {
             << ", samples " << st->samples() << " of " << st->polls() << " polls\n";
   EXPECT_GT(st->wrong_dlc() + st->unknown_opcode(), 0u);
   EXPECT_GT(st->missing_answers(), 0u);
-  EXPECT_GT(obs.count(), before + 1000) << "wrenches kept coming";
+  // The wrenches kept coming during the burst. How many polls fit into it depends on the load of
+  // the emulated CPUs (a loaded host gave 331 wrenches where an idle one gives ~2000), so the check
+  // is a ratio: 2 % corrupted answers cost a few per cent of the polls, not most of them.
+  const uint64_t polls = st->polls() - st0->polls(), samples = st->samples() - st0->samples();
+  const uint64_t received = obs.count() - before;
+  std::cout << "[ft faults] during the burst: " << polls << " polls, " << samples << " samples, "
+            << received << " wrenches received\n";
+  EXPECT_GT(polls, 50u) << "the driver stopped polling";
+  EXPECT_GE(samples, polls * 8 / 10) << "most polls must be answered";
+  EXPECT_GE(received, samples / 2) << "the wrenches must reach the reader";
   std::lock_guard lock(obs.mutex);
   EXPECT_LE(obs.worst_ratio, 1.0) << "a corrupted frame made a wrong wrench";
 }

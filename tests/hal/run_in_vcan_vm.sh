@@ -1,22 +1,13 @@
 #!/usr/bin/env bash
-# Runs a test command inside the vcan VM (../shared/tools/vcan-vm): a real kernel with vcan0/vcan1.
-# Exit 77 (CTest: skipped) only where the VM cannot start; a test that fails inside it fails here.
-#   run_in_vcan_vm.sh VM_DIR BUILD_DIR COMMAND [ARGS...]
+# Runs a test command inside the project's vcan VM (tools/vcan-vm): a real kernel with vcan0/vcan1.
+# The source tree is shared into the guest (read-only) so that scenarios, scenes and robot models
+# are there even for a clone under /tmp. Exit 77 (CTest: skipped) only where no VM can be had at all
+# (no QEMU, no kernel package); a boot that fails twice, a hang or a crash in the guest fails (125).
+#   run_in_vcan_vm.sh SOURCE_DIR BUILD_DIR COMMAND [ARGS...]
 set -uo pipefail
-vm_dir=$1 build=$2
+src=$1 build=$2
 shift 2
-vm="$vm_dir/run-in-vcan-vm.sh"
-if [ ! -x "$vm" ] && [ ! -f "$vm" ]; then
-  echo "SKIPPED: $vm not found: SocketCAN tests need the vcan VM (../shared/tools/vcan-vm)"
-  exit 77
-fi
-log=$(mktemp)
-trap 'rm -f "$log"' EXIT
-# The guest's clock is emulated (TCG): allow it 8 minutes.
-VCAN_VM_TIMEOUT=${VCAN_VM_TIMEOUT:-480} bash "$vm" "$build" "$@" 2>&1 | tee "$log"
-rc=${PIPESTATUS[0]}
-if [ "$rc" -eq 125 ] && ! grep -q '^\[==========\] Running' "$log"; then
-  echo "SKIPPED: the vcan VM could not start (exit 125, output above)"
-  exit 77
-fi
-exit "$rc"
+# The guest's clock is emulated (TCG): a whole test gets 8 minutes, its boot 90 s (boots took
+# 5-12 s with the host's two cores loaded; the watchdog retries once).
+export VCAN_VM_TIMEOUT=${VCAN_VM_TIMEOUT:-480}
+exec bash "$src/tools/vcan-vm/run-in-vcan-vm.sh" --share "$src" "$build" "$@"

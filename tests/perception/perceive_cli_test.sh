@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # afford sim render | afford perceive: offline perception from the CLI; bad input exits 78 naming it.
 set -euo pipefail
-bin=$1 scenes=$2 realdata=$3
+bin=$1 scenes=$2
+source "$(dirname "$0")/../support/test_data.sh"
 fail() { echo "FAIL: $*"; exit 1; }
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
@@ -21,9 +22,11 @@ assert ("PRIMITIVE_CYLINDER", "GRAVITY_VERTICAL") in kinds, kinds     # can, mug
 plane = next(p for p in prims if p["type"] == "PRIMITIVE_PLANE")
 assert len(plane["coefficients"]) == 4 and len(plane["hull"]) >= 3 and plane["area"] > 0, plane
 PY
-human=$("$bin/afford" perceive "$realdata/pointclouds/stairs_kinect_1347691665.301914845.pcd" --gravity -0.053,0.621,0.782 --timing)
-echo "$human" | grep -q "horizontal_up" || fail "perceive (ascii .7 PCD): $human"
-echo "$human" | grep -q "timing (ms)" || fail "perceive --timing: $human"
+if stairs=$(test_data pointclouds/stairs_kinect_1347691665.301914845.pcd); then
+  human=$("$bin/afford" perceive "$stairs" --gravity -0.053,0.621,0.782 --timing)
+  echo "$human" | grep -q "horizontal_up" || fail "perceive (ascii .7 PCD): $human"
+  echo "$human" | grep -q "timing (ms)" || fail "perceive --timing: $human"
+fi
 expect_78() {
   set +e
   err=$("$@" 2>&1); rc=$?
@@ -31,8 +34,13 @@ expect_78() {
   [ $rc -eq 78 ] || fail "$*: exit $rc, expected 78 ($err)"
   echo "$err"
 }
-head -c 100000 "$realdata/pointclouds/office1.pcd" > "$tmp/cut.pcd"
+# A PCD cut short: the rendered table's, and a real binary_compressed one.
+head -c 100000 "$tmp/table.pcd" > "$tmp/cut.pcd"
 expect_78 "$bin/afford" perceive "$tmp/cut.pcd" | grep -q "truncated" || fail "truncated PCD"
+if office=$(test_data pointclouds/office1.pcd); then
+  head -c 100000 "$office" > "$tmp/cut.pcd"
+  expect_78 "$bin/afford" perceive "$tmp/cut.pcd" | grep -q "truncated" || fail "truncated real PCD"
+fi
 echo "not a point cloud" > "$tmp/bad.pcd"
 expect_78 "$bin/afford" perceive "$tmp/bad.pcd" | grep -q "not a PCD file" || fail "malformed PCD"
 expect_78 "$bin/afford" perceive "$tmp/table.pcd" --gravity 0,0,0 | grep -q "zero" || fail "zero gravity"

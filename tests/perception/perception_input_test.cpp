@@ -26,7 +26,6 @@ using afford::testing::expect_throw_with;
 using afford::testing::write_temp_file;
 
 const std::string kScenes = AFFORD_SCENES_DIR;
-const std::string kReal = std::string(AFFORD_REALDATA_DIR) + "/pointclouds/";
 
 std::string read_bytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -88,16 +87,21 @@ TEST(PerceptionInput, MalformedAndTruncatedFilesAreRefusedByName) {
                             ".pcd"));
       },
       {"truncated", "3 points has 1 data lines"});
-  // Real files cut short: binary (Kinect v2 stairs) and binary_compressed (PCL's table scene).
-  for (const std::string f :
-       {"stairs_kinect2_0000_cloud.pcd", "table_scene_mug_stereo_textured.pcd"}) {
-    const std::string bytes = read_bytes(kReal + f);
+  expect_throw_with<per::InputError>(
+      [] { per::load_cloud(write_temp_file("not a ply\n", ".ply")); }, {"not a PLY file"});
+}
+
+TEST(PerceptionInput, RealFilesCutShortAreRefusedByName) {
+  // Binary (Kinect v2 stairs) and binary_compressed (PCL's table scene).
+  for (const std::string f : {"pointclouds/stairs_kinect2_0000_cloud.pcd",
+                              "pointclouds/table_scene_mug_stereo_textured.pcd"}) {
+    const auto path = afford::testing::test_data(f);
+    if (!path) GTEST_SKIP() << "no test data";
+    const std::string bytes = read_bytes(*path);
     ASSERT_GT(bytes.size(), 10000u);
     const std::string cut = write_temp_file(bytes.substr(0, bytes.size() / 2), ".pcd");
     expect_throw_with<per::InputError>([&] { per::load_cloud(cut); }, {cut, "truncated"});
   }
-  expect_throw_with<per::InputError>(
-      [] { per::load_cloud(write_temp_file("not a ply\n", ".ply")); }, {"not a PLY file"});
 }
 
 TEST(PerceptionInput, PcdAndPlyRoundTrip) {

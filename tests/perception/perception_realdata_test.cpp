@@ -1,10 +1,11 @@
-// The segmentation on real depth-sensor scans (../shared/realdata/pointclouds, SOURCES.md tells
-// what each shows and which way is up): table tops, floors and walls are planes of sensible area
-// and normal, stair treads horizontal planes at the right spacing, cans and mugs cylinders of
+// The segmentation on real depth-sensor scans ($AFFORD_TEST_DATA/pointclouds, tests/data/README.md
+// tells what each shows and which way is up): table tops, floors and walls are planes of sensible
+// area and normal, stair treads horizontal planes at the right spacing, cans and mugs cylinders of
 // plausible radius. Every file loads, whatever its PCD version, encoding or invalid-point marker.
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,8 @@
 
 #include <afford/perception/io.hpp>
 #include <afford/perception/segmentation.hpp>
+
+#include "test_support.hpp"
 
 namespace {
 
@@ -28,14 +31,23 @@ struct Scan {
   Eigen::Vector3d up;
 };
 
-Scan segment(const std::string& file, const Eigen::Vector3d& up) {
+// The scan of `file` segmented with gravity opposite to `up`; nullopt without the test data.
+std::optional<Scan> segment(const std::string& file, const Eigen::Vector3d& up) {
+  const auto path = afford::testing::test_data("pointclouds/" + file);
+  if (!path) return std::nullopt;
   Scan s;
   s.up = up.normalized();
-  s.cloud = per::load_cloud(std::string(AFFORD_REALDATA_DIR) + "/pointclouds/" + file);
+  s.cloud = per::load_cloud(*path);
   per::Segmenter seg;
   s.result = seg.segment(s.cloud, s.up);
   return s;
 }
+
+// const Scan& VAR = the segmented scan, or the test skips (no test data).
+#define SCAN_OR_SKIP(var, file, ...)                     \
+  const auto var##_or_none = segment(file, __VA_ARGS__); \
+  if (!var##_or_none) GTEST_SKIP() << "no test data";    \
+  const Scan& var = *var##_or_none
 
 std::vector<const Primitive*> planes(const Scan& s, GravityRelation g) {
   std::vector<const Primitive*> out;
@@ -68,7 +80,7 @@ double angle_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 }
 
 TEST(RealScans, TableTopAndMugOfTheStereoScan) {
-  const auto s = segment("table_scene_mug_stereo_textured.pcd", {0.016, -0.838, -0.546});
+  SCAN_OR_SKIP(s, "table_scene_mug_stereo_textured.pcd", {0.016, -0.838, -0.546});
   ASSERT_FALSE(s.result.primitives.empty());
   const Primitive& table = s.result.primitives[0];  // largest first
   EXPECT_EQ(table.gravity, GravityRelation::horizontal_up);
@@ -85,7 +97,7 @@ TEST(RealScans, TableTopAndMugOfTheStereoScan) {
 }
 
 TEST(RealScans, FloorAndBottlesOfTheMilkCartonScan) {
-  const auto s = segment("milk_cartoon_all_small_clorox.pcd", {0.006, -0.821, -0.570});
+  SCAN_OR_SKIP(s, "milk_cartoon_all_small_clorox.pcd", {0.006, -0.821, -0.570});
   const auto floors = planes(s, GravityRelation::horizontal_up);
   ASSERT_FALSE(floors.empty());
   EXPECT_NEAR(height_of_sensor(*floors[0]), 0.46, 0.03);
@@ -95,7 +107,7 @@ TEST(RealScans, FloorAndBottlesOfTheMilkCartonScan) {
 }
 
 TEST(RealScans, FloorAndWallsOfTheOffice) {
-  const auto s = segment("office1.pcd", {-0.078, -0.997, 0.008});
+  SCAN_OR_SKIP(s, "office1.pcd", {-0.078, -0.997, 0.008});
   bool floor = false, back_wall = false, side_wall = false;
   for (const auto* p : planes(s, GravityRelation::horizontal_up)) {
     floor |= std::abs(height_of_sensor(*p) - 1.35) < 0.06 && p->area_m2 > 1.0;
@@ -111,7 +123,7 @@ TEST(RealScans, FloorAndWallsOfTheOffice) {
 }
 
 TEST(RealScans, FloorAndCabinetOfTheRegionGrowingTutorial) {
-  const auto s = segment("region_growing_rgb_tutorial.pcd", {0.068, -0.845, -0.530});
+  SCAN_OR_SKIP(s, "region_growing_rgb_tutorial.pcd", {0.068, -0.845, -0.530});
   const auto floors = planes(s, GravityRelation::horizontal_up);
   ASSERT_FALSE(floors.empty());
   EXPECT_NEAR(height_of_sensor(*floors[0]), 0.80, 0.03);
@@ -123,14 +135,14 @@ TEST(RealScans, FloorAndCabinetOfTheRegionGrowingTutorial) {
 }
 
 TEST(RealScans, TableAndCylindricalObjectsOfOsd) {
-  const auto s = segment("mOSD_test33.pcd", {0.004, -0.829, -0.560});
+  SCAN_OR_SKIP(s, "mOSD_test33.pcd", {0.004, -0.829, -0.560});
   const auto tables = planes(s, GravityRelation::horizontal_up);
   ASSERT_FALSE(tables.empty());
   EXPECT_NEAR(height_of_sensor(*tables[0]), 0.59, 0.03);
   // A Pringles can (r 37.5 mm) and a mug standing on the table.
   EXPECT_GE(cylinders(s, 0.025, 0.06, GravityRelation::vertical).size(), 2u);
 
-  const auto s50 = segment("mOSD_test50.pcd", {-0.001, -0.803, -0.597});
+  SCAN_OR_SKIP(s50, "mOSD_test50.pcd", {-0.001, -0.803, -0.597});
   ASSERT_FALSE(planes(s50, GravityRelation::horizontal_up).empty());
   EXPECT_NEAR(height_of_sensor(*planes(s50, GravityRelation::horizontal_up)[0]), 0.59, 0.03);
   int plausible = 0;
@@ -142,7 +154,7 @@ TEST(RealScans, TableAndCylindricalObjectsOfOsd) {
 }
 
 TEST(RealScans, FloorAndTableOfTheUnorganizedLaserScan) {
-  const auto s = segment("table_scene_lms400_downsampled.pcd", {0.007, 0.875, 0.483});
+  SCAN_OR_SKIP(s, "table_scene_lms400_downsampled.pcd", {0.007, 0.875, 0.483});
   EXPECT_EQ(s.cloud.height, 1u) << "unorganized ascii PCD";
   const auto h = planes(s, GravityRelation::horizontal_up);
   ASSERT_GE(h.size(), 2u);
@@ -153,7 +165,7 @@ TEST(RealScans, FloorAndTableOfTheUnorganizedLaserScan) {
 
 TEST(RealScans, TreadsOfTheKinect2Staircase) {
   // Frame x down, y forward, z lateral: up = -x. 109 invalid points are (0, 0, 0).
-  const auto s0 = segment("stairs_kinect2_0000_cloud.pcd", {-1, 0, 0});
+  SCAN_OR_SKIP(s0, "stairs_kinect2_0000_cloud.pcd", {-1, 0, 0});
   EXPECT_EQ(s0.cloud.width, 512u);
   std::vector<double> levels;
   for (const auto* p : planes(s0, GravityRelation::horizontal_up)) {
@@ -165,7 +177,7 @@ TEST(RealScans, TreadsOfTheKinect2Staircase) {
         << "a horizontal level at x = " << expected;
   }
   // The frontal view: the floor and at least three treads, 7-13 cm apart, and risers.
-  const auto s1 = segment("stairs_kinect2_0001_cloud.pcd", {-1, 0, 0});
+  SCAN_OR_SKIP(s1, "stairs_kinect2_0001_cloud.pcd", {-1, 0, 0});
   std::vector<double> treads;
   for (const auto* p : planes(s1, GravityRelation::horizontal_up)) {
     if (p->area_m2 > 0.15) treads.push_back(height_of_sensor(*p));
@@ -184,7 +196,7 @@ TEST(RealScans, TreadsOfTheKinect2Staircase) {
 
 TEST(RealScans, StepsOfTheOldAsciiPcd) {
   // Header "VERSION .7", ascii, QVGA, NaN for invalid points.
-  const auto s = segment("stairs_kinect_1347691665.301914845.pcd", {0.053, -0.621, -0.782});
+  SCAN_OR_SKIP(s, "stairs_kinect_1347691665.301914845.pcd", {0.053, -0.621, -0.782});
   EXPECT_EQ(s.cloud.width, 320u);
   const auto treads = planes(s, GravityRelation::horizontal_up);
   const auto risers = planes(s, GravityRelation::vertical);

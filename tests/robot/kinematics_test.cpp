@@ -27,7 +27,6 @@ using namespace afford::robot;
 
 const std::string kModels = AFFORD_ROBOT_MODELS_DIR;
 const std::string kDescriptions = AFFORD_TEST_DESCRIPTIONS_DIR;
-const std::string kRealRobots = AFFORD_REALDATA_DIR "/robots";
 
 std::string bundled_urdf() {
   return kModels + "/armar4_like/armar4_like.urdf";
@@ -37,31 +36,42 @@ struct RobotCase {
   std::string urdf;
   std::string description;
   std::vector<std::pair<std::string, std::string>> chains;  // (base, tip) for the KDL comparison
+  // Third-party robots: the URDF in the real test data (urdf stays "" until available()).
+  std::string test_data_file;
 };
 
 std::vector<RobotCase> cases() {
   return {
       {bundled_urdf(),
        kModels + "/armar4_like/armar4_like.yaml",
-       {{"pelvis", "r_tcp"}, {"pelvis", "l_sole"}, {"pelvis", "head_camera"}, {"l_sole", "r_tcp"}}},
-      {kRealRobots + "/jvrc1.urdf",
+       {{"pelvis", "r_tcp"}, {"pelvis", "l_sole"}, {"pelvis", "head_camera"}, {"l_sole", "r_tcp"}},
+       ""},
+      {"",
        kDescriptions + "/jvrc1.yaml",
-       {{"base_link", "r_wrist"}, {"base_link", "l_ankle"}, {"l_ankle", "r_wrist"}}},
-      {kRealRobots + "/talos_full_v2.urdf",
+       {{"base_link", "r_wrist"}, {"base_link", "l_ankle"}, {"l_ankle", "r_wrist"}},
+       "robots/jvrc1.urdf"},
+      {"",
        kDescriptions + "/talos.yaml",
        {{"base_link", "gripper_left_base_link"},
         {"base_link", "right_sole_link"},
-        {"left_sole_link", "gripper_right_base_link"}}},
-      {kRealRobots + "/g1_29dof_rev_1_0.urdf",
+        {"left_sole_link", "gripper_right_base_link"}},
+       "robots/talos_full_v2.urdf"},
+      {"",
        kDescriptions + "/g1.yaml",
        {{"pelvis", "left_rubber_hand"},
         {"pelvis", "right_ankle_roll_link"},
-        {"left_ankle_roll_link", "right_rubber_hand"}}},
+        {"left_ankle_roll_link", "right_rubber_hand"}},
+       "robots/g1_29dof_rev_1_0.urdf"},
   };
 }
 
-bool exists(const std::string& p) {
-  return std::filesystem::exists(p);
+// The bundled robot always; a third-party one when the real test data has it: then its urdf is
+// set (else the skip line is printed).
+bool available(RobotCase& c) {
+  if (c.test_data_file.empty()) return true;
+  const auto path = afford::testing::test_data(c.test_data_file);
+  if (path) c.urdf = *path;
+  return path.has_value();
 }
 
 Eigen::VectorXd random_q(const RobotModel& m, std::mt19937& rng) {
@@ -109,9 +119,8 @@ KDL::JntArray kdl_q(const KDL::Chain& chain, const RobotModel& m, const Eigen::V
 class AgainstKdl : public ::testing::TestWithParam<int> {};
 
 TEST_P(AgainstKdl, ForwardKinematicsAndJacobians) {
-  const auto c = cases()[static_cast<std::size_t>(GetParam())];
-  if (!exists(c.urdf))
-    GTEST_SKIP() << c.urdf << " is missing (../shared/realdata beside the clone)";
+  auto c = cases()[static_cast<std::size_t>(GetParam())];
+  if (!available(c)) GTEST_SKIP() << "no test data";
   const RobotModel m = RobotModel::from_urdf_file(c.urdf);
   KDL::Tree tree;
   ASSERT_TRUE(kdl_parser::treeFromFile(c.urdf, tree));
@@ -159,8 +168,8 @@ Eigen::Vector3d rot_diff(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
 class FiniteDifferences : public ::testing::TestWithParam<int> {};
 
 TEST_P(FiniteDifferences, FrameAndComJacobiansWithAFootFixed) {
-  const auto c = cases()[static_cast<std::size_t>(GetParam())];
-  if (!exists(c.urdf)) GTEST_SKIP() << c.urdf << " is missing";
+  auto c = cases()[static_cast<std::size_t>(GetParam())];
+  if (!available(c)) GTEST_SKIP() << "no test data";
   const Robot robot = Robot::load(c.urdf, c.description);
   const RobotModel& m = robot.model;
   const auto& foot = robot.description.end_effector("left_foot");
@@ -204,8 +213,8 @@ TEST_P(FiniteDifferences, FrameAndComJacobiansWithAFootFixed) {
 }
 
 TEST_P(FiniteDifferences, CenterOfMassIsTheMassWeightedSumOfLinkComs) {
-  const auto c = cases()[static_cast<std::size_t>(GetParam())];
-  if (!exists(c.urdf)) GTEST_SKIP() << c.urdf << " is missing";
+  auto c = cases()[static_cast<std::size_t>(GetParam())];
+  if (!available(c)) GTEST_SKIP() << "no test data";
   const RobotModel m = RobotModel::from_urdf_file(c.urdf);
   RobotData d(m);
   std::mt19937 rng(3);
@@ -230,11 +239,11 @@ TEST(RobotModels, ThirdPartyHumanoidsLoadWithTheirDescriptions) {
     double mass;
     int dof;
   };
-  // Masses and independent joints from ../shared/realdata/SOURCES.md; kdl_parser drops the root
+  // Masses and independent joints as tests/data/README.md states them; kdl_parser drops the root
   // link's inertia, we keep it.
   for (const auto& e : {Expect{1, 62.40, 34}, Expect{2, 93.34, 32}, Expect{3, 33.34, 29}}) {
-    const auto c = cases()[static_cast<std::size_t>(e.c)];
-    if (!exists(c.urdf)) GTEST_SKIP() << c.urdf << " is missing";
+    auto c = cases()[static_cast<std::size_t>(e.c)];
+    if (!available(c)) GTEST_SKIP() << "no test data";
     const Robot r = Robot::load(c.urdf, c.description);
     EXPECT_NEAR(r.model.total_mass(), e.mass, 0.01) << c.urdf;
     EXPECT_EQ(r.model.dof(), e.dof) << c.urdf;
@@ -417,8 +426,8 @@ class LegClosure : public ::testing::TestWithParam<int> {};
 // Targets made by FK of known leg configurations are reached, by the closed form on the bundled
 // robot and numerically on the others; a target out of reach is refused and q left as it was.
 TEST_P(LegClosure, PlacesTheSwingFootAtFkTargets) {
-  const auto c = cases()[static_cast<std::size_t>(GetParam())];
-  if (!exists(c.urdf)) GTEST_SKIP() << c.urdf << " is missing";
+  auto c = cases()[static_cast<std::size_t>(GetParam())];
+  if (!available(c)) GTEST_SKIP() << "no test data";
   const Robot r = Robot::load(c.urdf, c.description);
   const auto& m = r.model;
   const LegIK ik(m, r.description, "right_foot", "left_foot");

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # afford robot info|fk on the bundled robot and a third-party one; bad input exits 78 naming it.
 set -euo pipefail
-bin=$1 models=$2 descriptions=$3 realdata=$4
+bin=$1 models=$2 descriptions=$3
+source "$(dirname "$0")/../support/test_data.sh"
 M=$models/armar4_like
 fail() { echo "FAIL: $*"; exit 1; }
 out=$("$bin/afford" robot info "$M/armar4_like.urdf" -d "$M/armar4_like.yaml")
@@ -16,11 +17,9 @@ x, y, z = j["pose"]["position"]
 assert abs(x) < 1e-9 and abs(y + 0.2) < 1e-9 and abs(z) < 1e-9, j["pose"]
 assert 0 < j["stability_index"] <= 1, j
 PY
-if [ -f "$realdata/robots/talos_full_v2.urdf" ]; then
-  "$bin/afford" robot info "$realdata/robots/talos_full_v2.urdf" -d "$descriptions/talos.yaml" --json |
+if talos=$(test_data robots/talos_full_v2.urdf); then
+  "$bin/afford" robot info "$talos" -d "$descriptions/talos.yaml" --json |
     python3 -c 'import json,sys; j=json.load(sys.stdin); assert j["dof"] == 32 and abs(j["total_mass_kg"] - 93.34) < 0.01, j'
-else
-  echo "SKIPPED the TALOS part: $realdata is missing"
 fi
 set +e
 err=$("$bin/afford" robot fk "$M/armar4_like.urdf" --frame l_wing 2>&1); rc=$?

@@ -75,9 +75,13 @@ TEST(SwingDoor, LockedWingVerifiedFreeWingRejectedOverCan) {
   // instead of 40 ms; the locked wing's two solves from where the free wing's try left the arm took
   // 48 s and 84 s in a CI run): the IK gets 200 s a request, the plan state 450 s, the camera
   // renders a frame every 10 s (the first one is all the verification needs).
+  const std::string scenario = std::string(AFFORD_SCENARIOS_DIR) + "/swing-door.yaml";
+  ASSERT_TRUE(std::filesystem::exists(scenario))
+      << scenario << " is not visible here (in the vcan VM the source tree must be shared: "
+      << "tools/vcan-vm/run-in-vcan-vm.sh --share SOURCE_DIR)";
   const std::string run_dir = "/tmp/afford-swing-door-" + std::to_string(::getpid());
   Child launcher({bin("afford"), "scenario",
-                  "start",       std::string(AFFORD_SCENARIOS_DIR) + "/swing-door.yaml",
+                  "start",       scenario,
                   "--run-dir",   run_dir,
                   "--set",       "dds.transport=udp",
                   "--set",       "ft_driver.stale_after_ms=1000",
@@ -88,10 +92,16 @@ TEST(SwingDoor, LockedWingVerifiedFreeWingRejectedOverCan) {
                   "--set",       "verify.data=[plan_timeout_s=450]",
                   "--set",       "camera.rate_hz=0.1"});
 
+  bool launcher_ended = false;
   {
     std::unique_lock lock(m);
-    // Two tries of 15-130 s each on the emulated CPUs, after perception and the IK's start.
-    cv.wait_for(lock, 480s, [&] { return results.size() >= 2; });
+    // Two tries of 15-130 s each on the emulated CPUs, after perception and the IK's start; no
+    // longer than the launcher lives (it ends at once on a missing or malformed file).
+    const auto deadline = std::chrono::steady_clock::now() + 480s;
+    while (results.size() < 2 && std::chrono::steady_clock::now() < deadline && !launcher_ended) {
+      cv.wait_for(lock, 500ms);
+      launcher_ended = !launcher.running();
+    }
   }
   const int rc = launcher.wait(60s);
   const auto logs = [&] {
@@ -108,7 +118,11 @@ TEST(SwingDoor, LockedWingVerifiedFreeWingRejectedOverCan) {
     return out;
   };
   std::lock_guard lock(m);
-  ASSERT_GE(results.size(), 2u) << logs();
+  ASSERT_GE(results.size(), 2u) << "waited for 2 verification results on afford/verification/result"
+                                << (launcher_ended ? ": the launcher ended first (exit " +
+                                                         std::to_string(rc) + ")\n"
+                                                   : " for 480 s\n")
+                                << logs();
   EXPECT_EQ(rc, 0) << "afford-verify ends when its queue is done, and the scenario with it\n"
                    << logs();
   int locked = 0, free = 0;

@@ -2,9 +2,9 @@
 # ctest swing_door_vm_test: makes the coarse right-hand stability map the affordances need on the
 # host (native speed, ~4 s, cached in the build folder where scenarios/swing-door.yaml's task finds
 # it: the emulated CPUs would take minutes), then runs swing_door_test inside the vcan VM.
-#   swing_door_vm_test.sh VM_DIR BUILD_DIR ROBOT_YAML
+#   swing_door_vm_test.sh SOURCE_DIR BUILD_DIR ROBOT_YAML
 set -euo pipefail
-vm_dir=$1 build=$2 robot=$3
+src=$1 build=$2 robot=$3
 cache=$build/test-data/cache   # XDG_CACHE_HOME: the scenario's ${cache_dir} is $cache/afford
 map=$cache/afford/armar4_like-right_hand-coarse.afrm
 if [ ! -f "$map" ]; then
@@ -12,5 +12,5 @@ if [ ! -f "$map" ]; then
   "$build/bin/afford" reachability generate --robot "$robot" --eef right_hand --coarse -j 2 -q -o "$map.part"
   mv "$map.part" "$map"
 fi
-exec bash "$(dirname "$0")/../hal/run_in_vcan_vm.sh" "$vm_dir" "$build" \
+exec bash "$(dirname "$0")/../hal/run_in_vcan_vm.sh" "$src" "$build" \
   env XDG_CACHE_HOME="$cache" "$build/bin/swing_door_test" --gtest_brief=1

@@ -11,7 +11,9 @@
 
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -35,6 +37,19 @@ int claim_domain() {
     ::close(fd);
   }
   throw std::runtime_error("no free DDS domain id in 100..232 for this test");
+}
+
+std::optional<std::string> test_data(const std::string& file) {
+  const char* root = std::getenv("AFFORD_TEST_DATA");
+  const std::string path = root ? std::string(root) + "/" + file : std::string();
+  if (root && *root && std::filesystem::is_regular_file(path)) return path;
+  const auto* test = ::testing::UnitTest::GetInstance()->current_test_info();
+  const std::string who =
+      test ? std::string(test->test_suite_name()) + "." + test->name() : std::string("this test");
+  std::cout << "SKIPPED (no test data): " << who << " needs " << file << ": "
+            << (root && *root ? path + " is missing" : std::string("AFFORD_TEST_DATA is not set"))
+            << "; get it with: bash scripts/fetch-test-data.sh" << std::endl;
+  return std::nullopt;
 }
 
 std::string bin(const std::string& name) {

@@ -7,6 +7,7 @@
 #include <functional>
 #include <initializer_list>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,13 @@ std::string write_temp_file(const std::string& text, const std::string& suffix =
 /// Takes a DDS domain id (100..232) no other running test holds (a lock file per id) and exports
 /// it as AFFORD_DOMAIN for this process and its children. Held until the process ends.
 int claim_domain();
+
+/// A file of the real third-party test data (tests/data/manifest.tsv): $AFFORD_TEST_DATA/file, or
+/// nullopt when the variable is unset or the file is not there. Then it prints the one line that
+/// says so and how to get the data (scripts/test.sh counts these lines); the caller skips:
+///   const auto cloud = test_data("pointclouds/office1.pcd");
+///   if (!cloud) GTEST_SKIP() << "no test data";
+std::optional<std::string> test_data(const std::string& file);
 
 /// Path of an executable of the build (bin/ next to the test binaries).
 std::string bin(const std::string& name);

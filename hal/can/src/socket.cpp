@@ -52,7 +52,7 @@ Socket::Socket(const std::string& interface, const SocketOptions& options)
     if (e == EAFNOSUPPORT || e == EPROTONOSUPPORT)
       throw CanError(fmt::format(
           "this kernel has no SocketCAN (socket(PF_CAN): {}); load the can and can_raw modules, "
-          "or run inside ../shared/tools/vcan-vm",
+          "or run inside the project's vcan VM (tools/vcan-vm, docs/testing.md)",
           errno_text(e)));
     throw CanError(fmt::format("socket(PF_CAN, CAN_RAW): {}", errno_text(e)));
   }

@@ -1,4 +1,4 @@
-# Description of Unitree G1 29-DoF (../shared/realdata/robots/g1_29dof_rev_1_0.urdf) for afford's
+# Description of Unitree G1 29-DoF ($AFFORD_TEST_DATA/robots/g1_29dof_rev_1_0.urdf, tests/data/manifest.tsv) for afford's
 # tests. The sole contacts are the URDF's own foot collision spheres (z = -0.03, radius 5 mm).
 robot: g1_29dof_rev_1_0
 end_effectors:

@@ -1,4 +1,4 @@
-# Description of JVRC-1 (../shared/realdata/robots/jvrc1.urdf) for afford's tests.
+# Description of JVRC-1 ($AFFORD_TEST_DATA/robots/jvrc1.urdf, tests/data/manifest.tsv) for afford's tests.
 # Sole geometry is estimated (no meshes): the sole plane 0.1 m below the ankle frame, a 0.22 x 0.12 m
 # rectangle a little ahead of the ankle. The hand TCPs are the wrist frames, axes not remapped.
 robot: jvrc1

@@ -1,4 +1,4 @@
-# Description of TALOS (../shared/realdata/robots/talos_full_v2.urdf) for afford's tests.
+# Description of TALOS ($AFFORD_TEST_DATA/robots/talos_full_v2.urdf, tests/data/manifest.tsv) for afford's tests.
 # The URDF has sole frames; the sole is taken as a 0.20 x 0.13 m rectangle centred on them.
 robot: talos
 end_effectors:
