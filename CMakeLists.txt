@@ -17,6 +17,9 @@ option(AFFORD_BUILD_INTEROP "Build the Cyclone DDS interoperability test (needs 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(AffordCompileOptions)
 include(AffordIdl)
+include(GNUInstallDirs)
+# Installed data, relative to the prefix (afford::data_dir(), cmake/AffordInstall.cmake).
+set(AFFORD_INSTALL_DATA_SUBDIR ${CMAKE_INSTALL_DATADIR}/afford)
 
 find_package(Threads REQUIRED)
 find_package(fastcdr REQUIRED)
@@ -47,3 +50,4 @@ endif()
 if(AFFORD_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+include(AffordInstall)

@@ -1,6 +1,7 @@
 // afford scenario start FILE [--host NAME]: the launcher of one host (starts, supervises, stops);
 // afford scenario stop FILE [--host NAME]: stops a scenario's launchers from any PC (over DDS);
 // afford scenario status FILE: every component of every host, from the DDS heartbeats.
+// (afford scenario install FILE: scenario_install.cpp.)
 #include "scenario_cmd.hpp"
 
 #include <arpa/inet.h>
@@ -48,7 +49,8 @@ struct Options {
   double wait_s = 3.0;
 };
 
-// The host this command acts for: --host, else the only one, else the one named like this machine.
+}  // namespace
+
 std::string pick_host(const sn::Scenario& s, const std::string& given) {
   if (!given.empty()) {
     if (!s.host(given))
@@ -60,6 +62,8 @@ std::string pick_host(const sn::Scenario& s, const std::string& given) {
   throw sn::ScenarioError(fmt::format("{} names {} hosts: give --host (this machine is '{}')",
                                       s.file, s.hosts.size(), host_name()));
 }
+
+namespace {
 
 // The host this PC is, for the tools (status, stop): the one whose address is on a local interface;
 // else the one named like this machine; else the first.
@@ -385,6 +389,7 @@ void add_scenario_commands(CLI::App& app, int& rc, const std::atomic<bool>& stop
   status_c->add_option("--wait", o->wait_s, "at most this long to listen for heartbeats (s)")
       ->capture_default_str();
   status_c->callback([o, &rc, bin_dir] { rc = guarded([&] { return status_cmd(*o, bin_dir); }); });
+  add_scenario_install_command(*sc, rc, bin_dir);
 }
 
 }  // namespace afford::cli

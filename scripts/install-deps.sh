@@ -20,6 +20,9 @@ PACKAGES=(
   cyclonedds-dev cyclonedds-tools
   # Tests that build their own hosts and mounts: network namespaces, private /dev/shm
   iproute2 util-linux procps
+  # Packaging: CPack's .deb dependencies (dpkg-shlibdeps); `systemd-analyze verify` of the units
+  # that `afford scenario install` writes
+  dpkg-dev systemd
   # scripts/plot_fill.sh: the fill-level plot of reachability maps (Fig. 5)
   gnuplot-nox
   # Perception: PCL (point cloud files, voxel grid, outlier removal, range images; the benchmark's

@@ -22,6 +22,4 @@ set(AFFORD_STATECHARTS_DIR ${CMAKE_CURRENT_SOURCE_DIR} CACHE INTERNAL "shipped s
 add_executable(afford-verify verification/src/verify_main.cpp)
 target_link_libraries(afford-verify PRIVATE afford_verification afford_ik_msg afford_affordances_msg afford_core
                                             afford_msgs_eigen fmt::fmt)
-target_compile_definitions(afford-verify PRIVATE
-  AFFORD_DEFAULT_VERIFICATION_CHART="${CMAKE_CURRENT_SOURCE_DIR}/verification/verification.scxml")
 afford_target_warnings(afford-verify)

@@ -36,6 +36,7 @@ add_test(NAME test_data_manifest_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/u
 set_tests_properties(test_data_manifest_test PROPERTIES LABELS unit TIMEOUT 60)
 
 afford_test(params_test unit SOURCES unit/params_test.cpp LIBS afford_util)
+afford_test(data_dir_test unit SOURCES unit/data_dir_test.cpp LIBS afford_util)
 afford_test(introspection_test unit SOURCES unit/introspection_test.cpp LIBS afford_core afford_cli_support)
 afford_test(transport_test unit SOURCES unit/transport_test.cpp LIBS afford_core)
 afford_test(shm_clean_stale_test unit SOURCES unit/shm_clean_stale_test.cpp LIBS afford_util)
@@ -190,6 +191,9 @@ target_compile_definitions(verify_process_test PRIVATE AFFORD_ROBOT_MODELS_DIR="
 # Scenarios: files and the launcher.
 afford_test(scenario_test unit SOURCES scenarios/scenario_test.cpp LIBS afford_scenario)
 target_compile_definitions(scenario_test PRIVATE AFFORD_SCENARIOS_DIR="${AFFORD_SCENARIOS_DIR}")
+add_test(NAME scenario_install_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/scenario_install_test.sh
+                                           ${CMAKE_BINARY_DIR}/bin ${AFFORD_SCENARIOS_DIR})
+set_tests_properties(scenario_install_test PROPERTIES LABELS integration TIMEOUT 60 SKIP_RETURN_CODE 77)
 add_test(NAME scenario_launch_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/scenario_launch_test.sh
                                           ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(scenario_launch_test PROPERTIES LABELS e2e TIMEOUT 180)
@@ -203,3 +207,9 @@ set_tests_properties(two_host_test PROPERTIES LABELS e2e TIMEOUT 240 RESOURCE_LO
 add_test(NAME table_scenario_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/table_scenario_test.sh
                                           ${CMAKE_BINARY_DIR}/bin ${AFFORD_SCENARIOS_DIR} ${CMAKE_BINARY_DIR}/test-data/cache)
 set_tests_properties(table_scenario_test PROPERTIES LABELS e2e TIMEOUT 240 RESOURCE_LOCK afford_map_cache)
+
+# Installed as a robot PC gets it: cmake --install + find_package(afford) from a user's project, the
+# Debian packages (CPack) running a scenario, with the source tree and the build folder hidden.
+add_test(NAME install_package_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_package_test.sh
+                                           ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(install_package_test PROPERTIES LABELS e2e TIMEOUT 400)

@@ -3,9 +3,6 @@ add_library(afford_affordances STATIC src/rules.cpp src/hypotheses.cpp)
 target_include_directories(afford_affordances PUBLIC include)
 target_link_libraries(afford_affordances PUBLIC afford_perception afford_reachability afford_robot PRIVATE fmt::fmt yaml-cpp)
 afford_target_warnings(afford_affordances)
-target_compile_definitions(afford_affordances PRIVATE
-  AFFORD_DEFAULT_RULES="${CMAKE_CURRENT_SOURCE_DIR}/rules/table1.yaml"
-  AFFORD_DEFAULT_ROBOT="${AFFORD_ROBOT_MODELS_DIR}/armar4_like/armar4_like.yaml")
 
 set(AFFORD_RULES_DIR ${CMAKE_CURRENT_SOURCE_DIR}/rules CACHE INTERNAL "shipped affordance rules")
 

@@ -14,5 +14,4 @@ afford_target_warnings(afford_ik_msg)
 
 add_executable(afford-ik src/ik_main.cpp)
 target_link_libraries(afford-ik PRIVATE afford_ik_msg afford_core afford_msgs_eigen fmt::fmt)
-target_compile_definitions(afford-ik PRIVATE AFFORD_DEFAULT_ROBOT="${AFFORD_ROBOT_MODELS_DIR}/armar4_like/armar4_like.yaml")
 afford_target_warnings(afford-ik)

@@ -15,7 +15,6 @@ afford_target_warnings(afford-sim-camera)
 
 add_executable(afford-sim-robot src/robot_main.cpp)
 target_link_libraries(afford-sim-robot PRIVATE afford_sim afford_core afford_msgs_eigen)
-target_compile_definitions(afford-sim-robot PRIVATE AFFORD_DEFAULT_ROBOT="${AFFORD_ROBOT_MODELS_DIR}/armar4_like/armar4_like.yaml")
 afford_target_warnings(afford-sim-robot)
 
 add_executable(afford-sim-contact src/contact_main.cpp)

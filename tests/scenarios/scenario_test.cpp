@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <afford/scenario/scenario.hpp>
+#include <afford/scenario/systemd.hpp>
 
 #include "test_support.hpp"
 
@@ -165,6 +166,36 @@ TEST(Scenario, OverridesForOneRunAreCheckedLikeTheFile) {
   expect_throw_with<sn::ScenarioError>([&] { s.apply_overrides({"dds.domain=300"}); }, {"0..232"});
   expect_throw_with<sn::ScenarioError>([&] { s.apply_overrides({"rate_hz=5"}); },
                                        {"give COMPONENT.KEY=VALUE"});
+}
+
+TEST(Systemd, UnitsRunTheHostsLauncherWithQuotedArguments) {
+  EXPECT_EQ(sn::systemd_quote("/usr/bin/afford"), "/usr/bin/afford");
+  EXPECT_EQ(sn::systemd_quote("/robot data/100% $HOME"), "\"/robot data/100%% $$HOME\"");
+  EXPECT_EQ(sn::systemd_quote("a\"b"), "\"a\\\"b\"");
+  const auto s = sn::Scenario::load(file(R"(scenario: lab
+description: two PCs
+hosts:
+  pc1: {address: 10.20.0.1}
+  pc2: {address: 10.20.0.2}
+components:
+  - {name: talker, executable: afford-example-talker, host: pc1}
+)"),
+                                    kBin);
+  sn::UnitOptions o;
+  o.afford_exe = "/opt/afford/bin/afford";
+  o.scenario_file = "/etc/afford/my lab.yaml";
+  o.host = "pc2";
+  o.user = "robot";
+  o.domain = 42;
+  EXPECT_EQ(sn::unit_name(s, "pc2"), "afford-lab-pc2.service");
+  const std::string unit = sn::systemd_unit(s, o);
+  for (const std::string line :
+       {"Description=afford scenario lab (host pc2): two PCs",
+        "ExecStart=/opt/afford/bin/afford scenario start \"/etc/afford/my lab.yaml\" --host pc2 "
+        "--run-dir %L/afford",
+        "User=robot", "Environment=AFFORD_DOMAIN=42", "Restart=on-failure",
+        "RestartPreventExitStatus=64 78", "WantedBy=multi-user.target"})
+    EXPECT_NE(unit.find("\n" + line + "\n"), std::string::npos) << line << " in\n" << unit;
 }
 
 }  // namespace

@@ -5,7 +5,9 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <afford/core/data_dir.hpp>
 #include <afford/core/yaml_checks.hpp>
+#include <afford/robot/description.hpp>
 
 namespace afford::affordances {
 
@@ -98,11 +100,11 @@ Rule parse_rule(const std::string& f, const YAML::Node& n) {
 
 }  // namespace
 
-const char* default_rules_path() {
-  return AFFORD_DEFAULT_RULES;
+std::string default_rules_path() {
+  return afford::data_file("components/affordances/rules/table1.yaml");
 }
-const char* default_robot_path() {
-  return AFFORD_DEFAULT_ROBOT;
+std::string default_robot_path() {
+  return robot::bundled_robot_path();
 }
 
 RuleSet RuleSet::load(const std::string& path) {

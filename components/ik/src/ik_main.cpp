@@ -7,6 +7,7 @@
 #include <afford/ik/messages.hpp>
 #include <afford/msg/eigen_conversions.hpp>
 #include <afford/msg/ik_traits.hpp>
+#include <afford/robot/description.hpp>
 
 namespace {
 
@@ -18,8 +19,8 @@ class IkService final : public afford::Component {
  public:
   void configure(afford::ComponentContext& ctx) override {
     auto& p = ctx.params();
-    const auto robot_file =
-        p.declare<std::string>("robot", AFFORD_DEFAULT_ROBOT, "robot description YAML");
+    const auto robot_file = p.declare<std::string>("robot", afford::robot::bundled_robot_path(),
+                                                   "robot description YAML");
     const auto service = p.declare<std::string>("service", "afford/ik/solve", "service name");
     max_budget_s_ =
         p.declare<double>("max_time_budget", max_budget_s_,

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <afford/core/data_dir.hpp>
 #include <afford/core/yaml_checks.hpp>
 
 namespace afford::robot {
@@ -206,6 +207,10 @@ const EndEffector& RobotDescription::end_effector(const std::string& name) const
   for (const auto& e : end_effectors) names.push_back(e.name);
   throw ModelError(fmt::format("{}: no end effector '{}' (the description has: {})", source, name,
                                names.empty() ? "none" : fmt::format("{}", fmt::join(names, ", "))));
+}
+
+std::string bundled_robot_path() {
+  return afford::data_file("components/robot/models/armar4_like/armar4_like.yaml");
 }
 
 Robot Robot::load(const std::string& description_path) {

@@ -9,6 +9,7 @@
 #include <afford/msg/eigen_conversions.hpp>
 #include <afford/msg/robot_traits.hpp>
 #include <afford/msg/time.hpp>
+#include <afford/robot/description.hpp>
 #include <afford/sim/robot_sim.hpp>
 
 namespace {
@@ -32,8 +33,8 @@ class SimRobot final : public afford::Component {
  public:
   void configure(afford::ComponentContext& ctx) override {
     auto& p = ctx.params();
-    const auto robot_file =
-        p.declare<std::string>("robot", AFFORD_DEFAULT_ROBOT, "robot description YAML");
+    const auto robot_file = p.declare<std::string>("robot", afford::robot::bundled_robot_path(),
+                                                   "robot description YAML");
     const auto stance = p.declare<std::vector<double>>(
         "stance", {0.0, 0.0, 0.0}, "stance frame in the world: x, y (m), yaw (deg)",
         {.sizes = {3}});

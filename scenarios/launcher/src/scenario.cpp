@@ -187,7 +187,7 @@ Scenario Scenario::load(const std::string& file, const std::string& bin_dir) {
     fail(file, root["scenario"], "the scenario's name must be a non-empty word");
   if (root["description"]) s.description = text(file, root["description"], "description");
   s.run_dir = root["run_dir"] ? expand(text(file, root["run_dir"], "run_dir"), s.dir, bin_dir)
-                              : "/tmp/afford-runs";
+                              : kDefaultRunDir;
 
   if (const auto d = root["dds"]) {
     y::check_keys<ScenarioError>(file, d, {"domain", "transport"}, "dds");

@@ -13,6 +13,7 @@
 
 #include <afford/affordances/messages.hpp>
 #include <afford/core/component.hpp>
+#include <afford/core/data_dir.hpp>
 #include <afford/core/log.hpp>
 #include <afford/core/service.hpp>
 #include <afford/ik/messages.hpp>
@@ -44,8 +45,9 @@ class VerifyComponent final : public afford::Component {
  public:
   void configure(afford::ComponentContext& ctx) override {
     auto& p = ctx.params();
-    const auto file = p.declare<std::string>("chart", AFFORD_DEFAULT_VERIFICATION_CHART,
-                                             "the verification SCXML");
+    const auto file = p.declare<std::string>(
+        "chart", afford::data_file("statecharts/verification/verification.scxml"),
+        "the verification SCXML");
     const auto data = p.declare<std::vector<std::string>>(
         "data", {},
         "the chart's parameters (name=value: f_min_n, f_max_n, d_max_m, approach_speed_mps, ...)");

@@ -37,8 +37,8 @@ class RulesError : public std::runtime_error {
 
 /// The shipped Table 1 rules (rules/table1.yaml) and the bundled robot's description: the defaults
 /// of afford-affordances and `afford perceive --affordances`.
-const char* default_rules_path();
-const char* default_robot_path();
+std::string default_rules_path();
+std::string default_robot_path();
 
 struct Range {
   double min = 0.0;

@@ -70,4 +70,8 @@ struct Robot {
   static Robot load(const std::string& urdf_path, const std::string& description_path);
 };
 
+/// The description of the bundled humanoid (models/armar4_like), every component's default robot,
+/// in the data folder (afford::data_file).
+std::string bundled_robot_path();
+
 }  // namespace afford::robot

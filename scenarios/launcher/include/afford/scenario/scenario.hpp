@@ -13,6 +13,9 @@
 
 namespace afford::scenario {
 
+/// Where the logs of a scenario go that names no run_dir (and is started without --run-dir).
+inline constexpr const char* kDefaultRunDir = "/tmp/afford-runs";
+
 /// A malformed scenario; the message names file and line.
 class ScenarioError : public std::runtime_error {
  public:
