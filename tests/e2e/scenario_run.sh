@@ -23,6 +23,16 @@ fail() {
   exit 1
 }
 
+# stop_scenario: `afford scenario stop` ends the launcher within 30 s with exit 0, leaving nothing.
+stop_scenario() {
+  "$bin/afford" scenario stop "$scenarios/$scenario_name.yaml" --run-dir "$logs/runs" || fail "stop failed"
+  local rc=0
+  timeout 30 tail --pid="$launcher" -f /dev/null || rc=$?
+  [ $rc -eq 0 ] || fail "the launcher did not end within 30 s of stop"
+  wait "$launcher" || fail "launcher exit $?"
+  expect_nothing_left
+}
+
 # expect_nothing_left: no process the launcher started still runs, and /dev/shm is empty.
 expect_nothing_left() {
   local p left

@@ -41,11 +41,7 @@ assert len(grasps) >= 3, "the right hand reaches at least the can, the mug and t
 assert all(h["end_effector"] == "right_hand" for h in hs if h["reachable"]), "only the right hand has a map"
 assert hyps["reachable_count"] == sum(h["reachable"] for h in hs)
 PY
-"$bin/afford" scenario stop "$scenarios/table.yaml" --run-dir "$logs/runs" || fail "stop failed"
-rc=0; timeout 30 tail --pid=$launcher -f /dev/null || rc=$?
-[ $rc -eq 0 ] || fail "the launcher did not end within 30 s of stop"
-wait $launcher || fail "launcher exit $?"
-expect_nothing_left
+stop_scenario
 cat "$logs/launcher.log"
 echo "PASS: table hypotheses over DDS, clean stop"
 INNER

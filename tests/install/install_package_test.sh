@@ -55,7 +55,7 @@ echo "== afford --help from the package"
 echo "== the table scenario from the installed paths"
 export XDG_CACHE_HOME=$work/cache
 start_scenario table
-"$bin/afford" topic echo afford/affordances/hypotheses -n 1 --json --wait 120 > "$work/hypotheses.json" ||
+"$bin/afford" topic echo afford/affordances/hypotheses -n 1 --json --full --wait 120 > "$work/hypotheses.json" ||
   fail "no hypotheses within 120 s"
 python3 - "$work/hypotheses.json" <<'PY' || fail "wrong hypotheses"
 import json, sys
@@ -65,10 +65,6 @@ assert h["reachable_count"] > 0
 PY
 grep -q "of map_right_hand: $bin/afford .*--robot $work/root/usr/share/afford/" "$work"/runs/table/*/map_right_hand.log ||
   fail "the scenario did not run from the installed paths"
-"$bin/afford" scenario stop "$scenarios/table.yaml" --run-dir "$work/runs" || fail "stop failed"
-rc=0; timeout 30 tail --pid=$launcher -f /dev/null || rc=$?
-[ $rc -eq 0 ] || fail "the launcher did not end within 30 s of stop"
-wait $launcher || fail "launcher exit $?"
-expect_nothing_left
+stop_scenario
 echo "1 passed, 0 failed"
 INNER
