@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # After ctest: what was skipped and why, from the log of the last run (BUILD/Testing/Temporary/
 # LastTest.log). Test cases that need the real test data print "SKIPPED (no test data): ..." (tests/
-# support); a whole test that cannot run here exits 77 with a "SKIPPED: ..." line.
+# support); a whole test that cannot run here exits 77 with a "SKIPPED: ..." line. Ends with one
+# line "tests: N passed, N failed, N skipped" from ctest's own output (BUILD/ctest-output.log).
 #   test-summary.sh BUILD_DIR
 set -euo pipefail
 log=$1/Testing/Temporary/LastTest.log
 [ -f "$log" ] || exit 0
-python3 - "$log" <<'PY'
+python3 - "$log" "$1/ctest-output.log" <<'PY'
 import re, sys
 test, no_data, whole = None, {}, {}
 for line in open(sys.argv[1], errors="replace"):
@@ -33,4 +34,14 @@ for t, why in sorted(whole.items()):
     print(f"== skipped: {t}: {why}")
 if not cases and not whole:
     print("== skipped: nothing")
+try:
+    out = open(sys.argv[2], errors="replace").read()
+except OSError:
+    sys.exit(0)
+m = re.search(r"\d+% tests passed, (\d+) tests? failed out of (\d+)", out)
+if m:
+    failed, total = int(m.group(1)), int(m.group(2))
+    not_run = out.split("The following tests did not run:")[1:]
+    skipped = len(re.findall(r"^\s+\d+ - ", not_run[0].split("\n\n")[0], re.M)) if not_run else 0
+    print(f"tests: {total - failed - skipped} passed, {failed} failed, {skipped} skipped")
 PY

@@ -14,7 +14,7 @@ if [ -z "${AFFORD_TEST_DATA:-}" ]; then
 fi
 echo "== test data: ${AFFORD_TEST_DATA:-none (AFFORD_TEST_DATA is not set: the tests that need it skip)}"
 rc=0
-phase "tests" bash -c 'cd build && ctest --output-on-failure --parallel "$(nproc)" --timeout 300 "$@"' ctest "$@" || rc=$?
-bash scripts/test-summary.sh build
+phase "tests" bash -c 'set -o pipefail; cd build && ctest --output-on-failure --parallel "$(nproc)" --timeout 300 "$@" | tee ctest-output.log' ctest "$@" || rc=$?
 phases_report
+bash scripts/test-summary.sh build
 exit "$rc"
