@@ -17,6 +17,7 @@
 #include <mutex>
 #include <sstream>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <afford/core/node.hpp>
@@ -33,6 +34,13 @@ using afford::testing::bin;
 using afford::testing::Child;
 
 constexpr const char* kBus = "vcan0";
+// The experiment runs on emulated CPUs: ~100-180 s on an idle 2-core host, but with both host cores
+// busy (stress-ng --cpu 2) perception took 12 s a frame and the first hypotheses came after 6 min.
+// So the wait is bounded by progress, not by a fixed duration: it fails when neither a chart
+// transition nor a verification result came for kNoProgress (the longest IK solve seen under TCG
+// was 84 s idle; a loaded host stretches that several times), or after kAtMost in all.
+constexpr auto kNoProgress = std::chrono::seconds(600);
+constexpr auto kAtMost = std::chrono::seconds(1500);
 
 TEST(SwingDoor, LockedWingVerifiedFreeWingRejectedOverCan) {
   if (!afford::hal::can::Socket::kernel_supports_can())
@@ -49,11 +57,13 @@ TEST(SwingDoor, LockedWingVerifiedFreeWingRejectedOverCan) {
   std::condition_variable cv;
   std::vector<afford::msg::VerificationResult> results;
   std::vector<std::string> transitions;
+  auto last_progress = std::chrono::steady_clock::now();
   auto result_sub = node.subscribe<afford::msg::VerificationResult>(
       "afford/verification/result",
       [&](const afford::msg::VerificationResult& r) {
         std::lock_guard lock(m);
         results.push_back(r);
+        last_progress = std::chrono::steady_clock::now();
         cv.notify_all();
       },
       afford::Qos::events());
@@ -62,6 +72,7 @@ TEST(SwingDoor, LockedWingVerifiedFreeWingRejectedOverCan) {
       [&](const afford::msg::StatechartTransition& t) {
         std::lock_guard lock(m);
         transitions.push_back(t.source() + "->" + t.target());
+        last_progress = std::chrono::steady_clock::now();
       },
       afford::Qos::events());
 
@@ -73,8 +84,8 @@ TEST(SwingDoor, LockedWingVerifiedFreeWingRejectedOverCan) {
   // emulated CPUs skip half the periods anyway) leaves the IK more of them. Ipopt runs 20-600 times
   // slower there than natively (a 60-140 ms solve takes seconds; perception 0.4-1.3 s a frame
   // instead of 40 ms; the locked wing's two solves from where the free wing's try left the arm took
-  // 48 s and 84 s in a CI run): the IK gets 200 s a request, the plan state 450 s, the camera
-  // renders a frame every 10 s (the first one is all the verification needs).
+  // 48 s and 84 s in a CI run): the IK gets 550 s a request, the plan state 1200 s (a loaded host),
+  // the camera renders a frame every 10 s (the first one is all the verification needs).
   const std::string scenario = std::string(AFFORD_SCENARIOS_DIR) + "/swing-door.yaml";
   ASSERT_TRUE(std::filesystem::exists(scenario))
       << scenario << " is not visible here (in the vcan VM the source tree must be shared: "
@@ -86,21 +97,30 @@ TEST(SwingDoor, LockedWingVerifiedFreeWingRejectedOverCan) {
                   "--set",       "dds.transport=udp",
                   "--set",       "ft_driver.stale_after_ms=1000",
                   "--set",       "ft_driver.rate_hz=200",
-                  "--set",       "ik.max_time_budget=250",
-                  "--set",       "verify.ik_time_budget=200",
+                  "--set",       "ik.max_time_budget=600",
+                  "--set",       "verify.ik_time_budget=550",
                   "--set",       "verify.wrench_timeout=1.0",
-                  "--set",       "verify.data=[plan_timeout_s=450]",
+                  "--set",       "verify.data=[plan_timeout_s=1200]",
                   "--set",       "camera.rate_hz=0.1"});
 
+  // Two tries of 15-130 s each on idle emulated CPUs, after perception and the IK's start; no
+  // longer than the launcher lives (it ends at once on a missing or malformed file).
   bool launcher_ended = false;
+  std::string waited;
   {
     std::unique_lock lock(m);
-    // Two tries of 15-130 s each on the emulated CPUs, after perception and the IK's start; no
-    // longer than the launcher lives (it ends at once on a missing or malformed file).
-    const auto deadline = std::chrono::steady_clock::now() + 480s;
-    while (results.size() < 2 && std::chrono::steady_clock::now() < deadline && !launcher_ended) {
+    const auto start = std::chrono::steady_clock::now();
+    while (results.size() < 2 && !launcher_ended) {
       cv.wait_for(lock, 500ms);
       launcher_ended = !launcher.running();
+      const auto now = std::chrono::steady_clock::now();
+      if (now - last_progress > kNoProgress)
+        waited =
+            fmt::format("no transition or result for {} s (last transition: {})",
+                        kNoProgress.count(), transitions.empty() ? "none" : transitions.back());
+      else if (now - start > kAtMost)
+        waited = fmt::format("{} s in all", kAtMost.count());
+      if (!waited.empty()) break;
     }
   }
   const int rc = launcher.wait(60s);
@@ -121,7 +141,7 @@ TEST(SwingDoor, LockedWingVerifiedFreeWingRejectedOverCan) {
   ASSERT_GE(results.size(), 2u) << "waited for 2 verification results on afford/verification/result"
                                 << (launcher_ended ? ": the launcher ended first (exit " +
                                                          std::to_string(rc) + ")\n"
-                                                   : " for 480 s\n")
+                                                   : ": " + waited + "\n")
                                 << logs();
   EXPECT_EQ(rc, 0) << "afford-verify ends when its queue is done, and the scenario with it\n"
                    << logs();

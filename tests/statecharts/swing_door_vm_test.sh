@@ -12,8 +12,8 @@ if [ ! -f "$map" ]; then
   "$build/bin/afford" reachability generate --robot "$robot" --eef right_hand --coarse -j 2 -q -o "$map.part"
   mv "$map.part" "$map"
 fi
-# The test inside waits at most 480 s for its results and 60 s for the launcher, then fails with the
-# components' logs: the VM's own limit comes after that (and before ctest's 600 s).
-export VCAN_VM_TIMEOUT=570
+# The test inside waits for its results by progress (at most 1500 s) and 60 s for the launcher, then
+# fails with the components' logs: the VM's own limit comes after that (and before ctest's 1700 s).
+export VCAN_VM_TIMEOUT=1620
 exec bash "$(dirname "$0")/../hal/run_in_vcan_vm.sh" "$src" "$build" \
   env XDG_CACHE_HOME="$cache" "$build/bin/swing_door_test" --gtest_brief=1

@@ -90,9 +90,13 @@ class VerifyProcess : public ::testing::Test {
     // default 0.1 s now and then; 0.5 s still finds the dead source of the second test at once.
     // A slow force ramp (2 N/s: ~7 s from contact to f_min) so that the stop, sent by a new process
     // that first discovers the chart (10 ms typically, 2.6 s at worst), comes while pushing.
+    // The IK's 2 s budget and the plan state's 5 s are real-time defaults: with both cores busy
+    // (stress-ng --cpu 2 beside the suite) a pre-contact solve ran past 2 s and the try ended
+    // "IK failed" before any push. These tests are about the stop and the dead source, so the
+    // planning gets 20 s and 60 s.
     Child verify({bin("afford-verify"), "--set", "wrench_topic=afford/sim/ft/applied_wrench",
-                  "--set", "wrench_timeout=0.5", "--set",
-                  "data=[push_rate_nps=2, push_timeout_s=30]"});
+                  "--set", "wrench_timeout=0.5", "--set", "ik_time_budget=20", "--set",
+                  "data=[push_rate_nps=2, push_timeout_s=30, plan_timeout_s=60]"});
     // As a user would: ask for every reachable lean/support hypothesis, wait for two results.
     Child ask({bin("afford"), "verify", "--count", "2", "--wait", "20", "--timeout", "120"});
 
