@@ -1,7 +1,5 @@
 // afford scenario install FILE [--host NAME] [-o DIR] [--user NAME]: a systemd unit that starts
 // this host's launcher at boot (docs/scenarios.md, "Starting at boot").
-#include <unistd.h>
-
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
