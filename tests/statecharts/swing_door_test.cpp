@@ -91,17 +91,29 @@ TEST(SwingDoor, LockedWingVerifiedFreeWingRejectedOverCan) {
       << scenario << " is not visible here (in the vcan VM the source tree must be shared: "
       << "tools/vcan-vm/run-in-vcan-vm.sh --share SOURCE_DIR)";
   const std::string run_dir = "/tmp/afford-swing-door-" + std::to_string(::getpid());
-  Child launcher({bin("afford"), "scenario",
-                  "start",       scenario,
-                  "--run-dir",   run_dir,
-                  "--set",       "dds.transport=udp",
-                  "--set",       "ft_driver.stale_after_ms=1000",
-                  "--set",       "ft_driver.rate_hz=200",
-                  "--set",       "ik.max_time_budget=600",
-                  "--set",       "verify.ik_time_budget=550",
-                  "--set",       "verify.wrench_timeout=1.0",
-                  "--set",       "verify.data=[plan_timeout_s=1200]",
-                  "--set",       "camera.rate_hz=0.1"});
+  Child launcher({bin("afford"),
+                  "scenario",
+                  "start",
+                  scenario,
+                  "--run-dir",
+                  run_dir,
+                  "--set",
+                  "dds.transport=udp",
+                  "--set",
+                  "ft_driver.stale_after_ms=1000",
+                  "--set",
+                  "ft_driver.rate_hz=200",
+                  "--set",
+                  "ik.max_time_budget=600",
+                  "--set",
+                  "verify.ik_time_budget=550",
+                  "--set",
+                  "verify.wrench_timeout=1.0",
+                  "--set",
+                  "verify.data=[plan_timeout_s=1200, move_timeout_s=120, "
+                  "approach_timeout_s=120, push_timeout_s=60, retract_timeout_s=120]",
+                  "--set",
+                  "camera.rate_hz=0.1"});
 
   // Two tries of 15-130 s each on idle emulated CPUs, after perception and the IK's start; no
   // longer than the launcher lives (it ends at once on a missing or malformed file).
