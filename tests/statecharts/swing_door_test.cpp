@@ -85,7 +85,9 @@ TEST(SwingDoor, LockedWingVerifiedFreeWingRejectedOverCan) {
   // slower there than natively (a 60-140 ms solve takes seconds; perception 0.4-1.3 s a frame
   // instead of 40 ms; the locked wing's two solves from where the free wing's try left the arm took
   // 48 s and 84 s in a CI run): the IK gets 550 s a request, the plan state 1200 s (a loaded host),
-  // the camera renders a frame every 10 s (the first one is all the verification needs).
+  // the camera renders a frame every 10 s (the first one is all the verification needs). The
+  // motions' state timeouts (10-15 s, real-time figures) are 60-120 s: with both host cores busy
+  // the free wing's approach ran past 10 s ("timeout in approach").
   const std::string scenario = std::string(AFFORD_SCENARIOS_DIR) + "/swing-door.yaml";
   ASSERT_TRUE(std::filesystem::exists(scenario))
       << scenario << " is not visible here (in the vcan VM the source tree must be shared: "
