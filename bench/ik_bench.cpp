@@ -1,6 +1,7 @@
 // Whole-body IK over feasible targets: success rate and solve time (median, p95) for one hand TSR
-// and for hand + foot TSRs, static stability on, against a plain damped-least-squares Jacobian IK
-// with CoM projection on the same targets. One thread.
+// and for hand + foot TSRs, static stability on, with the scene check off and on (issue 17: a floor
+// and a wall ahead as perceived planes' obstacles; the targets' own configurations clear them), and
+// a plain damped-least-squares Jacobian IK with CoM projection on the same targets. One thread.
 //
 //   build/bin/ik_bench [--targets 1000] [--budget 1.0]
 #include <algorithm>
@@ -65,6 +66,24 @@ int main(int argc, char** argv) {
   const afford::ik::WholeBodyIk solver(robot, ik_options);
   // Feasible targets: FK of valid samples of stability >= 0.3 (hand: double support; hand + foot:
   // the right foot's stepping samples, single support on the left sole, and the right hand there).
+  // The scene: the floor (a perceived plane's box under z = 0) and a wall 0.75 m ahead.
+  const auto obstacle = [](const char* name, Eigen::Vector3d p, Eigen::Vector3d size) {
+    afford::ik::Obstacle o;
+    o.name = name;
+    o.shape = {rb::CollisionShape::Kind::box, Eigen::Matrix3d::Identity(), p, size};
+    return o;
+  };
+  const double t = afford::ik::kPlaneObstacleThicknessM;
+  const std::vector<afford::ik::Obstacle> scene = {
+      obstacle("floor", {0, 0, -t / 2}, {4, 4, t}),
+      obstacle("wall", {0.75 + t / 2, 0, 1.1}, {t, 4, 2.2})};
+  const auto clear_of_scene = [&](const Eigen::VectorXd& q, const afford::ik::Request& req) {
+    rb::RobotData d(robot.model);
+    rb::forward_kinematics(robot.model, d, q, solver.root());
+    return afford::ik::worst_penetration(rb::link_shapes(robot.model, d), scene,
+                                         solver.scene_rules(req))
+               .value_m <= 0;
+  };
   const auto make = [&](const std::string& eef, bool with_hand) {
     afford::reachability::GenerationOptions o;
     o.end_effector = eef;
@@ -91,6 +110,9 @@ int main(int argc, char** argv) {
         h.tsr.X_SW = rb::frame_pose(robot.model, d, rh.link) * rh.X_LE;
         c.targets.push_back(h);
       }
+      afford::ik::Request req;
+      req.targets = c.targets;
+      if (!clear_of_scene(s.q, req)) continue;  // feasible with the scene too, by construction
       cases.push_back(c);
     }
     return cases;
@@ -101,7 +123,7 @@ int main(int argc, char** argv) {
   all.emplace_back("one hand TSR", make("right_hand", false));
   if (!hand_only) all.emplace_back("hand + foot TSRs", make("right_foot", true));
   for (const auto& [name, cases] : all) {
-    Stats ours, base;
+    Stats ours, with_scene, base;
     for (const auto& c : cases) {
       afford::ik::Request req;
       req.targets = c.targets;
@@ -110,6 +132,12 @@ int main(int argc, char** argv) {
       const auto r = solver.solve(req);
       ours.add(r.status == afford::ik::Result::Status::solved,
                std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+      afford::ik::Request scene_req = req;
+      scene_req.obstacles = scene;
+      t0 = Clock::now();
+      const auto rs = solver.solve(scene_req);
+      with_scene.add(rs.status == afford::ik::Result::Status::solved,
+                     std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
       if (std::getenv("IK_BENCH_VERBOSE") && r.status != afford::ik::Result::Status::solved) {
         std::string why;
         for (const auto& x : r.residuals) {
@@ -123,7 +151,8 @@ int main(int argc, char** argv) {
       const bool ok = solver.damped_least_squares(req, q);
       base.add(ok, std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
     }
-    fmt::print("{}\n{}\n", ours.row(name + ": Ipopt (afford_ik)"),
+    fmt::print("{}\n{}\n{}\n", ours.row(name + ": Ipopt (afford_ik)"),
+               with_scene.row(name + ": Ipopt, scene on (floor + wall)"),
                base.row(name + ": damped least squares"));
     std::fflush(stdout);
   }

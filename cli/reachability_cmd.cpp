@@ -27,7 +27,7 @@ namespace {
 using namespace afford::reachability;
 
 struct GenerateArgs {
-  std::string robot, out, eef = "right_hand", kind = "stability", fill_log;
+  std::string robot, out, eef = "right_hand", kind = "stability", fill_log, part;
   uint64_t seed = 1, samples = 10'000'000;
   int threads = 1;
   double minutes = 0, cell_m = 0.05, stance_width_m = 0;
@@ -50,6 +50,20 @@ std::string duration(double s) {
                    : fmt::format("{}m{:02}s", t / 60, t % 60);
 }
 
+nlohmann::json ranges_json(const std::vector<SampleRange>& ranges) {
+  auto j = nlohmann::json::array();
+  for (const auto& r : ranges) j.push_back({r.first, r.end});
+  return j;
+}
+
+// " (indices [0, 5000) [10000, 15000))": where a part or a merge of parts lies in its seed.
+std::string ranges_text(const std::vector<SampleRange>& ranges) {
+  if (ranges.empty()) return "";
+  std::string s = " (indices";
+  for (const auto& r : ranges) s += fmt::format(" [{}, {})", r.first, r.end);
+  return s + ")";
+}
+
 int generate(const GenerateArgs& a, const std::atomic<bool>& stop) {
   const auto robot = robot::Robot::load(a.robot);
   GenerationOptions o;
@@ -58,6 +72,14 @@ int generate(const GenerateArgs& a, const std::atomic<bool>& stop) {
   o.seed = a.seed;
   o.threads = a.threads;
   o.samples = a.samples;
+  if (!a.part.empty()) {
+    unsigned long long k = 0, n = 0;
+    char rest = 0;
+    if (std::sscanf(a.part.c_str(), "%llu/%llu%c", &k, &n, &rest) != 2 || k < 1 || k > n)
+      throw std::invalid_argument(
+          fmt::format("--part '{}': expected K/N with 1 <= K <= N", a.part));
+    o = part_options(o, k - 1, n);
+  }
   o.max_seconds = a.minutes * 60;
   o.stance_width_m = a.stance_width_m;
   if (a.min_m.size() != 3 || a.max_m.size() != 3)
@@ -163,6 +185,7 @@ int info(const std::string& path, bool json) {
                              {"filled", filled},
                              {"samples", h.samples},
                              {"seed", h.seed},
+                             {"sample_ranges", ranges_json(h.ranges)},
                              {"histogram", hist},
                              {"note", h.note}};
     std::cout << j.dump(2) << "\n";
@@ -170,8 +193,8 @@ int info(const std::string& path, bool json) {
   }
   std::cout << fmt::format("{}: {} map of '{}' for robot {} (URDF {:016x})\n", path,
                            to_string(h.kind), h.end_effector, h.robot_name, h.urdf_hash);
-  std::cout << fmt::format("  frame {} (soles {:.3f} m apart), seed {}, {} samples\n", h.frame,
-                           h.stance_width_m, h.seed, h.samples);
+  std::cout << fmt::format("  frame {} (soles {:.3f} m apart), seed {}, {} samples{}\n", h.frame,
+                           h.stance_width_m, h.seed, h.samples, ranges_text(h.ranges));
   std::cout << fmt::format(
       "  grid: x [{}, {}] y [{}, {}] z [{}, {}] m, cells of {} m: {} x {} x {} positions;\n"
       "        {} directions ({} per cube face edge) x {} twists = {} orientations; {} cells\n",
@@ -305,6 +328,9 @@ void add_reachability_commands(CLI::App& app, int& rc, const std::atomic<bool>& 
   gen->add_option("--seed", g->seed, "random seed")->capture_default_str();
   gen->add_option("--samples", g->samples, "total samples the map should have")
       ->capture_default_str();
+  gen->add_option("--part", g->part,
+                  "K/N: draw the K-th of N disjoint parts of the --samples (one per process or "
+                  "PC; `merge` joins them into the map one process makes)");
   gen->add_option("--minutes", g->minutes, "stop after this many minutes (0: no limit)");
   gen->add_option("-j,--threads", g->threads, "threads")->capture_default_str();
   gen->add_option("--cell", g->cell_m, "position cell edge (m)")->capture_default_str();

@@ -24,5 +24,12 @@ print("%d hypotheses, %d reachable" % (len(r["hypotheses"]), len(reach)))
 for g in r["goals"]:
     print("  %-16s %-10s hypotheses %s, stability index %.2f, %d joints" % (
         g["name"], g["status"], g.get("hypotheses"), g.get("stability_index", 0), len(g.get("q", []))))
+    for t in g.get("targets", []):
+        if "tcp_to_axis_m" in t:
+            print("    h%d: the TCP %.4f m from the rail's axis (the palm on its surface)" % (
+                t["hypothesis"], t["tcp_to_axis_m"]))
+    if "scene_clearance_m" in g:
+        print("    smallest clearance to the scene: %.3f m (%s)" % (
+            g["scene_clearance_m"], g["scene_clearance_between"]))
 PY
 phases_report

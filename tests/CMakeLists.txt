@@ -128,7 +128,7 @@ afford_test(staircase_ik_test integration SOURCES ik/staircase_ik_test.cpp LIBS 
             TIMEOUT 300)
 target_compile_definitions(staircase_ik_test PRIVATE AFFORD_ROBOT_MODELS_DIR="${AFFORD_ROBOT_MODELS_DIR}"
                                                      AFFORD_SCENES_DIR="${AFFORD_SCENES_DIR}")
-afford_test(ik_service_test integration DDS SOURCES ik/ik_service_test.cpp LIBS afford_ik afford_reachability afford_core afford_msgs_eigen
+afford_test(ik_service_test integration DDS SOURCES ik/ik_service_test.cpp LIBS afford_ik afford_ik_msg afford_reachability afford_core afford_msgs_eigen
             TIMEOUT 120)
 target_compile_definitions(ik_service_test PRIVATE AFFORD_ROBOT_MODELS_DIR="${AFFORD_ROBOT_MODELS_DIR}")
 

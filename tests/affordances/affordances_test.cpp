@@ -2,6 +2,7 @@
 // known content, the TSRs of Eq. 7.
 #include <cmath>
 #include <numbers>
+#include <set>
 
 #include <gtest/gtest.h>
 
@@ -181,9 +182,9 @@ TEST(AffordanceHypotheses, Eq5And6OnAMapOfKnownContent) {
   EXPECT_NEAR(rh->best_stability,
               reach::ReachabilityMap::dequantize(reach::ReachabilityMap::quantize(0.8)), 1e-12);
   EXPECT_TRUE(rh->reachable);
-  // The best poses: the surface points inside the one reached cell (0.1 m: 4 of the 0.05 m grid).
-  ASSERT_FALSE(rh->best.empty());
-  ASSERT_LE(rh->best.size(), 6u);
+  // The best poses (Sec. 3.3, spread): one of the surface points inside the one reached cell (0.1
+  // m: 4 of the 0.05 m grid), never two in one cell.
+  ASSERT_EQ(rh->best.size(), 1u);
   for (const auto& b : rh->best) {
     EXPECT_DOUBLE_EQ(b.quality, rh->best_stability);
     EXPECT_LT((b.X_SE.translation() - X_SE.translation()).cwiseAbs().maxCoeff(), 0.1)
@@ -264,10 +265,129 @@ TEST(AffordanceHypotheses, TaskSpaceRegionsFollowEq7) {
       // y_eef along the region's z (the rail's axis).
       EXPECT_TRUE(
           (h.tsr.T_we.linear() * Eigen::Vector3d::UnitY()).isApprox(Eigen::Vector3d::UnitZ()));
+      // The TCP on the palm, the palm on the rail's surface (issue 17): for every displacement,
+      // the TCP is at the radius from the axis and z_eef points away from it.
+      for (double yaw : {-3.0, -1.0, 0.0, 0.5, 2.0}) {
+        for (double z : {-0.7, 0.0, 0.3}) {
+          const Eigen::Isometry3d X_SE = h.tsr.X_SW * Eigen::Translation3d(0, 0, z) *
+                                         Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+                                         h.tsr.T_we;
+          const Eigen::Vector3d v = h.tsr.X_SW.inverse() * X_SE.translation();
+          EXPECT_NEAR(v.head<2>().norm(), 0.02, 1e-12);
+          EXPECT_NEAR(v.z(), z, 1e-12);
+          const Eigen::Vector3d z_eef = h.tsr.X_SW.linear().transpose() * X_SE.linear().col(2);
+          EXPECT_NEAR(z_eef.head<2>().dot(v.head<2>().normalized()), 1.0, 1e-12);
+          EXPECT_TRUE(aff::in_region(h.tsr, X_SE));
+        }
+      }
+      EXPECT_FALSE(aff::in_region(h.tsr, h.tsr.X_SW))  // the axis: no longer in the region
+          << "the TCP on the axis";
     }
   }
   EXPECT_EQ(plane_tsrs, 4);  // both hands, both feet
   EXPECT_EQ(rail_tsrs, 2);   // both hands
+}
+
+// A stability map of the right hand with a reached cell at each pose.
+std::string map_with_cells(const std::vector<std::pair<Eigen::Isometry3d, double>>& cells,
+                           const std::string& tag) {
+  const auto robot = afford::robot::Robot::load(kRobot);
+  reach::MapHeader h;
+  h.robot_name = robot.model.name();
+  h.urdf_hash = robot.model.urdf_hash();
+  h.end_effector = "right_hand";
+  h.grid = reach::coarse_options("right_hand").grid;
+  reach::ReachabilityMap m(h);
+  for (const auto& [X, q] : cells) {
+    const int64_t i = m.grid().index(X);
+    EXPECT_GE(i, 0);
+    m.raise(static_cast<uint64_t>(i), reach::ReachabilityMap::quantize(q));
+  }
+  const std::string f = "/tmp/afford-aff-" + tag + "-" + std::to_string(::getpid()) + ".afrm";
+  m.save(f);
+  return f;
+}
+
+TEST(AffordanceHypotheses, HoldIsRatedWhereThePalmWouldBe) {
+  const auto robot = afford::robot::Robot::load(kRobot);
+  // A horizontal rail along y at (0.35, -0.3, 1.0); the one reached cell holds a palm on its
+  // surface from the front-below (the TCP 2 cm from the axis), y_eef along -y: only the flipped
+  // region reaches it.
+  const auto rail = cylinder(0.02, 1.4);
+  const aff::HypothesisGenerator probe(aff::RuleSet::load(kRules), robot.description, nullptr);
+  aff::Tsr want;
+  for (const auto& h : probe.generate({rail}, Eigen::Isometry3d::Identity()))
+    if (h.end_effector == "right_hand") want = h.tsr;
+  want.X_SW = want.X_SW * Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitX());
+  // One of the ring's samples: its 19th ring (5 cm apart from -0.7 m), the 11th of 24 angles (the
+  // coarse map's orientation bins halved).
+  const Eigen::Isometry3d X_SE =
+      want.X_SW * Eigen::Translation3d(0, 0, -0.7 + 18.5 * 0.05) *
+      Eigen::AngleAxisd(10 * 2 * std::numbers::pi / 24, Eigen::Vector3d::UnitZ()) * want.T_we;
+  const auto store = std::make_shared<reach::MapStore>(
+      std::vector<std::string>{map_with_cells({{X_SE, 0.7}}, "ring")});
+  const aff::HypothesisGenerator gen(aff::RuleSet::load(kRules), robot.description, store);
+  int holds = 0;
+  for (const auto& h : gen.generate({rail}, Eigen::Isometry3d::Identity())) {
+    if (h.end_effector != "right_hand") continue;
+    ++holds;
+    EXPECT_NEAR(h.best_stability, 0.7, 0.003);
+    EXPECT_TRUE(h.reachable);
+    EXPECT_LT((h.tsr.X_SW.linear().col(2) + rail.axis_S).norm(), 1e-9) << "the flipped axis";
+    ASSERT_EQ(h.best.size(), 1u);
+    EXPECT_TRUE(aff::in_region(h.tsr, h.best[0].X_SE));
+    const Eigen::Vector3d v = h.tsr.X_SW.inverse() * h.best[0].X_SE.translation();
+    EXPECT_NEAR(v.head<2>().norm(), 0.02, 1e-9) << "the TCP on the rail's surface";
+    EXPECT_EQ(reach::Grid(reach::coarse_options("right_hand").grid).index(h.best[0].X_SE),
+              reach::Grid(reach::coarse_options("right_hand").grid).index(X_SE));
+  }
+  EXPECT_EQ(holds, 1);
+}
+
+TEST(AffordanceHypotheses, BestPosesPerPrimitiveAreSpread) {
+  const auto robot = afford::robot::Robot::load(kRobot);
+  // A 0.19 m table top (area 0.036 m^2: support and grasp both apply), every cell above it reached
+  // with the palm down, the quality rising with x and y.
+  auto top = plane(0.0, 0.036, {0.3, -0.2, 0.8}, 0.6);
+  std::vector<std::pair<Eigen::Isometry3d, double>> cells;
+  for (double x = 0.0; x <= 0.6; x += 0.02) {
+    for (double y = -0.5; y <= 0.1; y += 0.02) {
+      Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+      X.translation() = Eigen::Vector3d(x, y, 0.8);
+      cells.emplace_back(X, 0.3 + 0.5 * (x + y + 0.5) / 1.2);
+    }
+  }
+  const auto store =
+      std::make_shared<reach::MapStore>(std::vector<std::string>{map_with_cells(cells, "spread")});
+  aff::HypothesisOptions o;
+  o.min_pose_distance_m = 0.15;
+  const aff::HypothesisGenerator gen(aff::RuleSet::load(kRules), robot.description, store, o);
+  const reach::Grid grid(reach::coarse_options("right_hand").grid);
+  std::vector<Eigen::Vector3d> poses;
+  std::vector<int64_t> cells_used;
+  std::set<std::string> affordances;
+  for (const auto& h : gen.generate({top}, Eigen::Isometry3d::Identity())) {
+    if (h.end_effector != "right_hand") continue;
+    affordances.insert(h.affordance);
+    for (const auto& b : h.best) {
+      poses.push_back(b.X_SE.translation());
+      cells_used.push_back(grid.position_index(b.X_SE.translation()));
+    }
+  }
+  EXPECT_EQ(affordances, (std::set<std::string>{"grasp", "support"}));
+  // The same k best poses for both hypotheses (both regions hold them), k = 6 in all ...
+  ASSERT_EQ(poses.size(), 12u);
+  std::set<std::pair<double, double>> distinct;
+  for (const auto& p : poses) distinct.insert({p.x(), p.y()});
+  EXPECT_EQ(distinct.size(), 6u);
+  // ... spread: never two in one cell, every two at least 0.15 m apart.
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    for (std::size_t j = 0; j < poses.size(); ++j) {
+      if (poses[i] == poses[j]) continue;
+      EXPECT_NE(cells_used[i], cells_used[j]);
+      EXPECT_GE((poses[i] - poses[j]).norm(), 0.15 - 1e-9);
+    }
+  }
 }
 
 }  // namespace

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The staircase demo (scenarios/staircase.yaml) from a clean start, under the launcher: the
 # reachable hypotheses and Fig. 10's configurations in the result file (the right hand's hold on the
-# handrail solved; with the right foot on the first tread solved); perception killed mid-run
+# handrail solved; with the right foot on the first tread solved; the palm on the rail's surface and
+# no link in the perceived scene); perception killed mid-run
 # (SIGKILL) is reported, restarted, and the pipeline goes on to the result; the end leaves no
 # process and nothing in /dev/shm (a private one, so that parallel tests cannot hide or fake a file).
 #   staircase_scenario_test.sh BIN_DIR SCENARIOS_DIR CACHE_DIR
@@ -46,6 +47,15 @@ for name in ("grasp", "grasp_and_step"):
 step = hs[goals["grasp_and_step"]["hypotheses"][1]]
 assert step["affordance"] == "support" and step["end_effector"] == "right_foot"
 assert abs(step["centre_S_m"][2] - 0.17) < 0.03, "the first tread (0.17 m)"
+# Issue 17: the scene went to the IK; the palm on the rail (r = 0.02 m); no link in the scene.
+assert r["obstacles"] > 3, r["obstacles"]
+for name in ("grasp", "grasp_and_step"):
+    g = goals[name]
+    hold = g["targets"][0]
+    print("%s: TCP %.4f m from the rail's axis, clearance %.3f m (%s)" % (
+        name, hold["tcp_to_axis_m"], g["scene_clearance_m"], g["scene_clearance_between"]))
+    assert 0.012 < hold["tcp_to_axis_m"] < 0.03, hold
+    assert g["scene_clearance_m"] >= -0.005, g["scene_clearance_m"]
 PY
 expect_nothing_left
 cat "$logs/launcher.log"

@@ -1,10 +1,13 @@
 // afford-ik as a DDS service: a feasible target is solved (and checked here with FK), an
 // unreachable one comes back "infeasible" within its budget, malformed requests are bad requests.
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include <afford/core/exit_codes.hpp>
 #include <afford/core/service.hpp>
 #include <afford/ik/ik.hpp>
+#include <afford/ik/messages.hpp>
 #include <afford/msg/eigen_conversions.hpp>
 #include <afford/msg/ik_traits.hpp>
 #include <afford/reachability/generator.hpp>
@@ -60,6 +63,28 @@ TEST(IkService, SolvesReportsInfeasibleAndRefusesBadRequests) {
              s.X_SE.translation())
                 .norm(),
             1e-3);
+  ASSERT_EQ(r.reply.tcp_poses().size(), 1u);
+  EXPECT_LT((afford::msg::from_msg(r.reply.tcp_poses()[0]).translation() - s.X_SE.translation())
+                .norm(),
+            1e-3);
+  EXPECT_TRUE(std::isinf(r.reply.scene_clearance_m())) << "no obstacles: no clearance";
+  // The same target with a floor as the scene (the stance soles stand on it): solved, the
+  // clearance reported over DDS as the library computes it.
+  afford::ik::Obstacle floor;
+  floor.name = "floor";
+  floor.shape = {afford::robot::CollisionShape::Kind::box, Eigen::Matrix3d::Identity(),
+                 Eigen::Vector3d(0, 0, -0.025), Eigen::Vector3d(4, 4, 0.05)};
+  req.obstacles().push_back(afford::ik::to_msg(floor));
+  r = client.call(req, 20s);
+  ASSERT_TRUE(r.ok()) << r.error;
+  EXPECT_EQ(r.reply.status(), "solved");
+  EXPECT_GT(r.reply.scene_clearance_m(), 0.0) << r.reply.scene_clearance_between();
+  EXPECT_NE(r.reply.scene_clearance_between().find("/ floor"), std::string::npos);
+  req.obstacles()[0].shape("cone");
+  r = client.call(req, 20s);
+  EXPECT_EQ(r.status, afford::CallStatus::bad_request);
+  EXPECT_NE(r.error.find("'cone' is none of box, capsule, sphere"), std::string::npos) << r.error;
+  req.obstacles().clear();
 
   Eigen::Isometry3d far = Eigen::Isometry3d::Identity();
   far.translation() = Eigen::Vector3d(3, 0, 1);

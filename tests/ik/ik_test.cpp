@@ -140,6 +140,46 @@ TEST_F(WholeBodyIkTest, PoseHintsOfTheMapsSeedTheSolver) {
   EXPECT_THROW(solver.solve(req), std::invalid_argument);
 }
 
+TEST_F(WholeBodyIkTest, ATargetBehindAWallIsNotSolved) {
+  // A pose the right hand reaches stably (a generator sample), 0.35 m or more ahead; a 5 cm wall
+  // (a perceived plane's obstacle) 10 cm in front of the TCP: the arm would have to pass through.
+  afford::reachability::GenerationOptions o;
+  const afford::reachability::Generator gen(*robot_, o);
+  const ik::WholeBodyIk solver(*robot_);
+  uint64_t i = 0;
+  auto s = gen.sample(i);
+  while (!s.valid || s.quality < 0.3 || s.X_SE.translation().x() < 0.35) s = gen.sample(++i);
+  ik::Request req;
+  ik::Target t;
+  t.end_effector = "right_hand";
+  t.name = "behind";
+  t.tsr.X_SW.translation() = s.X_SE.translation();
+  t.tsr.bounds.bottomRows(3) << -M_PI, M_PI, -M_PI / 2, M_PI / 2, -M_PI, M_PI;  // any orientation
+  req.targets.push_back(t);
+  req.time_budget_s = 1.0;
+  const auto free = solver.solve(req);
+  ASSERT_EQ(free.status, ik::Result::Status::solved) << "without the wall";
+  EXPECT_TRUE(std::isinf(free.scene_clearance_m)) << "no scene: no clearance";
+  ik::Obstacle wall;
+  wall.name = "wall";
+  wall.shape = {rb::CollisionShape::Kind::box, Eigen::Matrix3d::Identity(),
+                Eigen::Vector3d(s.X_SE.translation().x() - 0.1 - 0.025, 0, 1.1),
+                Eigen::Vector3d(ik::kPlaneObstacleThicknessM, 4.0, 2.2)};
+  req.obstacles = {wall};
+  const auto blocked = solver.solve(req);
+  EXPECT_EQ(blocked.status, ik::Result::Status::infeasible);
+  for (const auto& res : blocked.residuals)
+    if (!res.satisfied()) std::printf("behind the wall: %s %.4f\n", res.name.c_str(), res.value);
+  // The same wall 0.3 m beyond the target is no obstacle: solved, clear of it.
+  req.obstacles[0].shape.p.x() = s.X_SE.translation().x() + 0.3;
+  const auto clear = solver.solve(req);
+  ASSERT_EQ(clear.status, ik::Result::Status::solved);
+  EXPECT_GT(clear.scene_clearance_m, 0.05) << clear.scene_clearance_between;
+  EXPECT_LT(clear.scene_clearance_m, 0.35);
+  ASSERT_EQ(clear.X_SE.size(), 1u);
+  EXPECT_LT((clear.X_SE[0].translation() - s.X_SE.translation()).norm(), 1e-3);
+}
+
 TEST_F(WholeBodyIkTest, UnreachableTargetIsInfeasibleWithinItsBudget) {
   const ik::WholeBodyIk solver(*robot_);
   ik::Request req;

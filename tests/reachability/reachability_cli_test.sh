@@ -27,7 +27,17 @@ fb=$("$bin/afford" reachability info "$d/b.afrm" --json | python3 -c 'import jso
 # Eq. 5 query and a single pose; merge and fuse run.
 "$bin/afford" reachability query "$d/a.afrm" --point 0.3,-0.3,1.0 --axis z --direction 0,0,-1 --json | python3 -c 'import json,sys; j=json.load(sys.stdin); assert 0 <= j["quality"] <= 1 and j["orientations_searched"] > 0'
 "$bin/afford" reachability query "$d/a.afrm" --pose 0.3,-0.3,1.0,0,0,0,1 >/dev/null
-"$bin/afford" reachability merge "$d/a.afrm" "$d/b.afrm" -o "$d/m.afrm" 2>/dev/null
+# a and b hold the same samples (seed 1, 0..40000): merging them would count each twice.
+set +e; "$bin/afford" reachability merge "$d/a.afrm" "$d/b.afrm" -o "$d/m.afrm" 2>"$d/err"; rc=$?; set -e
+[ $rc -eq 78 ] && grep -q "overlap" "$d/err" && [ ! -e "$d/m.afrm" ] || fail "overlapping merge: rc $rc $(cat "$d/err")"
+# Two processes (two PCs) draw disjoint parts; merged, they are b bit for bit.
+"$bin/afford" reachability generate --robot "$R" -o "$d/p1.afrm" --samples 40000 --part 1/2 -q "${grid[@]}"
+"$bin/afford" reachability generate --robot "$R" -o "$d/p2.afrm" --samples 40000 --part 2/2 -j 2 -q "${grid[@]}"
+"$bin/afford" reachability info "$d/p2.afrm" | grep -q "indices \[20000, 40000)" || fail "part 2's range"
+"$bin/afford" reachability merge "$d/p2.afrm" "$d/p1.afrm" -o "$d/m.afrm" 2>/dev/null
+cmp "$d/m.afrm" "$d/b.afrm" || fail "merged parts differ from the whole map"
+set +e; "$bin/afford" reachability generate --robot "$R" -o "$d/p3.afrm" --samples 40000 --part 3/2 -q "${grid[@]}" 2>"$d/err"; rc=$?; set -e
+[ $rc -eq 64 ] && grep -q "K/N" "$d/err" || fail "--part 3/2: rc $rc $(cat "$d/err")"
 "$bin/afford" reachability fuse --op product "$d/a.afrm" "$d/b.afrm" -o "$d/f.afrm"
 "$bin/afford" reachability info "$d/f.afrm" | grep -q "fused-product" || fail "fused kind"
 # Bad files.

@@ -151,6 +151,62 @@ TEST(Generation, SameMapForAnyThreadCountAndAcrossResume) {
   std::remove(f.c_str());
 }
 
+std::vector<uint8_t> file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+TEST(Generation, PartsOfOneSeedMergeToTheWholeMapBitForBit) {
+  const GenerationOptions whole = options(30000, 2);
+  const Generator one(bundled(), whole);
+  ReachabilityMap a = one.make_map();
+  one.run(a);
+  // Three processes (here: one after the other, with different thread counts), merged in another
+  // order.
+  std::vector<ReachabilityMap> parts;
+  for (uint64_t k = 0; k < 3; ++k) {
+    GenerationOptions o = part_options(whole, k, 3);
+    o.threads = static_cast<int>(k) + 1;
+    EXPECT_EQ(o.first_sample, 10000 * k);
+    const Generator g(bundled(), o);
+    parts.push_back(g.make_map());
+    g.run(parts.back());
+  }
+  ReachabilityMap m = parts[2];
+  m.merge(parts[0]);
+  EXPECT_EQ(m.header().ranges.size(), 2u) << "a gap until the middle part comes";
+  m.merge(parts[1]);
+  EXPECT_EQ(m.cells(), a.cells());
+  EXPECT_EQ(m.header().ranges, (std::vector<SampleRange>{{0, 30000}}));
+  const std::string fa = tmp("whole.afrm"), fm = tmp("merged.afrm");
+  a.save(fa);
+  m.save(fm);
+  EXPECT_EQ(file_bytes(fa), file_bytes(fm)) << "bit for bit";
+  // A sample counted twice is refused, and the map keeps what it had.
+  ReachabilityMap again = parts[0];
+  again.merge(parts[1]);
+  const auto before = again.cells();
+  try {
+    again.merge(parts[0]);
+    ADD_FAILURE() << "overlapping parts merged";
+  } catch (const MapError& e) {
+    EXPECT_NE(std::string(e.what()).find("overlap"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(again.cells(), before);
+  EXPECT_EQ(again.header().samples, 20000u);
+  EXPECT_THROW(a.merge(parts[1]), MapError);
+  // A merge with a gap cannot be resumed (its samples are not one generator's range); one that
+  // holds [0, 20000) can, and resuming it to 30000 is the whole map again.
+  ReachabilityMap gap = parts[0];
+  gap.merge(parts[2]);
+  EXPECT_THROW(one.run(gap), MapError);
+  one.run(again);
+  EXPECT_EQ(again.cells(), a.cells());
+  EXPECT_THROW(part_options(whole, 3, 3), std::invalid_argument);
+  std::remove(fa.c_str());
+  std::remove(fm.c_str());
+}
+
 TEST(Generation, StopFlagEndsEarlyWithContiguousSamples) {
   const Generator gen(bundled(), options(100'000'000, 2));
   ReachabilityMap m = gen.make_map();
@@ -212,7 +268,6 @@ TEST(Merge, OrderIndependentAndAssociative) {
     const Generator g(bundled(), o);
     maps.push_back(g.make_map());
     g.run(maps.back());
-    maps.back().header().seed = 7;  // merge accepts maps of one robot, eef and grid
   }
   ReachabilityMap ab_c = maps[0];
   ab_c.merge(maps[1]);
@@ -310,6 +365,30 @@ TEST(Queries, Eq5OnAMapWithKnownContent) {
   EXPECT_THROW(OrientationSet(g, AxisAlignment{3, Eigen::Vector3d::UnitZ()}),
                std::invalid_argument);
   EXPECT_THROW(OrientationSet(g, AxisAlignment{0, Eigen::Vector3d::Zero()}), std::invalid_argument);
+}
+
+TEST(Queries, PoseSelectionIsSpreadOverCellsAndDistance) {
+  const Grid g(coarse_options("right_hand").grid);  // 10 cm cells from (-0.6, -1.0, 0)
+  const auto at = [](double x, double q, int point) {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.translation() = Eigen::Vector3d(x, 0.05, 1.05);
+    return PoseCandidate{X, q, point};
+  };
+  // Three cells along x (0.0-0.1, 0.1-0.2, 0.2-0.3), the best candidates all in the first one.
+  const std::vector<PoseCandidate> c = {at(0.01, 0.9, 0), at(0.05, 0.9, 1), at(0.09, 0.8, 2),
+                                        at(0.11, 0.7, 3), at(0.15, 0.6, 4), at(0.25, 0.5, 5),
+                                        at(0.26, 0.0, 6)};
+  const auto points = [](const std::vector<PoseCandidate>& s) {
+    std::vector<int> out;
+    for (const auto& p : s) out.push_back(p.point);
+    return out;
+  };
+  // One per cell, the best of each (ties: the lower point), never an unreached one.
+  EXPECT_EQ(points(select_spread(g, c, 6)), (std::vector<int>{0, 3, 5}));
+  EXPECT_EQ(points(select_spread(g, c, 2)), (std::vector<int>{0, 3}));
+  // 0.15 m apart: the second cell's best is 0.10 m from the first pick, its next one 0.14 m.
+  EXPECT_EQ(points(select_spread(g, c, 6, 0.15)), (std::vector<int>{0, 5}));
+  EXPECT_TRUE(select_spread(g, c, 0).empty());
 }
 
 TEST(Slice, HeatMapOfAKnownCell) {

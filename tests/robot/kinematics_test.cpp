@@ -393,6 +393,35 @@ TEST(Collision, ConvexPairsAgainstClosedForms) {
   EXPECT_TRUE(intersect(box({0, 0, 0}, {2, 2, 2}), sphere({0.1, 0.2, 0.3}, 0.1)));
 }
 
+TEST(Collision, PenetrationDepthAgainstClosedForms) {
+  // Unit boxes overlapping by 3 cm along x.
+  EXPECT_NEAR(penetration_depth(box({0, 0, 0}, {1, 1, 1}), box({0.97, 0, 0}, {1, 1, 1})), 0.03,
+              2e-4);
+  // A sphere 5 cm into a box face (its deepest point at x = 0.45).
+  EXPECT_NEAR(penetration_depth(sphere({0.75, 0, 0}, 0.3), box({0, 0, 0}, {1, 1, 1})), 0.05, 2e-4);
+  // A 3 cm thick palm whose face is 5 mm inside a 2 cm rail (a capsule along z).
+  EXPECT_NEAR(penetration_depth(box({0.03, 0, 0}, {0.03, 0.09, 0.18}), capsule({0, 0, 0}, 0.02, 1)),
+              0.005, 2e-4);
+  // Apart, and just touching (the palm's face on the rail's surface): nothing.
+  EXPECT_EQ(penetration_depth(box({0.04, 0, 0}, {0.03, 0.09, 0.18}), capsule({0, 0, 0}, 0.02, 1)),
+            0.0);
+  EXPECT_LT(penetration_depth(box({0.035, 0, 0}, {0.03, 0.09, 0.18}), capsule({0, 0, 0}, 0.02, 1)),
+            2e-4);
+  // b inside a: as deep as b allows (its radius).
+  EXPECT_NEAR(penetration_depth(box({0, 0, 0}, {2, 2, 2}), sphere({0.1, 0, 0}, 0.1)), 0.1, 2e-4);
+}
+
+TEST(Collision, DistanceAgainstClosedForms) {
+  EXPECT_NEAR(distance(sphere({0, 0, 0}, 1), sphere({2.5, 0, 0}, 1)), 0.5, 2e-4);
+  EXPECT_NEAR(distance(box({0, 0, 0}, {1, 1, 1}), box({1.3, 0, 0}, {1, 1, 1})), 0.3, 2e-4);
+  // A capsule above a box's corner: to the corner, along the diagonal of x and y.
+  EXPECT_NEAR(distance(box({0, 0, 0}, {1, 1, 1}), capsule({0.7, 0.7, 0}, 0.1, 4)),
+              std::sqrt(2 * 0.2 * 0.2) - 0.1, 2e-4);
+  EXPECT_EQ(distance(box({0, 0, 0}, {1, 1, 1}), box({0.9, 0, 0}, {1, 1, 1})), 0.0);
+  EXPECT_TRUE(intersect(sphere({0, 0, 0}, 1), sphere({2.5, 0, 0}, 1), 0.51));
+  EXPECT_FALSE(intersect(sphere({0, 0, 0}, 1), sphere({2.5, 0, 0}, 1), 0.49));
+}
+
 TEST(Collision, BundledRobotRestIsFreeAndAHandInTheChestIsNot) {
   const Robot r = Robot::load(kModels + "/armar4_like/armar4_like.yaml");
   const SelfCollision sc(r.model, r.description);

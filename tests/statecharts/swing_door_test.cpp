@@ -77,17 +77,19 @@ TEST(SwingDoor, LockedWingVerifiedFreeWingRejectedOverCan) {
       afford::Qos::events());
 
   // The scenario as a user deploys it (scenarios/swing-door.yaml), with overrides for the emulator:
-  // its CPUs stall at times (50-60 ms gaps seen, and a 0.305 s one while Ipopt ran in CI), so the
-  // driver's and the verifier's staleness thresholds are 1 s here instead of 5 ms / 0.1 s (the
-  // stale aborts themselves are tested in verify_process_test, verification_test and, for the
-  // driver, ft_vcan_vm_test); 200 Hz polling (the wrench is a chart event each: at 1 kHz the
-  // emulated CPUs skip half the periods anyway) leaves the IK more of them. Ipopt runs 20-600 times
-  // slower there than natively (a 60-140 ms solve takes seconds; perception 0.4-1.3 s a frame
-  // instead of 40 ms; the locked wing's two solves from where the free wing's try left the arm took
-  // 48 s and 84 s in a CI run): the IK gets 550 s a request, the plan state 1200 s (a loaded host),
-  // the camera renders a frame every 10 s (the first one is all the verification needs). The
-  // motions' state timeouts (10-15 s, real-time figures) are 60-120 s: with both host cores busy
-  // the free wing's approach ran past 10 s ("timeout in approach").
+  // its CPUs stall at times (50-60 ms gaps seen idle, a 0.305 s one while Ipopt ran in CI, and a
+  // 1.009 s one with both host cores busy under stress-ng, which aborted a try as "wrench stale"),
+  // so the driver's and the verifier's staleness thresholds are 5 s here instead of 5 ms / 0.1 s
+  // (5 times the worst gap seen; the stale aborts themselves are tested natively in
+  // verify_process_test, verification_test and, for the driver, ft_vcan_vm_test); 200 Hz polling
+  // (the wrench is a chart event each: at 1 kHz the emulated CPUs skip half the periods anyway)
+  // leaves the IK more of them. Ipopt runs 20-600 times slower there than natively (a 60-140 ms
+  // solve takes seconds; perception 0.4-1.3 s a frame instead of 40 ms; the locked wing's two
+  // solves from where the free wing's try left the arm took 48 s and 84 s in a CI run): the IK gets
+  // 550 s a request, the plan state 1200 s (a loaded host), the camera renders a frame every 10 s
+  // (the first one is all the verification needs). The motions' state timeouts (10-15 s, real-time
+  // figures) are 60-120 s: with both host cores busy the free wing's approach ran past 10 s
+  // ("timeout in approach").
   const std::string scenario = std::string(AFFORD_SCENARIOS_DIR) + "/swing-door.yaml";
   ASSERT_TRUE(std::filesystem::exists(scenario))
       << scenario << " is not visible here (in the vcan VM the source tree must be shared: "
@@ -102,7 +104,7 @@ TEST(SwingDoor, LockedWingVerifiedFreeWingRejectedOverCan) {
                   "--set",
                   "dds.transport=udp",
                   "--set",
-                  "ft_driver.stale_after_ms=1000",
+                  "ft_driver.stale_after_ms=5000",
                   "--set",
                   "ft_driver.rate_hz=200",
                   "--set",
@@ -110,7 +112,7 @@ TEST(SwingDoor, LockedWingVerifiedFreeWingRejectedOverCan) {
                   "--set",
                   "verify.ik_time_budget=550",
                   "--set",
-                  "verify.wrench_timeout=1.0",
+                  "verify.wrench_timeout=5.0",
                   "--set",
                   "verify.data=[plan_timeout_s=1200, move_timeout_s=120, "
                   "approach_timeout_s=120, push_timeout_s=60, retract_timeout_s=120]",

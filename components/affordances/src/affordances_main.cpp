@@ -32,9 +32,13 @@ class Affordances final : public afford::Component {
                           "spacing of Eq. 5's surface samples (m)", {.min = 0.005, .max = 1});
     o.sigma =
         p.declare<double>("sigma", o.sigma, "Eq. 6 stability threshold", {.min = 0, .max = 1});
-    o.best_k =
-        p.declare<int>("best_k", o.best_k, "best end-effector poses per hypothesis (Sec. 3.3)",
-                       {.min = 0, .max = 1000});
+    o.best_k = p.declare<int>("best_k", o.best_k,
+                              "best end-effector poses per primitive and end effector (Sec. 3.3)",
+                              {.min = 0, .max = 1000});
+    o.min_pose_distance_m =
+        p.declare<double>("min_pose_distance_m", o.min_pose_distance_m,
+                          "the best poses of a primitive at least this far apart (m, Sec. 3.3)",
+                          {.min = 0, .max = 5});
     // The camera in the stance frame until the robot state topic provides it (issue 9).
     const auto cam_p =
         p.declare<std::vector<double>>("camera_position_m", {0.05, 0.0, 1.55},

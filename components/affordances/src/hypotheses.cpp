@@ -26,6 +26,12 @@ Eigen::Isometry3d eef_offset(int eef_axis) {
   return T;
 }
 
+// Whether a rule's hand wraps around a cylinder, its palm facing the axis: the TCP axis along the
+// cylinder's axis is not the palm normal z.
+bool wraps(const Primitive& p, const Rule& r) {
+  return p.type == PrimitiveType::cylinder && r.along == Rule::Along::axis && r.eef_axis != 2;
+}
+
 Tsr make_tsr(const Primitive& p, const Rule& r, const Eigen::Isometry3d& X_SC) {
   Tsr t;
   t.X_SW = X_SC * p.X_SP;
@@ -36,10 +42,40 @@ Tsr make_tsr(const Primitive& p, const Rule& r, const Eigen::Isometry3d& X_SC) {
     t.bounds.row(0) << -0.5 * p.extent_m.x(), 0.5 * p.extent_m.x();
     t.bounds.row(1) << -0.5 * p.extent_m.y(), 0.5 * p.extent_m.y();
   } else {
-    // Along the axis (the hand's TCP on the axis), wrapped around it.
+    // Along the axis, wrapped around it.
     t.bounds.row(2) << -0.5 * p.length_m, 0.5 * p.length_m;
+    // The TCP lies on the palm's surface (Fig. 7, z out of the palm into the hand): a palm on the
+    // cylinder's surface has it at the radius, z pointing away from the axis.
+    if (wraps(p, r)) t.T_we.translation() = p.radius_m * t.T_we.linear().col(2);
   }
   return t;
+}
+
+// The same region with the axis the other way round (a cylinder's axis has no sign).
+Tsr flipped(Tsr t) {
+  t.X_SW = t.X_SW * Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitX());
+  return t;
+}
+
+// Poses of a wrapping hand on a cylinder's surface (Eq. 5's samples there): rings of TCPs at the
+// radius, `spacing_m` apart along the axis (fewer for a long one: at most max_poses in all) and
+// `step_rad` around it.
+std::vector<Eigen::Isometry3d> ring_poses(const Tsr& t, double spacing_m, double step_rad,
+                                          int max_poses) {
+  const double length = t.bounds(2, 1) - t.bounds(2, 0);
+  const int m = static_cast<int>(std::ceil(2 * std::numbers::pi / step_rad));
+  const int n =
+      std::clamp(static_cast<int>(std::floor(length / spacing_m)), 1, std::max(1, max_poses / m));
+  std::vector<Eigen::Isometry3d> out;
+  for (int i = 0; i < n; ++i) {
+    const double z = t.bounds(2, 0) + (i + 0.5) * length / n;
+    for (int j = 0; j < m; ++j) {
+      out.push_back(t.X_SW * Eigen::Translation3d(0, 0, z) *
+                    Eigen::AngleAxisd(2 * std::numbers::pi * j / m, Eigen::Vector3d::UnitZ()) *
+                    t.T_we);
+    }
+  }
+  return out;
 }
 
 bool point_in_polygon(const std::vector<Eigen::Vector2d>& poly, const Eigen::Vector2d& q) {
@@ -84,6 +120,127 @@ std::vector<Eigen::Vector3d> surface_points(const Primitive& p, double spacing, 
   return out;
 }
 
+bool in_region(const Tsr& t, const Eigen::Isometry3d& X_SE, double tol_m, double tol_rad) {
+  const Eigen::Isometry3d X_WEp = t.X_SW.inverse() * X_SE * t.T_we.inverse();
+  for (int i = 0; i < 3; ++i) {
+    const double x = X_WEp.translation()[i];
+    if (x < t.bounds(i, 0) - tol_m || x > t.bounds(i, 1) + tol_m) return false;
+  }
+  // X(d)'s rotation Rz(yaw) Ry(pitch) Rx(roll): its angles from the matrix (pitch within +-90 deg).
+  const Eigen::Matrix3d& R = X_WEp.linear();
+  const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
+  const double rpy[3] = {std::atan2(R(2, 1), R(2, 2)), pitch, std::atan2(R(1, 0), R(0, 0))};
+  for (int i = 0; i < 3; ++i) {
+    if (rpy[i] < t.bounds(3 + i, 0) - tol_rad || rpy[i] > t.bounds(3 + i, 1) + tol_rad)
+      return false;
+  }
+  return true;
+}
+
+namespace {
+
+using reachability::PoseCandidate;
+using reachability::ReachabilityMap;
+
+// The maps of one end effector: Eq. 5 on the stability map, Sec. 3.3's poses on the best one
+// loaded (the fused M*S first; the stability map when there is no fused one).
+struct EefMaps {
+  const ReachabilityMap* stability = nullptr;
+  const ReachabilityMap* poses = nullptr;
+};
+
+EefMaps maps_of(const reachability::MapStore& store, const std::string& end_effector) {
+  EefMaps m;
+  if (const auto* e = store.find(end_effector, "stability")) m.stability = e->map.get();
+  if (const auto* e = store.find(end_effector, "")) m.poses = e->map.get();
+  return m;
+}
+
+std::string describe(const EefMaps& m, const std::string& end_effector) {
+  if (!m.stability && !m.poses) return fmt::format("no map of '{}'", end_effector);
+  return fmt::format("Eq. 5: {}; poses: {}", m.stability ? "stability map" : "no stability map",
+                     m.poses ? std::string(to_string(m.poses->header().kind)) + " map" : "none");
+}
+
+// Eq. 5 and the pose candidates at surface points, a TCP axis along each direction (planes; a
+// cylinder's axis for a rule that does not wrap around it).
+void rate_points(Hypothesis& h, const EefMaps& maps, const std::vector<Eigen::Vector3d>& points_S,
+                 const std::vector<Eigen::Vector3d>& dirs_S, int eef_axis,
+                 std::vector<PoseCandidate>& candidates) {
+  for (const auto& d : dirs_S) {
+    const reachability::AxisAlignment a{eef_axis, d};
+    if (maps.stability) {
+      const reachability::OrientationSet set(maps.stability->grid(), a);
+      for (double v : reachability::best_qualities(*maps.stability, points_S, set))
+        h.best_stability = std::max(h.best_stability, v);
+    }
+    if (maps.poses) {
+      const reachability::OrientationSet set(maps.poses->grid(), a);
+      const auto c = reachability::point_candidates(*maps.poses, points_S, set);
+      candidates.insert(candidates.end(), c.begin(), c.end());
+    }
+  }
+}
+
+// Eq. 5 and the pose candidates of a hand wrapped around a cylinder: the TCP on the ring at the
+// radius, for both directions of the axis; the region keeps the direction with the better
+// stability.
+void rate_ring(Hypothesis& h, const EefMaps& maps, const HypothesisOptions& o,
+               std::vector<PoseCandidate>& candidates) {
+  double step = reachability::orientation_step_rad(reachability::GridSpec{});
+  for (const auto* m : {maps.stability, maps.poses})
+    if (m) step = std::min(step, reachability::orientation_step_rad(m->grid().spec()));
+  const Tsr variants[2] = {h.tsr, flipped(h.tsr)};
+  double best[2] = {0.0, 0.0};
+  std::vector<Eigen::Isometry3d> poses[2];
+  for (int v = 0; v < 2; ++v) {
+    poses[v] = ring_poses(variants[v], o.surface_resolution_m, step, o.max_points_per_primitive);
+    if (!maps.stability) continue;
+    for (const auto& X : poses[v]) best[v] = std::max(best[v], maps.stability->quality(X));
+  }
+  const int v = best[1] > best[0] ? 1 : 0;
+  h.tsr = variants[v];
+  h.best_stability = best[v];
+  h.surface_points = static_cast<int>(poses[v].size());
+  if (maps.poses) candidates = reachability::pose_candidates(*maps.poses, poses[v]);
+}
+
+// Sec. 3.3 per primitive and end effector: the k best of all its hypotheses' candidates, spread
+// (one per map cell, a minimum distance apart); each hypothesis gets those inside its region.
+void select_poses(std::vector<Hypothesis>& hs, std::size_t first,
+                  const std::vector<std::vector<PoseCandidate>>& candidates,
+                  const reachability::MapStore& store, const HypothesisOptions& o) {
+  constexpr double kInRegionTol = 1e-6;  // m and rad: candidates are built inside their region
+  std::vector<bool> done(hs.size() - first, false);
+  for (std::size_t i = first; i < hs.size(); ++i) {
+    if (done[i - first]) continue;
+    std::vector<PoseCandidate> pooled;
+    std::vector<int> point_of;  // the candidate's own point index
+    std::vector<std::size_t> group;
+    for (std::size_t j = i; j < hs.size(); ++j) {
+      if (hs[j].end_effector != hs[i].end_effector) continue;
+      done[j - first] = true;
+      group.push_back(j);
+      for (auto c : candidates[j - first]) {
+        point_of.push_back(c.point);
+        c.point = static_cast<int>(pooled.size());
+        pooled.push_back(c);
+      }
+    }
+    const auto maps = maps_of(store, hs[i].end_effector);
+    if (!maps.poses) continue;
+    for (const auto& c : reachability::select_spread(maps.poses->grid(), std::move(pooled),
+                                                     o.best_k, o.min_pose_distance_m)) {
+      for (std::size_t j : group) {
+        if (in_region(hs[j].tsr, c.X_SE, kInRegionTol, kInRegionTol))
+          hs[j].best.push_back({c.X_SE, c.quality, point_of[static_cast<std::size_t>(c.point)]});
+      }
+    }
+  }
+}
+
+}  // namespace
+
 HypothesisGenerator::HypothesisGenerator(RuleSet rules, const robot::RobotDescription& robot,
                                          std::shared_ptr<const reachability::MapStore> maps,
                                          HypothesisOptions options)
@@ -112,15 +269,18 @@ std::vector<Hypothesis> HypothesisGenerator::generate(const std::vector<Primitiv
                                                       const Eigen::Isometry3d& X_SC) const {
   std::vector<Hypothesis> out;
   for (const auto& p : primitives) {
-    std::vector<Eigen::Vector3d> points;  // in the stance frame, made on the first matching rule
+    const std::size_t first = out.size();
+    std::vector<std::vector<PoseCandidate>> candidates;  // per hypothesis of this primitive
+    std::vector<Eigen::Vector3d>
+        points;  // in the stance frame, made on the first rule needing them
     bool sampled = false;
     for (const auto& rule : rules_.rules) {
       if (!rules_.matches(rule, p)) continue;
-      if (!sampled) {
+      const bool ring = wraps(p, rule);
+      if (!ring && !sampled) {
         for (const auto& q :
-             surface_points(p, options_.surface_resolution_m, options_.max_points_per_primitive)) {
+             surface_points(p, options_.surface_resolution_m, options_.max_points_per_primitive))
           points.push_back(X_SC * q);
-        }
         sampled = true;
       }
       const Eigen::Vector3d dir_S =
@@ -140,60 +300,22 @@ std::vector<Hypothesis> HypothesisGenerator::generate(const std::vector<Primitiv
         h.surface_points = static_cast<int>(points.size());
         h.tsr = make_tsr(p, rule, X_SC);
         if (p.type == PrimitiveType::plane) h.outline_W = p.hull_P;  // W is P (make_tsr)
-        if (!maps_) {
-          h.maps = "no maps loaded";
+        auto& c = candidates.emplace_back();
+        const EefMaps maps = maps_ ? maps_of(*maps_, name) : EefMaps{};
+        if (ring) {
+          rate_ring(h, maps, options_, c);
         } else if (!points.empty()) {
           // A cylinder's axis has no sign: both directions are in Omega.
           std::vector<Eigen::Vector3d> dirs = {dir_S};
           if (rule.along == Rule::Along::axis) dirs.push_back(-dir_S);
-          std::string stability_from, poses_from;
-          for (const auto& d : dirs) {
-            reachability::BatchQuery q;
-            q.end_effector = name;
-            q.points_S = points;
-            q.alignment = {rule.eef_axis, d};
-            // The poses from the best map loaded (fused M*S first, Sec. 3.3); Eq. 5 from the
-            // stability map, which is the same query when no fused map is loaded.
-            bool have_stability = false;
-            try {
-              q.kind = "";
-              q.best_k = options_.best_k;
-              const auto b = maps_->query(q);
-              poses_from = reachability::to_string(b.kind);
-              h.best.insert(h.best.end(), b.best.begin(), b.best.end());
-              if (b.kind == reachability::QualityKind::stability) {
-                for (double v : b.qualities) h.best_stability = std::max(h.best_stability, v);
-                have_stability = true;
-              }
-            } catch (const std::invalid_argument&) {
-              // no map of this end effector
-            }
-            if (!have_stability) {
-              try {
-                q.kind = "stability";
-                q.best_k = 0;
-                for (double v : maps_->query(q).qualities)
-                  h.best_stability = std::max(h.best_stability, v);
-                have_stability = true;
-              } catch (const std::invalid_argument&) {
-                // no stability map: H_R cannot include it
-              }
-            }
-            if (have_stability) stability_from = "stability";
-          }
-          std::stable_sort(h.best.begin(), h.best.end(),
-                           [](const auto& a, const auto& b) { return a.quality > b.quality; });
-          if (static_cast<int>(h.best.size()) > options_.best_k) h.best.resize(options_.best_k);
-          h.maps = stability_from.empty() && poses_from.empty()
-                       ? fmt::format("no map of '{}'", name)
-                       : fmt::format("Eq. 5: {}; poses: {}",
-                                     stability_from.empty() ? "no stability map" : "stability map",
-                                     poses_from.empty() ? "none" : poses_from + " map");
+          rate_points(h, maps, points, dirs, rule.eef_axis, c);
         }
+        h.maps = !maps_ ? std::string("no maps loaded") : describe(maps, name);
         h.reachable = h.best_stability > options_.sigma;
         out.push_back(std::move(h));
       }
     }
+    if (maps_) select_poses(out, first, candidates, *maps_, options_);
   }
   return out;
 }

@@ -78,7 +78,59 @@ struct TargetData {
   Eigen::Isometry3d X_LEp = Eigen::Isometry3d::Identity();  // E' = E * T_we^-1 in the link frame
   RotationKind rot = RotationKind::free;
   const Target* target = nullptr;
+  // Contact points in the link frame, and the outline's edges in w's xy as (n_x, n_y, b): a point p
+  // is inside by n . p - b (the inward normal n).
+  std::vector<Eigen::Vector3d> contacts_L;
+  std::vector<Eigen::Vector3d> edges_W;
+  double margin = 0;
+  int contact_rows() const { return static_cast<int>(contacts_L.size() * edges_W.size()); }
 };
+
+// The edges of a convex counter-clockwise outline as inward half-planes (degenerate edges
+// dropped).
+std::vector<Eigen::Vector3d> inward_edges(const std::vector<Eigen::Vector2d>& outline) {
+  std::vector<Eigen::Vector3d> out;
+  for (std::size_t i = 0; i < outline.size(); ++i) {
+    const Eigen::Vector2d a = outline[i], b = outline[(i + 1) % outline.size()];
+    if ((b - a).norm() < 1e-9) continue;
+    const Eigen::Vector2d d = (b - a).normalized();
+    const Eigen::Vector2d n(-d.y(), d.x());
+    out.emplace_back(n.x(), n.y(), n.dot(a));
+  }
+  return out;
+}
+
+// The smallest inward distance of a target's contact points to its outline's edges (m; negative
+// outside), with the TCP's link at X_SL.
+double contact_clearance(const TargetData& t, const Eigen::Isometry3d& X_SL) {
+  double worst = std::numeric_limits<double>::infinity();
+  for (const auto& c : t.contacts_L) {
+    const Eigen::Vector3d p_w = t.target->tsr.X_SW.inverse() * (X_SL * c);
+    for (const auto& e : t.edges_W) worst = std::min(worst, e.head<2>().dot(p_w.head<2>()) - e.z());
+  }
+  return worst;
+}
+
+std::vector<TargetData> target_data(const robot::RobotDescription& description,
+                                    const Request& req) {
+  std::vector<TargetData> targets;
+  for (const auto& t : req.targets) {
+    const auto& eef =
+        description.end_effector(t.end_effector);  // throws ModelError for an unknown one
+    TargetData d;
+    d.link = eef.link;
+    d.X_LEp = eef.X_LE * t.tsr.T_we.inverse();
+    d.rot = rotation_kind(t.tsr);
+    d.target = &t;
+    if (t.outline_W.size() >= 3) {
+      for (const auto& c : eef.contacts_E) d.contacts_L.push_back(eef.X_LE * c);
+      d.edges_W = inward_edges(t.outline_W);
+      d.margin = req.contact_margin_m;
+    }
+    targets.push_back(std::move(d));
+  }
+  return targets;
+}
 
 // The nonlinear program for Ipopt. Constraint rows: right sole position (3) and orientation (3);
 // per target: position in w (3) and orientation (fixed: 3; free about z: z' x, y, z); per polygon
@@ -112,7 +164,11 @@ class Problem : public Ipopt::TNLP {
                         const robot::SupportPolygon& polygon) {
     int rows = right_fixed ? 6 : 0;
     for (const auto& t : targets)
-      rows += 3 + (t.rot == RotationKind::fixed ? 3 : t.rot == RotationKind::free_about_z ? 3 : 0);
+      rows += 3 +
+              (t.rot == RotationKind::fixed          ? 3
+               : t.rot == RotationKind::free_about_z ? 3
+                                                     : 0) +
+              t.contact_rows();
     return rows + static_cast<int>(polygon.vertices.size());
   }
   int rows() const { return rows_; }
@@ -178,6 +234,10 @@ class Problem : public Ipopt::TNLP {
         gu[r] = 1.0;
         ++r;
       }
+      for (int k = 0; k < t.contact_rows(); ++k, ++r) {
+        gl[r] = t.margin;
+        gu[r] = 2e19;
+      }
     }
     for (size_t e = 0; e < polygon_.vertices.size(); ++e, ++r) {
       gl[r] = 0.0;
@@ -228,6 +288,12 @@ class Problem : public Ipopt::TNLP {
         const Eigen::Vector3d z = R_wE.col(2);
         for (int i = 0; i < 3; ++i) g[r++] = z[i];
       }
+      if (t.contact_rows() == 0) continue;
+      const Eigen::Isometry3d X_SL = robot::frame_pose(m_, data_, t.link);
+      for (const auto& c : t.contacts_L) {
+        const Eigen::Vector3d p_w = X_SW.inverse() * (X_SL * c);
+        for (const auto& e : t.edges_W) g[r++] = e.head<2>().dot(p_w.head<2>()) - e.z();
+      }
     }
     const Eigen::Vector3d c = robot::center_of_mass(m_, data_);
     for (size_t e = 0; e < polygon_.vertices.size(); ++e) g[r++] = edge_distance(e, c.head<2>());
@@ -268,6 +334,11 @@ class Problem : public Ipopt::TNLP {
         // d(R_SE' e_z)/dt = omega x (R_SE' e_z)
         J.middleRows(r, 3) = R_WS * (-skew(X_SEp.linear().col(2))) * J6_.bottomRows(3);
         r += 3;
+      }
+      for (const auto& c : t.contacts_L) {
+        robot::frame_jacobian(m_, data_, t.link, J6_, c);
+        const Eigen::Matrix<double, 2, Eigen::Dynamic> Jxy = (R_WS * J6_.topRows(3)).topRows(2);
+        for (const auto& e : t.edges_W) J.row(r++) = e.x() * Jxy.row(0) + e.y() * Jxy.row(1);
       }
     }
     robot::com_jacobian(m_, data_, J3_);
@@ -365,6 +436,8 @@ Target target_of(const affordances::Hypothesis& h) {
   t.tsr = h.tsr;
   t.name = fmt::format("h{} {} {}", h.id, h.affordance, h.end_effector);
   for (const auto& c : h.best) t.pose_hints.push_back(c.X_SE);
+  if (h.affordance != "grasp") t.outline_W = h.outline_W;
+  t.primitive = h.primitive;
   return t;
 }
 
@@ -408,10 +481,9 @@ std::vector<Residual> WholeBodyIk::residuals(const Eigen::VectorXd& q, const Req
     out.push_back({"right foot orientation",
                    Eigen::AngleAxisd(X_R.linear() * X_SR_.linear().transpose()).angle(), tr});
   }
-  for (const auto& t : req.targets) {
-    const auto& eef = robot_.description.end_effector(t.end_effector);
-    const Eigen::Isometry3d X_SEp =
-        robot::frame_pose(m, data, eef.link) * eef.X_LE * t.tsr.T_we.inverse();
+  for (const auto& td : target_data(robot_.description, req)) {
+    const Target& t = *td.target;
+    const Eigen::Isometry3d X_SEp = robot::frame_pose(m, data, td.link) * td.X_LEp;
     const Eigen::Vector3d p_w = t.tsr.X_SW.inverse() * X_SEp.translation();
     double outside = 0;
     for (int i = 0; i < 3; ++i) {
@@ -425,12 +497,25 @@ std::vector<Residual> WholeBodyIk::residuals(const Eigen::VectorXd& q, const Req
     } else if (kind == RotationKind::free_about_z) {
       out.push_back({t.name + " axis", std::acos(std::clamp(R_wE(2, 2), -1.0, 1.0)), tr});
     }
+    if (td.contact_rows() > 0) {
+      const double inside = contact_clearance(td, robot::frame_pose(m, data, td.link));
+      out.push_back(
+          {t.name + " contacts inside the outline", std::max(0.0, td.margin - inside), tp});
+    }
   }
   const robot::SupportPolygon poly =
       robot::support_polygon(right_fixed ? contacts_S_ : left_contacts_S_);
   const Eigen::Vector3d c = robot::center_of_mass(m, data);
   const double inside = robot::signed_distance(poly, c.head<2>());
   out.push_back({"stability margin", std::max(0.0, req.stability_margin_m - inside), tp});
+  if (!req.obstacles.empty()) {
+    const ScenePair w =
+        worst_penetration(robot::link_shapes(m, data), req.obstacles, scene_rules(req));
+    out.push_back({w.value_m > 0 ? fmt::format("scene collision {} / {}", m.links()[w.link].name,
+                                               req.obstacles[w.obstacle].name)
+                                 : std::string("scene collision"),
+                   std::max(0.0, w.value_m), 0.0});
+  }
   std::pair<int, int> pair;
   const bool collides = collision_.in_collision(m, data, &pair);
   out.push_back({collides ? fmt::format("self-collision {} / {}", m.links()[pair.first].name,
@@ -440,6 +525,44 @@ std::vector<Residual> WholeBodyIk::residuals(const Eigen::VectorXd& q, const Req
   if (stability) *stability = robot::stability_index(poly, c.head<2>());
   return out;
 }
+
+SceneRules WholeBodyIk::scene_rules(const Request& req) const {
+  SceneRules r;
+  r.collision_tolerance_m = req.collision_tolerance_m;
+  r.contact_tolerance_m = req.contact_tolerance_m;
+  const auto& m = robot_.model;
+  r.unchecked_links.push_back(shaped_link(m, root_.link));
+  if (!steps_right_foot(req)) r.unchecked_links.push_back(shaped_link(m, right_link_));
+  for (const auto& t : req.targets) {
+    if (t.primitive >= 0)
+      r.contacts.emplace_back(shaped_link(m, robot_.description.end_effector(t.end_effector).link),
+                              t.primitive);
+  }
+  return r;
+}
+
+namespace {
+
+// What a solution looks like from outside: each target's TCP and, with a scene, its clearance.
+void describe_solution(const robot::Robot& robot, const robot::Root& root, const Request& req,
+                       const SceneRules& rules, Result& r) {
+  if (r.q.size() != robot.model.dof()) return;
+  robot::RobotData data(robot.model);
+  robot::forward_kinematics(robot.model, data, r.q, root);
+  for (const auto& t : req.targets) {
+    const auto& e = robot.description.end_effector(t.end_effector);
+    r.X_SE.push_back(robot::frame_pose(robot.model, data, e.link) * e.X_LE);
+  }
+  if (req.obstacles.empty()) return;
+  const ScenePair c =
+      smallest_clearance(robot::link_shapes(robot.model, data), req.obstacles, rules);
+  r.scene_clearance_m = c.value_m;
+  if (c.link >= 0)
+    r.scene_clearance_between =
+        fmt::format("{} / {}", robot.model.links()[c.link].name, req.obstacles[c.obstacle].name);
+}
+
+}  // namespace
 
 bool WholeBodyIk::damped_least_squares(const Request& req, Eigen::VectorXd& q,
                                        int max_iterations) const {
@@ -507,17 +630,7 @@ bool WholeBodyIk::damped_least_squares(const Request& req, Eigen::VectorXd& q,
 Result WholeBodyIk::solve(const Request& req) const {
   const auto t0 = std::chrono::steady_clock::now();
   const auto& m = robot_.model;
-  std::vector<TargetData> targets;
-  for (const auto& t : req.targets) {
-    const auto& eef =
-        robot_.description.end_effector(t.end_effector);  // throws ModelError for an unknown one
-    TargetData d;
-    d.link = eef.link;
-    d.X_LEp = eef.X_LE * t.tsr.T_we.inverse();
-    d.rot = rotation_kind(t.tsr);
-    d.target = &t;
-    targets.push_back(d);
-  }
+  const std::vector<TargetData> targets = target_data(robot_.description, req);
   // A target on the right foot (stepping, Fig. 9/10) frees it: the left sole alone supports the
   // robot.
   const bool right_fixed = !steps_right_foot(req);
@@ -650,6 +763,7 @@ Result WholeBodyIk::solve(const Request& req) const {
       break;
     }
   }
+  describe_solution(robot_, root_, req, scene_rules(req), best);
   best.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return best;
 }

@@ -69,6 +69,9 @@ class IkService final : public afford::Component {
       rep.solve_time_s(res.solve_time_s);
       rep.seeds_tried(static_cast<uint32_t>(res.seeds_tried));
       rep.solver_status(res.solver_status);
+      for (const auto& X : res.X_SE) rep.tcp_poses().push_back(afford::msg::to_msg(X));
+      rep.scene_clearance_m(res.scene_clearance_m);
+      rep.scene_clearance_between(res.scene_clearance_between);
       return rep;
     } catch (const std::invalid_argument& e) {
       throw afford::BadRequest(e.what());

@@ -2,8 +2,13 @@
 // Takes the first AffordanceHypotheses message, prints the reachable hypotheses, chooses for each
 // goal its hypotheses (afford/planner/goals.hpp), asks the IK service for a statically stable
 // configuration utilising them, prints each result and writes them all to a JSON result file
-// (default: $AFFORD_RUN_DIR/<name>-result.json when a scenario launcher runs it).
+// (default: $AFFORD_RUN_DIR/<name>-result.json when a scenario launcher runs it). The frame's
+// primitives (matched by the hypotheses' header) go to the IK as the scene's obstacles; each
+// result names its targets' TCPs (a cylinder's: the distance to its axis) and the smallest
+// clearance to the scene.
+#include <cmath>
 #include <cstdlib>
+#include <deque>
 #include <fstream>
 #include <mutex>
 #include <optional>
@@ -17,7 +22,10 @@
 #include <afford/core/service.hpp>
 #include <afford/ik/messages.hpp>
 #include <afford/msg/affordances_traits.hpp>
+#include <afford/msg/eigen_conversions.hpp>
 #include <afford/msg/ik_traits.hpp>
+#include <afford/msg/perception_traits.hpp>
+#include <afford/perception/messages.hpp>
 #include <afford/planner/goals.hpp>
 
 namespace {
@@ -25,6 +33,21 @@ namespace {
 namespace pl = afford::planner;
 using afford::msg::IkReply;
 using afford::msg::IkRequest;
+
+// The same frame: Primitives and the AffordanceHypotheses made from them share the header.
+bool same_frame(const afford::msg::Header& a, const afford::msg::Header& b) {
+  return a.stamp().sec() == b.stamp().sec() && a.stamp().nanosec() == b.stamp().nanosec() &&
+         a.frame_id() == b.frame_id() && a.seq() == b.seq();
+}
+
+// A cylinder's region (free about its axis, along it): the TCP's distance to the axis.
+std::optional<double> axis_distance(const afford::affordances::Hypothesis& h,
+                                    const Eigen::Isometry3d& X_SE) {
+  const auto& b = h.tsr.bounds;
+  if (!h.outline_W.empty() || b(0, 0) != 0 || b(0, 1) != 0 || b(2, 0) == b(2, 1))
+    return std::nullopt;
+  return (h.tsr.X_SW.inverse() * X_SE.translation()).head<2>().norm();
+}
 
 class Planner final : public afford::Component {
  public:
@@ -40,8 +63,12 @@ class Planner final : public afford::Component {
                                   {.min = 0.01, .max = 30});
     exit_when_done_ =
         p.declare<bool>("exit_when_done", true, "end (exit 0) once every goal is answered");
+    scene_ = p.declare<bool>("scene_collisions", true,
+                             "send the frame's primitives to the IK as obstacles");
     const auto hyp_topic = p.declare<std::string>(
         "hypotheses_topic", "afford/affordances/hypotheses", "AffordanceHypotheses in");
+    const auto prim_topic = p.declare<std::string>(
+        "primitives_topic", "afford/perception/primitives", "Primitives in (the scene)");
     const auto ik_service = p.declare<std::string>("ik_service", "afford/ik/solve", "IK service");
     for (const auto& g : goals) {
       try {
@@ -62,6 +89,14 @@ class Planner final : public afford::Component {
           if (!first_) first_ = m;
         },
         afford::Qos::events(50));
+    prim_sub_ = ctx.node().subscribe<afford::msg::Primitives>(
+        prim_topic,
+        [this](const afford::msg::Primitives& m) {
+          std::lock_guard lock(mutex_);
+          primitives_.push_back(m);
+          if (primitives_.size() > kFramesKept) primitives_.pop_front();
+        },
+        afford::Qos::events(50));
   }
 
   void run(afford::ComponentContext& ctx) override {
@@ -71,79 +106,17 @@ class Planner final : public afford::Component {
       m = first_;
     }
     if (!m) return;
-    std::vector<afford::affordances::Hypothesis> hs;
-    for (const auto& x : m->hypotheses()) {
-      try {
-        hs.push_back(afford::affordances::from_msg(x));
-      } catch (const std::invalid_argument& e) {
-        AFFORD_LOG_WARN("hypothesis {} ignored: {}", x.id(), e.what());
-      }
-    }
+    const auto hs = hypotheses_of(*m);
     nlohmann::json out;
-    out["hypotheses"] = nlohmann::json::array();
-    fmt::print("{} hypotheses, {} reachable (Eq. 6):\n", hs.size(), m->reachable_count());
-    for (const auto& h : hs) {
-      const Eigen::Vector3d c = h.tsr.X_SW.translation();
-      if (h.reachable)
-        fmt::print(
-            "  h{:<3} {:<8} {:<11} at ({:.2f}, {:.2f}, {:.2f}) m in the stance frame, stability "
-            "{:.2f}\n",
-            h.id, h.affordance, h.end_effector, c.x(), c.y(), c.z(), h.best_stability);
-      out["hypotheses"].push_back({{"id", h.id},
-                                   {"affordance", h.affordance},
-                                   {"end_effector", h.end_effector},
-                                   {"reachable", h.reachable},
-                                   {"best_stability", h.best_stability},
-                                   {"centre_S_m", {c.x(), c.y(), c.z()}}});
-    }
+    out["hypotheses"] = describe(hs, m->reachable_count());
+    const auto obstacles = scene_of(*m);
+    out["obstacles"] = obstacles.size();
     out["goals"] = nlohmann::json::array();
     bool all_solved = true;
     for (const auto& g : goals_) {
-      nlohmann::json jg{{"name", g.name}};
-      std::string why;
-      const auto chosen = pl::choose(g, hs, &why);
-      if (!chosen) {
-        fmt::print("goal {}: {}\n", g.name, why);
-        jg["status"] = "no hypotheses";
-        jg["why"] = why;
-        all_solved = false;
-        out["goals"].push_back(jg);
-        continue;
-      }
-      afford::ik::Request req;
-      std::vector<int> ids;
-      for (const auto* h : *chosen) {
-        req.targets.push_back(afford::ik::target_of(*h));
-        ids.push_back(h->id);
-      }
-      req.time_budget_s = budget_s_;
-      const auto r =
-          ik_->call(afford::ik::to_msg(req),
-                    std::chrono::milliseconds(static_cast<int>(budget_s_ * 1000) + 30000));
-      jg["hypotheses"] = ids;
-      if (r.status != afford::CallStatus::ok) {
-        fmt::print("goal {}: the IK service: {}\n", g.name, r.error);
-        jg["status"] = "no answer";
-        jg["why"] = r.error;
-        all_solved = false;
-        out["goals"].push_back(jg);
-        continue;
-      }
-      const auto& rep = r.reply;
-      fmt::print("goal {} (hypotheses {}): {} in {:.2f} s, {} seed(s), stability index {:.2f}\n",
-                 g.name, fmt::join(ids, ", "), rep.status(), rep.solve_time_s(), rep.seeds_tried(),
-                 rep.stability_index());
-      for (const auto& x : rep.residuals())
-        if (!x.satisfied())
-          fmt::print("    violated: {} {:.4f} (tolerance {:.4f})\n", x.name(), x.value(),
-                     x.tolerance());
-      jg["status"] = rep.status();
-      jg["solve_time_s"] = rep.solve_time_s();
-      jg["stability_index"] = rep.stability_index();
-      jg["joint_names"] = rep.joint_names();
-      jg["q"] = rep.q();
-      all_solved &= rep.status() == "solved";
-      out["goals"].push_back(jg);
+      nlohmann::json jg = plan(g, hs, obstacles);
+      all_solved &= jg["status"] == "solved";
+      out["goals"].push_back(std::move(jg));
     }
     std::ofstream f(result_file_);
     f << out.dump(2) << "\n";
@@ -159,14 +132,145 @@ class Planner final : public afford::Component {
   }
 
  private:
+  static constexpr std::size_t kFramesKept = 16;  // Primitives kept to find the hypotheses' frame
+
+  static std::vector<afford::affordances::Hypothesis> hypotheses_of(
+      const afford::msg::AffordanceHypotheses& m) {
+    std::vector<afford::affordances::Hypothesis> hs;
+    for (const auto& x : m.hypotheses()) {
+      try {
+        hs.push_back(afford::affordances::from_msg(x));
+      } catch (const std::invalid_argument& e) {
+        AFFORD_LOG_WARN("hypothesis {} ignored: {}", x.id(), e.what());
+      }
+    }
+    return hs;
+  }
+
+  static nlohmann::json describe(const std::vector<afford::affordances::Hypothesis>& hs,
+                                 uint32_t reachable) {
+    auto out = nlohmann::json::array();
+    fmt::print("{} hypotheses, {} reachable (Eq. 6):\n", hs.size(), reachable);
+    for (const auto& h : hs) {
+      const Eigen::Vector3d c = h.tsr.X_SW.translation();
+      if (h.reachable)
+        fmt::print(
+            "  h{:<3} {:<8} {:<11} at ({:.2f}, {:.2f}, {:.2f}) m in the stance frame, stability "
+            "{:.2f}\n",
+            h.id, h.affordance, h.end_effector, c.x(), c.y(), c.z(), h.best_stability);
+      out.push_back({{"id", h.id},
+                     {"affordance", h.affordance},
+                     {"end_effector", h.end_effector},
+                     {"reachable", h.reachable},
+                     {"best_stability", h.best_stability},
+                     {"centre_S_m", {c.x(), c.y(), c.z()}}});
+    }
+    return out;
+  }
+
+  // The obstacles of the hypotheses' frame (issue 17): its primitives, seen from X_SC.
+  std::vector<afford::ik::Obstacle> scene_of(const afford::msg::AffordanceHypotheses& m) {
+    if (!scene_) return {};
+    std::lock_guard lock(mutex_);
+    for (const auto& p : primitives_) {
+      if (!same_frame(p.header(), m.header())) continue;
+      try {
+        const auto prims = afford::perception::from_msg(p);
+        const auto obstacles = afford::ik::obstacles_of(prims, afford::msg::from_msg(m.X_SC()));
+        fmt::print("scene: {} obstacles from the frame's primitives\n", obstacles.size());
+        return obstacles;
+      } catch (const std::exception& e) {
+        AFFORD_LOG_WARN("the frame's primitives are malformed ({}): planning without the scene",
+                        e.what());
+        return {};
+      }
+    }
+    AFFORD_LOG_WARN(
+        "no Primitives message of the hypotheses' frame (seq {}) arrived: planning "
+        "without scene collisions",
+        m.header().seq());
+    return {};
+  }
+
+  nlohmann::json plan(const pl::Goal& g, const std::vector<afford::affordances::Hypothesis>& hs,
+                      const std::vector<afford::ik::Obstacle>& obstacles) {
+    nlohmann::json jg{{"name", g.name}};
+    std::string why;
+    const auto chosen = pl::choose(g, hs, &why);
+    if (!chosen) {
+      fmt::print("goal {}: {}\n", g.name, why);
+      jg["status"] = "no hypotheses";
+      jg["why"] = why;
+      return jg;
+    }
+    afford::ik::Request req;
+    std::vector<int> ids;
+    for (const auto* h : *chosen) {
+      req.targets.push_back(afford::ik::target_of(*h));
+      ids.push_back(h->id);
+    }
+    req.time_budget_s = budget_s_;
+    req.obstacles = obstacles;
+    const auto r = ik_->call(afford::ik::to_msg(req),
+                             std::chrono::milliseconds(static_cast<int>(budget_s_ * 1000) + 30000));
+    jg["hypotheses"] = ids;
+    if (r.status != afford::CallStatus::ok) {
+      fmt::print("goal {}: the IK service: {}\n", g.name, r.error);
+      jg["status"] = "no answer";
+      jg["why"] = r.error;
+      return jg;
+    }
+    report(g, ids, *chosen, r.reply, jg);
+    return jg;
+  }
+
+  static void report(const pl::Goal& g, const std::vector<int>& ids,
+                     const std::vector<const afford::affordances::Hypothesis*>& chosen,
+                     const IkReply& rep, nlohmann::json& jg) {
+    fmt::print("goal {} (hypotheses {}): {} in {:.2f} s, {} seed(s), stability index {:.2f}\n",
+               g.name, fmt::join(ids, ", "), rep.status(), rep.solve_time_s(), rep.seeds_tried(),
+               rep.stability_index());
+    for (const auto& x : rep.residuals())
+      if (!x.satisfied())
+        fmt::print("    violated: {} {:.4f} (tolerance {:.4f})\n", x.name(), x.value(),
+                   x.tolerance());
+    jg["targets"] = nlohmann::json::array();
+    for (std::size_t k = 0; k < chosen.size() && k < rep.tcp_poses().size(); ++k) {
+      const Eigen::Isometry3d X_SE = afford::msg::from_msg(rep.tcp_poses()[k]);
+      const Eigen::Vector3d p = X_SE.translation();
+      nlohmann::json jt{{"hypothesis", chosen[k]->id}, {"tcp_S_m", {p.x(), p.y(), p.z()}}};
+      std::string axis;
+      if (const auto d = axis_distance(*chosen[k], X_SE)) {
+        jt["tcp_to_axis_m"] = *d;
+        axis = fmt::format(", {:.4f} m from the axis", *d);
+      }
+      fmt::print("    h{} {} {}: TCP at ({:.3f}, {:.3f}, {:.3f}) m{}\n", chosen[k]->id,
+                 chosen[k]->affordance, chosen[k]->end_effector, p.x(), p.y(), p.z(), axis);
+      jg["targets"].push_back(std::move(jt));
+    }
+    if (std::isfinite(rep.scene_clearance_m())) {
+      fmt::print("    smallest clearance to the scene: {:.3f} m ({})\n", rep.scene_clearance_m(),
+                 rep.scene_clearance_between());
+      jg["scene_clearance_m"] = rep.scene_clearance_m();
+      jg["scene_clearance_between"] = rep.scene_clearance_between();
+    }
+    jg["status"] = rep.status();
+    jg["solve_time_s"] = rep.solve_time_s();
+    jg["stability_index"] = rep.stability_index();
+    jg["joint_names"] = rep.joint_names();
+    jg["q"] = rep.q();
+  }
+
   std::vector<pl::Goal> goals_;
   std::string result_file_;
   double budget_s_ = 5.0;
   bool exit_when_done_ = true;
+  bool scene_ = true;
   std::unique_ptr<afford::ServiceClient<IkRequest, IkReply>> ik_;
-  afford::Subscription sub_;
+  afford::Subscription sub_, prim_sub_;
   std::mutex mutex_;
   std::optional<afford::msg::AffordanceHypotheses> first_;
+  std::deque<afford::msg::Primitives> primitives_;
 };
 
 }  // namespace

@@ -14,8 +14,11 @@ namespace afford::reachability {
 namespace {
 
 constexpr char kMagic[8] = {'A', 'F', 'F', 'R', 'M', 'A', 'P', '\0'};
-constexpr uint32_t kVersion = 1;
-constexpr int kZstdLevel = 3;  // zstd's default: ~0.3 s for 100 MB of mostly-zero cells
+// 2: the header ends with the sample ranges. Version 1 files are read as one range from
+// sample_offset.
+constexpr uint32_t kVersion = 2;
+constexpr uint32_t kMaxRanges = 1u << 20;  // a guard against a corrupted count
+constexpr int kZstdLevel = 3;              // zstd's default: ~0.3 s for 100 MB of mostly-zero cells
 
 uint64_t fnv1a(const uint8_t* p, std::size_t n, uint64_t h = 1469598103934665603ull) {
   for (std::size_t i = 0; i < n; ++i) {
@@ -90,9 +93,32 @@ void write_header(Writer& w, const MapHeader& h) {
   w.u64(h.samples);
   w.u64(h.sample_offset);
   w.str(h.note);
+  w.u32(static_cast<uint32_t>(h.ranges.size()));
+  for (const auto& r : h.ranges) {
+    w.u64(r.first);
+    w.u64(r.end);
+  }
 }
 
-MapHeader read_header(Reader& r, const std::string& file) {
+std::vector<SampleRange> read_ranges(Reader& r, uint32_t version, const MapHeader& h,
+                                     const std::string& file) {
+  if (version < 2) {
+    if (h.seed == 0 || h.samples == 0) return {};
+    return {{h.sample_offset, h.sample_offset + h.samples}};
+  }
+  const uint32_t n = r.u32();
+  if (n > kMaxRanges) throw MapError(fmt::format("{}: corrupted header ({} ranges)", file, n));
+  std::vector<SampleRange> out(n);
+  for (auto& x : out) {
+    x.first = r.u64();
+    x.end = r.u64();
+    if (x.end <= x.first || (&x != &out.front() && x.first <= (&x - 1)->end))
+      throw MapError(fmt::format("{}: corrupted header (sample ranges out of order)", file));
+  }
+  return out;
+}
+
+MapHeader read_header(Reader& r, uint32_t version, const std::string& file) {
   MapHeader h;
   h.robot_name = r.str();
   h.urdf_hash = r.u64();
@@ -113,6 +139,7 @@ MapHeader read_header(Reader& r, const std::string& file) {
   h.samples = r.u64();
   h.sample_offset = r.u64();
   h.note = r.str();
+  h.ranges = read_ranges(r, version, h, file);
   try {
     h.grid.validate();
   } catch (const std::invalid_argument& e) {
@@ -202,10 +229,43 @@ void ReachabilityMap::merge(const ReachabilityMap& o) {
     throw MapError(fmt::format("merge: maps of different quality kinds ({} and {})",
                                to_string(header_.kind), to_string(o.header_.kind)));
   }
+  if (header_.seed == o.header_.seed && header_.seed != 0) {
+    try {
+      header_.ranges = join_ranges(header_.ranges, o.header_.ranges);  // before any cell changes
+    } catch (const MapError& e) {
+      throw MapError(
+          fmt::format("merge: both maps hold samples of seed {}: {}", header_.seed, e.what()));
+    }
+    header_.sample_offset = header_.ranges.empty() ? 0 : header_.ranges.front().first;
+  } else {
+    header_.seed = 0;  // a mix of seeds: no single seed and no range describes it
+    header_.sample_offset = 0;
+    header_.ranges.clear();
+  }
   for (std::size_t i = 0; i < cells_.size(); ++i) cells_[i] = std::max(cells_[i], o.cells_[i]);
   header_.samples += o.header_.samples;
-  if (header_.seed != o.header_.seed)
-    header_.seed = 0;  // a mix of seeds: no single seed describes it
+}
+
+std::vector<SampleRange> join_ranges(const std::vector<SampleRange>& a,
+                                     const std::vector<SampleRange>& b) {
+  std::vector<SampleRange> all = a;
+  all.insert(all.end(), b.begin(), b.end());
+  std::sort(all.begin(), all.end(),
+            [](const SampleRange& x, const SampleRange& y) { return x.first < y.first; });
+  std::vector<SampleRange> out;
+  for (const auto& r : all) {
+    if (!out.empty() && r.first < out.back().end) {
+      throw MapError(
+          fmt::format("samples [{}, {}) and [{}, {}) overlap (generate the parts with "
+                      "--part K/N or another seed)",
+                      out.back().first, out.back().end, r.first, r.end));
+    }
+    if (!out.empty() && r.first == out.back().end)
+      out.back().end = r.end;  // adjacent: one range
+    else
+      out.push_back(r);
+  }
+  return out;
 }
 
 void ReachabilityMap::save(const std::string& path) const {
@@ -246,14 +306,14 @@ ReachabilityMap ReachabilityMap::load(const std::string& path) {
   Reader r(buf.data(), buf.size(), path);
   for (int i = 0; i < 8; ++i) r.u8();
   const uint32_t version = r.u32();
-  if (version != kVersion) {
-    throw MapError(fmt::format("{}: map format version {}, this build reads version {}", path,
+  if (version < 1 || version > kVersion) {
+    throw MapError(fmt::format("{}: map format version {}, this build reads versions 1 to {}", path,
                                version, kVersion));
   }
   const uint32_t hlen = r.u32();
   if (hlen > buf.size() - r.pos()) throw MapError(fmt::format("{}: truncated file (header)", path));
   Reader hr(buf.data() + r.pos(), hlen, path);
-  MapHeader header = read_header(hr, path);
+  MapHeader header = read_header(hr, version, path);
   for (uint32_t i = 0; i < hlen; ++i) r.u8();
   const uint64_t raw = r.u64();
   const uint64_t zn = r.u64();

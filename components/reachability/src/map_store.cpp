@@ -28,23 +28,31 @@ MapStore::MapStore(const std::vector<std::string>& files, const std::string& rob
   }
 }
 
-BatchResult MapStore::query(const BatchQuery& q) const {
+const MapStore::Entry* MapStore::find(const std::string& end_effector,
+                                      const std::string& kind) const {
   const Entry* chosen = nullptr;
   const auto rank = [](QualityKind k) {
     return k == QualityKind::fused_product ? 0 : k == QualityKind::stability ? 1 : 2;
   };
-  std::vector<std::string> have;
   for (const auto& e : maps_) {
     const auto& h = e.map->header();
-    have.push_back(fmt::format("{}/{}", h.end_effector, to_string(h.kind)));
-    if (h.end_effector != q.end_effector) continue;
-    if (!q.kind.empty()) {
-      if (q.kind == to_string(h.kind)) chosen = &e;
+    if (h.end_effector != end_effector) continue;
+    if (!kind.empty()) {
+      if (kind == to_string(h.kind)) chosen = &e;
     } else if (!chosen || rank(h.kind) < rank(chosen->map->header().kind)) {
       chosen = &e;
     }
   }
+  return chosen;
+}
+
+BatchResult MapStore::query(const BatchQuery& q) const {
+  const Entry* chosen = find(q.end_effector, q.kind);
   if (!chosen) {
+    std::vector<std::string> have;
+    for (const auto& e : maps_)
+      have.push_back(
+          fmt::format("{}/{}", e.map->header().end_effector, to_string(e.map->header().kind)));
     throw std::invalid_argument(fmt::format(
         "no {}map of end effector '{}' (loaded: {})", q.kind.empty() ? "" : q.kind + " ",
         q.end_effector, have.empty() ? "none" : fmt::format("{}", fmt::join(have, ", "))));

@@ -31,8 +31,11 @@ Eigen::Vector3d support(const PlacedShape& s, const Eigen::Vector3d& d) {
   return s.R * local + s.p;
 }
 
-Eigen::Vector3d minkowski(const PlacedShape& a, const PlacedShape& b, const Eigen::Vector3d& d) {
-  return support(a, d) - support(b, -d);
+Eigen::Vector3d minkowski(const PlacedShape& a, const PlacedShape& b, const Eigen::Vector3d& d,
+                          double margin) {
+  const Eigen::Vector3d m = support(a, d) - support(b, -d);
+  const double n = d.norm();
+  return margin > 0 && n > 0 ? Eigen::Vector3d(m + d * (margin / n)) : m;
 }
 
 bool same_direction(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
@@ -98,36 +101,88 @@ bool do_simplex(std::vector<Eigen::Vector3d>& s, Eigen::Vector3d& d) {
   return true;
 }
 
-double bounding_radius(const CollisionShape& s) {
-  switch (s.kind) {
+double bounding_radius(CollisionShape::Kind kind, const Eigen::Vector3d& size) {
+  switch (kind) {
     case CollisionShape::Kind::box:
-      return 0.5 * s.size.norm();
+      return 0.5 * size.norm();
     case CollisionShape::Kind::sphere:
-      return s.size.x();
+      return size.x();
     default:
-      return s.size.x() + 0.5 * s.size.y();
+      return size.x() + 0.5 * size.y();
   }
 }
 
 }  // namespace
 
-bool intersect(const PlacedShape& a, const PlacedShape& b) {
+double bounding_radius(const PlacedShape& s) {
+  return bounding_radius(s.kind, s.size);
+}
+
+double distance(const PlacedShape& a, const PlacedShape& b, double tolerance_m) {
+  if (intersect(a, b)) return 0.0;
+  // The centres lie inside the shapes: they come within the centres' distance.
+  double lo = 0.0, hi = (a.p - b.p).norm() + tolerance_m;
+  while (hi - lo > tolerance_m) {
+    const double mid = 0.5 * (lo + hi);
+    (intersect(a, b, mid) ? hi : lo) = mid;
+  }
+  return hi;
+}
+
+bool intersect(const PlacedShape& a, const PlacedShape& b, double margin) {
   Eigen::Vector3d d = b.p - a.p;
   if (d.squaredNorm() < 1e-30) d = Eigen::Vector3d::UnitX();
   std::vector<Eigen::Vector3d> s;
   s.reserve(4);
-  s.push_back(minkowski(a, b, d));
+  s.push_back(minkowski(a, b, d, margin));
   d = -s.back();
   // Convex shapes: GJK converges in a handful of iterations; the bound only guards degenerate
   // input.
   for (int iter = 0; iter < 64; ++iter) {
     if (d.squaredNorm() < 1e-30) return true;
-    const Eigen::Vector3d p = minkowski(a, b, d);
+    const Eigen::Vector3d p = minkowski(a, b, d, margin);
     if (p.dot(d) < 0) return false;  // a separating direction
     s.push_back(p);
     if (do_simplex(s, d)) return true;
   }
   return true;  // not separated: report a collision (the safe answer)
+}
+
+PlacedShape place(const CollisionShape& c, const Eigen::Isometry3d& X_WL) {
+  const Eigen::Isometry3d X = X_WL * c.X_LS;
+  return PlacedShape{c.kind, X.linear(), X.translation(), c.size};
+}
+
+std::vector<LinkShape> link_shapes(const RobotModel& model, const RobotData& data) {
+  std::vector<LinkShape> out;
+  const auto& links = model.links();
+  for (std::size_t i = 0; i < links.size(); ++i) {
+    if (links[i].collision.empty()) continue;
+    const Eigen::Isometry3d X_WL = frame_pose(model, data, static_cast<int>(i));
+    for (const auto& c : links[i].collision) out.push_back({static_cast<int>(i), place(c, X_WL)});
+  }
+  return out;
+}
+
+double penetration_depth(const PlacedShape& a, const PlacedShape& b, double tolerance_m) {
+  if (!intersect(a, b)) return 0.0;
+  // The deepest a point can lie inside b: its smallest half size or its radius.
+  const double deepest = b.kind == CollisionShape::Kind::box ? 0.5 * b.size.minCoeff() : b.size.x();
+  const auto shrunk = [&](double d) {
+    PlacedShape s = b;
+    if (s.kind == CollisionShape::Kind::box)
+      s.size -= Eigen::Vector3d::Constant(2 * d);
+    else
+      s.size.x() -= d;  // a sphere's or capsule's radius; a capsule's segment stays
+    return s;
+  };
+  double lo = 0.0, hi = deepest;  // a meets b shrunk by lo, and not (or only just) by hi
+  if (intersect(a, shrunk(hi))) return hi;
+  while (hi - lo > tolerance_m) {
+    const double mid = 0.5 * (lo + hi);
+    (intersect(a, shrunk(mid)) ? lo : hi) = mid;
+  }
+  return lo;
 }
 
 SelfCollision::SelfCollision(const RobotModel& model, const RobotDescription& description) {
@@ -136,7 +191,8 @@ SelfCollision::SelfCollision(const RobotModel& model, const RobotDescription& de
   for (std::size_t i = 0; i < links.size(); ++i) {
     for (const auto& c : links[i].collision) {
       shapes_of_link_[i].push_back(static_cast<int>(shapes_.size()));
-      shapes_.push_back(Shape{static_cast<int>(i), c, c.X_LS.translation(), bounding_radius(c)});
+      shapes_.push_back(
+          Shape{static_cast<int>(i), c, c.X_LS.translation(), bounding_radius(c.kind, c.size)});
     }
   }
   // The nearest ancestor with shapes: links without shapes are transparent for adjacency.
@@ -181,11 +237,8 @@ bool SelfCollision::in_collision(const RobotModel& model, const RobotData& data,
         const Eigen::Vector3d cb = X[static_cast<std::size_t>(lb)] * sb.center_L;
         const double r = sa.radius + sb.radius;
         if ((ca - cb).squaredNorm() > r * r) continue;
-        const Eigen::Isometry3d XA = X[static_cast<std::size_t>(la)] * sa.shape.X_LS;
-        const Eigen::Isometry3d XB = X[static_cast<std::size_t>(lb)] * sb.shape.X_LS;
-        const PlacedShape pa{sa.shape.kind, XA.linear(), XA.translation(), sa.shape.size};
-        const PlacedShape pb{sb.shape.kind, XB.linear(), XB.translation(), sb.shape.size};
-        if (intersect(pa, pb)) {
+        if (intersect(place(sa.shape, X[static_cast<std::size_t>(la)]),
+                      place(sb.shape, X[static_cast<std::size_t>(lb)]))) {
           if (first) *first = {la, lb};
           return true;
         }

@@ -5,9 +5,13 @@ end_effectors:
   left_hand:
     kind: hand
     link: l_tcp          # palm centre, Fig. 7 axes (see generate.py)
+    # palm corners (the hand box is 0.18 m along the fingers, x, by 0.09 m across, y): a lean or
+    # support keeps them on the surface
+    contacts: [[0.09, 0.045, 0], [0.09, -0.045, 0], [-0.09, 0.045, 0], [-0.09, -0.045, 0]]
   right_hand:
     kind: hand
     link: r_tcp
+    contacts: [[0.09, 0.045, 0], [0.09, -0.045, 0], [-0.09, 0.045, 0], [-0.09, -0.045, 0]]
   left_foot:
     kind: foot
     link: l_sole         # sole centre below the ankle: z up, x forward

@@ -41,8 +41,9 @@ struct Hypothesis {
   double best_stability = 0.0;  ///< max of Eq. 5 over the surface (0 without a stability map)
   bool reachable = false;       ///< Eq. 6: best_stability > sigma
   std::string maps;             ///< what answered: "stability + fused-product", or why nothing did
-  std::vector<reachability::PoseCandidate>
-      best;  ///< Sec. 3.3, X_SE in the stance frame, best first
+  /// Sec. 3.3, X_SE in the stance frame, best first: those of the best_k poses of this primitive
+  /// and end effector (over all its hypotheses, spread) that lie in this hypothesis's region.
+  std::vector<reachability::PoseCandidate> best;
   Tsr tsr;
   /// Planes: the primitive's convex hull in the xy plane of the TSR frame W (m, counter-clockwise),
   /// the perceived surface inside the extent box of tsr.bounds. Cylinders: empty.
@@ -50,11 +51,18 @@ struct Hypothesis {
 };
 
 struct HypothesisOptions {
-  double surface_resolution_m = 0.05;   ///< spacing of the surface samples of Eq. 5
-  double sigma = 0.2;                   ///< Eq. 6 threshold on stability
-  int best_k = 6;                       ///< Sec. 3.3
+  double surface_resolution_m = 0.05;  ///< spacing of the surface samples of Eq. 5
+  double sigma = 0.2;                  ///< Eq. 6 threshold on stability
+  int best_k = 6;  ///< Sec. 3.3: poses per primitive and end effector (Fig. 8: the six best)
+  /// Sec. 3.3: the poses of one primitive and end effector at least this far apart (TCP
+  /// positions), besides never two in one position cell of the map.
+  double min_pose_distance_m = 0.05;
   int max_points_per_primitive = 4000;  ///< bigger surfaces are sampled coarser (floors)
 };
+
+/// Whether a pose X_SE lies in a region (within the tolerances on the displacement d).
+bool in_region(const Tsr& tsr, const Eigen::Isometry3d& X_SE, double tol_m = 1e-6,
+               double tol_rad = 1e-6);
 
 class HypothesisGenerator {
  public:
@@ -78,7 +86,8 @@ class HypothesisGenerator {
 };
 
 /// The surface points of a primitive (in its own frame S) at a spacing: planes inside their hull,
-/// cylinders along their axis (where a grasping hand's TCP goes).
+/// cylinders along their axis (for rules whose TCP axis is the cylinder's: a hand that wraps around
+/// it is sampled on the ring at the radius instead, where its TCP goes).
 std::vector<Eigen::Vector3d> surface_points(const perception::Primitive& p, double spacing_m,
                                             int max_points);
 

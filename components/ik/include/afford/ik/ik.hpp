@@ -12,6 +12,7 @@
 // Objective: weighted distance to the rest posture. Solutions in self-collision are refused and the
 // next seed is tried.
 #include <chrono>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -21,6 +22,7 @@
 #include <Eigen/Geometry>
 
 #include <afford/affordances/hypotheses.hpp>
+#include <afford/ik/scene.hpp>
 #include <afford/robot/collision.hpp>
 #include <afford/robot/description.hpp>
 
@@ -33,20 +35,37 @@ struct Target {
   /// End-effector poses X_SE proposed by the reachability maps (Sec. 3.3; a hypothesis's best
   /// poses), best first: each becomes a seed (a damped-least-squares solution towards it).
   std::vector<Eigen::Isometry3d> pose_hints;
+  /// A contact on a plane (support, lean): the surface's outline in the region frame's xy (m,
+  /// convex, counter-clockwise). With it, every contact point of the end effector (the sole's or
+  /// palm's corners of the description) must lie inside the outline, at least
+  /// Request::contact_margin_m from its edges: the whole sole on the tread, not only its centre.
+  std::vector<Eigen::Vector2d> outline_W;
+  int primitive = -1;  ///< the primitive it touches (Primitive::id), -1: none
 };
 
 /// The target that utilises an affordance hypothesis: its end effector and TSR, named
-/// "h<id> <affordance> <end effector>", seeded by its best poses from the maps.
+/// "h<id> <affordance> <end effector>", seeded by its best poses from the maps; a plane's outline
+/// for the contact points, except for a grasp (a hand closes on a face smaller than its palm).
 Target target_of(const affordances::Hypothesis& h);
 
 struct Request {
   std::vector<Target> targets;
   double stability_margin_m = 0.02;  ///< the support polygon is shrunk by this
-  double time_budget_s = 2.0;        ///< over all seeds
-  int max_seeds = 12;                ///< DLS, pose hints, rest posture, extra, then random ones
-  uint64_t seed = 1;                 ///< random seeds' stream
+  /// Contact points at least this far inside a target's outline (issue 17: 1 cm; the bundled
+  /// robot's 0.24 m sole on a 0.28 m going leaves 2 cm each way at most).
+  double contact_margin_m = 0.01;
+  double time_budget_s = 2.0;  ///< over all seeds
+  int max_seeds = 12;          ///< DLS, pose hints, rest posture, extra, then random ones
+  uint64_t seed = 1;           ///< random seeds' stream
   std::vector<Eigen::VectorXd>
       extra_seeds;  ///< tried after the rest posture (e.g. from the maps' poses)
+  /// The scene (issue 17; obstacles_of() makes it from the perceived primitives): a solution whose
+  /// links reach into an obstacle deeper than collision_tolerance_m is refused like one in
+  /// self-collision (the next seed is tried). Exempt: the stance soles, and a target's hand or foot
+  /// against the primitive it touches (Target::primitive), up to contact_tolerance_m.
+  std::vector<Obstacle> obstacles;
+  double collision_tolerance_m = 0.005;
+  double contact_tolerance_m = 0.01;
   /// Optional (empty or dof values): where the robot is, for a motion that should stay near it
   /// (the next pose of a sequence). The damped-least-squares seed starts here instead of at the
   /// rest posture, and this configuration is the second seed.
@@ -68,7 +87,13 @@ struct Result {
   double stability_index = 0;       ///< Eq. 2 at q
   double solve_time_s = 0;
   int seeds_tried = 0;
-  std::string solver_status;  ///< Ipopt's status of the last solve
+  std::string solver_status;            ///< Ipopt's status of the last solve
+  std::vector<Eigen::Isometry3d> X_SE;  ///< each target's TCP at q, in the stance frame
+  /// With obstacles: the smallest signed distance of a checked link to the scene at q (m;
+  /// negative: the depth it reaches in; intended contacts and the stance soles left out), and
+  /// between what ("r_shin / p4 plane"). Infinite without obstacles.
+  double scene_clearance_m = std::numeric_limits<double>::infinity();
+  std::string scene_clearance_between;
 };
 const char* to_string(Result::Status s);
 
@@ -103,9 +128,14 @@ class WholeBodyIk {
   /// The residuals of a configuration, from FK alone (what a test checks independently).
   std::vector<Residual> residuals(const Eigen::VectorXd& q, const Request& request,
                                   double* stability_index) const;
+  /// Which links the scene check skips and which contacts it allows, for a request.
+  SceneRules scene_rules(const Request& request) const;
 
   const Eigen::Isometry3d& X_S_left_sole() const { return X_SL_; }
   const Eigen::Isometry3d& X_S_right_sole() const { return X_SR_; }
+  /// The kinematic root of the solutions (the left sole at its stance pose): forward_kinematics
+  /// with it places a solution q in the stance frame.
+  const robot::Root& root() const { return root_; }
 
  private:
   const robot::Robot& robot_;

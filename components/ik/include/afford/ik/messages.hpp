@@ -5,6 +5,10 @@
 
 namespace afford::ik {
 
+msg::IkObstacle to_msg(const Obstacle& o);
+/// Throws std::invalid_argument for an unknown shape, a non-finite pose or a negative size.
+Obstacle from_msg(const msg::IkObstacle& m);
+
 msg::IkRequest to_msg(const Request& r);
 /// dof: the robot's joint count (seeds and the initial configuration must have it). Throws
 /// std::invalid_argument naming what is wrong (bounds, sizes, non-finite values).

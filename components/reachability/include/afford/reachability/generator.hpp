@@ -27,7 +27,11 @@ struct GenerationOptions {
   uint64_t seed = 1;
   int threads = 1;
   uint64_t samples =
-      1'000'000;           ///< total samples the map should have (resuming continues up to it)
+      1'000'000;  ///< total samples the map should have (resuming continues up to it)
+  /// Index of the map's first sample: the map draws samples [first_sample, first_sample +
+  /// samples) of the seed. Disjoint parts of one seed (part_options) made by several processes or
+  /// machines merge to the map one process makes.
+  uint64_t first_sample = 0;
   double max_seconds = 0;  ///< > 0: stop after this long (the map keeps what was drawn)
   /// Distance between the soles' centres in the stance; <= 0: as at the rest posture.
   double stance_width_m = 0;
@@ -87,6 +91,10 @@ class Generator {
 /// docs/reachability.md).
 GenerationOptions coarse_options(const std::string& end_effector, uint64_t samples = 1'500'000,
                                  int threads = 2);
+
+/// Part k (0-based) of n of a map of `o.samples` samples: the same options, drawing the k-th of n
+/// contiguous, disjoint sample ranges. Throws std::invalid_argument unless 0 <= k < n.
+GenerationOptions part_options(GenerationOptions o, uint64_t k, uint64_t n);
 
 /// Generates one map per options and saves each as `prefix + end_effector + ".afrm"`; returns the
 /// files.

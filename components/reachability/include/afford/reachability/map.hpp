@@ -30,6 +30,17 @@ class MapError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// Sample indices [first, end) of one seed.
+struct SampleRange {
+  uint64_t first = 0, end = 0;
+  bool operator==(const SampleRange&) const = default;
+};
+
+/// The union of two range lists (each sorted and disjoint); throws MapError naming the first
+/// overlap.
+std::vector<SampleRange> join_ranges(const std::vector<SampleRange>& a,
+                                     const std::vector<SampleRange>& b);
+
 struct MapHeader {
   std::string robot_name;
   uint64_t urdf_hash = 0;        ///< RobotModel::urdf_hash of the robot it was made for
@@ -38,10 +49,15 @@ struct MapHeader {
   double stance_width_m = 0.2;   ///< distance between the soles' centres in the stance
   QualityKind kind = QualityKind::stability;
   GridSpec grid;
-  uint64_t seed = 0;     ///< generation seed
-  uint64_t samples = 0;  ///< samples drawn so far (resuming continues from here)
-  uint64_t sample_offset =
-      0;             ///< first sample index of this map (maps of one seed split across machines)
+  uint64_t seed = 0;     ///< generation seed (0: a merge of several seeds)
+  uint64_t samples = 0;  ///< samples drawn so far, in all (resuming continues from here)
+  /// First sample index of a generated map: maps of one seed split across processes or machines
+  /// draw disjoint index ranges (GenerationOptions::first_sample), and merge to the map one process
+  /// would have made.
+  uint64_t sample_offset = 0;
+  /// The sample indices of `seed` this map holds, [first, end), sorted, disjoint and not adjacent
+  /// (empty for a merge of several seeds): what merge() checks to never count a sample twice.
+  std::vector<SampleRange> ranges;
   std::string note;  ///< free text: how it was made
 };
 
@@ -69,7 +85,8 @@ class ReachabilityMap {
   uint64_t filled() const;                               ///< cells with a quality above 0
   std::vector<uint64_t> histogram(int bins = 10) const;  ///< of filled cells' qualities
 
-  /// Cell-wise maximum (associative, commutative). Throws MapError if the maps do not match.
+  /// Cell-wise maximum (associative, commutative). Throws MapError if the maps do not match, or if
+  /// both hold a sample of the same seed (overlapping ranges: it would be counted twice).
   void merge(const ReachabilityMap& other);
   void check_compatible(const ReachabilityMap& other, const std::string& what) const;
 

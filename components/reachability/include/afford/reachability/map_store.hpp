@@ -35,6 +35,9 @@ class MapStore {
     std::shared_ptr<const ReachabilityMap> map;
   };
   const std::vector<Entry>& maps() const { return maps_; }
+  /// The map of an end effector: of `kind` ("stability", "fused-product", ...), or with kind ""
+  /// the fused product, else the stability map, else the first loaded. Null when there is none.
+  const Entry* find(const std::string& end_effector, const std::string& kind) const;
   /// Throws std::invalid_argument (unknown end effector or kind, bad alignment, too many points).
   BatchResult query(const BatchQuery& q) const;
 

@@ -14,6 +14,10 @@ struct AxisAlignment {
   Eigen::Vector3d direction_S = Eigen::Vector3d::UnitZ();
 };
 
+/// The angle step that samples a full circle of orientations finely enough that no orientation cell
+/// of the grid is stepped over: half the smallest bin width (radians).
+double orientation_step_rad(const GridSpec& spec);
+
 /// The orientation cells an AxisAlignment touches (Omega of Eq. 5), sampled finely enough that
 /// every cell the free rotation passes through is hit.
 class OrientationSet {
@@ -44,10 +48,29 @@ struct PoseCandidate {
   int point;  ///< index of the surface point
 };
 
-/// Sec. 3.3: the k best poses over all points and orientations, best first (ties: lower point
-/// index).
+/// Sec. 3.3's selection: the k best of the candidates with a quality above 0, spread over the
+/// workspace: at most one per position cell of the grid, and every two TCP positions at least
+/// min_distance_m apart. Best first; ties: lower `point`, then the earlier candidate.
+std::vector<PoseCandidate> select_spread(const Grid& grid, std::vector<PoseCandidate> candidates,
+                                         int k, double min_distance_m = 0.0);
+
+/// The candidates of Sec. 3.3 at surface points: each point's best orientation of the set (none
+/// where nothing is reached).
+std::vector<PoseCandidate> point_candidates(const ReachabilityMap& map,
+                                            const std::vector<Eigen::Vector3d>& points_S,
+                                            const OrientationSet& set);
+
+/// The candidates of Sec. 3.3 for explicit poses (a cylinder's ring, where every position has its
+/// own orientation): each pose with its quality (none where nothing is reached); `point` is the
+/// pose's index.
+std::vector<PoseCandidate> pose_candidates(const ReachabilityMap& map,
+                                           const std::vector<Eigen::Isometry3d>& poses_S);
+
+/// Sec. 3.3: the k best poses over all points and the set's orientations, spread as select_spread
+/// does (at most one per position cell, min_distance_m apart), best first.
 std::vector<PoseCandidate> best_poses(const ReachabilityMap& map,
                                       const std::vector<Eigen::Vector3d>& points_S,
-                                      const OrientationSet& set, int k);
+                                      const OrientationSet& set, int k,
+                                      double min_distance_m = 0.0);
 
 }  // namespace afford::reachability

@@ -24,8 +24,33 @@ struct PlacedShape {
   Eigen::Vector3d size;
 };
 
-/// Whether two convex shapes intersect (GJK on their support functions).
-bool intersect(const PlacedShape& a, const PlacedShape& b);
+/// Whether two convex shapes intersect, or with margin_m > 0 come within margin_m of each other
+/// (GJK on their support functions, the margin as a sphere added to one of them).
+bool intersect(const PlacedShape& a, const PlacedShape& b, double margin_m = 0.0);
+
+/// The distance between two convex shapes (m), to tolerance_m; 0 when they intersect.
+double distance(const PlacedShape& a, const PlacedShape& b, double tolerance_m = 1e-4);
+
+/// The radius of a sphere about the shape's centre that holds it (a cheap first test).
+double bounding_radius(const PlacedShape& s);
+
+/// How deep a reaches into b (m): the largest d for which a meets b shrunk by d on every side (b's
+/// points at least d inside its surface), to tolerance_m; 0 when they do not intersect. Shrinking a
+/// box, sphere or capsule by d is exact (its half sizes or radius less d), so this is the depth of
+/// a's deepest point below b's surface, found by bisection on intersect().
+double penetration_depth(const PlacedShape& a, const PlacedShape& b, double tolerance_m = 1e-4);
+
+/// A collision shape of a link, placed by forward kinematics.
+struct LinkShape {
+  int link;
+  PlacedShape shape;
+};
+/// Every collision shape of the robot, after forward_kinematics, in the frame of its root pose.
+std::vector<LinkShape> link_shapes(const RobotModel& model, const RobotData& data);
+
+/// A shape of link L placed with the link at X_WL (cylinders stay cylinders: intersect() treats
+/// them as their capsules).
+PlacedShape place(const CollisionShape& shape, const Eigen::Isometry3d& X_WL);
 
 class SelfCollision {
  public:

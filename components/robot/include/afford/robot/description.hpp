@@ -35,7 +35,8 @@ struct EndEffector {
   enum class Kind { hand, foot } kind = Kind::hand;
   int link = -1;                                           ///< link index in the model
   Eigen::Isometry3d X_LE = Eigen::Isometry3d::Identity();  ///< TCP in the link frame
-  std::vector<Eigen::Vector3d> contacts_E;                 ///< sole contact points (feet), in E
+  std::vector<Eigen::Vector3d>
+      contacts_E;  ///< contact points, in E: sole corners (feet), palm corners
 };
 
 struct RobotDescription {
