@@ -79,18 +79,19 @@ int main(int argc, char** argv) {
       obstacle("wall", {0.75 + t / 2, 0, 1.1}, {t, 4, 2.2})};
   const auto clear_of_scene = [&](const Eigen::VectorXd& q, const afford::ik::Request& req) {
     rb::RobotData d(robot.model);
-    rb::forward_kinematics(robot.model, d, q, solver.root());
+    rb::forward_kinematics(robot.model, d, q, solver.root(req));
     return afford::ik::worst_penetration(rb::link_shapes(robot.model, d), scene,
                                          solver.scene_rules(req))
                .value_m <= 0;
   };
-  const auto make = [&](const std::string& eef, bool with_hand) {
+  // eef's samples, with `hand`'s pose there when given (a step: the other foot stands).
+  const auto make = [&](const std::string& eef, const std::string& hand) {
     afford::reachability::GenerationOptions o;
     o.end_effector = eef;
     const afford::reachability::Generator gen(robot, o);
     std::vector<Case> cases;
-    const auto& rh = robot.description.end_effector("right_hand");
-    const auto& lf = robot.description.end_effector("left_foot");
+    const bool with_hand = !hand.empty();
+    const auto& rh = robot.description.end_effector(with_hand ? hand : "right_hand");
     rb::RobotData d(robot.model);
     for (uint64_t i = 0; static_cast<int>(cases.size()) < n_targets; ++i) {
       const auto s = gen.sample(i);
@@ -102,11 +103,12 @@ int main(int argc, char** argv) {
       t.tsr.X_SW = s.X_SE;
       c.targets.push_back(t);
       if (with_hand) {
-        rb::forward_kinematics(robot.model, d, s.q,
-                               rb::Root{lf.link, solver.X_S_left_sole() * lf.X_LE.inverse()});
+        afford::ik::Request step;
+        step.targets = c.targets;
+        rb::forward_kinematics(robot.model, d, s.q, solver.root(step));
         afford::ik::Target h;
-        h.end_effector = "right_hand";
-        h.name = "right_hand";
+        h.end_effector = hand;
+        h.name = hand;
         h.tsr.X_SW = rb::frame_pose(robot.model, d, rh.link) * rh.X_LE;
         c.targets.push_back(h);
       }
@@ -120,8 +122,11 @@ int main(int argc, char** argv) {
   fmt::print(
       "| case | targets | success | median (ms) | p95 (ms) |\n| --- | --- | --- | --- | --- |\n");
   std::vector<std::pair<std::string, std::vector<Case>>> all;
-  all.emplace_back("one hand TSR", make("right_hand", false));
-  if (!hand_only) all.emplace_back("hand + foot TSRs", make("right_foot", true));
+  all.emplace_back("one hand TSR", make("right_hand", ""));
+  if (!hand_only) {
+    all.emplace_back("hand + foot TSRs", make("right_foot", "right_hand"));
+    all.emplace_back("left hand + left foot TSRs", make("left_foot", "left_hand"));
+  }
   for (const auto& [name, cases] : all) {
     Stats ours, with_scene, base;
     for (const auto& c : cases) {

@@ -2,6 +2,7 @@
 // simulator.
 #include "perception_cmd.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -11,6 +12,7 @@
 
 #include <afford/affordances/hypotheses.hpp>
 #include <afford/affordances/messages.hpp>
+#include <afford/affordances/projection.hpp>
 #include <afford/core/exit_codes.hpp>
 #include <afford/core/geometry.hpp>
 #include <afford/core/json_introspection.hpp>
@@ -21,6 +23,7 @@
 #include <afford/perception/params.hpp>
 #include <afford/perception/segmentation.hpp>
 #include <afford/perception/sim_view.hpp>
+#include <afford/reachability/slice.hpp>
 #include <afford/sim/camera.hpp>
 #include <afford/sim/raycast.hpp>
 #include <afford/sim/scene.hpp>
@@ -45,7 +48,33 @@ struct PerceiveOptions {
   std::vector<std::string> maps;
   std::vector<double> camera_position{0.05, 0.0, 1.55}, camera_look_at{1.0, 0.0, 0.9};
   double sigma = aff::HypothesisOptions{}.sigma;
+  // --project: Figs. 8d / 9
+  std::string project, project_eef = "right_hand";
+  bool normalize = false;
 };
+
+// Figs. 8d / 9: the end effector's best map (fused M*S first) projected onto the primitives.
+void write_projection(const PerceiveOptions& o, const per::Cloud& cloud,
+                      const per::SegmentationResult& r, const std::vector<aff::Hypothesis>& hs,
+                      const afford::reachability::MapStore* store, const Eigen::Isometry3d& X_SC) {
+  const auto* e = store ? store->find(o.project_eef, "") : nullptr;
+  if (!e)
+    throw std::invalid_argument(
+        fmt::format("--project: no map of '{}' among --maps", o.project_eef));
+  const auto img = aff::project_quality(cloud, r, hs, *e->map, o.project_eef, X_SC);
+  afford::reachability::SliceImage png;
+  png.width = static_cast<int>(img.width);
+  png.height = static_cast<int>(img.height);
+  png.rgb = aff::render(img, o.normalize);
+  afford::reachability::write_png(o.project, png);
+  const auto rated =
+      std::count_if(img.quality.begin(), img.quality.end(), [](float q) { return q >= 0; });
+  fmt::print(
+      "wrote {}: the {} map of {} ({}) on {} pixels of its hypotheses' primitives, {} best "
+      "poses marked{}\n",
+      o.project, to_string(e->map->header().kind), o.project_eef, e->file, rated,
+      img.best_pixels.size(), o.normalize ? ", qualities scaled to [0, 1]" : "");
+}
 
 void print_hypotheses(const std::vector<aff::Hypothesis>& hs) {
   int reachable = 0;
@@ -127,6 +156,9 @@ int perceive(const PerceiveOptions& o) {
     ho.sigma = o.sigma;
     const aff::HypothesisGenerator gen(aff::RuleSet::load(o.rules), robot.description, store, ho);
     hs = gen.generate(r.primitives, X_SC);
+    if (!o.project.empty()) write_projection(o, cloud, r, hs, store.get(), X_SC);
+  } else if (!o.project.empty()) {
+    throw std::invalid_argument("--project needs --affordances and --maps");
   }
   msg::Header h;
   h.frame_id(cloud.frame_id);
@@ -211,6 +243,12 @@ void add_perception_commands(CLI::App& app, int& rc) {
       ->delimiter(',')
       ->expected(3);
   pc->add_option("--sigma", po->sigma, "Eq. 6 stability threshold")->capture_default_str();
+  pc->add_option("--project", po->project,
+                 "PNG: the map's quality on the primitives as the camera saw them, best poses "
+                 "marked (Figs. 8d, 9; --affordances)");
+  pc->add_option("--project-eef", po->project_eef, "end effector of --project")
+      ->capture_default_str();
+  pc->add_flag("--normalize", po->normalize, "--project: qualities scaled to [0, 1] (Fig. 4)");
   pc->callback([po, &rc] {
     rc = guarded<per::InputError, ParameterError, aff::RulesError, afford::robot::ModelError,
                  afford::reachability::MapError>("afford perceive", [&] { return perceive(*po); });

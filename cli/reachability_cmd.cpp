@@ -289,6 +289,7 @@ struct SliceArgs {
   std::string map, out, normal = "z", axis, direction = "0,0,1";
   double value = 1.0;
   int scale = 8;
+  bool normalize = false;
 };
 
 int slice(const SliceArgs& a) {
@@ -296,7 +297,8 @@ int slice(const SliceArgs& a) {
   std::optional<OrientationSet> set;
   if (!a.axis.empty()) set.emplace(orientation_set(m.grid(), a.axis, a.direction));
   if (a.normal.size() != 1) throw std::invalid_argument("--normal must be x, y or z");
-  const auto img = render_slice(m, a.normal[0], a.value, set ? &*set : nullptr, a.scale);
+  auto img = render_slice(m, a.normal[0], a.value, set ? &*set : nullptr, a.scale);
+  if (a.normalize) normalize(img);
   write_png(a.out, img);
   const auto reached =
       std::count_if(img.quality.begin(), img.quality.end(), [](double q) { return q > 0; });
@@ -426,6 +428,8 @@ void add_reachability_commands(CLI::App& app, int& rc, const std::atomic<bool>& 
                   "all orientations)");
   slc->add_option("--direction", sl->direction, "x,y,z")->capture_default_str();
   slc->add_option("--scale", sl->scale, "pixels per cell")->capture_default_str();
+  slc->add_flag("--normalize", sl->normalize,
+                "scale the slice's qualities to the full range [0, 1] (Fig. 4)");
   slc->callback([sl, &rc] { rc = guarded([&] { return slice(*sl); }); });
 
   auto q = std::make_shared<QueryArgs>();

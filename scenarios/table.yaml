@@ -11,6 +11,22 @@ components:
     args: [reachability, generate, --robot, "${scenario_dir}/../components/robot/models/armar4_like/armar4_like.yaml",
            --eef, right_hand, --coarse, -j, "2", -q, --resume,
            -o, "${cache_dir}/armar4_like-right_hand-coarse.afrm"]
+  # The right hand's extended manipulability map (ref. 19), fused with its stability map into M*S
+  # (Eq. 3): Sec. 3.3's poses come from it.
+  - name: map_right_hand_m
+    executable: afford
+    task: true
+    after: [map_right_hand]
+    args: [reachability, generate, --robot, "${scenario_dir}/../components/robot/models/armar4_like/armar4_like.yaml",
+           --eef, right_hand, --kind, manipulability, --coarse, -j, "2", -q, --resume,
+           -o, "${cache_dir}/armar4_like-right_hand-coarse-manipulability.afrm"]
+  - name: fuse_right_hand
+    executable: afford
+    task: true
+    after: [map_right_hand, map_right_hand_m]
+    args: [reachability, fuse, --op, product, "${cache_dir}/armar4_like-right_hand-coarse.afrm",
+           "${cache_dir}/armar4_like-right_hand-coarse-manipulability.afrm",
+           -o, "${cache_dir}/armar4_like-right_hand-coarse-fused.afrm"]
   - name: camera
     executable: afford-sim-camera
     params: {scene: "${scenario_dir}/../components/sim/scenes/table.yaml", camera: robot_head, rate_hz: 1}
@@ -18,8 +34,8 @@ components:
     executable: afford-perception
   - name: affordances
     executable: afford-affordances
-    after: [map_right_hand]
+    after: [fuse_right_hand]
     params:
-      maps: ["${cache_dir}/armar4_like-right_hand-coarse.afrm"]
+      maps: ["${cache_dir}/armar4_like-right_hand-coarse.afrm", "${cache_dir}/armar4_like-right_hand-coarse-fused.afrm"]
       camera_position_m: [0.05, 0.0, 1.55]
       camera_look_at_m: [0.95, -0.4, 0.75]

@@ -37,6 +37,7 @@ set_tests_properties(test_data_manifest_test PROPERTIES LABELS unit TIMEOUT 60)
 
 afford_test(params_test unit SOURCES unit/params_test.cpp LIBS afford_util)
 afford_test(data_dir_test unit SOURCES unit/data_dir_test.cpp LIBS afford_util)
+afford_test(goals_test unit SOURCES unit/goals_test.cpp LIBS afford_planner)
 afford_test(introspection_test unit SOURCES unit/introspection_test.cpp LIBS afford_core afford_cli_support)
 afford_test(transport_test unit SOURCES unit/transport_test.cpp LIBS afford_core)
 afford_test(shm_clean_stale_test unit SOURCES unit/shm_clean_stale_test.cpp LIBS afford_util)

@@ -1,5 +1,5 @@
 # Affordance extraction (Sec. 3.1-3.3): rules (Table 1), hypotheses, reachability (Eq. 5/6), poses, TSRs.
-add_library(afford_affordances STATIC src/rules.cpp src/hypotheses.cpp)
+add_library(afford_affordances STATIC src/rules.cpp src/hypotheses.cpp src/projection.cpp)
 target_include_directories(afford_affordances PUBLIC include)
 target_link_libraries(afford_affordances PUBLIC afford_perception afford_reachability afford_robot PRIVATE fmt::fmt yaml-cpp)
 afford_target_warnings(afford_affordances)

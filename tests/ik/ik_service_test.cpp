@@ -64,9 +64,9 @@ TEST(IkService, SolvesReportsInfeasibleAndRefusesBadRequests) {
                 .norm(),
             1e-3);
   ASSERT_EQ(r.reply.tcp_poses().size(), 1u);
-  EXPECT_LT((afford::msg::from_msg(r.reply.tcp_poses()[0]).translation() - s.X_SE.translation())
-                .norm(),
-            1e-3);
+  EXPECT_LT(
+      (afford::msg::from_msg(r.reply.tcp_poses()[0]).translation() - s.X_SE.translation()).norm(),
+      1e-3);
   EXPECT_TRUE(std::isinf(r.reply.scene_clearance_m())) << "no obstacles: no clearance";
   // The same target with a floor as the scene (the stance soles stand on it): solved, the
   // clearance reported over DDS as the library computes it.

@@ -2,6 +2,7 @@
 // construction) are solved, and every constraint of the result is checked here with FK; TSRs with a
 // free rotation are respected; an unreachable target comes back infeasible within its budget.
 #include <chrono>
+#include <tuple>
 
 #include <gtest/gtest.h>
 
@@ -138,6 +139,65 @@ TEST_F(WholeBodyIkTest, PoseHintsOfTheMapsSeedTheSolver) {
   t.pose_hints[0].translation().x() = std::nan("");
   req.targets = {t};
   EXPECT_THROW(solver.solve(req), std::invalid_argument);
+}
+
+TEST_F(WholeBodyIkTest, EitherFootSteps) {
+  // Issue 17: a step of either foot with the hand of its side, the other sole standing (the
+  // stepping samples of the reachability generator stand on it too: feasible by construction).
+  const ik::WholeBodyIk solver(*robot_);
+  using Case = std::tuple<std::string, std::string, std::string>;  // steps, hand, stands
+  for (const auto& [foot, hand, stand] : std::vector<Case>{
+           {"right_foot", "right_hand", "left_foot"}, {"left_foot", "left_hand", "right_foot"}}) {
+    afford::reachability::GenerationOptions o;
+    o.end_effector = foot;
+    const afford::reachability::Generator gen(*robot_, o);
+    const auto& m = robot_->model;
+    const auto& standing = robot_->description.end_effector(stand);
+    const Eigen::Isometry3d X_S_stand =
+        stand == "left_foot" ? solver.X_S_left_sole() : solver.X_S_right_sole();
+    const rb::Root root{standing.link, X_S_stand * standing.X_LE.inverse()};
+    rb::RobotData d(m);
+    int solved = 0, tried = 0;
+    for (uint64_t i = 0; tried < 5 && i < 200000; ++i) {
+      const auto s = gen.sample(i);
+      if (!s.valid || s.quality < 0.3) continue;
+      ++tried;
+      rb::forward_kinematics(m, d, s.q, root);
+      const auto& h = robot_->description.end_effector(hand);
+      ik::Request req;
+      ik::Target tf, th;
+      tf.end_effector = foot;
+      tf.name = foot;
+      tf.tsr.X_SW = s.X_SE;
+      th.end_effector = hand;
+      th.name = hand;
+      th.tsr.X_SW = rb::frame_pose(m, d, h.link) * h.X_LE;
+      req.targets = {tf, th};
+      EXPECT_EQ(solver.root(req).link, standing.link) << foot;
+      const auto r = solver.solve(req);
+      EXPECT_EQ(r.status, ik::Result::Status::solved) << foot << " sample " << i;
+      if (r.status != ik::Result::Status::solved) continue;
+      ++solved;
+      // Independently: the foot where asked, the CoM over the standing sole.
+      rb::forward_kinematics(m, d, r.q, root);
+      const auto& f = robot_->description.end_effector(foot);
+      EXPECT_LT(
+          ((rb::frame_pose(m, d, f.link) * f.X_LE).translation() - s.X_SE.translation()).norm(),
+          1e-3);
+      std::vector<Eigen::Vector3d> sole;
+      for (const auto& c : standing.contacts_E) sole.push_back(X_S_stand * c);
+      EXPECT_GE(rb::signed_distance(rb::support_polygon(sole), rb::center_of_mass(m, d).head<2>()),
+                req.stability_margin_m - 1e-4)
+          << foot;
+    }
+    EXPECT_EQ(tried, 5) << foot;
+    EXPECT_GE(solved, 4) << foot;  // ik_bench: 95 % of such steps within 1 s
+  }
+  ik::Request both;
+  both.targets.resize(2);
+  both.targets[0].end_effector = "left_foot";
+  both.targets[1].end_effector = "right_foot";
+  EXPECT_THROW(solver.solve(both), std::invalid_argument);
 }
 
 TEST_F(WholeBodyIkTest, ATargetBehindAWallIsNotSolved) {

@@ -58,6 +58,21 @@ echo "$aff" | grep -q "H_R: 0 reachable" || fail "--affordances without maps: $a
 echo "rules: [" > "$tmp/bad_rules.yaml"
 expect_78 "$bin/afford" perceive "$tmp/door.pcd" --affordances --rules "$tmp/bad_rules.yaml" | grep -q "malformed YAML" ||
   fail "bad rules file"
+# --project (Figs. 8d, 9): the right hand's map on the staircase's primitives as the head saw them.
+"$bin/afford" reachability generate --robot "$scenes/../../robot/models/armar4_like/armar4_like.yaml" \
+  --eef right_hand --coarse --samples 300000 -j 2 -q -o "$tmp/rh.afrm"
+out=$("$bin/afford" sim render "$scenes/staircase.yaml" --camera robot_head_step -o "$tmp/stairs.pcd")
+proj=$("$bin/afford" perceive "$tmp/stairs.pcd" --gravity "${out##*frame: }" --affordances --maps "$tmp/rh.afrm" \
+  --camera-position 0.05,0,1.55 --camera-look-at 0.75,0,0.5 --project "$tmp/fig9.png" --normalize)
+echo "$proj" | grep -q "wrote $tmp/fig9.png: the stability map of right_hand" || fail "--project: $proj"
+python3 - "$tmp/fig9.png" <<'PY' || fail "--project: not a 640 x 480 PNG"
+import struct, sys
+b = open(sys.argv[1], "rb").read()
+assert b[:8] == b"\x89PNG\r\n\x1a\n"
+assert struct.unpack(">II", b[16:24]) == (640, 480), struct.unpack(">II", b[16:24])
+PY
+set +e; err=$("$bin/afford" perceive "$tmp/stairs.pcd" --gravity "${out##*frame: }" --affordances --project "$tmp/x.png" 2>&1); rc=$?; set -e
+[ $rc -eq 64 ] && echo "$err" | grep -q "no map of 'right_hand'" || fail "--project without maps: exit $rc ($err)"
 # afford ik solve: Fig. 10 from the CLI (the hold of the right handrail and a step on the first tread).
 list=$("$bin/afford" ik solve "$scenes/staircase.yaml" --camera robot_head_step --stance 0.65,-0.25)
 hold=$(echo "$list" | awk '$2 == "hold" && $3 == "right_hand" {print substr($1, 2); exit}')

@@ -9,7 +9,9 @@
 #include <afford/reachability/generator.hpp>
 #include <afford/reachability/query.hpp>
 #include <afford/reachability/slice.hpp>
+#include <afford/robot/collision.hpp>
 #include <afford/robot/kinematics.hpp>
+#include <afford/robot/manipulability.hpp>
 #include <afford/robot/stability.hpp>
 
 #include "test_support.hpp"
@@ -127,6 +129,50 @@ TEST(Generation, EveryStoredCellIsConsistentWithFk) {
   }
   EXPECT_GT(checked, 100);
   EXPECT_EQ(map.cells(), expect);  // the map is exactly the max over its samples (Eq. 1)
+}
+
+TEST(Generation, ManipulabilityMapHoldsRef19OfEverySample) {
+  // An M map (--kind manipulability): every stored cell is the maximum of ref. 19's measure over
+  // its samples, recomputed here from FK: the whole-body Jacobian of the TCP, directional limit
+  // penalties, the right arm's distance to the rest of the body.
+  GenerationOptions o = options(8000, 2);
+  o.kind = QualityKind::manipulability;
+  const Generator gen(bundled(), o);
+  ReachabilityMap map = gen.make_map();
+  gen.run(map);
+  const auto& m = bundled().model;
+  const auto& d = bundled().description;
+  const auto& lf = d.end_effector("left_foot");
+  const auto& hand = d.end_effector("right_hand");
+  const robot::SelfCollision sc(m, d);
+  const auto arm = robot::limb_of(m, hand.link);
+  std::vector<int> joints;
+  for (int j = 0; j < m.dof(); ++j) joints.push_back(j);
+  Eigen::Isometry3d X_SL = Eigen::Isometry3d::Identity();
+  X_SL.translation() = Eigen::Vector3d(0, 0.1, 0);
+  robot::RobotData data(m);
+  std::vector<uint8_t> expect(map.cells().size(), 0);
+  double lo = 1, hi = 0;
+  for (uint64_t i = 0; i < 8000; ++i) {
+    const auto s = gen.sample(i);
+    if (!s.valid || s.quality <= 0 || s.cell < 0) continue;
+    robot::forward_kinematics(m, data, s.q, robot::Root{lf.link, X_SL * lf.X_LE.inverse()});
+    robot::Jacobian6 J;
+    robot::frame_jacobian(m, data, hand.link, J, hand.X_LE.translation());
+    const double q =
+        robot::extended_manipulability(J, robot::joint_limit_penalties(m.limits(), s.q, joints),
+                                       sc.limb_distance(m, data, arm, 0.23));
+    EXPECT_NEAR(s.quality, q, 1e-12);
+    lo = std::min(lo, q);
+    hi = std::max(hi, q);
+    auto& e = expect[static_cast<std::size_t>(s.cell)];
+    e = std::max(e, ReachabilityMap::quantize(s.quality));
+  }
+  EXPECT_EQ(map.cells(), expect);
+  EXPECT_GT(map.filled(), 50u);
+  EXPECT_LT(lo, hi);
+  EXPECT_LE(hi, 1.0);
+  EXPECT_EQ(map.header().kind, QualityKind::manipulability);
 }
 
 TEST(Generation, SameMapForAnyThreadCountAndAcrossResume) {
@@ -255,6 +301,38 @@ TEST(Generation, FootMapStandsOnTheOtherSoleAlone) {
     EXPECT_NEAR(robot::stability_index(polygon, robot::center_of_mass(m, data).head<2>()),
                 s.quality, 1e-12);
     EXPECT_EQ(map.grid().index(robot::frame_pose(m, data, rf.link) * rf.X_LE), s.cell);
+    ++stored;
+  }
+  EXPECT_GT(stored, 20);
+}
+
+TEST(Generation, LeftFootMapStandsOnTheRightSole) {
+  // Either foot steps (issue 17): the left foot's map stands on the right sole alone.
+  GenerationOptions o = options(20000);
+  o.end_effector = "left_foot";
+  o.grid.min_m = {-0.6, -0.4, 0.0};
+  o.grid.max_m = {0.6, 0.8, 0.8};
+  const Generator gen(bundled(), o);
+  ReachabilityMap map = gen.make_map();
+  gen.run(map);
+  EXPECT_GT(map.filled(), 20u);
+  const auto& m = bundled().model;
+  const auto& lf = bundled().description.end_effector("left_foot");
+  const auto& rf = bundled().description.end_effector("right_foot");
+  robot::RobotData data(m);
+  Eigen::Isometry3d X_SR = Eigen::Isometry3d::Identity();
+  X_SR.translation() = Eigen::Vector3d(0, -0.1, 0);
+  std::vector<Eigen::Vector3d> sole;
+  for (const auto& c : rf.contacts_E) sole.push_back(X_SR * c);
+  const auto polygon = robot::support_polygon(sole);
+  int stored = 0;
+  for (uint64_t i = 0; i < 20000 && stored < 200; ++i) {
+    const auto s = gen.sample(i);
+    if (!s.valid || s.quality <= 0) continue;
+    robot::forward_kinematics(m, data, s.q, robot::Root{rf.link, X_SR * rf.X_LE.inverse()});
+    EXPECT_NEAR(robot::stability_index(polygon, robot::center_of_mass(m, data).head<2>()),
+                s.quality, 1e-12);
+    EXPECT_EQ(map.grid().index(robot::frame_pose(m, data, lf.link) * lf.X_LE), s.cell);
     ++stored;
   }
   EXPECT_GT(stored, 20);

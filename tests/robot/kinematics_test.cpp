@@ -336,20 +336,57 @@ TEST(Manipulability, PlanarTwoLinkArmClosedForm) {
     const Eigen::MatrixXd Jxy = J.topRows<2>();
     EXPECT_NEAR(yoshikawa(Jxy), l1 * l2 * std::abs(std::sin(q2)), 1e-12) << q2;
   }
-  // Extended measure: in [0, 1], 0 at a singularity, lowered near a joint limit.
-  forward_kinematics(m, d, Eigen::Vector2d(0.0, M_PI / 2));
+  // Ref. 19's extended measure, by hand at q = (0, pi/2): J = [[-0.4, -0.4], [0.7, 0]]. Joint 2
+  // is 1.43 rad from its upper limit (3) and 4.57 from its lower one: Tsai's gradient
+  // 36 (a - b) / (4 a^2 b^2) = 0.6626, so moving it up is penalised by 1 / sqrt(1.6626) = 0.7756,
+  // moving it down not at all (joint 1 is mid-range: no penalty).
+  const Eigen::Vector2d q(0.0, M_PI / 2);
+  forward_kinematics(m, d, q);
   Jacobian6 J;
   frame_jacobian(m, d, m.link_index("tip"), J);
   const Eigen::MatrixXd Jxy = J.topRows<2>();
-  const double mid = extended_manipulability(
-      Jxy, joint_limit_weights(m.limits(), Eigen::Vector2d(0, M_PI / 2), {0, 1}));
-  const double near = extended_manipulability(
-      Jxy, joint_limit_weights(m.limits(), Eigen::Vector2d(2.95, M_PI / 2), {0, 1}));
-  EXPECT_GT(mid, 0.0);
-  EXPECT_LE(mid, 1.0);
-  EXPECT_LT(near, mid);
-  EXPECT_EQ(joint_limit_weights(m.limits(), Eigen::Vector2d(3.0, 0), {0})[0], 0.0);
-  EXPECT_NEAR(joint_limit_weights(m.limits(), Eigen::Vector2d(0.0, 0), {0})[0], 1.0, 1e-12);
+  const double a = M_PI / 2 + 3, b = 3 - M_PI / 2;
+  const double w = 1 / std::sqrt(1 + 36 * (a - b) / (4 * a * a * b * b));
+  const auto p = joint_limit_penalties(m.limits(), q, {0, 1});
+  EXPECT_NEAR(p.up[1], w, 1e-12);
+  EXPECT_EQ(p.down[1], 1.0);
+  EXPECT_EQ(p.up[0], 1.0);
+  EXPECT_EQ(p.down[0], 1.0);
+  // Column 2 is (-0.4, 0): a task motion toward -x moves joint 2 up (penalised), toward +x down.
+  // Two of the four quadrants differ, the worst one is the measure: isotropy of 2 x 2 matrices in
+  // closed form (singular values from the trace and determinant of M M^T).
+  const auto iso = [](double m00, double m01, double m10, double m11) {
+    const double p00 = m00 * m00 + m01 * m01, p11 = m10 * m10 + m11 * m11,
+                 p01 = m00 * m10 + m01 * m11;
+    const double tr = p00 + p11, det = p00 * p11 - p01 * p01;
+    const double r = std::sqrt(tr * tr / 4 - det);
+    return std::sqrt((tr / 2 - r) / (tr / 2 + r));
+  };
+  const double expected = std::min(iso(-0.4, -0.4, 0.7, 0), iso(-0.4, -0.4 * w, 0.7, 0));
+  EXPECT_NEAR(expected, 0.32098, 1e-4);  // the worked numbers above
+  EXPECT_NEAR(extended_manipulability(Jxy, p), expected, 1e-9);
+  // Mirrored (q2 = -pi/2): the same value, the other quadrant penalised.
+  forward_kinematics(m, d, Eigen::Vector2d(0.0, -M_PI / 2));
+  frame_jacobian(m, d, m.link_index("tip"), J);
+  EXPECT_NEAR(extended_manipulability(
+                  J.topRows<2>(),
+                  joint_limit_penalties(m.limits(), Eigen::Vector2d(0.0, -M_PI / 2), {0, 1})),
+              expected, 1e-9);
+  // The self-distance penalty 1 - exp(-30 d): 5 cm from the body costs 22 %.
+  EXPECT_NEAR(extended_manipulability(Jxy, p, 0.05), expected * (1 - std::exp(-1.5)), 1e-9);
+  // At a limit: nothing toward it.
+  const auto at = joint_limit_penalties(m.limits(), Eigen::Vector2d(3.0, 0), {0});
+  EXPECT_EQ(at.up[0], 0.0);
+  EXPECT_EQ(at.down[0], 1.0);
+  // Rotation against translation: a 6 x 6 identity twist Jacobian has isotropy 1, with the
+  // rotational rows scaled by 0.1 m/rad it is 0.1; no penalty anywhere.
+  const LimitPenalties none{Eigen::VectorXd::Ones(6), Eigen::VectorXd::Ones(6)};
+  EXPECT_NEAR(extended_manipulability(Eigen::MatrixXd::Identity(6, 6), none), kRotationScaleM,
+              1e-12);
+  EXPECT_NEAR(extended_manipulability(Eigen::MatrixXd::Identity(6, 6), none,
+                                      std::numeric_limits<double>::infinity(),
+                                      ManipulabilityParams{.rotation_scale_m = 1.0}),
+              1.0, 1e-12);
 }
 
 PlacedShape box(Eigen::Vector3d p, Eigen::Vector3d size, double yaw = 0) {
@@ -442,6 +479,15 @@ TEST(Collision, BundledRobotRestIsFreeAndAHandInTheChestIsNot) {
   q[r.model.joint_index("r_elbow")] = -2.2;
   forward_kinematics(r.model, d, q);
   EXPECT_TRUE(sc.in_collision(r.model, d, &hit));
+  // Ref. 19's self-distance of the right arm (from the shoulder down) to the rest of the body: 0
+  // in the chest; at rest, the arm 20 degrees out hangs beside the torso and thigh.
+  const auto arm = limb_of(r.model, r.description.end_effector("right_hand").link);
+  EXPECT_EQ(r.model.links()[static_cast<std::size_t>(arm.front())].name, "r_shoulder_pitch_link");
+  EXPECT_EQ(sc.limb_distance(r.model, d, arm, 0.23), 0.0);
+  forward_kinematics(r.model, d, r.description.rest_posture);
+  const double rest = sc.limb_distance(r.model, d, arm, 0.23);
+  EXPECT_GT(rest, 0.005);
+  EXPECT_LT(rest, 0.23);
   // Knees crossed: the legs collide with each other.
   q = r.description.rest_posture;
   q[r.model.joint_index("l_hip_roll")] = -0.4;

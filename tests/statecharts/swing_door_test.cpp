@@ -81,7 +81,12 @@ TEST(SwingDoor, LockedWingVerifiedFreeWingRejectedOverCan) {
   // 1.009 s one with both host cores busy under stress-ng, which aborted a try as "wrench stale"),
   // so the driver's and the verifier's staleness thresholds are 5 s here instead of 5 ms / 0.1 s
   // (5 times the worst gap seen; the stale aborts themselves are tested natively in
-  // verify_process_test, verification_test and, for the driver, ft_vcan_vm_test); 200 Hz polling
+  // verify_process_test, verification_test and, for the driver, ft_vcan_vm_test). The wrench also
+  // arrives late there (the driver's poll-to-answer latency: p99 134 ms with both host cores busy),
+  // and the admittance push and the approach move on by speed x latency x contact stiffness before
+  // they feel the force: at the real-time 10-20 mm/s into the simulated 20000 N/m that overshot
+  // f_max (67 N of 60) under stress-ng, so the approach and the push run at 3 mm/s here (0.5 s of
+  // latency then costs 30 N). 200 Hz polling
   // (the wrench is a chart event each: at 1 kHz the emulated CPUs skip half the periods anyway)
   // leaves the IK more of them. Ipopt runs 20-600 times slower there than natively (a 60-140 ms
   // solve takes seconds; perception 0.4-1.3 s a frame instead of 40 ms; the locked wing's two
@@ -115,7 +120,10 @@ TEST(SwingDoor, LockedWingVerifiedFreeWingRejectedOverCan) {
                   "verify.wrench_timeout=5.0",
                   "--set",
                   "verify.data=[plan_timeout_s=1200, move_timeout_s=120, "
-                  "approach_timeout_s=120, push_timeout_s=60, retract_timeout_s=120]",
+                  "approach_timeout_s=120, push_timeout_s=60, retract_timeout_s=120, "
+                  "approach_speed_mps=0.003]",
+                  "--set",
+                  "verify.push_speed_max=0.003",
                   "--set",
                   "camera.rate_hz=0.1"});
 

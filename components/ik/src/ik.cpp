@@ -403,7 +403,7 @@ class Problem : public Ipopt::TNLP {
 // an application, reading its options and starting MUMPS cost about 1 ms per solve, which
 // ReOptimizeTNLP skips.
 struct WholeBodyIk::Workspace {
-  bool right_fixed = true;
+  int support_key = 0;  // Support::key: the root and the held foot are part of the problem
   int rows = 0;
   Ipopt::SmartPtr<Problem> nlp;
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
@@ -412,10 +412,10 @@ struct WholeBodyIk::Workspace {
 
 WholeBodyIk::~WholeBodyIk() = default;
 
-std::unique_ptr<WholeBodyIk::Workspace> WholeBodyIk::acquire(bool right_fixed, int rows) const {
+std::unique_ptr<WholeBodyIk::Workspace> WholeBodyIk::acquire(int support_key, int rows) const {
   std::lock_guard lock(pool_mutex_);
   for (auto it = pool_.begin(); it != pool_.end(); ++it) {
-    if ((*it)->right_fixed == right_fixed && (*it)->rows == rows) {
+    if ((*it)->support_key == support_key && (*it)->rows == rows) {
       auto ws = std::move(*it);
       pool_.erase(it);
       return ws;
@@ -453,28 +453,39 @@ WholeBodyIk::WholeBodyIk(const robot::Robot& robot, Options options)
       robot, options_.stance_width_m, options_.left_foot, options_.right_foot);
   X_SL_ = stance.X_S_left;
   X_SR_ = stance.X_S_right;
-  root_ = robot::Root{lf.link, X_SL_ * lf.X_LE.inverse()};
+  left_root_ = robot::Root{lf.link, X_SL_ * lf.X_LE.inverse()};
   right_link_ = rf.link;
   right_X_LE_ = rf.X_LE;
-  left_contacts_S_ = stance.left_contacts_S;
-  contacts_S_ = left_contacts_S_;
-  contacts_S_.insert(contacts_S_.end(), stance.right_contacts_S.begin(),
-                     stance.right_contacts_S.end());
+  std::vector<Eigen::Vector3d> both = stance.left_contacts_S;
+  both.insert(both.end(), stance.right_contacts_S.begin(), stance.right_contacts_S.end());
+  supports_[0] = {left_root_, true, both, 0};
+  supports_[1] = {left_root_, false, stance.left_contacts_S, 1};
+  supports_[2] = {robot::Root{rf.link, X_SR_ * rf.X_LE.inverse()}, false, stance.right_contacts_S,
+                  2};
 }
 
-bool WholeBodyIk::steps_right_foot(const Request& req) const {
-  return std::any_of(req.targets.begin(), req.targets.end(),
-                     [&](const Target& t) { return t.end_effector == options_.right_foot; });
+const WholeBodyIk::Support& WholeBodyIk::support_of(const Request& req) const {
+  const auto targets = [&](const std::string& foot) {
+    return std::any_of(req.targets.begin(), req.targets.end(),
+                       [&](const Target& t) { return t.end_effector == foot; });
+  };
+  const bool right = targets(options_.right_foot), left = targets(options_.left_foot);
+  if (right && left)
+    throw std::invalid_argument(
+        fmt::format("both feet ('{}', '{}') are targets: one of them must stand",
+                    options_.left_foot, options_.right_foot));
+  return supports_[right ? 1 : left ? 2 : 0];
 }
 
 std::vector<Residual> WholeBodyIk::residuals(const Eigen::VectorXd& q, const Request& req,
                                              double* stability) const {
   const auto& m = robot_.model;
   robot::RobotData data(m);
-  robot::forward_kinematics(m, data, q, root_);
+  const Support& sup = support_of(req);
+  robot::forward_kinematics(m, data, q, sup.root);
   std::vector<Residual> out;
   const double tp = options_.position_tolerance_m, tr = options_.orientation_tolerance_rad;
-  const bool right_fixed = !steps_right_foot(req);
+  const bool right_fixed = sup.right_fixed;
   if (right_fixed) {
     const Eigen::Isometry3d X_R = robot::frame_pose(m, data, right_link_) * right_X_LE_;
     out.push_back({"right foot position", (X_R.translation() - X_SR_.translation()).norm(), tp});
@@ -503,8 +514,7 @@ std::vector<Residual> WholeBodyIk::residuals(const Eigen::VectorXd& q, const Req
           {t.name + " contacts inside the outline", std::max(0.0, td.margin - inside), tp});
     }
   }
-  const robot::SupportPolygon poly =
-      robot::support_polygon(right_fixed ? contacts_S_ : left_contacts_S_);
+  const robot::SupportPolygon poly = robot::support_polygon(sup.contacts_S);
   const Eigen::Vector3d c = robot::center_of_mass(m, data);
   const double inside = robot::signed_distance(poly, c.head<2>());
   out.push_back({"stability margin", std::max(0.0, req.stability_margin_m - inside), tp});
@@ -531,8 +541,9 @@ SceneRules WholeBodyIk::scene_rules(const Request& req) const {
   r.collision_tolerance_m = req.collision_tolerance_m;
   r.contact_tolerance_m = req.contact_tolerance_m;
   const auto& m = robot_.model;
-  r.unchecked_links.push_back(shaped_link(m, root_.link));
-  if (!steps_right_foot(req)) r.unchecked_links.push_back(shaped_link(m, right_link_));
+  const Support& sup = support_of(req);
+  r.unchecked_links.push_back(shaped_link(m, sup.root.link));
+  if (sup.right_fixed) r.unchecked_links.push_back(shaped_link(m, right_link_));
   for (const auto& t : req.targets) {
     if (t.primitive >= 0)
       r.contacts.emplace_back(shaped_link(m, robot_.description.end_effector(t.end_effector).link),
@@ -567,9 +578,9 @@ void describe_solution(const robot::Robot& robot, const robot::Root& root, const
 bool WholeBodyIk::damped_least_squares(const Request& req, Eigen::VectorXd& q,
                                        int max_iterations) const {
   const auto& m = robot_.model;
-  const bool right_fixed = !steps_right_foot(req);
-  const auto poly = robot::shrink(
-      robot::support_polygon(right_fixed ? contacts_S_ : left_contacts_S_), req.stability_margin_m);
+  const Support& sup = support_of(req);
+  const bool right_fixed = sup.right_fixed;
+  const auto poly = robot::shrink(robot::support_polygon(sup.contacts_S), req.stability_margin_m);
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();
   for (const auto& v : poly.vertices) centre += v;
   if (!poly.vertices.empty()) centre /= static_cast<double>(poly.vertices.size());
@@ -594,7 +605,7 @@ bool WholeBodyIk::damped_least_squares(const Request& req, Eigen::VectorXd& q,
   constexpr double kCoMGain = 0.5;    // fraction of the way back to the polygon's centre per step
   if (q.size() != m.dof()) q = robot_.description.rest_posture;  // else: the caller's start
   for (int it = 0; it < max_iterations; ++it) {
-    robot::forward_kinematics(m, d, q, root_);
+    robot::forward_kinematics(m, d, q, sup.root);
     for (size_t k = 0; k < tasks.size(); ++k) {
       const Eigen::Isometry3d X = robot::frame_pose(m, d, tasks[k].first) * tasks[k].second;
       e.segment<3>(6 * k) = goals[k].translation() - X.translation();
@@ -631,11 +642,11 @@ Result WholeBodyIk::solve(const Request& req) const {
   const auto t0 = std::chrono::steady_clock::now();
   const auto& m = robot_.model;
   const std::vector<TargetData> targets = target_data(robot_.description, req);
-  // A target on the right foot (stepping, Fig. 9/10) frees it: the left sole alone supports the
-  // robot.
-  const bool right_fixed = !steps_right_foot(req);
-  const robot::SupportPolygon poly = robot::shrink(
-      robot::support_polygon(right_fixed ? contacts_S_ : left_contacts_S_), req.stability_margin_m);
+  // A target on a foot (a step, Fig. 9/10) frees it: the other sole alone supports the robot.
+  const Support& sup = support_of(req);
+  const bool right_fixed = sup.right_fixed;
+  const robot::SupportPolygon poly =
+      robot::shrink(robot::support_polygon(sup.contacts_S), req.stability_margin_m);
   // Seeds: a damped-least-squares solution (cheap, often nearly right; Ipopt then enforces the
   // bounds and inequalities exactly), towards the maps' proposed poses, the rest posture, the
   // caller's, then random ones.
@@ -692,14 +703,14 @@ Result WholeBodyIk::solve(const Request& req) const {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (elapsed >= req.time_budget_s) break;
     if (!ws) {
-      ws = acquire(right_fixed, Problem::count_rows(right_fixed, targets, poly));
+      ws = acquire(sup.key, Problem::count_rows(right_fixed, targets, poly));
       if (ws) {
         ws->nlp->reset(targets, poly, q0);
       } else {
         ws = std::make_unique<Workspace>();
-        ws->right_fixed = right_fixed;
-        ws->nlp = new Problem(m, root_, right_link_, right_X_LE_, X_SR_, right_fixed, targets, poly,
-                              robot_.description.rest_posture, q0);
+        ws->support_key = sup.key;
+        ws->nlp = new Problem(m, sup.root, right_link_, right_X_LE_, X_SR_, right_fixed, targets,
+                              poly, robot_.description.rest_posture, q0);
         ws->rows = ws->nlp->rows();
         ws->app = IpoptApplicationFactory();
         auto& o = *ws->app->Options();
@@ -763,7 +774,7 @@ Result WholeBodyIk::solve(const Request& req) const {
       break;
     }
   }
-  describe_solution(robot_, root_, req, scene_rules(req), best);
+  describe_solution(robot_, sup.root, req, scene_rules(req), best);
   best.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return best;
 }

@@ -60,22 +60,25 @@ std::optional<std::vector<const affordances::Hypothesis*>> choose(
     const Goal& goal, const std::vector<affordances::Hypothesis>& hs, std::string* why) {
   std::vector<const affordances::Hypothesis*> out;
   for (const auto& t : goal.terms) {
+    // The most stable of the matching hypotheses in H_R (Eq. 6): one outside it is not stably
+    // reachable by the maps, and the IK would be asked for what they already refused.
     const affordances::Hypothesis* best = nullptr;
-    const auto better = [](const affordances::Hypothesis& a, const affordances::Hypothesis* b) {
-      if (!b) return true;
-      if (a.reachable != b->reachable) return a.reachable;
-      return a.best_stability > b->best_stability;
-    };
+    int matching = 0;
     for (const auto& h : hs) {
       const double z = h.tsr.X_SW.translation().z();
       if (h.affordance != t.affordance || h.end_effector != t.end_effector || z < t.z_min ||
           z > t.z_max)
         continue;
       if (std::find(out.begin(), out.end(), &h) != out.end()) continue;
-      if (better(h, best)) best = &h;
+      ++matching;
+      if (h.reachable && (!best || h.best_stability > best->best_stability)) best = &h;
     }
     if (!best) {
-      if (why) *why = fmt::format("no {} hypothesis of {} matches", t.affordance, t.end_effector);
+      if (why)
+        *why = matching == 0
+                   ? fmt::format("no {} hypothesis of {} matches", t.affordance, t.end_effector)
+                   : fmt::format("{} {} hypotheses of {} match, none is reachable (Eq. 6)",
+                                 matching, t.affordance, t.end_effector);
       return std::nullopt;
     }
     out.push_back(best);

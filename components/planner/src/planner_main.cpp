@@ -6,6 +6,7 @@
 // primitives (matched by the hypotheses' header) go to the IK as the scene's obstacles; each
 // result names its targets' TCPs (a cylinder's: the distance to its axis) and the smallest
 // clearance to the scene.
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <deque>
@@ -82,11 +83,17 @@ class Planner final : public afford::Component {
       result_file_ = fmt::format("{}/{}-result.json", run && *run ? run : ".", ctx.name());
     }
     ik_ = std::make_unique<afford::ServiceClient<IkRequest, IkReply>>(ctx.node(), ik_service);
+    scene_wait_s_ = p.declare<double>(
+        "scene_wait_s", 10.0,
+        "wait this long for hypotheses whose frame's primitives arrived too (s), then plan the "
+        "first ones without the scene",
+        {.min = 0, .max = 600});
     sub_ = ctx.node().subscribe<afford::msg::AffordanceHypotheses>(
         hyp_topic,
         [this](const afford::msg::AffordanceHypotheses& m) {
           std::lock_guard lock(mutex_);
           if (!first_) first_ = m;
+          latest_ = m;
         },
         afford::Qos::events(50));
     prim_sub_ = ctx.node().subscribe<afford::msg::Primitives>(
@@ -100,11 +107,7 @@ class Planner final : public afford::Component {
   }
 
   void run(afford::ComponentContext& ctx) override {
-    std::optional<afford::msg::AffordanceHypotheses> m;
-    while (!m && !ctx.wait_for_stop(std::chrono::milliseconds(50))) {
-      std::lock_guard lock(mutex_);
-      m = first_;
-    }
+    const auto m = hypotheses_to_plan(ctx);
     if (!m) return;
     const auto hs = hypotheses_of(*m);
     nlohmann::json out;
@@ -133,6 +136,28 @@ class Planner final : public afford::Component {
 
  private:
   static constexpr std::size_t kFramesKept = 16;  // Primitives kept to find the hypotheses' frame
+
+  bool have_primitives_of(const afford::msg::AffordanceHypotheses& m) const {
+    return std::any_of(primitives_.begin(), primitives_.end(),
+                       [&](const auto& p) { return same_frame(p.header(), m.header()); });
+  }
+
+  // The first hypotheses whose frame's primitives arrived too (the planner may subscribe after
+  // a frame's primitives went out); after scene_wait_s, the first ones received.
+  std::optional<afford::msg::AffordanceHypotheses> hypotheses_to_plan(
+      afford::ComponentContext& ctx) {
+    std::optional<std::chrono::steady_clock::time_point> since;
+    while (!ctx.wait_for_stop(std::chrono::milliseconds(50))) {
+      std::lock_guard lock(mutex_);
+      if (!first_) continue;
+      if (!since) since = std::chrono::steady_clock::now();
+      if (!scene_) return first_;
+      if (latest_ && have_primitives_of(*latest_)) return latest_;
+      if (std::chrono::steady_clock::now() - *since > std::chrono::duration<double>(scene_wait_s_))
+        return first_;
+    }
+    return std::nullopt;
+  }
 
   static std::vector<afford::affordances::Hypothesis> hypotheses_of(
       const afford::msg::AffordanceHypotheses& m) {
@@ -269,7 +294,8 @@ class Planner final : public afford::Component {
   std::unique_ptr<afford::ServiceClient<IkRequest, IkReply>> ik_;
   afford::Subscription sub_, prim_sub_;
   std::mutex mutex_;
-  std::optional<afford::msg::AffordanceHypotheses> first_;
+  std::optional<afford::msg::AffordanceHypotheses> first_, latest_;
+  double scene_wait_s_ = 10.0;
   std::deque<afford::msg::Primitives> primitives_;
 };
 

@@ -23,6 +23,9 @@ using namespace afford::robot;
 namespace {
 
 constexpr uint64_t kBatch = 256;  // samples a thread claims at a time (a few ms): the stop latency
+// Beyond this the self-distance penalty is 1 - exp(-k d) > 0.999 (k = kSelfDistanceGainPerM):
+// farther pairs are not computed.
+constexpr double kSelfDistanceCutoffM = 0.23;
 
 }  // namespace
 
@@ -40,6 +43,8 @@ struct Generator::Impl {
   double stance_width = 0.2;
   QualityKind kind;
   Grid grid;
+  std::vector<int> limb;        // the end effector's limb (manipulability's self-distance)
+  std::vector<int> all_joints;  // 0 .. dof-1
 
   Impl(const Robot& r, const GenerationOptions& o)
       : robot(r), collision(robot.model, robot.description), kind(o.kind), grid(o.grid) {
@@ -71,6 +76,8 @@ struct Generator::Impl {
       for (const auto& c : rf.contacts_E) contacts.push_back(X_SR * c);
     }
     polygon = support_polygon(contacts);
+    limb = limb_of(m, eef_link);
+    for (int j = 0; j < m.dof(); ++j) all_joints.push_back(j);
     for (int j = 0; j < m.dof(); ++j) {
       if (std::find(closed.begin(), closed.end(), j) == closed.end()) free_joints.push_back(j);
     }
@@ -100,9 +107,10 @@ struct Generator::Impl {
     if (kind == QualityKind::manipulability) {
       Jacobian6 J;
       frame_jacobian(m, data, eef_link, J, X_LE.translation());
-      std::vector<int> all(static_cast<std::size_t>(m.dof()));
-      for (int j = 0; j < m.dof(); ++j) all[static_cast<std::size_t>(j)] = j;
-      out.quality = extended_manipulability(J, joint_limit_weights(m.limits(), out.q, all));
+      // Ref. 19's self-distance: the end effector's limb to the rest of the body.
+      const double d = collision.limb_distance(m, data, limb, kSelfDistanceCutoffM);
+      out.quality =
+          extended_manipulability(J, joint_limit_penalties(m.limits(), out.q, all_joints), d);
     } else {
       out.quality = stability;
     }

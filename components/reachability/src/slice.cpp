@@ -8,10 +8,7 @@
 #include <stb/stb_image_write.h>
 
 namespace afford::reachability {
-namespace {
-
-// A jet-like ramp: blue (0) - cyan - green - yellow - red (1).
-void color(double q, uint8_t* px) {
+void quality_color(double q, uint8_t* px) {
   const double r = std::clamp(1.5 - std::abs(4 * q - 3), 0.0, 1.0);
   const double g = std::clamp(1.5 - std::abs(4 * q - 2), 0.0, 1.0);
   const double b = std::clamp(1.5 - std::abs(4 * q - 1), 0.0, 1.0);
@@ -19,6 +16,8 @@ void color(double q, uint8_t* px) {
   px[1] = static_cast<uint8_t>(255 * g);
   px[2] = static_cast<uint8_t>(255 * b);
 }
+
+namespace {
 
 constexpr uint8_t kUnreached = 230;  // light grey
 
@@ -67,7 +66,7 @@ SliceImage render_slice(const ReachabilityMap& map, char normal, double value,
       img.quality[static_cast<std::size_t>(row) * static_cast<std::size_t>(img.cells_u) +
                   static_cast<std::size_t>(iu)] = q;
       uint8_t px[3] = {kUnreached, kUnreached, kUnreached};
-      if (q > 0) color(q, px);
+      if (q > 0) quality_color(q, px);
       for (int y = 0; y < scale; ++y) {
         for (int x = 0; x < scale; ++x) {
           const std::size_t o =
@@ -80,6 +79,27 @@ SliceImage render_slice(const ReachabilityMap& map, char normal, double value,
     }
   }
   return img;
+}
+
+void normalize(SliceImage& img) {
+  const double top =
+      img.quality.empty() ? 0.0 : *std::max_element(img.quality.begin(), img.quality.end());
+  if (!(top > 0)) return;
+  const int scale = img.cells_u > 0 ? img.width / img.cells_u : 1;
+  for (int row = 0; row < img.cells_v; ++row) {
+    for (int iu = 0; iu < img.cells_u; ++iu) {
+      double& q = img.quality[static_cast<std::size_t>(row * img.cells_u + iu)];
+      if (!(q > 0)) continue;
+      q /= top;
+      uint8_t px[3];
+      quality_color(q, px);
+      for (int y = 0; y < scale; ++y)
+        for (int x = 0; x < scale; ++x)
+          std::copy(px, px + 3,
+                    img.rgb.begin() + static_cast<std::ptrdiff_t>(
+                                          ((row * scale + y) * img.width + iu * scale + x) * 3));
+    }
+  }
 }
 
 void write_png(const std::string& path, const SliceImage& img) {

@@ -248,4 +248,41 @@ bool SelfCollision::in_collision(const RobotModel& model, const RobotData& data,
   return false;
 }
 
+std::vector<int> limb_of(const RobotModel& model, int link) {
+  const auto& links = model.links();
+  std::vector<int> children(links.size(), 0);
+  for (const auto& l : links)
+    if (l.parent >= 0) ++children[static_cast<std::size_t>(l.parent)];
+  int top = link;
+  while (links[static_cast<std::size_t>(top)].parent >= 0 &&
+         children[static_cast<std::size_t>(links[static_cast<std::size_t>(top)].parent)] == 1)
+    top = links[static_cast<std::size_t>(top)].parent;
+  // top and everything below it (links are in topological order: parents first).
+  std::vector<int> out = {top};
+  for (std::size_t i = static_cast<std::size_t>(top) + 1; i < links.size(); ++i) {
+    if (std::find(out.begin(), out.end(), links[i].parent) != out.end())
+      out.push_back(static_cast<int>(i));
+  }
+  return out;
+}
+
+double SelfCollision::limb_distance(const RobotModel& model, const RobotData& data,
+                                    const std::vector<int>& limb, double cutoff_m) const {
+  const auto in_limb = [&](int l) { return std::find(limb.begin(), limb.end(), l) != limb.end(); };
+  double best = cutoff_m;
+  for (const auto& [la, lb] : pairs_) {
+    if (in_limb(la) == in_limb(lb)) continue;
+    const Eigen::Isometry3d XA = frame_pose(model, data, la), XB = frame_pose(model, data, lb);
+    for (int ia : shapes_of_link_[static_cast<std::size_t>(la)]) {
+      const Shape& sa = shapes_[static_cast<std::size_t>(ia)];
+      for (int ib : shapes_of_link_[static_cast<std::size_t>(lb)]) {
+        const Shape& sb = shapes_[static_cast<std::size_t>(ib)];
+        if ((XA * sa.center_L - XB * sb.center_L).norm() - sa.radius - sb.radius >= best) continue;
+        best = std::min(best, distance(place(sa.shape, XA), place(sb.shape, XB)));
+      }
+    }
+  }
+  return best;
+}
+
 }  // namespace afford::robot

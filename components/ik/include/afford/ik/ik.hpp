@@ -6,11 +6,12 @@
 // The robot stands in double support in the stance frame S (between the soles, x forward, z up, as
 // the reachability maps): the left sole is the kinematic root, fixed at (0, w/2, 0); the right sole
 // must stay at (0, -w/2, 0) (6 equality constraints) unless a target moves it (a step, Fig. 10),
-// when the left sole alone supports the robot. Each target is a TSR (Eq. 7) on one end effector.
-// Static stability: the projected CoM inside the feet's support polygon shrunk by a margin (one
-// linear inequality per edge, derivatives from the COG Jacobian of Eq. 8). Joint limits are bounds.
-// Objective: weighted distance to the rest posture. Solutions in self-collision are refused and the
-// next seed is tried.
+// when the left sole alone supports the robot; a target on the left foot makes the right sole the
+// root and the sole support instead (either foot may step, not both). Each target is a TSR (Eq. 7)
+// on one end effector. Static stability: the projected CoM inside the feet's support polygon shrunk
+// by a margin (one linear inequality per edge, derivatives from the COG Jacobian of Eq. 8). Joint
+// limits are bounds. Objective: weighted distance to the rest posture. Solutions in self-collision
+// are refused and the next seed is tried.
 #include <chrono>
 #include <limits>
 #include <memory>
@@ -115,7 +116,8 @@ class WholeBodyIk {
   WholeBodyIk& operator=(const WholeBodyIk&) = delete;
   /// Never throws for an infeasible request: it comes back as Status::infeasible with the best
   /// residuals found within the time budget. Throws std::invalid_argument for an unknown end
-  /// effector or a TSR with rotation bounds other than fixed or free-about-z.
+  /// effector, a TSR with rotation bounds other than fixed or free-about-z, or both feet as
+  /// targets.
   Result solve(const Request& request) const;
   /// A plain damped-least-squares Jacobian IK (the benchmark's baseline, and the first seed of
   /// solve()): every target's TSR centre pose X_SW * T_we and the right sole (when fixed) as
@@ -133,27 +135,39 @@ class WholeBodyIk {
 
   const Eigen::Isometry3d& X_S_left_sole() const { return X_SL_; }
   const Eigen::Isometry3d& X_S_right_sole() const { return X_SR_; }
-  /// The kinematic root of the solutions (the left sole at its stance pose): forward_kinematics
-  /// with it places a solution q in the stance frame.
-  const robot::Root& root() const { return root_; }
+  /// The kinematic root of double support and of a right step (the left sole at its stance pose):
+  /// forward_kinematics with it places a solution q in the stance frame.
+  const robot::Root& root() const { return left_root_; }
+  /// The root of a request's solutions: the right sole when the left foot steps, else root().
+  /// Throws std::invalid_argument when both feet are targets (one must stand).
+  const robot::Root& root(const Request& request) const { return support_of(request).root; }
+
+  /// How a request stands: the root sole, whether the right sole is held on its stance pose
+  /// (double support), the support polygon's points.
+  struct Support {
+    robot::Root root;
+    bool right_fixed = true;
+    std::vector<Eigen::Vector3d> contacts_S;
+    int key = 0;  ///< 0 double support, 1 the right foot steps, 2 the left one
+  };
 
  private:
   const robot::Robot& robot_;
   Options options_;
   robot::SelfCollision collision_;
   Eigen::Isometry3d X_SL_, X_SR_;
-  robot::Root root_;
+  robot::Root left_root_;
   int right_link_ = -1;
   Eigen::Isometry3d right_X_LE_;
-  std::vector<Eigen::Vector3d> contacts_S_, left_contacts_S_;
-  bool steps_right_foot(const Request& request) const;
+  Support supports_[3];
+  const Support& support_of(const Request& request) const;
 
   // Ipopt applications kept between solves (solve() is const and may run on several threads:
   // each call takes a workspace out of the pool and puts it back).
   struct Workspace;
   static constexpr size_t kMaxWorkspaces = 16;
   static constexpr size_t kMaxHintsPerTarget = 3;  // each costs a DLS solve (~0.1 ms)
-  std::unique_ptr<Workspace> acquire(bool right_fixed, int rows) const;
+  std::unique_ptr<Workspace> acquire(int support_key, int rows) const;
   void release(std::unique_ptr<Workspace> ws) const;
   mutable std::mutex pool_mutex_;
   mutable std::vector<std::unique_ptr<Workspace>> pool_;

@@ -2,8 +2,8 @@
 // Goals of the planner: which hypotheses to use together in one whole-body configuration (Fig. 10:
 // "hold the handrail with the right hand", "... and support the right foot on the first step").
 // A goal is text: NAME=TERM+TERM..., a term AFFORDANCE:END_EFFECTOR[:z=MIN..MAX] (the TSR centre's
-// height in the stance frame, m). For each term the most stable reachable hypothesis that matches
-// is chosen, else the most stable matching one (a foot's support may lie outside the maps). No DDS.
+// height in the stance frame, m). For each term the most stable hypothesis of H_R (Eq. 6) that
+// matches is chosen; a term whose matching hypotheses are all outside H_R has none. No DDS.
 #include <optional>
 #include <stdexcept>
 #include <string>

@@ -8,6 +8,10 @@
 
 namespace afford::reachability {
 
+/// The colour of a quality in [0, 1] on a jet-like ramp: blue (0) - cyan - green - yellow - red
+/// (1).
+void quality_color(double q, uint8_t* rgb);
+
 struct SliceImage {
   int width = 0, height = 0;
   std::vector<uint8_t> rgb;      ///< row-major, top row first
@@ -21,6 +25,10 @@ struct SliceImage {
 /// outside the map.
 SliceImage render_slice(const ReachabilityMap& map, char normal, double value,
                         const OrientationSet* set, int scale);
+
+/// Fig. 4's "scaled to the full range of [0, 1]": the slice's qualities divided by their maximum,
+/// and recoloured.
+void normalize(SliceImage& image);
 
 /// Writes the image as PNG; throws std::runtime_error on failure.
 void write_png(const std::string& path, const SliceImage& image);

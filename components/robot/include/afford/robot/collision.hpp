@@ -52,6 +52,10 @@ std::vector<LinkShape> link_shapes(const RobotModel& model, const RobotData& dat
 /// them as their capsules).
 PlacedShape place(const CollisionShape& shape, const Eigen::Isometry3d& X_WL);
 
+/// The limb a link belongs to: it and its ancestors up to (not including) the first link with more
+/// than one child (the chest for an arm, the pelvis for a leg), and the links below it.
+std::vector<int> limb_of(const RobotModel& model, int link);
+
 class SelfCollision {
  public:
   SelfCollision(const RobotModel& model, const RobotDescription& description);
@@ -60,6 +64,11 @@ class SelfCollision {
   /// After forward_kinematics: true if any checked pair collides; `first` gets that pair.
   bool in_collision(const RobotModel& model, const RobotData& data,
                     std::pair<int, int>* first = nullptr) const;
+  /// After forward_kinematics: the smallest distance (m) of the checked pairs between a link of
+  /// `limb` and a link outside it (ref. 19's self-distance: the arm to the rest of the body), at
+  /// most cutoff_m (pairs whose bounding spheres are farther apart are not computed).
+  double limb_distance(const RobotModel& model, const RobotData& data, const std::vector<int>& limb,
+                       double cutoff_m) const;
 
  private:
   struct Shape {
