@@ -39,5 +39,5 @@ for eef in right_hand right_foot; do
   fig=$([ $eef = right_hand ] && echo fig8d || echo fig9)
   "$bin/afford" perceive "$view/stairs.pcd" --gravity "$g" --affordances --maps "$all" \
     --camera-position 0.05,0,1.55 --camera-look-at 0.75,0,0.5 --project "$out/${fig}_${eef}_fused.png" \
-    --project-eef $eef --normalize | tail -1
+    --project-eef $eef --normalize | grep "^wrote"
 done

@@ -136,9 +136,10 @@ TEST(AffordanceRules, BadRulesFilesAreRefusedWithTheLine) {
       {"r.yaml:2", "'tentacle'", "armar4_like"});
 }
 
-// A map (stability unless said otherwise) of the right hand that holds exactly one reached cell.
-std::string map_with_one_cell(const Eigen::Isometry3d& X_SE, double quality, const std::string& tag,
-                              reach::QualityKind kind = reach::QualityKind::stability) {
+// A map (stability unless said otherwise) of the right hand with a reached cell at each pose.
+std::string map_with_cells(const std::vector<std::pair<Eigen::Isometry3d, double>>& cells,
+                           const std::string& tag,
+                           reach::QualityKind kind = reach::QualityKind::stability) {
   const auto robot = afford::robot::Robot::load(kRobot);
   reach::MapHeader h;
   h.robot_name = robot.model.name();
@@ -147,12 +148,19 @@ std::string map_with_one_cell(const Eigen::Isometry3d& X_SE, double quality, con
   h.kind = kind;
   h.grid = reach::coarse_options("right_hand").grid;  // 10 cm, 324 orientations
   reach::ReachabilityMap m(h);
-  const int64_t i = m.grid().index(X_SE);
-  EXPECT_GE(i, 0);
-  m.raise(static_cast<uint64_t>(i), reach::ReachabilityMap::quantize(quality));
+  for (const auto& [X, q] : cells) {
+    const int64_t i = m.grid().index(X);
+    EXPECT_GE(i, 0);
+    m.raise(static_cast<uint64_t>(i), reach::ReachabilityMap::quantize(q));
+  }
   const std::string f = "/tmp/afford-aff-" + tag + "-" + std::to_string(::getpid()) + ".afrm";
   m.save(f);
   return f;
+}
+
+std::string map_with_one_cell(const Eigen::Isometry3d& X_SE, double quality, const std::string& tag,
+                              reach::QualityKind kind = reach::QualityKind::stability) {
+  return map_with_cells({{X_SE, quality}}, tag, kind);
 }
 
 TEST(AffordanceHypotheses, Eq5And6OnAMapOfKnownContent) {
@@ -286,26 +294,6 @@ TEST(AffordanceHypotheses, TaskSpaceRegionsFollowEq7) {
   }
   EXPECT_EQ(plane_tsrs, 4);  // both hands, both feet
   EXPECT_EQ(rail_tsrs, 2);   // both hands
-}
-
-// A stability map of the right hand with a reached cell at each pose.
-std::string map_with_cells(const std::vector<std::pair<Eigen::Isometry3d, double>>& cells,
-                           const std::string& tag) {
-  const auto robot = afford::robot::Robot::load(kRobot);
-  reach::MapHeader h;
-  h.robot_name = robot.model.name();
-  h.urdf_hash = robot.model.urdf_hash();
-  h.end_effector = "right_hand";
-  h.grid = reach::coarse_options("right_hand").grid;
-  reach::ReachabilityMap m(h);
-  for (const auto& [X, q] : cells) {
-    const int64_t i = m.grid().index(X);
-    EXPECT_GE(i, 0);
-    m.raise(static_cast<uint64_t>(i), reach::ReachabilityMap::quantize(q));
-  }
-  const std::string f = "/tmp/afford-aff-" + tag + "-" + std::to_string(::getpid()) + ".afrm";
-  m.save(f);
-  return f;
 }
 
 TEST(AffordanceHypotheses, HoldIsRatedWhereThePalmWouldBe) {

@@ -274,68 +274,44 @@ TEST(Generation, StopFlagEndsEarlyWithContiguousSamples) {
   EXPECT_EQ(m.cells(), fresh.cells());
 }
 
-TEST(Generation, FootMapStandsOnTheOtherSoleAlone) {
+// A foot's map stands on the other sole alone (either foot steps, issue 17): every stored sample's
+// quality is Eq. 2 on the standing sole's polygon, its cell the stepping sole's.
+void check_foot_map(const std::string& stepping, const std::string& standing,
+                    const Eigen::Vector3d& p_S_standing, const Eigen::Vector3d& min_m,
+                    const Eigen::Vector3d& max_m) {
   GenerationOptions o = options(20000);
-  o.end_effector = "right_foot";
-  o.grid.min_m = {-0.6, -0.8, 0.0};
-  o.grid.max_m = {0.6, 0.4, 0.8};
+  o.end_effector = stepping;
+  o.grid.min_m = min_m;
+  o.grid.max_m = max_m;
   const Generator gen(bundled(), o);
   ReachabilityMap map = gen.make_map();
   gen.run(map);
-  EXPECT_GT(map.filled(), 20u);
+  EXPECT_GT(map.filled(), 20u) << stepping;
   const auto& m = bundled().model;
-  const auto& lf = bundled().description.end_effector("left_foot");
-  const auto& rf = bundled().description.end_effector("right_foot");
+  const auto& stand = bundled().description.end_effector(standing);
+  const auto& step = bundled().description.end_effector(stepping);
   robot::RobotData data(m);
-  Eigen::Isometry3d X_SL = Eigen::Isometry3d::Identity();
-  X_SL.translation() = Eigen::Vector3d(0, 0.1, 0);
+  Eigen::Isometry3d X_S = Eigen::Isometry3d::Identity();
+  X_S.translation() = p_S_standing;
   std::vector<Eigen::Vector3d> sole;
-  for (const auto& c : lf.contacts_E) sole.push_back(X_SL * c);
+  for (const auto& c : stand.contacts_E) sole.push_back(X_S * c);
   const auto polygon = robot::support_polygon(sole);
   int stored = 0;
   for (uint64_t i = 0; i < 20000; ++i) {
     const auto s = gen.sample(i);
     if (!s.valid || s.quality <= 0) continue;
-    robot::forward_kinematics(m, data, s.q, robot::Root{lf.link, X_SL * lf.X_LE.inverse()});
-    // Stored only when the CoM is over the standing sole, with Eq. 2 on that sole alone.
+    robot::forward_kinematics(m, data, s.q, robot::Root{stand.link, X_S * stand.X_LE.inverse()});
     EXPECT_NEAR(robot::stability_index(polygon, robot::center_of_mass(m, data).head<2>()),
                 s.quality, 1e-12);
-    EXPECT_EQ(map.grid().index(robot::frame_pose(m, data, rf.link) * rf.X_LE), s.cell);
+    EXPECT_EQ(map.grid().index(robot::frame_pose(m, data, step.link) * step.X_LE), s.cell);
     ++stored;
   }
-  EXPECT_GT(stored, 20);
+  EXPECT_GT(stored, 20) << stepping;
 }
 
-TEST(Generation, LeftFootMapStandsOnTheRightSole) {
-  // Either foot steps (issue 17): the left foot's map stands on the right sole alone.
-  GenerationOptions o = options(20000);
-  o.end_effector = "left_foot";
-  o.grid.min_m = {-0.6, -0.4, 0.0};
-  o.grid.max_m = {0.6, 0.8, 0.8};
-  const Generator gen(bundled(), o);
-  ReachabilityMap map = gen.make_map();
-  gen.run(map);
-  EXPECT_GT(map.filled(), 20u);
-  const auto& m = bundled().model;
-  const auto& lf = bundled().description.end_effector("left_foot");
-  const auto& rf = bundled().description.end_effector("right_foot");
-  robot::RobotData data(m);
-  Eigen::Isometry3d X_SR = Eigen::Isometry3d::Identity();
-  X_SR.translation() = Eigen::Vector3d(0, -0.1, 0);
-  std::vector<Eigen::Vector3d> sole;
-  for (const auto& c : rf.contacts_E) sole.push_back(X_SR * c);
-  const auto polygon = robot::support_polygon(sole);
-  int stored = 0;
-  for (uint64_t i = 0; i < 20000 && stored < 200; ++i) {
-    const auto s = gen.sample(i);
-    if (!s.valid || s.quality <= 0) continue;
-    robot::forward_kinematics(m, data, s.q, robot::Root{rf.link, X_SR * rf.X_LE.inverse()});
-    EXPECT_NEAR(robot::stability_index(polygon, robot::center_of_mass(m, data).head<2>()),
-                s.quality, 1e-12);
-    EXPECT_EQ(map.grid().index(robot::frame_pose(m, data, lf.link) * lf.X_LE), s.cell);
-    ++stored;
-  }
-  EXPECT_GT(stored, 20);
+TEST(Generation, FootMapsStandOnTheOtherSoleAlone) {
+  check_foot_map("right_foot", "left_foot", {0, 0.1, 0}, {-0.6, -0.8, 0.0}, {0.6, 0.4, 0.8});
+  check_foot_map("left_foot", "right_foot", {0, -0.1, 0}, {-0.6, -0.4, 0.0}, {0.6, 0.8, 0.8});
 }
 
 TEST(Merge, OrderIndependentAndAssociative) {

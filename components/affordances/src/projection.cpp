@@ -125,8 +125,8 @@ std::vector<uint8_t> render(const QualityImage& img, bool normalize) {
     if (q > 0) {
       reachability::quality_color(std::min(1.0f, q * scale), px);
     } else if (q == 0 || q == -1.0f) {
-      // Unreached (0) and other surfaces (-1): grey, nearer brighter.
-      const auto g = static_cast<uint8_t>(q == 0 ? 150 : 60 + 120 * (1 - img.range_m[i] / far));
+      // Unreached points of rated primitives light grey; other surfaces darker, nearer brighter.
+      const auto g = static_cast<uint8_t>(q == 0 ? 210 : 40 + 90 * (1 - img.range_m[i] / far));
       px[0] = px[1] = px[2] = g;
     }
   }

@@ -34,8 +34,8 @@ QualityImage project_quality(const perception::Cloud& cloud,
                              const std::string& end_effector, const Eigen::Isometry3d& X_SC);
 
 /// The image as RGB, row-major, top row first: qualities on the blue-red ramp of the map slices
-/// (scaled to [0, 1] over the image when `normalize`, as in Fig. 4), other points grey by range,
-/// the best poses as white crosses.
+/// (scaled to [0, 1] over the image when `normalize`, as in Fig. 4), unreached points of rated
+/// primitives light grey, other points darker grey by range, the best poses as white crosses.
 std::vector<uint8_t> render(const QualityImage& image, bool normalize);
 
 }  // namespace afford::affordances
