@@ -131,7 +131,11 @@ class Verification : public ::testing::Test {
     hooks.transition = [&](const std::string& from, const std::string& to, const std::string& e) {
       run.transitions.push_back(from + " -> " + to + " (" + e + ")");
     };
-    ver::Verifier v(sc::Statechart::load(kChart), {}, actions, hooks);
+    // The chart runs in virtual time, the IK on the wall clock: its real-time budget (2 s) ran
+    // out under stress-ng --cpu 2 ("IK failed" before any push), so it gets 20 s here.
+    ver::Params params;
+    params.ik_time_budget_s = 20;
+    ver::Verifier v(sc::Statechart::load(kChart), params, actions, hooks);
     for (const auto& [k, x] : data) v.session().set_data(k, x);
     sc::Session::Clock::time_point t{};
     v.start(t);
