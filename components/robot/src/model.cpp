@@ -52,28 +52,171 @@ RobotModel RobotModel::from_urdf_file(const std::string& path) {
   return from_urdf_string(ss.str(), path);
 }
 
-RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::string& source) {
-  urdf::ModelInterfaceSharedPtr urdf;
-  {
-    std::lock_guard lock(g_parse_mutex);
-    CollectingHandler handler;
-    console_bridge::useOutputHandler(&handler);
-    urdf = urdf::parseURDF(xml);
-    console_bridge::restorePreviousOutputHandler();
-    if (!urdf) {
-      std::string why;
-      for (const auto& m : handler.messages) why += (why.empty() ? "" : "; ") + m;
-      throw ModelError(
-          fmt::format("{}: not a valid URDF: {}", source, why.empty() ? "parse error" : why));
+namespace {
+
+urdf::ModelInterfaceSharedPtr parse_urdf(const std::string& xml, const std::string& source) {
+  std::lock_guard lock(g_parse_mutex);
+  CollectingHandler handler;
+  console_bridge::useOutputHandler(&handler);
+  urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(xml);
+  console_bridge::restorePreviousOutputHandler();
+  if (!urdf) {
+    std::string why;
+    for (const auto& m : handler.messages) why += (why.empty() ? "" : "; ") + m;
+    throw ModelError(
+        fmt::format("{}: not a valid URDF: {}", source, why.empty() ? "parse error" : why));
+  }
+  return urdf;
+}
+
+JointType joint_type(int urdf_type) {
+  switch (urdf_type) {
+    case urdf::Joint::REVOLUTE:
+      return JointType::revolute;
+    case urdf::Joint::CONTINUOUS:
+      return JointType::continuous;
+    case urdf::Joint::PRISMATIC:
+      return JointType::prismatic;
+    default:
+      return JointType::fixed;  // fixed; floating/planar as fixed, as KDL does
+  }
+}
+
+JointLimits joint_limits(const urdf::Joint& j, JointType type, const std::string& source) {
+  JointLimits lim;
+  if (type != JointType::continuous) {
+    if (!j.limits) {
+      throw ModelError(fmt::format("{}: joint '{}' ({}) has no <limit>", source, j.name,
+                                   type == JointType::revolute ? "revolute" : "prismatic"));
+    }
+    lim.lower = j.limits->lower;
+    lim.upper = j.limits->upper;
+    if (!(lim.lower <= lim.upper)) {
+      throw ModelError(fmt::format("{}: joint '{}' has lower limit {} above upper limit {}", source,
+                                   j.name, lim.lower, lim.upper));
     }
   }
+  if (j.limits) {
+    if (j.limits->velocity > 0) lim.velocity = j.limits->velocity;
+    if (j.limits->effort > 0) lim.effort = j.limits->effort;
+  }
+  return lim;
+}
+
+void read_inertial(const urdf::Link& ul, Link& l, const std::string& source) {
+  const auto& in = ul.inertial;
+  if (!in) return;
+  if (!std::isfinite(in->mass) || in->mass < 0) {
+    throw ModelError(
+        fmt::format("{}: link '{}' has an invalid mass {}", source, ul.name, in->mass));
+  }
+  const Eigen::Isometry3d X_LI = to_iso(in->origin);
+  Eigen::Matrix3d I;
+  I << in->ixx, in->ixy, in->ixz, in->ixy, in->iyy, in->iyz, in->ixz, in->iyz, in->izz;
+  l.mass = in->mass;
+  l.com_L = X_LI.translation();
+  l.inertia_L = X_LI.linear() * I * X_LI.linear().transpose();
+  if (!I.allFinite())
+    throw ModelError(fmt::format("{}: link '{}' has a non-finite inertia", source, ul.name));
+}
+
+void read_collisions(const urdf::Link& ul, Link& l) {
+  for (const auto& c : ul.collision_array) {
+    if (!c || !c->geometry) continue;
+    CollisionShape s;
+    s.X_LS = to_iso(c->origin);
+    switch (c->geometry->type) {
+      case urdf::Geometry::BOX: {
+        const auto& b = static_cast<const urdf::Box&>(*c->geometry);
+        s.kind = CollisionShape::Kind::box;
+        s.size = {b.dim.x, b.dim.y, b.dim.z};
+        break;
+      }
+      case urdf::Geometry::SPHERE:
+        s.kind = CollisionShape::Kind::sphere;
+        s.size = {static_cast<const urdf::Sphere&>(*c->geometry).radius, 0, 0};
+        break;
+      case urdf::Geometry::CYLINDER: {
+        const auto& cy = static_cast<const urdf::Cylinder&>(*c->geometry);
+        s.kind = CollisionShape::Kind::cylinder;
+        s.size = {cy.radius, cy.length, 0};
+        break;
+      }
+      default:
+        continue;  // meshes: no mesh files are read (the description may give primitives instead)
+    }
+    l.collision.push_back(s);
+  }
+}
+
+// The cached parts of the joint frame the tree walk uses: its rotation, translation, and an axis
+// along x, y or z made exact.
+void cache_joint_frame(Link& l) {
+  l.R_PJ = l.X_PJ.linear();
+  l.p_PJ = l.X_PJ.translation();
+  l.R_PJ_is_identity = l.R_PJ.isIdentity(1e-15);
+  for (int k = 0; k < 3; ++k) {
+    if (std::abs(std::abs(l.axis_J[k]) - 1.0) < 1e-15) {
+      l.axis_k = k;
+      l.axis_sign = l.axis_J[k] > 0 ? 1.0 : -1.0;
+      l.axis_J = l.axis_sign * Eigen::Vector3d::Unit(k);  // exactly axis-aligned
+    }
+  }
+}
+
+// Which links the tree walk must compute: the root, moving links, and fixed links that have a
+// moving link below them. The others (fixed leaves) are lazy.
+std::vector<bool> needed_links(const std::vector<Link>& links) {
+  std::vector<bool> needed(links.size(), false);
+  needed[0] = true;
+  for (std::size_t i = links.size(); i-- > 1;) {
+    if (links[i].joint_type != JointType::fixed) needed[i] = true;
+    if (needed[i]) needed[static_cast<std::size_t>(links[i].parent)] = true;
+  }
+  return needed;
+}
+
+KinematicStep step_of(const Link& l, int index, bool lazy) {
+  return KinematicStep{l.R_PJ,
+                       l.p_PJ,
+                       l.axis_J,
+                       l.com_L,
+                       l.mass,
+                       l.axis_sign,
+                       l.mimic_multiplier,
+                       l.mimic_offset,
+                       l.parent,
+                       l.q_index,
+                       l.joint_type,
+                       l.axis_k,
+                       l.R_PJ_is_identity,
+                       l.is_mimic,
+                       lazy,
+                       index,
+                       Eigen::Isometry3d::Identity()};
+}
+
+// ancestor[a][b]: link a is b or lies above it.
+std::vector<std::vector<bool>> ancestors(const std::vector<Link>& links) {
+  const std::size_t n = links.size();
+  std::vector<std::vector<bool>> out(n, std::vector<bool>(n, false));
+  for (std::size_t b = 0; b < n; ++b) {
+    for (int a = static_cast<int>(b); a >= 0; a = links[static_cast<std::size_t>(a)].parent)
+      out[static_cast<std::size_t>(a)][b] = true;
+  }
+  return out;
+}
+
+}  // namespace
+
+RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::string& source) {
+  const auto urdf = parse_urdf(xml, source);
   RobotModel m;
   m.name_ = urdf->getName();
   m.source_ = source;
   m.urdf_hash_ = fnv1a(xml);
   const auto root = urdf->getRoot();
   if (!root) throw ModelError(fmt::format("{}: the URDF has no root link", source));
-
   struct Pending {
     urdf::LinkConstSharedPtr link;
     int parent;
@@ -87,109 +230,12 @@ RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::strin
     l.name = ul->name;
     l.parent = parent;
     if (const auto& j = ul->parent_joint) {
-      l.joint_name = j->name;
-      l.X_PJ = to_iso(j->parent_to_joint_origin_transform);
-      Eigen::Vector3d axis(j->axis.x, j->axis.y, j->axis.z);
-      switch (j->type) {
-        case urdf::Joint::REVOLUTE:
-          l.joint_type = JointType::revolute;
-          break;
-        case urdf::Joint::CONTINUOUS:
-          l.joint_type = JointType::continuous;
-          break;
-        case urdf::Joint::PRISMATIC:
-          l.joint_type = JointType::prismatic;
-          break;
-        default:
-          l.joint_type = JointType::fixed;
-          break;  // fixed; floating/planar as fixed, as KDL does
-      }
-      if (l.joint_type != JointType::fixed) {
-        if (axis.norm() < 1e-9) {
-          throw ModelError(fmt::format("{}: joint '{}' has a zero axis", source, j->name));
-        }
-        l.axis_J = axis.normalized();
-        if (j->mimic) {
-          l.is_mimic = true;
-          l.mimic_multiplier = j->mimic->multiplier;
-          l.mimic_offset = j->mimic->offset;
-          mimics.emplace_back(static_cast<int>(m.links_.size()), j->mimic);
-        } else {
-          JointLimits lim;
-          if (l.joint_type != JointType::continuous) {
-            if (!j->limits) {
-              throw ModelError(
-                  fmt::format("{}: joint '{}' ({}) has no <limit>", source, j->name,
-                              l.joint_type == JointType::revolute ? "revolute" : "prismatic"));
-            }
-            lim.lower = j->limits->lower;
-            lim.upper = j->limits->upper;
-            if (!(lim.lower <= lim.upper)) {
-              throw ModelError(fmt::format("{}: joint '{}' has lower limit {} above upper limit {}",
-                                           source, j->name, lim.lower, lim.upper));
-            }
-          }
-          if (j->limits) {
-            if (j->limits->velocity > 0) lim.velocity = j->limits->velocity;
-            if (j->limits->effort > 0) lim.effort = j->limits->effort;
-          }
-          l.q_index = static_cast<int>(m.joint_names_.size());
-          m.joint_index_[j->name] = l.q_index;
-          m.joint_names_.push_back(j->name);
-          m.limits_.push_back(lim);
-        }
-      }
+      if (const auto mimic = m.add_joint(*j, l, source))
+        mimics.emplace_back(static_cast<int>(m.links_.size()), mimic);
     }
-    if (const auto& in = ul->inertial) {
-      if (!std::isfinite(in->mass) || in->mass < 0) {
-        throw ModelError(
-            fmt::format("{}: link '{}' has an invalid mass {}", source, ul->name, in->mass));
-      }
-      const Eigen::Isometry3d X_LI = to_iso(in->origin);
-      Eigen::Matrix3d I;
-      I << in->ixx, in->ixy, in->ixz, in->ixy, in->iyy, in->iyz, in->ixz, in->iyz, in->izz;
-      l.mass = in->mass;
-      l.com_L = X_LI.translation();
-      l.inertia_L = X_LI.linear() * I * X_LI.linear().transpose();
-      if (!I.allFinite())
-        throw ModelError(fmt::format("{}: link '{}' has a non-finite inertia", source, ul->name));
-    }
-    for (const auto& c : ul->collision_array) {
-      if (!c || !c->geometry) continue;
-      CollisionShape s;
-      s.X_LS = to_iso(c->origin);
-      switch (c->geometry->type) {
-        case urdf::Geometry::BOX: {
-          const auto& b = static_cast<const urdf::Box&>(*c->geometry);
-          s.kind = CollisionShape::Kind::box;
-          s.size = {b.dim.x, b.dim.y, b.dim.z};
-          break;
-        }
-        case urdf::Geometry::SPHERE:
-          s.kind = CollisionShape::Kind::sphere;
-          s.size = {static_cast<const urdf::Sphere&>(*c->geometry).radius, 0, 0};
-          break;
-        case urdf::Geometry::CYLINDER: {
-          const auto& cy = static_cast<const urdf::Cylinder&>(*c->geometry);
-          s.kind = CollisionShape::Kind::cylinder;
-          s.size = {cy.radius, cy.length, 0};
-          break;
-        }
-        default:
-          continue;  // meshes: no mesh files are read (the description may give primitives instead)
-      }
-      l.collision.push_back(s);
-    }
-    l.R_PJ = l.X_PJ.linear();
-    l.p_PJ = l.X_PJ.translation();
-    l.R_PJ_is_identity = l.R_PJ.isIdentity(1e-15);
-    for (int k = 0; k < 3; ++k) {
-      if (std::abs(std::abs(l.axis_J[k]) - 1.0) < 1e-15) {
-        l.axis_k = k;
-        l.axis_sign = l.axis_J[k] > 0 ? 1.0 : -1.0;
-        l.axis_J = l.axis_sign * Eigen::Vector3d::Unit(k);  // exactly axis-aligned
-      }
-    }
+    read_inertial(*ul, l, source);
+    read_collisions(*ul, l);
+    cache_joint_frame(l);
     const int index = static_cast<int>(m.links_.size());
     m.link_index_[l.name] = index;
     m.total_mass_ += l.mass;
@@ -211,56 +257,54 @@ RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::strin
     throw ModelError(
         fmt::format("{}: no link has an <inertial> with mass: the CoM is undefined", source));
   }
-  // Which links the tree walk must compute: the root, moving links, and fixed links that have a
-  // moving link below them. The others (fixed leaves) are lazy.
-  std::vector<bool> needed(m.links_.size(), false);
-  needed[0] = true;
-  for (std::size_t i = m.links_.size(); i-- > 1;) {
-    if (m.links_[i].joint_type != JointType::fixed) needed[i] = true;
-    if (needed[i]) needed[static_cast<std::size_t>(m.links_[i].parent)] = true;
+  m.build_steps();
+  m.ancestor_ = ancestors(m.links_);
+  return m;
+}
+
+std::shared_ptr<urdf::JointMimic> RobotModel::add_joint(const urdf::Joint& j, Link& l,
+                                                        const std::string& source) {
+  l.joint_name = j.name;
+  l.X_PJ = to_iso(j.parent_to_joint_origin_transform);
+  l.joint_type = joint_type(j.type);
+  if (l.joint_type == JointType::fixed) return nullptr;
+  const Eigen::Vector3d axis(j.axis.x, j.axis.y, j.axis.z);
+  if (axis.norm() < 1e-9)
+    throw ModelError(fmt::format("{}: joint '{}' has a zero axis", source, j.name));
+  l.axis_J = axis.normalized();
+  if (j.mimic) {
+    l.is_mimic = true;
+    l.mimic_multiplier = j.mimic->multiplier;
+    l.mimic_offset = j.mimic->offset;
+    return j.mimic;
   }
-  for (std::size_t i = 0; i < m.links_.size(); ++i) {
-    const Link& l = m.links_[i];
-    KinematicStep st{l.R_PJ,
-                     l.p_PJ,
-                     l.axis_J,
-                     l.com_L,
-                     l.mass,
-                     l.axis_sign,
-                     l.mimic_multiplier,
-                     l.mimic_offset,
-                     l.parent,
-                     l.q_index,
-                     l.joint_type,
-                     l.axis_k,
-                     l.R_PJ_is_identity,
-                     l.is_mimic,
-                     !needed[i],
-                     static_cast<int>(i),
-                     Eigen::Isometry3d::Identity()};
+  l.q_index = static_cast<int>(joint_names_.size());
+  joint_index_[j.name] = l.q_index;
+  joint_names_.push_back(j.name);
+  limits_.push_back(joint_limits(j, l.joint_type, source));
+  return nullptr;
+}
+
+void RobotModel::build_steps() {
+  const std::vector<bool> needed = needed_links(links_);
+  for (std::size_t i = 0; i < links_.size(); ++i) {
+    const Link& l = links_[i];
+    KinematicStep st = step_of(l, static_cast<int>(i), !needed[i]);
     if (st.lazy) {
-      const KinematicStep& parent = m.steps_[static_cast<std::size_t>(l.parent)];
+      const KinematicStep& parent = steps_[static_cast<std::size_t>(l.parent)];
       st.anchor = parent.lazy ? parent.anchor : l.parent;
       st.X_AL = (parent.lazy ? parent.X_AL : Eigen::Isometry3d::Identity()) * l.X_PJ;
       // Merge the mass into the anchor: combined CoM in the anchor's frame.
       if (l.mass > 0) {
-        KinematicStep& a = m.steps_[static_cast<std::size_t>(st.anchor)];
+        KinematicStep& a = steps_[static_cast<std::size_t>(st.anchor)];
         const Eigen::Vector3d c = st.X_AL * l.com_L;
         a.com_L = (a.mass * a.com_L + l.mass * c) / (a.mass + l.mass);
         a.mass += l.mass;
       }
       st.mass = 0;
     }
-    m.steps_.push_back(st);
+    steps_.push_back(st);
   }
-  const std::size_t n = m.links_.size();
-  m.ancestor_.assign(n, std::vector<bool>(n, false));
-  for (std::size_t b = 0; b < n; ++b) {
-    for (int a = static_cast<int>(b); a >= 0; a = m.links_[static_cast<std::size_t>(a)].parent) {
-      m.ancestor_[static_cast<std::size_t>(a)][b] = true;
-    }
-  }
-  return m;
 }
 
 int RobotModel::link_index(const std::string& name) const {

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <limits>
 #include <map>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -17,6 +18,11 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+
+namespace urdf {
+class Joint;
+class JointMimic;
+}  // namespace urdf
 
 namespace afford::robot {
 
@@ -128,6 +134,12 @@ class RobotModel {
   uint64_t urdf_hash() const { return urdf_hash_; }
 
  private:
+  // Stages of from_urdf_string: a link's joint into l (an independent one also into the joint
+  // tables; a mimic one returns what it mimics), then the tree walk's steps.
+  std::shared_ptr<urdf::JointMimic> add_joint(const urdf::Joint& j, Link& l,
+                                              const std::string& source);
+  void build_steps();
+
   std::string name_, source_;
   std::vector<Link> links_;
   std::vector<KinematicStep> steps_;
