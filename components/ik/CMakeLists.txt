@@ -8,8 +8,8 @@ target_link_libraries(afford_ik PUBLIC afford_affordances afford_robot PRIVATE P
 afford_target_warnings(afford_ik)
 target_compile_options(afford_ik PRIVATE -Wno-unused-parameter)  # Ipopt's headers
 
-add_library(afford_ik_msg STATIC src/messages.cpp)
-target_link_libraries(afford_ik_msg PUBLIC afford_ik afford_msgs PRIVATE afford_affordances_msg afford_msgs_eigen fmt::fmt)
+add_library(afford_ik_msg STATIC src/messages.cpp src/scene_frames.cpp)
+target_link_libraries(afford_ik_msg PUBLIC afford_ik afford_msgs PRIVATE afford_affordances_msg afford_perception_msg afford_msgs_eigen fmt::fmt)
 afford_target_warnings(afford_ik_msg)
 
 add_executable(afford-ik src/ik_main.cpp)

@@ -26,6 +26,8 @@ edge_margin: 0.1           # push this far inside a plane's extent
 via_offset: 0.2            # the via pose, further off the surface than the pre-contact pose
 joint_speed: 0.5           # rad/s the joint motions are timed for
 ik_time_budget: 2.0        # s per IK request
+scene_collisions: true     # the IK keeps poses and joint motions out of the frame's primitives
+scene_wait_s: 30.0         # auto_verify waits this long for hypotheses with their frame's primitives
 affordances: [lean, support]
 auto_verify: false         # true: verify every reachable hypothesis of the first message, unasked
 exit_when_done: false

@@ -2,11 +2,13 @@
 // construction) are solved, and every constraint of the result is checked here with FK; TSRs with a
 // free rotation are respected; an unreachable target comes back infeasible within its budget.
 #include <chrono>
+#include <cmath>
 #include <tuple>
 
 #include <gtest/gtest.h>
 
 #include <afford/ik/ik.hpp>
+#include <afford/ik/scene.hpp>
 #include <afford/reachability/generator.hpp>
 #include <afford/robot/collision.hpp>
 #include <afford/robot/kinematics.hpp>
@@ -238,6 +240,89 @@ TEST_F(WholeBodyIkTest, ATargetBehindAWallIsNotSolved) {
   EXPECT_LT(clear.scene_clearance_m, 0.35);
   ASSERT_EQ(clear.X_SE.size(), 1u);
   EXPECT_LT((clear.X_SE[0].translation() - s.X_SE.translation()).norm(), 1e-3);
+}
+
+// The worst depth of a link in the obstacles on the joint line a -> b (ends excluded), sampled
+// finer than the IK does (0.005 rad): the test's own check of Request::check_path.
+double path_depth(const ik::WholeBodyIk& solver, const Eigen::VectorXd& a, const Eigen::VectorXd& b,
+                  const std::vector<ik::Obstacle>& obstacles, const rb::Robot& robot) {
+  const auto& m = robot.model;
+  const auto& lf = robot.description.end_effector("left_foot");
+  const rb::Root root{lf.link, solver.X_S_left_sole() * lf.X_LE.inverse()};
+  ik::SceneRules rules;  // the soles stand on nothing here: every link is checked
+  rules.collision_tolerance_m = 0;
+  rb::RobotData d(m);
+  const int n = std::max(2, static_cast<int>(std::ceil((b - a).cwiseAbs().maxCoeff() / 0.005)));
+  double worst = 0;
+  for (int i = 1; i < n; ++i) {
+    rb::forward_kinematics(m, d, a + (b - a) * (static_cast<double>(i) / n), root);
+    worst = std::max(worst, ik::worst_penetration(rb::link_shapes(m, d), obstacles, rules).value_m);
+  }
+  return worst;
+}
+
+TEST_F(WholeBodyIkTest, APathThroughAnObstacleIsRefused) {
+  // From one stable right-hand pose to a target 0.3 m or more across: solved without a scene, the
+  // joint line's middle is where a box (10 cm) goes, clear of both ends. With check_path the IK
+  // must not answer with a line through it: solved on another route (the test checks it itself),
+  // or refused, naming the path.
+  afford::reachability::GenerationOptions o;
+  const afford::reachability::Generator gen(*robot_, o);
+  const ik::WholeBodyIk solver(*robot_);
+  uint64_t i = 0;
+  auto a = gen.sample(i);
+  while (!a.valid || a.X_SE.translation().x() < 0.35) a = gen.sample(++i);
+  auto b = gen.sample(++i);
+  while (!b.valid || b.quality < 0.3 || (b.X_SE.translation() - a.X_SE.translation()).norm() < 0.3)
+    b = gen.sample(++i);
+  ik::Request req;
+  ik::Target t;
+  t.end_effector = "right_hand";
+  t.name = "across";
+  t.tsr.X_SW.translation() = b.X_SE.translation();
+  t.tsr.bounds.bottomRows(3) << -M_PI, M_PI, -M_PI / 2, M_PI / 2, -M_PI, M_PI;
+  req.targets.push_back(t);
+  req.initial = a.q;
+  req.time_budget_s = 2.0;
+  const auto direct = solver.solve(req);
+  ASSERT_EQ(direct.status, ik::Result::Status::solved);
+  // The box around the hand half way along the direct line.
+  const auto& m = robot_->model;
+  const auto& lf = robot_->description.end_effector("left_foot");
+  rb::RobotData d(m);
+  rb::forward_kinematics(m, d, 0.5 * (a.q + direct.q),
+                         rb::Root{lf.link, solver.X_S_left_sole() * lf.X_LE.inverse()});
+  const int hand = ik::shaped_link(m, robot_->description.end_effector("right_hand").link);
+  ik::Obstacle box;
+  box.name = "box";
+  box.shape = {rb::CollisionShape::Kind::box, Eigen::Matrix3d::Identity(),
+               rb::frame_pose(m, d, hand).translation(), Eigen::Vector3d::Constant(0.1)};
+  req.obstacles = {box};
+  ASSERT_GT(path_depth(solver, a.q, direct.q, req.obstacles, *robot_), 0.01) << "through the box";
+  const auto ends = solver.residuals(direct.q, req, nullptr);
+  for (const auto& r : ends) EXPECT_TRUE(r.satisfied()) << "the direct end is clear: " << r.name;
+  req.check_path = true;
+  const auto path = solver.path_residuals(direct.q, req);
+  ASSERT_EQ(path.size(), 2u);
+  EXPECT_GT(path[0].value, 0.01) << path[0].name;
+  EXPECT_NE(path[0].name.find("/ box at"), std::string::npos) << path[0].name;
+
+  const auto checked = solver.solve(req);
+  if (checked.status == ik::Result::Status::solved) {
+    EXPECT_LE(path_depth(solver, a.q, checked.q, req.obstacles, *robot_),
+              req.collision_tolerance_m + 0.01)
+        << "another route, clear of the box (1 cm: the IK samples every 0.02 rad, ~1.5 cm of "
+           "hand travel)";
+  } else {
+    bool named = false;
+    for (const auto& r : checked.residuals)
+      named |= !r.satisfied() && r.name.rfind("path:", 0) == 0;
+    EXPECT_TRUE(named) << "refused for its path";
+  }
+  std::printf("with check_path: %s, %d seed(s)\n", ik::to_string(checked.status),
+              checked.seeds_tried);
+  req.initial.resize(0);
+  EXPECT_THROW(solver.solve(req), std::invalid_argument) << "a path needs its start";
 }
 
 TEST_F(WholeBodyIkTest, UnreachableTargetIsInfeasibleWithinItsBudget) {

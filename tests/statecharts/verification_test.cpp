@@ -75,7 +75,9 @@ class Verification : public ::testing::Test {
           h.id, c_W.x(), c_W.y(), c_W.z(), h.tsr.bounds(0, 1) - h.tsr.bounds(0, 0),
           h.tsr.bounds(1, 1) - h.tsr.bounds(1, 0), h.best_stability);
       auto& slot = c_W.y() > 0 ? locked_ : free_;
-      if (!slot) slot = ver::candidate_of(h);
+      if (slot) continue;
+      slot = ver::candidate_of(h);
+      slot->obstacles = afford::ik::obstacles_of(primitives, X_SC);  // the scene as perceived
     }
     for (const auto& f : files) std::remove(f.c_str());
   }
@@ -88,7 +90,8 @@ class Verification : public ::testing::Test {
     std::vector<ver::Result> results;
     bool retracted = false;  // hand at or behind its pre-contact plane, no force, robot still
     double final_force_n = 0, max_force_n = 0;
-    double home_error_rad = 0;  // largest joint difference between the start and the end
+    double joint_motion_force_n = 0;  // the most felt moving by joints to the pre-contact pose
+    double home_error_rad = 0;        // largest joint difference between the start and the end
     std::vector<std::string> transitions;
   };
 
@@ -161,6 +164,8 @@ class Verification : public ::testing::Test {
       v.on_robot(state, t);
       const auto c = contact.at(state.X_WE["right_hand"].translation());
       run.max_force_n = std::max(run.max_force_n, c.f_W.norm());
+      if (v.session().in("move_pre"))
+        run.joint_motion_force_n = std::max(run.joint_motion_force_n, c.f_W.norm());
       sensor.push_back(sim::ContactSim::wrench_at_sensor(c, state.X_WE["right_hand"]));
       pushed |= v.session().in("push");
       const bool stale = fault == Fault::stale_wrench && pushed;
@@ -232,6 +237,9 @@ TEST_F(Verification, LockedWingVerifiedFreeWingRejected) {
   EXPECT_LT(f.p_W_target.y(), -0.013 - margin);
   EXPECT_GT(f.p_W_target.y(), -0.6 + margin);
   EXPECT_LT(run.max_force_n, 60.0) << "never pushed harder than f_max";
+  // The joint motions' lines were checked against the perceived wings by the IK: none touches
+  // anything (3 N: the chart's f_contact_n).
+  EXPECT_LT(run.joint_motion_force_n, 3.0);
   EXPECT_TRUE(run.retracted);
   // Each try ends where its motion began: the next one starts like the first.
   EXPECT_LT(run.home_error_rad, 0.02);

@@ -7,6 +7,7 @@
 #include <limits>
 #include <mutex>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -533,6 +534,49 @@ std::vector<Residual> WholeBodyIk::residuals(const Eigen::VectorXd& q, const Req
                           : std::string("self-collision"),
                  collides ? 1.0 : 0.0, 0.0});
   if (stability) *stability = robot::stability_index(poly, c.head<2>());
+  const auto path = path_residuals(q, req);
+  out.insert(out.end(), path.begin(), path.end());
+  return out;
+}
+
+std::vector<Residual> WholeBodyIk::path_residuals(const Eigen::VectorXd& q,
+                                                  const Request& req) const {
+  const auto& m = robot_.model;
+  if (!req.check_path || req.initial.size() != m.dof() || q.size() != m.dof()) return {};
+  const Support& sup = support_of(req);
+  const SceneRules rules = scene_rules(req);
+  const double span = (q - req.initial).cwiseAbs().maxCoeff();
+  const int steps = std::max(1, static_cast<int>(std::ceil(span / req.path_step_rad)));
+  robot::RobotData data(m);
+  ScenePair worst;
+  worst.value_m = 0;
+  double worst_s = 0;
+  std::optional<std::pair<double, std::pair<int, int>>> self;  // (s, links) of the first one
+  for (int i = 1; i < steps; ++i) {  // the ends: where the robot is, and the solution itself
+    const double s = static_cast<double>(i) / steps;
+    robot::forward_kinematics(m, data, req.initial + s * (q - req.initial), sup.root);
+    if (!req.obstacles.empty()) {
+      const ScenePair w = worst_penetration(robot::link_shapes(m, data), req.obstacles, rules);
+      if (w.value_m > worst.value_m) {
+        worst = w;
+        worst_s = s;
+      }
+    }
+    std::pair<int, int> pair;
+    if (!self && collision_.in_collision(m, data, &pair)) self.emplace(s, pair);
+  }
+  const auto at = [](double s) { return fmt::format("{:.0f} % of the way", 100 * s); };
+  std::vector<Residual> out;
+  out.push_back({worst.value_m > 0 ? fmt::format("path: scene collision {} / {} at {}",
+                                                 m.links()[worst.link].name,
+                                                 req.obstacles[worst.obstacle].name, at(worst_s))
+                                   : std::string("path: scene collision"),
+                 worst.value_m, 0.0});
+  out.push_back(
+      {self ? fmt::format("path: self-collision {} / {} at {}", m.links()[self->second.first].name,
+                          m.links()[self->second.second].name, at(self->first))
+            : std::string("path: self-collision"),
+       self ? 1.0 : 0.0, 0.0});
   return out;
 }
 
@@ -638,6 +682,22 @@ bool WholeBodyIk::damped_least_squares(const Request& req, Eigen::VectorXd& q,
   return true;
 }
 
+namespace {
+
+// The request's start and path settings (std::invalid_argument naming what is wrong).
+void check_start(const Request& req, int dof) {
+  if (req.initial.size() != 0 && (req.initial.size() != dof || !req.initial.allFinite()))
+    throw std::invalid_argument(fmt::format(
+        "the initial configuration has {} values, the robot {} joints", req.initial.size(), dof));
+  if (req.check_path && req.initial.size() == 0)
+    throw std::invalid_argument("check_path needs the initial configuration (the path's start)");
+  if (req.check_path && !(req.path_step_rad > 0 && std::isfinite(req.path_step_rad)))
+    throw std::invalid_argument(
+        fmt::format("path_step_rad must be positive and finite, not {}", req.path_step_rad));
+}
+
+}  // namespace
+
 Result WholeBodyIk::solve(const Request& req) const {
   const auto t0 = std::chrono::steady_clock::now();
   const auto& m = robot_.model;
@@ -650,10 +710,7 @@ Result WholeBodyIk::solve(const Request& req) const {
   // Seeds: a damped-least-squares solution (cheap, often nearly right; Ipopt then enforces the
   // bounds and inequalities exactly), towards the maps' proposed poses, the rest posture, the
   // caller's, then random ones.
-  if (req.initial.size() != 0 && (req.initial.size() != m.dof() || !req.initial.allFinite()))
-    throw std::invalid_argument(
-        fmt::format("the initial configuration has {} values, the robot {} joints",
-                    req.initial.size(), m.dof()));
+  check_start(req, m.dof());
   Eigen::VectorXd q_dls = req.initial;
   damped_least_squares(req, q_dls, kSeedIterations);
   std::vector<Eigen::VectorXd> seeds = {q_dls};

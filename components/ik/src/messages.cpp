@@ -83,6 +83,8 @@ msg::IkRequest to_msg(const Request& r) {
   m.collision_tolerance_m(r.collision_tolerance_m);
   m.contact_tolerance_m(r.contact_tolerance_m);
   m.contact_margin_m(r.contact_margin_m);
+  m.check_path(r.check_path);
+  m.path_step_rad(r.path_step_rad);
   m.stability_margin_m(r.stability_margin_m);
   m.time_budget_s(r.time_budget_s);
   for (const auto& s : r.extra_seeds) m.seeds().emplace_back(s.data(), s.data() + s.size());
@@ -111,6 +113,8 @@ Request from_msg(const msg::IkRequest& m, int dof) {
   if (m.collision_tolerance_m() > 0) r.collision_tolerance_m = m.collision_tolerance_m();
   if (m.contact_tolerance_m() > 0) r.contact_tolerance_m = m.contact_tolerance_m();
   if (m.contact_margin_m() > 0) r.contact_margin_m = m.contact_margin_m();
+  r.check_path = m.check_path();
+  if (m.path_step_rad() > 0) r.path_step_rad = m.path_step_rad();
   if (m.stability_margin_m() > 0) r.stability_margin_m = m.stability_margin_m();
   if (m.time_budget_s() > 0) r.time_budget_s = m.time_budget_s();
   const auto configuration = [dof](const std::vector<double>& v, const char* what) {

@@ -9,7 +9,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <deque>
 #include <fstream>
 #include <mutex>
 #include <optional>
@@ -22,11 +21,11 @@
 #include <afford/core/log.hpp>
 #include <afford/core/service.hpp>
 #include <afford/ik/messages.hpp>
+#include <afford/ik/scene_frames.hpp>
 #include <afford/msg/affordances_traits.hpp>
 #include <afford/msg/eigen_conversions.hpp>
 #include <afford/msg/ik_traits.hpp>
 #include <afford/msg/perception_traits.hpp>
-#include <afford/perception/messages.hpp>
 #include <afford/planner/goals.hpp>
 
 namespace {
@@ -34,12 +33,6 @@ namespace {
 namespace pl = afford::planner;
 using afford::msg::IkReply;
 using afford::msg::IkRequest;
-
-// The same frame: Primitives and the AffordanceHypotheses made from them share the header.
-bool same_frame(const afford::msg::Header& a, const afford::msg::Header& b) {
-  return a.stamp().sec() == b.stamp().sec() && a.stamp().nanosec() == b.stamp().nanosec() &&
-         a.frame_id() == b.frame_id() && a.seq() == b.seq();
-}
 
 // A cylinder's region (free about its axis, along it): the TCP's distance to the axis.
 std::optional<double> axis_distance(const afford::affordances::Hypothesis& h,
@@ -100,8 +93,7 @@ class Planner final : public afford::Component {
         prim_topic,
         [this](const afford::msg::Primitives& m) {
           std::lock_guard lock(mutex_);
-          primitives_.push_back(m);
-          if (primitives_.size() > kFramesKept) primitives_.pop_front();
+          scenes_.add(m);
         },
         afford::Qos::events(50));
   }
@@ -135,13 +127,6 @@ class Planner final : public afford::Component {
   }
 
  private:
-  static constexpr std::size_t kFramesKept = 16;  // Primitives kept to find the hypotheses' frame
-
-  bool have_primitives_of(const afford::msg::AffordanceHypotheses& m) const {
-    return std::any_of(primitives_.begin(), primitives_.end(),
-                       [&](const auto& p) { return same_frame(p.header(), m.header()); });
-  }
-
   // The first hypotheses whose frame's primitives arrived too (the planner may subscribe after
   // a frame's primitives went out); after scene_wait_s, the first ones received.
   std::optional<afford::msg::AffordanceHypotheses> hypotheses_to_plan(
@@ -152,7 +137,7 @@ class Planner final : public afford::Component {
       if (!first_) continue;
       if (!since) since = std::chrono::steady_clock::now();
       if (!scene_) return first_;
-      if (latest_ && have_primitives_of(*latest_)) return latest_;
+      if (latest_ && scenes_.has(latest_->header())) return latest_;
       if (std::chrono::steady_clock::now() - *since > std::chrono::duration<double>(scene_wait_s_))
         return first_;
     }
@@ -197,18 +182,15 @@ class Planner final : public afford::Component {
   std::vector<afford::ik::Obstacle> scene_of(const afford::msg::AffordanceHypotheses& m) {
     if (!scene_) return {};
     std::lock_guard lock(mutex_);
-    for (const auto& p : primitives_) {
-      if (!same_frame(p.header(), m.header())) continue;
-      try {
-        const auto prims = afford::perception::from_msg(p);
-        const auto obstacles = afford::ik::obstacles_of(prims, afford::msg::from_msg(m.X_SC()));
-        fmt::print("scene: {} obstacles from the frame's primitives\n", obstacles.size());
-        return obstacles;
-      } catch (const std::exception& e) {
-        AFFORD_LOG_WARN("the frame's primitives are malformed ({}): planning without the scene",
-                        e.what());
-        return {};
+    try {
+      if (const auto obstacles = scenes_.obstacles_of(m)) {
+        fmt::print("scene: {} obstacles from the frame's primitives\n", obstacles->size());
+        return *obstacles;
       }
+    } catch (const std::exception& e) {
+      AFFORD_LOG_WARN("the frame's primitives are malformed ({}): planning without the scene",
+                      e.what());
+      return {};
     }
     AFFORD_LOG_WARN(
         "no Primitives message of the hypotheses' frame (seq {}) arrived: planning "
@@ -296,7 +278,7 @@ class Planner final : public afford::Component {
   std::mutex mutex_;
   std::optional<afford::msg::AffordanceHypotheses> first_, latest_;
   double scene_wait_s_ = 10.0;
-  std::deque<afford::msg::Primitives> primitives_;
+  afford::ik::SceneFrames scenes_;  // the last frames' primitives
 };
 
 }  // namespace

@@ -29,10 +29,19 @@ std::string text(const sc::Send& s, const std::string& name) {
   return it == s.params.end() ? std::string() : sc::to_string(it->second);
 }
 
+// The distance of p from the segment a-b (joint space, rad).
+double segment_distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b,
+                        const Eigen::VectorXd& p) {
+  const Eigen::VectorXd ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (a + t * ab - p).norm();
+}
+
 }  // namespace
 
 Candidate candidate_of(const affordances::Hypothesis& h) {
-  Candidate c{h.id, h.affordance, h.end_effector, h.tsr, {}, h.outline_W};
+  Candidate c{h.id, h.affordance, h.end_effector, h.tsr, {}, h.outline_W, h.primitive, {}};
   for (const auto& b : h.best) c.pose_hints.push_back(b.X_SE);
   return c;
 }
@@ -116,6 +125,7 @@ ik::Target Verifier::pre_contact_target(const Candidate& c, double offset_m,
   t.end_effector = c.end_effector;
   t.name = fmt::format("h{} {} pre-contact", c.id, c.affordance);
   t.tsr = c.tsr;
+  t.primitive = c.primitive;
   Eigen::Vector3d n = c.tsr.X_SW.linear().col(2);
   // Perception orients normals towards the camera, but a hand below a table or a TSR from
   // elsewhere may see the other side: the normal that matters points towards the hand.
@@ -263,6 +273,10 @@ void Verifier::request_plan(const ik::Target& target, const Eigen::VectorXd& ini
   r.targets.push_back(target);
   r.time_budget_s = params_.ik_time_budget_s;
   r.initial = initial;
+  // The motion there is a joint-space line from `initial` (the robot's configuration, then the
+  // via pose's): the IK refuses one that sweeps through the scene or the robot itself.
+  r.check_path = true;
+  r.obstacles = current_->candidate.obstacles;
   current_->plan_token = next_token_++;
   actions_.plan(current_->plan_token, r);
 }
@@ -331,7 +345,15 @@ void Verifier::command(Clock::time_point now) {
         if (c.q_start.size() > 0 &&
             (q_now - c.q_start).cwiseAbs().maxCoeff() > params_.arrive_tolerance_rad) {
           c.mode = Mode::retract_joints;
-          actions_.move_joints(c.joints, {c.q_start}, {joint_time(q_now, c.q_start)});
+          // Back along the lines the IK checked: past the via pose, through it.
+          if (c.q_pre.size() > 0 && segment_distance(c.q_via, c.q_pre, q_now) <
+                                        segment_distance(c.q_start, c.q_via, q_now)) {
+            const double t_via = joint_time(q_now, c.q_via);
+            actions_.move_joints(c.joints, {c.q_via, c.q_start},
+                                 {t_via, t_via + joint_time(c.q_via, c.q_start)});
+          } else {
+            actions_.move_joints(c.joints, {c.q_start}, {joint_time(q_now, c.q_start)});
+          }
           return;
         }
         c.mode = Mode::none;

@@ -17,11 +17,13 @@
 #include <afford/core/log.hpp>
 #include <afford/core/service.hpp>
 #include <afford/ik/messages.hpp>
+#include <afford/ik/scene_frames.hpp>
 #include <afford/msg/affordances_traits.hpp>
 #include <afford/msg/common_traits.hpp>
 #include <afford/msg/eigen_conversions.hpp>
 #include <afford/msg/ft_traits.hpp>
 #include <afford/msg/ik_traits.hpp>
+#include <afford/msg/perception_traits.hpp>
 #include <afford/msg/robot_traits.hpp>
 #include <afford/msg/statechart_traits.hpp>
 #include <afford/msg/time.hpp>
@@ -85,6 +87,16 @@ class VerifyComponent final : public afford::Component {
         p.declare<double>("ik_time_budget", vp.ik_time_budget_s, "s", {.min = 0.01});
     const auto hyp_topic = p.declare<std::string>(
         "hypotheses_topic", "afford/affordances/hypotheses", "AffordanceHypotheses in");
+    scene_ = p.declare<bool>("scene_collisions", true,
+                             "the IK keeps the poses and the joint motions out of the frame's "
+                             "primitives (else: out of the robot itself only)");
+    const auto prim_topic = p.declare<std::string>(
+        "primitives_topic", "afford/perception/primitives", "Primitives in (the scene)");
+    scene_wait_s_ = p.declare<double>(
+        "scene_wait_s", 30.0,
+        "auto_verify: wait this long for hypotheses whose frame's primitives arrived too (s), "
+        "then verify the first ones without the scene",
+        {.min = 0, .max = 600});
     const auto request_topic = p.declare<std::string>(
         "request_topic", "afford/verification/request", "VerificationRequest in");
     const auto result_topic = p.declare<std::string>("result_topic", "afford/verification/result",
@@ -169,6 +181,13 @@ class VerifyComponent final : public afford::Component {
 
     subs_.push_back(node.subscribe<afford::msg::AffordanceHypotheses>(
         hyp_topic, [this](const afford::msg::AffordanceHypotheses& m) { on_hypotheses(m); },
+        afford::Qos::events(50)));
+    subs_.push_back(node.subscribe<afford::msg::Primitives>(
+        prim_topic,
+        [this](const afford::msg::Primitives& m) {
+          std::lock_guard lock(mutex_);
+          scenes_.add(m);
+        },
         afford::Qos::events(50)));
     subs_.push_back(node.subscribe<afford::msg::VerificationRequest>(
         request_topic, [this](const afford::msg::VerificationRequest& m) { on_request(m); },
@@ -287,12 +306,39 @@ class VerifyComponent final : public afford::Component {
     result_pub_.publish(m);
   }
 
+  // The frame's scene (issue 17), nullopt while its primitives are not here (mutex_ held).
+  std::optional<std::vector<afford::ik::Obstacle>> scene_of(
+      const afford::msg::AffordanceHypotheses& m) {
+    if (!scene_) return std::vector<afford::ik::Obstacle>{};
+    try {
+      return scenes_.obstacles_of(m);
+    } catch (const std::exception& e) {
+      AFFORD_LOG_WARN("the frame's primitives are malformed ({}): no scene for the IK", e.what());
+      return std::vector<afford::ik::Obstacle>{};
+    }
+  }
+
   void on_hypotheses(const afford::msg::AffordanceHypotheses& m) {
     std::lock_guard lock(mutex_);
+    auto obstacles = scene_of(m);
+    const auto now = std::chrono::steady_clock::now();
+    if (!first_hypotheses_) first_hypotheses_ = now;
+    // auto_verify takes the first hypotheses that come with their scene, or after scene_wait_s
+    // the first ones without (a verifier started after the frame's primitives went out).
+    if (!obstacles && auto_verify_ && !asked_ &&
+        now - *first_hypotheses_ < std::chrono::duration<double>(scene_wait_s_))
+      return;
+    if (!obstacles)
+      AFFORD_LOG_WARN(
+          "no Primitives message of the hypotheses' frame (seq {}) arrived: the IK checks its "
+          "poses and motions against the robot itself only",
+          m.header().seq());
     latest_.clear();
     for (const auto& h : m.hypotheses()) {
       try {
-        latest_.push_back({ver::candidate_of(afford::affordances::from_msg(h)), h.reachable()});
+        auto c = ver::candidate_of(afford::affordances::from_msg(h));
+        if (obstacles) c.obstacles = *obstacles;
+        latest_.push_back({std::move(c), h.reachable()});
       } catch (const std::invalid_argument& e) {
         AFFORD_LOG_WARN("hypothesis {} ignored: {}", h.id(), e.what());
       }
@@ -373,6 +419,10 @@ class VerifyComponent final : public afford::Component {
   bool plan_pending_ = false;
   static constexpr std::chrono::seconds kWaitNotePeriod{5};
   Clock::time_point last_wait_note_{};
+  bool scene_ = true;
+  double scene_wait_s_ = 30.0;
+  afford::ik::SceneFrames scenes_;  // the last frames' primitives
+  std::optional<std::chrono::steady_clock::time_point> first_hypotheses_;
   std::vector<std::pair<ver::Candidate, bool>> latest_;  // the latest hypotheses, reachable or not
   std::optional<afford::msg::VerificationRequest> waiting_request_;
   int results_ = 0, verified_ = 0, rejected_ = 0, aborted_ = 0;

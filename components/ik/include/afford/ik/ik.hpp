@@ -71,6 +71,15 @@ struct Request {
   /// (the next pose of a sequence). The damped-least-squares seed starts here instead of at the
   /// rest posture, and this configuration is the second seed.
   Eigen::VectorXd initial;
+  /// With `initial`: the motion there is the straight line in joint space from `initial` to the
+  /// solution (how a trajectory of two points moves), checked every path_step_rad of the joint that
+  /// moves most for self-collision and, with obstacles, against the scene (the rules of the
+  /// solution): a solution whose path collides is refused like one that collides itself (the
+  /// residuals "path: ..." say where).
+  bool check_path = false;
+  /// 0.02 rad moves a hand ~1.5 cm at a 0.75 m reach, far less than a plane's 5 cm obstacle box is
+  /// thick (kPlaneObstacleThicknessM): no sample step passes through one.
+  double path_step_rad = 0.02;
 };
 
 struct Residual {
@@ -130,6 +139,11 @@ class WholeBodyIk {
   /// The residuals of a configuration, from FK alone (what a test checks independently).
   std::vector<Residual> residuals(const Eigen::VectorXd& q, const Request& request,
                                   double* stability_index) const;
+  /// The worst collision on the joint-space line from request.initial to q (Request::check_path),
+  /// end points excluded: "path: scene collision <link> / <obstacle> at <s> %" and "path:
+  /// self-collision ..." (values: depth in m, 1 for a self-collision; 0 when clear). Empty
+  /// without check_path or initial.
+  std::vector<Residual> path_residuals(const Eigen::VectorXd& q, const Request& request) const;
   /// Which links the scene check skips and which contacts it allows, for a request.
   SceneRules scene_rules(const Request& request) const;
 

@@ -23,6 +23,7 @@
 
 #include <afford/affordances/hypotheses.hpp>
 #include <afford/ik/ik.hpp>
+#include <afford/ik/scene.hpp>
 #include <afford/statechart/statechart.hpp>
 
 namespace afford::verification {
@@ -40,6 +41,11 @@ struct Candidate {
   /// Planes: the perceived surface, convex, in the xy plane of tsr's frame W (counter-clockwise);
   /// empty: only the extent box of tsr.bounds is known.
   std::vector<Eigen::Vector2d> outline_W;
+  int primitive = -1;  ///< the primitive it is on (Primitive::id; -1: unknown)
+  /// The scene of the hypothesis' frame in S (ik::obstacles_of its primitives; empty: unknown):
+  /// the IK keeps the pre-contact and via poses, and the joint motions between them and from
+  /// where the robot is, out of it (issue 17).
+  std::vector<ik::Obstacle> obstacles;
 };
 
 /// `p` moved towards the centroid of the convex polygon `outline` (counter-clockwise) just until
