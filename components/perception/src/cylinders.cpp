@@ -203,72 +203,135 @@ double refine_along_rays(const std::vector<Eigen::Vector3d>& q, const std::vecto
   return q.empty() ? 0.0 : std::sqrt(sq / static_cast<double>(q.size()));
 }
 
-}  // namespace
+// The full-resolution inliers of a cylinder hypothesis: pixel indices and points.
+struct Inliers {
+  std::vector<size_t> pixels;  // row-major order, so sorted
+  std::vector<Eigen::Vector3d> points;
+};
 
-void find_cylinders(const Cloud& cloud, const Eigen::Vector3d& up,
-                    const std::vector<uint8_t>& valid, const std::vector<float>& range,
-                    std::vector<int32_t>& label, std::vector<Primitive>& prims,
-                    const std::vector<bool>& tentative, const SegmentationParams& P,
-                    std::vector<int32_t>& comp, std::vector<int32_t>& queue) {
-  const int W = static_cast<int>(cloud.width), H = static_cast<int>(cloud.height);
-  const auto& pts = cloud.points_S;
-  const Eigen::Vector3d vp = cloud.viewpoint_S.cast<double>();
-  // Components and normals on a sub-grid of about 320 px width: as good for finding, 4x cheaper.
-  const int s = std::max(1, static_cast<int>(std::lround(W / 320.0)));
-  const int SW = (W + s - 1) / s, SH = (H + s - 1) / s;
-  const auto full = [&](int su, int sv) {
-    return static_cast<size_t>(sv * s) * W + static_cast<size_t>(su * s);
-  };
-  const int n_planes = static_cast<int>(prims.size());
-  const auto residual = [&](size_t i) {
-    return valid[i] && (label[i] < 0 || (label[i] < n_planes && tentative[label[i]]));
-  };
-  comp.assign(static_cast<size_t>(SW) * SH, -1);
-  // A component with fewer sub-grid points cannot hold min_cylinder_points full-resolution inliers.
-  const int min_sub = std::max(12, P.min_cylinder_points / (2 * s * s));
+// How a cylinder's inliers relate to the planes found before it.
+struct PlaneVerdict {
+  bool beats_planes = true;  // fits the planes' points it takes better (or is no plane's)
+  bool took_plane = false;   // it replaces a tentative plane it fits better
+};
 
-  // Connected components (8-neighbours, continuous in range).
-  std::vector<std::vector<int>> components;
-  for (int start = 0; start < SW * SH; ++start) {
-    if (comp[start] >= 0 || !residual(full(start % SW, start / SW))) continue;
-    const int id = static_cast<int>(components.size());
-    components.emplace_back();
-    auto& members = components.back();
-    queue.clear();
-    queue.push_back(start);
-    comp[start] = id;
-    for (size_t qi = 0; qi < queue.size(); ++qi) {
-      const int k = queue[qi];
+// The band around a cylinder a sub-grid point counts as an inlier in (m).
+double band(const Point& q) {
+  return std::clamp(2.0 * q.sigma, 0.003, 0.02);
+}
+
+// Along the line of sight a cylinder is barely observable (and strips seen in depth look like one).
+bool end_on(const Model& m, const Eigen::Vector3d& vp) {
+  return std::abs(m.a.dot((m.c - vp).normalized())) > std::cos(kMinAxisToSightDeg * kDeg);
+}
+
+// The search of one call of find_cylinders: its inputs, the sub-grid, and the state carried from
+// one component to the next (the random stream, the count found). Each stage is a member.
+class CylinderSearch {
+ public:
+  CylinderSearch(const Cloud& cloud, const Eigen::Vector3d& up, const std::vector<uint8_t>& valid,
+                 const std::vector<float>& range, std::vector<int32_t>& label,
+                 std::vector<Primitive>& prims, const std::vector<bool>& tentative,
+                 const SegmentationParams& P, std::vector<int32_t>& comp,
+                 std::vector<int32_t>& queue)
+      : cloud_(cloud),
+        up_(up),
+        valid_(valid),
+        range_(range),
+        label_(label),
+        prims_(prims),
+        tentative_(tentative),
+        P_(P),
+        comp_(comp),
+        queue_(queue),
+        W_(static_cast<int>(cloud.width)),
+        H_(static_cast<int>(cloud.height)),
+        // Components and normals on a sub-grid of about 320 px width: as good for finding, 4x
+        // cheaper.
+        s_(std::max(1, static_cast<int>(std::lround(W_ / 320.0)))),
+        SW_((W_ + s_ - 1) / s_),
+        SH_((H_ + s_ - 1) / s_),
+        vp_(cloud.viewpoint_S.cast<double>()),
+        n_planes_(static_cast<int>(prims.size())),
+        // A component with fewer sub-grid points cannot hold min_cylinder_points full-resolution
+        // inliers.
+        min_sub_(std::max(12, P.min_cylinder_points / (2 * s_ * s_))),
+        rng_(SplitMix64::for_item(P.seed, 0x5eed)),
+        member_of_(static_cast<size_t>(SW_) * SH_, -1) {}
+
+  void run() {
+    const auto components = connected_components();
+    for (int k : by_size(components)) {
+      if (found_ >= P_.max_cylinders) break;
+      search(k, components[k]);
+    }
+  }
+
+ private:
+  size_t full(int su, int sv) const {
+    return static_cast<size_t>(sv * s_) * W_ + static_cast<size_t>(su * s_);
+  }
+  bool residual(size_t i) const {
+    return valid_[i] && (label_[i] < 0 || (label_[i] < n_planes_ && tentative_[label_[i]]));
+  }
+  bool in_component(int nu, int nv, int k) const {
+    return nu >= 0 && nv >= 0 && nu < SW_ && nv < SH_ && comp_[nv * SW_ + nu] == k;
+  }
+
+  // Connected components of the residual sub-grid points (8-neighbours, continuous in range).
+  std::vector<std::vector<int>> connected_components() {
+    comp_.assign(static_cast<size_t>(SW_) * SH_, -1);
+    std::vector<std::vector<int>> components;
+    for (int start = 0; start < SW_ * SH_; ++start) {
+      if (comp_[start] >= 0 || !residual(full(start % SW_, start / SW_))) continue;
+      const int id = static_cast<int>(components.size());
+      components.emplace_back();
+      grow(start, id, components.back());
+    }
+    return components;
+  }
+
+  void grow(int start, int id, std::vector<int>& members) {
+    queue_.clear();
+    queue_.push_back(start);
+    comp_[start] = id;
+    for (size_t qi = 0; qi < queue_.size(); ++qi) {
+      const int k = queue_[qi];
       members.push_back(k);
-      const int su = k % SW, sv = k / SW;
-      const float ra = range[full(su, sv)];
-      const float jump = 0.03f * ra * s + 3.0f * static_cast<float>(P.sigma(ra));
+      const int su = k % SW_, sv = k / SW_;
+      const float ra = range_[full(su, sv)];
+      const float jump = 0.03f * ra * s_ + 3.0f * static_cast<float>(P_.sigma(ra));
       for (int dv = -1; dv <= 1; ++dv) {
         for (int du = -1; du <= 1; ++du) {
           const int nu = su + du, nv = sv + dv;
-          if ((du == 0 && dv == 0) || nu < 0 || nv < 0 || nu >= SW || nv >= SH) continue;
-          const int nk = nv * SW + nu;
+          if ((du == 0 && dv == 0) || nu < 0 || nv < 0 || nu >= SW_ || nv >= SH_) continue;
+          const int nk = nv * SW_ + nu;
           const size_t fi = full(nu, nv);
-          if (comp[nk] >= 0 || !residual(fi) || std::abs(range[fi] - ra) > jump) continue;
-          comp[nk] = id;
-          queue.push_back(nk);
+          if (comp_[nk] >= 0 || !residual(fi) || std::abs(range_[fi] - ra) > jump) continue;
+          comp_[nk] = id;
+          queue_.push_back(nk);
         }
       }
     }
   }
-  std::vector<int> order;
-  for (int k = 0; k < static_cast<int>(components.size()); ++k) {
-    if (static_cast<int>(components[k].size()) >= min_sub) order.push_back(k);
+
+  // The components big enough to hold a cylinder, biggest first.
+  std::vector<int> by_size(const std::vector<std::vector<int>>& components) const {
+    std::vector<int> order;
+    for (int k = 0; k < static_cast<int>(components.size()); ++k) {
+      if (static_cast<int>(components[k].size()) >= min_sub_) order.push_back(k);
+    }
+    std::sort(order.begin(), order.end(),
+              [&](int a, int b) { return components[a].size() > components[b].size(); });
+    return order;
   }
-  std::sort(order.begin(), order.end(),
-            [&](int a, int b) { return components[a].size() > components[b].size(); });
 
   // On (near and within the extent of) a plane that was found, other than the tentative ones.
-  const auto on_found_plane = [&](const Eigen::Vector3d& p, double sigma) {
-    for (int pi = 0; pi < n_planes; ++pi) {
-      if (tentative[pi]) continue;
-      const Primitive& pl = prims[pi];
-      if (std::abs(pl.normal_S.dot(p) + pl.offset_m) > 2.0 * P.inlier_sigmas * sigma) continue;
+  bool on_found_plane(const Eigen::Vector3d& p, double sigma) const {
+    for (int pi = 0; pi < n_planes_; ++pi) {
+      if (tentative_[pi]) continue;
+      const Primitive& pl = prims_[pi];
+      if (std::abs(pl.normal_S.dot(p) + pl.offset_m) > 2.0 * P_.inlier_sigmas * sigma) continue;
       const Eigen::Vector3d l = pl.X_SP.inverse() * p;
       if (std::abs(l.x()) <= 0.5 * pl.extent_m.x() + kExtentMarginM &&
           std::abs(l.y()) <= 0.5 * pl.extent_m.y() + kExtentMarginM) {
@@ -276,26 +339,26 @@ void find_cylinders(const Cloud& cloud, const Eigen::Vector3d& up,
       }
     }
     return false;
-  };
-  auto rng = SplitMix64::for_item(P.seed, 0x5eed);
-  std::vector<int> member_of(static_cast<size_t>(SW) * SH, -1);
-  std::vector<Eigen::Vector3d> nb;  // neighbourhood of a local-axis hypothesis (every other pixel)
-  int found = 0;
-  for (int k : order) {
-    if (found >= P.max_cylinders) break;
-    const auto& members = components[k];
+  }
+
+  // The component's sub-grid points, with member_of_ pointing into them.
+  std::vector<Point> points_of(const std::vector<int>& members) {
     std::vector<Point> cp(members.size());
     for (size_t m = 0; m < members.size(); ++m) {
-      const int su = members[m] % SW, sv = members[m] / SW;
+      const int su = members[m] % SW_, sv = members[m] / SW_;
       const size_t fi = full(su, sv);
-      cp[m].p = pts[fi].cast<double>();
-      cp[m].sigma = P.sigma(range[fi]);
+      cp[m].p = cloud_.points_S[fi].cast<double>();
+      cp[m].sigma = P_.sigma(range_[fi]);
       cp[m].su = su;
       cp[m].sv = sv;
-      member_of[members[m]] = static_cast<int>(m);
+      member_of_[members[m]] = static_cast<int>(m);
     }
-    // Normals from the component's own neighbours (other surfaces never bleed in); on big
-    // components for a subset (the two-point hypotheses only need some).
+    return cp;
+  }
+
+  // Normals from the component's own neighbours (other surfaces never bleed in); on big
+  // components for a subset (the two-point hypotheses only need some).
+  void estimate_normals(std::vector<Point>& cp, int k) const {
     const size_t normal_step = std::max<size_t>(1, cp.size() / kMaxNormals);
     for (size_t qi = 0; qi < cp.size(); qi += normal_step) {
       auto& q = cp[qi];
@@ -305,8 +368,8 @@ void find_cylinders(const Cloud& cloud, const Eigen::Vector3d& up,
       for (int dv = -kWindow; dv <= kWindow; ++dv) {
         for (int du = -kWindow; du <= kWindow; ++du) {
           const int nu = q.su + du, nv = q.sv + dv;
-          if (nu < 0 || nv < 0 || nu >= SW || nv >= SH || comp[nv * SW + nu] != k) continue;
-          const Eigen::Vector3d d = cp[member_of[nv * SW + nu]].p - q.p;
+          if (!in_component(nu, nv, k)) continue;
+          const Eigen::Vector3d d = cp[member_of_[nv * SW_ + nu]].p - q.p;
           sum += d;
           ss.noalias() += d * d.transpose();
           ++n;
@@ -317,363 +380,444 @@ void find_cylinders(const Cloud& cloud, const Eigen::Vector3d& up,
       Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
       es.computeDirect(ss / n - mean * mean.transpose());
       q.n = es.eigenvectors().col(0);
-      if (q.n.dot(vp - q.p) < 0) q.n = -q.n;
+      if (q.n.dot(vp_ - q.p) < 0) q.n = -q.n;
       q.normal_ok = true;
     }
+  }
 
+  // Up to kMaxPerComponent cylinders in one component, each search on what the previous ones do
+  // not explain.
+  void search(int k, const std::vector<int>& members) {
+    std::vector<Point> cp = points_of(members);
+    estimate_normals(cp, k);
     std::vector<int> active(cp.size());
     for (size_t m = 0; m < cp.size(); ++m) active[m] = static_cast<int>(m);
     int in_component = 0, failures = 0;
     for (int attempt = 0; attempt < kMaxAttempts && in_component < kMaxPerComponent &&
-                          failures < kMaxFailures && static_cast<int>(active.size()) >= min_sub;
+                          failures < kMaxFailures && static_cast<int>(active.size()) >= min_sub_;
          ++attempt) {
-      // Score on a fixed random subset.
-      std::vector<int> scoring = active;
-      if (static_cast<int>(scoring.size()) > kScoringPoints) {
-        for (int i = 0; i < kScoringPoints; ++i)
-          std::swap(scoring[i], scoring[i + rng.below(scoring.size() - i)]);
-        scoring.resize(kScoringPoints);
+      const std::vector<int> scoring = scoring_subset(active);
+      Model m;
+      if (!best_model(cp, active, scoring, k, &m)) break;
+      if (!promising(m, cp, active, scoring)) {
+        if (!drop_explained(m, cp, active)) break;
+        ++failures;
+        continue;
       }
-      const auto band = [&](const Point& q) { return std::clamp(2.0 * q.sigma, 0.003, 0.02); };
-      const auto cost = [&](const Model& m, int* inliers) {
-        double c = 0;
-        for (int idx : scoring) {
-          const Point& q = cp[idx];
-          const double b = band(q);
-          double e = std::abs(m.residual(q.p));
-          // Where normals are trustworthy (noise well below the radius), they must be radial.
-          if (e < b && q.normal_ok && q.sigma < kNormalGateRadii * m.r &&
-              std::abs(q.n.dot(m.radial(q.p))) < 0.8)
-            e = b;
-          c += std::min(e * e, b * b);
-          *inliers += e < b ? 1 : 0;
-        }
-        return c;
-      };
-      Model best;
-      double best_cost = std::numeric_limits<double>::infinity();
-      int needed = P.ransac_iterations;
-      for (int it = 0; it < P.ransac_iterations; ++it) {
-        Model m;
-        if (it < kGravityHypotheses) {
-          // The axis along gravity (a standing can, a post): a circle fit across it of a random
-          // half of the points. Man-made cylinders are mostly vertical.
-          if (it % 2 == 1) continue;
-          nb.clear();
-          for (int idx : scoring) {
-            if (it == 0 || rng.uniform() >= 0.5) nb.push_back(cp[idx].p);
-          }
-          if (!circle_across(nb, cp[scoring[0]].p, up, &m)) continue;
-        } else if (it % 2 == 0) {
-          // Two points with normals: the axis is normal to both normals.
-          const Point& A = cp[active[rng.below(active.size())]];
-          const Point& B = cp[active[rng.below(active.size())]];
-          if (!A.normal_ok || !B.normal_ok) continue;
-          Eigen::Vector3d a = A.n.cross(B.n);
-          if (a.norm() < 0.2) continue;
-          a.normalize();
-          const Eigen::Vector3d mi = (A.n - A.n.dot(a) * a).normalized(),
-                                mj = (B.n - B.n.dot(a) * a).normalized();
-          Eigen::Vector3d w = B.p - A.p;
-          w -= w.dot(a) * a;
-          Eigen::Matrix<double, 3, 2> M;
-          M << mi, -mj;
-          const Eigen::Matrix2d MtM = M.transpose() * M;
-          if (std::abs(MtM.determinant()) < 1e-9) continue;
-          const Eigen::Vector2d ts = MtM.inverse() * (M.transpose() * w);
-          if (ts[0] >= 0 || ts[1] >= 0) continue;  // the axis lies behind a convex surface
-          m.a = a;
-          m.c = A.p + ts[0] * mi;
-          m.r = 0.5 * (std::abs(ts[0]) + std::abs(ts[1]));
-          if (std::abs(std::abs(ts[0]) - std::abs(ts[1])) > 0.3 * m.r + 2 * band(A)) continue;
-        } else {
-          // A local axis: the long direction of an elongated neighbourhood, and a circle fit across
-          // it.
-          const Point& A = cp[active[rng.below(active.size())]];
-          nb.clear();
-          for (int dv = -kAxisWindow; dv <= kAxisWindow; ++dv) {
-            for (int du = -kAxisWindow; du <= kAxisWindow; ++du) {
-              const int nu = A.su + du, nv = A.sv + dv;
-              if (nu < 0 || nv < 0 || nu >= SW || nv >= SH || comp[nv * SW + nu] != k) continue;
-              nb.push_back(cp[member_of[nv * SW + nu]].p);
-            }
-          }
-          if (nb.size() < 12) continue;
-          Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-          for (const auto& p : nb) mean += p;
-          mean /= static_cast<double>(nb.size());
-          Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
-          for (const auto& p : nb) C.noalias() += (p - mean) * (p - mean).transpose();
-          Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
-          es.computeDirect(C);
-          if (es.eigenvalues()[2] < 6.0 * es.eigenvalues()[1]) continue;
-          if (!circle_across(nb, mean, es.eigenvectors().col(2), &m)) continue;
-          if ((m.c - vp).norm() < (A.p - vp).norm())
-            continue;  // the axis must lie behind the surface
-        }
-        if (!(m.r >= P.min_radius_m && m.r <= P.max_radius_m)) continue;
-        int inliers = 0;
-        const double c = cost(m, &inliers);
-        if (c < best_cost) {
-          best_cost = c;
-          best = m;
-          // Stop once a better model is unlikely (99%) to be drawn: two-point samples of inlier
-          // ratio w.
-          const double w = static_cast<double>(inliers) / static_cast<double>(scoring.size());
-          needed =
-              w >= 1.0 ? 0 : static_cast<int>(std::ceil(std::log(0.01) / std::log(1.0 - w * w)));
-        }
-        if (it >= kMinIterations && it >= needed) break;
-      }
-      if (!std::isfinite(best_cost)) break;
-      // Cheap checks on the scoring points before the refinement: enough inliers, not end-on, not
-      // lying on a plane that was found.
-      {
-        int n_in = 0, n_on_plane = 0;
-        for (int idx : scoring) {
-          const Point& q = cp[idx];
-          if (std::abs(best.residual(q.p)) >= band(q)) continue;
-          ++n_in;
-          n_on_plane += on_found_plane(q.p, q.sigma) ? 1 : 0;
-        }
-        const double scale =
-            static_cast<double>(active.size()) / static_cast<double>(scoring.size()) * s * s;
-        const bool end_on =
-            std::abs(best.a.dot((best.c - vp).normalized())) > std::cos(kMinAxisToSightDeg * kDeg);
-        if (n_in * scale < P.min_cylinder_points || 2 * n_on_plane > n_in || end_on) {
-          std::vector<int> rest;
-          for (int idx : active) {
-            if (std::abs(best.residual(cp[idx].p)) > band(cp[idx])) rest.push_back(idx);
-          }
-          if (rest.size() == active.size()) break;
-          active.swap(rest);
-          ++failures;
-          continue;
-        }
-      }
-
-      // Refine on full-resolution points of the component's box, re-selecting inliers.
-      int u0 = SW, v0 = SH, u1 = 0, v1 = 0;
-      for (int idx : active) {
-        u0 = std::min(u0, cp[idx].su);
-        v0 = std::min(v0, cp[idx].sv);
-        u1 = std::max(u1, cp[idx].su);
-        v1 = std::max(v1, cp[idx].sv);
-      }
-      const auto band_full = [&](size_t i) { return std::max(2.5 * P.sigma(range[i]), 0.003); };
-      std::vector<size_t> inl;
-      std::vector<Eigen::Vector3d> q;
-      Model m = best;
-      for (int round = 0; round < 2; ++round) {
-        inl.clear();
-        q.clear();
-        for (int v = v0 * s; v <= std::min(H - 1, v1 * s + s - 1); ++v) {
-          for (int u = u0 * s; u <= std::min(W - 1, u1 * s + s - 1); ++u) {
-            const size_t i = static_cast<size_t>(v) * W + u;
-            const int su = u / s, sv = v / s;
-            if (!residual(i) || comp[sv * SW + su] != k) continue;
-            const Eigen::Vector3d p = pts[i].cast<double>();
-            if (std::abs(m.residual(p)) > band_full(i)) continue;
-            // Where normals are trustworthy, a cap or the surface the cylinder stands on is not its
-            // side.
-            const int mi = member_of[sv * SW + su];
-            if (mi >= 0 && cp[mi].normal_ok && cp[mi].sigma < kNormalGateRadii * m.r &&
-                std::abs(cp[mi].n.dot(m.a)) > 0.5)
-              continue;
-            inl.push_back(i);
-            q.push_back(p);
-          }
-        }
-        if (static_cast<int>(q.size()) < P.min_cylinder_points) break;
-        refine(strided(q, kMaxRefinePoints), m);
-      }
-      // Acceptance of a model for the inliers q (recentres m on them and fills prim).
-      const auto evaluate = [&](Model& m, Primitive& prim) {
-        bool ok = static_cast<int>(q.size()) >= P.min_cylinder_points && m.r >= P.min_radius_m &&
-                  m.r <= P.max_radius_m && m.a.allFinite();
-        if (ok) {
-          Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-          for (const auto& p : q) centroid += p;
-          centroid /= static_cast<double>(q.size());
-          m.c += (centroid - m.c).dot(m.a) * m.a;  // the axis point nearest the inliers' centroid
-          Eigen::Vector3d a = m.a;
-          const Eigen::Vector3d view = (vp - m.c).normalized();
-          if (std::abs(a.dot(up)) < std::sin(P.orientation_tolerance_deg * kDeg)) {
-            if (a.dot(up.cross(view)) < 0)
-              a = -a;  // horizontal: points right as seen from the sensor
-          } else if (a.dot(up) < 0) {
-            a = -a;
-          }
-          Eigen::Vector3d x = view - view.dot(a) * a;
-          x = x.norm() > 1e-9 ? x.normalized() : a.unitOrthogonal();
-          const Eigen::Vector3d y = a.cross(x);
-          std::vector<double> ts;
-          ts.reserve(q.size());
-          double sq = 0, rsum = 0;
-          int bins[kArcBins] = {0};
-          for (size_t j = 0; j < q.size(); ++j) {
-            const Eigen::Vector3d v = q[j] - m.c;
-            ts.push_back(v.dot(a));
-            const double e = m.residual(q[j]);
-            sq += e * e;
-            rsum += range[inl[j]];
-            const double ang = std::atan2(v.dot(y), v.dot(x));
-            const int b = std::clamp(
-                static_cast<int>((ang + std::numbers::pi) / (2 * std::numbers::pi) * kArcBins), 0,
-                kArcBins - 1);
-            ++bins[b];
-          }
-          std::sort(ts.begin(), ts.end());
-          const double t_lo = ts[ts.size() * 2 / 100], t_hi = ts[ts.size() * 98 / 100];
-          const int bin_min = std::max(2, static_cast<int>(q.size()) / 200);
-          int covered = 0;
-          for (int b : bins) covered += b >= bin_min ? 1 : 0;
-          const double rms = std::sqrt(sq / static_cast<double>(q.size()));
-          const double mean_range = rsum / static_cast<double>(q.size());
-          // Points on a plane that was found (a step edge, a box corner) are no cylinder; a
-          // cylinder must also explain points that no plane does (a post seen as a narrow plane
-          // still curves away beyond the plane's inlier band at its sides; a box corner split into
-          // two faces does not). Where the cylinder takes most of a tentative plane, it must also
-          // fit that plane's points better than the plane does.
-          std::vector<double> cyl_sq(n_planes, 0.0), plane_sq(n_planes, 0.0);
-          std::vector<int> overlap(n_planes, 0);
-          for (size_t j = 0; j < q.size(); ++j) {
-            const int l = label[inl[j]];
-            if (l < 0 || l >= n_planes) continue;
-            const double e = m.residual(q[j]);
-            const double d = prims[l].normal_S.dot(q[j]) + prims[l].offset_m;
-            cyl_sq[l] += e * e;
-            plane_sq[l] += d * d;
-            ++overlap[l];
-          }
-          // Seen through a gap (a strip of wall or floor between two nearer surfaces) rather than
-          // in front of a background: the pixels beside the inliers are mostly nearer.
-          int beside = 0, beside_nearer = 0;
-          {
-            // inl is in row-major order, so sorted.
-            const auto in_set = [&](size_t i) {
-              return std::binary_search(inl.begin(), inl.end(), i);
-            };
-            for (size_t j = 0; j < inl.size(); j += 3) {
-              const int u = static_cast<int>(inl[j] % W), v = static_cast<int>(inl[j] / W);
-              const int off[4][2] = {
-                  {kBesidePx, 0}, {-kBesidePx, 0}, {0, kBesidePx}, {0, -kBesidePx}};
-              for (const auto& o : off) {
-                const int nu = u + o[0], nv = v + o[1];
-                if (nu < 0 || nv < 0 || nu >= W || nv >= H) continue;
-                const size_t ni = static_cast<size_t>(nv) * W + nu;
-                if (in_set(ni)) continue;
-                ++beside;
-                if (valid[ni] && range[ni] < range[inl[j]] - 3.0 * P.sigma(range[inl[j]]))
-                  ++beside_nearer;
-              }
-            }
-          }
-          const bool through_gap = beside > 0 && 2 * beside_nearer > beside;
-          // Along the line of sight a cylinder is barely observable (and strips seen in depth look
-          // like one).
-          const bool end_on =
-              std::abs(m.a.dot((m.c - vp).normalized())) > std::cos(kMinAxisToSightDeg * kDeg);
-          bool beats_planes = !through_gap && !end_on;
-          bool took_plane = false;  // it replaces a tentative plane it fits better
-          for (int pi = 0; pi < n_planes; ++pi) {
-            // A long narrow strip (a post, a leg, a rail seen as flat within the noise) goes to a
-            // cylinder that fits about as well; wider planes need a clearly better fit.
-            const Primitive& pl = prims[pi];
-            const bool strip = pl.extent_m.x() >= kStripElongation * pl.extent_m.y() &&
-                               pl.extent_m.y() <= kStripWidthM;
-            const double ratio = strip ? kStripFit : kBetterFit;
-            if (2 * overlap[pi] >= pl.inliers) {
-              if (cyl_sq[pi] >= ratio * ratio * plane_sq[pi]) {
-                beats_planes = false;
-              } else {
-                took_plane = true;
-              }
-            }
-          }
-          int on_plane = 0, unexplained = 0;
-          for (size_t j = 0; j < q.size(); ++j) {
-            const Eigen::Vector3d& p = q[j];
-            if (label[inl[j]] >= 0) continue;  // a tentative plane's point
-            ++unexplained;
-            on_plane += on_found_plane(p, P.sigma((p - vp).norm())) ? 1 : 0;
-          }
-          prim.type = PrimitiveType::cylinder;
-          prim.radius_m = m.r;
-          prim.length_m = t_hi - t_lo;
-          prim.arc_deg = covered * 360.0 / kArcBins;
-          prim.axis_S = a;
-          prim.axis_point_S = m.c + a * (0.5 * (t_lo + t_hi));
-          prim.X_SP.linear() << x, y, a;
-          prim.X_SP.translation() = prim.axis_point_S;
-          prim.extent_m = Eigen::Vector2d(2 * m.r, 2 * m.r);
-          prim.area_m2 = 2 * std::numbers::pi * m.r * prim.length_m;
-          prim.centroid_S = centroid;
-          prim.inliers = static_cast<int>(q.size());
-          prim.rms_m = rms;
-          prim.gravity = classify_axis(a, up, P.orientation_tolerance_deg, &prim.angle_to_up_deg);
-          // A plane that fits as well makes a wide, flat "cylinder" a plane; only thin cylinders
-          // (radius within a few noise sigmas) cannot be told apart by their residuals and are kept
-          // by shape.
-          Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
-          for (const auto& p : q) C.noalias() += (p - centroid) * (p - centroid).transpose();
-          Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> pes;
-          pes.computeDirect(C / static_cast<double>(q.size()));
-          const double plane_rms = std::sqrt(std::max(0.0, pes.eigenvalues()[0]));
-          const bool flat =
-              m.r >= kFlatTestSigmas * P.sigma(mean_range) && plane_rms <= kFlatRatio * rms;
-          ok = prim.length_m >= std::max(P.min_cylinder_length_m, m.r) &&
-               prim.arc_deg >= P.min_arc_deg && rms <= 2.0 * P.sigma(mean_range) + 0.002 &&
-               on_plane <= static_cast<int>(q.size()) / 2 && !flat &&
-               (took_plane ||
-                unexplained - on_plane >=
-                    static_cast<int>(kMinUnexplained * static_cast<double>(q.size()))) &&
-               beats_planes;
-        }
-        return ok;
-      };
-      // The structural checks on the geometric fit first (cheap); the fit along the rays only for
-      // what passes them.
-      Primitive prim;
-      bool ok = evaluate(m, prim);
-      if (ok) {
-        std::vector<double> sig(q.size());
-        for (size_t j = 0; j < q.size(); ++j) sig[j] = P.sigma(range[inl[j]]);
-        const auto qs = strided(q, kMaxRayRefinePoints);
-        const auto ss = strided(sig, kMaxRayRefinePoints);
-        const double rms_free = refine_along_rays(qs, ss, vp, m);
-        // Nearly vertical (a can, a post): keep the axis along gravity when that fits as well; a
-        // short cylinder's tilt is poorly observable and standing objects are vertical.
-        if (std::abs(m.a.dot(up)) > std::cos(kSnapVerticalDeg * kDeg)) {
-          Model snapped = m;
-          snapped.a = up;
-          if (refine_along_rays(qs, ss, vp, snapped, /*fixed_axis=*/true) <=
-              kSnapRmsRatio * rms_free)
-            m = snapped;
-        }
-      }
-      if (ok) ok = evaluate(m, prim);
-      if (ok) {
-        const int id = static_cast<int>(prims.size());
-        for (size_t i : inl) label[i] = id;
-        prims.push_back(std::move(prim));
-        ++found;
+      const Inliers in = refine_on_pixels(cp, active, k, m);
+      if (accept(m, in)) {
         ++in_component;
         failures = 0;
       } else {
         ++failures;
       }
-      // Continue with what this cylinder does not explain.
-      std::vector<int> rest;
-      for (int idx : active) {
-        if (std::abs(m.residual(cp[idx].p)) > band(cp[idx])) rest.push_back(idx);
-      }
-      if (rest.size() == active.size()) break;
-      active.swap(rest);
-      if (found >= P.max_cylinders) break;
+      if (!drop_explained(m, cp, active)) break;
+      if (found_ >= P_.max_cylinders) break;
     }
-    for (int mbr : members) member_of[mbr] = -1;
+    for (int mbr : members) member_of_[mbr] = -1;
   }
+
+  // Score on a fixed random subset.
+  std::vector<int> scoring_subset(const std::vector<int>& active) {
+    std::vector<int> scoring = active;
+    if (static_cast<int>(scoring.size()) > kScoringPoints) {
+      for (int i = 0; i < kScoringPoints; ++i)
+        std::swap(scoring[i], scoring[i + rng_.below(scoring.size() - i)]);
+      scoring.resize(kScoringPoints);
+    }
+    return scoring;
+  }
+
+  // Continue with what the cylinder m does not explain; false when it explains nothing.
+  static bool drop_explained(const Model& m, const std::vector<Point>& cp,
+                             std::vector<int>& active) {
+    std::vector<int> rest;
+    for (int idx : active) {
+      if (std::abs(m.residual(cp[idx].p)) > band(cp[idx])) rest.push_back(idx);
+    }
+    if (rest.size() == active.size()) return false;
+    active.swap(rest);
+    return true;
+  }
+
+  // The truncated squared residuals of the scoring points, and their inliers.
+  static double cost(const Model& m, const std::vector<Point>& cp, const std::vector<int>& scoring,
+                     int* inliers) {
+    double c = 0;
+    for (int idx : scoring) {
+      const Point& q = cp[idx];
+      const double b = band(q);
+      double e = std::abs(m.residual(q.p));
+      // Where normals are trustworthy (noise well below the radius), they must be radial.
+      if (e < b && q.normal_ok && q.sigma < kNormalGateRadii * m.r &&
+          std::abs(q.n.dot(m.radial(q.p))) < 0.8)
+        e = b;
+      c += std::min(e * e, b * b);
+      *inliers += e < b ? 1 : 0;
+    }
+    return c;
+  }
+
+  // RANSAC over three kinds of hypotheses, with adaptive termination; false when none was made.
+  bool best_model(const std::vector<Point>& cp, const std::vector<int>& active,
+                  const std::vector<int>& scoring, int k, Model* best) {
+    double best_cost = std::numeric_limits<double>::infinity();
+    int needed = P_.ransac_iterations;
+    for (int it = 0; it < P_.ransac_iterations; ++it) {
+      Model m;
+      if (!hypothesis(it, cp, active, scoring, k, &m)) continue;
+      if (!(m.r >= P_.min_radius_m && m.r <= P_.max_radius_m)) continue;
+      int inliers = 0;
+      const double c = cost(m, cp, scoring, &inliers);
+      if (c < best_cost) {
+        best_cost = c;
+        *best = m;
+        // Stop once a better model is unlikely (99%) to be drawn: two-point samples of inlier
+        // ratio w.
+        const double w = static_cast<double>(inliers) / static_cast<double>(scoring.size());
+        needed = w >= 1.0 ? 0 : static_cast<int>(std::ceil(std::log(0.01) / std::log(1.0 - w * w)));
+      }
+      if (it >= kMinIterations && it >= needed) break;
+    }
+    return std::isfinite(best_cost);
+  }
+
+  bool hypothesis(int it, const std::vector<Point>& cp, const std::vector<int>& active,
+                  const std::vector<int>& scoring, int k, Model* m) {
+    if (it < kGravityHypotheses) {
+      if (it % 2 == 1) return false;
+      return along_gravity(it, cp, scoring, m);
+    }
+    if (it % 2 == 0) return from_two_normals(cp, active, m);
+    return along_local_axis(cp, active, k, m);
+  }
+
+  // The axis along gravity (a standing can, a post): a circle fit across it of a random half of
+  // the points. Man-made cylinders are mostly vertical.
+  bool along_gravity(int it, const std::vector<Point>& cp, const std::vector<int>& scoring,
+                     Model* m) {
+    nb_.clear();
+    for (int idx : scoring) {
+      if (it == 0 || rng_.uniform() >= 0.5) nb_.push_back(cp[idx].p);
+    }
+    return circle_across(nb_, cp[scoring[0]].p, up_, m);
+  }
+
+  // Two points with normals: the axis is normal to both normals.
+  bool from_two_normals(const std::vector<Point>& cp, const std::vector<int>& active, Model* m) {
+    const Point& A = cp[active[rng_.below(active.size())]];
+    const Point& B = cp[active[rng_.below(active.size())]];
+    if (!A.normal_ok || !B.normal_ok) return false;
+    Eigen::Vector3d a = A.n.cross(B.n);
+    if (a.norm() < 0.2) return false;
+    a.normalize();
+    const Eigen::Vector3d mi = (A.n - A.n.dot(a) * a).normalized(),
+                          mj = (B.n - B.n.dot(a) * a).normalized();
+    Eigen::Vector3d w = B.p - A.p;
+    w -= w.dot(a) * a;
+    Eigen::Matrix<double, 3, 2> M;
+    M << mi, -mj;
+    const Eigen::Matrix2d MtM = M.transpose() * M;
+    if (std::abs(MtM.determinant()) < 1e-9) return false;
+    const Eigen::Vector2d ts = MtM.inverse() * (M.transpose() * w);
+    if (ts[0] >= 0 || ts[1] >= 0) return false;  // the axis lies behind a convex surface
+    m->a = a;
+    m->c = A.p + ts[0] * mi;
+    m->r = 0.5 * (std::abs(ts[0]) + std::abs(ts[1]));
+    return std::abs(std::abs(ts[0]) - std::abs(ts[1])) <= 0.3 * m->r + 2 * band(A);
+  }
+
+  // A local axis: the long direction of an elongated neighbourhood, and a circle fit across it.
+  bool along_local_axis(const std::vector<Point>& cp, const std::vector<int>& active, int k,
+                        Model* m) {
+    const Point& A = cp[active[rng_.below(active.size())]];
+    nb_.clear();
+    for (int dv = -kAxisWindow; dv <= kAxisWindow; ++dv) {
+      for (int du = -kAxisWindow; du <= kAxisWindow; ++du) {
+        const int nu = A.su + du, nv = A.sv + dv;
+        if (in_component(nu, nv, k)) nb_.push_back(cp[member_of_[nv * SW_ + nu]].p);
+      }
+    }
+    if (nb_.size() < 12) return false;
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const auto& p : nb_) mean += p;
+    mean /= static_cast<double>(nb_.size());
+    Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+    for (const auto& p : nb_) C.noalias() += (p - mean) * (p - mean).transpose();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+    es.computeDirect(C);
+    if (es.eigenvalues()[2] < 6.0 * es.eigenvalues()[1]) return false;
+    if (!circle_across(nb_, mean, es.eigenvectors().col(2), m)) return false;
+    return (m->c - vp_).norm() >= (A.p - vp_).norm();  // the axis must lie behind the surface
+  }
+
+  // Cheap checks on the scoring points before the refinement: enough inliers, not end-on, not
+  // lying on a plane that was found.
+  bool promising(const Model& best, const std::vector<Point>& cp, const std::vector<int>& active,
+                 const std::vector<int>& scoring) const {
+    int n_in = 0, n_on_plane = 0;
+    for (int idx : scoring) {
+      const Point& q = cp[idx];
+      if (std::abs(best.residual(q.p)) >= band(q)) continue;
+      ++n_in;
+      n_on_plane += on_found_plane(q.p, q.sigma) ? 1 : 0;
+    }
+    const double scale =
+        static_cast<double>(active.size()) / static_cast<double>(scoring.size()) * s_ * s_;
+    return !(n_in * scale < P_.min_cylinder_points || 2 * n_on_plane > n_in || end_on(best, vp_));
+  }
+
+  // Refine on full-resolution points of the component's box, re-selecting inliers (two rounds).
+  Inliers refine_on_pixels(const std::vector<Point>& cp, const std::vector<int>& active, int k,
+                           Model& m) const {
+    int u0 = SW_, v0 = SH_, u1 = 0, v1 = 0;
+    for (int idx : active) {
+      u0 = std::min(u0, cp[idx].su);
+      v0 = std::min(v0, cp[idx].sv);
+      u1 = std::max(u1, cp[idx].su);
+      v1 = std::max(v1, cp[idx].sv);
+    }
+    Inliers in;
+    for (int round = 0; round < 2; ++round) {
+      in.pixels.clear();
+      in.points.clear();
+      for (int v = v0 * s_; v <= std::min(H_ - 1, v1 * s_ + s_ - 1); ++v) {
+        for (int u = u0 * s_; u <= std::min(W_ - 1, u1 * s_ + s_ - 1); ++u) {
+          const size_t i = static_cast<size_t>(v) * W_ + u;
+          if (on_side(cp, k, m, u, v)) {
+            in.pixels.push_back(i);
+            in.points.push_back(cloud_.points_S[i].cast<double>());
+          }
+        }
+      }
+      if (static_cast<int>(in.points.size()) < P_.min_cylinder_points) break;
+      refine(strided(in.points, kMaxRefinePoints), m);
+    }
+    return in;
+  }
+
+  // Pixel (u, v) of component k lies on the side of cylinder m.
+  bool on_side(const std::vector<Point>& cp, int k, const Model& m, int u, int v) const {
+    const size_t i = static_cast<size_t>(v) * W_ + u;
+    const int su = u / s_, sv = v / s_;
+    if (!residual(i) || comp_[sv * SW_ + su] != k) return false;
+    const double band_full = std::max(2.5 * P_.sigma(range_[i]), 0.003);
+    if (std::abs(m.residual(cloud_.points_S[i].cast<double>())) > band_full) return false;
+    // Where normals are trustworthy, a cap or the surface the cylinder stands on is not its side.
+    const int mi = member_of_[sv * SW_ + su];
+    return !(mi >= 0 && cp[mi].normal_ok && cp[mi].sigma < kNormalGateRadii * m.r &&
+             std::abs(cp[mi].n.dot(m.a)) > 0.5);
+  }
+
+  // The structural checks on the geometric fit first (cheap), the fit along the rays only for what
+  // passes them, then the checks again; an accepted cylinder is appended and labels its inliers.
+  bool accept(Model& m, const Inliers& in) {
+    Primitive prim;
+    bool ok = evaluate(m, in, prim);
+    if (ok) fit_along_rays(in, m);
+    if (ok) ok = evaluate(m, in, prim);
+    if (!ok) return false;
+    const int id = static_cast<int>(prims_.size());
+    for (size_t i : in.pixels) label_[i] = id;
+    prims_.push_back(std::move(prim));
+    ++found_;
+    return true;
+  }
+
+  void fit_along_rays(const Inliers& in, Model& m) const {
+    std::vector<double> sig(in.points.size());
+    for (size_t j = 0; j < in.points.size(); ++j) sig[j] = P_.sigma(range_[in.pixels[j]]);
+    const auto qs = strided(in.points, kMaxRayRefinePoints);
+    const auto ss = strided(sig, kMaxRayRefinePoints);
+    const double rms_free = refine_along_rays(qs, ss, vp_, m);
+    // Nearly vertical (a can, a post): keep the axis along gravity when that fits as well; a
+    // short cylinder's tilt is poorly observable and standing objects are vertical.
+    if (std::abs(m.a.dot(up_)) > std::cos(kSnapVerticalDeg * kDeg)) {
+      Model snapped = m;
+      snapped.a = up_;
+      if (refine_along_rays(qs, ss, vp_, snapped, /*fixed_axis=*/true) <= kSnapRmsRatio * rms_free)
+        m = snapped;
+    }
+  }
+
+  // Acceptance of a model for the inliers (recentres m on them and fills prim).
+  bool evaluate(Model& m, const Inliers& in, Primitive& prim) const {
+    const auto& q = in.points;
+    if (!(static_cast<int>(q.size()) >= P_.min_cylinder_points && m.r >= P_.min_radius_m &&
+          m.r <= P_.max_radius_m && m.a.allFinite()))
+      return false;
+    describe(m, in, prim);
+    const double mean_range = [&] {
+      double rsum = 0;
+      for (size_t j : in.pixels) rsum += range_[j];
+      return rsum / static_cast<double>(q.size());
+    }();
+    const PlaneVerdict planes = against_planes(m, in);
+    const bool beats_planes = planes.beats_planes && !seen_through_gap(in) && !end_on(m, vp_);
+    int on_plane = 0, unexplained = 0;
+    for (size_t j = 0; j < q.size(); ++j) {
+      if (label_[in.pixels[j]] >= 0) continue;  // a tentative plane's point
+      ++unexplained;
+      on_plane += on_found_plane(q[j], P_.sigma((q[j] - vp_).norm())) ? 1 : 0;
+    }
+    return prim.length_m >= std::max(P_.min_cylinder_length_m, m.r) &&
+           prim.arc_deg >= P_.min_arc_deg && prim.rms_m <= 2.0 * P_.sigma(mean_range) + 0.002 &&
+           on_plane <= static_cast<int>(q.size()) / 2 && !flat(m, in, prim, mean_range) &&
+           (planes.took_plane ||
+            unexplained - on_plane >=
+                static_cast<int>(kMinUnexplained * static_cast<double>(q.size()))) &&
+           beats_planes;
+  }
+
+  // The primitive of model m on its inliers: m's axis point moved to the inliers' centroid, the
+  // axis oriented (horizontal: pointing right as seen from the sensor; else up), the local frame
+  // with x towards the sensor, the length between the 2nd and 98th percentile along the axis, the
+  // arc covered, the RMS.
+  void describe(Model& m, const Inliers& in, Primitive& prim) const {
+    const auto& q = in.points;
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    for (const auto& p : q) centroid += p;
+    centroid /= static_cast<double>(q.size());
+    m.c += (centroid - m.c).dot(m.a) * m.a;  // the axis point nearest the inliers' centroid
+    Eigen::Vector3d a = m.a;
+    const Eigen::Vector3d view = (vp_ - m.c).normalized();
+    if (std::abs(a.dot(up_)) < std::sin(P_.orientation_tolerance_deg * kDeg)) {
+      if (a.dot(up_.cross(view)) < 0) a = -a;
+    } else if (a.dot(up_) < 0) {
+      a = -a;
+    }
+    Eigen::Vector3d x = view - view.dot(a) * a;
+    x = x.norm() > 1e-9 ? x.normalized() : a.unitOrthogonal();
+    const Eigen::Vector3d y = a.cross(x);
+    std::vector<double> ts;
+    ts.reserve(q.size());
+    double sq = 0;
+    int bins[kArcBins] = {0};
+    for (const auto& p : q) {
+      const Eigen::Vector3d v = p - m.c;
+      ts.push_back(v.dot(a));
+      const double e = m.residual(p);
+      sq += e * e;
+      const double ang = std::atan2(v.dot(y), v.dot(x));
+      ++bins[std::clamp(
+          static_cast<int>((ang + std::numbers::pi) / (2 * std::numbers::pi) * kArcBins), 0,
+          kArcBins - 1)];
+    }
+    std::sort(ts.begin(), ts.end());
+    const double t_lo = ts[ts.size() * 2 / 100], t_hi = ts[ts.size() * 98 / 100];
+    const int bin_min = std::max(2, static_cast<int>(q.size()) / 200);
+    int covered = 0;
+    for (int b : bins) covered += b >= bin_min ? 1 : 0;
+    prim.type = PrimitiveType::cylinder;
+    prim.radius_m = m.r;
+    prim.length_m = t_hi - t_lo;
+    prim.arc_deg = covered * 360.0 / kArcBins;
+    prim.axis_S = a;
+    prim.axis_point_S = m.c + a * (0.5 * (t_lo + t_hi));
+    prim.X_SP.linear() << x, y, a;
+    prim.X_SP.translation() = prim.axis_point_S;
+    prim.extent_m = Eigen::Vector2d(2 * m.r, 2 * m.r);
+    prim.area_m2 = 2 * std::numbers::pi * m.r * prim.length_m;
+    prim.centroid_S = centroid;
+    prim.inliers = static_cast<int>(q.size());
+    prim.rms_m = std::sqrt(sq / static_cast<double>(q.size()));
+    prim.gravity = classify_axis(a, up_, P_.orientation_tolerance_deg, &prim.angle_to_up_deg);
+  }
+
+  // Points on a plane that was found (a step edge, a box corner) are no cylinder. Where the
+  // cylinder takes most of a tentative plane, it must also fit that plane's points better than the
+  // plane does.
+  PlaneVerdict against_planes(const Model& m, const Inliers& in) const {
+    std::vector<double> cyl_sq(n_planes_, 0.0), plane_sq(n_planes_, 0.0);
+    std::vector<int> overlap(n_planes_, 0);
+    for (size_t j = 0; j < in.points.size(); ++j) {
+      const int l = label_[in.pixels[j]];
+      if (l < 0 || l >= n_planes_) continue;
+      const double e = m.residual(in.points[j]);
+      const double d = prims_[l].normal_S.dot(in.points[j]) + prims_[l].offset_m;
+      cyl_sq[l] += e * e;
+      plane_sq[l] += d * d;
+      ++overlap[l];
+    }
+    PlaneVerdict v;
+    for (int pi = 0; pi < n_planes_; ++pi) {
+      // A long narrow strip (a post, a leg, a rail seen as flat within the noise) goes to a
+      // cylinder that fits about as well; wider planes need a clearly better fit.
+      const Primitive& pl = prims_[pi];
+      const bool strip =
+          pl.extent_m.x() >= kStripElongation * pl.extent_m.y() && pl.extent_m.y() <= kStripWidthM;
+      const double ratio = strip ? kStripFit : kBetterFit;
+      if (2 * overlap[pi] < pl.inliers) continue;
+      if (cyl_sq[pi] >= ratio * ratio * plane_sq[pi])
+        v.beats_planes = false;
+      else
+        v.took_plane = true;
+    }
+    return v;
+  }
+
+  // Seen through a gap (a strip of wall or floor between two nearer surfaces) rather than in front
+  // of a background: the pixels beside the inliers are mostly nearer.
+  bool seen_through_gap(const Inliers& in) const {
+    const auto& inl = in.pixels;
+    const auto in_set = [&](size_t i) { return std::binary_search(inl.begin(), inl.end(), i); };
+    int beside = 0, beside_nearer = 0;
+    for (size_t j = 0; j < inl.size(); j += 3) {
+      const int u = static_cast<int>(inl[j] % W_), v = static_cast<int>(inl[j] / W_);
+      const int off[4][2] = {{kBesidePx, 0}, {-kBesidePx, 0}, {0, kBesidePx}, {0, -kBesidePx}};
+      for (const auto& o : off) {
+        const int nu = u + o[0], nv = v + o[1];
+        if (nu < 0 || nv < 0 || nu >= W_ || nv >= H_) continue;
+        const size_t ni = static_cast<size_t>(nv) * W_ + nu;
+        if (in_set(ni)) continue;
+        ++beside;
+        if (valid_[ni] && range_[ni] < range_[inl[j]] - 3.0 * P_.sigma(range_[inl[j]]))
+          ++beside_nearer;
+      }
+    }
+    return beside > 0 && 2 * beside_nearer > beside;
+  }
+
+  // A plane that fits as well makes a wide, flat "cylinder" a plane; only thin cylinders (radius
+  // within a few noise sigmas) cannot be told apart by their residuals and are kept by shape.
+  bool flat(const Model& m, const Inliers& in, const Primitive& prim, double mean_range) const {
+    Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+    for (const auto& p : in.points)
+      C.noalias() += (p - prim.centroid_S) * (p - prim.centroid_S).transpose();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> pes;
+    pes.computeDirect(C / static_cast<double>(in.points.size()));
+    const double plane_rms = std::sqrt(std::max(0.0, pes.eigenvalues()[0]));
+    return m.r >= kFlatTestSigmas * P_.sigma(mean_range) && plane_rms <= kFlatRatio * prim.rms_m;
+  }
+
+  const Cloud& cloud_;
+  const Eigen::Vector3d& up_;
+  const std::vector<uint8_t>& valid_;
+  const std::vector<float>& range_;
+  std::vector<int32_t>& label_;
+  std::vector<Primitive>& prims_;
+  const std::vector<bool>& tentative_;
+  const SegmentationParams& P_;
+  std::vector<int32_t>& comp_;
+  std::vector<int32_t>& queue_;
+  const int W_, H_, s_, SW_, SH_;
+  const Eigen::Vector3d vp_;
+  const int n_planes_;
+  const int min_sub_;
+  SplitMix64 rng_;
+  std::vector<int> member_of_;
+  std::vector<Eigen::Vector3d> nb_;  // neighbourhood of a hypothesis (reused)
+  int found_ = 0;
+};
+
+}  // namespace
+
+void find_cylinders(const Cloud& cloud, const Eigen::Vector3d& up,
+                    const std::vector<uint8_t>& valid, const std::vector<float>& range,
+                    std::vector<int32_t>& label, std::vector<Primitive>& prims,
+                    const std::vector<bool>& tentative, const SegmentationParams& P,
+                    std::vector<int32_t>& comp, std::vector<int32_t>& queue) {
+  CylinderSearch(cloud, up, valid, range, label, prims, tentative, P, comp, queue).run();
 }
 
 }  // namespace afford::perception
