@@ -170,16 +170,13 @@ std::vector<std::string> Component::argv() const {
   return a;
 }
 
-Scenario Scenario::load(const std::string& file, const std::string& bin_dir) {
-  const auto root =
-      y::parse_text<ScenarioError>(y::read_text<ScenarioError>(file, "scenario"), file);
-  if (!root || !root.IsMap()) throw ScenarioError(file + ": a scenario must be a YAML map");
-  y::check_keys<ScenarioError>(file, root,
-                               {"scenario", "description", "dds", "hosts", "components", "run_dir"},
-                               "the scenario");
-  Scenario s;
-  s.file = file;
-  s.dir = fs::absolute(fs::path(file)).parent_path().lexically_normal().string();
+namespace {
+
+using NodesByName = std::map<std::string, const YAML::Node>;
+
+// The scenario's name, description and run folder.
+void parse_header(const std::string& file, const YAML::Node& root, const std::string& bin_dir,
+                  Scenario& s) {
   if (!root["scenario"])
     throw ScenarioError(file + ":1: the scenario needs a name (scenario: NAME)");
   s.name = text(file, root["scenario"], "scenario");
@@ -188,7 +185,9 @@ Scenario Scenario::load(const std::string& file, const std::string& bin_dir) {
   if (root["description"]) s.description = text(file, root["description"], "description");
   s.run_dir = root["run_dir"] ? expand(text(file, root["run_dir"], "run_dir"), s.dir, bin_dir)
                               : kDefaultRunDir;
+}
 
+void parse_dds(const std::string& file, const YAML::Node& root, Scenario& s) {
   if (const auto d = root["dds"]) {
     y::check_keys<ScenarioError>(file, d, {"domain", "transport"}, "dds");
     if (d["domain"]) {
@@ -202,7 +201,10 @@ Scenario Scenario::load(const std::string& file, const std::string& bin_dir) {
       if (!valid_transport(s.dds.transport)) fail(file, d["transport"], kTransportsHelp);
     }
   }
+}
 
+// The hosts (none: localhost), with addresses on every one or none.
+void parse_hosts(const std::string& file, const YAML::Node& root, Scenario& s) {
   if (const auto h = root["hosts"]) {
     if (!h.IsMap() || h.size() == 0) fail(file, h, "hosts must be a map of host names");
     for (const auto& kv : h) {
@@ -226,85 +228,84 @@ Scenario Scenario::load(const std::string& file, const std::string& bin_dir) {
   } else {
     s.hosts.push_back({"localhost", "", 0});
   }
+}
 
-  const auto comps = root["components"];
-  if (!comps || !comps.IsSequence() || comps.size() == 0)
-    throw ScenarioError(file + ": the scenario needs a list of components");
-  std::map<std::string, const YAML::Node> nodes;
-  std::vector<Component> in_file;
-  for (const auto& n : comps) {
-    y::check_keys<ScenarioError>(
-        file, n,
-        {"name", "executable", "host", "params", "params_file", "args", "env", "after", "task",
-         "restart", "max_restarts", "backoff_s", "ends_scenario"},
-        "a component");
-    Component c;
-    c.line = n.Mark().line + 1;
-    if (!n["name"]) fail(file, n, "a component needs a name");
-    c.name = text(file, n["name"], "name");
-    if (c.name.empty() || c.name.find_first_of("/ \t") != std::string::npos)
-      fail(file, n["name"], "a component's name must be a non-empty word");
-    if (nodes.count(c.name))
-      fail(file, n["name"],
-           fmt::format("duplicate component name '{}' (also on line {})", c.name,
-                       nodes.at(c.name).Mark().line + 1));
-    nodes.emplace(c.name, n);
-    if (!n["executable"]) fail(file, n, fmt::format("component '{}' needs an executable", c.name));
-    c.executable = expand(text(file, n["executable"], "executable"), s.dir, bin_dir);
-    c.path = resolve_executable(c.executable, s.dir, bin_dir);
-    if (c.path.empty())
-      fail(
-          file, n["executable"],
-          fmt::format("component '{}': executable '{}' not found (nor executable) in {} or on PATH",
-                      c.name, c.executable, bin_dir.empty() ? "the build" : bin_dir));
-    c.host = n["host"] ? text(file, n["host"], "host") : s.hosts.front().name;
-    if (!s.host(c.host))
-      fail(file, n["host"] ? n["host"] : n,
-           fmt::format("component '{}': no host '{}' in hosts", c.name, c.host));
-    if (n["params"]) {
-      c.params = scalar_map(file, n["params"], "params");
-      for (auto& [k, v] : c.params) v = expand(v, s.dir, bin_dir);
-    }
-    if (n["params_file"]) {
-      const auto f = expand(text(file, n["params_file"], "params_file"), s.dir, bin_dir);
-      const fs::path p = fs::path(f).is_absolute() ? fs::path(f) : fs::path(s.dir) / f;
-      if (!fs::is_regular_file(p))
-        fail(file, n["params_file"], fmt::format("params_file '{}' not found", p.string()));
-      c.params_file = p.lexically_normal().string();
-    }
-    if (n["args"]) {
-      c.args = texts(file, n["args"], "args");
-      for (auto& a : c.args) a = expand(a, s.dir, bin_dir);
-    }
-    if (n["env"]) c.env = scalar_map(file, n["env"], "env");
-    if (n["after"]) c.after = texts(file, n["after"], "after");
-    if (n["task"]) c.task = n["task"].as<bool>();
-    if (n["ends_scenario"]) c.ends_scenario = n["ends_scenario"].as<bool>();
-    if (n["restart"])
-      c.restart = parse_restart(file, n["restart"]);
-    else if (c.task)
-      c.restart = Restart::never;
-    if (n["max_restarts"]) {
-      const double x = y::number<ScenarioError>(file, n["max_restarts"], "max_restarts");
-      if (x < 0 || x != static_cast<int>(x))
-        fail(file, n["max_restarts"], "max_restarts must be a whole number >= 0");
-      c.max_restarts = static_cast<int>(x);
-    }
-    if (n["backoff_s"]) {
-      const auto b = n["backoff_s"];
-      if (!b.IsSequence() || b.size() != 2)
-        fail(file, b, "backoff_s must be [initial, max] in seconds");
-      const double lo = y::number<ScenarioError>(file, b[0], "backoff_s"),
-                   hi = y::number<ScenarioError>(file, b[1], "backoff_s");
-      if (!(lo > 0 && hi >= lo))
-        fail(file, b, "backoff_s must be [initial, max] with 0 < initial <= max");
-      c.backoff_initial = std::chrono::milliseconds(static_cast<int64_t>(lo * 1000));
-      c.backoff_max = std::chrono::milliseconds(static_cast<int64_t>(hi * 1000));
-    }
-    in_file.push_back(std::move(c));
+// How a component restarts: the policy, its limit and its backoff.
+void parse_restart_policy(const std::string& file, const YAML::Node& n, Component& c) {
+  if (n["restart"])
+    c.restart = parse_restart(file, n["restart"]);
+  else if (c.task)
+    c.restart = Restart::never;
+  if (n["max_restarts"]) {
+    const double x = y::number<ScenarioError>(file, n["max_restarts"], "max_restarts");
+    if (x < 0 || x != static_cast<int>(x))
+      fail(file, n["max_restarts"], "max_restarts must be a whole number >= 0");
+    c.max_restarts = static_cast<int>(x);
   }
-  // Dependencies: known names, tasks waited for on their own host (a task has no heartbeat), no
-  // cycles; then a start order (depth-first, the file's order among equals).
+  if (n["backoff_s"]) {
+    const auto b = n["backoff_s"];
+    if (!b.IsSequence() || b.size() != 2)
+      fail(file, b, "backoff_s must be [initial, max] in seconds");
+    const double lo = y::number<ScenarioError>(file, b[0], "backoff_s"),
+                 hi = y::number<ScenarioError>(file, b[1], "backoff_s");
+    if (!(lo > 0 && hi >= lo))
+      fail(file, b, "backoff_s must be [initial, max] with 0 < initial <= max");
+    c.backoff_initial = std::chrono::milliseconds(static_cast<int64_t>(lo * 1000));
+    c.backoff_max = std::chrono::milliseconds(static_cast<int64_t>(hi * 1000));
+  }
+}
+
+// One entry of `components:` (nodes: the entries before it, for duplicate names).
+Component parse_component(const std::string& file, const YAML::Node& n, const Scenario& s,
+                          const std::string& bin_dir, NodesByName& nodes) {
+  Component c;
+  c.line = n.Mark().line + 1;
+  if (!n["name"]) fail(file, n, "a component needs a name");
+  c.name = text(file, n["name"], "name");
+  if (c.name.empty() || c.name.find_first_of("/ \t") != std::string::npos)
+    fail(file, n["name"], "a component's name must be a non-empty word");
+  if (nodes.count(c.name))
+    fail(file, n["name"],
+         fmt::format("duplicate component name '{}' (also on line {})", c.name,
+                     nodes.at(c.name).Mark().line + 1));
+  nodes.emplace(c.name, n);
+  if (!n["executable"]) fail(file, n, fmt::format("component '{}' needs an executable", c.name));
+  c.executable = expand(text(file, n["executable"], "executable"), s.dir, bin_dir);
+  c.path = resolve_executable(c.executable, s.dir, bin_dir);
+  if (c.path.empty())
+    fail(file, n["executable"],
+         fmt::format("component '{}': executable '{}' not found (nor executable) in {} or on PATH",
+                     c.name, c.executable, bin_dir.empty() ? "the build" : bin_dir));
+  c.host = n["host"] ? text(file, n["host"], "host") : s.hosts.front().name;
+  if (!s.host(c.host))
+    fail(file, n["host"] ? n["host"] : n,
+         fmt::format("component '{}': no host '{}' in hosts", c.name, c.host));
+  if (n["params"]) {
+    c.params = scalar_map(file, n["params"], "params");
+    for (auto& [k, v] : c.params) v = expand(v, s.dir, bin_dir);
+  }
+  if (n["params_file"]) {
+    const auto f = expand(text(file, n["params_file"], "params_file"), s.dir, bin_dir);
+    const fs::path p = fs::path(f).is_absolute() ? fs::path(f) : fs::path(s.dir) / f;
+    if (!fs::is_regular_file(p))
+      fail(file, n["params_file"], fmt::format("params_file '{}' not found", p.string()));
+    c.params_file = p.lexically_normal().string();
+  }
+  if (n["args"]) {
+    c.args = texts(file, n["args"], "args");
+    for (auto& a : c.args) a = expand(a, s.dir, bin_dir);
+  }
+  if (n["env"]) c.env = scalar_map(file, n["env"], "env");
+  if (n["after"]) c.after = texts(file, n["after"], "after");
+  if (n["task"]) c.task = n["task"].as<bool>();
+  if (n["ends_scenario"]) c.ends_scenario = n["ends_scenario"].as<bool>();
+  parse_restart_policy(file, n, c);
+  return c;
+}
+
+// Dependencies: known names, tasks waited for on their own host (a task has no heartbeat).
+void check_dependencies(const std::string& file, const std::vector<Component>& in_file,
+                        const NodesByName& nodes) {
   for (const auto& c : in_file) {
     const auto& n = nodes.at(c.name);
     for (const auto& a : c.after) {
@@ -321,6 +322,12 @@ Scenario Scenario::load(const std::string& file, const std::string& bin_dir) {
                          c.name, a));
     }
   }
+}
+
+// A start order without cycles (depth-first, the file's order among equals).
+std::vector<Component> start_order(const std::string& file, const std::vector<Component>& in_file,
+                                   const NodesByName& nodes) {
+  std::vector<Component> out;
   std::map<std::string, int> mark;  // 0 new, 1 on the path, 2 done
   std::vector<std::string> path;
   std::function<void(const Component&)> visit = [&](const Component& c) {
@@ -338,9 +345,42 @@ Scenario Scenario::load(const std::string& file, const std::string& bin_dir) {
                           [&](const Component& x) { return x.name == a; }));
     path.pop_back();
     mark[c.name] = 2;
-    s.components.push_back(c);
+    out.push_back(c);
   };
   for (const auto& c : in_file) visit(c);
+  return out;
+}
+
+}  // namespace
+
+Scenario Scenario::load(const std::string& file, const std::string& bin_dir) {
+  const auto root =
+      y::parse_text<ScenarioError>(y::read_text<ScenarioError>(file, "scenario"), file);
+  if (!root || !root.IsMap()) throw ScenarioError(file + ": a scenario must be a YAML map");
+  y::check_keys<ScenarioError>(file, root,
+                               {"scenario", "description", "dds", "hosts", "components", "run_dir"},
+                               "the scenario");
+  Scenario s;
+  s.file = file;
+  s.dir = fs::absolute(fs::path(file)).parent_path().lexically_normal().string();
+  parse_header(file, root, bin_dir, s);
+  parse_dds(file, root, s);
+  parse_hosts(file, root, s);
+  const auto comps = root["components"];
+  if (!comps || !comps.IsSequence() || comps.size() == 0)
+    throw ScenarioError(file + ": the scenario needs a list of components");
+  NodesByName nodes;
+  std::vector<Component> in_file;
+  for (const auto& n : comps) {
+    y::check_keys<ScenarioError>(
+        file, n,
+        {"name", "executable", "host", "params", "params_file", "args", "env", "after", "task",
+         "restart", "max_restarts", "backoff_s", "ends_scenario"},
+        "a component");
+    in_file.push_back(parse_component(file, n, s, bin_dir, nodes));
+  }
+  check_dependencies(file, in_file, nodes);
+  s.components = start_order(file, in_file, nodes);
   return s;
 }
 

@@ -53,66 +53,9 @@ class VerifyComponent final : public afford::Component {
     const auto data = p.declare<std::vector<std::string>>(
         "data", {},
         "the chart's parameters (name=value: f_min_n, f_max_n, d_max_m, approach_speed_mps, ...)");
-    affordances_ = p.declare<std::vector<std::string>>(
-        "affordances", {"lean", "support"},
-        "affordances verified when a request names no hypothesis");
-    auto_verify_ = p.declare<bool>(
-        "auto_verify", false,
-        "verify every reachable hypothesis of the first hypotheses message, unasked");
-    exit_when_done_ =
-        p.declare<bool>("exit_when_done", false, "end (exit 0) once the queue is done");
-    ver::Params vp;
-    vp.command_horizon_s = p.declare<double>(
-        "command_horizon_s", vp.command_horizon_s,
-        "each Cartesian command runs this long unless renewed (s)", {.min = 0.01});
-    vp.admittance_mps_per_n =
-        p.declare<double>("admittance", vp.admittance_mps_per_n,
-                          "push: speed per N of force error (m/(N s))", {.min = 0});
-    vp.push_speed_max_mps = p.declare<double>("push_speed_max", vp.push_speed_max_mps,
-                                              "the push never moves faster (m/s)", {.min = 0});
-    vp.retract_speed_mps =
-        p.declare<double>("retract_speed", vp.retract_speed_mps, "m/s", {.min = 0.001});
-    vp.wrench_timeout_s =
-        p.declare<double>("wrench_timeout", vp.wrench_timeout_s,
-                          "no wrench for this long while trying: stale (s)", {.min = 0.001});
-    vp.edge_margin_m = p.declare<double>("edge_margin", vp.edge_margin_m,
-                                         "push this far inside a plane (m)", {.min = 0});
-    vp.via_offset_m = p.declare<double>(
-        "via_offset", vp.via_offset_m,
-        "via pose this much further off the surface than the pre-contact pose (m)", {.min = 0});
-    vp.joint_speed_radps =
-        p.declare<double>("joint_speed", vp.joint_speed_radps,
-                          "joint motions are timed for this (rad/s)", {.min = 0.01});
-    vp.ik_time_budget_s =
-        p.declare<double>("ik_time_budget", vp.ik_time_budget_s, "s", {.min = 0.01});
-    const auto hyp_topic = p.declare<std::string>(
-        "hypotheses_topic", "afford/affordances/hypotheses", "AffordanceHypotheses in");
-    scene_ = p.declare<bool>("scene_collisions", true,
-                             "the IK keeps the poses and the joint motions out of the frame's "
-                             "primitives (else: out of the robot itself only)");
-    const auto prim_topic = p.declare<std::string>(
-        "primitives_topic", "afford/perception/primitives", "Primitives in (the scene)");
-    scene_wait_s_ = p.declare<double>(
-        "scene_wait_s", 30.0,
-        "auto_verify: wait this long for hypotheses whose frame's primitives arrived too (s), "
-        "then verify the first ones without the scene",
-        {.min = 0, .max = 600});
-    const auto request_topic = p.declare<std::string>(
-        "request_topic", "afford/verification/request", "VerificationRequest in");
-    const auto result_topic = p.declare<std::string>("result_topic", "afford/verification/result",
-                                                     "VerificationResult out");
-    const auto wrench_topic =
-        p.declare<std::string>("wrench_topic", "afford/ft/wrench", "WrenchStamped in (the driver)");
-    const auto status_topic =
-        p.declare<std::string>("status_topic", "afford/ft/status", "FtSensorStatus in");
-    const auto ik_service = p.declare<std::string>("ik_service", "afford/ik/solve", "IK service");
-    const auto events_topic = p.declare<std::string>("events_topic", "afford/statechart/events",
-                                                     "events in (operator: stop)");
-    const auto state_topic =
-        p.declare<std::string>("state_topic", "afford/statechart/state", "configuration out");
-    const auto transitions_topic = p.declare<std::string>(
-        "transitions_topic", "afford/statechart/transitions", "transitions out");
-
+    declare_behaviour(p);
+    const ver::Params vp = declare_host(p);
+    const Topics t = declare_topics(p);
     std::shared_ptr<const sc::Statechart> chart;
     try {
       chart = sc::Statechart::load(file);
@@ -122,103 +65,16 @@ class VerifyComponent final : public afford::Component {
     const auto overrides = sc::parse_data(*chart, data);
     name_ = ctx.name();
     auto& node = ctx.node();
-    topics_ = std::make_unique<sc::ChartTopics>(node, name_, file, state_topic, transitions_topic);
+    topics_ = std::make_unique<sc::ChartTopics>(node, name_, file, t.state, t.transitions);
     trajectory_pub_ = node.publish<afford::msg::JointTrajectory>("afford/robot/trajectory",
                                                                  afford::Qos::events());
     cartesian_pub_ = node.publish<afford::msg::CartesianVelocity>("afford/robot/cartesian_velocity",
                                                                   afford::Qos::events());
-    result_pub_ =
-        node.publish<afford::msg::VerificationResult>(result_topic, afford::Qos::events());
-    ik_ = std::make_unique<afford::ServiceClient<IkRequest, IkReply>>(node, ik_service);
-
-    ver::Actions a;
-    a.plan = [this](uint64_t token, const afford::ik::Request& r) {
-      plan_token_ = token;
-      plan_future_ = ik_->call_async(afford::ik::to_msg(r), plan_request_id_);
-      plan_pending_ = true;
-    };
-    a.move_joints = [this](const std::vector<std::string>& joints,
-                           const std::vector<Eigen::VectorXd>& points,
-                           const std::vector<double>& times) {
-      afford::msg::JointTrajectory m;
-      afford::msg::stamp(m.header(), ++commands_);
-      m.joint_names(joints);
-      for (size_t i = 0; i < points.size(); ++i) {
-        afford::msg::JointTrajectoryPoint pt;
-        pt.positions(std::vector<double>(points[i].data(), points[i].data() + points[i].size()));
-        pt.time_from_start_s(times[i]);
-        m.points().push_back(pt);
-      }
-      trajectory_pub_.publish(m);
-    };
-    a.move_cartesian = [this](const std::string& eef, const Eigen::Vector3d& v_W, double duration) {
-      afford::msg::CartesianVelocity m;
-      afford::msg::stamp(m.header(), ++commands_);
-      m.header().frame_id("world");
-      m.end_effector(eef);
-      m.linear_mps(afford::msg::to_msg(v_W));
-      m.duration_s(duration);
-      cartesian_pub_.publish(m);
-    };
-    a.stop = [this] {
-      afford::msg::JointTrajectory m;  // no points: stop
-      afford::msg::stamp(m.header(), ++commands_);
-      trajectory_pub_.publish(m);
-    };
-    a.report = [this](const ver::Result& r) { report(r); };
-    sc::Session::Hooks hooks;
-    hooks.transition = [this](const std::string& from, const std::string& to,
-                              const std::string& event) {
-      topics_->on_transition(from, to, event);
-      AFFORD_LOG_INFO("{} -> {}{}", from.empty() ? "(start)" : from, to.empty() ? "(internal)" : to,
-                      event.empty() ? "" : " on " + event);
-    };
-    hooks.log = [](const std::string& label, const std::string& text) {
-      AFFORD_LOG_INFO("[{}] {}", label, text);
-    };
-    verifier_ = std::make_unique<ver::Verifier>(chart, vp, std::move(a), std::move(hooks));
+    result_pub_ = node.publish<afford::msg::VerificationResult>(t.result, afford::Qos::events());
+    ik_ = std::make_unique<afford::ServiceClient<IkRequest, IkReply>>(node, t.ik_service);
+    verifier_ = std::make_unique<ver::Verifier>(chart, vp, actions(), chart_hooks());
     for (const auto& [k, v] : overrides) verifier_->session().set_data(k, v);
-
-    subs_.push_back(node.subscribe<afford::msg::AffordanceHypotheses>(
-        hyp_topic, [this](const afford::msg::AffordanceHypotheses& m) { on_hypotheses(m); },
-        afford::Qos::events(50)));
-    subs_.push_back(node.subscribe<afford::msg::Primitives>(
-        prim_topic,
-        [this](const afford::msg::Primitives& m) {
-          std::lock_guard lock(mutex_);
-          scenes_.add(m);
-        },
-        afford::Qos::events(50)));
-    subs_.push_back(node.subscribe<afford::msg::VerificationRequest>(
-        request_topic, [this](const afford::msg::VerificationRequest& m) { on_request(m); },
-        afford::Qos::events()));
-    subs_.push_back(node.subscribe<afford::msg::WrenchStamped>(
-        wrench_topic,
-        [this](const afford::msg::WrenchStamped& m) {
-          std::lock_guard lock(mutex_);
-          verifier_->on_wrench(afford::msg::from_msg(m.wrench()), Clock::now());
-        },
-        afford::Qos::sensor(50)));
-    subs_.push_back(node.subscribe<afford::msg::FtSensorStatus>(
-        status_topic,
-        [this](const afford::msg::FtSensorStatus& m) {
-          if (!m.stale()) return;
-          std::lock_guard lock(mutex_);
-          verifier_->on_sensor_stale(Clock::now());
-        },
-        afford::Qos::state()));
-    subs_.push_back(node.subscribe<afford::msg::RobotState>(
-        "afford/robot/state", [this](const afford::msg::RobotState& m) { on_robot(m); },
-        afford::Qos::sensor(10)));
-    subs_.push_back(node.subscribe<afford::msg::StatechartEvent>(
-        events_topic,
-        [this](const afford::msg::StatechartEvent& m) {
-          auto e = sc::event_from_msg(m, name_);
-          if (!e) return;
-          std::lock_guard lock(mutex_);
-          verifier_->on_event(std::move(*e), Clock::now());
-        },
-        afford::Qos::events()));
+    subscribe(node, t);
     AFFORD_LOG_INFO("verification chart '{}' from {}; verifies {} hypotheses{}", chart->name(),
                     file, fmt::join(affordances_, "/"),
                     auto_verify_ ? " (all reachable, unasked)" : " on request");
@@ -271,6 +127,175 @@ class VerifyComponent final : public afford::Component {
   }
 
  private:
+  void declare_behaviour(afford::Parameters& p) {
+    affordances_ = p.declare<std::vector<std::string>>(
+        "affordances", {"lean", "support"},
+        "affordances verified when a request names no hypothesis");
+    auto_verify_ = p.declare<bool>(
+        "auto_verify", false,
+        "verify every reachable hypothesis of the first hypotheses message, unasked");
+    exit_when_done_ =
+        p.declare<bool>("exit_when_done", false, "end (exit 0) once the queue is done");
+    scene_ = p.declare<bool>("scene_collisions", true,
+                             "the IK keeps the poses and the joint motions out of the frame's "
+                             "primitives (else: out of the robot itself only)");
+    scene_wait_s_ = p.declare<double>(
+        "scene_wait_s", 30.0,
+        "auto_verify: wait this long for hypotheses whose frame's primitives arrived too (s), "
+        "then verify the first ones without the scene",
+        {.min = 0, .max = 600});
+  }
+
+  static ver::Params declare_host(afford::Parameters& p) {
+    ver::Params vp;
+    vp.command_horizon_s = p.declare<double>(
+        "command_horizon_s", vp.command_horizon_s,
+        "each Cartesian command runs this long unless renewed (s)", {.min = 0.01});
+    vp.admittance_mps_per_n =
+        p.declare<double>("admittance", vp.admittance_mps_per_n,
+                          "push: speed per N of force error (m/(N s))", {.min = 0});
+    vp.push_speed_max_mps = p.declare<double>("push_speed_max", vp.push_speed_max_mps,
+                                              "the push never moves faster (m/s)", {.min = 0});
+    vp.retract_speed_mps =
+        p.declare<double>("retract_speed", vp.retract_speed_mps, "m/s", {.min = 0.001});
+    vp.wrench_timeout_s =
+        p.declare<double>("wrench_timeout", vp.wrench_timeout_s,
+                          "no wrench for this long while trying: stale (s)", {.min = 0.001});
+    vp.edge_margin_m = p.declare<double>("edge_margin", vp.edge_margin_m,
+                                         "push this far inside a plane (m)", {.min = 0});
+    vp.via_offset_m = p.declare<double>(
+        "via_offset", vp.via_offset_m,
+        "via pose this much further off the surface than the pre-contact pose (m)", {.min = 0});
+    vp.joint_speed_radps =
+        p.declare<double>("joint_speed", vp.joint_speed_radps,
+                          "joint motions are timed for this (rad/s)", {.min = 0.01});
+    vp.ik_time_budget_s =
+        p.declare<double>("ik_time_budget", vp.ik_time_budget_s, "s", {.min = 0.01});
+    return vp;
+  }
+
+  struct Topics {
+    std::string hypotheses, primitives, request, result, wrench, status, ik_service, events, state,
+        transitions;
+  };
+  static Topics declare_topics(afford::Parameters& p) {
+    Topics t;
+    t.hypotheses = p.declare<std::string>("hypotheses_topic", "afford/affordances/hypotheses",
+                                          "AffordanceHypotheses in");
+    t.request = p.declare<std::string>("request_topic", "afford/verification/request",
+                                       "VerificationRequest in");
+    t.result = p.declare<std::string>("result_topic", "afford/verification/result",
+                                      "VerificationResult out");
+    t.wrench =
+        p.declare<std::string>("wrench_topic", "afford/ft/wrench", "WrenchStamped in (the driver)");
+    t.status = p.declare<std::string>("status_topic", "afford/ft/status", "FtSensorStatus in");
+    t.ik_service = p.declare<std::string>("ik_service", "afford/ik/solve", "IK service");
+    t.events = p.declare<std::string>("events_topic", "afford/statechart/events",
+                                      "events in (operator: stop)");
+    t.state = p.declare<std::string>("state_topic", "afford/statechart/state", "configuration out");
+    t.transitions = p.declare<std::string>("transitions_topic", "afford/statechart/transitions",
+                                           "transitions out");
+    t.primitives = p.declare<std::string>("primitives_topic", "afford/perception/primitives",
+                                          "Primitives in (the scene)");
+    return t;
+  }
+
+  ver::Actions actions() {
+    ver::Actions a;
+    a.plan = [this](uint64_t token, const afford::ik::Request& r) {
+      plan_token_ = token;
+      plan_future_ = ik_->call_async(afford::ik::to_msg(r), plan_request_id_);
+      plan_pending_ = true;
+    };
+    a.move_joints = [this](const std::vector<std::string>& joints,
+                           const std::vector<Eigen::VectorXd>& points,
+                           const std::vector<double>& times) {
+      afford::msg::JointTrajectory m;
+      afford::msg::stamp(m.header(), ++commands_);
+      m.joint_names(joints);
+      for (size_t i = 0; i < points.size(); ++i) {
+        afford::msg::JointTrajectoryPoint pt;
+        pt.positions(std::vector<double>(points[i].data(), points[i].data() + points[i].size()));
+        pt.time_from_start_s(times[i]);
+        m.points().push_back(pt);
+      }
+      trajectory_pub_.publish(m);
+    };
+    a.move_cartesian = [this](const std::string& eef, const Eigen::Vector3d& v_W, double duration) {
+      afford::msg::CartesianVelocity m;
+      afford::msg::stamp(m.header(), ++commands_);
+      m.header().frame_id("world");
+      m.end_effector(eef);
+      m.linear_mps(afford::msg::to_msg(v_W));
+      m.duration_s(duration);
+      cartesian_pub_.publish(m);
+    };
+    a.stop = [this] {
+      afford::msg::JointTrajectory m;  // no points: stop
+      afford::msg::stamp(m.header(), ++commands_);
+      trajectory_pub_.publish(m);
+    };
+    a.report = [this](const ver::Result& r) { report(r); };
+    return a;
+  }
+
+  sc::Session::Hooks chart_hooks() {
+    sc::Session::Hooks hooks;
+    hooks.transition = [this](const std::string& from, const std::string& to,
+                              const std::string& event) {
+      topics_->on_transition(from, to, event);
+      AFFORD_LOG_INFO("{} -> {}{}", from.empty() ? "(start)" : from, to.empty() ? "(internal)" : to,
+                      event.empty() ? "" : " on " + event);
+    };
+    hooks.log = [](const std::string& label, const std::string& text) {
+      AFFORD_LOG_INFO("[{}] {}", label, text);
+    };
+    return hooks;
+  }
+
+  void subscribe(afford::Node& node, const Topics& t) {
+    subs_.push_back(node.subscribe<afford::msg::AffordanceHypotheses>(
+        t.hypotheses, [this](const afford::msg::AffordanceHypotheses& m) { on_hypotheses(m); },
+        afford::Qos::events(50)));
+    subs_.push_back(node.subscribe<afford::msg::Primitives>(
+        t.primitives,
+        [this](const afford::msg::Primitives& m) {
+          std::lock_guard lock(mutex_);
+          scenes_.add(m);
+        },
+        afford::Qos::events(50)));
+    subs_.push_back(node.subscribe<afford::msg::VerificationRequest>(
+        t.request, [this](const afford::msg::VerificationRequest& m) { on_request(m); },
+        afford::Qos::events()));
+    subs_.push_back(node.subscribe<afford::msg::WrenchStamped>(
+        t.wrench,
+        [this](const afford::msg::WrenchStamped& m) {
+          std::lock_guard lock(mutex_);
+          verifier_->on_wrench(afford::msg::from_msg(m.wrench()), Clock::now());
+        },
+        afford::Qos::sensor(50)));
+    subs_.push_back(node.subscribe<afford::msg::FtSensorStatus>(
+        t.status,
+        [this](const afford::msg::FtSensorStatus& m) {
+          if (!m.stale()) return;
+          std::lock_guard lock(mutex_);
+          verifier_->on_sensor_stale(Clock::now());
+        },
+        afford::Qos::state()));
+    subs_.push_back(node.subscribe<afford::msg::RobotState>(
+        "afford/robot/state", [this](const afford::msg::RobotState& m) { on_robot(m); },
+        afford::Qos::sensor(10)));
+    subs_.push_back(node.subscribe<afford::msg::StatechartEvent>(
+        t.events,
+        [this](const afford::msg::StatechartEvent& m) {
+          auto e = sc::event_from_msg(m, name_);
+          if (!e) return;
+          std::lock_guard lock(mutex_);
+          verifier_->on_event(std::move(*e), Clock::now());
+        },
+        afford::Qos::events()));
+  }
+
   // Called with mutex_ held (from the verifier's report action).
   void report(const ver::Result& r) {
     ++results_;
