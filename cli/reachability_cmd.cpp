@@ -64,8 +64,7 @@ std::string ranges_text(const std::vector<SampleRange>& ranges) {
   return s + ")";
 }
 
-int generate(const GenerateArgs& a, const std::atomic<bool>& stop) {
-  const auto robot = robot::Robot::load(a.robot);
+GenerationOptions generation_options(const GenerateArgs& a) {
   GenerationOptions o;
   o.end_effector = a.eef;
   o.kind = quality_kind_from_string(a.kind);
@@ -89,21 +88,71 @@ int generate(const GenerateArgs& a, const std::atomic<bool>& stop) {
   o.grid.cell_m = a.cell_m;
   o.grid.dir_per_face = a.dir_per_face;
   o.grid.twist_bins = a.twist_bins;
+  return o;
+}
+
+// The map in --out to resume, or a new one (an existing file without --resume is an error).
+ReachabilityMap open_map(const Generator& gen, const GenerateArgs& a) {
+  if (a.resume && std::filesystem::exists(a.out)) {
+    auto m = ReachabilityMap::load(a.out);
+    gen.check_resumable(m);
+    std::fprintf(stderr, "resuming %s at sample %llu\n", a.out.c_str(),
+                 static_cast<unsigned long long>(m.header().samples));
+    return m;
+  }
+  if (std::filesystem::exists(a.out))
+    throw MapError(fmt::format("{} exists: give --resume to continue it, or another --out", a.out));
+  return gen.make_map();
+}
+
+// The --fill-log CSV (Fig. 5): a resumed run appends and continues the log's clock.
+struct FillLog {
+  std::ofstream out;
+  double offset_s = 0;
+  FillLog(const std::string& path, bool resume) {
+    if (path.empty()) return;
+    const bool exists = resume && std::filesystem::exists(path);
+    if (exists) {
+      std::ifstream old(path);
+      std::string line, last;
+      while (std::getline(old, line)) {
+        if (!line.empty()) last = line;
+      }
+      offset_s = std::atof(last.c_str());
+    }
+    out.open(path, exists ? std::ios::app : std::ios::trunc);
+    if (!out) throw std::runtime_error("cannot write " + path);
+    if (!exists) out << "elapsed_s,samples,filled,samples_per_s\n";
+  }
+  void add(const Progress& p) {
+    if (out)
+      out << fmt::format("{:.2f},{},{},{:.0f}\n", offset_s + p.elapsed_s, p.samples, p.filled,
+                         p.samples_per_s)
+          << std::flush;
+  }
+};
+
+// The progress bar (a line per report when stderr is no terminal).
+void print_progress(const Progress& p, double max_seconds, bool tty) {
+  const double frac =
+      p.target > 0 ? static_cast<double>(p.samples) / static_cast<double>(p.target) : 0;
+  const double eta_s =
+      p.samples_per_s > 0 ? static_cast<double>(p.target - p.samples) / p.samples_per_s : NAN;
+  const double time_left = max_seconds > 0 ? std::min(eta_s, max_seconds - p.elapsed_s) : eta_s;
+  const int width = 30, bar = static_cast<int>(frac * width);
+  std::fprintf(stderr, "%s[%s%s] %5.1f%%  %s samples  %s/s  %s cells filled  ETA %s   %s",
+               tty ? "\r" : "", std::string(static_cast<std::size_t>(bar), '#').c_str(),
+               std::string(static_cast<std::size_t>(width - bar), ' ').c_str(), 100 * frac,
+               human(static_cast<double>(p.samples)).c_str(), human(p.samples_per_s).c_str(),
+               human(static_cast<double>(p.filled)).c_str(), duration(time_left).c_str(),
+               tty ? "" : "\n");
+}
+
+int generate(const GenerateArgs& a, const std::atomic<bool>& stop) {
+  const auto robot = robot::Robot::load(a.robot);
+  const GenerationOptions o = generation_options(a);
   const Generator gen(robot, o);
-  ReachabilityMap map = [&] {
-    if (a.resume && std::filesystem::exists(a.out)) {
-      auto m = ReachabilityMap::load(a.out);
-      gen.check_resumable(m);
-      std::fprintf(stderr, "resuming %s at sample %llu\n", a.out.c_str(),
-                   static_cast<unsigned long long>(m.header().samples));
-      return m;
-    }
-    if (std::filesystem::exists(a.out)) {
-      throw MapError(
-          fmt::format("{} exists: give --resume to continue it, or another --out", a.out));
-    }
-    return gen.make_map();
-  }();
+  ReachabilityMap map = open_map(gen, a);
   const Grid& g = map.grid();
   const auto dims = g.position_dims();
   std::fprintf(
@@ -111,45 +160,12 @@ int generate(const GenerateArgs& a, const std::atomic<bool>& stop) {
       "%s: %d x %d x %d positions (%.3f m) x %d orientations = %s cells (%.0f MB), %d thread(s)\n",
       map.header().note.c_str(), dims[0], dims[1], dims[2], o.grid.cell_m, g.orientation_cells(),
       human(static_cast<double>(g.size())).c_str(), static_cast<double>(g.size()) / 1e6, o.threads);
-  std::ofstream log;
-  double log_offset_s = 0;  // a resumed run continues the log's clock
-  if (!a.fill_log.empty()) {
-    const bool exists = a.resume && std::filesystem::exists(a.fill_log);
-    if (exists) {
-      std::ifstream old(a.fill_log);
-      std::string line, last;
-      while (std::getline(old, line)) {
-        if (!line.empty()) last = line;
-      }
-      log_offset_s = std::atof(last.c_str());
-    }
-    log.open(a.fill_log, exists ? std::ios::app : std::ios::trunc);
-    if (!log) throw std::runtime_error("cannot write " + a.fill_log);
-    if (!exists) log << "elapsed_s,samples,filled,samples_per_s\n";
-  }
+  FillLog log(a.fill_log, a.resume);
   const bool tty = ::isatty(STDERR_FILENO) != 0;
-  const auto report = [&](const Progress& p) {
-    if (log) {
-      log << fmt::format("{:.2f},{},{},{:.0f}\n", log_offset_s + p.elapsed_s, p.samples, p.filled,
-                         p.samples_per_s)
-          << std::flush;
-    }
-    if (a.quiet) return;
-    const double frac =
-        p.target > 0 ? static_cast<double>(p.samples) / static_cast<double>(p.target) : 0;
-    const double eta_s =
-        p.samples_per_s > 0 ? static_cast<double>(p.target - p.samples) / p.samples_per_s : NAN;
-    const double time_left =
-        o.max_seconds > 0 ? std::min(eta_s, o.max_seconds - p.elapsed_s) : eta_s;
-    const int width = 30, bar = static_cast<int>(frac * width);
-    std::fprintf(stderr, "%s[%s%s] %5.1f%%  %s samples  %s/s  %s cells filled  ETA %s   %s",
-                 tty ? "\r" : "", std::string(static_cast<std::size_t>(bar), '#').c_str(),
-                 std::string(static_cast<std::size_t>(width - bar), ' ').c_str(), 100 * frac,
-                 human(static_cast<double>(p.samples)).c_str(), human(p.samples_per_s).c_str(),
-                 human(static_cast<double>(p.filled)).c_str(), duration(time_left).c_str(),
-                 tty ? "" : "\n");
-  };
-  const Progress p = gen.run(map, &stop, report);
+  const Progress p = gen.run(map, &stop, [&](const Progress& x) {
+    log.add(x);
+    if (!a.quiet) print_progress(x, o.max_seconds, tty);
+  });
   if (tty && !a.quiet) std::fprintf(stderr, "\n");
   map.save(a.out);
   std::fprintf(
@@ -314,10 +330,9 @@ int guarded(const std::function<int()>& f) {
 
 }  // namespace
 
-void add_reachability_commands(CLI::App& app, int& rc, const std::atomic<bool>& stop) {
-  auto* r = app.add_subcommand("reachability", "extended reachability maps (Sec. 2 of the paper)");
-  r->require_subcommand(1);
+namespace {
 
+void add_generate(CLI::App* r, int& rc, const std::atomic<bool>& stop) {
   auto g = std::make_shared<GenerateArgs>();
   auto* gen =
       r->add_subcommand("generate", "sample whole-body configurations into a map (Ctrl-C saves)");
@@ -364,7 +379,9 @@ void add_reachability_commands(CLI::App& app, int& rc, const std::atomic<bool>& 
     }
     rc = guarded([&] { return generate(*g, stop); });
   });
+}
 
+void add_merge(CLI::App* r, int& rc) {
   auto merge_in = std::make_shared<std::vector<std::string>>();
   auto merge_out = std::make_shared<std::string>();
   auto* merge =
@@ -382,7 +399,9 @@ void add_reachability_commands(CLI::App& app, int& rc, const std::atomic<bool>& 
       return kExitOk;
     });
   });
+}
 
+void add_fuse(CLI::App* r, int& rc) {
   auto fuse_in = std::make_shared<std::vector<std::string>>();
   auto fuse_out = std::make_shared<std::string>();
   auto fuse_op = std::make_shared<std::string>("product");
@@ -407,14 +426,18 @@ void add_reachability_commands(CLI::App& app, int& rc, const std::atomic<bool>& 
       return kExitOk;
     });
   });
+}
 
+void add_info(CLI::App* r, int& rc) {
   auto info_path = std::make_shared<std::string>();
   auto info_json = std::make_shared<bool>(false);
   auto* inf = r->add_subcommand("info", "header, grid, fill and quality histogram of a map");
   inf->add_option("map", *info_path, "map file")->required();
   inf->add_flag("--json", *info_json, "JSON output");
   inf->callback([=, &rc] { rc = guarded([&] { return info(*info_path, *info_json); }); });
+}
 
+void add_slice(CLI::App* r, int& rc) {
   auto sl = std::make_shared<SliceArgs>();
   auto* slc = r->add_subcommand("slice", "PNG heat map of a plane through a map (like Fig. 3/4)");
   slc->add_option("map", sl->map, "map file")->required();
@@ -431,7 +454,9 @@ void add_reachability_commands(CLI::App& app, int& rc, const std::atomic<bool>& 
   slc->add_flag("--normalize", sl->normalize,
                 "scale the slice's qualities to the full range [0, 1] (Fig. 4)");
   slc->callback([sl, &rc] { rc = guarded([&] { return slice(*sl); }); });
+}
 
+void add_query(CLI::App* r, int& rc) {
   auto q = std::make_shared<QueryArgs>();
   auto* qry = r->add_subcommand(
       "query", "quality of a pose, or Eq. 5 at a point with an axis along a direction");
@@ -450,6 +475,19 @@ void add_reachability_commands(CLI::App& app, int& rc, const std::atomic<bool>& 
       return query(*q);
     });
   });
+}
+
+}  // namespace
+
+void add_reachability_commands(CLI::App& app, int& rc, const std::atomic<bool>& stop) {
+  auto* r = app.add_subcommand("reachability", "extended reachability maps (Sec. 2 of the paper)");
+  r->require_subcommand(1);
+  add_generate(r, rc, stop);
+  add_merge(r, rc);
+  add_fuse(r, rc);
+  add_info(r, rc);
+  add_slice(r, rc);
+  add_query(r, rc);
 }
 
 }  // namespace afford::cli

@@ -696,21 +696,44 @@ void check_start(const Request& req, int dof) {
         fmt::format("path_step_rad must be positive and finite, not {}", req.path_step_rad));
 }
 
+// The Ipopt application of a workspace, with afford's options and then the caller's.
+Ipopt::SmartPtr<Ipopt::IpoptApplication> make_ipopt(const Options& options) {
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  auto& o = *app->Options();
+  o.SetIntegerValue("print_level", 0);
+  o.SetStringValue("sb", "yes");
+  o.SetStringValue("hessian_approximation", "limited-memory");
+  // The first seed (damped least squares) is usually close to a solution: a monotone barrier that
+  // starts small keeps Ipopt near it instead of first pushing it into the interior (the
+  // warm-start advice of Ipopt's documentation).
+  o.SetStringValue("mu_strategy", "monotone");
+  o.SetNumericValue("mu_init", 1e-4);
+  // Every MUMPS call costs a fixed ~10 us of bookkeeping (MUMPS 5.5 walks its structure with
+  // Fortran string compares: 40 % of a solve in perf), and the L-BFGS update takes two back-solves
+  // per stored pair: a short history and no forced refinement step halve the calls. 300 targets:
+  // median 8.6 -> 7.2 ms, same success.
+  o.SetIntegerValue("limited_memory_max_history", 3);
+  o.SetIntegerValue("min_refinement_steps", 0);
+  // Far below the FK check's tolerances (1 mm, 0.01 rad), which decide success.
+  o.SetNumericValue("tol", 1e-4);
+  o.SetNumericValue("constr_viol_tol", 1e-4);
+  o.SetIntegerValue("max_iter", 300);
+  for (const auto& x : options.ipopt_options) {
+    if (!set_ipopt_option(o, x))
+      throw std::invalid_argument(fmt::format("Ipopt option '{}': expected a known name=value", x));
+  }
+  if (app->Initialize() != Ipopt::Solve_Succeeded)
+    throw std::runtime_error("Ipopt could not be initialised");
+  return app;
+}
+
 }  // namespace
 
-Result WholeBodyIk::solve(const Request& req) const {
-  const auto t0 = std::chrono::steady_clock::now();
+std::vector<Eigen::VectorXd> WholeBodyIk::seeds(const Request& req) const {
   const auto& m = robot_.model;
-  const std::vector<TargetData> targets = target_data(robot_.description, req);
-  // A target on a foot (a step, Fig. 9/10) frees it: the other sole alone supports the robot.
-  const Support& sup = support_of(req);
-  const bool right_fixed = sup.right_fixed;
-  const robot::SupportPolygon poly =
-      robot::shrink(robot::support_polygon(sup.contacts_S), req.stability_margin_m);
-  // Seeds: a damped-least-squares solution (cheap, often nearly right; Ipopt then enforces the
-  // bounds and inequalities exactly), towards the maps' proposed poses, the rest posture, the
-  // caller's, then random ones.
-  check_start(req, m.dof());
+  // A damped-least-squares solution (cheap, often nearly right; Ipopt then enforces the bounds and
+  // inequalities exactly), the caller's configuration, towards the maps' proposed poses, the rest
+  // posture, the caller's extra seeds, then random ones.
   Eigen::VectorXd q_dls = req.initial;
   damped_least_squares(req, q_dls, kSeedIterations);
   std::vector<Eigen::VectorXd> seeds = {q_dls};
@@ -744,6 +767,19 @@ Result WholeBodyIk::solve(const Request& req) const {
     }
     seeds.push_back(q);
   }
+  return seeds;
+}
+
+Result WholeBodyIk::solve(const Request& req) const {
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto& m = robot_.model;
+  const std::vector<TargetData> targets = target_data(robot_.description, req);
+  // A target on a foot (a step, Fig. 9/10) frees it: the other sole alone supports the robot.
+  const Support& sup = support_of(req);
+  const bool right_fixed = sup.right_fixed;
+  const robot::SupportPolygon poly =
+      robot::shrink(robot::support_polygon(sup.contacts_S), req.stability_margin_m);
+  check_start(req, m.dof());
   Result best;
   double best_violation = std::numeric_limits<double>::infinity();
   std::unique_ptr<Workspace> ws;
@@ -755,7 +791,7 @@ Result WholeBodyIk::solve(const Request& req) const {
       if (ws) self.release(std::move(ws));
     }
   } release_guard{*this, ws};
-  for (const auto& q0 : seeds) {
+  for (const auto& q0 : seeds(req)) {
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (elapsed >= req.time_budget_s) break;
@@ -769,33 +805,7 @@ Result WholeBodyIk::solve(const Request& req) const {
         ws->nlp = new Problem(m, sup.root, right_link_, right_X_LE_, X_SR_, right_fixed, targets,
                               poly, robot_.description.rest_posture, q0);
         ws->rows = ws->nlp->rows();
-        ws->app = IpoptApplicationFactory();
-        auto& o = *ws->app->Options();
-        o.SetIntegerValue("print_level", 0);
-        o.SetStringValue("sb", "yes");
-        o.SetStringValue("hessian_approximation", "limited-memory");
-        // The first seed (damped least squares) is usually close to a solution: a monotone
-        // barrier that starts small keeps Ipopt near it instead of first pushing it into the
-        // interior (the warm-start advice of Ipopt's documentation).
-        o.SetStringValue("mu_strategy", "monotone");
-        o.SetNumericValue("mu_init", 1e-4);
-        // Every MUMPS call costs a fixed ~10 us of bookkeeping (MUMPS 5.5 walks its structure with
-        // Fortran string compares: 40 % of a solve in perf), and the L-BFGS update takes two
-        // back-solves per stored pair: a short history and no forced refinement step halve the
-        // calls. 300 targets: median 8.6 -> 7.2 ms, same success.
-        o.SetIntegerValue("limited_memory_max_history", 3);
-        o.SetIntegerValue("min_refinement_steps", 0);
-        // Far below the FK check's tolerances (1 mm, 0.01 rad), which decide success.
-        o.SetNumericValue("tol", 1e-4);
-        o.SetNumericValue("constr_viol_tol", 1e-4);
-        o.SetIntegerValue("max_iter", 300);
-        for (const auto& x : options_.ipopt_options) {
-          if (!set_ipopt_option(o, x))
-            throw std::invalid_argument(
-                fmt::format("Ipopt option '{}': expected a known name=value", x));
-        }
-        if (ws->app->Initialize() != Ipopt::Solve_Succeeded)
-          throw std::runtime_error("Ipopt could not be initialised");
+        ws->app = make_ipopt(options_);
       }
     } else {
       ws->nlp->set_seed(q0);
@@ -810,23 +820,7 @@ Result WholeBodyIk::solve(const Request& req) const {
         ws->optimized ? ws->app->ReOptimizeTNLP(ws->nlp) : ws->app->OptimizeTNLP(ws->nlp);
     ws->optimized = true;
     ++best.seeds_tried;
-    double stab = 0;
-    const Eigen::VectorXd q = nlp->solution();
-    const auto res = residuals(q, req, &stab);
-    double violation = 0;
-    bool ok = true;
-    for (const auto& r : res) {
-      violation += r.value;
-      ok &= r.satisfied();
-    }
-    if (violation < best_violation || ok) {
-      best_violation = violation;
-      best.q = q;
-      best.residuals = res;
-      best.stability_index = stab;
-      best.solver_status = fmt::format("Ipopt status {}", static_cast<int>(status));
-    }
-    if (ok) {
+    if (keep_if_better(nlp->solution(), req, static_cast<int>(status), best, best_violation)) {
       best.status = Result::Status::solved;
       break;
     }
@@ -834,6 +828,26 @@ Result WholeBodyIk::solve(const Request& req) const {
   describe_solution(robot_, sup.root, req, scene_rules(req), best);
   best.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return best;
+}
+
+bool WholeBodyIk::keep_if_better(const Eigen::VectorXd& q, const Request& req, int ipopt_status,
+                                 Result& best, double& best_violation) const {
+  double stab = 0;
+  const auto res = residuals(q, req, &stab);
+  double violation = 0;
+  bool ok = true;
+  for (const auto& r : res) {
+    violation += r.value;
+    ok &= r.satisfied();
+  }
+  if (violation < best_violation || ok) {
+    best_violation = violation;
+    best.q = q;
+    best.residuals = res;
+    best.stability_index = stab;
+    best.solver_status = fmt::format("Ipopt status {}", ipopt_status);
+  }
+  return ok;
 }
 
 }  // namespace afford::ik

@@ -175,6 +175,11 @@ class WholeBodyIk {
   Eigen::Isometry3d right_X_LE_;
   Support supports_[3];
   const Support& support_of(const Request& request) const;
+  /// The seeds of a request, in the order they are tried.
+  std::vector<Eigen::VectorXd> seeds(const Request& request) const;
+  /// Takes q into best when it violates less (or satisfies every residual); true when it does.
+  bool keep_if_better(const Eigen::VectorXd& q, const Request& request, int ipopt_status,
+                      Result& best, double& best_violation) const;
 
   // Ipopt applications kept between solves (solve() is const and may run on several threads:
   // each call takes a workspace out of the pool and puts it back).
