@@ -7,6 +7,7 @@
 #include <csignal>
 #include <cstdio>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include <fmt/format.h>
@@ -137,21 +138,27 @@ void ComponentContext::every(std::chrono::nanoseconds period, const std::functio
   }
 }
 
-int run_component(int argc, char** argv, std::string_view kind, std::string_view description,
-                  const ComponentFactory& factory) {
-  std::string name(kind);
-  std::string params_file;
+namespace {
+
+struct CommandLine {
+  std::string name, params_file, level;
   std::vector<std::string> sets;
   int domain = -1;
-  std::string level = "";
+};
+
+// The common options of every component; nullopt to go on, else the exit code (--help, errors).
+std::optional<int> parse_command_line(int argc, char** argv, std::string_view kind,
+                                      std::string_view description, CommandLine& cl) {
+  cl.name = std::string(kind);
   CLI::App app{std::string(description), std::string(kind)};
-  app.add_option("--name", name, "component instance name (unique in a scenario)")
+  app.add_option("--name", cl.name, "component instance name (unique in a scenario)")
       ->capture_default_str();
-  app.add_option("-p,--params", params_file, "YAML parameter file")->check(CLI::ExistingFile);
-  app.add_option("-s,--set", sets, "override a parameter: key=value (value in YAML), repeatable");
-  app.add_option("--domain", domain, "DDS domain id (default: AFFORD_DOMAIN, else 0)")
+  app.add_option("-p,--params", cl.params_file, "YAML parameter file")->check(CLI::ExistingFile);
+  app.add_option("-s,--set", cl.sets,
+                 "override a parameter: key=value (value in YAML), repeatable");
+  app.add_option("--domain", cl.domain, "DDS domain id (default: AFFORD_DOMAIN, else 0)")
       ->check(CLI::Range(0, 232));
-  app.add_option("--log-level", level,
+  app.add_option("--log-level", cl.level,
                  "trace, debug, info, warn, error (default: AFFORD_LOG_LEVEL, else info)");
   app.set_version_flag("--version", AFFORD_VERSION);
   try {
@@ -160,32 +167,25 @@ int run_component(int argc, char** argv, std::string_view kind, std::string_view
     const int rc = app.exit(e);
     return rc == 0 ? kExitOk : kExitUsage;
   }
-  log::set_component(name);
-  if (!level.empty()) {
+  log::set_component(cl.name);
+  if (!cl.level.empty()) {
     try {
-      log::set_level(log::parse_level(level));
+      log::set_level(log::parse_level(cl.level));
     } catch (const std::invalid_argument& e) {
-      std::fprintf(stderr, "%s: --log-level: %s\n", name.c_str(), e.what());
+      std::fprintf(stderr, "%s: --log-level: %s\n", cl.name.c_str(), e.what());
       return kExitUsage;
     }
   }
+  return std::nullopt;
+}
 
-  std::atomic<Context*> ctx_ptr{nullptr};
-  std::atomic<int> signals{0};
-  // Before any thread exists (see StopSignals).
-  StopSignals watcher([&](int sig) {
-    if (signals.fetch_add(1) == 0) {
-      AFFORD_LOG_INFO("received {}, shutting down", sig == SIGINT ? "SIGINT" : "SIGTERM");
-    }
-    if (Context* c = ctx_ptr.load()) c->request_stop();
-  });
-
-  std::unique_ptr<Context> ctx;
+// The context (parameters, DDS node) of a component; the exit code when it cannot be made.
+int make_context(const CommandLine& cl, std::unique_ptr<Context>& ctx) {
   try {
-    ctx = std::make_unique<Context>(name, Parameters::load(params_file, sets));
+    ctx = std::make_unique<Context>(cl.name, Parameters::load(cl.params_file, cl.sets));
     Node::Options no;
-    no.name = name;
-    if (domain >= 0) no.domain_id = domain;
+    no.name = cl.name;
+    if (cl.domain >= 0) no.domain_id = cl.domain;
     ctx->node_ = std::make_unique<Node>(no);
   } catch (const ParameterError& e) {
     AFFORD_LOG_ERROR("{}", e.what());
@@ -197,60 +197,82 @@ int run_component(int argc, char** argv, std::string_view kind, std::string_view
     AFFORD_LOG_ERROR("DDS: {}", e.what());
     return kExitUnavailable;
   }
-  ctx_ptr = ctx.get();
-  if (signals.load() > 0) ctx->request_stop();
+  return kExitOk;
+}
 
+// configure, run and shut down a component on its context, with its heartbeat and DDS log sink.
+int run_on(Context& ctx, std::string_view kind, const ComponentFactory& factory) {
+  std::shared_ptr<DdsLogSink> log_sink;
+  std::unique_ptr<Heartbeat> heartbeat_ptr;
+  try {
+    log_sink = std::make_shared<DdsLogSink>(ctx.node());
+    heartbeat_ptr = std::make_unique<Heartbeat>(ctx.node(), ctx.name(), std::string(kind),
+                                                [&ctx] { return ctx.last_error(); });
+  } catch (const std::exception& e) {
+    AFFORD_LOG_ERROR("DDS: cannot create the system topics: {}", e.what());
+    return kExitUnavailable;
+  }
+  log::add_sink(log_sink);
+  Heartbeat& heartbeat = *heartbeat_ptr;
+  heartbeat.set_state(msg::COMPONENT_CONFIGURING);
   int rc = kExitOk;
   msg::ComponentState final_state = msg::COMPONENT_FINISHED;
-  {
-    std::shared_ptr<DdsLogSink> log_sink;
-    std::unique_ptr<Heartbeat> heartbeat_ptr;
-    try {
-      log_sink = std::make_shared<DdsLogSink>(ctx->node());
-      heartbeat_ptr = std::make_unique<Heartbeat>(ctx->node(), ctx->name(), std::string(kind),
-                                                  [c = ctx.get()] { return c->last_error(); });
-    } catch (const std::exception& e) {
-      AFFORD_LOG_ERROR("DDS: cannot create the system topics: {}", e.what());
-      ctx_ptr = nullptr;
-      return kExitUnavailable;
-    }
-    log::add_sink(log_sink);
-    Heartbeat& heartbeat = *heartbeat_ptr;
-    heartbeat.set_state(msg::COMPONENT_CONFIGURING);
-    std::unique_ptr<Component> component;
-    const auto fail = [&](int code, const std::string& what) {
-      AFFORD_LOG_ERROR("{}", what);
-      ctx->report_error(what);
-      final_state = msg::COMPONENT_FAILED;
-      rc = code;
-    };
-    try {
-      component = factory();
-      component->configure(*ctx);
-      ctx->params().check_unknown();
-      auto params_pub = ctx->node().publish<msg::ParameterSet>(kParametersTopic, Qos::state());
-      publish_parameters(params_pub, name, ctx->params());
-      heartbeat.set_state(msg::COMPONENT_ACTIVE);
-      heartbeat.start_thread();
-      AFFORD_LOG_INFO("active on DDS domain {}", ctx->node().domain_id());
-      component->run(*ctx);
-      heartbeat.set_state(msg::COMPONENT_SHUTTING_DOWN);
-      component->shutdown(*ctx);
-      params_pub.reset();
-    } catch (const ParameterError& e) {
-      fail(kExitConfig, e.what());
-    } catch (const DdsError& e) {
-      fail(kExitUnavailable, fmt::format("DDS: {}", e.what()));
-    } catch (const std::exception& e) {
-      fail(kExitFailure, e.what());
-    } catch (...) {
-      fail(kExitSoftware, "unknown exception");
-    }
-    component.reset();  // its DDS entities go before the node
-    heartbeat.finish(final_state);
-    log::remove_sink(log_sink);
-    log_sink->flush();  // the last records (the reason of a stop) reach the readers
+  std::unique_ptr<Component> component;
+  const auto fail = [&](int code, const std::string& what) {
+    AFFORD_LOG_ERROR("{}", what);
+    ctx.report_error(what);
+    final_state = msg::COMPONENT_FAILED;
+    rc = code;
+  };
+  try {
+    component = factory();
+    component->configure(ctx);
+    ctx.params().check_unknown();
+    auto params_pub = ctx.node().publish<msg::ParameterSet>(kParametersTopic, Qos::state());
+    publish_parameters(params_pub, ctx.name(), ctx.params());
+    heartbeat.set_state(msg::COMPONENT_ACTIVE);
+    heartbeat.start_thread();
+    AFFORD_LOG_INFO("active on DDS domain {}", ctx.node().domain_id());
+    component->run(ctx);
+    heartbeat.set_state(msg::COMPONENT_SHUTTING_DOWN);
+    component->shutdown(ctx);
+    params_pub.reset();
+  } catch (const ParameterError& e) {
+    fail(kExitConfig, e.what());
+  } catch (const DdsError& e) {
+    fail(kExitUnavailable, fmt::format("DDS: {}", e.what()));
+  } catch (const std::exception& e) {
+    fail(kExitFailure, e.what());
+  } catch (...) {
+    fail(kExitSoftware, "unknown exception");
   }
+  component.reset();  // its DDS entities go before the node
+  heartbeat.finish(final_state);
+  log::remove_sink(log_sink);
+  log_sink->flush();  // the last records (the reason of a stop) reach the readers
+  return rc;
+}
+
+}  // namespace
+
+int run_component(int argc, char** argv, std::string_view kind, std::string_view description,
+                  const ComponentFactory& factory) {
+  CommandLine cl;
+  if (const auto rc = parse_command_line(argc, argv, kind, description, cl)) return *rc;
+  std::atomic<Context*> ctx_ptr{nullptr};
+  std::atomic<int> signals{0};
+  // Before any thread exists (see StopSignals).
+  StopSignals watcher([&](int sig) {
+    if (signals.fetch_add(1) == 0) {
+      AFFORD_LOG_INFO("received {}, shutting down", sig == SIGINT ? "SIGINT" : "SIGTERM");
+    }
+    if (Context* c = ctx_ptr.load()) c->request_stop();
+  });
+  std::unique_ptr<Context> ctx;
+  if (const int rc = make_context(cl, ctx); rc != kExitOk) return rc;
+  ctx_ptr = ctx.get();
+  if (signals.load() > 0) ctx->request_stop();
+  const int rc = run_on(*ctx, kind, factory);
   ctx_ptr = nullptr;
   ctx.reset();  // deletes the participant: no shared-memory segment is left behind
   return rc;
