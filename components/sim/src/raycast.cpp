@@ -29,6 +29,96 @@ RayCaster::RayCaster(const Scene& scene) {
   }
 }
 
+namespace {
+
+// Where a ray o + t d (in an object's frame O) enters its shape: t, the face, the normal there.
+struct LocalHit {
+  double t = std::numeric_limits<double>::infinity();
+  int face = -1;  // -1: missed
+  Eigen::Vector3d n_O = Eigen::Vector3d::Zero();
+};
+
+// Slab method: the entering face is the one whose slab is entered last.
+LocalHit hit_box(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& half) {
+  LocalHit h;
+  double t0 = -std::numeric_limits<double>::infinity(),
+         t1 = std::numeric_limits<double>::infinity();
+  int axis = -1;
+  for (int k = 0; k < 3; ++k) {
+    if (std::abs(d[k]) < kEps) {
+      if (std::abs(o[k]) > half[k]) return h;  // parallel to the slab and outside it
+      continue;
+    }
+    double a = (-half[k] - o[k]) / d[k], b = (half[k] - o[k]) / d[k];
+    if (a > b) std::swap(a, b);
+    if (a > t0) {
+      t0 = a;
+      axis = k;
+    }
+    t1 = std::min(t1, b);
+  }
+  if (t0 <= t1 && t0 > 0 && axis >= 0) {
+    h.t = t0;
+    const double s = d[axis] > 0 ? -1.0 : 1.0;  // the face the ray enters faces against it
+    h.n_O[axis] = s;
+    h.face = 2 * axis + (s > 0 ? 0 : 1);
+  }
+  return h;
+}
+
+// A rectangle in O's xy plane, of half sizes half.x, half.y.
+LocalHit hit_plane(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                   const Eigen::Vector3d& half) {
+  LocalHit h;
+  if (std::abs(d.z()) <= kEps) return h;
+  const double tp = -o.z() / d.z();
+  const Eigen::Vector3d p = o + tp * d;
+  if (tp > 0 && std::abs(p.x()) <= half.x() && std::abs(p.y()) <= half.y()) {
+    h.t = tp;
+    h.face = 0;
+    h.n_O = Eigen::Vector3d(0, 0, d.z() > 0 ? -1.0 : 1.0);
+  }
+  return h;
+}
+
+// A cylinder about O's z, radius half.x, half length half.z: its side (face 0), its caps (1, 2).
+LocalHit hit_cylinder(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                      const Eigen::Vector3d& half) {
+  LocalHit h;
+  const double r = half.x(), hz = half.z();
+  const double a = d.x() * d.x() + d.y() * d.y();
+  if (a > kEps) {
+    const double b = 2 * (o.x() * d.x() + o.y() * d.y());
+    const double c = o.x() * o.x() + o.y() * o.y() - r * r;
+    const double disc = b * b - 4 * a * c;
+    if (disc >= 0) {
+      const double tl = (-b - std::sqrt(disc)) / (2 * a);  // the near intersection (outside)
+      const double z = o.z() + tl * d.z();
+      if (tl > 0 && std::abs(z) <= hz) {
+        h.t = tl;
+        h.face = 0;
+        const Eigen::Vector3d p = o + tl * d;
+        h.n_O = Eigen::Vector3d(p.x(), p.y(), 0).normalized();
+      }
+    }
+  }
+  if (std::abs(d.z()) <= kEps) return h;
+  for (int cap = 0; cap < 2; ++cap) {
+    const double zc = cap == 0 ? hz : -hz;
+    const double tp = (zc - o.z()) / d.z();
+    const Eigen::Vector3d p = o + tp * d;
+    // Only the cap facing the ray can be entered from outside.
+    if (tp > 0 && tp < h.t && p.x() * p.x() + p.y() * p.y() <= r * r && d.z() * zc < 0) {
+      h.t = tp;
+      h.face = cap == 0 ? 1 : 2;
+      h.n_O = Eigen::Vector3d(0, 0, cap == 0 ? 1.0 : -1.0);
+    }
+  }
+  return h;
+}
+
+}  // namespace
+
 bool RayCaster::cast(const Eigen::Vector3d& o_W, const Eigen::Vector3d& d_W, double t_max,
                      Hit* hit) const {
   double best = t_max;
@@ -44,88 +134,17 @@ bool RayCaster::cast(const Eigen::Vector3d& o_W, const Eigen::Vector3d& d_W, dou
     if ((tc - e.bound_radius / std::sqrt(dd)) > best) continue;
     const Eigen::Vector3d o = e.R_OW * o_W + e.p_OW;
     const Eigen::Vector3d d = e.R_OW * d_W;
-    double t = std::numeric_limits<double>::infinity();
-    int face = -1;
-    Eigen::Vector3d n_O = Eigen::Vector3d::Zero();
-    if (e.shape == Shape::box) {
-      // Slab method: the entering face is the one whose slab is entered last.
-      double t0 = -std::numeric_limits<double>::infinity(),
-             t1 = std::numeric_limits<double>::infinity();
-      int axis = -1;
-      for (int k = 0; k < 3; ++k) {
-        if (std::abs(d[k]) < kEps) {
-          if (std::abs(o[k]) > e.half[k]) {
-            t0 = 1;
-            t1 = 0;
-            break;
-          }
-          continue;
-        }
-        double a = (-e.half[k] - o[k]) / d[k], b = (e.half[k] - o[k]) / d[k];
-        if (a > b) std::swap(a, b);
-        if (a > t0) {
-          t0 = a;
-          axis = k;
-        }
-        t1 = std::min(t1, b);
-      }
-      if (t0 <= t1 && t0 > 0 && axis >= 0) {
-        t = t0;
-        const double s = d[axis] > 0 ? -1.0 : 1.0;  // the face the ray enters faces against it
-        n_O[axis] = s;
-        face = 2 * axis + (s > 0 ? 0 : 1);
-      }
-    } else if (e.shape == Shape::plane) {
-      if (std::abs(d.z()) > kEps) {
-        const double tp = -o.z() / d.z();
-        const Eigen::Vector3d p = o + tp * d;
-        if (tp > 0 && std::abs(p.x()) <= e.half.x() && std::abs(p.y()) <= e.half.y()) {
-          t = tp;
-          face = 0;
-          n_O = Eigen::Vector3d(0, 0, d.z() > 0 ? -1.0 : 1.0);
-        }
-      }
-    } else {  // cylinder about z, radius half.x, half length half.z
-      const double r = e.half.x(), hz = e.half.z();
-      const double a = d.x() * d.x() + d.y() * d.y();
-      if (a > kEps) {
-        const double b = 2 * (o.x() * d.x() + o.y() * d.y());
-        const double c = o.x() * o.x() + o.y() * o.y() - r * r;
-        const double disc = b * b - 4 * a * c;
-        if (disc >= 0) {
-          const double tl =
-              (-b - std::sqrt(disc)) / (2 * a);  // the near intersection (outside surface)
-          const double z = o.z() + tl * d.z();
-          if (tl > 0 && std::abs(z) <= hz) {
-            t = tl;
-            face = 0;
-            const Eigen::Vector3d p = o + tl * d;
-            n_O = Eigen::Vector3d(p.x(), p.y(), 0).normalized();
-          }
-        }
-      }
-      if (std::abs(d.z()) > kEps) {
-        for (int cap = 0; cap < 2; ++cap) {
-          const double zc = cap == 0 ? hz : -hz;
-          const double tp = (zc - o.z()) / d.z();
-          const Eigen::Vector3d p = o + tp * d;
-          // Only the cap facing the ray can be entered from outside.
-          if (tp > 0 && tp < t && p.x() * p.x() + p.y() * p.y() <= r * r && d.z() * zc < 0) {
-            t = tp;
-            face = cap == 0 ? 1 : 2;
-            n_O = Eigen::Vector3d(0, 0, cap == 0 ? 1.0 : -1.0);
-          }
-        }
-      }
-    }
-    if (face >= 0 && t < best) {
-      best = t;
+    const LocalHit h = e.shape == Shape::box     ? hit_box(o, d, e.half)
+                       : e.shape == Shape::plane ? hit_plane(o, d, e.half)
+                                                 : hit_cylinder(o, d, e.half);
+    if (h.face >= 0 && h.t < best) {
+      best = h.t;
       found = true;
       if (hit) {
-        hit->t = t;
-        hit->n_W = e.R_WO * n_O;
+        hit->t = h.t;
+        hit->n_W = e.R_WO * h.n_O;
         hit->object = static_cast<int>(i);
-        hit->face = face;
+        hit->face = h.face;
       }
     }
   }
