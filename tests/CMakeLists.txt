@@ -187,7 +187,7 @@ target_compile_definitions(verification_params_test PRIVATE AFFORD_STATECHARTS_D
 afford_test(verifier_geometry_test unit SOURCES statecharts/verifier_geometry_test.cpp LIBS afford_verification afford_statechart)
 target_compile_definitions(verifier_geometry_test PRIVATE AFFORD_STATECHARTS_DIR="${AFFORD_STATECHARTS_DIR}")
 afford_test(verify_process_test integration DDS SOURCES statecharts/verify_process_test.cpp
-            LIBS afford_reachability afford_core afford_msgs_eigen TIMEOUT 300)
+            LIBS afford_reachability afford_core afford_msgs_eigen TIMEOUT 600)
 target_compile_definitions(verify_process_test PRIVATE AFFORD_ROBOT_MODELS_DIR="${AFFORD_ROBOT_MODELS_DIR}"
                                                        AFFORD_SCENES_DIR="${AFFORD_SCENES_DIR}")
 

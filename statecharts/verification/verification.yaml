@@ -11,7 +11,7 @@ data:
   - approach_beyond_m=0.02 # approach this far past it before giving up
   - approach_speed_mps=0.01
   - push_rate_nps=20       # force ramp of the push
-  - plan_timeout_s=5
+  - plan_timeout_s=15     # 3 plans (ik_attempts) x 2 IK requests x ik_time_budget
   - move_timeout_s=15
   - approach_timeout_s=10
   - push_timeout_s=5
@@ -26,6 +26,7 @@ edge_margin: 0.1           # push this far inside a plane's extent
 via_offset: 0.2            # the via pose, further off the surface than the pre-contact pose
 joint_speed: 0.5           # rad/s the joint motions are timed for
 ik_time_budget: 2.0        # s per IK request
+ik_attempts: 3             # plans tried (each on another random stream) before IK failed
 scene_collisions: true     # the IK keeps poses and joint motions out of the frame's primitives
 scene_wait_s: 30.0         # auto_verify waits this long for hypotheses with their frame's primitives
 affordances: [lean, support]

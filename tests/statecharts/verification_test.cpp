@@ -40,7 +40,14 @@ constexpr double kTick_s = 0.01;      // robot simulation and state: 100 Hz, lik
 constexpr int kSensorDelayTicks = 3;  // robot state -> contact -> CAN sensor -> driver -> verifier
 const Eigen::Vector3d kStance_W(0.9, 0.0, 0.0);  // where the robot stands (the scene's robot_head)
 
-enum class Fault { none, stale_wrench, ik_fails, robot_frozen, operator_stop };
+enum class Fault {
+  none,
+  stale_wrench,
+  ik_fails,
+  ik_fails_first_stream,
+  robot_frozen,
+  operator_stop
+};
 
 struct Wings {
   ver::Candidate locked, free;
@@ -93,6 +100,7 @@ class Verification : public ::testing::Test {
     double joint_motion_force_n = 0;  // the most felt moving by joints to the pre-contact pose
     double home_error_rad = 0;        // largest joint difference between the start and the end
     std::vector<std::string> transitions;
+    std::vector<uint64_t> plan_seeds;  // each IK request's random stream, in order
   };
 
   static Run verify(const std::vector<ver::Candidate>& candidates, Fault fault,
@@ -151,8 +159,11 @@ class Verification : public ::testing::Test {
       if (plan) {  // the IK answers one cycle later (it is a service)
         auto [token, r] = *plan;
         plan.reset();
-        if (fault == Fault::ik_fails)
+        run.plan_seeds.push_back(r.seed);
+        if (fault == Fault::ik_fails || (fault == Fault::ik_fails_first_stream && r.seed == 1)) {
           r.targets[0].tsr.X_SW.translation().x() += 2.0;  // out of reach
+          r.time_budget_s = 1.0;  // refused as well in 1 s as in 20
+        }
         const auto res = ik.solve(r);
         v.on_plan(token, res.status == afford::ik::Result::Status::solved, names, res.q,
                   res.solver_status, t);
@@ -282,6 +293,21 @@ TEST_F(Verification, EverySafetyAbortRetracts) {
       EXPECT_LT(run.max_force_n, 15.0 + overshoot) << "stopped within the latency";
     }
   }
+}
+
+TEST_F(Verification, AFailedPlanIsTriedAgainOnAnotherStream) {
+  ASSERT_TRUE(locked_);
+  // The first plan's via pose cannot be solved: the second plan (the IK's next random stream)
+  // solves the via and the pre-contact pose and the push verifies the wing.
+  const auto run = verify({*locked_}, Fault::ik_fails_first_stream);
+  ASSERT_EQ(run.results.size(), 1u);
+  EXPECT_EQ(run.results[0].decision, "verified") << run.results[0].reason;
+  EXPECT_EQ(run.plan_seeds, (std::vector<uint64_t>{1, 2, 2})) << "via fails; via, pre-contact";
+  // Every plan failing ends "IK failed" after ik_attempts plans (the via pose each time).
+  const auto failed = verify({*locked_}, Fault::ik_fails);
+  ASSERT_EQ(failed.results.size(), 1u);
+  EXPECT_EQ(failed.results[0].reason, "IK failed");
+  EXPECT_EQ(failed.plan_seeds, (std::vector<uint64_t>{1, 2, 3}));
 }
 
 TEST(VerificationProfile, ResampleKeepsEndsAndPeak) {

@@ -93,12 +93,12 @@ class VerifyProcess : public ::testing::Test {
     // The IK's 2 s budget and the plan state's 5 s are real-time defaults: with both cores busy
     // (stress-ng --cpu 2 beside the suite) a pre-contact solve ran past 2 s and the try ended
     // "IK failed" before any push. These tests are about the stop and the dead source, so the
-    // planning gets 20 s and 60 s.
+    // planning gets 20 s per request and 150 s for its ik_attempts (3) plans of two requests.
     Child verify({bin("afford-verify"), "--set", "wrench_topic=afford/sim/ft/applied_wrench",
                   "--set", "wrench_timeout=0.5", "--set", "ik_time_budget=20", "--set",
-                  "data=[push_rate_nps=2, push_timeout_s=30, plan_timeout_s=60]"});
+                  "data=[push_rate_nps=2, push_timeout_s=30, plan_timeout_s=150]"});
     // As a user would: ask for every reachable lean/support hypothesis, wait for two results.
-    Child ask({bin("afford"), "verify", "--count", "2", "--wait", "20", "--timeout", "120"});
+    Child ask({bin("afford"), "verify", "--count", "2", "--wait", "20", "--timeout", "300"});
 
     const auto logs = [&] {
       return "verify:\n" + verify.stdout_text() + verify.stderr_text() + "\nask:\n" +
@@ -106,7 +106,7 @@ class VerifyProcess : public ::testing::Test {
     };
     {
       std::unique_lock lock(m);
-      ASSERT_TRUE(cv.wait_for(lock, 90s,
+      ASSERT_TRUE(cv.wait_for(lock, 240s,  // a plan retried under load (see above)
                               [&] {
                                 return std::count(seen.transitions.begin(), seen.transitions.end(),
                                                   "approach->push") > 0;

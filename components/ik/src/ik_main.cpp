@@ -53,6 +53,9 @@ class IkService final : public afford::Component {
       AFFORD_LOG_INFO("{} target(s): {} in {:.0f} ms, {} seed(s), {}", req.targets.size(),
                       ik::to_string(res.status), res.solve_time_s * 1e3, res.seeds_tried,
                       res.solver_status);
+      for (const auto& x : res.residuals)
+        if (!x.satisfied())
+          AFFORD_LOG_INFO("  violated: {} {:.4f} (tolerance {:.4f})", x.name, x.value, x.tolerance);
       IkReply rep;
       rep.status(ik::to_string(res.status));
       rep.joint_names(robot_->model.joint_names());

@@ -221,13 +221,10 @@ bool Verifier::on_send(const sc::Send& s) {
             fmt::format("no state of end effector '{}' yet", c.candidate.end_effector));
       const Eigen::Vector3d p_S_hand = robot_->X_WS.inverse() * X->translation();
       c.offset_m = number(s, "offset");
-      c.q_via.resize(0);
       c.p_S_hand = p_S_hand;
       c.p_S_surface = push_point(c.candidate, p_S_hand);
-      // First the via pose, then the pre-contact pose on the same point.
-      request_plan(pre_contact_target(c.candidate, c.offset_m + params_.via_offset_m, p_S_hand,
-                                      &c.n_S, &c.p_S_surface),
-                   robot_->q);
+      c.plan_attempt = 0;
+      request_via();
     } else if (s.event == "robot.move_pre") {
       if (c.joints.empty()) throw std::invalid_argument("robot.move_pre before a plan");
       c.mode = Mode::joints;
@@ -268,11 +265,21 @@ bool Verifier::on_send(const sc::Send& s) {
   return true;
 }
 
+void Verifier::request_via() {
+  auto& c = *current_;
+  c.q_via.resize(0);
+  // First the via pose, then the pre-contact pose on the same point.
+  request_plan(pre_contact_target(c.candidate, c.offset_m + params_.via_offset_m, c.p_S_hand,
+                                  &c.n_S, &c.p_S_surface),
+               robot_->q);
+}
+
 void Verifier::request_plan(const ik::Target& target, const Eigen::VectorXd& initial) {
   ik::Request r;
   r.targets.push_back(target);
   r.time_budget_s = params_.ik_time_budget_s;
   r.initial = initial;
+  r.seed = 1 + static_cast<uint64_t>(current_->plan_attempt);
   // The motion there is a joint-space line from `initial` (the robot's configuration, then the
   // via pose's): the IK refuses one that sweeps through the scene or the robot itself.
   r.check_path = true;
@@ -454,6 +461,9 @@ void Verifier::on_plan(uint64_t token, bool solved, const std::vector<std::strin
   } else if (solved && joints.size() == static_cast<size_t>(q.size())) {
     c.q_pre = q;
     submit({"ik.done", {}});
+  } else if (c.plan_attempt + 1 < params_.ik_attempts) {
+    ++c.plan_attempt;  // the whole plan again, on the IK's next random stream
+    request_via();
   } else {
     submit({"ik.failed", {{"message", message}}});
   }

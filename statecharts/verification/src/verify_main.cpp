@@ -35,6 +35,15 @@
 namespace {
 
 namespace sc = afford::statechart;
+
+// What an IK answer violates, for the log ("; violated: path: scene collision ... 0.0120").
+std::string violated(const afford::msg::IkReply& r) {
+  std::string out;
+  for (const auto& x : r.residuals())
+    if (!x.satisfied())
+      out += fmt::format("{} {} {:.4f}", out.empty() ? "; violated:" : ",", x.name(), x.value());
+  return out;
+}
 namespace ver = afford::verification;
 using afford::msg::IkReply;
 using afford::msg::IkRequest;
@@ -95,7 +104,7 @@ class VerifyComponent final : public afford::Component {
         const bool solved = r.status == afford::CallStatus::ok && r.reply.status() == "solved";
         const std::string why =
             r.status != afford::CallStatus::ok ? r.error : r.reply.solver_status();
-        if (!solved) AFFORD_LOG_WARN("IK for the pre-contact pose: {}", why);
+        if (!solved) AFFORD_LOG_WARN("IK for the pre-contact pose: {}{}", why, violated(r.reply));
         verifier_->on_plan(plan_token_, solved, r.reply.joint_names(),
                            Eigen::Map<const Eigen::VectorXd>(r.reply.q().data(),
                                                              static_cast<long>(r.reply.q().size())),
@@ -169,6 +178,10 @@ class VerifyComponent final : public afford::Component {
     vp.joint_speed_radps =
         p.declare<double>("joint_speed", vp.joint_speed_radps,
                           "joint motions are timed for this (rad/s)", {.min = 0.01});
+    vp.ik_attempts = p.declare<int>("ik_attempts", vp.ik_attempts,
+                                    "plans (via and pre-contact pose) tried before IK failed, "
+                                    "each on another random stream",
+                                    {.min = 1, .max = 10});
     vp.ik_time_budget_s =
         p.declare<double>("ik_time_budget", vp.ik_time_budget_s, "s", {.min = 0.01});
     return vp;

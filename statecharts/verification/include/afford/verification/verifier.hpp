@@ -83,6 +83,10 @@ struct Params {
   double joint_speed_radps = 0.5;
   double retract_tolerance_m = 1e-3;  ///< back at the pre-contact plane within this
   double ik_time_budget_s = 2.0;
+  /// Plans (the via and the pre-contact pose) tried before "IK failed", each on another random
+  /// seed stream of the IK: with the joint lines checked against the scene, one stream's solutions
+  /// may all sweep too near a surface while another's do not.
+  int ik_attempts = 3;
   /// The hand goes to the pre-contact pose through a via pose this much further off the same
   /// surface point (an IK solution of its own): a joint-space motion bulges, and from the via
   /// pose on it runs nearly along the normal, so it does not sweep through the surface or what is
@@ -189,6 +193,7 @@ class Verifier {
     Candidate candidate;
     Clock::time_point started;
     uint64_t plan_token = 0;
+    int plan_attempt = 0;  ///< 0 for the first plan, counting the retries
     double offset_m = 0;
     Eigen::Vector3d p_S_hand = Eigen::Vector3d::Zero(), p_S_surface = Eigen::Vector3d::Zero();
     std::optional<Eigen::Vector3d> p_S_target;  ///< the surface point pushed, once planned
@@ -228,6 +233,8 @@ class Verifier {
   /// initial: the configuration to stay near (the robot's, then the via pose's), in the order of
   /// the robot state's joints (the IK and the robot load the same description).
   void request_plan(const ik::Target& target, const Eigen::VectorXd& initial);
+  /// The via pose's request (the first of a plan; again on a retry).
+  void request_via();
   // The robot state's values of `joints` (throws std::invalid_argument for a joint it lacks).
   Eigen::VectorXd joints_now(const std::vector<std::string>& joints) const;
   double joint_time(const Eigen::VectorXd& from, const Eigen::VectorXd& to) const;
