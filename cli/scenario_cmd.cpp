@@ -122,6 +122,90 @@ std::string timestamp() {
   return buf;
 }
 
+// One launcher per scenario and host: a pid file that names a living launcher refuses a second.
+bool claim_pid_file(const fs::path& pid_file, const sn::Scenario& s, const std::string& host) {
+  if (std::ifstream in(pid_file); in) {
+    pid_t other = 0;
+    in >> other;
+    if (other > 0 && ::kill(other, 0) == 0) {
+      fmt::print(stderr, "scenario '{}' already runs on host '{}' (launcher pid {}, {})\n", s.name,
+                 host, other, pid_file.string());
+      return false;
+    }
+  }
+  std::ofstream(pid_file) << ::getpid() << "\n";
+  return true;
+}
+
+// Polls the supervisor until it is done, a component that ends the scenario has ended (its
+// output, the scenario's result, is shown), or a stop comes.
+void supervise(sn::Supervisor& sup, const std::vector<const sn::Component*>& mine,
+               const std::atomic<bool>& stop, const std::atomic<bool>& commanded) {
+  while (!stop && !commanded) {
+    sup.poll(Clock::now());
+    if (sup.done()) return;
+    if (sup.scenario_over()) {
+      for (const auto* c : mine) {
+        if (!c->ends_scenario) continue;
+        fmt::print("--- {} ({}):\n", c->name, sup.log_path(c->name));
+        std::ifstream in(sup.log_path(c->name));
+        for (std::string line; std::getline(in, line);) fmt::print("{}\n", line);
+      }
+      fmt::print("--- a component that ends the scenario has ended\n");
+      return;
+    }
+    std::this_thread::sleep_for(kPollPeriod);
+  }
+}
+
+// The host's part of the scenario under a supervisor, with the launcher's heartbeat and its stop
+// command; the exit code, and whether a component had to be killed.
+int run_supervised(const sn::Scenario& s, const std::string& host,
+                   const std::vector<const sn::Component*>& mine, const fs::path& logs,
+                   const std::atomic<bool>& stop, bool& killed_any) {
+  int rc = kExitOk;
+  Node node(node_options(s, host, launcher_name(s, host)));
+  // The launcher's own heartbeat: `afford scenario status` shows a dead launcher as dead.
+  Heartbeat heartbeat(node, launcher_name(s, host), "afford-scenario");
+  heartbeat.set_state(msg::COMPONENT_ACTIVE);
+  heartbeat.start_thread();
+  ComponentMonitor monitor(node);
+  std::atomic<bool> commanded{false};
+  auto commands = node.subscribe<msg::ScenarioCommand>(
+      kCommandTopic,
+      [&](const msg::ScenarioCommand& c) {
+        if (c.scenario() == s.name && (c.host().empty() || c.host() == host) &&
+            c.command() == "stop")
+          commanded = true;
+      },
+      Qos::events());
+  fmt::print("scenario '{}' on host '{}': {} components, logs in {}\n", s.name, host, mine.size(),
+             logs.string());
+  std::fflush(stdout);
+  sn::Supervisor::Options so;
+  so.host = host;
+  so.log_dir = logs.string();
+  so.up = [&](const std::string& name) { return alive_and_active(monitor, name); };
+  so.report = [](const std::string& line) {
+    fmt::print("{}\n", line);
+    std::fflush(stdout);
+  };
+  {
+    sn::Supervisor sup(s, so);
+    supervise(sup, mine, stop, commanded);
+    if (stop || commanded)
+      fmt::print("stopping scenario '{}' on host '{}'{}\n", s.name, host,
+                 commanded ? " (asked over DDS)" : "");
+    heartbeat.set_state(msg::COMPONENT_SHUTTING_DOWN);
+    sup.stop();
+    for (const auto& st : sup.status())
+      if (st.state == sn::Supervisor::State::failed) rc = kExitFailure;
+    killed_any = sup.killed_any();
+  }
+  heartbeat.finish(rc == kExitOk ? msg::COMPONENT_FINISHED : msg::COMPONENT_FAILED);
+  return rc;
+}
+
 int start(const Options& o, const std::atomic<bool>& stop, const std::string& bin_dir) {
   auto s = sn::Scenario::load(o.file, bin_dir);
   if (!o.run_dir.empty()) s.run_dir = o.run_dir;
@@ -134,78 +218,11 @@ int start(const Options& o, const std::atomic<bool>& stop, const std::string& bi
   }
   const fs::path base = fs::path(s.run_dir) / s.name;
   fs::create_directories(base);
-  // One launcher per scenario and host: a pid file that names a living launcher refuses a second.
   const fs::path pid_file = base / (host + ".pid");
-  if (std::ifstream in(pid_file); in) {
-    pid_t other = 0;
-    in >> other;
-    if (other > 0 && ::kill(other, 0) == 0) {
-      fmt::print(stderr, "scenario '{}' already runs on host '{}' (launcher pid {}, {})\n", s.name,
-                 host, other, pid_file.string());
-      return kExitFailure;
-    }
-  }
-  std::ofstream(pid_file) << ::getpid() << "\n";
+  if (!claim_pid_file(pid_file, s, host)) return kExitFailure;
   const fs::path logs = base / (timestamp() + "-" + host);
-
-  int rc = kExitOk;
   bool killed_any = false;
-  {
-    Node node(node_options(s, host, launcher_name(s, host)));
-    // The launcher's own heartbeat: `afford scenario status` shows a dead launcher as dead.
-    Heartbeat heartbeat(node, launcher_name(s, host), "afford-scenario");
-    heartbeat.set_state(msg::COMPONENT_ACTIVE);
-    heartbeat.start_thread();
-    ComponentMonitor monitor(node);
-    std::atomic<bool> commanded{false};
-    auto commands = node.subscribe<msg::ScenarioCommand>(
-        kCommandTopic,
-        [&](const msg::ScenarioCommand& c) {
-          if (c.scenario() == s.name && (c.host().empty() || c.host() == host) &&
-              c.command() == "stop")
-            commanded = true;
-        },
-        Qos::events());
-    fmt::print("scenario '{}' on host '{}': {} components, logs in {}\n", s.name, host, mine.size(),
-               logs.string());
-    std::fflush(stdout);
-    sn::Supervisor::Options so;
-    so.host = host;
-    so.log_dir = logs.string();
-    so.up = [&](const std::string& name) { return alive_and_active(monitor, name); };
-    so.report = [](const std::string& line) {
-      fmt::print("{}\n", line);
-      std::fflush(stdout);
-    };
-    {
-      sn::Supervisor sup(s, so);
-      while (!stop && !commanded) {
-        sup.poll(Clock::now());
-        if (sup.done()) break;
-        if (sup.scenario_over()) {
-          // Its output is the scenario's result (the demos' planner, the verification): show it.
-          for (const auto* c : mine) {
-            if (!c->ends_scenario) continue;
-            fmt::print("--- {} ({}):\n", c->name, sup.log_path(c->name));
-            std::ifstream in(sup.log_path(c->name));
-            for (std::string line; std::getline(in, line);) fmt::print("{}\n", line);
-          }
-          fmt::print("--- a component that ends the scenario has ended\n");
-          break;
-        }
-        std::this_thread::sleep_for(kPollPeriod);
-      }
-      if (stop || commanded)
-        fmt::print("stopping scenario '{}' on host '{}'{}\n", s.name, host,
-                   commanded ? " (asked over DDS)" : "");
-      heartbeat.set_state(msg::COMPONENT_SHUTTING_DOWN);
-      sup.stop();
-      for (const auto& st : sup.status())
-        if (st.state == sn::Supervisor::State::failed) rc = kExitFailure;
-      killed_any = sup.killed_any();
-    }
-    heartbeat.finish(rc == kExitOk ? msg::COMPONENT_FINISHED : msg::COMPONENT_FAILED);
-  }
+  const int rc = run_supervised(s, host, mine, logs, stop, killed_any);
   // A killed component leaves Fast DDS ports (and their semaphores) that the others keep mapped
   // while they run: once every participant of this host's scenario is gone, nothing maps them.
   if (killed_any) {

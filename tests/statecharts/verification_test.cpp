@@ -162,7 +162,7 @@ class Verification : public ::testing::Test {
         run.plan_seeds.push_back(r.seed);
         if (fault == Fault::ik_fails || (fault == Fault::ik_fails_first_stream && r.seed == 1)) {
           r.targets[0].tsr.X_SW.translation().x() += 2.0;  // out of reach
-          r.time_budget_s = 1.0;  // refused as well in 1 s as in 20
+          r.time_budget_s = 1.0;                           // refused as well in 1 s as in 20
         }
         const auto res = ik.solve(r);
         v.on_plan(token, res.status == afford::ik::Result::Status::solved, names, res.q,

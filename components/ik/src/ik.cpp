@@ -718,6 +718,13 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> make_ipopt(const Options& options) {
   o.SetNumericValue("tol", 1e-4);
   o.SetNumericValue("constr_viol_tol", 1e-4);
   o.SetIntegerValue("max_iter", 300);
+  // Success is decided by the FK check of the constraints, not by the optimality of the posture
+  // cost: an iterate that is feasible (1e-4) and nearly optimal (1e-2) for 3 iterations in a row
+  // is taken. ik_bench, one hand, 150 targets, same run: median 35.7 -> 22.4 ms, success 96.7 ->
+  // 98.0 % (fewer seeds run into max_iter).
+  o.SetNumericValue("acceptable_tol", 1e-2);
+  o.SetNumericValue("acceptable_constr_viol_tol", 1e-4);
+  o.SetIntegerValue("acceptable_iter", 3);
   for (const auto& x : options.ipopt_options) {
     if (!set_ipopt_option(o, x))
       throw std::invalid_argument(fmt::format("Ipopt option '{}': expected a known name=value", x));

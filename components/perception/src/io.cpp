@@ -24,17 +24,15 @@ std::string lower_ext(const std::string& path) {
   return e;
 }
 
-/// Checks a PCD header before PCL sees the file: PCL's reader crashes on some malformed headers
-/// and reads past the end of truncated binary data.
-void check_pcd(const std::string& path, uintmax_t file_size) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(fmt::format("{}: cannot open", path));
-  std::map<std::string, std::vector<std::string>> h;
+using PcdHeader = std::map<std::string, std::vector<std::string>>;
+
+// The header's lines up to DATA (at most 64), and how many bytes they take.
+PcdHeader read_pcd_header(std::ifstream& in, const std::string& path, size_t* header_bytes) {
+  PcdHeader h;
   std::string line;
-  size_t header_bytes = 0;
   bool data = false;
   for (int n = 0; n < 64 && std::getline(in, line); ++n) {
-    header_bytes += line.size() + 1;
+    *header_bytes += line.size() + 1;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty() || line[0] == '#') continue;
     std::istringstream ls(line);
@@ -48,74 +46,88 @@ void check_pcd(const std::string& path, uintmax_t file_size) {
       break;
     }
   }
-  if (!data || !h.count("FIELDS")) {
+  if (!data || !h.count("FIELDS"))
     throw InputError(fmt::format("{}: not a PCD file (no FIELDS ... DATA header)", path));
+  return h;
+}
+
+uint64_t header_number(const std::string& path, const std::string& key, const std::string& text) {
+  try {
+    size_t used = 0;
+    const uint64_t x = std::stoull(text, &used);
+    if (used == text.size()) return x;
+  } catch (const std::exception&) {
   }
+  throw InputError(fmt::format("{}: PCD header {} '{}' is not a number", path, key, text));
+}
+
+// The payload's size against what the header says: binary, binary_compressed or ascii.
+void check_pcd_payload(std::ifstream& in, const std::string& path, const std::string& kind,
+                       uint64_t points, uint64_t point_bytes, uintmax_t payload) {
+  if (kind == "binary") {
+    if (payload < points * point_bytes)
+      throw InputError(
+          fmt::format("{}: truncated: binary PCD of {} points needs {} data bytes, file has {}",
+                      path, points, points * point_bytes, payload));
+  } else if (kind == "binary_compressed") {
+    uint32_t sizes_hdr[2] = {0, 0};
+    in.read(reinterpret_cast<char*>(sizes_hdr), sizeof(sizes_hdr));
+    if (!in || payload < 8 + static_cast<uintmax_t>(sizes_hdr[0]))
+      throw InputError(fmt::format("{}: truncated: compressed PCD data of {} bytes, file has {}",
+                                   path, in ? sizes_hdr[0] : 0, payload > 8 ? payload - 8 : 0));
+    if (sizes_hdr[1] != points * point_bytes)
+      throw InputError(
+          fmt::format("{}: corrupt: compressed PCD unpacks to {} bytes, {} points need {}", path,
+                      sizes_hdr[1], points, points * point_bytes));
+  } else if (kind == "ascii") {
+    uint64_t lines = 0;
+    for (std::string l; std::getline(in, l);) {
+      if (!l.empty() && l != "\r") ++lines;
+    }
+    if (lines < points)
+      throw InputError(fmt::format("{}: truncated: ascii PCD of {} points has {} data lines", path,
+                                   points, lines));
+  } else {
+    throw InputError(fmt::format("{}: unknown PCD DATA '{}'", path, kind));
+  }
+}
+
+/// Checks a PCD header before PCL sees the file: PCL's reader crashes on some malformed headers
+/// and reads past the end of truncated binary data.
+void check_pcd(const std::string& path, uintmax_t file_size) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(fmt::format("{}: cannot open", path));
+  size_t header_bytes = 0;
+  PcdHeader h = read_pcd_header(in, path, &header_bytes);
   const auto& fields = h["FIELDS"];
   for (const char* f : {"x", "y", "z"}) {
-    if (std::find(fields.begin(), fields.end(), f) == fields.end()) {
+    if (std::find(fields.begin(), fields.end(), f) == fields.end())
       throw InputError(
           fmt::format("{}: PCD has no field '{}' (fields: {})", path, f, fmt::join(fields, " ")));
-    }
   }
   const auto num = [&](const char* key) -> uint64_t {
     if (!h.count(key) || h[key].empty())
       throw InputError(fmt::format("{}: PCD header has no {}", path, key));
-    try {
-      return std::stoull(h[key][0]);
-    } catch (const std::exception&) {
-      throw InputError(fmt::format("{}: PCD header {} '{}' is not a number", path, key, h[key][0]));
-    }
+    return header_number(path, key, h[key][0]);
   };
   const uint64_t width = num("WIDTH"), height = num("HEIGHT");
   const uint64_t points = h.count("POINTS") ? num("POINTS") : width * height;
-  if (points == 0 || width * height != points) {
+  if (points == 0 || width * height != points)
     throw InputError(
         fmt::format("{}: PCD header says {} x {} but {} points", path, width, height, points));
-  }
   const auto& data_kind = h["DATA"];
   if (data_kind.empty())
     throw InputError(fmt::format("{}: PCD header has an empty DATA line", path));
   const auto& sizes = h["SIZE"];
   std::vector<std::string> counts =
       h.count("COUNT") ? h["COUNT"] : std::vector<std::string>(fields.size(), "1");
-  if (sizes.size() != fields.size() || counts.size() != fields.size()) {
+  if (sizes.size() != fields.size() || counts.size() != fields.size())
     throw InputError(fmt::format("{}: PCD header: FIELDS, SIZE and COUNT differ in length", path));
-  }
   uint64_t point_bytes = 0;
   for (size_t i = 0; i < sizes.size(); ++i)
-    point_bytes += std::stoull(sizes[i]) * std::stoull(counts[i]);
+    point_bytes += header_number(path, "SIZE", sizes[i]) * header_number(path, "COUNT", counts[i]);
   const uintmax_t payload = file_size - std::min<uintmax_t>(file_size, header_bytes);
-  if (data_kind[0] == "binary") {
-    if (payload < points * point_bytes) {
-      throw InputError(
-          fmt::format("{}: truncated: binary PCD of {} points needs {} data bytes, file has {}",
-                      path, points, points * point_bytes, payload));
-    }
-  } else if (data_kind[0] == "binary_compressed") {
-    uint32_t sizes_hdr[2] = {0, 0};
-    in.read(reinterpret_cast<char*>(sizes_hdr), sizeof(sizes_hdr));
-    if (!in || payload < 8 + static_cast<uintmax_t>(sizes_hdr[0])) {
-      throw InputError(fmt::format("{}: truncated: compressed PCD data of {} bytes, file has {}",
-                                   path, in ? sizes_hdr[0] : 0, payload > 8 ? payload - 8 : 0));
-    }
-    if (sizes_hdr[1] != points * point_bytes) {
-      throw InputError(
-          fmt::format("{}: corrupt: compressed PCD unpacks to {} bytes, {} points need {}", path,
-                      sizes_hdr[1], points, points * point_bytes));
-    }
-  } else if (data_kind[0] == "ascii") {
-    uint64_t lines = 0;
-    for (std::string l; std::getline(in, l);) {
-      if (!l.empty() && l != "\r") ++lines;
-    }
-    if (lines < points) {
-      throw InputError(fmt::format("{}: truncated: ascii PCD of {} points has {} data lines", path,
-                                   points, lines));
-    }
-  } else {
-    throw InputError(fmt::format("{}: unknown PCD DATA '{}'", path, data_kind[0]));
-  }
+  check_pcd_payload(in, path, data_kind[0], points, point_bytes, payload);
 }
 
 }  // namespace

@@ -135,87 +135,29 @@ class FtDriverComponent final : public afford::Component {
   }
 
   void run(afford::ComponentContext& ctx) override {
-    if (rt_priority_ > 0) {
-      sched_param sp{};
-      sp.sched_priority = rt_priority_;
-      if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) != 0)
-        AFFORD_LOG_WARN("cannot use SCHED_FIFO priority {} (needs CAP_SYS_NICE): normal scheduling",
-                        rt_priority_);
-    }
+    set_rt_priority();
     const auto start = Clock::now();
-    auto next_poll = start;
-    auto next_status = start;
-    const auto status_period =
-        std::chrono::nanoseconds(static_cast<int64_t>(1e9 / status_rate_hz_));
-    auto next_init = start;
-    auto next_reconnect = start;
-    bool was_stale = true;
-    can::BusState last_bus = can::BusState::unknown;
+    Schedule sch;
+    sch.next_poll = sch.next_status = sch.next_init = sch.next_reconnect = start;
+    sch.status_period = std::chrono::nanoseconds(static_cast<int64_t>(1e9 / status_rate_hz_));
     afford::msg::WrenchStamped m;
     m.header().frame_id(frame_id_);
-    const auto on_sample = [&](const ft::Sample& s) {
-      last_good_ = Clock::now();
-      afford::msg::stamp(m.header(), driver_->counters().samples,
-                         s.stamp_ns ? s.stamp_ns : realtime_ns());
-      m.wrench(wrench_to_msg(s.wrench_si));
-      wrench_pub_.publish(m);
-      if (s.stamp_ns) {
-        const double lat_us = (realtime_ns() - s.stamp_ns) / 1e3;
-        window_latency_us_.push_back(lat_us);
-        if (all_latency_us_.size() < kMaxLatencies) all_latency_us_.push_back(lat_us);
-      }
-      finish_tare_if_done();
-    };
+    const auto on_sample = [&](const ft::Sample& s) { publish_sample(s, m); };
     while (!ctx.stop_requested()) {
       const auto now = Clock::now();
       if (duration_s_ > 0 && now - start >= std::chrono::duration<double>(duration_s_)) break;
       const bool polling = socket_ && driver_->initialized() &&
                            now - last_good_ <= std::chrono::duration<double, std::milli>(
                                                    reinit_after_ms_ + stale_after_ms_);
-      if (!socket_) {
-        if (now >= next_reconnect) {
-          next_reconnect = now + std::chrono::milliseconds(reconnect_ms_);
-          reconnect();
-        }
-      } else if (!polling && now >= next_init) {
-        next_init = now + std::chrono::milliseconds(reconnect_ms_);
-        initialize();
-      }
-      if (polling && now >= next_poll) {
-        if (first_poll_ == Clock::time_point{}) first_poll_ = now;
-        handle_tare_request();
-        if (!driver_->request()) note_send_failure();
-        // Absolute schedule: a late cycle does not shift the ones after it; missed ones are
-        // skipped.
-        next_poll += period_;
-        if (next_poll <= now) {
-          const auto behind = (now - next_poll) / period_ + 1;
-          overruns_ += static_cast<uint64_t>(behind);
-          next_poll += behind * period_;
-        }
-      } else if (!polling && next_poll <= now) {
-        next_poll = now + period_;
-      }
+      connect_or_initialize(now, polling, sch);
+      schedule_poll(now, polling, sch);
       // Until the next poll: answers are handled (and wrenches published) the moment they arrive.
       if (socket_)
-        driver_->service(std::min(next_poll, next_status), on_sample);
+        driver_->service(std::min(sch.next_poll, sch.next_status), on_sample);
       else
-        std::this_thread::sleep_until(std::min(next_poll, next_status));
+        std::this_thread::sleep_until(std::min(sch.next_poll, sch.next_status));
       check_bus_events();
-      const auto after = Clock::now();
-      const bool stale = driver_->stale(after);
-      const auto bus = driver_->counters().bus_state;
-      if (stale != was_stale || bus != last_bus || after >= next_status) {
-        if (stale && !was_stale)
-          AFFORD_LOG_WARN("wrench stale: no healthy sample for {:.1f} ms",
-                          driver_->age_s(after) * 1e3);
-        if (!stale && was_stale) AFFORD_LOG_INFO("wrench fresh again");
-        if (bus != last_bus) AFFORD_LOG_INFO("CAN bus state: {}", can::to_string(bus));
-        was_stale = stale;
-        last_bus = bus;
-        publish_status(after);
-        next_status = after + status_period;
-      }
+      report_changes(sch);
     }
     // Requests still in flight are answered (or time out) before the counts are final.
     const auto drain_until = Clock::now() + std::chrono::milliseconds(kDrainMs);
@@ -226,6 +168,84 @@ class FtDriverComponent final : public afford::Component {
   }
 
  private:
+  // The loop's clock: the next poll, status, initialisation and reconnection, and what was last
+  // reported.
+  struct Schedule {
+    Clock::time_point next_poll, next_status, next_init, next_reconnect;
+    Clock::duration status_period{};
+    bool was_stale = true;
+    can::BusState last_bus = can::BusState::unknown;
+  };
+
+  void set_rt_priority() const {
+    if (rt_priority_ <= 0) return;
+    sched_param sp{};
+    sp.sched_priority = rt_priority_;
+    if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) != 0)
+      AFFORD_LOG_WARN("cannot use SCHED_FIFO priority {} (needs CAP_SYS_NICE): normal scheduling",
+                      rt_priority_);
+  }
+
+  void publish_sample(const ft::Sample& s, afford::msg::WrenchStamped& m) {
+    last_good_ = Clock::now();
+    afford::msg::stamp(m.header(), driver_->counters().samples,
+                       s.stamp_ns ? s.stamp_ns : realtime_ns());
+    m.wrench(wrench_to_msg(s.wrench_si));
+    wrench_pub_.publish(m);
+    if (s.stamp_ns) {
+      const double lat_us = (realtime_ns() - s.stamp_ns) / 1e3;
+      window_latency_us_.push_back(lat_us);
+      if (all_latency_us_.size() < kMaxLatencies) all_latency_us_.push_back(lat_us);
+    }
+    finish_tare_if_done();
+  }
+
+  // No socket: reconnect now and then; a socket but no healthy board: initialise it now and then.
+  void connect_or_initialize(Clock::time_point now, bool polling, Schedule& sch) {
+    if (!socket_) {
+      if (now >= sch.next_reconnect) {
+        sch.next_reconnect = now + std::chrono::milliseconds(reconnect_ms_);
+        reconnect();
+      }
+    } else if (!polling && now >= sch.next_init) {
+      sch.next_init = now + std::chrono::milliseconds(reconnect_ms_);
+      initialize();
+    }
+  }
+
+  void schedule_poll(Clock::time_point now, bool polling, Schedule& sch) {
+    if (polling && now >= sch.next_poll) {
+      if (first_poll_ == Clock::time_point{}) first_poll_ = now;
+      handle_tare_request();
+      if (!driver_->request()) note_send_failure();
+      // Absolute schedule: a late cycle does not shift the ones after it; missed ones are skipped.
+      sch.next_poll += period_;
+      if (sch.next_poll <= now) {
+        const auto behind = (now - sch.next_poll) / period_ + 1;
+        overruns_ += static_cast<uint64_t>(behind);
+        sch.next_poll += behind * period_;
+      }
+    } else if (!polling && sch.next_poll <= now) {
+      sch.next_poll = now + period_;
+    }
+  }
+
+  // Staleness and bus state changes are logged; the status goes out on a change and periodically.
+  void report_changes(Schedule& sch) {
+    const auto after = Clock::now();
+    const bool stale = driver_->stale(after);
+    const auto bus = driver_->counters().bus_state;
+    if (stale == sch.was_stale && bus == sch.last_bus && after < sch.next_status) return;
+    if (stale && !sch.was_stale)
+      AFFORD_LOG_WARN("wrench stale: no healthy sample for {:.1f} ms", driver_->age_s(after) * 1e3);
+    if (!stale && sch.was_stale) AFFORD_LOG_INFO("wrench fresh again");
+    if (bus != sch.last_bus) AFFORD_LOG_INFO("CAN bus state: {}", can::to_string(bus));
+    sch.was_stale = stale;
+    sch.last_bus = bus;
+    publish_status(after);
+    sch.next_status = after + sch.status_period;
+  }
+
   static constexpr size_t kMaxLatencies = 10'000'000;  // a summary over 2.7 h at 1 kHz
   static constexpr int kDrainMs = 100;                 // answers still in flight at the end
 

@@ -114,6 +114,7 @@ class VerifyComponent final : public afford::Component {
       // A try starts only once the IK service is matched (discovery takes up to seconds): else
       // its plan would fail at once with "no server".
       verifier_->set_planner_available(ik_->server_available());
+      auto_verify();
       verifier_->advance(now);
       if (verifier_->waiting_for_inputs(now) && now - last_wait_note_ > kWaitNotePeriod) {
         last_wait_note_ = now;
@@ -358,38 +359,46 @@ class VerifyComponent final : public afford::Component {
 
   void on_hypotheses(const afford::msg::AffordanceHypotheses& m) {
     std::lock_guard lock(mutex_);
-    auto obstacles = scene_of(m);
-    const auto now = std::chrono::steady_clock::now();
-    if (!first_hypotheses_) first_hypotheses_ = now;
-    // auto_verify takes the first hypotheses that come with their scene, or after scene_wait_s
-    // the first ones without (a verifier started after the frame's primitives went out).
-    if (!obstacles && auto_verify_ && !asked_ &&
-        now - *first_hypotheses_ < std::chrono::duration<double>(scene_wait_s_))
-      return;
-    if (!obstacles)
-      AFFORD_LOG_WARN(
-          "no Primitives message of the hypotheses' frame (seq {}) arrived: the IK checks its "
-          "poses and motions against the robot itself only",
-          m.header().seq());
+    latest_msg_ = m;
     latest_.clear();
     for (const auto& h : m.hypotheses()) {
       try {
-        auto c = ver::candidate_of(afford::affordances::from_msg(h));
-        if (obstacles) c.obstacles = *obstacles;
-        latest_.push_back({std::move(c), h.reachable()});
+        latest_.push_back({ver::candidate_of(afford::affordances::from_msg(h)), h.reachable()});
       } catch (const std::invalid_argument& e) {
         AFFORD_LOG_WARN("hypothesis {} ignored: {}", h.id(), e.what());
       }
     }
-    if (auto_verify_ && !asked_) {
-      asked_ = true;
-      enqueue_default("the first hypotheses");
-    }
+    if (!first_hypotheses_) first_hypotheses_ = std::chrono::steady_clock::now();
+    auto_verify();
     if (waiting_request_) {  // a request that came before any hypotheses
       auto r = std::move(*waiting_request_);
       waiting_request_.reset();
       handle(r);
     }
+  }
+
+  // auto_verify takes the latest hypotheses once their frame's primitives are here too (the two
+  // topics' messages may come in either order), or after scene_wait_s without them (a verifier
+  // started after the frame's primitives went out). Called at every loop cycle (mutex_ held).
+  void auto_verify() {
+    if (!auto_verify_ || asked_ || !latest_msg_) return;
+    const bool waited = std::chrono::steady_clock::now() - *first_hypotheses_ >=
+                        std::chrono::duration<double>(scene_wait_s_);
+    if (!scene_of(*latest_msg_) && !waited) return;
+    asked_ = true;
+    enqueue_default("the first hypotheses");
+  }
+
+  // Candidates of the latest hypotheses, with their frame's scene, to the verifier (mutex_ held).
+  void enqueue(std::vector<ver::Candidate> out) {
+    const auto obstacles = scene_of(*latest_msg_);
+    if (!obstacles)
+      AFFORD_LOG_WARN(
+          "no Primitives message of the hypotheses' frame (seq {}) arrived: the IK checks the "
+          "poses and motions against the robot itself only",
+          latest_msg_->header().seq());
+    for (auto& c : out) c.obstacles = obstacles.value_or(std::vector<afford::ik::Obstacle>{});
+    verifier_->enqueue(std::move(out));
   }
 
   void on_request(const afford::msg::VerificationRequest& m) {
@@ -417,7 +426,7 @@ class VerifyComponent final : public afford::Component {
         out.push_back(it->first);
     }
     AFFORD_LOG_INFO("verifying {} hypotheses on request", out.size());
-    verifier_->enqueue(std::move(out));
+    enqueue(std::move(out));
   }
 
   // Every reachable hypothesis of the verified affordances (mutex_ held).
@@ -431,7 +440,7 @@ class VerifyComponent final : public afford::Component {
     for (const auto& c : out) ids.push_back(c.id);
     AFFORD_LOG_INFO("verifying {} reachable hypotheses of {}: {}", out.size(), why,
                     fmt::join(ids, ", "));
-    verifier_->enqueue(std::move(out));
+    enqueue(std::move(out));
   }
 
   void on_robot(const afford::msg::RobotState& m) {
@@ -461,6 +470,7 @@ class VerifyComponent final : public afford::Component {
   double scene_wait_s_ = 30.0;
   afford::ik::SceneFrames scenes_;  // the last frames' primitives
   std::optional<std::chrono::steady_clock::time_point> first_hypotheses_;
+  std::optional<afford::msg::AffordanceHypotheses> latest_msg_;
   std::vector<std::pair<ver::Candidate, bool>> latest_;  // the latest hypotheses, reachable or not
   std::optional<afford::msg::VerificationRequest> waiting_request_;
   int results_ = 0, verified_ = 0, rejected_ = 0, aborted_ = 0;
