@@ -260,6 +260,71 @@ int component_list(int domain, double wait_s, bool json, bool watch) {
 
 }  // namespace
 
+namespace {
+
+// The options of the DDS inspection commands (topic list/echo/hz, component list).
+struct DdsArgs {
+  int domain = -1;
+  double wait_s = 2.0, echo_wait_s = 5.0, duration_s = 0, comp_wait_s = 1.5;
+  bool verbose = false, json = false, full = false, watch = false;
+  std::string topic_name;
+  int count = 0;
+  std::size_t window = 10000;
+  CLI::App *list = nullptr, *echo = nullptr, *hz = nullptr, *clist = nullptr;
+};
+
+void add_topic_commands(CLI::App& app, DdsArgs& a) {
+  auto* topic = app.add_subcommand("topic", "inspect DDS topics");
+  topic->require_subcommand(1);
+  a.list = topic->add_subcommand("list", "list the topics on the domain");
+  a.list->add_option("--wait", a.wait_s, "seconds to wait for discovery")->capture_default_str();
+  a.list->add_flag("-v,--verbose", a.verbose, "show types and endpoint counts");
+  a.echo = topic->add_subcommand("echo", "print the samples of a topic");
+  a.echo->add_option("topic", a.topic_name, "topic name")->required();
+  a.echo->add_option("-n,--count", a.count, "exit after N samples (0: until Ctrl-C)");
+  a.echo->add_flag("--json", a.json, "one JSON object per line");
+  a.echo->add_flag("--full", a.full, "print long sequences whole (default: first 16 elements)");
+  a.echo->add_option("--wait", a.echo_wait_s, "seconds to wait for a publisher")
+      ->capture_default_str();
+  a.hz = topic->add_subcommand("hz", "measure the publication rate of a topic");
+  a.hz->add_option("topic", a.topic_name, "topic name")->required();
+  a.hz->add_option("--duration", a.duration_s, "exit after this many seconds (0: until Ctrl-C)");
+  a.hz->add_option("-w,--window", a.window, "samples in the statistics window")
+      ->capture_default_str();
+  a.hz->add_option("--wait", a.echo_wait_s, "seconds to wait for a publisher")
+      ->capture_default_str();
+}
+
+void add_component_commands(CLI::App& app, DdsArgs& a) {
+  auto* comp = app.add_subcommand("component", "inspect running components");
+  comp->require_subcommand(1);
+  a.clist = comp->add_subcommand("list", "list components from their heartbeats");
+  a.clist->add_option("--wait", a.comp_wait_s, "seconds to wait for discovery")
+      ->capture_default_str();
+  a.clist->add_flag("--json", a.json, "one JSON object per line");
+  a.clist->add_flag("--watch", a.watch, "print every change until Ctrl-C");
+}
+
+int run_dds_command(const DdsArgs& a, const afford::TypeRegistry& registry) {
+  try {
+    if (*a.list) return topic_list(a.domain, a.wait_s, a.verbose);
+    if (*a.echo)
+      return topic_echo(a.domain, a.topic_name, a.count, a.json, a.full, a.echo_wait_s, registry);
+    if (*a.hz)
+      return topic_hz(a.domain, a.topic_name, a.duration_s, a.window, a.echo_wait_s, registry);
+    if (*a.clist) return component_list(a.domain, a.comp_wait_s, a.json, a.watch);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "afford: %s\n", e.what());
+    return afford::kExitConfig;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "afford: %s\n", e.what());
+    return afford::kExitUnavailable;
+  }
+  return afford::kExitUsage;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   afford::StopSignals signals([](int) { g_stop = true; });
   afford::TypeRegistry registry;
@@ -267,52 +332,17 @@ int main(int argc, char** argv) {
 
   CLI::App app{"afford: whole-body affordance framework tool"};
   app.require_subcommand(1);
-  int domain = -1;
-  app.add_option("--domain", domain, "DDS domain id (default: AFFORD_DOMAIN, else 0)")
+  DdsArgs dds;
+  app.add_option("--domain", dds.domain, "DDS domain id (default: AFFORD_DOMAIN, else 0)")
       ->check(CLI::Range(0, 232));
-
-  auto* topic = app.add_subcommand("topic", "inspect DDS topics");
-  topic->require_subcommand(1);
-  double wait_s = 2.0;
-  bool verbose = false;
-  auto* list = topic->add_subcommand("list", "list the topics on the domain");
-  list->add_option("--wait", wait_s, "seconds to wait for discovery")->capture_default_str();
-  list->add_flag("-v,--verbose", verbose, "show types and endpoint counts");
-
-  std::string topic_name;
-  int count = 0;
-  bool json = false, full = false;
-  double echo_wait_s = 5.0;
-  auto* echo = topic->add_subcommand("echo", "print the samples of a topic");
-  echo->add_option("topic", topic_name, "topic name")->required();
-  echo->add_option("-n,--count", count, "exit after N samples (0: until Ctrl-C)");
-  echo->add_flag("--json", json, "one JSON object per line");
-  echo->add_flag("--full", full, "print long sequences whole (default: first 16 elements)");
-  echo->add_option("--wait", echo_wait_s, "seconds to wait for a publisher")->capture_default_str();
-
-  double duration_s = 0;
-  std::size_t window = 10000;
-  auto* hz = topic->add_subcommand("hz", "measure the publication rate of a topic");
-  hz->add_option("topic", topic_name, "topic name")->required();
-  hz->add_option("--duration", duration_s, "exit after this many seconds (0: until Ctrl-C)");
-  hz->add_option("-w,--window", window, "samples in the statistics window")->capture_default_str();
-  hz->add_option("--wait", echo_wait_s, "seconds to wait for a publisher")->capture_default_str();
-
-  auto* comp = app.add_subcommand("component", "inspect running components");
-  comp->require_subcommand(1);
-  bool watch = false;
-  double comp_wait_s = 1.5;
-  auto* clist = comp->add_subcommand("list", "list components from their heartbeats");
-  clist->add_option("--wait", comp_wait_s, "seconds to wait for discovery")->capture_default_str();
-  clist->add_flag("--json", json, "one JSON object per line");
-  clist->add_flag("--watch", watch, "print every change until Ctrl-C");
-
+  add_topic_commands(app, dds);
+  add_component_commands(app, dds);
   int rc = afford::kExitUsage;
   afford::cli::add_robot_commands(app, rc);
   afford::cli::add_reachability_commands(app, rc, g_stop);
   afford::cli::add_perception_commands(app, rc);
   afford::cli::add_ik_commands(app, rc);
-  afford::cli::add_verify_commands(app, rc, g_stop, domain);
+  afford::cli::add_verify_commands(app, rc, g_stop, dds.domain);
   afford::cli::add_scenario_commands(app, rc, g_stop, afford::cli::own_bin_dir());
 
   try {
@@ -329,17 +359,5 @@ int main(int argc, char** argv) {
       app.got_subcommand("scenario")) {
     return rc;
   }
-  try {
-    if (*list) return topic_list(domain, wait_s, verbose);
-    if (*echo) return topic_echo(domain, topic_name, count, json, full, echo_wait_s, registry);
-    if (*hz) return topic_hz(domain, topic_name, duration_s, window, echo_wait_s, registry);
-    if (*clist) return component_list(domain, comp_wait_s, json, watch);
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "afford: %s\n", e.what());
-    return afford::kExitConfig;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "afford: %s\n", e.what());
-    return afford::kExitUnavailable;
-  }
-  return afford::kExitUsage;
+  return run_dds_command(dds, registry);
 }

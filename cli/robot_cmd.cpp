@@ -90,58 +90,44 @@ Root make_root(const Loaded& l, const std::string& name) {
   return Root{l.model.link_index(name), Eigen::Isometry3d::Identity()};
 }
 
-int info(const Options& o) {
-  const Loaded l = load(o);
+void print_info_json(const Loaded& l, const Eigen::Vector3d& com, const Support& s) {
   const auto& m = l.model;
-  RobotData d(m);
-  const Eigen::VectorXd q = posture(l);
-  Root root;
+  nlohmann::ordered_json j;
+  j["name"] = m.name();
+  j["urdf"] = m.source();
+  j["dof"] = m.dof();
+  j["links"] = m.num_links();
+  j["total_mass_kg"] = m.total_mass();
+  auto& joints = j["joints"] = nlohmann::ordered_json::array();
+  for (int i = 0; i < m.dof(); ++i) {
+    const auto& lim = m.limits()[static_cast<std::size_t>(i)];
+    joints.push_back(
+        {{"name", m.joint_names()[static_cast<std::size_t>(i)]},
+         {"lower", std::isfinite(lim.lower) ? nlohmann::ordered_json(lim.lower) : nullptr},
+         {"upper", std::isfinite(lim.upper) ? nlohmann::ordered_json(lim.upper) : nullptr},
+         {"velocity",
+          std::isfinite(lim.velocity) ? nlohmann::ordered_json(lim.velocity) : nullptr}});
+  }
   if (l.description) {
+    auto& eefs = j["end_effectors"] = nlohmann::ordered_json::array();
     for (const auto& e : l.description->end_effectors) {
-      if (e.kind == EndEffector::Kind::foot) {
-        root = Root{e.link, e.X_LE.inverse()};
-        break;
-      }
+      eefs.push_back({{"name", e.name},
+                      {"kind", e.kind == EndEffector::Kind::foot ? "foot" : "hand"},
+                      {"link", m.links()[static_cast<std::size_t>(e.link)].name}});
     }
   }
-  forward_kinematics(m, d, q, root);
-  const Eigen::Vector3d com = center_of_mass(m, d);
-  const Support s = support(l, d, com);
-  if (o.json) {
-    nlohmann::ordered_json j;
-    j["name"] = m.name();
-    j["urdf"] = m.source();
-    j["dof"] = m.dof();
-    j["links"] = m.num_links();
-    j["total_mass_kg"] = m.total_mass();
-    auto& joints = j["joints"] = nlohmann::ordered_json::array();
-    for (int i = 0; i < m.dof(); ++i) {
-      const auto& lim = m.limits()[static_cast<std::size_t>(i)];
-      joints.push_back(
-          {{"name", m.joint_names()[static_cast<std::size_t>(i)]},
-           {"lower", std::isfinite(lim.lower) ? nlohmann::ordered_json(lim.lower) : nullptr},
-           {"upper", std::isfinite(lim.upper) ? nlohmann::ordered_json(lim.upper) : nullptr},
-           {"velocity",
-            std::isfinite(lim.velocity) ? nlohmann::ordered_json(lim.velocity) : nullptr}});
-    }
-    if (l.description) {
-      auto& eefs = j["end_effectors"] = nlohmann::ordered_json::array();
-      for (const auto& e : l.description->end_effectors) {
-        eefs.push_back({{"name", e.name},
-                        {"kind", e.kind == EndEffector::Kind::foot ? "foot" : "hand"},
-                        {"link", m.links()[static_cast<std::size_t>(e.link)].name}});
-      }
-    }
-    j["com_at_rest"] = {com.x(), com.y(), com.z()};
-    if (s.available) {
-      auto& v = j["support_polygon"]["vertices"] = nlohmann::ordered_json::array();
-      for (const auto& p : s.polygon.vertices) v.push_back({p.x(), p.y()});
-      j["support_polygon"]["area_m2"] = s.polygon.area;
-      j["stability_index_at_rest"] = s.index;
-    }
-    std::cout << j.dump(2) << "\n";
-    return kExitOk;
+  j["com_at_rest"] = {com.x(), com.y(), com.z()};
+  if (s.available) {
+    auto& v = j["support_polygon"]["vertices"] = nlohmann::ordered_json::array();
+    for (const auto& p : s.polygon.vertices) v.push_back({p.x(), p.y()});
+    j["support_polygon"]["area_m2"] = s.polygon.area;
+    j["stability_index_at_rest"] = s.index;
   }
+  std::cout << j.dump(2) << "\n";
+}
+
+void print_info_text(const Loaded& l, const Eigen::Vector3d& com, const Support& s) {
+  const auto& m = l.model;
   std::cout << fmt::format("robot {} ({})\n  {} DOF, {} links, total mass {:.3f} kg\n", m.name(),
                            m.source(), m.dof(), m.num_links(), m.total_mass());
   std::cout << fmt::format("  {:<24} {:>10} {:>10} {:>10}\n", "joint", "lower", "upper", "vel");
@@ -170,6 +156,29 @@ int info(const Options& o) {
   } else {
     std::cout << "  support polygon: give --description with the feet's contact points\n";
   }
+}
+
+int info(const Options& o) {
+  const Loaded l = load(o);
+  const auto& m = l.model;
+  RobotData d(m);
+  const Eigen::VectorXd q = posture(l);
+  Root root;
+  if (l.description) {
+    for (const auto& e : l.description->end_effectors) {
+      if (e.kind == EndEffector::Kind::foot) {
+        root = Root{e.link, e.X_LE.inverse()};
+        break;
+      }
+    }
+  }
+  forward_kinematics(m, d, q, root);
+  const Eigen::Vector3d com = center_of_mass(m, d);
+  const Support s = support(l, d, com);
+  if (o.json)
+    print_info_json(l, com, s);
+  else
+    print_info_text(l, com, s);
   return kExitOk;
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <condition_variable>
+#include <functional>
 #include <mutex>
 #include <thread>
 
@@ -81,6 +82,34 @@ struct Generator::Impl {
     for (int j = 0; j < m.dof(); ++j) {
       if (std::find(closed.begin(), closed.end(), j) == closed.end()) free_joints.push_back(j);
     }
+  }
+
+  struct BatchCounts {
+    uint64_t dropped = 0, unstable = 0, newly_filled = 0;
+  };
+  // Samples [b, e) into the map (cells raised to their quality), with the caller's scratch.
+  BatchCounts draw_batch(uint64_t seed, uint64_t b, uint64_t e, ReachabilityMap& map,
+                         RobotData& data, Sample& s) const {
+    BatchCounts c;
+    for (uint64_t i = b; i < e; ++i) {
+      draw(seed, i, data, s);
+      if (!s.valid) {
+        ++c.dropped;
+        continue;
+      }
+      if (s.quality <= 0) {
+        ++c.unstable;
+        continue;
+      }
+      if (s.cell < 0) continue;  // outside the map's bounds
+      const uint8_t q = ReachabilityMap::quantize(s.quality);
+      // Two threads may both see 0 here: the live count is an estimate, the final one is exact.
+      if (std::atomic_ref<uint8_t>(map.cells()[static_cast<std::size_t>(s.cell)])
+              .load(std::memory_order_relaxed) == 0)
+        ++c.newly_filled;
+      map.raise(static_cast<uint64_t>(s.cell), q);
+    }
+    return c;
   }
 
   // One sample into `out`, with the caller's scratch.
@@ -175,6 +204,38 @@ Generator::Sample Generator::sample(uint64_t i) const {
   return s;
 }
 
+namespace {
+
+// Calls `report` every period on a thread of its own until destroyed (nothing when it is empty).
+class PeriodicReport {
+ public:
+  PeriodicReport(std::function<void()> report, std::chrono::milliseconds period) {
+    if (!report) return;
+    thread_ = std::thread([this, report = std::move(report), period] {
+      std::unique_lock lock(m_);
+      while (!cv_.wait_for(lock, period, [&] { return finished_; })) report();
+    });
+  }
+  ~PeriodicReport() {
+    {
+      std::lock_guard lock(m_);
+      finished_ = true;
+    }
+    cv_.notify_all();
+    if (thread_.joinable()) thread_.join();
+  }
+  PeriodicReport(const PeriodicReport&) = delete;
+  PeriodicReport& operator=(const PeriodicReport&) = delete;
+
+ private:
+  std::mutex m_;
+  std::condition_variable cv_;
+  bool finished_ = false;
+  std::thread thread_;
+};
+
+}  // namespace
+
 Progress Generator::run(ReachabilityMap& map, const std::atomic<bool>* stop,
                         const std::function<void(const Progress&)>& on_progress,
                         std::chrono::milliseconds period) const {
@@ -184,7 +245,6 @@ Progress Generator::run(ReachabilityMap& map, const std::atomic<bool>* stop,
   // Sample indices are absolute: [first + start, first + target) of the seed.
   const uint64_t first = options_.first_sample;
   std::atomic<uint64_t> next{first + start}, done{0}, dropped{0}, unstable{0}, newly_filled{0};
-  std::atomic<bool> finished{false};
   const uint64_t filled_before = map.filled();
   const auto t0 = std::chrono::steady_clock::now();
   const auto out_of_time = [&] {
@@ -200,28 +260,10 @@ Progress Generator::run(ReachabilityMap& map, const std::atomic<bool>* stop,
       const uint64_t b = next.fetch_add(kBatch);
       if (b >= first + target) return;
       const uint64_t e = std::min(first + target, b + kBatch);
-      uint64_t d = 0, u = 0, f = 0;
-      for (uint64_t i = b; i < e; ++i) {
-        impl_->draw(options_.seed, i, data, s);
-        if (!s.valid) {
-          ++d;
-          continue;
-        }
-        if (s.quality <= 0) {
-          ++u;
-          continue;
-        }
-        if (s.cell < 0) continue;  // outside the map's bounds
-        const uint8_t q = ReachabilityMap::quantize(s.quality);
-        // Two threads may both see 0 here: the live count is an estimate, the final one is exact.
-        if (std::atomic_ref<uint8_t>(map.cells()[static_cast<std::size_t>(s.cell)])
-                .load(std::memory_order_relaxed) == 0)
-          ++f;
-        map.raise(static_cast<uint64_t>(s.cell), q);
-      }
-      dropped += d;
-      unstable += u;
-      newly_filled += f;
+      const auto c = impl_->draw_batch(options_.seed, b, e, map, data, s);
+      dropped += c.dropped;
+      unstable += c.unstable;
+      newly_filled += c.newly_filled;
       done += e - b;
     }
   };
@@ -238,23 +280,13 @@ Progress Generator::run(ReachabilityMap& map, const std::atomic<bool>* stop,
     p.samples_per_s = p.elapsed_s > 0 ? static_cast<double>(done.load()) / p.elapsed_s : 0;
     return p;
   };
-  std::thread reporter;
-  std::mutex m;
-  std::condition_variable cv;
-  if (on_progress) {
-    reporter = std::thread([&] {
-      std::unique_lock lock(m);
-      while (!cv.wait_for(lock, period, [&] { return finished.load(); }))
-        on_progress(progress(false));
-    });
-  }
-  for (auto& t : threads) t.join();
   {
-    std::lock_guard lock(m);
-    finished = true;
+    const PeriodicReport reporter(on_progress
+                                      ? std::function<void()>([&] { on_progress(progress(false)); })
+                                      : std::function<void()>(),
+                                  period);
+    for (auto& t : threads) t.join();
   }
-  cv.notify_all();
-  if (reporter.joinable()) reporter.join();
   // Every claimed batch was finished, so the samples drawn are exactly [start, start + done).
   map.header().samples = start + done.load();
   if (map.header().samples > 0) map.header().ranges = {{first, first + map.header().samples}};

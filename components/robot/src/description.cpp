@@ -44,6 +44,88 @@ std::string str(const std::string& file, const YAML::Node& n, const std::string&
 
 }  // namespace
 
+namespace {
+
+using Raw = RobotDescription::Raw;
+
+// One entry of end_effectors: kind, link, the TCP in the link's frame, the contact points.
+Raw::Eef parse_eef(const std::string& path, const YAML::const_iterator::value_type& kv) {
+  Raw::Eef e;
+  e.name = kv.first.as<std::string>();
+  e.line = kv.first.Mark().line + 1;
+  const auto& n = kv.second;
+  const std::string where = fmt::format("end effector '{}'", e.name);
+  check_keys(path, n, {"kind", "link", "tcp", "contacts"}, where);
+  e.kind = str(path, n["kind"], where + " kind");
+  if (e.kind != "hand" && e.kind != "foot")
+    fail(path, n["kind"], where + ": kind must be hand or foot");
+  e.link = str(path, n["link"], where + " link");
+  e.X_LE.setIdentity();
+  if (const auto tcp = n["tcp"]) {
+    check_keys(path, tcp, {"xyz", "rpy"}, where + " tcp");
+    if (tcp["xyz"]) e.X_LE.translation() = vec3(path, tcp["xyz"], where + " tcp xyz");
+    if (tcp["rpy"]) {
+      const Eigen::Vector3d rpy = vec3(path, tcp["rpy"], where + " tcp rpy");
+      // URDF's convention: fixed axes x (roll), y (pitch), z (yaw): R = Rz * Ry * Rx.
+      e.X_LE.linear() = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
+                         Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+                         Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+                            .toRotationMatrix();
+    }
+  }
+  if (const auto c = n["contacts"]) {
+    if (!c.IsSequence()) fail(path, c, where + ": contacts must be a list of [x, y, z]");
+    for (const auto& p : c) e.contacts.push_back(vec3(path, p, where + " contact"));
+  }
+  if (e.kind == "foot" && e.contacts.size() < 3) {
+    fail(path, kv.first, where + ": a foot needs at least 3 sole contact points");
+  }
+  return e;
+}
+
+void parse_rest(const std::string& path, const YAML::Node& root, Raw& raw) {
+  if (const auto rest = root["rest_posture"]) {
+    if (!rest.IsMap()) fail(path, rest, "rest_posture must be a map of joint: radians");
+    for (const auto& kv : rest) {
+      double v;
+      if (!YAML::convert<double>::decode(kv.second, v) || !std::isfinite(v)) {
+        fail(path, kv.second,
+             fmt::format("rest_posture '{}' must be a finite number (radians)",
+                         kv.first.as<std::string>()));
+      }
+      raw.rest.push_back({kv.first.as<std::string>(), {v, kv.first.Mark().line + 1}});
+    }
+  }
+}
+
+void parse_groups(const std::string& path, const YAML::Node& root, Raw& raw) {
+  if (const auto groups = root["groups"]) {
+    if (!groups.IsMap()) fail(path, groups, "groups must be a map of name: [joints]");
+    for (const auto& kv : groups) {
+      if (!kv.second.IsSequence()) fail(path, kv.second, "a group is a list of joint names");
+      std::vector<std::string> joints;
+      for (const auto& j : kv.second) joints.push_back(str(path, j, "a joint name"));
+      raw.groups.push_back({kv.first.as<std::string>(), {joints, kv.first.Mark().line + 1}});
+    }
+  }
+}
+
+void parse_self_collision(const std::string& path, const YAML::Node& root, Raw& raw) {
+  if (const auto sc = root["self_collision"]) {
+    check_keys(path, sc, {"allowed_pairs"}, "self_collision");
+    if (const auto pairs = sc["allowed_pairs"]) {
+      if (!pairs.IsSequence()) fail(path, pairs, "allowed_pairs must be a list of [link, link]");
+      for (const auto& p : pairs) {
+        if (!p.IsSequence() || p.size() != 2) fail(path, p, "an allowed pair is [link, link]");
+        raw.allowed.push_back(
+            {{str(path, p[0], "link"), str(path, p[1], "link")}, p.Mark().line + 1});
+      }
+    }
+  }
+}
+
+}  // namespace
+
 RobotDescription RobotDescription::load(const std::string& path) {
   const YAML::Node root = yaml::load_file<ModelError>(path, "robot description");
   RobotDescription d;
@@ -62,72 +144,11 @@ RobotDescription RobotDescription::load(const std::string& path) {
   if (const auto eefs = root["end_effectors"]) {
     if (!eefs.IsMap())
       fail(path, eefs, "end_effectors must be a map of name: {kind, link, tcp, contacts}");
-    for (const auto& kv : eefs) {
-      Raw::Eef e;
-      e.name = kv.first.as<std::string>();
-      e.line = kv.first.Mark().line + 1;
-      const auto& n = kv.second;
-      const std::string where = fmt::format("end effector '{}'", e.name);
-      check_keys(path, n, {"kind", "link", "tcp", "contacts"}, where);
-      e.kind = str(path, n["kind"], where + " kind");
-      if (e.kind != "hand" && e.kind != "foot")
-        fail(path, n["kind"], where + ": kind must be hand or foot");
-      e.link = str(path, n["link"], where + " link");
-      e.X_LE.setIdentity();
-      if (const auto tcp = n["tcp"]) {
-        check_keys(path, tcp, {"xyz", "rpy"}, where + " tcp");
-        if (tcp["xyz"]) e.X_LE.translation() = vec3(path, tcp["xyz"], where + " tcp xyz");
-        if (tcp["rpy"]) {
-          const Eigen::Vector3d rpy = vec3(path, tcp["rpy"], where + " tcp rpy");
-          // URDF's convention: fixed axes x (roll), y (pitch), z (yaw): R = Rz * Ry * Rx.
-          e.X_LE.linear() = (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
-                             Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
-                             Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
-                                .toRotationMatrix();
-        }
-      }
-      if (const auto c = n["contacts"]) {
-        if (!c.IsSequence()) fail(path, c, where + ": contacts must be a list of [x, y, z]");
-        for (const auto& p : c) e.contacts.push_back(vec3(path, p, where + " contact"));
-      }
-      if (e.kind == "foot" && e.contacts.size() < 3) {
-        fail(path, kv.first, where + ": a foot needs at least 3 sole contact points");
-      }
-      raw->eefs.push_back(std::move(e));
-    }
+    for (const auto& kv : eefs) raw->eefs.push_back(parse_eef(path, kv));
   }
-  if (const auto rest = root["rest_posture"]) {
-    if (!rest.IsMap()) fail(path, rest, "rest_posture must be a map of joint: radians");
-    for (const auto& kv : rest) {
-      double v;
-      if (!YAML::convert<double>::decode(kv.second, v) || !std::isfinite(v)) {
-        fail(path, kv.second,
-             fmt::format("rest_posture '{}' must be a finite number (radians)",
-                         kv.first.as<std::string>()));
-      }
-      raw->rest.push_back({kv.first.as<std::string>(), {v, kv.first.Mark().line + 1}});
-    }
-  }
-  if (const auto groups = root["groups"]) {
-    if (!groups.IsMap()) fail(path, groups, "groups must be a map of name: [joints]");
-    for (const auto& kv : groups) {
-      if (!kv.second.IsSequence()) fail(path, kv.second, "a group is a list of joint names");
-      std::vector<std::string> joints;
-      for (const auto& j : kv.second) joints.push_back(str(path, j, "a joint name"));
-      raw->groups.push_back({kv.first.as<std::string>(), {joints, kv.first.Mark().line + 1}});
-    }
-  }
-  if (const auto sc = root["self_collision"]) {
-    check_keys(path, sc, {"allowed_pairs"}, "self_collision");
-    if (const auto pairs = sc["allowed_pairs"]) {
-      if (!pairs.IsSequence()) fail(path, pairs, "allowed_pairs must be a list of [link, link]");
-      for (const auto& p : pairs) {
-        if (!p.IsSequence() || p.size() != 2) fail(path, p, "an allowed pair is [link, link]");
-        raw->allowed.push_back(
-            {{str(path, p[0], "link"), str(path, p[1], "link")}, p.Mark().line + 1});
-      }
-    }
-  }
+  parse_rest(path, root, *raw);
+  parse_groups(path, root, *raw);
+  parse_self_collision(path, root, *raw);
   d.raw = raw;
   return d;
 }

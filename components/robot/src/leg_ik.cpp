@@ -64,53 +64,53 @@ LegIK::LegIK(const RobotModel& model, const RobotDescription& description, const
     throw ModelError(fmt::format("{}: the leg of '{}' has {} joints; placing a foot needs 6",
                                  description.source, foot, joints_.size()));
   }
-  // The closed form's structure: 6 revolute joints, axes z x y y y x, unrotated joint frames,
-  // hip axes through one point, thigh and shank along -z, ankle axes through one point.
-  if (joints_.size() == 6) {
-    const char pattern[6] = {'z', 'x', 'y', 'y', 'y', 'x'};
-    bool ok = true;
-    const auto& L = [&](int k) -> const Link& {
-      return model.links()[static_cast<std::size_t>(joint_links_[static_cast<std::size_t>(k)])];
+  if (joints_.size() == 6) detect_closed_form(model);
+}
+
+void LegIK::detect_closed_form(const RobotModel& model) {
+  const char pattern[6] = {'z', 'x', 'y', 'y', 'y', 'x'};
+  bool ok = true;
+  const auto& L = [&](int k) -> const Link& {
+    return model.links()[static_cast<std::size_t>(joint_links_[static_cast<std::size_t>(k)])];
+  };
+  for (int k = 0; k < 6 && ok; ++k) {
+    const Link& l = L(k);
+    ok = l.joint_type == JointType::revolute && l.axis_k == pattern[k] - 'x' && l.axis_sign > 0 &&
+         l.R_PJ_is_identity;
+  }
+  // Links between the joints (none expected) would need fixed, unrotated frames too.
+  for (int l = foot_link_; ok && l != base_link_;
+       l = model.links()[static_cast<std::size_t>(l)].parent) {
+    ok = model.links()[static_cast<std::size_t>(l)].R_PJ_is_identity;
+  }
+  if (ok) {
+    const Eigen::Vector3d roll_off = L(1).p_PJ, pitch_off = L(2).p_PJ, knee_off = L(3).p_PJ,
+                          ankle_off = L(4).p_PJ, aroll_off = L(5).p_PJ;
+    const auto on_z = [](const Eigen::Vector3d& v) {
+      return std::abs(v.x()) < 1e-12 && std::abs(v.y()) < 1e-12;
     };
-    for (int k = 0; k < 6 && ok; ++k) {
-      const Link& l = L(k);
-      ok = l.joint_type == JointType::revolute && l.axis_k == pattern[k] - 'x' && l.axis_sign > 0 &&
-           l.R_PJ_is_identity;
-    }
-    // Links between the joints (none expected) would need fixed, unrotated frames too.
-    for (int l = foot_link_; ok && l != base_link_;
+    ok = on_z(roll_off) && pitch_off.norm() < 1e-12 && on_z(knee_off) && knee_off.z() < 0 &&
+         on_z(ankle_off) && ankle_off.z() < 0 && aroll_off.norm() < 1e-12;
+    // The hip yaw joint must hang directly from the base (through unrotated fixed links).
+    Eigen::Vector3d p = L(0).p_PJ;
+    for (int l = L(0).parent; ok && l != base_link_;
          l = model.links()[static_cast<std::size_t>(l)].parent) {
-      ok = model.links()[static_cast<std::size_t>(l)].R_PJ_is_identity;
+      const Link& f = model.links()[static_cast<std::size_t>(l)];
+      ok = f.joint_type == JointType::fixed;
+      p += f.p_PJ;
     }
     if (ok) {
-      const Eigen::Vector3d roll_off = L(1).p_PJ, pitch_off = L(2).p_PJ, knee_off = L(3).p_PJ,
-                            ankle_off = L(4).p_PJ, aroll_off = L(5).p_PJ;
-      const auto on_z = [](const Eigen::Vector3d& v) {
-        return std::abs(v.x()) < 1e-12 && std::abs(v.y()) < 1e-12;
-      };
-      ok = on_z(roll_off) && pitch_off.norm() < 1e-12 && on_z(knee_off) && knee_off.z() < 0 &&
-           on_z(ankle_off) && ankle_off.z() < 0 && aroll_off.norm() < 1e-12;
-      // The hip yaw joint must hang directly from the base (through unrotated fixed links).
-      Eigen::Vector3d p = L(0).p_PJ;
-      for (int l = L(0).parent; ok && l != base_link_;
+      closed_form_ = true;
+      p_base_hip_ = p + roll_off;
+      thigh_ = -knee_off.z();
+      shank_ = -ankle_off.z();
+      // TCP relative to the ankle-roll link: through fixed links below it.
+      Eigen::Isometry3d X = X_LE_;
+      for (int l = foot_link_; l != joint_links_[5];
            l = model.links()[static_cast<std::size_t>(l)].parent) {
-        const Link& f = model.links()[static_cast<std::size_t>(l)];
-        ok = f.joint_type == JointType::fixed;
-        p += f.p_PJ;
+        X = model.links()[static_cast<std::size_t>(l)].X_PJ * X;
       }
-      if (ok) {
-        closed_form_ = true;
-        p_base_hip_ = p + roll_off;
-        thigh_ = -knee_off.z();
-        shank_ = -ankle_off.z();
-        // TCP relative to the ankle-roll link: through fixed links below it.
-        Eigen::Isometry3d X = X_LE_;
-        for (int l = foot_link_; l != joint_links_[5];
-             l = model.links()[static_cast<std::size_t>(l)].parent) {
-          X = model.links()[static_cast<std::size_t>(l)].X_PJ * X;
-        }
-        X_ankle_E_ = X;
-      }
+      X_ankle_E_ = X;
     }
   }
 }

@@ -40,28 +40,8 @@ class SimCamera final : public afford::Component {
         p.declare<std::vector<double>>("position", {}, "camera position in the world (m)");
     const auto look_at =
         p.declare<std::vector<double>>("look_at", {}, "point the camera looks at (m)");
-    sim::Intrinsics k;
-    k.width = p.declare<int>("width", k.width, "image width (px)", {.min = 1, .max = 8192});
-    k.height = p.declare<int>("height", k.height, "image height (px)", {.min = 1, .max = 8192});
-    k.fx = p.declare<double>("fx", k.fx, "focal length x (px)", {.min = 1e-3});
-    k.fy = p.declare<double>("fy", k.fy, "focal length y (px)", {.min = 1e-3});
-    k.cx = p.declare<double>("cx", (k.width - 1) / 2.0, "principal point x (px)");
-    k.cy = p.declare<double>("cy", (k.height - 1) / 2.0, "principal point y (px)");
-    sim::DepthNoise n;
-    n.enabled = p.declare<bool>("noise.enabled", n.enabled, "depth noise and missing returns");
-    n.sigma_per_m = p.declare<double>("noise.sigma_per_m", n.sigma_per_m,
-                                      "k in sigma = sigma_min + k z^2 (1/m)", {.min = 0});
-    n.sigma_min_m =
-        p.declare<double>("noise.sigma_min_m", n.sigma_min_m, "noise floor (m)", {.min = 0});
-    n.min_range_m =
-        p.declare<double>("noise.min_range_m", n.min_range_m, "nearest return (m)", {.min = 0});
-    n.max_range_m =
-        p.declare<double>("noise.max_range_m", n.max_range_m, "farthest return (m)", {.min = 0.01});
-    n.max_incidence_deg =
-        p.declare<double>("noise.max_incidence_deg", n.max_incidence_deg,
-                          "steepest incidence with a return (deg)", {.min = 0, .max = 90});
-    n.dropout = p.declare<double>("noise.dropout", n.dropout, "probability of a missing return",
-                                  {.min = 0, .max = 1});
+    const sim::Intrinsics k = declare_intrinsics(p);
+    const sim::DepthNoise n = declare_noise(p);
     rate_hz_ =
         p.declare<double>("rate_hz", 10.0, "point cloud rate (Hz)", {.min = 0.01, .max = 1000});
     imu_rate_hz_ = p.declare<double>("imu_rate_hz", 100.0, "IMU rate (Hz; 0: no IMU)",
@@ -138,6 +118,36 @@ class SimCamera final : public afford::Component {
   }
 
  private:
+  static sim::Intrinsics declare_intrinsics(afford::Parameters& p) {
+    sim::Intrinsics k;
+    k.width = p.declare<int>("width", k.width, "image width (px)", {.min = 1, .max = 8192});
+    k.height = p.declare<int>("height", k.height, "image height (px)", {.min = 1, .max = 8192});
+    k.fx = p.declare<double>("fx", k.fx, "focal length x (px)", {.min = 1e-3});
+    k.fy = p.declare<double>("fy", k.fy, "focal length y (px)", {.min = 1e-3});
+    k.cx = p.declare<double>("cx", (k.width - 1) / 2.0, "principal point x (px)");
+    k.cy = p.declare<double>("cy", (k.height - 1) / 2.0, "principal point y (px)");
+    return k;
+  }
+
+  static sim::DepthNoise declare_noise(afford::Parameters& p) {
+    sim::DepthNoise n;
+    n.enabled = p.declare<bool>("noise.enabled", n.enabled, "depth noise and missing returns");
+    n.sigma_per_m = p.declare<double>("noise.sigma_per_m", n.sigma_per_m,
+                                      "k in sigma = sigma_min + k z^2 (1/m)", {.min = 0});
+    n.sigma_min_m =
+        p.declare<double>("noise.sigma_min_m", n.sigma_min_m, "noise floor (m)", {.min = 0});
+    n.min_range_m =
+        p.declare<double>("noise.min_range_m", n.min_range_m, "nearest return (m)", {.min = 0});
+    n.max_range_m =
+        p.declare<double>("noise.max_range_m", n.max_range_m, "farthest return (m)", {.min = 0.01});
+    n.max_incidence_deg =
+        p.declare<double>("noise.max_incidence_deg", n.max_incidence_deg,
+                          "steepest incidence with a return (deg)", {.min = 0, .max = 90});
+    n.dropout = p.declare<double>("noise.dropout", n.dropout, "probability of a missing return",
+                                  {.min = 0, .max = 1});
+    return n;
+  }
+
   void imu_loop(afford::ComponentContext& ctx) {
     // At rest an accelerometer measures the reaction to gravity: -g, in its own frame.
     const Eigen::Vector3d a_I =

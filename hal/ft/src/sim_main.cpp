@@ -49,20 +49,7 @@ class FtSim final : public afford::Component {
         p.declare<double>("noise.force_n", 0.0, "force noise per axis, sigma (N)", {.min = 0});
     noise_torque_ =
         p.declare<double>("noise.torque_nm", 0.0, "torque noise per axis, sigma (N m)", {.min = 0});
-    ft::Faults f;
-    f.drop = p.declare<double>("faults.drop", 0.0, "probability an answer frame is dropped",
-                               {.min = 0, .max = 1});
-    f.corrupt = p.declare<double>("faults.corrupt", 0.0,
-                                  "probability an answer frame gets a wrong DLC or unknown opcode",
-                                  {.min = 0, .max = 1});
-    f.delay =
-        p.declare<double>("faults.delay", 0.0, "probability the answers to a request are delayed",
-                          {.min = 0, .max = 1});
-    f.delay_by = std::chrono::microseconds(
-        p.declare<int>("faults.delay_us", 0, "by how long (us)", {.min = 0, .max = 10'000'000}));
-    seed_ =
-        static_cast<uint64_t>(p.declare<int64_t>("seed", 1, "noise and fault seed", {.min = 0}));
-    f.seed = seed_ ^ 0x5eedfa17ULL;
+    const ft::Faults f = declare_faults(p);
     const int status = p.declare<int>("status", 0, "status bits reported in every gauge answer",
                                       {.min = 0, .max = 0xFFFF});
     try {
@@ -91,20 +78,7 @@ class FtSim final : public afford::Component {
     so.filters.push_back({uint32_t{board_->config().base_id} << 4, 0x7F0, false});
     so.error_frames = false;
     socket_.emplace(interface_, so);
-    if (source_ == "topic") {
-      input_ = ctx.node().subscribe<afford::msg::WrenchStamped>(
-          input_topic,
-          [this](const afford::msg::WrenchStamped& m) {
-            const ft::Vector6 w = afford::msg::from_msg(m.wrench());
-            if (!w.allFinite()) {
-              AFFORD_LOG_WARN("ignoring a non-finite wrench on the input topic");
-              return;
-            }
-            std::lock_guard lock(mutex_);
-            topic_wrench_ = w;
-          },
-          afford::Qos::sensor(5));
-    }
+    if (source_ == "topic") subscribe_input(ctx.node(), input_topic);
     AFFORD_LOG_INFO("board 0x{:02X} (serial {}, {} calibrations) on {}, wrench from {}",
                     board_->config().base_id, board_->config().serial,
                     board_->config().calibrations.size(), interface_, source_);
@@ -137,6 +111,41 @@ class FtSim final : public afford::Component {
   }
 
  private:
+  // Faults of the answers (drop, corrupt, delay) and the noise and fault seed (seed_).
+  ft::Faults declare_faults(afford::Parameters& p) {
+    ft::Faults f;
+    f.drop = p.declare<double>("faults.drop", 0.0, "probability an answer frame is dropped",
+                               {.min = 0, .max = 1});
+    f.corrupt = p.declare<double>("faults.corrupt", 0.0,
+                                  "probability an answer frame gets a wrong DLC or unknown opcode",
+                                  {.min = 0, .max = 1});
+    f.delay =
+        p.declare<double>("faults.delay", 0.0, "probability the answers to a request are delayed",
+                          {.min = 0, .max = 1});
+    f.delay_by = std::chrono::microseconds(
+        p.declare<int>("faults.delay_us", 0, "by how long (us)", {.min = 0, .max = 10'000'000}));
+    seed_ =
+        static_cast<uint64_t>(p.declare<int64_t>("seed", 1, "noise and fault seed", {.min = 0}));
+    f.seed = seed_ ^ 0x5eedfa17ULL;
+    return f;
+  }
+
+  // The wrench from a topic (e.g. the contact simulation's), non-finite ones refused.
+  void subscribe_input(afford::Node& node, const std::string& topic) {
+    input_ = node.subscribe<afford::msg::WrenchStamped>(
+        topic,
+        [this](const afford::msg::WrenchStamped& m) {
+          const ft::Vector6 w = afford::msg::from_msg(m.wrench());
+          if (!w.allFinite()) {
+            AFFORD_LOG_WARN("ignoring a non-finite wrench on the input topic");
+            return;
+          }
+          std::lock_guard lock(mutex_);
+          topic_wrench_ = w;
+        },
+        afford::Qos::sensor(5));
+  }
+
   ft::Vector6 wrench_now(Clock::duration t, uint64_t n) {
     ft::Vector6 w;
     if (source_ == "topic") {

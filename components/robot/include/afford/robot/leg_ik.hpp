@@ -37,6 +37,10 @@ class LegIK {
              const Eigen::Isometry3d& X_WE, bool allow_numeric = true) const;
 
  private:
+  /// The closed form needs 6 revolute joints, axes z x y y y x, unrotated joint frames, the hip
+  /// axes through one point, thigh and shank along -z, the ankle axes through one point: sets
+  /// closed_form_ and its lengths when the leg has that structure.
+  void detect_closed_form(const RobotModel& model);
   enum class ClosedForm { solved, out_of_reach, other };
   ClosedForm solve_closed_form(const RobotModel& model, RobotData& data, Eigen::VectorXd& q,
                                const Root& root, const Eigen::Isometry3d& X_WE,
