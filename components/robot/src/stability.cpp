@@ -1,23 +1,18 @@
 #include <afford/robot/stability.hpp>
 
-#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <limits>
+
+#include <Eigen/LU>
+
+#include <afford/core/geometry.hpp>
 
 namespace afford::robot {
 namespace {
 
 double cross(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
-}
-
-double segment_distance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
-                        const Eigen::Vector2d& b) {
-  const Eigen::Vector2d ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (a + t * ab - p).norm();
 }
 
 SupportPolygon from_vertices(std::vector<Eigen::Vector2d> hull) {
@@ -81,7 +76,7 @@ double signed_distance(const SupportPolygon& s, const Eigen::Vector2d& p) {
     const auto& a = v[i];
     const auto& b = v[(i + 1) % v.size()];
     if (cross(a, b, p) < 0) inside = false;
-    d = std::min(d, segment_distance(p, a, b));
+    d = std::min(d, afford::segment_distance(p, a, b));
   }
   return inside ? d : -d;
 }

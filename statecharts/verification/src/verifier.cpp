@@ -8,6 +8,8 @@
 
 #include <fmt/format.h>
 
+#include <afford/core/geometry.hpp>
+
 namespace afford::verification {
 namespace {
 
@@ -27,15 +29,6 @@ double number(const sc::Send& s, const std::string& name) {
 std::string text(const sc::Send& s, const std::string& name) {
   const auto it = s.params.find(name);
   return it == s.params.end() ? std::string() : sc::to_string(it->second);
-}
-
-// The distance of p from the segment a-b (joint space, rad).
-double segment_distance(const Eigen::VectorXd& a, const Eigen::VectorXd& b,
-                        const Eigen::VectorXd& p) {
-  const Eigen::VectorXd ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (a + t * ab - p).norm();
 }
 
 }  // namespace
@@ -353,8 +346,8 @@ void Verifier::command(Clock::time_point now) {
             (q_now - c.q_start).cwiseAbs().maxCoeff() > params_.arrive_tolerance_rad) {
           c.mode = Mode::retract_joints;
           // Back along the lines the IK checked: past the via pose, through it.
-          if (c.q_pre.size() > 0 && segment_distance(c.q_via, c.q_pre, q_now) <
-                                        segment_distance(c.q_start, c.q_via, q_now)) {
+          if (c.q_pre.size() > 0 && afford::segment_distance(q_now, c.q_via, c.q_pre) <
+                                        afford::segment_distance(q_now, c.q_start, c.q_via)) {
             const double t_via = joint_time(q_now, c.q_via);
             actions_.move_joints(c.joints, {c.q_via, c.q_start},
                                  {t_via, t_via + joint_time(c.q_via, c.q_start)});

@@ -1,5 +1,6 @@
 #pragma once
 // Small geometry helpers shared by components (Eigen only).
+#include <algorithm>
 #include <stdexcept>
 
 #include <Eigen/Core>
@@ -34,6 +35,15 @@ inline Eigen::Isometry3d look_at(const Eigen::Vector3d& p_AC, const Eigen::Vecto
   X.linear().col(2) = z;
   X.translation() = p_AC;
   return X;
+}
+
+/// The distance of p from the segment a-b, in any dimension (Eigen vectors of one type).
+template <class Vector>
+double segment_distance(const Vector& p, const Vector& a, const Vector& b) {
+  const Vector ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (a + t * ab - p).norm();
 }
 
 }  // namespace afford
