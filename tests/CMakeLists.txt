@@ -164,6 +164,7 @@ afford_test(verification_test integration SOURCES statecharts/verification_test.
 target_compile_definitions(verification_test PRIVATE AFFORD_SCENES_DIR="${AFFORD_SCENES_DIR}"
   AFFORD_STATECHARTS_DIR="${AFFORD_STATECHARTS_DIR}" AFFORD_ROBOT_MODELS_DIR="${AFFORD_ROBOT_MODELS_DIR}"
   AFFORD_RULES_DIR="${AFFORD_RULES_DIR}")
+afford_test(state_buffer_test unit SOURCES robot/state_buffer_test.cpp LIBS afford_robot)
 afford_test(robot_sim_test unit SOURCES sim/robot_sim_test.cpp LIBS afford_sim)
 target_compile_definitions(robot_sim_test PRIVATE AFFORD_ROBOT_MODELS_DIR="${AFFORD_ROBOT_MODELS_DIR}")
 afford_test(robot_process_test integration DDS SOURCES sim/robot_process_test.cpp LIBS afford_core afford_msgs_eigen)

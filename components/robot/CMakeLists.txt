@@ -4,7 +4,7 @@ find_library(URDFDOM_MODEL_LIB urdfdom_model REQUIRED)
 find_library(CONSOLE_BRIDGE_LIB console_bridge REQUIRED)
 
 add_library(afford_robot STATIC src/model.cpp src/kinematics.cpp src/stance.cpp src/stability.cpp src/manipulability.cpp
-                                src/description.cpp src/collision.cpp src/leg_ik.cpp)
+                                src/description.cpp src/collision.cpp src/leg_ik.cpp src/state_buffer.cpp)
 target_include_directories(afford_robot PUBLIC include)
 target_link_libraries(afford_robot PUBLIC Eigen3::Eigen afford_util PRIVATE ${URDFDOM_MODEL_LIB}
                                           ${CONSOLE_BRIDGE_LIB} yaml-cpp fmt::fmt)
