@@ -6,6 +6,7 @@
 // sensor pipeline). The locked wing is verified, the free wing rejected; every safety abort (stale
 // wrench, overforce, IK failure, timeout, operator stop) ends with the hand retracted and one
 // "aborted" result naming the reason. The same Verifier runs in afford-verify.
+#include <algorithm>
 #include <cmath>
 #include <deque>
 
@@ -303,6 +304,11 @@ TEST_F(Verification, AFailedPlanIsTriedAgainOnAnotherStream) {
   ASSERT_EQ(run.results.size(), 1u);
   EXPECT_EQ(run.results[0].decision, "verified") << run.results[0].reason;
   EXPECT_EQ(run.plan_seeds, (std::vector<uint64_t>{1, 2, 2})) << "via fails; via, pre-contact";
+  // Each answer that does not end the plan shows as progress (the retry, the via pose solved).
+  EXPECT_EQ(std::count_if(
+                run.transitions.begin(), run.transitions.end(),
+                [](const std::string& t) { return t.find("(ik.progress)") != std::string::npos; }),
+            2);
   // Every plan failing ends "IK failed" after ik_attempts plans (the via pose each time).
   const auto failed = verify({*locked_}, Fault::ik_fails);
   ASSERT_EQ(failed.results.size(), 1u);

@@ -451,12 +451,15 @@ void Verifier::on_plan(uint64_t token, bool solved, const std::vector<std::strin
     c.p_S_target =
         target.tsr.X_SW * Eigen::Vector3d(b(0, 0), b(1, 0), b(2, 0)) - c.n_S * c.offset_m;
     request_plan(target, q);
+    submit({"ik.progress", {{"step", std::string("via pose solved")}}});
   } else if (solved && joints.size() == static_cast<size_t>(q.size())) {
     c.q_pre = q;
     submit({"ik.done", {}});
   } else if (c.plan_attempt + 1 < params_.ik_attempts) {
     ++c.plan_attempt;  // the whole plan again, on the IK's next random stream
     request_via();
+    submit({"ik.progress",
+            {{"step", fmt::format("plan {} of {}", c.plan_attempt + 1, params_.ik_attempts)}}});
   } else {
     submit({"ik.failed", {{"message", message}}});
   }
