@@ -24,6 +24,7 @@ command_horizon_s: 0.05    # a Cartesian command runs this long unless renewed
 wrench_timeout: 0.1        # no wrench this long while trying: stale
 edge_margin: 0.1           # push this far inside a plane's extent
 via_offset: 0.2            # the via pose, further off the surface than the pre-contact pose
+approach_steps: 4          # IK steps from the via to the pre-contact pose
 joint_speed: 0.5           # rad/s the joint motions are timed for
 ik_time_budget: 2.0        # s per IK request
 ik_attempts: 3             # plans tried (each on another random stream) before IK failed

@@ -303,12 +303,13 @@ TEST_F(Verification, AFailedPlanIsTriedAgainOnAnotherStream) {
   const auto run = verify({*locked_}, Fault::ik_fails_first_stream);
   ASSERT_EQ(run.results.size(), 1u);
   EXPECT_EQ(run.results[0].decision, "verified") << run.results[0].reason;
-  EXPECT_EQ(run.plan_seeds, (std::vector<uint64_t>{1, 2, 2})) << "via fails; via, pre-contact";
-  // Each answer that does not end the plan shows as progress (the retry, the via pose solved).
+  EXPECT_EQ(run.plan_seeds, (std::vector<uint64_t>{1, 2, 2, 2, 2, 2}))
+      << "via fails; via, then the approach_steps (4) towards the pre-contact pose";
+  // Each answer that does not end the plan shows as progress (the retry, the via pose, 3 steps).
   EXPECT_EQ(std::count_if(
                 run.transitions.begin(), run.transitions.end(),
                 [](const std::string& t) { return t.find("(ik.progress)") != std::string::npos; }),
-            2);
+            5);
   // Every plan failing ends "IK failed" after ik_attempts plans (the via pose each time).
   const auto failed = verify({*locked_}, Fault::ik_fails);
   ASSERT_EQ(failed.results.size(), 1u);

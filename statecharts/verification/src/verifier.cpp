@@ -222,9 +222,12 @@ bool Verifier::on_send(const sc::Send& s) {
       if (c.joints.empty()) throw std::invalid_argument("robot.move_pre before a plan");
       c.mode = Mode::joints;
       c.q_start = joints_now(c.joints);
-      const double t_via = joint_time(c.q_start, c.q_via);
-      actions_.move_joints(c.joints, {c.q_via, c.q_pre},
-                           {t_via, t_via + joint_time(c.q_via, c.q_pre)});
+      const auto path = joint_path();  // start, via, steps, pre-contact
+      std::vector<double> times;
+      double t = 0;
+      for (size_t i = 1; i < path.size(); ++i)
+        times.push_back(t += joint_time(path[i - 1], path[i]));
+      actions_.move_joints(c.joints, {path.begin() + 1, path.end()}, times);
     } else if (s.event == "robot.approach") {
       c.mode = Mode::approach;
       c.approach_speed = number(s, "speed");
@@ -261,10 +264,60 @@ bool Verifier::on_send(const sc::Send& s) {
 void Verifier::request_via() {
   auto& c = *current_;
   c.q_via.resize(0);
+  c.q_steps.clear();
   // First the via pose, then the pre-contact pose on the same point.
   request_plan(pre_contact_target(c.candidate, c.offset_m + params_.via_offset_m, c.p_S_hand,
                                   &c.n_S, &c.p_S_surface),
                robot_->q);
+}
+
+void Verifier::request_step(const Eigen::VectorXd& q_prev) {
+  auto& c = *current_;
+  const int steps = std::max(1, params_.approach_steps);
+  const int k = static_cast<int>(c.q_steps.size()) + 1;  // 1 .. steps; the last: pre-contact
+  const double offset_m =
+      c.offset_m + params_.via_offset_m * (1.0 - static_cast<double>(k) / steps);
+  const auto target = pre_contact_target(c.candidate, offset_m, c.p_S_hand, &c.n_S, &c.p_S_surface);
+  if (k == steps) {
+    const auto& b = target.tsr.bounds;
+    c.p_S_target =
+        target.tsr.X_SW * Eigen::Vector3d(b(0, 0), b(1, 0), b(2, 0)) - c.n_S * c.offset_m;
+  }
+  request_plan(target, q_prev);
+}
+
+std::vector<Eigen::VectorXd> Verifier::joint_path() const {
+  const auto& c = *current_;
+  std::vector<Eigen::VectorXd> path;
+  for (const auto* q : {&c.q_start, &c.q_via})
+    if (q->size() > 0) path.push_back(*q);
+  path.insert(path.end(), c.q_steps.begin(), c.q_steps.end());
+  if (c.q_pre.size() > 0) path.push_back(c.q_pre);
+  return path;
+}
+
+void Verifier::retract_along_path(const Eigen::VectorXd& q_now) {
+  const auto path = joint_path();
+  // The segment nearest q_now: back through its first point and every one before it.
+  size_t nearest = 0;
+  double best = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i + 1 < path.size(); ++i) {
+    const double d = afford::segment_distance(q_now, path[i], path[i + 1]);
+    if (d < best) {
+      best = d;
+      nearest = i;
+    }
+  }
+  std::vector<Eigen::VectorXd> points;
+  std::vector<double> times;
+  Eigen::VectorXd from = q_now;
+  double t = 0;
+  for (size_t i = nearest + 1; i-- > 0;) {
+    points.push_back(path[i]);
+    times.push_back(t += joint_time(from, path[i]));
+    from = path[i];
+  }
+  actions_.move_joints(current_->joints, points, times);
 }
 
 void Verifier::request_plan(const ik::Target& target, const Eigen::VectorXd& initial) {
@@ -330,30 +383,15 @@ void Verifier::command(Clock::time_point now) {
       return;  // on_robot reports the arrival where the try began
     case Mode::retract: {
       // Back to the pre-contact plane along the approach (or where the hand is, when it never got
-      // past it), then by joints through the via pose to where the try's motion began; aborted
-      // during that motion (it met something), straight back by joints to its beginning.
+      // past it), then by joints back along the checked path (the steps, the via pose) to where
+      // the try's motion began; aborted during that motion, from where it is along the same path.
       if (!c.p_W_pre || travel() <= params_.retract_tolerance_m) {
         actions_.move_cartesian(eef, Eigen::Vector3d::Zero(), 0.0);
-        if (c.p_W_pre && c.q_via.size() > 0 && c.q_start.size() > 0) {
-          c.mode = Mode::retract_joints;
-          const double t_via = joint_time(c.q_pre, c.q_via);
-          actions_.move_joints(c.joints, {c.q_via, c.q_start},
-                               {t_via, t_via + joint_time(c.q_via, c.q_start)});
-          return;
-        }
         const Eigen::VectorXd q_now = c.q_start.size() > 0 ? joints_now(c.joints) : c.q_start;
         if (c.q_start.size() > 0 &&
             (q_now - c.q_start).cwiseAbs().maxCoeff() > params_.arrive_tolerance_rad) {
           c.mode = Mode::retract_joints;
-          // Back along the lines the IK checked: past the via pose, through it.
-          if (c.q_pre.size() > 0 && afford::segment_distance(q_now, c.q_via, c.q_pre) <
-                                        afford::segment_distance(q_now, c.q_start, c.q_via)) {
-            const double t_via = joint_time(q_now, c.q_via);
-            actions_.move_joints(c.joints, {c.q_via, c.q_start},
-                                 {t_via, t_via + joint_time(c.q_via, c.q_start)});
-          } else {
-            actions_.move_joints(c.joints, {c.q_start}, {joint_time(q_now, c.q_start)});
-          }
+          retract_along_path(q_now);
           return;
         }
         c.mode = Mode::none;
@@ -441,18 +479,19 @@ void Verifier::on_plan(uint64_t token, bool solved, const std::vector<std::strin
   now_ = now;
   if (!current_ || token != current_->plan_token) return;  // an answer to an abandoned try
   auto& c = *current_;
-  if (solved && joints.size() == static_cast<size_t>(q.size()) && c.q_via.size() == 0) {
-    // The via pose is solved: now the pre-contact pose on the same point, seeded with it.
+  const bool ok = solved && joints.size() == static_cast<size_t>(q.size());
+  if (ok && c.q_via.size() == 0) {
+    // The via pose is solved: now the steps towards the pre-contact pose, each from the last.
     c.joints = joints;
     c.q_via = q;
-    const auto target =
-        pre_contact_target(c.candidate, c.offset_m, c.p_S_hand, &c.n_S, &c.p_S_surface);
-    const auto& b = target.tsr.bounds;
-    c.p_S_target =
-        target.tsr.X_SW * Eigen::Vector3d(b(0, 0), b(1, 0), b(2, 0)) - c.n_S * c.offset_m;
-    request_plan(target, q);
+    c.q_steps.clear();
+    request_step(q);
     submit({"ik.progress", {{"step", std::string("via pose solved")}}});
-  } else if (solved && joints.size() == static_cast<size_t>(q.size())) {
+  } else if (ok && static_cast<int>(c.q_steps.size()) + 1 < params_.approach_steps) {
+    c.q_steps.push_back(q);
+    request_step(q);
+    submit({"ik.progress", {{"step", fmt::format("step {} solved", c.q_steps.size())}}});
+  } else if (ok) {
     c.q_pre = q;
     submit({"ik.done", {}});
   } else if (c.plan_attempt + 1 < params_.ik_attempts) {

@@ -115,6 +115,7 @@ class VerifyComponent final : public afford::Component {
       // its plan would fail at once with "no server".
       verifier_->set_planner_available(ik_->server_available());
       auto_verify();
+      serve_waiting_request();
       verifier_->advance(now);
       if (verifier_->waiting_for_inputs(now) && now - last_wait_note_ > kWaitNotePeriod) {
         last_wait_note_ = now;
@@ -179,6 +180,9 @@ class VerifyComponent final : public afford::Component {
     vp.joint_speed_radps =
         p.declare<double>("joint_speed", vp.joint_speed_radps,
                           "joint motions are timed for this (rad/s)", {.min = 0.01});
+    vp.approach_steps =
+        p.declare<int>("approach_steps", vp.approach_steps,
+                       "IK steps from the via to the pre-contact pose", {.min = 1, .max = 20});
     vp.ik_attempts = p.declare<int>("ik_attempts", vp.ik_attempts,
                                     "plans (via and pre-contact pose) tried before IK failed, "
                                     "each on another random stream",
@@ -370,11 +374,19 @@ class VerifyComponent final : public afford::Component {
     }
     if (!first_hypotheses_) first_hypotheses_ = std::chrono::steady_clock::now();
     auto_verify();
-    if (waiting_request_) {  // a request that came before any hypotheses
-      auto r = std::move(*waiting_request_);
-      waiting_request_.reset();
-      handle(r);
-    }
+    serve_waiting_request();
+  }
+
+  // A request waits for hypotheses whose frame's primitives are here too, at most scene_wait_s
+  // (mutex_ held; called at every loop cycle).
+  void serve_waiting_request() {
+    if (!waiting_request_ || latest_.empty()) return;
+    const bool waited = std::chrono::steady_clock::now() - request_time_ >=
+                        std::chrono::duration<double>(scene_wait_s_);
+    if (!scene_of(*latest_msg_) && !waited) return;
+    auto r = std::move(*waiting_request_);
+    waiting_request_.reset();
+    handle(r);
   }
 
   // auto_verify takes the latest hypotheses once their frame's primitives are here too (the two
@@ -404,12 +416,10 @@ class VerifyComponent final : public afford::Component {
   void on_request(const afford::msg::VerificationRequest& m) {
     std::lock_guard lock(mutex_);
     asked_ = true;
-    if (latest_.empty()) {
-      AFFORD_LOG_INFO("verification request: it waits for the first hypotheses");
-      waiting_request_ = m;
-      return;
-    }
-    handle(m);
+    waiting_request_ = m;
+    request_time_ = std::chrono::steady_clock::now();
+    if (latest_.empty()) AFFORD_LOG_INFO("verification request: it waits for the first hypotheses");
+    serve_waiting_request();
   }
 
   // mutex_ held.
@@ -473,6 +483,7 @@ class VerifyComponent final : public afford::Component {
   std::optional<afford::msg::AffordanceHypotheses> latest_msg_;
   std::vector<std::pair<ver::Candidate, bool>> latest_;  // the latest hypotheses, reachable or not
   std::optional<afford::msg::VerificationRequest> waiting_request_;
+  std::chrono::steady_clock::time_point request_time_{};
   int results_ = 0, verified_ = 0, rejected_ = 0, aborted_ = 0;
   afford::Publisher<afford::msg::JointTrajectory> trajectory_pub_;
   afford::Publisher<afford::msg::CartesianVelocity> cartesian_pub_;

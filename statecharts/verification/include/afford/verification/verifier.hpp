@@ -92,6 +92,11 @@ struct Params {
   /// pose on it runs nearly along the normal, so it does not sweep through the surface or what is
   /// beside it.
   double via_offset_m = 0.2;
+  /// The via -> pre-contact line is planned in this many IK steps along the normal, each from the
+  /// last: one straight joint line between the two ends can swing the torso far from the
+  /// Cartesian line (the head reached into the other wing half way, in a loaded run), short ones
+  /// cannot. 4 steps of 5 cm.
+  int approach_steps = 4;
   size_t profile_points = 100;  ///< the force profile of a result is resampled to at most this
 };
 
@@ -198,7 +203,8 @@ class Verifier {
     Eigen::Vector3d p_S_hand = Eigen::Vector3d::Zero(), p_S_surface = Eigen::Vector3d::Zero();
     std::optional<Eigen::Vector3d> p_S_target;  ///< the surface point pushed, once planned
     std::vector<std::string> joints;
-    Eigen::VectorXd q_via, q_pre;  ///< q_via empty until the via pose is solved
+    Eigen::VectorXd q_via, q_pre;          ///< q_via empty until the via pose is solved
+    std::vector<Eigen::VectorXd> q_steps;  ///< between the via and the pre-contact pose
     /// Where the joint motion began (empty before it): every retract ends there, so each try
     /// starts like the first (an arm left at one wing's via pose swept into the other wing on a
     /// joint-space line, and its IK started far from the answer).
@@ -235,6 +241,13 @@ class Verifier {
   void request_plan(const ik::Target& target, const Eigen::VectorXd& initial);
   /// The via pose's request (the first of a plan; again on a retry).
   void request_via();
+  /// The next step from the via towards the pre-contact pose, from q_prev (the last one solved).
+  void request_step(const Eigen::VectorXd& q_prev);
+  /// The checked joint path: start, via, steps, pre-contact (those known).
+  std::vector<Eigen::VectorXd> joint_path() const;
+  /// Moves back along the checked path from q_now to the start (through every point before the
+  /// segment nearest q_now).
+  void retract_along_path(const Eigen::VectorXd& q_now);
   // The robot state's values of `joints` (throws std::invalid_argument for a joint it lacks).
   Eigen::VectorXd joints_now(const std::vector<std::string>& joints) const;
   double joint_time(const Eigen::VectorXd& from, const Eigen::VectorXd& to) const;
