@@ -383,7 +383,7 @@ class VerifyComponent final : public afford::Component {
     if (!waiting_request_ || latest_.empty()) return;
     const bool waited = std::chrono::steady_clock::now() - request_time_ >=
                         std::chrono::duration<double>(scene_wait_s_);
-    if (!scene_of(*latest_msg_) && !waited) return;
+    if (!scene_here() && !waited) return;
     auto r = std::move(*waiting_request_);
     waiting_request_.reset();
     handle(r);
@@ -396,10 +396,14 @@ class VerifyComponent final : public afford::Component {
     if (!auto_verify_ || asked_ || !latest_msg_) return;
     const bool waited = std::chrono::steady_clock::now() - *first_hypotheses_ >=
                         std::chrono::duration<double>(scene_wait_s_);
-    if (!scene_of(*latest_msg_) && !waited) return;
+    if (!scene_here() && !waited) return;
     asked_ = true;
     enqueue_default("the first hypotheses");
   }
+
+  // The latest hypotheses' frame's primitives are here (or no scene is wanted): a cheap look-up,
+  // polled every loop cycle while something waits for them (mutex_ held).
+  bool scene_here() const { return !scene_ || scenes_.has(latest_msg_->header()); }
 
   // Candidates of the latest hypotheses, with their frame's scene, to the verifier (mutex_ held).
   void enqueue(std::vector<ver::Candidate> out) {
