@@ -5,9 +5,15 @@
 // afford-sim-robot moving the arm, afford-sim-contact turning the hand's contact into the wrench at
 // the wrist, afford-ft-sim encoding it on vcan0 as the ATI board does, afford-ft-driver reading it
 // back. The locked wing is verified, the free wing rejected, the chart's transitions can be
-// followed on afford/statechart/transitions, and the scenario ends with the verification. Runs
-// inside the vcan VM (ctest: swing_door_vm_test, which makes the map on the host first); skips
-// without CAN.
+// followed on afford/statechart/transitions, and the scenario ends with the verification.
+//
+// Two ways to run it:
+// - On a host with SocketCAN and vcan0: the scenario as it is, on this host. Skips without CAN.
+// - With AFFORD_SWING_DOOR_VM="TAP HOST_ADDRESS GUEST_CIDR" (ctest's swing_door_vm_test, for
+//   kernels without AF_CAN): two robot PCs. The CAN PC is the vcan VM on the tap device TAP,
+//   running the board and its driver (ft_board, ft_driver); this host is the robot PC with
+//   everything else, at HOST_ADDRESS; DDS between them over the tap. Only the CAN path runs on
+//   emulated CPUs, as on a robot whose wrist sensor hangs on a small CAN PC.
 #include <net/if.h>
 
 #include <condition_variable>
@@ -19,6 +25,7 @@
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include <afford/core/node.hpp>
 #include <afford/hal/can/socket.hpp>
@@ -30,27 +37,135 @@
 namespace {
 
 using namespace std::chrono_literals;
+namespace fs = std::filesystem;
 using afford::testing::bin;
 using afford::testing::Child;
 
 constexpr const char* kBus = "vcan0";
-// The experiment runs on emulated CPUs: ~100-180 s on an idle 2-core host, but with both host cores
-// busy (stress-ng --cpu 2) perception took 12 s a frame and the first hypotheses came after 6 min.
-// So the wait is bounded by progress, not by a fixed duration: it fails when neither a chart
-// transition nor a verification result came for kNoProgress (the longest IK solve seen under TCG
-// was 84 s idle; a loaded host stretches that several times), or after kAtMost in all.
-constexpr auto kNoProgress = std::chrono::seconds(600);
-constexpr auto kAtMost = std::chrono::seconds(1500);
+// The wait is bounded by progress, not by a fixed duration: it fails when neither a chart
+// transition nor a verification result came for kNoProgress, or after kAtMost in all. The
+// experiment takes 60-120 s on an idle host; with both host cores busy (stress-ng --cpu 2) a plan's
+// IK solves stretch several times and the emulated CAN PC's wrenches come late.
+constexpr auto kNoProgress = std::chrono::seconds(300);
+constexpr auto kAtMost = std::chrono::seconds(900);
+// The CAN PC's launcher stops on `afford scenario stop` within its components' grace; the VM then
+// powers off (seconds on emulated CPUs, more on a loaded host).
+constexpr auto kCanPcStop = std::chrono::seconds(180);
+// The CAN PC VM's own limit: after the test's waits, before ctest's TIMEOUT (tests/CMakeLists.txt).
+constexpr const char* kCanPcVmTimeoutS = "1100";
+constexpr const char* kRobotPc = "robot_pc";
+constexpr const char* kCanPc = "can_pc";
+
+// AFFORD_SWING_DOOR_VM="TAP HOST_ADDRESS GUEST_CIDR": the CAN PC is the vcan VM on TAP.
+struct CanPcVm {
+  std::string tap, host_address, guest_cidr;
+  std::string guest_address() const { return guest_cidr.substr(0, guest_cidr.find('/')); }
+};
+
+std::optional<CanPcVm> can_pc_vm() {
+  const char* v = std::getenv("AFFORD_SWING_DOOR_VM");
+  if (!v || !*v) return std::nullopt;
+  std::istringstream in(v);
+  CanPcVm vm;
+  in >> vm.tap >> vm.host_address >> vm.guest_cidr;
+  if (vm.guest_cidr.find('/') == std::string::npos)
+    throw std::runtime_error(fmt::format(
+        "AFFORD_SWING_DOOR_VM='{}': give \"TAP HOST_ADDRESS GUEST_CIDR\" (swing_door_vm_test.sh)",
+        v));
+  return vm;
+}
+
+// scenarios/swing-door.yaml as two robot PCs: the board and its driver on the CAN PC, the rest on
+// this host. Paths made absolute (the file is written elsewhere); UDP between the PCs.
+std::string two_pc_scenario(const std::string& scenarios_dir, const CanPcVm& vm,
+                            const fs::path& out) {
+  std::ifstream in(scenarios_dir + "/swing-door.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  for (size_t at; (at = yaml.find("${scenario_dir}")) != std::string::npos;)
+    yaml.replace(at, 15, scenarios_dir);
+  YAML::Node root = YAML::Load(yaml);
+  root["dds"]["transport"] = "shm,udp";
+  root["hosts"][kRobotPc]["address"] = vm.host_address;
+  root["hosts"][kCanPc]["address"] = vm.guest_address();
+  for (auto c : root["components"]) {
+    const auto name = c["name"].as<std::string>();
+    c["host"] = (name == "ft_board" || name == "ft_driver") ? kCanPc : kRobotPc;
+    if (c["params_file"])
+      c["params_file"] = scenarios_dir + "/" + c["params_file"].as<std::string>();
+  }
+  fs::create_directories(out.parent_path());
+  std::ofstream(out) << root;
+  return out.string();
+}
+
+// The overrides for a CAN path on emulated CPUs: they stall at times (50-60 ms gaps seen idle, a
+// 1.009 s one with both host cores busy under stress-ng), so the driver's and the verifier's
+// staleness thresholds are 5 s instead of 5 ms / 0.1 s (5 times the worst gap seen; the stale
+// aborts themselves are tested natively in verify_process_test, verification_test and, for the
+// driver, ft_vcan_vm_test). The wrench also arrives late (the driver's poll-to-answer latency: p99
+// 134 ms with both host cores busy), and the admittance push and the approach move on by speed x
+// latency x contact stiffness before they feel the force: at the real-time 10-20 mm/s into the
+// simulated 20000 N/m that overshot f_max (67 N of 60) under stress-ng, so the approach and the
+// push run at 3 mm/s (0.5 s of latency then costs 30 N), and the motions' state timeouts (10-15 s,
+// real-time figures) are 60-120 s. 200 Hz polling: at 1 kHz the emulated CPUs skip half the periods
+// anyway. A loaded host stretches the plans' IK solves (0.1-0.4 s idle) several times: plans get
+// 120 s.
+std::vector<std::string> overrides() {
+  std::vector<std::string> out;
+  for (const char* s :
+       {"ft_driver.stale_after_ms=5000", "ft_driver.rate_hz=200", "ik.max_time_budget=60",
+        "verify.ik_time_budget=30", "verify.wrench_timeout=5.0",
+        "verify.data=[plan_timeout_s=120, move_timeout_s=120, "
+        "approach_timeout_s=120, push_timeout_s=60, retract_timeout_s=120, "
+        "approach_speed_mps=0.003]",
+        "verify.push_speed_max=0.003"})
+    out.insert(out.end(), {"--set", s});
+  return out;
+}
+
+std::vector<std::string> launcher_argv(const std::string& scenario, const std::string& run_dir,
+                                       const std::optional<std::string>& host) {
+  std::vector<std::string> argv{bin("afford"), "scenario", "start", scenario, "--run-dir", run_dir};
+  if (host) argv.insert(argv.end(), {"--host", *host});
+  const auto o = overrides();
+  argv.insert(argv.end(), o.begin(), o.end());
+  return argv;
+}
+
+// The CAN PC: its launcher inside the vcan VM, on this test's DDS domain (the guest's environment
+// is empty), the source tree shared for the scenario's files, the build folder for the binaries.
+std::unique_ptr<Child> start_can_pc(const CanPcVm& vm, const std::string& scenario,
+                                    const std::string& run_dir) {
+  const fs::path build = fs::path(bin("afford")).parent_path().parent_path();
+  std::vector<std::string> argv{
+      "bash",        std::string(AFFORD_SOURCE_DIR) + "/tools/vcan-vm/run-in-vcan-vm.sh",
+      "--share",     AFFORD_SOURCE_DIR,
+      "--net",       vm.tap,
+      vm.guest_cidr, build.string(),
+      "env",         fmt::format("AFFORD_DOMAIN={}", afford::testing::claim_domain())};
+  const auto launcher = launcher_argv(scenario, run_dir, std::string(kCanPc));
+  argv.insert(argv.end(), launcher.begin(), launcher.end());
+  return std::make_unique<Child>(
+      argv, std::map<std::string, std::string>{{"VCAN_VM_TIMEOUT", kCanPcVmTimeoutS}});
+}
+
+std::string tail_of(const fs::path& file, size_t n) {
+  std::ifstream in(file);
+  std::stringstream text;
+  text << in.rdbuf();
+  const auto t = text.str();
+  return t.size() > n ? "..." + t.substr(t.size() - n) : t;
+}
 
 TEST(SwingDoor, LockedWingVerifiedFreeWingRejectedOverCan) {
-  if (!afford::hal::can::Socket::kernel_supports_can())
+  const auto vm = can_pc_vm();
+  if (!vm && !afford::hal::can::Socket::kernel_supports_can())
     GTEST_SKIP()
         << "this kernel has no SocketCAN: run through ctest's swing_door_vm_test (the vcan VM)";
-  if (if_nametoindex(kBus) == 0)
+  if (!vm && if_nametoindex(kBus) == 0)
     GTEST_SKIP() << "no " << kBus << " here (`ip link add vcan0 type vcan`)";
-  // UDP on localhost, no shared memory: the 64 MiB segments of a dozen participants do not fit the
-  // VM's /dev/shm (half of its 1 GiB).
-  setenv("AFFORD_TRANSPORT", "udp", 1);
 
   afford::Node node(afford::Node::Options{"swing-door-test", std::nullopt, std::nullopt});
   std::mutex m;
@@ -76,67 +191,30 @@ TEST(SwingDoor, LockedWingVerifiedFreeWingRejectedOverCan) {
       },
       afford::Qos::events());
 
-  // The scenario as a user deploys it (scenarios/swing-door.yaml), with overrides for the emulator:
-  // its CPUs stall at times (50-60 ms gaps seen idle, a 0.305 s one while Ipopt ran in CI, and a
-  // 1.009 s one with both host cores busy under stress-ng, which aborted a try as "wrench stale"),
-  // so the driver's and the verifier's staleness thresholds are 5 s here instead of 5 ms / 0.1 s
-  // (5 times the worst gap seen; the stale aborts themselves are tested natively in
-  // verify_process_test, verification_test and, for the driver, ft_vcan_vm_test). The wrench also
-  // arrives late there (the driver's poll-to-answer latency: p99 134 ms with both host cores busy),
-  // and the admittance push and the approach move on by speed x latency x contact stiffness before
-  // they feel the force: at the real-time 10-20 mm/s into the simulated 20000 N/m that overshot
-  // f_max (67 N of 60) under stress-ng, so the approach and the push run at 3 mm/s here (0.5 s of
-  // latency then costs 30 N). 200 Hz polling
-  // (the wrench is a chart event each: at 1 kHz the emulated CPUs skip half the periods anyway)
-  // leaves the IK more of them. Ipopt runs 20-600 times slower there than natively (a 60-140 ms
-  // solve takes seconds; perception 0.4-1.3 s a frame instead of 40 ms; the locked wing's two
-  // solves from where the free wing's try left the arm took 48 s and 84 s in a CI run): the IK gets
-  // 550 s a request, the plan state 1200 s (a loaded host), the camera renders a frame every 10 s
-  // (the first one is all the verification needs). The motions' state timeouts (10-15 s, real-time
-  // figures) are 60-120 s: with both host cores busy the free wing's approach ran past 10 s
-  // ("timeout in approach").
-  const std::string scenario = std::string(AFFORD_SCENARIOS_DIR) + "/swing-door.yaml";
-  ASSERT_TRUE(std::filesystem::exists(scenario))
-      << scenario << " is not visible here (in the vcan VM the source tree must be shared: "
-      << "tools/vcan-vm/run-in-vcan-vm.sh --share SOURCE_DIR)";
-  const std::string run_dir = "/tmp/afford-swing-door-" + std::to_string(::getpid());
-  Child launcher({bin("afford"),
-                  "scenario",
-                  "start",
-                  scenario,
-                  "--run-dir",
-                  run_dir,
-                  "--set",
-                  "dds.transport=udp",
-                  "--set",
-                  "ft_driver.stale_after_ms=5000",
-                  "--set",
-                  "ft_driver.rate_hz=200",
-                  "--set",
-                  "ik.max_time_budget=600",
-                  "--set",
-                  "verify.ik_time_budget=550",
-                  "--set",
-                  "verify.wrench_timeout=5.0",
-                  "--set",
-                  "verify.data=[plan_timeout_s=1200, move_timeout_s=120, "
-                  "approach_timeout_s=120, push_timeout_s=60, retract_timeout_s=120, "
-                  "approach_speed_mps=0.003]",
-                  "--set",
-                  "verify.push_speed_max=0.003",
-                  "--set",
-                  "camera.rate_hz=0.1"});
+  // The scenario as a user deploys it (scenarios/swing-door.yaml), on one host or two PCs; the
+  // run folders in the build folder, which the VM shares (its /tmp is its own).
+  const fs::path build = fs::path(bin("afford")).parent_path().parent_path();
+  const fs::path run_dir = build / "test-runs" / ("swing-door-" + std::to_string(::getpid()));
+  std::string scenario = std::string(AFFORD_SCENARIOS_DIR) + "/swing-door.yaml";
+  ASSERT_TRUE(fs::exists(scenario)) << scenario << " is not visible here";
+  std::unique_ptr<Child> can_pc;
+  if (vm) {
+    scenario = two_pc_scenario(AFFORD_SCENARIOS_DIR, *vm, run_dir / "swing-door-two-pcs.yaml");
+    can_pc = start_can_pc(*vm, scenario, (run_dir / kCanPc).string());
+  }
+  Child launcher(launcher_argv(scenario, (run_dir / kRobotPc).string(),
+                               vm ? std::optional<std::string>(kRobotPc) : std::nullopt));
 
-  // Two tries of 15-130 s each on idle emulated CPUs, after perception and the IK's start; no
-  // longer than the launcher lives (it ends at once on a missing or malformed file).
-  bool launcher_ended = false;
+  // Two tries, after perception and the IK's start; no longer than the launchers live (they end at
+  // once on a missing or malformed file).
+  bool ended = false;
   std::string waited;
   {
     std::unique_lock lock(m);
     const auto start = std::chrono::steady_clock::now();
-    while (results.size() < 2 && !launcher_ended) {
+    while (results.size() < 2 && !ended) {
       cv.wait_for(lock, 500ms);
-      launcher_ended = !launcher.running();
+      ended = !launcher.running() || (can_pc && !can_pc->running());
       const auto now = std::chrono::steady_clock::now();
       if (now - last_progress > kNoProgress)
         waited =
@@ -147,28 +225,37 @@ TEST(SwingDoor, LockedWingVerifiedFreeWingRejectedOverCan) {
       if (!waited.empty()) break;
     }
   }
-  const int rc = launcher.wait(60s);
+  // The robot PC's launcher ends with the verification; not when the CAN PC ended first.
+  const int rc = (can_pc && !can_pc->running()) ? launcher.stop() : launcher.wait(60s);
+  int can_pc_rc = 0;
+  if (can_pc) {
+    // The scenario ended on this PC with the verification; the CAN PC's launcher is stopped over
+    // DDS, as `afford scenario stop --host` does on a robot.
+    afford::testing::run(
+        {bin("afford"), "scenario", "stop", scenario, "--host", kCanPc, "--wait", "10"}, 60s);
+    can_pc_rc = can_pc->wait(kCanPcStop);
+  }
   const auto logs = [&] {
     std::string out = "--- launcher:\n" + launcher.stdout_text() + launcher.stderr_text();
-    for (const auto& f : std::filesystem::recursive_directory_iterator(run_dir)) {
-      if (f.path().extension() != ".log") continue;
-      std::ifstream in(f.path());
-      std::stringstream text;
-      text << in.rdbuf();
-      const auto t = text.str();
-      out += "--- " + f.path().filename().string() + ":\n" +
-             (t.size() > 3000 ? "..." + t.substr(t.size() - 3000) : t);
-    }
+    if (can_pc)
+      out += "--- the CAN PC (vcan VM):\n" + can_pc->stdout_text() + can_pc->stderr_text();
+    if (!fs::exists(run_dir)) return out;
+    for (const auto& f : fs::recursive_directory_iterator(run_dir))
+      if (f.path().extension() == ".log")
+        out += "--- " + f.path().filename().string() + ":\n" + tail_of(f.path(), 3000);
     return out;
   };
   std::lock_guard lock(m);
   ASSERT_GE(results.size(), 2u) << "waited for 2 verification results on afford/verification/result"
-                                << (launcher_ended ? ": the launcher ended first (exit " +
-                                                         std::to_string(rc) + ")\n"
-                                                   : ": " + waited + "\n")
+                                << (ended
+                                        ? fmt::format(": a launcher ended first (exit {}, the CAN "
+                                                      "PC's {})\n",
+                                                      rc, can_pc_rc)
+                                        : ": " + waited + "\n")
                                 << logs();
   EXPECT_EQ(rc, 0) << "afford-verify ends when its queue is done, and the scenario with it\n"
                    << logs();
+  EXPECT_EQ(can_pc_rc, 0) << "the CAN PC's launcher, stopped over DDS\n" << logs();
   int locked = 0, free = 0;
   for (const auto& r : results) {
     std::printf(
@@ -194,6 +281,9 @@ TEST(SwingDoor, LockedWingVerifiedFreeWingRejectedOverCan) {
   // The experiment can be followed live: the transitions of both tries came over DDS.
   EXPECT_GE(std::count(transitions.begin(), transitions.end(), "approach->push"), 1);
   EXPECT_GE(std::count(transitions.begin(), transitions.end(), "retract->report"), 2);
+  if (HasFailure()) return;
+  std::error_code ec;
+  fs::remove_all(run_dir, ec);  // kept only when it failed
 }
 
 }  // namespace

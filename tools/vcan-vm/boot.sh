@@ -39,6 +39,7 @@ vm_write_ctl() {  # vm_write_ctl HOSTDIR SHARE... -- COMMAND...: the guest's ins
   while [ "$1" != -- ]; do printf '%s\n' "$1" >> "$vm_ctl/shares"; shift; done
   shift
   printf '%s\n' "$fault" > "$vm_ctl/fault"
+  printf '%s\n' "${VCAN_VM_NET_CIDR:-}" > "$vm_ctl/net"
   {
     printf 'cd %q || { echo "vcan-vm: no folder %q in the guest"; exit 126; }\n' "$dir" "$dir"
     echo 'echo started > /run/vcan-vm/started'
@@ -54,7 +55,10 @@ vm_qemu_start() {  # vm_qemu_start IMAGE_DIR HOSTDIR
   # Real KVM only where the CPU shows VT-x/AMD-V: a paravirtual /dev/kvm without them cannot run a
   # stock kernel (it stalls in early boot), so such hosts use TCG, the emulated CPUs.
   if [ -w /dev/kvm ] && grep -qwE 'vmx|svm' /proc/cpuinfo; then accel=kvm cpu=host; fi
-  local p9=security_model=none
+  local p9=security_model=none net=()
+  # --net: a virtio NIC on the caller's tap device (no QEMU scripts: the caller configured it).
+  [ -z "${VCAN_VM_NET_TAP:-}" ] || net=(-netdev "tap,id=net0,ifname=$VCAN_VM_NET_TAP,script=no,downscript=no"
+                                      -device virtio-net-pci,netdev=net0)
   qemu-system-x86_64 -M pc -accel "${VCAN_VM_ACCEL:-$accel}" -cpu "$cpu" \
     -smp "${VCAN_VM_SMP:-2}" -m "${VCAN_VM_MEM:-1024}" -nodefaults -no-user-config -display none \
     -no-reboot -serial "file:$vm_ctl/console.log" -kernel "$image/vmlinux" \
@@ -64,7 +68,7 @@ vm_qemu_start() {  # vm_qemu_start IMAGE_DIR HOSTDIR
     -fsdev "local,id=hostroot,path=/,$p9,readonly=on,multidevs=remap" \
     -device virtio-9p-pci,fsdev=hostroot,mount_tag=hostroot \
     -fsdev "local,id=work,path=$dir,$p9" -device virtio-9p-pci,fsdev=work,mount_tag=work \
-    -fsdev "local,id=ctl,path=$vm_ctl,$p9" -device virtio-9p-pci,fsdev=ctl,mount_tag=ctl \
+    -fsdev "local,id=ctl,path=$vm_ctl,$p9" -device virtio-9p-pci,fsdev=ctl,mount_tag=ctl "${net[@]}" \
     < /dev/null > "$vm_ctl/qemu.log" 2>&1 &
   vm_qemu_pid=$!
   : > "$vm_ctl/out.log"

@@ -24,6 +24,12 @@ fail() {
   poweroff -f
 }
 
+# --net: eth0 (the virtio NIC on the host's tap) with the host's address for the guest.
+cidr=$(cat /ctl/net 2>/dev/null)
+if [ -n "$cidr" ]; then
+  ip link set eth0 up && ip addr add "$cidr" dev eth0 || fail "--net: eth0 did not take $cidr"
+fi
+
 R=/mnt/root
 mount -t 9p -o "$p9,ro,cache=loose" hostroot "$R" || fail "the host's / did not mount"
 # A second view of the host's / without the tmpfs mounted over its /tmp below: the shared folders

@@ -9,7 +9,7 @@
 #   emulated CPUs the in-guest decompression costs seconds on every boot.
 
 # The modules the guest loads, with their dependencies resolved by modprobe at build time.
-readonly VM_MODULES="can can-raw can-bcm can-gw vcan vxcan 9p 9pnet_virtio virtio_console virtio_pci"
+readonly VM_MODULES="can can-raw can-bcm can-gw vcan vxcan 9p 9pnet_virtio virtio_console virtio_pci virtio_net"
 
 vm_cache_root() {
   echo "${VCAN_VM_CACHE:-${XDG_CACHE_HOME:-${HOME:-/root}/.cache}/afford/vcan-vm}"
