@@ -97,13 +97,17 @@ afford_target_warnings(afford_scene_accuracy)
 afford_test(perception_accuracy_test unit SOURCES perception/perception_accuracy_test.cpp
             LIBS afford_scene_accuracy fmt::fmt TIMEOUT 300)
 target_compile_definitions(perception_accuracy_test PRIVATE AFFORD_SCENES_DIR="${AFFORD_SCENES_DIR}")
+# Issue 18, point 1: the head camera's pose from the robot's states at each cloud's stamp.
+afford_test(head_scan_test integration SOURCES perception/head_scan_test.cpp
+            LIBS afford_perception_sim afford_sim afford_robot TIMEOUT 300)
+target_compile_definitions(head_scan_test PRIVATE AFFORD_SCENES_DIR="${AFFORD_SCENES_DIR}")
 afford_test(perception_realdata_test unit SOURCES perception/perception_realdata_test.cpp LIBS afford_perception
             TIMEOUT 300)
 afford_test(perception_input_test unit SOURCES perception/perception_input_test.cpp
             LIBS afford_scene_accuracy afford_perception afford_sim afford_util)
 target_compile_definitions(perception_input_test PRIVATE AFFORD_SCENES_DIR="${AFFORD_SCENES_DIR}")
 afford_test(perception_process_test integration DDS SOURCES perception/perception_process_test.cpp
-            LIBS afford_scene_accuracy afford_perception_msg afford_core TIMEOUT 180)
+            LIBS afford_scene_accuracy afford_perception_msg afford_robot afford_core TIMEOUT 180)
 target_compile_definitions(perception_process_test PRIVATE AFFORD_SCENES_DIR="${AFFORD_SCENES_DIR}")
 add_test(NAME perceive_cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/perception/perceive_cli_test.sh ${CMAKE_BINARY_DIR}/bin
                                         ${AFFORD_SCENES_DIR})

@@ -19,7 +19,7 @@ target_link_libraries(afford_perception_msg PUBLIC afford_perception afford_msgs
 afford_target_warnings(afford_perception_msg)
 
 add_executable(afford-perception src/perception_main.cpp)
-target_link_libraries(afford-perception PRIVATE afford_perception_msg afford_core fmt::fmt)
+target_link_libraries(afford-perception PRIVATE afford_perception_msg afford_robot_msg afford_core fmt::fmt)
 afford_target_warnings(afford-perception)
 
 # Rendered scene views as perception input (header only; for the CLI, benchmarks and tests).

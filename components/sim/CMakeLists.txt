@@ -10,7 +10,7 @@ target_compile_options(afford_sim PRIVATE -O3)
 set(AFFORD_SCENES_DIR ${CMAKE_CURRENT_SOURCE_DIR}/scenes CACHE INTERNAL "shipped scene files")
 
 add_executable(afford-sim-camera src/camera_main.cpp)
-target_link_libraries(afford-sim-camera PRIVATE afford_sim afford_core)
+target_link_libraries(afford-sim-camera PRIVATE afford_sim afford_core afford_robot_msg)
 afford_target_warnings(afford-sim-camera)
 
 add_executable(afford-sim-robot src/robot_main.cpp)

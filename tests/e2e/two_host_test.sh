@@ -51,10 +51,13 @@ run_host 2 & pc2=$!
 # Status from pc1 while both run: every component of both hosts (a bounded poll: discovery has no
 # event to wait for; pc2's planner may end its scenario first, then pc2's components are gone).
 for _ in $(seq 100); do [ -s "$LOGDIR/pc1.pid" ] && grep -q "perception: started" "$LOGDIR/pc1.log" && break; sleep 0.1; done
+# Until every component of both hosts is seen (seen=1), or, once pc2 has ended, at least pc1's own
+# (a loaded host: discovery within one --wait 3 is not guaranteed); 20 tries at most.
 seen=0
+pc1_seen() { grep -q "^camera *pc1 *alive" "$LOGDIR/status.txt" && grep -q "^(launcher) *pc1 *alive" "$LOGDIR/status.txt"; }
 for _ in $(seq 20); do
-  kill -0 $pc2 2>/dev/null || break
   if on_host 1 "$bin/afford" scenario status "$file" --wait 3 >"$LOGDIR/status.txt" 2>&1; then seen=1; break; fi
+  if ! kill -0 $pc2 2>/dev/null && pc1_seen; then break; fi
 done
 cat "$LOGDIR/status.txt"
 grep -q "^camera *pc1 *alive" "$LOGDIR/status.txt" || fail "status from pc1 does not see pc1's camera"

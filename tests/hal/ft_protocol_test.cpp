@@ -289,6 +289,22 @@ TEST(FtDriver, ReadsTheBoardAndTurnsGaugesIntoTheWrench) {
   EXPECT_EQ(d.counters().samples, 1u);
 }
 
+// Every answer comes after the driver gave up on it and asked again (a loaded host: seen in the
+// vcan VM under stress-ng, where a late row made the wrench 6658 times off). The answers to a
+// calibration row do not name the row, so without the driver's fences the second request's late
+// answers to row r would be taken for row r + 1's.
+TEST(FtDriver, LateCalibrationAnswersAreNotTakenForTheNextRow) {
+  BoardOnMemoryBus bus;
+  bus.lag_requests = 1;
+  bus.wrench = test_wrench();
+  ft::DriverOptions o;
+  o.query_timeout = std::chrono::milliseconds(2);
+  ft::FtDriver d(bus, o);
+  d.initialize();
+  EXPECT_EQ(d.info().calibration.matrix, ft::example_calibration().matrix);
+  EXPECT_EQ(d.info().serial, "FT24092");
+}
+
 TEST(FtDriver, SecondCalibrationAndUnitsOfTheBoard) {
   ft::BoardConfig cfg;
   auto c2 = hand_calibration();

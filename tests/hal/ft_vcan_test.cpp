@@ -226,16 +226,21 @@ TEST_F(FtOnVcan, OneKilohertzForTenSecondsWithoutLoss) {
   // idle host (docs/performance.md); with both host cores busy (stress-ng --cpu 2 beside the
   // suite) 4 of 2779, 8 of 2390 and 72 of 2572 polls (0.1-2.8 %); the bound is 10 %.
   EXPECT_GE(samples + missing + late + 1, polls) << j.dump();
-  EXPECT_LE(missing + late, polls / 10) << j.dump();
+  // A re-initialisation (the VM stalled past reinit_after_ms: 50 of them in 10 s in one loaded run)
+  // abandons the polls outstanding then; their answers, when they come, are late frames too.
+  const uint64_t abandoned = j["abandoned_polls"];
+  EXPECT_LE(missing + late, polls / 10 + 2 * abandoned) << j.dump();
   EXPECT_EQ(j["kernel_drops"], 0);
   // 10 s at 1 kHz: the loop keeps its absolute schedule, skipping only periods it overran.
   // Every period of the 10 s is accounted for: polled, or skipped because the loop was late
   // (the emulated VM stalls for milliseconds at times; docs/performance.md has the figures).
-  const uint64_t overruns = j["overruns"];
+  // A stall of the VM longer than reinit_after_ms makes the driver read the board again: those
+  // periods are unpolled (19 times in one loaded run, 452 periods). The sum is exact but for the
+  // period under way at either end and the clock read between the last period and the summary.
+  const uint64_t overruns = j["overruns"], unpolled = j["unpolled_periods"];
   const double periods = j["polling_s"].get<double>() * 1000.0;
-  // (3 %: a stall of the VM longer than reinit_after_ms makes the driver read the board again,
-  // and those periods are neither polled nor overruns.)
-  EXPECT_NEAR(static_cast<double>(polls + overruns), periods, periods * 0.03) << j.dump();
+  EXPECT_NEAR(static_cast<double>(polls + overruns + unpolled), periods, 3.0 + periods * 0.002)
+      << j.dump();
   EXPECT_GT(periods, 9000.0) << "start-up took more than a second";
   std::cout << "[ft 1 kHz] achieved " << samples / 10.0 << " samples/s, " << overruns
             << " periods skipped\n";

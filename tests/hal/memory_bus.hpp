@@ -19,8 +19,14 @@ class BoardOnMemoryBus final : public can::Bus {
     if (!powered) return can::SendStatus::ok;
     auto answers = board.answer(f, wrench);
     faults.apply(answers);
+    for (auto& a : answers) a.stamp_ns = ++clock_ns;
+    if (lag_requests > 0) {  // this request's answers wait; the oldest waiting ones come now
+      lagging.push_back(answers);
+      if (static_cast<int>(lagging.size()) <= lag_requests) return can::SendStatus::ok;
+      answers = lagging.front();
+      lagging.pop_front();
+    }
     for (auto& a : answers) {
-      a.stamp_ns = ++clock_ns;
       if (hold_answers)
         held.push_back(a);
       else
@@ -46,6 +52,10 @@ class BoardOnMemoryBus final : public can::Bus {
   bool powered = true;               ///< false: requests go unanswered
   bool down = false;                 ///< true: sends fail as on a downed interface
   bool hold_answers = false;
+  /// > 0: the answers to a request come only when that many more requests were sent (a board or
+  /// host so slow that every answer arrives after the driver gave up on it and asked again).
+  int lag_requests = 0;
+  std::deque<std::vector<can::Frame>> lagging;
   std::deque<can::Event> rx;
   std::vector<can::Frame> held, sent;
   int64_t clock_ns = 1'000'000'000;

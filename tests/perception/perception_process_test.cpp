@@ -8,8 +8,13 @@
 
 #include <afford/core/exit_codes.hpp>
 #include <afford/core/node.hpp>
+#include <afford/msg/eigen_conversions.hpp>
 #include <afford/msg/perception_traits.hpp>
+#include <afford/msg/robot_traits.hpp>
 #include <afford/msg/sensors_traits.hpp>
+#include <afford/msg/time.hpp>
+#include <afford/robot/kinematics.hpp>
+#include <afford/robot/stance.hpp>
 
 #include "scene_accuracy.hpp"
 #include "test_support.hpp"
@@ -138,6 +143,76 @@ TEST(PerceptionProcess, BadFramesAreSkippedAndTheNextOneIsProcessed) {
   ASSERT_EQ(inbox.got.size(), 1u) << "bad frames publish nothing";
   EXPECT_EQ(inbox.got[0].header().seq(), 4u) << "the source frame's header";
   EXPECT_GT(inbox.got[0].primitives().size(), 10u);
+  EXPECT_TRUE(perception.running());
+}
+
+// The cloud's frame is a link of the robot: each Primitives message carries X_WS and X_SC from the
+// robot's state at the cloud's stamp (here two states 20 ms apart around it, the head turned
+// between them: the pose is the interpolated one); a cloud with no state near its stamp is skipped
+// with a log line and the process goes on.
+TEST(PerceptionProcess, PrimitivesCarryTheRobotPoseAtTheCloudsStamp) {
+  afford::Node node(afford::Node::Options{"test", std::nullopt, std::nullopt});
+  Inbox inbox;
+  auto sub = listen(node, inbox, "test/primitives");
+  auto pub = node.publish<afford::msg::PointCloud>("test/points", afford::Qos::sensor(2));
+  auto states =
+      node.publish<afford::msg::RobotState>("afford/robot/state", afford::Qos::sensor(10));
+  Child perception({bin("afford-perception"), "--set", "cloud_topic=test/points", "--set",
+                    "primitives_topic=test/primitives", "--set", "gravity=[0, 8.9978, 3.9084]"});
+  ASSERT_TRUE(pub.wait_for_subscriptions(1, 20s)) << perception.stderr_text();
+  ASSERT_TRUE(states.wait_for_subscriptions(1, 20s)) << perception.stderr_text();
+  ASSERT_TRUE(sub.wait_for_publications(1, 20s)) << perception.stderr_text();
+  const auto scene = afford::sim::Scene::load(kScenes + "/staircase.yaml");
+  auto cloud = to_msg(afford::test::render_cloud(scene, "front_2m", 5), 1);
+  cloud.header().frame_id("head_camera");
+  const int64_t t = afford::msg::realtime_ns();
+  afford::msg::set_time(cloud.header().stamp(), t);
+  // No state yet: skipped, said so (best effort: sent again until the line shows).
+  bool said = false;
+  for (int attempt = 0; attempt < 20 && !said; ++attempt) {
+    pub.publish(cloud);
+    said = eventually(
+        [&] {
+          return perception.stderr_text().find("no robot pose at the cloud's stamp") !=
+                 std::string::npos;
+        },
+        500ms);
+  }
+  ASSERT_TRUE(said) << perception.stderr_text();
+
+  const auto robot = afford::robot::Robot::load(afford::robot::bundled_robot_path());
+  const auto& m = robot.model;
+  Eigen::Isometry3d X_WS = Eigen::Isometry3d::Identity();
+  X_WS.translation() = Eigen::Vector3d(0.3, -0.2, 0);
+  const auto state = [&](int64_t stamp, double yaw) {
+    afford::msg::RobotState s;
+    afford::msg::stamp(s.header(), 0, stamp);
+    s.X_WS(afford::msg::to_msg(X_WS));
+    s.joint_names(m.joint_names());
+    Eigen::VectorXd q = robot.description.rest_posture;
+    q[m.joint_index("neck_yaw")] = yaw;
+    s.positions(std::vector<double>(q.data(), q.data() + q.size()));
+    return s;
+  };
+  cloud.header().seq(2);
+  bool got = false;
+  for (int attempt = 0; attempt < 20 && !got; ++attempt) {
+    states.publish(state(t - 10'000'000, 0.2));
+    states.publish(state(t + 10'000'000, 0.4));
+    pub.publish(cloud);
+    got = inbox.wait_for(1, 500ms);
+  }
+  ASSERT_TRUE(got) << perception.stderr_text();
+  std::lock_guard lock(inbox.m);
+  const auto& p = inbox.got[0];
+  ASSERT_TRUE(p.has_robot_pose());
+  afford::robot::RobotData data(m);
+  Eigen::VectorXd q = robot.description.rest_posture;
+  q[m.joint_index("neck_yaw")] = 0.3;  // half way between the two states
+  afford::robot::forward_kinematics(m, data, q, afford::robot::stance_root(robot));
+  const Eigen::Isometry3d X_SC = afford::robot::frame_pose(m, data, m.link_index("head_camera"));
+  EXPECT_TRUE(afford::msg::from_msg(p.X_SC()).isApprox(X_SC, 1e-6));
+  EXPECT_TRUE(afford::msg::from_msg(p.X_WS()).isApprox(X_WS, 1e-9));
   EXPECT_TRUE(perception.running());
 }
 

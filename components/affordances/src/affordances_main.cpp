@@ -1,5 +1,7 @@
 // afford-affordances: turns every Primitives message into AffordanceHypotheses (Table 1 rules,
-// Eq. 5/6 on the reachability maps, best poses, TSRs).
+// Eq. 5/6 on the reachability maps, best poses, TSRs). X_SC, the sensor in the stance frame, is
+// the one a message carries (afford-perception's, from the robot's state at the cloud's stamp, for
+// a camera on the robot), else the fixed camera pose of the parameters (a camera not on the robot).
 #include <chrono>
 #include <numbers>
 
@@ -39,13 +41,15 @@ class Affordances final : public afford::Component {
         p.declare<double>("min_pose_distance_m", o.min_pose_distance_m,
                           "the best poses of a primitive at least this far apart (m, Sec. 3.3)",
                           {.min = 0, .max = 5});
-    // The camera in the stance frame until the robot state topic provides it (issue 9).
-    const auto cam_p =
-        p.declare<std::vector<double>>("camera_position_m", {0.05, 0.0, 1.55},
-                                       "camera position in the stance frame (m)", {.sizes = {3}});
-    const auto cam_t = p.declare<std::vector<double>>("camera_look_at_m", {1.0, 0.0, 0.9},
-                                                      "point the camera looks at, stance frame (m)",
-                                                      {.sizes = {3}});
+    // A camera not on the robot: its pose in the stance frame, for primitives that carry none.
+    const auto cam_p = p.declare<std::vector<double>>(
+        "camera_position_m", {0.05, 0.0, 1.55},
+        "fixed camera position in the stance frame (m; primitives without a robot pose)",
+        {.sizes = {3}});
+    const auto cam_t = p.declare<std::vector<double>>(
+        "camera_look_at_m", {1.0, 0.0, 0.9},
+        "point the fixed camera looks at, stance frame (m; primitives without a robot pose)",
+        {.sizes = {3}});
     const auto in_topic =
         p.declare<std::string>("primitives_topic", "afford/perception/primitives", "input topic");
     const auto out_topic =
@@ -83,10 +87,12 @@ class Affordances final : public afford::Component {
   void on_primitives(afford::ComponentContext& ctx, const afford::msg::Primitives& m) {
     try {
       const auto t0 = std::chrono::steady_clock::now();
-      const auto hs = gen_->generate(afford::perception::from_msg(m), X_SC_);
+      const auto pose = afford::perception::robot_pose_from_msg(m);
+      const Eigen::Isometry3d X_SC = pose ? pose->X_SC : X_SC_;
+      const auto hs = gen_->generate(afford::perception::from_msg(m), X_SC);
       const double ms =
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-      const auto out = aff::to_msg(hs, m.header(), X_SC_, ms);
+      const auto out = aff::to_msg(hs, m.header(), X_SC, ms);
       pub_.publish(out);
       if (frames_++ % 100 == 0) {
         AFFORD_LOG_INFO("frame {}: {} hypotheses, {} reachable, {:.1f} ms", m.header().seq(),
@@ -98,7 +104,7 @@ class Affordances final : public afford::Component {
     }
   }
 
-  Eigen::Isometry3d X_SC_ = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d X_SC_ = Eigen::Isometry3d::Identity();  // the fixed camera's
   std::unique_ptr<aff::HypothesisGenerator> gen_;
   uint64_t frames_ = 0;
   afford::Publisher<afford::msg::AffordanceHypotheses> pub_;

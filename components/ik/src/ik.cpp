@@ -10,6 +10,8 @@
 #include <optional>
 #include <stdexcept>
 
+#include <time.h>
+
 #include <fmt/format.h>
 #include <IpIpoptApplication.hpp>
 #include <IpTNLP.hpp>
@@ -22,6 +24,16 @@
 namespace afford::ik {
 
 namespace {
+
+// Now on a time budget's clock (s): this thread's CPU time, or the monotonic wall clock.
+double budget_now_s(BudgetClock clock) {
+  if (clock == BudgetClock::wall)
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+        .count();
+  timespec ts{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 // "name=value" onto Ipopt's option list: an integer, a number or a string option, whichever the
 // name takes (Ipopt refuses the other kinds).
@@ -188,16 +200,18 @@ class Problem : public Ipopt::TNLP {
     best_ = q0;
     have_ = false;
   }
-  /// Wall-clock end of this solve (Ipopt's max_cpu_time counts CPU time, and across
-  /// re-optimisations of one application).
-  void set_deadline(std::chrono::steady_clock::time_point t) { deadline_ = t; }
+  /// End of this solve on the budget's clock (Ipopt's own max_cpu_time counts the process's CPU
+  /// time, and across re-optimisations of one application).
+  void set_deadline(BudgetClock clock, double end_s) {
+    clock_ = clock;
+    deadline_s_ = end_s;
+  }
 
   bool intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index, Ipopt::Number, Ipopt::Number,
                              Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number,
                              Ipopt::Number, Ipopt::Number, Ipopt::Index, const Ipopt::IpoptData*,
                              Ipopt::IpoptCalculatedQuantities*) override {
-    return std::chrono::steady_clock::now() <
-           deadline_;  // false: Ipopt stops (User_Requested_Stop)
+    return budget_now_s(clock_) < deadline_s_;  // false: Ipopt stops (User_Requested_Stop)
   }
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
@@ -395,7 +409,8 @@ class Problem : public Ipopt::TNLP {
   Eigen::VectorXd best_;
   int n_ = 0, rows_ = 0;
   bool have_ = false;
-  std::chrono::steady_clock::time_point deadline_ = std::chrono::steady_clock::time_point::max();
+  BudgetClock clock_ = BudgetClock::thread_cpu;
+  double deadline_s_ = std::numeric_limits<double>::infinity();
 };
 
 }  // namespace
@@ -779,6 +794,7 @@ std::vector<Eigen::VectorXd> WholeBodyIk::seeds(const Request& req) const {
 
 Result WholeBodyIk::solve(const Request& req) const {
   const auto t0 = std::chrono::steady_clock::now();
+  const double budget_t0 = budget_now_s(options_.budget_clock);
   const auto& m = robot_.model;
   const std::vector<TargetData> targets = target_data(robot_.description, req);
   // A target on a foot (a step, Fig. 9/10) frees it: the other sole alone supports the robot.
@@ -799,8 +815,7 @@ Result WholeBodyIk::solve(const Request& req) const {
     }
   } release_guard{*this, ws};
   for (const auto& q0 : seeds(req)) {
-    const double elapsed =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double elapsed = budget_now_s(options_.budget_clock) - budget_t0;
     if (elapsed >= req.time_budget_s) break;
     if (!ws) {
       ws = acquire(sup.key, Problem::count_rows(right_fixed, targets, poly));
@@ -819,10 +834,8 @@ Result WholeBodyIk::solve(const Request& req) const {
     }
     Problem* nlp = Ipopt::GetRawPtr(ws->nlp);
     // At least 50 ms per seed, as before: a seed cut off at once would be a wasted set-up.
-    nlp->set_deadline(
-        std::chrono::steady_clock::now() +
-        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-            std::chrono::duration<double>(std::max(0.05, req.time_budget_s - elapsed))));
+    nlp->set_deadline(options_.budget_clock, budget_now_s(options_.budget_clock) +
+                                                 std::max(0.05, req.time_budget_s - elapsed));
     const Ipopt::ApplicationReturnStatus status =
         ws->optimized ? ws->app->ReOptimizeTNLP(ws->nlp) : ws->app->OptimizeTNLP(ws->nlp);
     ws->optimized = true;

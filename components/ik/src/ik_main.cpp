@@ -31,6 +31,14 @@ class IkService final : public afford::Component {
     ik::Options o;
     o.stance_width_m = p.declare<double>(
         "stance_width_m", 0.0, "distance of the soles (m; 0: as at rest, as the maps)", {.min = 0});
+    const auto clock = p.declare<std::string>(
+        "budget_clock", "cpu",
+        "what a request's time budget counts: cpu (the solver thread's CPU time: the same answer "
+        "on a loaded PC, later) or wall (elapsed time)",
+        {.custom = [](const std::string& v) {
+          return v == "cpu" || v == "wall" ? std::string() : std::string("give cpu or wall");
+        }});
+    o.budget_clock = clock == "wall" ? ik::BudgetClock::wall : ik::BudgetClock::thread_cpu;
     try {
       robot_ = std::make_unique<afford::robot::Robot>(afford::robot::Robot::load(robot_file));
     } catch (const afford::robot::ModelError& e) {

@@ -104,10 +104,24 @@ std::vector<Primitive> from_msg(const msg::Primitives& m) {
   return out;
 }
 
+std::optional<RobotPose> robot_pose_from_msg(const msg::Primitives& m) {
+  if (!m.has_robot_pose()) return std::nullopt;
+  try {
+    return RobotPose{msg::from_msg(m.X_WS()), msg::from_msg(m.X_SC())};
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("primitives' robot pose: ") + e.what());
+  }
+}
+
 msg::Primitives to_msg(const SegmentationResult& r, const msg::Header& source,
-                       const Eigen::Vector3d& up_S) {
+                       const Eigen::Vector3d& up_S, const std::optional<RobotPose>& pose) {
   msg::Primitives out;
   out.header(source);
+  out.has_robot_pose(pose.has_value());
+  if (pose) {
+    out.X_WS(msg::to_msg(pose->X_WS));
+    out.X_SC(msg::to_msg(pose->X_SC));
+  }
   out.up(msg::to_msg(Eigen::Vector3d(up_S.normalized())));
   out.input_points(static_cast<uint32_t>(r.input_points));
   out.valid_points(static_cast<uint32_t>(r.valid_points));

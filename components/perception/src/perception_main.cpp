@@ -1,5 +1,9 @@
 // afford-perception: segments every point cloud of a topic into planes and cylinders and publishes
-// a Primitives message per frame. Gravity comes from an IMU topic or a parameter.
+// a Primitives message per frame. Gravity comes from an IMU topic or a parameter. With the robot's
+// state topic, a cloud whose frame is a link of the robot (a head camera) also says where the
+// robot and the sensor were at the cloud's stamp (the state interpolated at the stamp); such a
+// cloud with no state near its stamp is skipped with a log line.
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <mutex>
@@ -10,10 +14,14 @@
 #include <afford/core/geometry.hpp>
 #include <afford/core/log.hpp>
 #include <afford/msg/perception_traits.hpp>
+#include <afford/msg/robot_traits.hpp>
 #include <afford/msg/sensors_traits.hpp>
+#include <afford/msg/time.hpp>
 #include <afford/perception/messages.hpp>
 #include <afford/perception/params.hpp>
 #include <afford/perception/segmentation.hpp>
+#include <afford/robot/messages.hpp>
+#include <afford/robot/robot_tracker.hpp>
 
 namespace {
 
@@ -43,6 +51,11 @@ class Perception final : public afford::Component {
                                                   "IMU topic (when gravity is empty)");
     const auto out_topic =
         p.declare<std::string>("primitives_topic", "afford/perception/primitives", "output topic");
+    const auto state_topic = p.declare<std::string>(
+        "state_topic", "afford/robot/state",
+        "robot state topic: the sensor's pose at each cloud's stamp (empty: none, offline)");
+    const auto robot_file = p.declare<std::string>("robot", afford::robot::bundled_robot_path(),
+                                                   "robot description YAML (with state_topic)");
     if (!gravity.empty()) {
       const Eigen::Vector3d g(gravity[0], gravity[1], gravity[2]);
       if (!g.allFinite() || g.norm() < 1e-6)
@@ -82,8 +95,11 @@ class Perception final : public afford::Component {
           },
           afford::Qos::sensor(20));
     }
-    AFFORD_LOG_INFO("segmenting '{}' -> '{}', gravity from {}", cloud_topic, out_topic,
-                    fixed_up_ ? "the gravity parameter" : "'" + imu_topic + "'");
+    if (!state_topic.empty()) subscribe_states(ctx, state_topic, robot_file);
+    AFFORD_LOG_INFO("segmenting '{}' -> '{}', gravity from {}, the sensor's pose from {}",
+                    cloud_topic, out_topic,
+                    fixed_up_ ? "the gravity parameter" : "'" + imu_topic + "'",
+                    state_topic.empty() ? "nowhere (no state_topic)" : "'" + state_topic + "'");
   }
 
   void run(afford::ComponentContext& ctx) override {
@@ -109,6 +125,40 @@ class Perception final : public afford::Component {
   }
 
  private:
+  void subscribe_states(afford::ComponentContext& ctx, const std::string& topic,
+                        const std::string& robot_file) {
+    try {
+      tracker_ = std::make_unique<afford::robot::RobotTracker>(
+          std::make_shared<const afford::robot::Robot>(afford::robot::Robot::load(robot_file)));
+    } catch (const afford::robot::ModelError& e) {
+      throw afford::ParameterError(e.what());
+    }
+    state_sub_ = ctx.node().subscribe<afford::msg::RobotState>(
+        topic,
+        [this](const afford::msg::RobotState& m) {
+          try {
+            tracker_->add(afford::robot::timed_state_from_msg(m, tracker_->robot().model));
+          } catch (const std::invalid_argument& e) {
+            if (bad_states_++ % 100 == 0)
+              AFFORD_LOG_WARN("robot state refused ({} so far): {}", bad_states_, e.what());
+          }
+        },
+        afford::Qos::sensor(10));
+  }
+
+  // The robot's pose at the cloud's stamp: none without a state topic or for a cloud whose frame is
+  // no link of the robot (a camera fixed in the room); InputError when the states do not cover the
+  // stamp of a sensor on the robot.
+  std::optional<per::RobotPose> robot_pose(const afford::msg::Header& h) const {
+    if (!tracker_ || !tracker_->has_frame(h.frame_id())) return std::nullopt;
+    std::string why;
+    const auto at = tracker_->at(afford::msg::to_ns(h.stamp()), h.frame_id(), &why);
+    if (!at)
+      throw per::InputError(fmt::format("no robot pose at the cloud's stamp: {}",
+                                        why.empty() ? "no robot state yet" : why));
+    return per::RobotPose{at->X_WS, at->X_SF};
+  }
+
   void process(afford::ComponentContext& ctx, const afford::msg::PointCloud& frame,
                const Eigen::Vector3d& up) {
     try {
@@ -117,8 +167,9 @@ class Perception final : public afford::Component {
             fmt::format("no IMU sample in the last {} s: gravity unknown", imu_max_age_s_));
       }
       const per::Cloud cloud = per::from_msg(frame);
+      const auto pose = robot_pose(frame.header());
       const auto result = segmenter_->segment(cloud, up);
-      pub_.publish(per::to_msg(result, frame.header(), up));
+      pub_.publish(per::to_msg(result, frame.header(), up, pose));
       ++frames_;
       if (frames_ == 1 || frames_ % 100 == 0) {
         AFFORD_LOG_INFO("frame {}: {} primitives in {:.1f} ms ({} frames dropped while busy)",
@@ -144,8 +195,10 @@ class Perception final : public afford::Component {
   Eigen::Vector3d imu_up_I_ = Eigen::Vector3d::Zero();
   std::chrono::steady_clock::time_point imu_time_;
   uint64_t dropped_ = 0, bad_imu_ = 0, frames_ = 0, errors_ = 0;
+  std::atomic<uint64_t> bad_states_{0};
+  std::unique_ptr<afford::robot::RobotTracker> tracker_;  // with state_topic
   afford::Publisher<afford::msg::Primitives> pub_;
-  afford::Subscription cloud_sub_, imu_sub_;
+  afford::Subscription cloud_sub_, imu_sub_, state_sub_;
 };
 
 }  // namespace

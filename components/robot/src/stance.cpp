@@ -25,4 +25,10 @@ Stance double_support_stance(const Robot& robot, double width_m, const std::stri
   return s;
 }
 
+Root stance_root(const Robot& robot, const Eigen::Isometry3d& X_WS) {
+  const auto stance = double_support_stance(robot);
+  const auto& lf = robot.description.end_effector("left_foot");
+  return Root{lf.link, X_WS * stance.X_S_left * lf.X_LE.inverse()};
+}
+
 }  // namespace afford::robot

@@ -1,5 +1,9 @@
 // afford-sim-camera: a simulated RGB-D camera in a scene. Publishes organized point clouds
-// (afford/camera/points) at a set rate and an IMU (afford/camera/imu) rigidly mounted on it.
+// (afford/camera/points) at a set rate and an IMU (afford/camera/imu) rigidly mounted on it. The
+// camera is fixed in the scene, or (mount: a link of the robot, e.g. head_camera) rides on the
+// simulated robot: each frame is rendered from that link's pose in the robot's newest state
+// (afford/robot/state) and stamped with that state's time, so the stamp says exactly where the
+// camera was (issue 18, point 1).
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -10,8 +14,11 @@
 #include <afford/core/geometry.hpp>
 #include <afford/core/log.hpp>
 #include <afford/core/random.hpp>
+#include <afford/msg/robot_traits.hpp>
 #include <afford/msg/sensors_traits.hpp>
 #include <afford/msg/time.hpp>
+#include <afford/robot/messages.hpp>
+#include <afford/robot/robot_tracker.hpp>
 #include <afford/sim/camera.hpp>
 #include <afford/sim/raycast.hpp>
 #include <afford/sim/scene.hpp>
@@ -20,6 +27,7 @@ namespace {
 
 namespace sim = afford::sim;
 constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr const char* kDefaultFrameId = "camera_optical";
 
 Eigen::Matrix3d rpy(const std::vector<double>& v) {
   return afford::rpy_to_matrix(v[0] * kDeg, v[1] * kDeg, v[2] * kDeg);
@@ -35,7 +43,17 @@ class SimCamera final : public afford::Component {
           return s.empty() ? std::string("give a scene file") : std::string();
         }});
     const auto view = p.declare<std::string>(
-        "camera", "", "camera view of the scene (or give position and look_at)");
+        "camera", "", "camera view of the scene (or give position and look_at, or mount)");
+    const auto mount = p.declare<std::string>(
+        "mount", "", "link of the robot the camera rides on (e.g. head_camera; empty: fixed)");
+    const auto robot_file = p.declare<std::string>("robot", afford::robot::bundled_robot_path(),
+                                                   "robot description YAML (with mount)");
+    const auto state_topic = p.declare<std::string>("state_topic", "afford/robot/state",
+                                                    "robot state topic (with mount)");
+    state_max_age_ns_ = static_cast<int64_t>(
+        1e9 * p.declare<double>("state_max_age_s", 0.5,
+                                "skip a frame when the newest robot state is older (s, with mount)",
+                                {.min = 0.001}));
     const auto position =
         p.declare<std::vector<double>>("position", {}, "camera position in the world (m)");
     const auto look_at =
@@ -54,7 +72,8 @@ class SimCamera final : public afford::Component {
     seed_ = static_cast<uint64_t>(p.declare<int64_t>("seed", 1, "noise seed", {.min = 0}));
     frames_ = p.declare<int64_t>("frames", 0, "stop after this many clouds (0: run until stopped)",
                                  {.min = 0});
-    frame_id_ = p.declare<std::string>("frame_id", "camera_optical", "frame of the points");
+    frame_id_ = p.declare<std::string>("frame_id", kDefaultFrameId,
+                                       "frame of the points (with mount: the mount's name)");
     imu_frame_id_ = p.declare<std::string>("imu_frame_id", "camera_imu", "frame of the IMU");
     const auto cloud_topic =
         p.declare<std::string>("cloud_topic", "afford/camera/points", "point cloud topic");
@@ -62,7 +81,13 @@ class SimCamera final : public afford::Component {
 
     try {
       scene_ = sim::Scene::load(scene_file);
-      if (!position.empty() || !look_at.empty()) {
+      if (!mount.empty()) {
+        tracker_ = std::make_unique<afford::robot::RobotTracker>(
+            std::make_shared<const afford::robot::Robot>(afford::robot::Robot::load(robot_file)));
+        tracker_->robot().model.link_index(mount);  // throws ModelError naming the model
+        mount_ = mount;
+        if (frame_id_ == kDefaultFrameId) frame_id_ = mount;  // the cloud's frame is the link's
+      } else if (!position.empty() || !look_at.empty()) {
         if (position.size() != 3 || look_at.size() != 3)
           throw afford::ParameterError("position and look_at take 3 numbers each");
         X_WC_ = sim::look_at({position[0], position[1], position[2]},
@@ -78,6 +103,8 @@ class SimCamera final : public afford::Component {
       camera_ = std::make_unique<sim::Camera>(k, n);
     } catch (const sim::SceneError& e) {
       throw afford::ParameterError(e.what());
+    } catch (const afford::robot::ModelError& e) {
+      throw afford::ParameterError(e.what());
     } catch (const std::invalid_argument& e) {
       throw afford::ParameterError(e.what());
     }
@@ -86,6 +113,15 @@ class SimCamera final : public afford::Component {
     cloud_pub_ = ctx.node().publish<afford::msg::PointCloud>(cloud_topic, afford::Qos::sensor(2));
     if (imu_rate_hz_ > 0)
       imu_pub_ = ctx.node().publish<afford::msg::Imu>(imu_topic, afford::Qos::sensor(20));
+    if (tracker_) {
+      state_sub_ = ctx.node().subscribe<afford::msg::RobotState>(
+          state_topic, [this](const afford::msg::RobotState& m) { on_state(m); },
+          afford::Qos::sensor(10));
+      AFFORD_LOG_INFO("scene '{}' ({} objects), camera on the robot's {} ('{}'), {}x{} at {} Hz",
+                      scene_.name, scene_.objects.size(), mount, state_topic, k.width, k.height,
+                      rate_hz_);
+      return;
+    }
     AFFORD_LOG_INFO("scene '{}' ({} objects), camera at ({:.2f}, {:.2f}, {:.2f}), {}x{} at {} Hz",
                     scene_.name, scene_.objects.size(), X_WC_.translation().x(),
                     X_WC_.translation().y(), X_WC_.translation().z(), k.width, k.height, rate_hz_);
@@ -98,8 +134,10 @@ class SimCamera final : public afford::Component {
     m.header().frame_id(frame_id_);
     uint64_t seq = 0;
     ctx.every(std::chrono::nanoseconds(static_cast<int64_t>(1e9 / rate_hz_)), [&] {
-      const auto frame = camera_->render(*caster_, X_WC_, seed_ + seq);
-      afford::msg::stamp(m.header(), seq);
+      const auto pose = pose_now();
+      if (!pose) return;
+      const auto frame = camera_->render(*caster_, pose->second, seed_ + seq);
+      afford::msg::stamp(m.header(), seq, pose->first);
       m.width(static_cast<uint32_t>(frame.width));
       m.height(static_cast<uint32_t>(frame.height));
       m.is_dense(false);
@@ -148,10 +186,33 @@ class SimCamera final : public afford::Component {
     return n;
   }
 
+  void on_state(const afford::msg::RobotState& m) {
+    try {
+      tracker_->add(afford::robot::timed_state_from_msg(m, tracker_->robot().model));
+    } catch (const std::invalid_argument& e) {
+      if (bad_states_++ % 100 == 0)
+        AFFORD_LOG_WARN("robot state refused ({} so far): {}", bad_states_, e.what());
+    }
+  }
+
+  // Where the camera is now and the stamp that says so: the fixed pose now, or the mount's pose
+  // in the newest robot state and that state's stamp. nullopt (a frame skipped, with a log line)
+  // while no recent state came.
+  std::optional<std::pair<int64_t, Eigen::Isometry3d>> pose_now(bool log_skip = true) {
+    const int64_t now = afford::msg::realtime_ns();
+    if (!tracker_) return std::pair{now, X_WC_};
+    const int64_t t = tracker_->newest_ns();
+    std::string why;
+    const auto at =
+        t > 0 && now - t <= state_max_age_ns_ ? tracker_->at(t, mount_, &why) : std::nullopt;
+    if (at) return std::pair{t, at->X_WF()};
+    if (log_skip && skipped_++ % 20 == 0)
+      AFFORD_LOG_WARN("frame skipped ({} so far): no robot state in the last {:.3f} s {}", skipped_,
+                      state_max_age_ns_ * 1e-9, why);
+    return std::nullopt;
+  }
+
   void imu_loop(afford::ComponentContext& ctx) {
-    // At rest an accelerometer measures the reaction to gravity: -g, in its own frame.
-    const Eigen::Vector3d a_I =
-        -(R_CI_.transpose() * X_WC_.linear().transpose() * scene_.gravity_W);
     afford::msg::Imu m;
     m.header().frame_id(imu_frame_id_);
     m.orientation_covariance()[0] = -1;  // no orientation estimate
@@ -162,13 +223,21 @@ class SimCamera final : public afford::Component {
     auto next = std::chrono::steady_clock::now();
     while (!stop_imu_ && !ctx.stop_requested()) {
       auto rng = afford::SplitMix64::for_item(seed_ ^ 0x1a2b3c, seq);
-      afford::msg::stamp(m.header(), seq);
+      next += period;
+      const auto pose = pose_now(false);  // the frames' skips are logged
+      if (!pose) {
+        std::this_thread::sleep_until(next);
+        continue;
+      }
+      // At rest an accelerometer measures the reaction to gravity: -g, in its own frame.
+      const Eigen::Vector3d a_I =
+          -(R_CI_.transpose() * pose->second.linear().transpose() * scene_.gravity_W);
+      afford::msg::stamp(m.header(), seq, pose->first);
       m.linear_acceleration().x(a_I.x() + imu_sigma_ * rng.normal());
       m.linear_acceleration().y(a_I.y() + imu_sigma_ * rng.normal());
       m.linear_acceleration().z(a_I.z() + imu_sigma_ * rng.normal());
       imu_pub_.publish(m);
       ++seq;
-      next += period;
       std::this_thread::sleep_until(next);
     }
   }
@@ -183,8 +252,13 @@ class SimCamera final : public afford::Component {
   int64_t frames_ = 0;
   std::string frame_id_, imu_frame_id_;
   std::atomic<bool> stop_imu_{false};
+  std::unique_ptr<afford::robot::RobotTracker> tracker_;  // with mount: the robot's states
+  std::string mount_;
+  int64_t state_max_age_ns_ = 500'000'000;
+  std::atomic<uint64_t> skipped_{0}, bad_states_{0};
   afford::Publisher<afford::msg::PointCloud> cloud_pub_;
   afford::Publisher<afford::msg::Imu> imu_pub_;
+  afford::Subscription state_sub_;
 };
 
 }  // namespace

@@ -2,6 +2,7 @@
 // (afford/robot/trajectory) within the URDF's speed and position limits, moves an end effector's
 // TCP at a Cartesian velocity (afford/robot/cartesian_velocity, using that end effector's joint
 // groups), and publishes the robot state with every TCP pose (afford/robot/state).
+#include <cmath>
 #include <mutex>
 
 #include <afford/core/component.hpp>
@@ -43,6 +44,8 @@ class SimRobot final : public afford::Component {
     const double speed_scale =
         p.declare<double>("speed_scale", 0.5, "fraction of the URDF joint speed limits used",
                           {.min = 0.01, .max = 1});
+    const auto posture = p.declare<std::vector<std::string>>(
+        "posture", {}, "joints away from the rest posture at the start: name=value (rad or m)");
     const auto groups = p.declare<std::vector<std::string>>(
         "cartesian_groups", {"right_hand=torso,right_arm", "left_hand=torso,left_arm"},
         "joint groups that move each end effector in Cartesian motions (eef=group,group)");
@@ -74,6 +77,7 @@ class SimRobot final : public afford::Component {
     X_WS.linear() =
         Eigen::AngleAxisd(stance[2] * M_PI / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     sim_ = std::make_unique<sim::RobotSim>(*robot_, X_WS, speed_scale);
+    apply_posture(posture);
     state_pub_ =
         ctx.node().publish<afford::msg::RobotState>("afford/robot/state", afford::Qos::sensor(10));
     traj_sub_ = ctx.node().subscribe<afford::msg::JointTrajectory>(
@@ -116,6 +120,29 @@ class SimRobot final : public afford::Component {
   }
 
  private:
+  // The start posture: the rest posture with `name=value` joints (e.g. the head tilted down).
+  void apply_posture(const std::vector<std::string>& posture) {
+    Eigen::VectorXd q = sim_->q();
+    for (const auto& jv : posture) {
+      const auto eq = jv.find('=');
+      double v = 0;
+      try {
+        if (eq == std::string::npos) throw std::invalid_argument("no '='");
+        v = std::stod(jv.substr(eq + 1));
+        q[robot_->model.joint_index(jv.substr(0, eq))] = v;
+      } catch (const rb::ModelError& e) {
+        throw afford::ParameterError(fmt::format("posture '{}': {}", jv, e.what()));
+      } catch (const std::exception&) {
+        throw afford::ParameterError(fmt::format("posture '{}': give joint=value", jv));
+      }
+      const auto& l = robot_->model.limits()[robot_->model.joint_index(jv.substr(0, eq))];
+      if (!std::isfinite(v) || v < l.lower || v > l.upper)
+        throw afford::ParameterError(
+            fmt::format("posture '{}': outside [{:.4f}, {:.4f}]", jv, l.lower, l.upper));
+    }
+    sim_->set_q(q);
+  }
+
   void refuse(const std::string& what) {
     AFFORD_LOG_WARN("command refused: {}", what);
     last_error_ = what;

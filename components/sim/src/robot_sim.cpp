@@ -21,9 +21,7 @@ RobotSim::RobotSim(const robot::Robot& robot, const Eigen::Isometry3d& X_WS, dou
     : robot_(robot), X_WS_(X_WS), speed_scale_(speed_scale), data_(robot.model) {
   if (!(speed_scale > 0 && speed_scale <= 1))
     throw std::invalid_argument("speed_scale must be in (0, 1]");
-  const auto stance = robot::double_support_stance(robot);
-  const auto& lf = robot.description.end_effector("left_foot");
-  root_ = robot::Root{lf.link, X_WS * stance.X_S_left * lf.X_LE.inverse()};
+  root_ = robot::stance_root(robot, X_WS);
   const int n = robot.model.dof();
   v_max_.resize(n);
   for (int j = 0; j < n; ++j) {

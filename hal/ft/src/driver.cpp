@@ -101,6 +101,20 @@ T FtDriver::query(const can::Frame& request, const char* what) {
   return out;
 }
 
+// The answers to a calibration row do not say which row they are: when a request was repeated
+// because its answers came late (a loaded host, a slow board), the late set of one row would be
+// taken for the next row's and corrupt the matrix (seen under load: a wrench 6658 times off). The
+// board answers in order, so an answer to a later request of another kind proves that every
+// earlier answer has come (and been drained) or is lost. Fences alternate between two kinds, so a
+// late answer to one fence cannot pass for the next one's.
+void FtDriver::fence(int after_row) {
+  const auto what = fmt::format("a fence after calibration row {}", after_row);
+  if (after_row % 2 == 0)
+    query<FirmwareVersion>(request_firmware(options_.base_id), what.c_str());
+  else
+    query<Serial>(request_serial(options_.base_id), what.c_str());
+}
+
 void FtDriver::initialize() {
   const uint8_t b = options_.base_id;
   BoardInfo info;
@@ -126,6 +140,7 @@ void FtDriver::initialize() {
                got[p->part] = true;
                return got[0] && got[1] && got[2];
              });
+    fence(row);
   }
   const auto counts = query<Counts>(request_counts(b), "counts per unit");
   info.calibration.counts_per_force = counts.per_force;
@@ -141,6 +156,7 @@ void FtDriver::initialize() {
   }
   info_ = info;
   initialized_ = true;
+  counters_.abandoned_polls += outstanding_.size();
   outstanding_.clear();
   pending_even_.reset();
   filter_primed_ = false;

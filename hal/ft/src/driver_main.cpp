@@ -159,6 +159,7 @@ class FtDriverComponent final : public afford::Component {
       check_bus_events();
       report_changes(sch);
     }
+    polling_end_ = Clock::now();
     // Requests still in flight are answered (or time out) before the counts are final.
     const auto drain_until = Clock::now() + std::chrono::milliseconds(kDrainMs);
     while (socket_ && driver_->outstanding() > 0 && Clock::now() < drain_until)
@@ -226,6 +227,10 @@ class FtDriverComponent final : public afford::Component {
         sch.next_poll += behind * period_;
       }
     } else if (!polling && sch.next_poll <= now) {
+      // Periods without polling (the board read again after it fell silent) are counted too, so
+      // that every period from the first poll on is polled, overrun or unpolled.
+      if (first_poll_ != Clock::time_point{})
+        unpolled_ += static_cast<uint64_t>((now - sch.next_poll) / period_ + 1);
       sch.next_poll = now + period_;
     }
   }
@@ -406,11 +411,11 @@ class FtDriverComponent final : public afford::Component {
     const double polling_s =
         first_poll_ == Clock::time_point{}
             ? 0.0
-            : std::chrono::duration<double>(Clock::now() - first_poll_).count();
+            : std::chrono::duration<double>(polling_end_ - first_poll_).count();
     nlohmann::json j = {
         {"rate_hz", rate_hz_},
         {"duration_s", s},
-        {"polling_s", polling_s},  // from the first poll (after start-up) to the end
+        {"polling_s", polling_s},  // from the first poll (after start-up) to the loop's end
         {"polls", c.polls},
         {"samples", c.samples},
         {"sample_rate_hz", s > 0 ? c.samples / s : 0.0},
@@ -425,7 +430,9 @@ class FtDriverComponent final : public afford::Component {
         {"bus_errors", c.bus_errors},
         {"reconnects", reconnects_},
         {"overruns", overruns_},
+        {"unpolled_periods", unpolled_},  // while the board was read again
         {"initializations", c.initializations},
+        {"abandoned_polls", c.abandoned_polls},
         {"kernel_drops", socket_ ? socket_->stats().kernel_drops : 0},
         {"latency_median_us", med},
         {"latency_p99_us", p99},
@@ -452,8 +459,8 @@ class FtDriverComponent final : public afford::Component {
   std::unique_ptr<afford::ServiceServer<afford::msg::FtTareRequest, afford::msg::FtTareReply>>
       tare_;
   std::vector<double> window_latency_us_, all_latency_us_;
-  uint64_t status_seq_ = 0, reconnects_ = 0, last_status_samples_ = 0, overruns_ = 0;
-  Clock::time_point last_status_time_{}, last_good_{}, first_poll_{};
+  uint64_t status_seq_ = 0, reconnects_ = 0, last_status_samples_ = 0, overruns_ = 0, unpolled_ = 0;
+  Clock::time_point last_status_time_{}, last_good_{}, first_poll_{}, polling_end_{};
   // Shared with the tare service's thread.
   std::mutex mutex_;
   std::condition_variable tare_cv_;

@@ -55,7 +55,7 @@ struct Request {
   /// Contact points at least this far inside a target's outline (issue 17: 1 cm; the bundled
   /// robot's 0.24 m sole on a 0.28 m going leaves 2 cm each way at most).
   double contact_margin_m = 0.01;
-  double time_budget_s = 2.0;  ///< over all seeds
+  double time_budget_s = 2.0;  ///< over all seeds, on Options::budget_clock
   int max_seeds = 12;          ///< DLS, pose hints, rest posture, extra, then random ones
   uint64_t seed = 1;           ///< random seeds' stream
   std::vector<Eigen::VectorXd>
@@ -107,6 +107,12 @@ struct Result {
 };
 const char* to_string(Result::Status s);
 
+/// What a request's time budget counts. thread_cpu (the default): the solver thread's CPU time, so
+/// that a loaded machine (other processes on the cores) gives the same solution as an idle one,
+/// only later; the tests and CI rely on that. wall: elapsed time, for a caller with a real-time
+/// deadline that prefers a worse answer in time.
+enum class BudgetClock { thread_cpu, wall };
+
 struct Options {
   double stance_width_m = 0;  ///< <= 0: as at the rest posture (same as the reachability maps)
   std::string left_foot = "left_foot", right_foot = "right_foot";
@@ -115,6 +121,7 @@ struct Options {
   /// Ipopt options set after afford's own ("name=value", e.g. "limited_memory_max_history=12"):
   /// for tuning; an unknown name or bad value makes solve() throw std::invalid_argument.
   std::vector<std::string> ipopt_options;
+  BudgetClock budget_clock = BudgetClock::thread_cpu;
 };
 
 class WholeBodyIk {

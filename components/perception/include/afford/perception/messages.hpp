@@ -2,7 +2,10 @@
 // Conversions between the perception library's types and the IDL messages
 // (afford/msg/perception.idl, sensors.idl). Kept apart from the algorithms: only processes and
 // tools link afford_perception_msg.
+#include <optional>
+
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include <afford/msg/perception.h>
 #include <afford/msg/sensors.h>
@@ -18,8 +21,21 @@ Cloud from_msg(const msg::PointCloud& m);
 /// Throws InputError for malformed coefficients.
 std::vector<Primitive> from_msg(const msg::Primitives& m);
 
-/// The Primitives message of one segmented frame (header: the source cloud's).
+/// Where the robot and the sensor were when a cloud was taken (S: the robot's stance frame, C: the
+/// cloud's frame).
+struct RobotPose {
+  Eigen::Isometry3d X_WS = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d X_SC = Eigen::Isometry3d::Identity();
+};
+
+/// The Primitives message of one segmented frame (header: the source cloud's; up_S: "up" in the
+/// cloud's frame, which the perception library calls S, the sensor's), with the robot's pose at
+/// the cloud's stamp where known.
 msg::Primitives to_msg(const SegmentationResult& r, const msg::Header& source,
-                       const Eigen::Vector3d& up_S);
+                       const Eigen::Vector3d& up_S, const std::optional<RobotPose>& pose = {});
+
+/// The robot's pose a Primitives message carries (nullopt: none). Throws InputError for a
+/// non-finite or non-unit pose.
+std::optional<RobotPose> robot_pose_from_msg(const msg::Primitives& m);
 
 }  // namespace afford::perception

@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 
 #include <afford/robot/description.hpp>
+#include <afford/robot/kinematics.hpp>
 
 namespace afford::robot {
 
@@ -23,5 +24,9 @@ struct Stance {
 Stance double_support_stance(const Robot& robot, double width_m = 0,
                              const std::string& left_foot = "left_foot",
                              const std::string& right_foot = "right_foot");
+
+/// The kinematic root that stands the robot at its double-support stance with S at X_WS: the left
+/// sole fixed where the stance puts it (afford-sim-robot's and the sensor frames' convention).
+Root stance_root(const Robot& robot, const Eigen::Isometry3d& X_WS = Eigen::Isometry3d::Identity());
 
 }  // namespace afford::robot

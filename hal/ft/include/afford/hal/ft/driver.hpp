@@ -57,7 +57,7 @@ struct Sample {
   Vector6 wrench_si = Vector6::Zero();  ///< raw minus bias, then low-pass filtered
 };
 
-/// Every counter the status topic reports.
+/// The driver's counters (the status topic reports them but abandoned_polls; the summary all).
 struct DriverCounters {
   uint64_t polls = 0;            ///< requests sent
   uint64_t samples = 0;          ///< complete, healthy answers
@@ -71,7 +71,10 @@ struct DriverCounters {
   uint64_t send_failures = 0;
   uint64_t bus_errors = 0;       ///< error events from the controller
   uint64_t initializations = 0;  ///< successful start-up sequences (> 1: re-initialised)
-  uint16_t last_status = 0;      ///< last status word with error bits, 0 if none yet
+  /// Polls still outstanding when the board was read again: their answers, if they come, are
+  /// late frames.
+  uint64_t abandoned_polls = 0;
+  uint16_t last_status = 0;  ///< last status word with error bits, 0 if none yet
   can::BusState bus_state = can::BusState::unknown;
   can::ErrorKind last_bus_error = can::ErrorKind::bus_error;
 };
@@ -134,6 +137,8 @@ class FtDriver {
   void exchange(const can::Frame& request, const std::string& what, Accept accept);
   template <class T>
   T query(const can::Frame& request, const char* what);
+  // Waits for an answer of another kind, so that no late calibration answer outlives its row.
+  void fence(int after_row);
   void note_send_failure(can::SendStatus st);
   // Pairs gauge answers with outstanding requests; true (and `out` filled) when one completed.
   bool on_gauges(const Answer& a, int64_t stamp_ns, Sample& out, bool& status_error);
