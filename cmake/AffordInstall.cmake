@@ -6,7 +6,7 @@ include(CMakePackageConfigHelpers)
 
 # The libraries a consumer may link, as afford::<name without afford_>.
 set(AFFORD_EXPORTED_LIBRARIES
-    afford_util afford_type_support afford_msgs afford_msgs_eigen afford_core afford_robot
+    afford_util afford_type_support afford_msgs afford_msgs_eigen afford_core afford_robot afford_robot_msg
     afford_reachability afford_perception afford_perception_msg afford_sim afford_affordances
     afford_affordances_msg afford_ik afford_ik_msg afford_can afford_ft afford_statechart
     afford_verification afford_planner afford_scenario)
