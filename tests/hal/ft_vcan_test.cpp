@@ -235,11 +235,14 @@ TEST_F(FtOnVcan, OneKilohertzForTenSecondsWithoutLoss) {
   // Every period of the 10 s is accounted for: polled, or skipped because the loop was late
   // (the emulated VM stalls for milliseconds at times; docs/performance.md has the figures).
   // A stall of the VM longer than reinit_after_ms makes the driver read the board again: those
-  // periods are unpolled (19 times in one loaded run, 452 periods). The sum is exact but for the
-  // period under way at either end and the clock read between the last period and the summary.
+  // periods are unpolled (19 times in one loaded run, 452 periods). The sum is exact on an idle
+  // host but for the period under way at either end; each re-reading re-anchors the schedule,
+  // which loaded runs showed costing up to ~10 periods each (48 over 6 initialisations).
   const uint64_t overruns = j["overruns"], unpolled = j["unpolled_periods"];
+  const uint64_t inits = j["initializations"];
   const double periods = j["polling_s"].get<double>() * 1000.0;
-  EXPECT_NEAR(static_cast<double>(polls + overruns + unpolled), periods, 3.0 + periods * 0.002)
+  EXPECT_NEAR(static_cast<double>(polls + overruns + unpolled), periods,
+              3.0 + periods * 0.002 + 10.0 * static_cast<double>(inits))
       << j.dump();
   EXPECT_GT(periods, 9000.0) << "start-up took more than a second";
   std::cout << "[ft 1 kHz] achieved " << samples / 10.0 << " samples/s, " << overruns
