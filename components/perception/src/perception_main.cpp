@@ -136,12 +136,9 @@ class Perception final : public afford::Component {
     state_sub_ = ctx.node().subscribe<afford::msg::RobotState>(
         topic,
         [this](const afford::msg::RobotState& m) {
-          try {
-            tracker_->add(afford::robot::timed_state_from_msg(m, tracker_->robot().model));
-          } catch (const std::invalid_argument& e) {
-            if (bad_states_++ % 100 == 0)
-              AFFORD_LOG_WARN("robot state refused ({} so far): {}", bad_states_, e.what());
-          }
+          std::string why;
+          if (!afford::robot::add_state_msg(*tracker_, m, &why) && bad_states_++ % 100 == 0)
+            AFFORD_LOG_WARN("robot state refused ({} so far): {}", bad_states_.load(), why);
         },
         afford::Qos::sensor(10));
   }

@@ -31,4 +31,14 @@ TimedState timed_state_from_msg(const msg::RobotState& m, const RobotModel& mode
   return s;
 }
 
+bool add_state_msg(RobotTracker& tracker, const msg::RobotState& m, std::string* why) {
+  try {
+    tracker.add(timed_state_from_msg(m, tracker.robot().model));
+    return true;
+  } catch (const std::invalid_argument& e) {
+    if (why) *why = e.what();
+    return false;
+  }
+}
+
 }  // namespace afford::robot
