@@ -186,23 +186,11 @@ int fk(const Options& o) {
   const Loaded l = load(o);
   const auto& m = l.model;
   Eigen::VectorXd q = posture(l);
-  for (const auto& a : o.q) {
-    const auto eq = a.find('=');
-    if (eq == std::string::npos)
-      throw ModelError(fmt::format("--q '{}': expected NAME=VALUE (radians or metres)", a));
-    const int j = m.joint_index(a.substr(0, eq));
-    const std::string v = a.substr(eq + 1);
-    char* end = nullptr;
-    const double x = std::strtod(v.c_str(), &end);
-    if (v.empty() || *end != '\0' || !std::isfinite(x)) {
-      throw ModelError(fmt::format("--q {}: '{}' is not a finite number", a.substr(0, eq), v));
-    }
-    const auto& lim = m.limits()[static_cast<std::size_t>(j)];
-    if (x < lim.lower || x > lim.upper) {
-      std::fprintf(stderr, "warning: %s = %g is outside its limits [%g, %g]\n",
-                   a.substr(0, eq).c_str(), x, lim.lower, lim.upper);
-    }
-    q[j] = x;
+  try {
+    for (const auto& w : set_joint_values(m, q, o.q))
+      std::fprintf(stderr, "warning: %s\n", w.c_str());
+  } catch (const ModelError& e) {
+    throw ModelError(std::string("--q ") + e.what());
   }
   RobotData d(m);
   const Root root = make_root(l, o.root);

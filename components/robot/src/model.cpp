@@ -1,6 +1,7 @@
 #include <afford/robot/model.hpp>
 
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <functional>
 #include <mutex>
@@ -342,6 +343,28 @@ Eigen::VectorXd RobotModel::neutral() const {
 
 bool RobotModel::is_ancestor(int a, int b) const {
   return ancestor_[static_cast<std::size_t>(a)][static_cast<std::size_t>(b)];
+}
+
+std::vector<std::string> set_joint_values(const RobotModel& model, Eigen::VectorXd& q,
+                                          const std::vector<std::string>& assignments) {
+  std::vector<std::string> outside;
+  for (const auto& a : assignments) {
+    const auto eq = a.find('=');
+    if (eq == std::string::npos)
+      throw ModelError(fmt::format("'{}': expected NAME=VALUE (radians or metres)", a));
+    const int j = model.joint_index(a.substr(0, eq));
+    const std::string v = a.substr(eq + 1);
+    char* end = nullptr;
+    const double x = std::strtod(v.c_str(), &end);
+    if (v.empty() || *end != '\0' || !std::isfinite(x))
+      throw ModelError(fmt::format("{}: '{}' is not a finite number", a.substr(0, eq), v));
+    const auto& lim = model.limits()[static_cast<std::size_t>(j)];
+    if (x < lim.lower || x > lim.upper)
+      outside.push_back(fmt::format("{} = {:g} is outside its limits [{:g}, {:g}]", a.substr(0, eq),
+                                    x, lim.lower, lim.upper));
+    q[j] = x;
+  }
+  return outside;
 }
 
 }  // namespace afford::robot

@@ -42,33 +42,12 @@ class SimCamera final : public afford::Component {
         {.custom = [](const std::string& s) {
           return s.empty() ? std::string("give a scene file") : std::string();
         }});
-    const auto view = p.declare<std::string>(
-        "camera", "", "camera view of the scene (or give position and look_at, or mount)");
-    const auto mount = p.declare<std::string>(
-        "mount", "", "link of the robot the camera rides on (e.g. head_camera; empty: fixed)");
-    const auto robot_file = p.declare<std::string>("robot", afford::robot::bundled_robot_path(),
-                                                   "robot description YAML (with mount)");
-    const auto state_topic = p.declare<std::string>("state_topic", "afford/robot/state",
-                                                    "robot state topic (with mount)");
-    state_max_age_ns_ = static_cast<int64_t>(
-        1e9 * p.declare<double>("state_max_age_s", 0.5,
-                                "skip a frame when the newest robot state is older (s, with mount)",
-                                {.min = 0.001}));
-    const auto position =
-        p.declare<std::vector<double>>("position", {}, "camera position in the world (m)");
-    const auto look_at =
-        p.declare<std::vector<double>>("look_at", {}, "point the camera looks at (m)");
+    const Placement where = declare_placement(p);
     const sim::Intrinsics k = declare_intrinsics(p);
     const sim::DepthNoise n = declare_noise(p);
     rate_hz_ =
         p.declare<double>("rate_hz", 10.0, "point cloud rate (Hz)", {.min = 0.01, .max = 1000});
-    imu_rate_hz_ = p.declare<double>("imu_rate_hz", 100.0, "IMU rate (Hz; 0: no IMU)",
-                                     {.min = 0, .max = 10000});
-    imu_sigma_ = p.declare<double>("imu_noise_mps2", 0.02, "accelerometer noise per axis (m/s^2)",
-                                   {.min = 0});
-    const auto imu_rpy = p.declare<std::vector<double>>(
-        "imu_rpy_deg", {0, 0, 0}, "IMU orientation in the camera frame, R_CI (roll pitch yaw, deg)",
-        {.sizes = {3}});
+    declare_imu(p);
     seed_ = static_cast<uint64_t>(p.declare<int64_t>("seed", 1, "noise seed", {.min = 0}));
     frames_ = p.declare<int64_t>("frames", 0, "stop after this many clouds (0: run until stopped)",
                                  {.min = 0});
@@ -81,25 +60,7 @@ class SimCamera final : public afford::Component {
 
     try {
       scene_ = sim::Scene::load(scene_file);
-      if (!mount.empty()) {
-        tracker_ = std::make_unique<afford::robot::RobotTracker>(
-            std::make_shared<const afford::robot::Robot>(afford::robot::Robot::load(robot_file)));
-        tracker_->robot().model.link_index(mount);  // throws ModelError naming the model
-        mount_ = mount;
-        if (frame_id_ == kDefaultFrameId) frame_id_ = mount;  // the cloud's frame is the link's
-      } else if (!position.empty() || !look_at.empty()) {
-        if (position.size() != 3 || look_at.size() != 3)
-          throw afford::ParameterError("position and look_at take 3 numbers each");
-        X_WC_ = sim::look_at({position[0], position[1], position[2]},
-                             {look_at[0], look_at[1], look_at[2]});
-      } else if (!view.empty()) {
-        X_WC_ = scene_.camera(view).X_WC;
-      } else if (!scene_.cameras.empty()) {
-        X_WC_ = scene_.cameras.front().X_WC;
-      } else {
-        throw afford::ParameterError(
-            "the scene has no camera: give camera, or position and look_at");
-      }
+      place(where);
       camera_ = std::make_unique<sim::Camera>(k, n);
     } catch (const sim::SceneError& e) {
       throw afford::ParameterError(e.what());
@@ -109,22 +70,14 @@ class SimCamera final : public afford::Component {
       throw afford::ParameterError(e.what());
     }
     caster_ = std::make_unique<sim::RayCaster>(scene_);
-    R_CI_ = rpy(imu_rpy);
     cloud_pub_ = ctx.node().publish<afford::msg::PointCloud>(cloud_topic, afford::Qos::sensor(2));
     if (imu_rate_hz_ > 0)
       imu_pub_ = ctx.node().publish<afford::msg::Imu>(imu_topic, afford::Qos::sensor(20));
-    if (tracker_) {
+    if (tracker_)
       state_sub_ = ctx.node().subscribe<afford::msg::RobotState>(
-          state_topic, [this](const afford::msg::RobotState& m) { on_state(m); },
+          where.state_topic, [this](const afford::msg::RobotState& m) { on_state(m); },
           afford::Qos::sensor(10));
-      AFFORD_LOG_INFO("scene '{}' ({} objects), camera on the robot's {} ('{}'), {}x{} at {} Hz",
-                      scene_.name, scene_.objects.size(), mount, state_topic, k.width, k.height,
-                      rate_hz_);
-      return;
-    }
-    AFFORD_LOG_INFO("scene '{}' ({} objects), camera at ({:.2f}, {:.2f}, {:.2f}), {}x{} at {} Hz",
-                    scene_.name, scene_.objects.size(), X_WC_.translation().x(),
-                    X_WC_.translation().y(), X_WC_.translation().z(), k.width, k.height, rate_hz_);
+    announce(where, k);
   }
 
   void run(afford::ComponentContext& ctx) override {
@@ -156,6 +109,76 @@ class SimCamera final : public afford::Component {
   }
 
  private:
+  // Where the camera is: a scene view, a pose in the world, or a link of the robot.
+  struct Placement {
+    std::string view, mount, state_topic, robot_file;
+    std::vector<double> position, look_at;
+  };
+
+  Placement declare_placement(afford::Parameters& p) {
+    Placement w;
+    w.view = p.declare<std::string>(
+        "camera", "", "camera view of the scene (or give position and look_at, or mount)");
+    w.mount = p.declare<std::string>(
+        "mount", "", "link of the robot the camera rides on (e.g. head_camera; empty: fixed)");
+    w.robot_file = p.declare<std::string>("robot", afford::robot::bundled_robot_path(),
+                                          "robot description YAML (with mount)");
+    w.state_topic = p.declare<std::string>("state_topic", "afford/robot/state",
+                                           "robot state topic (with mount)");
+    state_max_age_ns_ = static_cast<int64_t>(
+        1e9 * p.declare<double>("state_max_age_s", 0.5,
+                                "skip a frame when the newest robot state is older (s, with mount)",
+                                {.min = 0.001}));
+    w.position = p.declare<std::vector<double>>("position", {}, "camera position in the world (m)");
+    w.look_at = p.declare<std::vector<double>>("look_at", {}, "point the camera looks at (m)");
+    return w;
+  }
+
+  void declare_imu(afford::Parameters& p) {
+    imu_rate_hz_ = p.declare<double>("imu_rate_hz", 100.0, "IMU rate (Hz; 0: no IMU)",
+                                     {.min = 0, .max = 10000});
+    imu_sigma_ = p.declare<double>("imu_noise_mps2", 0.02, "accelerometer noise per axis (m/s^2)",
+                                   {.min = 0});
+    R_CI_ = rpy(p.declare<std::vector<double>>(
+        "imu_rpy_deg", {0, 0, 0}, "IMU orientation in the camera frame, R_CI (roll pitch yaw, deg)",
+        {.sizes = {3}}));
+  }
+
+  // The mount's tracker, or the fixed X_WC (after the scene is loaded). Throws ModelError for a
+  // mount that is no link of the robot, SceneError for an unknown view.
+  void place(const Placement& w) {
+    if (!w.mount.empty()) {
+      tracker_ = std::make_unique<afford::robot::RobotTracker>(
+          std::make_shared<const afford::robot::Robot>(afford::robot::Robot::load(w.robot_file)));
+      tracker_->robot().model.link_index(w.mount);  // throws ModelError naming the model
+      mount_ = w.mount;
+      if (frame_id_ == kDefaultFrameId) frame_id_ = w.mount;  // the cloud's frame is the link's
+    } else if (!w.position.empty() || !w.look_at.empty()) {
+      if (w.position.size() != 3 || w.look_at.size() != 3)
+        throw afford::ParameterError("position and look_at take 3 numbers each");
+      X_WC_ = sim::look_at({w.position[0], w.position[1], w.position[2]},
+                           {w.look_at[0], w.look_at[1], w.look_at[2]});
+    } else if (!w.view.empty()) {
+      X_WC_ = scene_.camera(w.view).X_WC;
+    } else if (!scene_.cameras.empty()) {
+      X_WC_ = scene_.cameras.front().X_WC;
+    } else {
+      throw afford::ParameterError("the scene has no camera: give camera, or position and look_at");
+    }
+  }
+
+  void announce(const Placement& w, const sim::Intrinsics& k) const {
+    if (tracker_) {
+      AFFORD_LOG_INFO("scene '{}' ({} objects), camera on the robot's {} ('{}'), {}x{} at {} Hz",
+                      scene_.name, scene_.objects.size(), w.mount, w.state_topic, k.width, k.height,
+                      rate_hz_);
+      return;
+    }
+    AFFORD_LOG_INFO("scene '{}' ({} objects), camera at ({:.2f}, {:.2f}, {:.2f}), {}x{} at {} Hz",
+                    scene_.name, scene_.objects.size(), X_WC_.translation().x(),
+                    X_WC_.translation().y(), X_WC_.translation().z(), k.width, k.height, rate_hz_);
+  }
+
   static sim::Intrinsics declare_intrinsics(afford::Parameters& p) {
     sim::Intrinsics k;
     k.width = p.declare<int>("width", k.width, "image width (px)", {.min = 1, .max = 8192});

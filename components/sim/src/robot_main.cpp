@@ -2,7 +2,6 @@
 // (afford/robot/trajectory) within the URDF's speed and position limits, moves an end effector's
 // TCP at a Cartesian velocity (afford/robot/cartesian_velocity, using that end effector's joint
 // groups), and publishes the robot state with every TCP pose (afford/robot/state).
-#include <cmath>
 #include <mutex>
 
 #include <afford/core/component.hpp>
@@ -123,22 +122,11 @@ class SimRobot final : public afford::Component {
   // The start posture: the rest posture with `name=value` joints (e.g. the head tilted down).
   void apply_posture(const std::vector<std::string>& posture) {
     Eigen::VectorXd q = sim_->q();
-    for (const auto& jv : posture) {
-      const auto eq = jv.find('=');
-      double v = 0;
-      try {
-        if (eq == std::string::npos) throw std::invalid_argument("no '='");
-        v = std::stod(jv.substr(eq + 1));
-        q[robot_->model.joint_index(jv.substr(0, eq))] = v;
-      } catch (const rb::ModelError& e) {
-        throw afford::ParameterError(fmt::format("posture '{}': {}", jv, e.what()));
-      } catch (const std::exception&) {
-        throw afford::ParameterError(fmt::format("posture '{}': give joint=value", jv));
-      }
-      const auto& l = robot_->model.limits()[robot_->model.joint_index(jv.substr(0, eq))];
-      if (!std::isfinite(v) || v < l.lower || v > l.upper)
-        throw afford::ParameterError(
-            fmt::format("posture '{}': outside [{:.4f}, {:.4f}]", jv, l.lower, l.upper));
+    try {
+      const auto outside = rb::set_joint_values(robot_->model, q, posture);
+      if (!outside.empty()) throw rb::ModelError(outside.front());
+    } catch (const rb::ModelError& e) {
+      throw afford::ParameterError(std::string("posture: ") + e.what());
     }
     sim_->set_q(q);
   }

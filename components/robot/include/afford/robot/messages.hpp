@@ -1,8 +1,8 @@
 #pragma once
 // RobotState messages (idl/afford/msg/robot.idl) as the robot library's types.
-#include <afford/msg/robot.h>
 #include <string>
 
+#include <afford/msg/robot.h>
 #include <afford/robot/model.hpp>
 #include <afford/robot/robot_tracker.hpp>
 #include <afford/robot/state_buffer.hpp>

@@ -151,4 +151,11 @@ class RobotModel {
   uint64_t urdf_hash_ = 0;
 };
 
+/// Sets joints of q from "name=value" texts (rad or m), e.g. "neck_pitch=0.6". Throws ModelError
+/// naming the text for a missing '=', an unknown joint or a value that is no finite number. Returns
+/// the texts whose value lies outside its joint's limits (q is set anyway): the caller warns or
+/// refuses.
+std::vector<std::string> set_joint_values(const RobotModel& model, Eigen::VectorXd& q,
+                                          const std::vector<std::string>& assignments);
+
 }  // namespace afford::robot
