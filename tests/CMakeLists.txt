@@ -99,7 +99,7 @@ afford_test(perception_accuracy_test unit SOURCES perception/perception_accuracy
 target_compile_definitions(perception_accuracy_test PRIVATE AFFORD_SCENES_DIR="${AFFORD_SCENES_DIR}")
 # Issue 18, point 1: the head camera's pose from the robot's states at each cloud's stamp.
 afford_test(head_scan_test integration SOURCES perception/head_scan_test.cpp
-            LIBS afford_perception_sim afford_sim afford_robot TIMEOUT 300)
+            LIBS afford_perception_sim afford_sim afford_robot afford_memory TIMEOUT 300)
 target_compile_definitions(head_scan_test PRIVATE AFFORD_SCENES_DIR="${AFFORD_SCENES_DIR}")
 afford_test(perception_realdata_test unit SOURCES perception/perception_realdata_test.cpp LIBS afford_perception
             TIMEOUT 300)
@@ -223,3 +223,6 @@ set_tests_properties(table_scenario_test PROPERTIES LABELS e2e TIMEOUT 240 RESOU
 add_test(NAME install_package_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_package_test.sh
                                            ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 set_tests_properties(install_package_test PROPERTIES LABELS e2e TIMEOUT 400)
+
+# Issue 18, points 2 and 3: the affordance memory.
+afford_test(memory_test unit SOURCES memory/memory_test.cpp LIBS afford_memory)

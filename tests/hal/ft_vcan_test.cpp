@@ -235,15 +235,16 @@ TEST_F(FtOnVcan, OneKilohertzForTenSecondsWithoutLoss) {
   // Every period of the 10 s is accounted for: polled, or skipped because the loop was late
   // (the emulated VM stalls for milliseconds at times; docs/performance.md has the figures).
   // A stall of the VM longer than reinit_after_ms makes the driver read the board again: those
-  // periods are unpolled (19 times in one loaded run, 452 periods). Two one-sided checks: the loop
-  // never polls faster than its rate (polls + overruns within the periods, but for the schedule's
-  // re-anchoring at each re-reading: up to ~10 periods each under load, 10 over 6 seen), and every
-  // period is polled, skipped or unpolled (the sum short by at most the period under way at either
-  // end and 0.2 %).
+  // periods are unpolled (19 times in one loaded run, 452 periods), and polling starts afresh on
+  // the schedule after each reading (until session 10 the reading's own time, ~30 ms at start-up
+  // in one CI run, was miscounted as overruns). Two one-sided checks: the loop never polls faster
+  // than its rate (polls + overruns within the periods, but for the period under way at either end
+  // and one per re-anchoring), and every period is polled, skipped or unpolled (the sum short by at
+  // most the period under way at either end and 0.2 %).
   const uint64_t overruns = j["overruns"], unpolled = j["unpolled_periods"];
   const double inits = j["initializations"].get<double>();
   const double periods = j["polling_s"].get<double>() * 1000.0;
-  EXPECT_LE(static_cast<double>(polls + overruns), periods + 3.0 + 10.0 * inits) << j.dump();
+  EXPECT_LE(static_cast<double>(polls + overruns), periods + 3.0 + inits) << j.dump();
   EXPECT_GE(static_cast<double>(polls + overruns + unpolled), periods - 3.0 - periods * 0.002)
       << j.dump();
   EXPECT_GT(periods, 9000.0) << "start-up took more than a second";

@@ -10,9 +10,12 @@
 #include <cstdio>
 #include <map>
 #include <numbers>
+#include <set>
 
 #include <gtest/gtest.h>
 
+#include <afford/memory/memory.hpp>
+#include <afford/perception/outline.hpp>
 #include <afford/perception/segmentation.hpp>
 #include <afford/perception/sim_view.hpp>
 #include <afford/robot/robot_tracker.hpp>
@@ -166,6 +169,53 @@ TEST(HeadScan, TreadsStayPutAcrossViewsWhenPlacedAtTheirStamps) {
               dz_off * 1e3, angle_off / kDeg, ez_off * 1e3, eangle_off / kDeg);
   EXPECT_GT(eangle_off, 1.0 * kDeg) << "a 0.3 s stamp error must show as tilted treads";
   EXPECT_GT(ez_off, 0.01) << "and as treads at the wrong height";
+}
+
+// Issue 18, point 2: the same scan into the affordance memory. Every tread becomes one entry whose
+// id stays across the views it is seen in, at its height within 1 cm and level within 1 deg; the
+// memory's entries are as many as the distinct surfaces, not the sum over the views.
+TEST(HeadScan, TheMemoryKeepsOneEntryPerTreadAcrossTheViews) {
+  const Scan scan;
+  afford::memory::AffordanceMemory memory;
+  per::Segmenter segmenter(per::SegmentationParams{});
+  std::map<int, std::set<uint32_t>> ids_of_tread;
+  std::map<int, int> views_of_tread;
+  size_t primitives_seen = 0;
+  for (const auto& c : scan.clouds) {
+    const auto at = scan.tracker.at(c.t_ns, "head_camera");
+    ASSERT_TRUE(at.has_value());
+    afford::memory::Frame f;
+    f.stamp_s = c.t_ns * 1e-9;
+    f.X_WS = at->X_WS;
+    f.X_SC = at->X_SF;
+    f.primitives_C = segmenter.segment(c.cloud, c.up_C).primitives;
+    primitives_seen += f.primitives_C.size();
+    const auto report = memory.update(f);
+    for (const auto& p : f.primitives_C) {
+      const auto p_W = per::expressed_in(p, at->X_WF());
+      if (p.type != per::PrimitiveType::plane || p_W.normal_S.z() < std::cos(10 * kDeg)) continue;
+      for (int i = 0; i < 4; ++i)
+        if (std::abs(p_W.centroid_S.z() - kTreads[i]) < 0.05) {
+          ids_of_tread[i].insert(report.primitive_ids.at(p.id));
+          ++views_of_tread[i];
+        }
+    }
+  }
+  ASSERT_GE(ids_of_tread.size(), 2u);
+  for (const auto& [i, ids] : ids_of_tread) {
+    std::printf("tread %d: %d sightings, memory ids:", i + 1, views_of_tread[i]);
+    for (const auto id : ids) std::printf(" %u", id);
+    std::printf("\n");
+    EXPECT_EQ(ids.size(), 1u) << "tread " << i + 1 << " should keep one id across the views";
+    const auto* e = memory.primitive(*ids.begin());
+    ASSERT_NE(e, nullptr) << "tread " << i + 1 << " was forgotten";
+    EXPECT_EQ(e->observations, views_of_tread[i]);
+    EXPECT_NEAR(e->p_W.centroid_S.z(), kTreads[i], 0.01);
+    EXPECT_LE(std::acos(std::min(1.0, e->p_W.normal_S.z())), 1.0 * kDeg);
+  }
+  std::printf("%zu primitives over %zu views -> %zu memory entries\n", primitives_seen,
+              scan.clouds.size(), memory.primitives().size());
+  EXPECT_LT(memory.primitives().size(), primitives_seen / 2);
 }
 
 TEST(HeadScan, NoStateNearTheStampIsSaidSo) {

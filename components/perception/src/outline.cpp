@@ -96,3 +96,29 @@ PlanarOutline planar_outline(const std::vector<Eigen::Vector3d>& boundary_S,
 }
 
 }  // namespace afford::perception
+
+namespace afford::perception {
+
+std::vector<Eigen::Vector3d> hull_points(const Primitive& plane) {
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(plane.hull_P.size());
+  for (const auto& h : plane.hull_P) out.push_back(plane.X_SP * Eigen::Vector3d(h.x(), h.y(), 0));
+  return out;
+}
+
+Primitive expressed_in(const Primitive& p_B, const Eigen::Isometry3d& X_AB) {
+  Primitive p = p_B;
+  const Eigen::Matrix3d R_AB = X_AB.linear();
+  p.X_SP = X_AB * p_B.X_SP;
+  p.normal_S = R_AB * p_B.normal_S;
+  // n_B . p_B + d = 0 with p_B = R_AB^T (p_A - t): n_A . p_A + d - n_A . t = 0.
+  p.offset_m = p_B.offset_m - p.normal_S.dot(X_AB.translation());
+  if (p.type == PrimitiveType::cylinder) {  // a plane's axis fields are unused (zero)
+    p.axis_point_S = X_AB * p_B.axis_point_S;
+    p.axis_S = R_AB * p_B.axis_S;
+  }
+  p.centroid_S = X_AB * p_B.centroid_S;
+  return p;
+}
+
+}  // namespace afford::perception

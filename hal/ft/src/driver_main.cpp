@@ -174,7 +174,7 @@ class FtDriverComponent final : public afford::Component {
   struct Schedule {
     Clock::time_point next_poll, next_status, next_init, next_reconnect;
     Clock::duration status_period{};
-    bool was_stale = true;
+    bool was_stale = true, was_polling = false;
     can::BusState last_bus = can::BusState::unknown;
   };
 
@@ -215,6 +215,14 @@ class FtDriverComponent final : public afford::Component {
   }
 
   void schedule_poll(Clock::time_point now, bool polling, Schedule& sch) {
+    if (polling && !sch.was_polling) {
+      // Polling (re)starts after a board reading that blocked the loop: the schedule is anchored
+      // afresh, the periods that reading took are unpolled (not overrun: nothing was late).
+      if (first_poll_ != Clock::time_point{} && sch.next_poll <= now)
+        unpolled_ += static_cast<uint64_t>((now - sch.next_poll) / period_);
+      sch.next_poll = now;
+    }
+    sch.was_polling = polling;
     if (polling && now >= sch.next_poll) {
       if (first_poll_ == Clock::time_point{}) first_poll_ = now;
       handle_tare_request();
