@@ -14,6 +14,7 @@ afford_add_idl(afford_msgs FILES
   afford/msg/statechart.idl
   afford/msg/robot.idl
   afford/msg/verification.idl
+  afford/msg/memory.idl
 )
 
 # Time stamps of the headers (header only, idl/include).

@@ -226,3 +226,7 @@ set_tests_properties(install_package_test PROPERTIES LABELS e2e TIMEOUT 400)
 
 # Issue 18, points 2 and 3: the affordance memory.
 afford_test(memory_test unit SOURCES memory/memory_test.cpp LIBS afford_memory)
+afford_test(memory_process_test integration DDS SOURCES memory/memory_process_test.cpp
+            LIBS afford_reachability afford_core TIMEOUT 180)
+target_compile_definitions(memory_process_test PRIVATE AFFORD_ROBOT_MODELS_DIR="${AFFORD_ROBOT_MODELS_DIR}"
+                                                       AFFORD_SCENES_DIR="${AFFORD_SCENES_DIR}")

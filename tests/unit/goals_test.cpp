@@ -46,4 +46,25 @@ TEST(PlannerGoals, ChoosesTheMostStableReachableHypothesis) {
   EXPECT_THROW(pl::parse_goal("x=hold:right_hand:z=1..0"), std::invalid_argument);
 }
 
+// Issue 18, point 3: a goal can require hypotheses verified by touch (afford-memory's state).
+TEST(PlannerGoals, AVerifiedTermTakesOnlyVerifiedHypotheses) {
+  const auto g = pl::parse_goal("lean=lean:right_hand:verified");
+  ASSERT_EQ(g.terms.size(), 1u);
+  EXPECT_TRUE(g.terms[0].verified_only);
+  EXPECT_TRUE(pl::parse_goal("s=support:right_foot:z=0.1..0.3:verified").terms[0].verified_only);
+  std::vector<Hypothesis> hs = {hypothesis(0, "lean", "right_hand", 1.0, true, 0.9),
+                                hypothesis(1, "lean", "right_hand", 1.0, true, 0.4)};
+  hs[0].verification = "unverified";  // the more stable one, not tried yet
+  hs[1].verification = "verified";
+  std::string why;
+  const auto c = pl::choose(g, hs, &why);
+  ASSERT_TRUE(c) << why;
+  EXPECT_EQ((*c)[0]->id, 1);
+  EXPECT_EQ((*pl::choose(pl::parse_goal("lean=lean:right_hand"), hs))[0]->id, 0);
+  hs[1].verification = "unverified";
+  EXPECT_FALSE(pl::choose(g, hs, &why));
+  EXPECT_NE(why.find("none is verified by touch"), std::string::npos) << why;
+  EXPECT_THROW(pl::parse_goal("x=lean:right_hand:checked"), std::invalid_argument);
+}
+
 }  // namespace

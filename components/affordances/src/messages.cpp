@@ -42,6 +42,7 @@ Hypothesis from_msg(const msg::AffordanceHypothesis& m) {
   h.best_stability = m.best_stability();
   h.reachable = m.reachable();
   h.maps = m.maps();
+  h.verification = m.verification();
   for (size_t i = 0; i < m.best_poses().size(); ++i)
     h.best.push_back({msg::from_msg(m.best_poses()[i]),
                       i < m.best_qualities().size() ? m.best_qualities()[i] : 0.0, -1});
@@ -54,6 +55,32 @@ Hypothesis from_msg(const msg::AffordanceHypothesis& m) {
   return h;
 }
 
+msg::AffordanceHypothesis to_msg(const Hypothesis& h) {
+  msg::AffordanceHypothesis m;
+  m.id(static_cast<uint32_t>(h.id));
+  m.primitive_id(static_cast<uint32_t>(h.primitive));
+  m.affordance(h.affordance);
+  m.end_effector(h.end_effector);
+  m.rule(h.rule);
+  m.surface_points(static_cast<uint32_t>(h.surface_points));
+  m.best_stability(h.best_stability);
+  m.reachable(h.reachable);
+  m.maps(h.maps);
+  m.verification(h.verification);
+  for (const auto& b : h.best) {
+    m.best_poses().push_back(msg::to_msg(b.X_SE));
+    m.best_qualities().push_back(b.quality);
+  }
+  m.tsr(to_msg(h.tsr));
+  for (const auto& q : h.outline_W) {
+    msg::Point2 p;
+    p.x(q.x());
+    p.y(q.y());
+    m.outline().push_back(p);
+  }
+  return m;
+}
+
 msg::AffordanceHypotheses to_msg(const std::vector<Hypothesis>& hs, const msg::Header& source,
                                  const Eigen::Isometry3d& X_SC, double processing_ms) {
   msg::AffordanceHypotheses out;
@@ -63,29 +90,8 @@ msg::AffordanceHypotheses to_msg(const std::vector<Hypothesis>& hs, const msg::H
   out.processing_ms(processing_ms);
   uint32_t reachable = 0;
   for (const auto& h : hs) {
-    msg::AffordanceHypothesis m;
-    m.id(static_cast<uint32_t>(h.id));
-    m.primitive_id(static_cast<uint32_t>(h.primitive));
-    m.affordance(h.affordance);
-    m.end_effector(h.end_effector);
-    m.rule(h.rule);
-    m.surface_points(static_cast<uint32_t>(h.surface_points));
-    m.best_stability(h.best_stability);
-    m.reachable(h.reachable);
-    m.maps(h.maps);
-    for (const auto& b : h.best) {
-      m.best_poses().push_back(msg::to_msg(b.X_SE));
-      m.best_qualities().push_back(b.quality);
-    }
-    m.tsr(to_msg(h.tsr));
-    for (const auto& q : h.outline_W) {
-      msg::Point2 p;
-      p.x(q.x());
-      p.y(q.y());
-      m.outline().push_back(p);
-    }
     reachable += h.reachable ? 1 : 0;
-    out.hypotheses().push_back(std::move(m));
+    out.hypotheses().push_back(to_msg(h));
   }
   out.reachable_count(reachable);
   return out;

@@ -7,11 +7,6 @@
 
 namespace afford::ik {
 
-bool same_frame(const msg::Header& a, const msg::Header& b) {
-  return a.stamp().sec() == b.stamp().sec() && a.stamp().nanosec() == b.stamp().nanosec() &&
-         a.frame_id() == b.frame_id() && a.seq() == b.seq();
-}
-
 void SceneFrames::add(const msg::Primitives& m) {
   frames_.push_back(m);
   while (frames_.size() > kept_) frames_.pop_front();

@@ -392,6 +392,7 @@ std::vector<affordances::Hypothesis> AffordanceMemory::proposals(const Eigen::Is
     auto h = e.h_S;
     h.tsr.X_SW = X_S2S * h.tsr.X_SW;
     for (auto& b : h.best) b.X_SE = X_S2S * b.X_SE;
+    h.verification = to_string(e.state);
     out.push_back(std::move(h));
   }
   return out;

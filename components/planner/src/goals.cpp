@@ -26,6 +26,22 @@ double to_number(const std::string& s, const std::string& goal) {
   return x;
 }
 
+// A term's filter: z=MIN..MAX (the TSR centre's height, m) or "verified" (by touch, afford-memory).
+void parse_filter(const std::string& f, const std::string& goal, const std::string& term, Term& x) {
+  if (f == "verified") {
+    x.verified_only = true;
+    return;
+  }
+  const auto dots = f.find("..");
+  if (f.rfind("z=", 0) != 0 || dots == std::string::npos)
+    throw std::invalid_argument(fmt::format(
+        "goal '{}': term '{}': '{}': a filter is z=MIN..MAX (m) or verified", goal, term, f));
+  x.z_min = to_number(f.substr(2, dots - 2), goal);
+  x.z_max = to_number(f.substr(dots + 2), goal);
+  if (!(x.z_min <= x.z_max))
+    throw std::invalid_argument(fmt::format("goal '{}': z MIN > MAX", goal));
+}
+
 }  // namespace
 
 Goal parse_goal(const std::string& text) {
@@ -37,20 +53,11 @@ Goal parse_goal(const std::string& text) {
   g.name = text.substr(0, eq);
   for (const auto& t : split(text.substr(eq + 1), '+')) {
     const auto parts = split(t, ':');
-    if (parts.size() < 2 || parts.size() > 3 || parts[0].empty() || parts[1].empty())
-      throw std::invalid_argument(
-          fmt::format("goal '{}': term '{}': give AFFORDANCE:END_EFFECTOR[:z=MIN..MAX]", text, t));
+    if (parts.size() < 2 || parts.size() > 4 || parts[0].empty() || parts[1].empty())
+      throw std::invalid_argument(fmt::format(
+          "goal '{}': term '{}': give AFFORDANCE:END_EFFECTOR[:z=MIN..MAX][:verified]", text, t));
     Term x{parts[0], parts[1]};
-    if (parts.size() == 3) {
-      const auto dots = parts[2].find("..");
-      if (parts[2].rfind("z=", 0) != 0 || dots == std::string::npos)
-        throw std::invalid_argument(
-            fmt::format("goal '{}': term '{}': the filter is z=MIN..MAX (m)", text, t));
-      x.z_min = to_number(parts[2].substr(2, dots - 2), text);
-      x.z_max = to_number(parts[2].substr(dots + 2), text);
-      if (!(x.z_min <= x.z_max))
-        throw std::invalid_argument(fmt::format("goal '{}': z MIN > MAX", text));
-    }
+    for (size_t i = 2; i < parts.size(); ++i) parse_filter(parts[i], text, t, x);
     g.terms.push_back(x);
   }
   return g;
@@ -63,7 +70,7 @@ std::optional<std::vector<const affordances::Hypothesis*>> choose(
     // The most stable of the matching hypotheses in H_R (Eq. 6): one outside it is not stably
     // reachable by the maps, and the IK would be asked for what they already refused.
     const affordances::Hypothesis* best = nullptr;
-    int matching = 0;
+    int matching = 0, usable = 0;
     for (const auto& h : hs) {
       const double z = h.tsr.X_SW.translation().z();
       if (h.affordance != t.affordance || h.end_effector != t.end_effector || z < t.z_min ||
@@ -71,14 +78,19 @@ std::optional<std::vector<const affordances::Hypothesis*>> choose(
         continue;
       if (std::find(out.begin(), out.end(), &h) != out.end()) continue;
       ++matching;
+      if (t.verified_only && h.verification != "verified") continue;
+      ++usable;
       if (h.reachable && (!best || h.best_stability > best->best_stability)) best = &h;
     }
     if (!best) {
       if (why)
         *why = matching == 0
                    ? fmt::format("no {} hypothesis of {} matches", t.affordance, t.end_effector)
-                   : fmt::format("{} {} hypotheses of {} match, none is reachable (Eq. 6)",
-                                 matching, t.affordance, t.end_effector);
+               : usable == 0
+                   ? fmt::format("{} {} hypotheses of {} match, none is verified by touch",
+                                 matching, t.affordance, t.end_effector)
+                   : fmt::format("{} {} hypotheses of {} match, none is reachable (Eq. 6)", usable,
+                                 t.affordance, t.end_effector);
       return std::nullopt;
     }
     out.push_back(best);

@@ -30,4 +30,11 @@ inline void stamp(Header& h, uint64_t seq, int64_t ns = realtime_ns()) {
   h.seq(seq);
 }
 
+/// The same source frame: the messages made from one cloud (its Primitives, the
+/// AffordanceHypotheses made from those) share its header.
+inline bool same_frame(const Header& a, const Header& b) {
+  return a.stamp().sec() == b.stamp().sec() && a.stamp().nanosec() == b.stamp().nanosec() &&
+         a.frame_id() == b.frame_id() && a.seq() == b.seq();
+}
+
 }  // namespace afford::msg

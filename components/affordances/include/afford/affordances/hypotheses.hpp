@@ -48,6 +48,9 @@ struct Hypothesis {
   /// Planes: the primitive's convex hull in the xy plane of the TSR frame W (m, counter-clockwise),
   /// the perceived surface inside the extent box of tsr.bounds. Cylinders: empty.
   std::vector<Eigen::Vector2d> outline_W;
+  /// What touch said (afford-memory: "unverified", "verified", "rejected"); empty: not known
+  /// (afford-affordances' own, made from one frame).
+  std::string verification;
 };
 
 struct HypothesisOptions {

@@ -15,6 +15,8 @@ Tsr from_msg(const msg::TaskSpaceRegion& m);
 /// not in the message: -1). Throws std::invalid_argument for a malformed TSR.
 Hypothesis from_msg(const msg::AffordanceHypothesis& m);
 
+msg::AffordanceHypothesis to_msg(const Hypothesis& h);
+
 msg::AffordanceHypotheses to_msg(const std::vector<Hypothesis>& hs, const msg::Header& source,
                                  const Eigen::Isometry3d& X_SC, double processing_ms);
 

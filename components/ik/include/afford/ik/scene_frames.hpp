@@ -11,11 +11,11 @@
 #include <afford/msg/affordances.h>
 #include <afford/msg/perception.h>
 #include <afford/ik/scene.hpp>
+#include <afford/msg/time.hpp>
 
 namespace afford::ik {
 
-/// The same frame: Primitives and the AffordanceHypotheses made from them share the header.
-bool same_frame(const msg::Header& a, const msg::Header& b);
+using msg::same_frame;
 
 class SceneFrames {
  public:

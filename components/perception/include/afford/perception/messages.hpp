@@ -17,6 +17,10 @@ namespace afford::perception {
 /// A PointCloud message as a Cloud; throws InputError when its arrays do not match its size.
 Cloud from_msg(const msg::PointCloud& m);
 
+/// One primitive of a message; throws InputError for malformed coefficients.
+Primitive from_msg(const msg::Primitive& m);
+msg::Primitive to_msg(const Primitive& p);
+
 /// The primitives of a Primitives message (what a consumer such as affordance extraction works on).
 /// Throws InputError for malformed coefficients.
 std::vector<Primitive> from_msg(const msg::Primitives& m);
