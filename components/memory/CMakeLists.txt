@@ -11,5 +11,5 @@ target_link_libraries(afford_memory_msg PUBLIC afford_memory afford_affordances_
 afford_target_warnings(afford_memory_msg)
 
 add_executable(afford-memory src/memory_main.cpp)
-target_link_libraries(afford-memory PRIVATE afford_memory_msg afford_core fmt::fmt)
+target_link_libraries(afford-memory PRIVATE afford_memory_msg afford_core fmt::fmt nlohmann_json::nlohmann_json)
 afford_target_warnings(afford-memory)

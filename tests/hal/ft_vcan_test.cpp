@@ -240,12 +240,14 @@ TEST_F(FtOnVcan, OneKilohertzForTenSecondsWithoutLoss) {
   // in one CI run, was miscounted as overruns). Two one-sided checks: the loop never polls faster
   // than its rate (polls + overruns within the periods, but for the period under way at either end
   // and one per re-anchoring), and every period is polled, skipped or unpolled (the sum short by at
-  // most the period under way at either end and 0.2 %).
+  // most the period under way at either end, the part of a period lost where polling stops and
+  // starts again around each reading, and 0.2 %: with 24 readings in one loaded run 30 short).
   const uint64_t overruns = j["overruns"], unpolled = j["unpolled_periods"];
   const double inits = j["initializations"].get<double>();
   const double periods = j["polling_s"].get<double>() * 1000.0;
   EXPECT_LE(static_cast<double>(polls + overruns), periods + 3.0 + inits) << j.dump();
-  EXPECT_GE(static_cast<double>(polls + overruns + unpolled), periods - 3.0 - periods * 0.002)
+  EXPECT_GE(static_cast<double>(polls + overruns + unpolled),
+            periods - 3.0 - 2.0 * inits - periods * 0.002)
       << j.dump();
   EXPECT_GT(periods, 9000.0) << "start-up took more than a second";
   std::cout << "[ft 1 kHz] achieved " << samples / 10.0 << " samples/s, " << overruns

@@ -29,11 +29,7 @@ per::Primitive plane(int id, const Eigen::Isometry3d& X_WP, const Eigen::Vector2
   for (const double sx : {-0.5, 0.5})
     for (const double sy : {-0.5, 0.5})
       corners.push_back(X_WP * Eigen::Vector3d(sx * size_m.x(), sy * size_m.y(), 0));
-  const auto o = per::planar_outline(corners, c, n, X_WP.linear().col(0));
-  p.X_SP = o.X_SP;
-  p.extent_m = o.extent_m;
-  p.hull_P = o.hull_P;
-  p.area_m2 = o.area_m2;
+  per::set_outline(p, per::planar_outline(corners, c, n, X_WP.linear().col(0)));
   p.normal_S = n;
   p.offset_m = -n.dot(c);
   p.centroid_S = c;

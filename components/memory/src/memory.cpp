@@ -103,11 +103,7 @@ void fuse_plane(Primitive& e, const Primitive& f, double w_e) {
   auto points = perception::hull_points(e);
   const auto more = perception::hull_points(f);
   points.insert(points.end(), more.begin(), more.end());
-  const auto outline = perception::planar_outline(points, c, n, e.X_SP.linear().col(0));
-  e.X_SP = outline.X_SP;
-  e.extent_m = outline.extent_m;
-  e.hull_P = outline.hull_P;
-  e.area_m2 = outline.area_m2;
+  perception::set_outline(e, perception::planar_outline(points, c, n, e.X_SP.linear().col(0)));
   e.normal_S = n;
   e.offset_m = -n.dot(c);
   e.centroid_S = c;

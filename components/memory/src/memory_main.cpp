@@ -9,12 +9,16 @@
 // and answers queries (afford/memory/query).
 #include <chrono>
 #include <deque>
+#include <fstream>
 #include <mutex>
+
+#include <nlohmann/json.hpp>
 
 #include <afford/affordances/messages.hpp>
 #include <afford/core/component.hpp>
 #include <afford/core/log.hpp>
 #include <afford/core/service.hpp>
+#include <afford/core/stats.hpp>
 #include <afford/memory/messages.hpp>
 #include <afford/msg/affordances_traits.hpp>
 #include <afford/msg/memory_traits.hpp>
@@ -45,6 +49,8 @@ class Memory final : public afford::Component {
       throw afford::ParameterError(e.what());
     }
     with_hypotheses_ = !t.hypotheses.empty();
+    summary_file_ = p.declare<std::string>(
+        "summary_file", "", "JSON at exit: frames, latency from a cloud to its belief (ms)");
     auto& node = ctx.node();
     belief_pub_ = node.publish<afford::msg::Belief>(t.belief, afford::Qos::state());
     proposals_pub_ =
@@ -165,10 +171,40 @@ class Memory final : public afford::Component {
                         memory_->primitives().size(), memory_->hypotheses().size());
       publish_belief();
       publish_proposals(prims, frame);
+      note_latency(last_stamp_ns_);
     } catch (const std::invalid_argument& e) {
       AFFORD_LOG_WARN("frame {} not fused: {}", prims.header().seq(), e.what());
       ctx.report_error(e.what());
     }
+  }
+
+  // From the cloud's stamp (the camera's render or capture time) to its belief being out.
+  void note_latency(int64_t cloud_ns) {
+    if (latencies_ms_.size() >= kMaxLatencies) return;
+    latencies_ms_.push_back((afford::msg::realtime_ns() - cloud_ns) * 1e-6);
+    update_ms_all_.push_back(update_ms_);
+    if (latencies_ms_.size() % kLatencyLogEvery != 0) return;
+    auto v = latencies_ms_;
+    const double med = afford::quantile(v, 0.5), p95 = afford::quantile(v, 0.95);
+    AFFORD_LOG_INFO("cloud -> belief over {} frames: median {:.1f} ms, p95 {:.1f} ms", v.size(),
+                    med, p95);
+  }
+
+  void shutdown(afford::ComponentContext&) override {
+    if (summary_file_.empty()) return;
+    std::lock_guard lock(mutex_);
+    auto lat = latencies_ms_, upd = update_ms_all_;
+    const nlohmann::json j = {{"frames", memory_->updates()},
+                              {"results", results_},
+                              {"surfaces", memory_->primitives().size()},
+                              {"hypotheses", memory_->hypotheses().size()},
+                              {"latency_median_ms", afford::quantile(lat, 0.5)},
+                              {"latency_p95_ms", afford::quantile(lat, 0.95)},
+                              {"update_median_ms", afford::quantile(upd, 0.5)},
+                              {"update_p95_ms", afford::quantile(upd, 0.95)}};
+    std::ofstream f(summary_file_);
+    f << j.dump(2) << "\n";
+    if (!f) AFFORD_LOG_ERROR("cannot write the summary file {}", summary_file_);
   }
 
   void on_result(const afford::msg::VerificationResult& m) {
@@ -220,6 +256,10 @@ class Memory final : public afford::Component {
   int64_t last_stamp_ns_ = 0;
   uint64_t results_ = 0;
   double update_ms_ = 0.0;
+  static constexpr size_t kMaxLatencies = 1'000'000;  // ~9 h at 30 Hz
+  static constexpr size_t kLatencyLogEvery = 50;      // frames
+  std::vector<double> latencies_ms_, update_ms_all_;
+  std::string summary_file_;
   afford::Publisher<afford::msg::Belief> belief_pub_;
   afford::Publisher<afford::msg::AffordanceHypotheses> proposals_pub_;
   afford::Subscription prim_sub_, hyp_sub_, result_sub_;

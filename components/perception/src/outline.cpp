@@ -99,6 +99,13 @@ PlanarOutline planar_outline(const std::vector<Eigen::Vector3d>& boundary_S,
 
 namespace afford::perception {
 
+void set_outline(Primitive& plane, PlanarOutline outline) {
+  plane.X_SP = outline.X_SP;
+  plane.extent_m = outline.extent_m;
+  plane.hull_P = std::move(outline.hull_P);
+  plane.area_m2 = outline.area_m2;
+}
+
 std::vector<Eigen::Vector3d> hull_points(const Primitive& plane) {
   std::vector<Eigen::Vector3d> out;
   out.reserve(plane.hull_P.size());

@@ -394,10 +394,7 @@ struct Segmenter::Scratch {
       PlanarOutline outline = planar_outline(boundary[r], f.centroid, n, f.axes.col(2));
       if (outline.area_m2 < P.min_plane_area_m2 || outline.extent_m.y() < P.min_plane_width_m)
         continue;
-      prim.X_SP = outline.X_SP;
-      prim.extent_m = outline.extent_m;
-      prim.hull_P = std::move(outline.hull_P);
-      prim.area_m2 = outline.area_m2;
+      set_outline(prim, std::move(outline));
       prim.gravity = classify_plane(n, up, P.orientation_tolerance_deg, &prim.angle_to_up_deg);
       prim_of_region[r] = static_cast<int>(out.size());
       out.push_back(std::move(prim));

@@ -21,6 +21,7 @@
 #include <afford/core/component.hpp>
 #include <afford/core/log.hpp>
 #include <afford/core/service.hpp>
+#include <afford/core/stats.hpp>
 #include <afford/hal/can/socket.hpp>
 #include <afford/hal/ft/driver.hpp>
 #include <afford/msg/eigen_conversions.hpp>
@@ -56,15 +57,8 @@ afford::msg::CanBusState to_msg(can::BusState s) {
 
 // Median and 99th percentile of latencies (us); the vector is reordered.
 std::pair<double, double> median_p99(std::vector<double>& v) {
-  if (v.empty()) return {0, 0};
-  auto at = [&](double q) {
-    const auto k =
-        static_cast<size_t>(std::min<double>(v.size() - 1, std::floor(q * (v.size() - 1))));
-    std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
-    return v[k];
-  };
-  const double med = at(0.5);
-  return {med, at(0.99)};
+  const double med = afford::quantile(v, 0.5);
+  return {med, afford::quantile(v, 0.99)};
 }
 
 class FtDriverComponent final : public afford::Component {

@@ -25,6 +25,9 @@ PlanarOutline planar_outline(const std::vector<Eigen::Vector3d>& boundary_S,
                              const Eigen::Vector3d& centroid_S, const Eigen::Vector3d& n_S,
                              const Eigen::Vector3d& major_hint_S);
 
+/// Gives a plane its outline: the local frame X_SP, the extent, the hull and its area.
+void set_outline(Primitive& plane, PlanarOutline outline);
+
 /// A plane's hull vertices in the frame its pose is in (S): X_SP * (h, 0).
 std::vector<Eigen::Vector3d> hull_points(const Primitive& plane);
 
