@@ -23,6 +23,7 @@
 #include <afford/core/type_registry.hpp>
 
 #include "ik_cmd.hpp"
+#include "look_cmd.hpp"
 #include "memory_cmd.hpp"
 #include "perception_cmd.hpp"
 #include "reachability_cmd.hpp"
@@ -340,6 +341,7 @@ int main(int argc, char** argv) {
   add_component_commands(app, dds);
   int rc = afford::kExitUsage;
   afford::cli::add_robot_commands(app, rc);
+  afford::cli::add_look_command(app, rc, g_stop, dds.domain);
   afford::cli::add_reachability_commands(app, rc, g_stop);
   afford::cli::add_perception_commands(app, rc);
   afford::cli::add_ik_commands(app, rc);

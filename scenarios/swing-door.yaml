@@ -1,11 +1,16 @@
-# The swing-door experiment (Fig. 12): two wings, the left locked, the right free; the robot at
-# (0.9, 0) pushes on each lean hypothesis and keeps or rejects it by the force at its wrist, read
-# through the CAN driver from the simulated ATI board. Needs a CAN interface: on a PC without CAN
-# hardware a virtual one (modprobe vcan; ip link add vcan0 type vcan; ip link set vcan0 up); where
-# the kernel has none, inside the vcan VM (docs/statecharts.md). Follow it with
-#   build/bin/afford topic echo afford/statechart/transitions;  results: afford/verification/result
+# The swing-door experiment (Fig. 11-12 of Kaiser et al., IJHR 2015): two wings, the left locked,
+# the right free; the robot stands at (0.9, 0) before them. The loop of Fig. 11: it looks around
+# (a head scan of 3 views; its head camera's pose from its kinematics), afford-memory builds what it
+# believes from every view, afford-verify pushes on each lean hypothesis and keeps or rejects it by
+# the force at its wrist, read through the CAN driver from the simulated ATI board; the memory takes
+# the results; after a second head scan both wings keep their states, and the planner leans on the
+# verified (locked) wing only. Needs a CAN interface: on a PC without CAN hardware a virtual one
+# (modprobe vcan; ip link add vcan0 type vcan; ip link set vcan0 up); where the kernel has none,
+# inside the vcan VM (docs/statecharts.md). Follow it with
+#   build/bin/afford topic echo afford/statechart/transitions;  build/bin/afford memory list
+# results: afford/verification/result, the belief, <run folder>/planner-result.json
 scenario: swing-door
-description: force-based verification of lean hypotheses on a swing door, forces over CAN (Fig. 12)
+description: look around, verify the lean hypotheses by touch (forces over CAN), plan on what held (Fig. 11-12)
 components:
   - name: map_right_hand
     executable: afford
@@ -15,7 +20,8 @@ components:
            -o, "${cache_dir}/armar4_like-right_hand-coarse.afrm"]
   - name: robot
     executable: afford-sim-robot
-    params: {stance: [0.9, 0, 0]}
+    # The neck pitched 0.8 rad down (its limit): the head camera sees the wings from the floor up.
+    params: {stance: [0.9, 0, 0], posture: [neck_pitch=0.8]}
   - name: contact
     executable: afford-sim-contact
     params: {scene: "${scenario_dir}/../components/sim/scenes/swing-door.yaml"}
@@ -29,17 +35,50 @@ components:
     executable: afford-ik
   - name: camera
     executable: afford-sim-camera
-    params: {scene: "${scenario_dir}/../components/sim/scenes/swing-door.yaml", camera: robot_head, rate_hz: 0.5}
+    params: {scene: "${scenario_dir}/../components/sim/scenes/swing-door.yaml", mount: head_camera, rate_hz: 1}
   - name: perception
     executable: afford-perception
   - name: affordances
     executable: afford-affordances
     after: [map_right_hand]
     params: {maps: ["${cache_dir}/armar4_like-right_hand-coarse.afrm"]}
+  - name: memory
+    executable: afford-memory
+  # Look around: right, left, ahead, 2 s at each (clouds at 1 Hz), over the door; once the wrist
+  # sensor is up, so that its stream has settled (a CAN PC just booted) when the pushing begins.
+  - name: scan
+    executable: afford
+    task: true
+    after: [robot, camera, perception, affordances, memory, ft_driver]
+    args: [robot, look, "--view=-0.2,0.8", "--view=0.2,0.8", "--view=0,0.8", --dwell, "2"]
+  # Then verify every reachable lean hypothesis the memory holds (its ids); the results go to the
+  # memory. A task: it ends when its queue is done. The wrist sensor's CAN PC may be another PC:
+  # wrenches over Ethernet from an emulated CAN PC came >0.1 s apart at times while the head camera
+  # and perception ran on this one; 0.3 s without a wrench is 6 mm of hand travel at the push's
+  # top speed (0.02 m/s), within d_max (10 mm).
   - name: verify
     executable: afford-verify
-    after: [affordances, ik, robot, ft_driver]
-    params_file: ../statecharts/verification/verification.yaml
-    params: {auto_verify: true, exit_when_done: true}
+    task: true
+    after: [scan, ik, robot, ft_driver]
+    args: [--name, verify, --params, "${scenario_dir}/../statecharts/verification/verification.yaml",
+           --set, hypotheses_topic=afford/memory/hypotheses, --set, primitives_topic=afford/memory/primitives,
+           --set, auto_verify=true,
+           --set, exit_when_done=true, --set, wrench_timeout=0.3]
+  - name: rescan
+    executable: afford
+    task: true
+    after: [verify]
+    args: [robot, look, "--view=0.2,0.8", "--view=-0.2,0.8", "--view=0,0.8", --dwell, "2"]
+  - name: belief
+    executable: afford
+    task: true
+    after: [rescan]
+    args: [memory, list]
+  # Lean on what held: a verified lean hypothesis of the right hand.
+  - name: planner
+    executable: afford-planner
+    after: [belief, ik]
+    params: {hypotheses_topic: afford/memory/hypotheses, primitives_topic: afford/memory/primitives,
+             goals: ["lean=lean:right_hand:verified"], time_budget: 15}
     restart: never
     ends_scenario: true

@@ -177,7 +177,7 @@ afford_test(contact_process_test integration DDS SOURCES sim/contact_process_tes
 # The swing-door experiment (Fig. 12) end to end, forces over SocketCAN: natively where the kernel
 # has vcan, else on two PCs, the CAN PC being the vcan VM (swing_door_vm_test).
 afford_test(swing_door_test e2e DDS SOURCES statecharts/swing_door_test.cpp
-            LIBS afford_can afford_core fmt::fmt yaml-cpp TIMEOUT 1200)
+            LIBS afford_can afford_core fmt::fmt yaml-cpp nlohmann_json::nlohmann_json TIMEOUT 1200)
 set_tests_properties(swing_door_test PROPERTIES LABELS "e2e;socketcan")
 target_compile_definitions(swing_door_test PRIVATE AFFORD_SCENARIOS_DIR="${AFFORD_SCENARIOS_DIR}"
                                                    AFFORD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

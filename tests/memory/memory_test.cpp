@@ -191,11 +191,11 @@ TEST(Memory, VerificationStatesOutliveReperceptionAndRejectedAreNotProposed) {
                  {hypothesis(3, 7, "support"), hypothesis(4, 8, "lean")}));
   ASSERT_EQ(m.hypotheses().size(), 2u);
   const uint32_t support = m.hypotheses()[0].id, lean = m.hypotheses()[1].id;
-  EXPECT_TRUE(m.apply({lean, mem::Verification::rejected, "gives way", 1.2, 0.05, 5.0}));
-  EXPECT_TRUE(m.apply({support, mem::Verification::verified, "resists", 22.0, 0.001, 6.0}));
-  EXPECT_FALSE(m.apply({999, mem::Verification::verified, "resists", 22.0, 0.001, 6.0}));
+  EXPECT_TRUE(m.apply({lean, mem::Verification::rejected, "gives way", 1.2, 0.05, 5.0, {}}));
+  EXPECT_TRUE(m.apply({support, mem::Verification::verified, "resists", 22.0, 0.001, 6.0, {}}));
+  EXPECT_FALSE(m.apply({999, mem::Verification::verified, "resists", 22.0, 0.001, 6.0, {}}));
   // An aborted try decides nothing.
-  EXPECT_TRUE(m.apply({support, mem::Verification::unverified, "wrench stale", 0, 0, 7.0}));
+  EXPECT_TRUE(m.apply({support, mem::Verification::unverified, "wrench stale", 0, 0, 7.0, {}}));
   EXPECT_EQ(m.hypothesis(support)->state, mem::Verification::verified);
   EXPECT_EQ(m.hypothesis(support)->tries, 2);
   // A re-perception of both surfaces (new frame ids) keeps their hypotheses' ids and states.
@@ -237,6 +237,29 @@ TEST(Memory, ProposalsAreExpressedInTheStanceAskedFor) {
   EXPECT_TRUE(p[0].tsr.X_SW.translation().isApprox(Eigen::Vector3d(0, -0.3, 0.7), 1e-9))
       << p[0].tsr.X_SW.translation().transpose();
   EXPECT_TRUE(p[0].best[0].X_SE.translation().isApprox(Eigen::Vector3d(0, -0.3, 0.7), 1e-9));
+}
+
+TEST(Memory, AVerifiedRegionIsNarrowedToWhereTheHandTouched) {
+  mem::AffordanceMemory m;
+  auto h = hypothesis(0, 0, "lean");
+  h.tsr.X_SW.translation() = Eigen::Vector3d(0, 0, 0.7);  // the table top's frame
+  h.tsr.bounds << -0.5, 0.5, -0.4, 0.4, 0, 0, 0, 0, 0, 0, -3.14, 3.14;
+  m.update(frame(1.0, kCam, {table(0, {-0.5, -0.4}, {0.5, 0.4}, 0.7, kCam)}, {h}));
+  const uint32_t id = m.hypotheses()[0].id;
+  mem::VerificationRecord v{id, mem::Verification::verified, "resists", 21.0, 0.001, 2.0, {}};
+  v.p_W_contact = Eigen::Vector3d(0.45, -0.1, 0.7);  // near the region's +x edge
+  ASSERT_TRUE(m.apply(v));
+  const auto p = m.proposals(Eigen::Isometry3d::Identity());
+  ASSERT_EQ(p.size(), 1u);
+  const auto& b = p[0].tsr.bounds;
+  EXPECT_NEAR(b(0, 0), 0.35, 1e-9);
+  EXPECT_NEAR(b(0, 1), 0.5, 1e-9) << "within the region";
+  EXPECT_NEAR(b(1, 0), -0.2, 1e-9);
+  EXPECT_NEAR(b(1, 1), 0.0, 1e-9);
+  EXPECT_EQ(b(5, 1), 3.14) << "the rotations stay";
+  EXPECT_EQ(p[0].verification, "verified");
+  // The belief keeps the whole region as perceived.
+  EXPECT_EQ(m.hypothesis(id)->h_S.tsr.bounds(0, 0), -0.5);
 }
 
 TEST(Memory, BadInputIsRefusedAndLeavesTheMemoryAsItWas) {

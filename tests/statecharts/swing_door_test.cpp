@@ -4,8 +4,11 @@
 // -> afford-verify (the verification statechart) with afford-ik for the pre-contact poses,
 // afford-sim-robot moving the arm, afford-sim-contact turning the hand's contact into the wrench at
 // the wrist, afford-ft-sim encoding it on vcan0 as the ATI board does, afford-ft-driver reading it
-// back. The locked wing is verified, the free wing rejected, the chart's transitions can be
-// followed on afford/statechart/transitions, and the scenario ends with the verification.
+// back. The robot first looks around (a head scan of 3 views) and afford-memory builds its belief;
+// the locked wing is verified, the free wing rejected, the memory takes both results and keeps them
+// through a second head scan, the chart's transitions can be followed on
+// afford/statechart/transitions, and the scenario ends with the planner leaning on the verified
+// wing only (issue 18, point 4).
 //
 // Two ways to run it:
 // - On a host with SocketCAN and vcan0: the scenario as it is, on this host. Skips without CAN.
@@ -20,15 +23,19 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <mutex>
+#include <optional>
 #include <sstream>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
+#include <nlohmann/json.hpp>
 
 #include <afford/core/node.hpp>
 #include <afford/hal/can/socket.hpp>
+#include <afford/msg/memory_traits.hpp>
 #include <afford/msg/statechart_traits.hpp>
 #include <afford/msg/verification_traits.hpp>
 
@@ -54,6 +61,9 @@ constexpr auto kCanPcStop = std::chrono::seconds(180);
 // The CAN PC VM's own limit: after the test's waits, before ctest's TIMEOUT (tests/CMakeLists.txt).
 constexpr const char* kCanPcVmTimeoutS = "1100";
 constexpr const char* kRobotPc = "robot_pc";
+// The door's opening is 1.2 m wide about y = 0 (components/sim/scenes/swing-door.yaml).
+constexpr double kDoorHalfWidthM = 0.6;
+constexpr double kEdgeM = 0.1;  // a palm's width: a push this near a wing's outer edge is ambiguous
 constexpr const char* kCanPc = "can_pc";
 
 // AFFORD_SWING_DOOR_VM="TAP HOST_ADDRESS GUEST_CIDR": the CAN PC is the vcan VM on TAP.
@@ -159,6 +169,51 @@ std::string tail_of(const fs::path& file, size_t n) {
   return t.size() > n ? "..." + t.substr(t.size() - n) : t;
 }
 
+// The memory's last belief: the lean of the right hand on each wing, as touch said, kept through
+// the second head scan; the planner's result: leaning on the verified (locked) wing.
+template <typename Logs>
+void expect_belief_and_plan(const std::optional<afford::msg::Belief>& belief,
+                            uint64_t frames_at_results, const fs::path& run_dir, const Logs& logs) {
+  ASSERT_TRUE(belief) << "no belief from afford-memory\n" << logs();
+  EXPECT_GE(belief->frames(), frames_at_results + 3) << "the second head scan fused no frames";
+  std::map<uint32_t, double> y_of_surface;
+  for (const auto& p : belief->primitives())
+    y_of_surface[p.id()] = p.primitive().pose().position().y();
+  std::optional<uint32_t> verified_id;
+  int verified = 0, rejected = 0;
+  for (const auto& h : belief->hypotheses()) {
+    if (h.hypothesis().affordance() != "lean" || h.hypothesis().end_effector() != "right_hand")
+      continue;
+    const double y = y_of_surface[h.primitive_id()];
+    if (std::abs(y) > kDoorHalfWidthM - kEdgeM) continue;  // a wall beside the door
+    std::printf("belief: hypothesis %u (lean right_hand on the surface at y %.2f): %s, seen %u\n",
+                h.id(), y, h.verification().c_str(), h.observations());
+    if (h.verification() == "verified") {
+      ++verified;
+      verified_id = h.id();
+      EXPECT_GT(y, 0.05) << "the locked (left) wing is the verified one";
+    } else if (h.verification() == "rejected") {
+      ++rejected;
+      EXPECT_LT(y, -0.05) << "the free (right) wing is the rejected one";
+    }
+  }
+  EXPECT_EQ(verified, 1) << "the locked wing";
+  EXPECT_EQ(rejected, 1) << "the free wing";
+  std::optional<fs::path> result;
+  for (const auto& f : fs::recursive_directory_iterator(run_dir))
+    if (f.path().filename() == "planner-result.json") result = f.path();
+  ASSERT_TRUE(result) << "no planner-result.json under " << run_dir << "\n" << logs();
+  std::ifstream in(*result);
+  const auto j = nlohmann::json::parse(in);
+  ASSERT_EQ(j["goals"].size(), 1u) << j.dump(2);
+  const auto& g = j["goals"][0];
+  std::printf("plan '%s': %s\n", g["name"].get<std::string>().c_str(),
+              g["status"].get<std::string>().c_str());
+  EXPECT_EQ(g["status"], "solved") << g.dump(2);
+  ASSERT_TRUE(g.contains("targets") && verified_id) << g.dump(2);
+  EXPECT_EQ(g["targets"][0]["hypothesis"], *verified_id) << "the plan leans on the verified wing";
+}
+
 TEST(SwingDoor, LockedWingVerifiedFreeWingRejectedOverCan) {
   const auto vm = can_pc_vm();
   if (!vm && !afford::hal::can::Socket::kernel_supports_can())
@@ -182,6 +237,16 @@ TEST(SwingDoor, LockedWingVerifiedFreeWingRejectedOverCan) {
         cv.notify_all();
       },
       afford::Qos::events());
+  std::optional<afford::msg::Belief> belief;
+  uint64_t frames_at_results = 0;  // the belief's frames when it took the last result
+  auto belief_sub = node.subscribe<afford::msg::Belief>(
+      "afford/memory/belief",
+      [&](const afford::msg::Belief& b) {
+        std::lock_guard lock(m);
+        if (!belief || b.results() > belief->results()) frames_at_results = b.frames();
+        belief = b;
+      },
+      afford::Qos::state());
   auto transition_sub = node.subscribe<afford::msg::StatechartTransition>(
       "afford/statechart/transitions",
       [&](const afford::msg::StatechartTransition& t) {
@@ -226,7 +291,8 @@ TEST(SwingDoor, LockedWingVerifiedFreeWingRejectedOverCan) {
     }
   }
   // The robot PC's launcher ends with the verification; not when the CAN PC ended first.
-  const int rc = (can_pc && !can_pc->running()) ? launcher.stop() : launcher.wait(60s);
+  // After the results: the second head scan and the plan (seconds; minutes on a loaded host).
+  const int rc = (can_pc && !can_pc->running()) ? launcher.stop() : launcher.wait(kNoProgress);
   int can_pc_rc = 0;
   if (can_pc) {
     // The scenario ended on this PC with the verification; the CAN PC's launcher is stopped over
@@ -253,7 +319,7 @@ TEST(SwingDoor, LockedWingVerifiedFreeWingRejectedOverCan) {
                                                       rc, can_pc_rc)
                                         : ": " + waited + "\n")
                                 << logs();
-  EXPECT_EQ(rc, 0) << "afford-verify ends when its queue is done, and the scenario with it\n"
+  EXPECT_EQ(rc, 0) << "the scenario ends with the planner, after the verification and a head scan\n"
                    << logs();
   EXPECT_EQ(can_pc_rc, 0) << "the CAN PC's launcher, stopped over DDS\n" << logs();
   int locked = 0, free = 0;
@@ -266,12 +332,16 @@ TEST(SwingDoor, LockedWingVerifiedFreeWingRejectedOverCan) {
         r.decision().c_str(), r.reason().c_str(), r.peak_force_n(), r.displacement_m() * 1e3,
         r.duration_s(), r.profile().size());
     EXPECT_LT(r.peak_force_n(), 60.0) << "never above f_max";
-    if (r.p_W_target().y() > 0.05) {  // the left wing: locked
+    const double y = r.p_W_target().y();
+    if (std::abs(y) > kDoorHalfWidthM - kEdgeM) {
+      // Beside the door (the wall, if the scan saw it) or at a wing's outer edge, where the palm
+      // touches wing and wall: no claim.
+    } else if (y > 0.05) {  // the left wing: locked
       ++locked;
       EXPECT_EQ(r.decision(), "verified") << r.reason() << "\n" << logs();
       EXPECT_GE(r.peak_force_n(), 20.0);
       EXPECT_LE(r.displacement_m(), 0.01);
-    } else if (r.p_W_target().y() < -0.05) {  // the right wing: free
+    } else if (y < -0.05) {  // the right wing: free
       ++free;
       EXPECT_EQ(r.decision(), "rejected") << r.reason() << "\n" << logs();
     }
@@ -281,6 +351,7 @@ TEST(SwingDoor, LockedWingVerifiedFreeWingRejectedOverCan) {
   // The experiment can be followed live: the transitions of both tries came over DDS.
   EXPECT_GE(std::count(transitions.begin(), transitions.end(), "approach->push"), 1);
   EXPECT_GE(std::count(transitions.begin(), transitions.end(), "retract->report"), 2);
+  expect_belief_and_plan(belief, frames_at_results, run_dir, logs);
   if (HasFailure()) return;
   std::error_code ec;
   fs::remove_all(run_dir, ec);  // kept only when it failed

@@ -84,4 +84,25 @@ TEST(PreContactTarget, StaysInsideTheOutlineNotOnlyInsideTheBox) {
             0.0);
 }
 
+// The points a try pushes, plan by plan: the medoid of the best poses first, then the others
+// nearest the hand first (a retry moves where the hand reaches more easily); no hints: the hand.
+TEST(PushPoints, TheMedoidFirstThenNearestTheHand) {
+  ver::Candidate c;
+  for (const double y : {0.0, 0.1, 0.2, 0.3, 0.6}) {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.translation() = Eigen::Vector3d(0.6, y, 1.0);
+    c.pose_hints.push_back(X);
+  }
+  const Eigen::Vector3d hand(0.3, 0.55, 1.0);
+  const auto p = ver::push_points(c, hand);
+  ASSERT_EQ(p.size(), 5u);
+  EXPECT_NEAR(p[0].y(), 0.2, 1e-12) << "the medoid";
+  EXPECT_NEAR(p[1].y(), 0.6, 1e-12) << "then the one nearest the hand";
+  EXPECT_NEAR(p[2].y(), 0.3, 1e-12);
+  EXPECT_NEAR(p[4].y(), 0.0, 1e-12);
+  const auto none = ver::push_points(ver::Candidate{}, hand);
+  ASSERT_EQ(none.size(), 1u);
+  EXPECT_EQ(none[0], hand);
+}
+
 }  // namespace

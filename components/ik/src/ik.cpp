@@ -604,9 +604,16 @@ SceneRules WholeBodyIk::scene_rules(const Request& req) const {
   r.unchecked_links.push_back(shaped_link(m, sup.root.link));
   if (sup.right_fixed) r.unchecked_links.push_back(shaped_link(m, right_link_));
   for (const auto& t : req.targets) {
-    if (t.primitive >= 0)
-      r.contacts.emplace_back(shaped_link(m, robot_.description.end_effector(t.end_effector).link),
-                              t.primitive);
+    if (t.primitive < 0) continue;
+    const int effector = shaped_link(m, robot_.description.end_effector(t.end_effector).link);
+    r.contacts.emplace_back(effector, t.primitive);
+    // The link that carries the hand or foot (forearm, shank) ends at the wrist or ankle, within a
+    // palm's or sole's thickness of what it is pressed on: a palm flat on a wall put the forearm's
+    // capsule 8.6 mm into it (the swing door's lean), deeper than any other link may reach.
+    if (effector >= 0) {
+      const int carrier = shaped_link(m, m.links()[static_cast<std::size_t>(effector)].parent);
+      if (carrier >= 0) r.contacts.emplace_back(carrier, t.primitive);
+    }
   }
   return r;
 }

@@ -165,6 +165,17 @@ bool occludes(const Primitive& plane_W, const Eigen::Vector3d& o, const Eigen::V
   return bg::within(BPoint(x_P.x(), x_P.y()), hull);
 }
 
+// A region's position bounds (x, y in its frame w) narrowed to radius_m around p_w (clamped into
+// them first: a contact a little outside the perceived outline).
+void narrow_to(affordances::Tsr& tsr, const Eigen::Vector3d& p_w, double radius_m) {
+  for (int axis = 0; axis < 2; ++axis) {
+    const double lo = tsr.bounds(axis, 0), hi = tsr.bounds(axis, 1);
+    const double c = std::clamp(p_w[axis], lo, hi);
+    tsr.bounds(axis, 0) = std::max(lo, c - radius_m);
+    tsr.bounds(axis, 1) = std::min(hi, c + radius_m);
+  }
+}
+
 }  // namespace
 
 const char* to_string(Verification v) {
@@ -387,6 +398,8 @@ std::vector<affordances::Hypothesis> AffordanceMemory::proposals(const Eigen::Is
     const Eigen::Isometry3d X_S2S = X_SW_now * e.X_WS;  // its stance in the one asked for
     auto h = e.h_S;
     h.tsr.X_SW = X_S2S * h.tsr.X_SW;
+    if (e.state == Verification::verified && e.last && e.last->p_W_contact)
+      narrow_to(h.tsr, h.tsr.X_SW.inverse() * (X_SW_now * *e.last->p_W_contact), kVerifiedRadiusM);
     for (auto& b : h.best) b.X_SE = X_S2S * b.X_SE;
     h.verification = to_string(e.state);
     out.push_back(std::move(h));

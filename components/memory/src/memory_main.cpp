@@ -5,7 +5,8 @@
 // - the belief (afford/memory/belief, state QoS: a late joiner gets the last one),
 // - the hypotheses to act on (afford/memory/hypotheses, an AffordanceHypotheses in the latest
 //   frame's stance with the memory's stable ids and verification states, rejected ones left out:
-//   what afford-planner and afford-verify read instead of one frame's),
+//   what afford-planner and afford-verify read instead of one frame's), and just before it the
+//   scene they name (afford/memory/primitives: every surface kept, in that frame, the same header),
 // and answers queries (afford/memory/query).
 #include <chrono>
 #include <deque>
@@ -35,7 +36,7 @@ namespace mem = afford::memory;
 constexpr size_t kFramesKept = 16;
 
 struct Topics {
-  std::string primitives, hypotheses, results, belief, proposals, query;
+  std::string primitives, hypotheses, results, belief, proposals, surfaces, query;
 };
 
 class Memory final : public afford::Component {
@@ -55,6 +56,7 @@ class Memory final : public afford::Component {
     belief_pub_ = node.publish<afford::msg::Belief>(t.belief, afford::Qos::state());
     proposals_pub_ =
         node.publish<afford::msg::AffordanceHypotheses>(t.proposals, afford::Qos::events(50));
+    surfaces_pub_ = node.publish<afford::msg::Primitives>(t.surfaces, afford::Qos::events(50));
     prim_sub_ = node.subscribe<afford::msg::Primitives>(
         t.primitives, [this, &ctx](const afford::msg::Primitives& m) { on_primitives(ctx, m); },
         afford::Qos::events(50));
@@ -88,6 +90,9 @@ class Memory final : public afford::Component {
     t.belief = p.declare<std::string>("belief_topic", "afford/memory/belief", "Belief out");
     t.proposals = p.declare<std::string>("proposals_topic", "afford/memory/hypotheses",
                                          "AffordanceHypotheses out (stable ids, no rejected)");
+    t.surfaces = p.declare<std::string>(
+        "surfaces_topic", "afford/memory/primitives",
+        "Primitives out: the surfaces kept, in the proposals' frame, ids the memory's");
     t.query = p.declare<std::string>("query_service", "afford/memory/query", "query service");
     return t;
   }
@@ -230,7 +235,9 @@ class Memory final : public afford::Component {
     belief_pub_.publish(mem::belief_msg(*memory_, last_stamp_ns_, results_, update_ms_));
   }
 
+  // The surfaces first: a reader of the proposals finds their scene (the same header) in place.
   void publish_proposals(const afford::msg::Primitives& prims, const mem::Frame& frame) {
+    surfaces_pub_.publish(mem::surfaces_msg(*memory_, prims, frame));
     proposals_pub_.publish(afford::affordances::to_msg(memory_->proposals(frame.X_WS),
                                                        prims.header(), frame.X_SC, update_ms_));
   }
@@ -262,6 +269,7 @@ class Memory final : public afford::Component {
   std::string summary_file_;
   afford::Publisher<afford::msg::Belief> belief_pub_;
   afford::Publisher<afford::msg::AffordanceHypotheses> proposals_pub_;
+  afford::Publisher<afford::msg::Primitives> surfaces_pub_;
   afford::Subscription prim_sub_, hyp_sub_, result_sub_;
   std::unique_ptr<
       afford::ServiceServer<afford::msg::MemoryQueryRequest, afford::msg::MemoryQueryReply>>

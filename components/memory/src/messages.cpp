@@ -7,6 +7,7 @@
 #include <afford/msg/eigen_conversions.hpp>
 #include <afford/msg/time.hpp>
 #include <afford/perception/messages.hpp>
+#include <afford/perception/outline.hpp>
 
 namespace afford::memory {
 
@@ -55,6 +56,7 @@ VerificationRecord record_from_msg(const msg::VerificationResult& m) {
   r.peak_force_n = m.peak_force_n();
   r.displacement_m = m.displacement_m();
   r.stamp_s = msg::to_ns(m.header().stamp()) * 1e-9;
+  if (m.contact_force_n() > 0) r.p_W_contact = msg::from_msg(m.p_W_contact());
   return r;
 }
 
@@ -91,6 +93,20 @@ msg::MemoryHypothesis to_msg(const HypothesisEntry& e) {
     m.last_tried(time_msg(e.last->stamp_s));
   }
   return m;
+}
+
+msg::Primitives surfaces_msg(const AffordanceMemory& mem, const msg::Primitives& frame,
+                             const Frame& f) {
+  msg::Primitives out;
+  out.header(frame.header());
+  out.up(frame.up());
+  out.has_robot_pose(true);
+  out.X_WS(msg::to_msg(f.X_WS));
+  out.X_SC(msg::to_msg(f.X_SC));
+  const Eigen::Isometry3d X_CW = (f.X_WS * f.X_SC).inverse();
+  for (const auto& e : mem.primitives())
+    out.primitives().push_back(perception::to_msg(perception::expressed_in(e.p_W, X_CW)));
+  return out;
 }
 
 msg::Belief belief_msg(const AffordanceMemory& mem, int64_t last_stamp_ns, uint64_t results,

@@ -184,8 +184,8 @@ Eigen::Vector2d keep_inside(const std::vector<Eigen::Vector2d>& outline, const E
   return p + std::min(t, 1.0) * to_c;
 }
 
-Eigen::Vector3d push_point(const Candidate& c, const Eigen::Vector3d& p_S_hand) {
-  if (c.pose_hints.empty()) return p_S_hand;
+std::vector<Eigen::Vector3d> push_points(const Candidate& c, const Eigen::Vector3d& p_S_hand) {
+  if (c.pose_hints.empty()) return {p_S_hand};
   // The medoid of the best poses (Sec. 3.3): the maps' best pose alone often lies on an edge of
   // the surface (nearest the robot), where a palm would slip off or touch what is beside it; the
   // medoid is a pose of the k best in the middle of the others.
@@ -200,7 +200,14 @@ Eigen::Vector3d push_point(const Candidate& c, const Eigen::Vector3d& p_S_hand) 
       best = i;
     }
   }
-  return c.pose_hints[best].translation();
+  std::vector<Eigen::Vector3d> rest;
+  for (size_t i = 0; i < c.pose_hints.size(); ++i)
+    if (i != best) rest.push_back(c.pose_hints[i].translation());
+  std::stable_sort(rest.begin(), rest.end(), [&](const auto& a, const auto& b) {
+    return (a - p_S_hand).norm() < (b - p_S_hand).norm();
+  });
+  rest.insert(rest.begin(), c.pose_hints[best].translation());
+  return rest;
 }
 
 bool Verifier::on_send(const sc::Send& s) {
@@ -215,7 +222,8 @@ bool Verifier::on_send(const sc::Send& s) {
       const Eigen::Vector3d p_S_hand = robot_->X_WS.inverse() * X->translation();
       c.offset_m = number(s, "offset");
       c.p_S_hand = p_S_hand;
-      c.p_S_surface = push_point(c.candidate, p_S_hand);
+      c.push_points = push_points(c.candidate, p_S_hand);
+      c.p_S_surface = c.push_points.front();
       c.plan_attempt = 0;
       request_via();
     } else if (s.event == "robot.move_pre") {
@@ -495,10 +503,14 @@ void Verifier::on_plan(uint64_t token, bool solved, const std::vector<std::strin
     c.q_pre = q;
     submit({"ik.done", {}});
   } else if (c.plan_attempt + 1 < params_.ik_attempts) {
-    ++c.plan_attempt;  // the whole plan again, on the IK's next random stream
+    // The whole plan again, on the IK's next random stream, at the next point to push.
+    ++c.plan_attempt;
+    c.p_S_surface = c.push_points[static_cast<size_t>(c.plan_attempt) % c.push_points.size()];
     request_via();
     submit({"ik.progress",
-            {{"step", fmt::format("plan {} of {}", c.plan_attempt + 1, params_.ik_attempts)}}});
+            {{"step", fmt::format("plan {} of {} at ({:.3f}, {:.3f}, {:.3f}) in the stance frame",
+                                  c.plan_attempt + 1, params_.ik_attempts, c.p_S_surface.x(),
+                                  c.p_S_surface.y(), c.p_S_surface.z())}}});
   } else {
     submit({"ik.failed", {{"message", message}}});
   }

@@ -62,7 +62,8 @@ struct VerificationRecord {
   Verification decision = Verification::unverified;  ///< unverified: the try was aborted
   std::string reason;
   double peak_force_n = 0.0, displacement_m = 0.0;
-  double stamp_s = 0.0;  ///< when the result came (s since the epoch)
+  double stamp_s = 0.0;                        ///< when the result came (s since the epoch)
+  std::optional<Eigen::Vector3d> p_W_contact;  ///< where the hand touched (nullopt: no contact)
 };
 
 struct PrimitiveEntry {
@@ -112,6 +113,10 @@ struct Query {
 
 class AffordanceMemory {
  public:
+  /// Half the side of a verified hypothesis' region around its contact (m): a palm's width on
+  /// either side of where it pushed.
+  static constexpr double kVerifiedRadiusM = 0.1;
+
   /// Throws std::invalid_argument for a non-positive tolerance or window.
   explicit AffordanceMemory(MemoryOptions options = {});
 
@@ -130,7 +135,9 @@ class AffordanceMemory {
   std::vector<const HypothesisEntry*> query(const Query& q) const;
 
   /// The hypotheses to propose, expressed in the stance frame X_WS_now (ids the memory's): all but
-  /// the rejected ones, whose primitive was seen in the last frame when latest_only.
+  /// the rejected ones, whose primitive was seen in the last frame when latest_only. A verified
+  /// one's region is narrowed to kVerifiedRadiusM around where the hand touched: what touch showed
+  /// to hold is the surface there (a wing may be rigid, a cabinet door holds at its hinge side).
   std::vector<affordances::Hypothesis> proposals(const Eigen::Isometry3d& X_WS_now,
                                                  bool latest_only = false) const;
 

@@ -21,6 +21,13 @@ VerificationRecord record_from_msg(const msg::VerificationResult& m);
 
 msg::MemoryPrimitive to_msg(const PrimitiveEntry& e);
 msg::MemoryHypothesis to_msg(const HypothesisEntry& e);
+/// The memory's surfaces as a Primitives message of a frame: in that frame's cloud frame C (from
+/// its X_WS and X_SC), ids the memory's (those its proposals name), with the frame's header, up
+/// and robot pose: the scene to plan in for whoever reads the proposals (afford-planner,
+/// afford-verify: their primitives_topic).
+msg::Primitives surfaces_msg(const AffordanceMemory& m, const msg::Primitives& frame,
+                             const Frame& f);
+
 /// The whole belief; header: frame "world", the last fused cloud's stamp, seq = updates.
 msg::Belief belief_msg(const AffordanceMemory& m, int64_t last_stamp_ns, uint64_t results,
                        double update_ms);

@@ -54,9 +54,11 @@ struct Candidate {
 Eigen::Vector2d keep_inside(const std::vector<Eigen::Vector2d>& outline, const Eigen::Vector2d& p,
                             double margin_m);
 
-/// The surface point a try pushes (in S): the medoid of the candidate's pose hints, or, without
-/// hints, the hand's position (then moved onto the region).
-Eigen::Vector3d push_point(const Candidate& c, const Eigen::Vector3d& p_S_hand);
+/// The surface points a try may push (in S), in the order its plans try them: the medoid of the
+/// candidate's pose hints first, then the other hints nearest the hand first (a plan that failed
+/// is retried at a point the hand reaches more easily: a wing seen whole puts the medoid where the
+/// other hand would lean); without hints, the hand's position (then moved onto the region).
+std::vector<Eigen::Vector3d> push_points(const Candidate& c, const Eigen::Vector3d& p_S_hand);
 
 /// The candidate of a hypothesis of the affordance library (pose hints: its best poses).
 Candidate candidate_of(const affordances::Hypothesis& h);
@@ -201,6 +203,7 @@ class Verifier {
     int plan_attempt = 0;  ///< 0 for the first plan, counting the retries
     double offset_m = 0;
     Eigen::Vector3d p_S_hand = Eigen::Vector3d::Zero(), p_S_surface = Eigen::Vector3d::Zero();
+    std::vector<Eigen::Vector3d> push_points;   ///< p_S_surface of each plan attempt, in turn
     std::optional<Eigen::Vector3d> p_S_target;  ///< the surface point pushed, once planned
     std::vector<std::string> joints;
     Eigen::VectorXd q_via, q_pre;          ///< q_via empty until the via pose is solved
