@@ -52,7 +52,8 @@ components:
     after: [robot, camera, perception, affordances, memory, ft_driver]
     args: [robot, look, "--view=-0.2,0.8", "--view=0.2,0.8", "--view=0,0.8", --dwell, "2"]
   # Then verify every reachable lean hypothesis the memory holds (its ids); the results go to the
-  # memory. A task: it ends when its queue is done. The wrist sensor's CAN PC may be another PC:
+  # memory. A task (with parameters: an afford component run to completion): it ends when its
+  # queue is done. The wrist sensor's CAN PC may be another PC:
   # wrenches over Ethernet from an emulated CAN PC came >0.1 s apart at times while the head camera
   # and perception ran on this one; 0.3 s without a wrench is 6 mm of hand travel at the push's
   # top speed (0.02 m/s), within d_max (10 mm).
@@ -60,10 +61,9 @@ components:
     executable: afford-verify
     task: true
     after: [scan, ik, robot, ft_driver]
-    args: [--name, verify, --params, "${scenario_dir}/../statecharts/verification/verification.yaml",
-           --set, hypotheses_topic=afford/memory/hypotheses, --set, primitives_topic=afford/memory/primitives,
-           --set, auto_verify=true,
-           --set, exit_when_done=true, --set, wrench_timeout=0.3]
+    params_file: ../statecharts/verification/verification.yaml
+    params: {hypotheses_topic: afford/memory/hypotheses, primitives_topic: afford/memory/primitives,
+             auto_verify: true, exit_when_done: true, wrench_timeout: 0.3}
   - name: rescan
     executable: afford
     task: true

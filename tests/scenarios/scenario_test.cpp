@@ -62,6 +62,27 @@ components:
   EXPECT_EQ(env.at("AFFORD_LOG_LEVEL"), "debug");
 }
 
+// A task is a command line (its args) unless it has parameters: then it is an afford component
+// run to completion, and takes its name, parameters file and --set overrides like any component.
+TEST(Scenario, ATaskWithParametersTakesThemAsAComponentDoes) {
+  auto s = sn::Scenario::load(file(R"(scenario: tasks
+components:
+  - {name: tool, executable: afford, task: true, args: [robot, look, "--view=0,0.8"]}
+  - {name: run_once, executable: afford-verify, task: true, params: {exit_when_done: true}}
+)"),
+                              kBin);
+  s.apply_overrides({"run_once.wrench_timeout=5.0"});
+  const auto tool = s.components[0].argv();
+  EXPECT_EQ(std::vector<std::string>(tool.begin() + 1, tool.end()),
+            (std::vector<std::string>{"robot", "look", "--view=0,0.8"}));
+  const auto once = s.components[1].argv();
+  EXPECT_EQ(once[1], "--name");
+  EXPECT_EQ(once[2], "run_once");
+  EXPECT_NE(std::find(once.begin(), once.end(), "exit_when_done=true"), once.end());
+  EXPECT_NE(std::find(once.begin(), once.end(), "wrench_timeout=5.0"), once.end())
+      << "a --set override reaches the task";
+}
+
 TEST(Scenario, SingleHostStaysOnLoopback) {
   const auto s = sn::Scenario::load(
       file("scenario: one\ncomponents:\n  - {name: t, executable: afford-example-talker}\n"), kBin);

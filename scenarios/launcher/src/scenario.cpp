@@ -161,7 +161,10 @@ const char* to_string(Restart r) {
 
 std::vector<std::string> Component::argv() const {
   std::vector<std::string> a{path};
-  if (!task) {  // afford components: instance name and parameters
+  // An afford component takes its instance name and parameters; so does a task that has any (an
+  // afford component run to completion: afford-verify with exit_when_done), not a tool's command
+  // line (afford reachability generate: its args only).
+  if (!task || !params.empty() || !params_file.empty()) {
     a.insert(a.end(), {"--name", name});
     if (!params_file.empty()) a.insert(a.end(), {"--params", params_file});
     for (const auto& [k, v] : params) a.insert(a.end(), {"--set", k + "=" + v});
