@@ -279,7 +279,6 @@ UpdateReport AffordanceMemory::update(const Frame& f) {
   UpdateReport r;
   const Eigen::Isometry3d X_WC = f.X_WS * f.X_SC;
   std::vector<bool> seen(primitives_.size(), false);
-  last_seen_primitives_.clear();
   for (const auto& p_C : f.primitives_C) {
     const Primitive p_W = perception::expressed_in(p_C, X_WC);
     const auto match = associate(p_W);
@@ -296,7 +295,6 @@ UpdateReport AffordanceMemory::update(const Frame& f) {
       r.primitive_ids[p_C.id] = primitives_.back().id;
       ++r.added;
     }
-    last_seen_primitives_.push_back(r.primitive_ids[p_C.id]);
   }
   update_hypotheses(f, r);
   forget_unseen(f, seen, r);
@@ -386,15 +384,12 @@ std::vector<const HypothesisEntry*> AffordanceMemory::query(const Query& q) cons
   return out;
 }
 
-std::vector<affordances::Hypothesis> AffordanceMemory::proposals(const Eigen::Isometry3d& X_WS_now,
-                                                                 bool latest_only) const {
+std::vector<affordances::Hypothesis> AffordanceMemory::proposals(
+    const Eigen::Isometry3d& X_WS_now) const {
   std::vector<affordances::Hypothesis> out;
   const Eigen::Isometry3d X_SW_now = X_WS_now.inverse();
   for (const auto& e : hypotheses_) {
     if (e.state == Verification::rejected) continue;
-    if (latest_only && std::find(last_seen_primitives_.begin(), last_seen_primitives_.end(),
-                                 e.primitive_id) == last_seen_primitives_.end())
-      continue;
     const Eigen::Isometry3d X_S2S = X_SW_now * e.X_WS;  // its stance in the one asked for
     auto h = e.h_S;
     h.tsr.X_SW = X_S2S * h.tsr.X_SW;

@@ -135,11 +135,10 @@ class AffordanceMemory {
   std::vector<const HypothesisEntry*> query(const Query& q) const;
 
   /// The hypotheses to propose, expressed in the stance frame X_WS_now (ids the memory's): all but
-  /// the rejected ones, whose primitive was seen in the last frame when latest_only. A verified
-  /// one's region is narrowed to kVerifiedRadiusM around where the hand touched: what touch showed
-  /// to hold is the surface there (a wing may be rigid, a cabinet door holds at its hinge side).
-  std::vector<affordances::Hypothesis> proposals(const Eigen::Isometry3d& X_WS_now,
-                                                 bool latest_only = false) const;
+  /// the rejected ones. A verified one's region is narrowed to kVerifiedRadiusM around where the
+  /// hand touched: what touch showed to hold is the surface there (a wing may be rigid, a cabinet
+  /// door holds at its hinge side).
+  std::vector<affordances::Hypothesis> proposals(const Eigen::Isometry3d& X_WS_now) const;
 
   uint64_t updates() const { return updates_; }
   const MemoryOptions& options() const { return options_; }
@@ -155,7 +154,6 @@ class AffordanceMemory {
   std::vector<HypothesisEntry> hypotheses_;
   uint32_t next_primitive_id_ = 1, next_hypothesis_id_ = 1;
   uint64_t updates_ = 0;
-  std::vector<uint32_t> last_seen_primitives_;
 };
 
 /// Whether a stored primitive (in W) was in view of a camera at X_WC (optical frame: z forward, x
