@@ -1,6 +1,7 @@
-# The table scene (Fig. 6): the robot at (0.55, 0) facing the table, its head turned right onto
-# it. Camera -> perception -> affordances (a coarse right-hand map, cached); the hypotheses
-# (support on the table top and the seat, lean on the wall, grasp on the objects) are on
+# The table scene (Fig. 6): the robot at (0.55, 0) facing +x, its head turned right and down onto
+# the table (neck yaw -0.25, pitch 0.68 rad: its head camera's pose from its kinematics at each
+# cloud's stamp). Camera -> perception -> affordances (a coarse right-hand map, cached); the hypotheses
+# (support on the table top, lean on the wall, grasp on the can, the mug and the bottle) are on
 # afford/affordances/hypotheses:  build/bin/afford topic echo afford/affordances/hypotheses -n 1
 scenario: table
 description: camera -> perception -> affordances on the table scene (Fig. 6)
@@ -27,9 +28,12 @@ components:
     args: [reachability, fuse, --op, product, "${cache_dir}/armar4_like-right_hand-coarse.afrm",
            "${cache_dir}/armar4_like-right_hand-coarse-manipulability.afrm",
            -o, "${cache_dir}/armar4_like-right_hand-coarse-fused.afrm"]
+  - name: robot
+    executable: afford-sim-robot
+    params: {stance: [0.55, 0, 0], posture: [neck_yaw=-0.25, neck_pitch=0.68]}
   - name: camera
     executable: afford-sim-camera
-    params: {scene: "${scenario_dir}/../components/sim/scenes/table.yaml", camera: robot_head, rate_hz: 1}
+    params: {scene: "${scenario_dir}/../components/sim/scenes/table.yaml", mount: head_camera, rate_hz: 1}
   - name: perception
     executable: afford-perception
   - name: affordances
@@ -37,5 +41,3 @@ components:
     after: [fuse_right_hand]
     params:
       maps: ["${cache_dir}/armar4_like-right_hand-coarse.afrm", "${cache_dir}/armar4_like-right_hand-coarse-fused.afrm"]
-      camera_position_m: [0.05, 0.0, 1.55]
-      camera_look_at_m: [0.95, -0.4, 0.75]
