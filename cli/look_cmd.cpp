@@ -17,10 +17,11 @@
 #include <afford/msg/robot_traits.hpp>
 #include <afford/msg/time.hpp>
 
+#include "cli_node.hpp"
+#include "guarded.hpp"
+
 namespace afford::cli {
 namespace {
-
-using Clock = std::chrono::steady_clock;
 
 struct LookOptions {
   std::vector<std::string> views;  // "YAW,PITCH" (rad)
@@ -83,10 +84,7 @@ std::optional<View> neck_of(const msg::RobotState& s, const LookOptions& o) {
 
 int look(const LookOptions& o, int domain, const std::atomic<bool>& stop) {
   const auto views = parse_views(o.views);
-  Node::Options no;
-  no.name = "afford-cli";
-  if (domain >= 0) no.domain_id = domain;
-  Node node(no);
+  Node node(cli_node_options(domain));
   RobotWatch w;
   auto sub = node.subscribe<msg::RobotState>(
       "afford/robot/state",
@@ -99,12 +97,7 @@ int look(const LookOptions& o, int domain, const std::atomic<bool>& stop) {
       Qos::sensor(10));
   auto pub = node.publish<msg::JointTrajectory>("afford/robot/trajectory", Qos::events());
   std::unique_lock lock(w.m);
-  const auto until = [&](double s, auto pred) {
-    const auto deadline = Clock::now() + std::chrono::duration<double>(s);
-    while (!pred() && !stop && Clock::now() < deadline)
-      w.cv.wait_for(lock, std::chrono::milliseconds(100));
-    return pred();
-  };
+  const auto until = [&](double s, auto pred) { return wait_until(w.cv, lock, s, stop, pred); };
   if (!until(o.wait_s, [&] { return w.last.has_value(); }) ||
       !pub.wait_for_subscriptions(1, std::chrono::seconds(1))) {
     fmt::print(stderr, "afford robot look: no robot on the domain within {:.0f} s\n", o.wait_s);
@@ -151,12 +144,7 @@ void add_look_command(CLI::App& app, int& rc, const std::atomic<bool>& stop, con
   l->add_option("--pitch-joint", o->pitch_joint)->capture_default_str();
   l->add_option("--wait", o->wait_s, "seconds to wait for the robot")->capture_default_str();
   l->callback([o, &rc, &stop, &domain] {
-    try {
-      rc = look(*o, domain, stop);
-    } catch (const std::invalid_argument& e) {
-      fmt::print(stderr, "afford robot look: {}\n", e.what());
-      rc = kExitUsage;
-    }
+    rc = guarded<>("afford robot look", [&] { return look(*o, domain, stop); });
   });
 }
 

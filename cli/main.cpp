@@ -22,6 +22,7 @@
 #include <afford/core/signals.hpp>
 #include <afford/core/type_registry.hpp>
 
+#include "cli_node.hpp"
 #include "ik_cmd.hpp"
 #include "look_cmd.hpp"
 #include "memory_cmd.hpp"
@@ -40,10 +41,7 @@ using afford::EndpointInfo;
 std::atomic<bool> g_stop{false};
 
 std::unique_ptr<afford::Node> make_node(int domain) {
-  afford::Node::Options o;
-  o.name = "afford-cli";
-  if (domain >= 0) o.domain_id = domain;
-  return std::make_unique<afford::Node>(o);
+  return std::make_unique<afford::Node>(afford::cli::cli_node_options(domain));
 }
 
 // Discovery has no end marker: like `ros2 topic list`, listen for the whole wait (an early exit on

@@ -14,6 +14,8 @@
 #include <afford/msg/memory_traits.hpp>
 #include <afford/msg/time.hpp>
 
+#include "cli_node.hpp"
+
 namespace afford::cli {
 namespace {
 
@@ -59,10 +61,7 @@ void print_hypotheses(const msg::Belief& b) {
 }
 
 int list(const ListOptions& o, int domain, const std::atomic<bool>& stop) {
-  Node::Options no;
-  no.name = "afford-cli";
-  if (domain >= 0) no.domain_id = domain;
-  Node node(no);
+  Node node(cli_node_options(domain));
   std::mutex m;
   std::condition_variable cv;
   std::optional<msg::Belief> belief;
@@ -76,10 +75,7 @@ int list(const ListOptions& o, int domain, const std::atomic<bool>& stop) {
       Qos::state());
   {
     std::unique_lock lock(m);
-    const auto deadline =
-        std::chrono::steady_clock::now() + std::chrono::duration<double>(o.wait_s);
-    while (!belief && !stop && std::chrono::steady_clock::now() < deadline)
-      cv.wait_for(lock, std::chrono::milliseconds(100));
+    wait_until(cv, lock, o.wait_s, stop, [&] { return belief.has_value(); });
   }
   std::lock_guard lock(m);
   if (!belief) {

@@ -15,17 +15,12 @@
 #include <afford/msg/time.hpp>
 #include <afford/msg/verification_traits.hpp>
 
+#include "cli_node.hpp"
+
 namespace afford::cli {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-Node::Options node_options(int domain) {
-  Node::Options o;
-  o.name = "afford-cli";
-  if (domain >= 0) o.domain_id = domain;
-  return o;
-}
 
 // Waits for a reader of the publisher's topic (bounded, Ctrl-C ends it); false if none came.
 template <class T>
@@ -44,7 +39,7 @@ struct VerifyOptions {
 };
 
 int verify(const VerifyOptions& o, int domain, const std::atomic<bool>& stop) {
-  Node node(node_options(domain));
+  Node node(cli_node_options(domain));
   std::mutex m;
   std::condition_variable cv;
   int got = 0;
@@ -75,11 +70,9 @@ int verify(const VerifyOptions& o, int domain, const std::atomic<bool>& stop) {
   pub.publish(req);
   // Without --count: as many results as ids asked for, or until the timeout / Ctrl-C for "all".
   const int want = o.count > 0 ? o.count : static_cast<int>(o.ids.size());
-  const auto deadline = Clock::now() + std::chrono::duration<double>(o.timeout_s);
   std::unique_lock lock(m);
-  while (!stop && Clock::now() < deadline && (want == 0 || got < want))
-    cv.wait_for(lock, std::chrono::milliseconds(100));
-  if (want > 0 && got < want) {
+  if (!wait_until(cv, lock, o.timeout_s, stop, [&] { return want > 0 && got >= want; }) &&
+      want > 0) {
     fmt::print(stderr, "afford verify: {} of {} results{}\n", got, want,
                stop ? "" : " before the timeout");
     return kExitFailure;
@@ -116,7 +109,7 @@ int send(const SendOptions& o, int domain, const std::atomic<bool>& stop) {
       x.number(v);
     e.data().push_back(x);
   }
-  Node node(node_options(domain));
+  Node node(cli_node_options(domain));
   auto pub = node.publish<msg::StatechartEvent>("afford/statechart/events", Qos::events());
   if (!wait_for_reader(pub, o.wait_s, stop)) {
     fmt::print(stderr, "afford statechart send: no statechart on the domain within {:.0f} s\n",

@@ -45,6 +45,14 @@ bool finite_primitive(const Primitive& p) {
   return ok;
 }
 
+// A plane's hull as a polygon in its own frame's xy.
+BPolygon hull_polygon(const Primitive& plane) {
+  BPolygon hull;
+  for (const auto& h : plane.hull_P) bg::append(hull.outer(), BPoint(h.x(), h.y()));
+  bg::correct(hull);
+  return hull;
+}
+
 // A plane's hull (in W) as a polygon in the xy of another plane's frame P (X_WP).
 BPolygon polygon_in(const Eigen::Isometry3d& X_WP, const std::vector<Eigen::Vector3d>& hull_W) {
   BPolygon poly;
@@ -64,7 +72,7 @@ std::optional<double> plane_match(const Primitive& e, const Primitive& f, const 
   const double d_fe = std::abs(e.normal_S.dot(f.centroid_S) + e.offset_m);
   const double d_ef = std::abs(f.normal_S.dot(e.centroid_S) + f.offset_m);
   if (std::max(d_fe, d_ef) > o.plane_distance_m) return std::nullopt;
-  const auto he = polygon_in(e.X_SP, perception::hull_points(e));
+  const auto he = hull_polygon(e);
   const auto hf = polygon_in(e.X_SP, perception::hull_points(f));
   if (he.outer().size() < 4 || hf.outer().size() < 4) return std::nullopt;  // no area
   const double gap = bg::intersects(he, hf) ? 0.0 : bg::distance(he, hf);
@@ -151,17 +159,16 @@ bool in_image(const Eigen::Vector3d& q_C, const ViewModel& v) {
   return u >= 0 && u <= v.width - 1 && w >= 0 && w <= v.height - 1;
 }
 
-// Whether a plane of the frame crosses the line of sight from o to q before q.
-bool occludes(const Primitive& plane_W, const Eigen::Vector3d& o, const Eigen::Vector3d& q) {
+// Whether a plane of the frame (its hull: hull_polygon) crosses the line of sight from o to q
+// before q.
+bool occludes(const Primitive& plane_W, const BPolygon& hull, const Eigen::Vector3d& o,
+              const Eigen::Vector3d& q) {
   const Eigen::Vector3d d = q - o;
   const double len = d.norm(), denom = plane_W.normal_S.dot(d);
   if (std::abs(denom) < 1e-9 || len < 1e-9) return false;
   const double t = -(plane_W.normal_S.dot(o) + plane_W.offset_m) / denom;
   if (t <= 0 || t * len > len - kOcclusionMarginM) return false;
   const Eigen::Vector3d x_P = plane_W.X_SP.inverse() * (o + t * d);
-  BPolygon hull;
-  for (const auto& h : plane_W.hull_P) bg::append(hull.outer(), BPoint(h.x(), h.y()));
-  bg::correct(hull);
   return bg::within(BPoint(x_P.x(), x_P.y()), hull);
 }
 
@@ -207,10 +214,13 @@ bool in_view(const Primitive& p_W, const Eigen::Isometry3d& X_WC, const ViewMode
   }
   const auto points = view_points(p_W);
   if (points.empty()) return false;
-  for (const auto& q : points) {
+  for (const auto& q : points)
     if (!in_image(X_CW * q, v)) return false;
-    for (const auto& occ : occluders_W)
-      if (occ.type == PrimitiveType::plane && occludes(occ, o, q)) return false;
+  for (const auto& occ : occluders_W) {
+    if (occ.type != PrimitiveType::plane) continue;
+    const auto hull = hull_polygon(occ);
+    for (const auto& q : points)
+      if (occludes(occ, hull, o, q)) return false;
   }
   return true;
 }
