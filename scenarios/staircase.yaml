@@ -1,12 +1,17 @@
-# The staircase demo (Fig. 8-10 of Kaiser et al., IJHR 2015): the robot stands before the first
-# step next to the right handrail, at (0.65, -0.25) facing +x, its head camera tilted down onto the
-# first tread. Simulated camera -> perception -> affordances (stability and manipulability maps of
-# the right hand and foot, made once at a coarse resolution and cached, fused into M*S) -> the planner asks
-# the whole-body IK for Fig. 10's configurations (grasp the handrail; grasp it and put the right
-# foot on the first step), prints them and writes <run folder>/planner-result.json.
+# The staircase demo (Fig. 8-10 of Kaiser et al., IJHR 2015), the loop of Fig. 11: the robot
+# stands before the first step next to the right handrail, at (0.65, -0.25) facing +x, bent
+# forward at the hips (torso pitch 0.3 rad: with the neck at its 0.8 rad limit its head camera sees
+# the first tread at its feet). It looks around (a head scan of 4 views; the camera's pose from its
+# kinematics), afford-memory builds what it believes from every view (stability and manipulability
+# maps of the right hand and foot, made once at a coarse resolution and cached, fused into M*S),
+# afford-verify presses on the handrail it would hold (the hold of the right hand; the force from
+# the contact simulation, no CAN), the memory takes the result, and the planner asks the
+# whole-body IK for Fig. 10's configurations on the verified hold (grasp the handrail; grasp it and
+# put the right foot on the first step), prints them and writes <run folder>/planner-result.json.
 #   build/bin/afford scenario start scenarios/staircase.yaml      # ends when the planner is done
+# Follow it with  build/bin/afford memory list;  build/bin/afford topic echo afford/verification/result
 scenario: staircase
-description: camera -> perception -> affordances -> whole-body IK on the staircase (Fig. 10)
+description: look around, press on the handrail, plan Fig. 10 on the verified hold
 dds: {transport: "shm,udp"}   # domain: AFFORD_DOMAIN, else 0
 components:
   # Coarse stability maps (10 cm cells, 3x3 directions per cube face, 6 twists; 1.5 M samples):
@@ -54,9 +59,15 @@ components:
     args: [reachability, fuse, --op, product, "${cache_dir}/armar4_like-right_foot-coarse.afrm",
            "${cache_dir}/armar4_like-right_foot-coarse-manipulability.afrm",
            -o, "${cache_dir}/armar4_like-right_foot-coarse-fused.afrm"]
+  - name: robot
+    executable: afford-sim-robot
+    params: {stance: [0.65, -0.25, 0], posture: [neck_pitch=0.8]}
+  - name: contact
+    executable: afford-sim-contact
+    params: {scene: "${scenario_dir}/../components/sim/scenes/staircase.yaml"}
   - name: camera
     executable: afford-sim-camera
-    params: {scene: "${scenario_dir}/../components/sim/scenes/staircase.yaml", camera: robot_head_step, rate_hz: 1}
+    params: {scene: "${scenario_dir}/../components/sim/scenes/staircase.yaml", mount: head_camera, rate_hz: 1}
   - name: perception
     executable: afford-perception
   - name: affordances
@@ -65,14 +76,38 @@ components:
     params:
       maps: ["${cache_dir}/armar4_like-right_hand-coarse.afrm", "${cache_dir}/armar4_like-right_foot-coarse.afrm",
              "${cache_dir}/armar4_like-right_hand-coarse-fused.afrm", "${cache_dir}/armar4_like-right_foot-coarse-fused.afrm"]
-      # The head camera in the stance frame: (0.7, -0.25, 1.55) looking at (1.4, -0.25, 0.5) in the
-      # world, the robot at (0.65, -0.25).
-      camera_position_m: [0.05, 0.0, 1.55]
-      camera_look_at_m: [0.75, 0.0, 0.5]
+  - name: memory
+    executable: afford-memory
   - name: ik
     executable: afford-ik
+  # Look around: the treads at the feet, the handrail on the right, up the stairs, 2 s at each
+  # (clouds at 1 Hz).
+  - name: scan
+    executable: afford
+    task: true
+    after: [robot, camera, perception, affordances, memory]
+    args: [robot, look, "--view=0,0.8,0.3", "--view=-0.5,0.8,0.3", "--view=-0.6,0.4,0", "--view=-0.3,0.3,0", --dwell, "2"]
+  # Then press on every reachable handrail hold the memory holds (its ids): the wrench straight
+  # from the contact simulation (the CAN path is the swing door's, docs/statecharts.md).
+  - name: verify
+    executable: afford-verify
+    task: true
+    after: [scan, ik, robot, contact]
+    params_file: "${scenario_dir}/../statecharts/verification/verification.yaml"
+    params: {hypotheses_topic: afford/memory/hypotheses, primitives_topic: afford/memory/primitives,
+             wrench_topic: afford/sim/ft/applied_wrench, affordances: [hold],
+             auto_verify: true, exit_when_done: true}
+  - name: belief
+    executable: afford
+    task: true
+    after: [verify]
+    args: [memory, list]
+  # Fig. 10 on what held: the verified hold of the right hand, with the right foot on the first tread.
   - name: planner
     executable: afford-planner
-    after: [affordances, ik]
+    after: [belief, ik]
+    params: {hypotheses_topic: afford/memory/hypotheses, primitives_topic: afford/memory/primitives,
+             goals: ["grasp=hold:right_hand:verified",
+                     "grasp_and_step=hold:right_hand:verified+support:right_foot:z=0.1..0.3"]}
     restart: never
     ends_scenario: true

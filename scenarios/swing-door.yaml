@@ -61,7 +61,7 @@ components:
     executable: afford-verify
     task: true
     after: [scan, ik, robot, ft_driver]
-    params_file: ../statecharts/verification/verification.yaml
+    params_file: "${scenario_dir}/../statecharts/verification/verification.yaml"
     params: {hypotheses_topic: afford/memory/hypotheses, primitives_topic: afford/memory/primitives,
              auto_verify: true, exit_when_done: true, wrench_timeout: 0.3}
   - name: rescan

@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # The staircase scenario split over two robot PCs: two network namespaces joined by a veth pair
 # (10.231.77.1 and .2), each with a /dev/shm of its own (so nothing crosses by shared memory), each
-# running `afford scenario start FILE --host pcN`: camera and perception on pc1; maps, affordances,
-# IK and the planner on pc2. The results are those of the same scenario on one host; DDS packets
+# running `afford scenario start FILE --host pcN`: camera and perception on pc1; maps, the robot,
+# affordances, memory, head scan, verification, IK and the planner on pc2 (the camera renders from
+# the robot's state that crosses the veth). The results are those of the same scenario on one host
+# (the verified hold of the handrail; Fig. 10 on it); DDS packets
 # went over the veth; `afford scenario status` from pc1 sees every component of both hosts;
 # `afford scenario stop` from pc2 stops pc1's launcher over DDS.
 #   two_host_test.sh BIN_DIR SCENARIOS_DIR CACHE_DIR
@@ -62,8 +64,8 @@ done
 cat "$LOGDIR/status.txt"
 grep -q "^camera *pc1 *alive" "$LOGDIR/status.txt" || fail "status from pc1 does not see pc1's camera"
 grep -q "^(launcher) *pc1 *alive" "$LOGDIR/status.txt" || fail "status from pc1 does not see pc1's launcher"
-rc=0; timeout 150 tail --pid=$pc2 -f /dev/null || rc=$?
-[ $rc -eq 0 ] || fail "pc2's scenario did not end within 150 s"
+rc=0; timeout 300 tail --pid=$pc2 -f /dev/null || rc=$?
+[ $rc -eq 0 ] || fail "pc2's scenario did not end within 300 s"
 wait $pc2 || fail "pc2's launcher failed"
 # pc2's launcher has ended: the tool runs in pc2's network namespace, over UDP to pc1.
 ip netns exec "$ns-2" "$bin/afford" scenario stop "$file" --host pc1 --wait 5 || fail "stop from pc2"
@@ -85,7 +87,8 @@ for name in ("grasp", "grasp_and_step"):
     print("%s: %s, hypotheses %s" % (name, goals[name]["status"], goals[name]["hypotheses"]))
     assert goals[name]["status"] == "solved", name
 hold = hs[goals["grasp"]["hypotheses"][0]]
-assert hold["affordance"] == "hold" and abs(hold["centre_S_m"][2] - 1.08) < 0.1
+assert hold["affordance"] == "hold" and hold["verification"] == "verified", hold
+assert abs(hold["centre_S_m"][1] + 0.2) < 0.05, "the right handrail"
 step = hs[goals["grasp_and_step"]["hypotheses"][1]]
 assert step["affordance"] == "support" and step["end_effector"] == "right_foot" and abs(step["centre_S_m"][2] - 0.17) < 0.03
 PY

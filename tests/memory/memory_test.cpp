@@ -262,6 +262,28 @@ TEST(Memory, AVerifiedRegionIsNarrowedToWhereTheHandTouched) {
   EXPECT_EQ(m.hypothesis(id)->h_S.tsr.bounds(0, 0), -0.5);
 }
 
+TEST(Memory, AVerifiedHoldIsNarrowedAlongTheBar) {
+  mem::AffordanceMemory m;
+  auto h = hypothesis(0, 0, "hold");
+  // The bar's region: along its axis (W's z is the rail's x), wrapped around it.
+  h.tsr.X_SW.linear() << Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(),
+      Eigen::Vector3d::UnitX();
+  h.tsr.X_SW.translation() = Eigen::Vector3d(0.4, -0.3, 1.0);
+  h.tsr.bounds << 0, 0, 0, 0, -0.4, 0.4, 0, 0, 0, 0, -3.14, 3.14;
+  m.update(frame(1.0, kCam, {rail(0, 0.0, 0.8, -0.3, 1.0, 0.02, kCam)}, {h}));
+  const uint32_t id = m.hypotheses()[0].id;
+  mem::VerificationRecord v{id, mem::Verification::verified, "resists", 20.5, 0.0007, 2.0, {}};
+  v.p_W_contact = Eigen::Vector3d(0.6, -0.3, 1.03);  // on top of the bar, 0.2 m along it
+  ASSERT_TRUE(m.apply(v));
+  const auto p = m.proposals(Eigen::Isometry3d::Identity());
+  ASSERT_EQ(p.size(), 1u);
+  const auto& b = p[0].tsr.bounds;
+  EXPECT_NEAR(b(2, 0), 0.1, 1e-9);
+  EXPECT_NEAR(b(2, 1), 0.3, 1e-9);
+  EXPECT_TRUE((b.topLeftCorner<2, 2>().isZero())) << "on the axis still";
+  EXPECT_EQ(b(5, 0), -3.14) << "around it still";
+}
+
 TEST(Memory, BadInputIsRefusedAndLeavesTheMemoryAsItWas) {
   mem::AffordanceMemory m;
   m.update(frame(1.0, kCam, {table(0, {-0.3, -0.3}, {0.3, 0.3}, 0.7, kCam)}));

@@ -5,7 +5,9 @@
 // simulation moving the arm, the contact simulation giving the wrench (delayed by 30 ms like the
 // sensor pipeline). The locked wing is verified, the free wing rejected; every safety abort (stale
 // wrench, overforce, IK failure, timeout, operator stop) ends with the hand retracted and one
-// "aborted" result naming the reason. The same Verifier runs in afford-verify.
+// "aborted" result naming the reason. On the staircase, the hold of the right handrail (a bar, not
+// a plane: the palm pressing on it from above) is verified, and the same rail loose on its posts
+// is rejected. The same Verifier runs in afford-verify.
 #include <algorithm>
 #include <cmath>
 #include <deque>
@@ -40,6 +42,14 @@ const std::string kRobot = std::string(AFFORD_ROBOT_MODELS_DIR) + "/armar4_like/
 constexpr double kTick_s = 0.01;      // robot simulation and state: 100 Hz, like afford-sim-robot
 constexpr int kSensorDelayTicks = 3;  // robot state -> contact -> CAN sensor -> driver -> verifier
 const Eigen::Vector3d kStance_W(0.9, 0.0, 0.0);  // where the robot stands (the scene's robot_head)
+// Before the first step next to the right handrail (the staircase scene's robot_head_step).
+const Eigen::Vector3d kStairsStance_W(0.65, -0.25, 0.0);
+
+// Where a verification runs: a scene and the robot's stance in it.
+struct Site {
+  const sim::Scene* scene;
+  Eigen::Vector3d stance_W;
+};
 
 enum class Fault {
   none,
@@ -87,11 +97,42 @@ class Verification : public ::testing::Test {
       slot = ver::candidate_of(h);
       slot->obstacles = afford::ik::obstacles_of(primitives, X_SC);  // the scene as perceived
     }
+    rail_ = hold_of_right_rail(maps);
     for (const auto& f : files) std::remove(f.c_str());
   }
   static void TearDownTestSuite() {
     scene_.reset();
+    stairs_.reset();
     robot_.reset();
+  }
+
+  // The reachable hold of the right hand on the right handrail (y = -0.45 in W), as perception and
+  // the rules find it from the robot's head camera before the first step.
+  static std::optional<ver::Candidate> hold_of_right_rail(
+      std::shared_ptr<const reach::MapStore> maps) {
+    stairs_ = std::make_unique<sim::Scene>(sim::Scene::load(kScenes + "/staircase.yaml"));
+    const std::string camera = "robot_head_step";
+    const auto primitives = afford::perception::Segmenter()
+                                .segment(afford::test::render_cloud(*stairs_, camera, 3),
+                                         afford::test::up_in_camera(*stairs_, camera))
+                                .primitives;
+    Eigen::Isometry3d X_WS = Eigen::Isometry3d::Identity();
+    X_WS.translation() = kStairsStance_W;
+    const Eigen::Isometry3d X_SC = X_WS.inverse() * stairs_->camera(camera).X_WC;
+    const aff::HypothesisGenerator gen(
+        aff::RuleSet::load(std::string(AFFORD_RULES_DIR) + "/table1.yaml"), robot_->description,
+        maps);
+    for (const auto& h : gen.generate(primitives, X_SC)) {
+      if (h.affordance != "hold" || !h.reachable || h.end_effector != "right_hand") continue;
+      const Eigen::Vector3d c_W = X_WS * h.tsr.X_SW.translation();
+      std::printf("hold hypothesis %d at (%.2f, %.2f, %.2f) in W, stability %.2f\n", h.id, c_W.x(),
+                  c_W.y(), c_W.z(), h.best_stability);
+      if (std::abs(c_W.y() + 0.45) > 0.05) continue;
+      auto c = ver::candidate_of(h);
+      c.obstacles = afford::ik::obstacles_of(primitives, X_SC);
+      return c;
+    }
+    return std::nullopt;
   }
 
   struct Run {
@@ -105,12 +146,13 @@ class Verification : public ::testing::Test {
   };
 
   static Run verify(const std::vector<ver::Candidate>& candidates, Fault fault,
-                    std::map<std::string, sc::Value> data = {}) {
+                    std::map<std::string, sc::Value> data = {}, Site site = {}) {
+    if (!site.scene) site = {scene_.get(), kStance_W};
     Eigen::Isometry3d X_WS = Eigen::Isometry3d::Identity();
-    X_WS.translation() = kStance_W;
+    X_WS.translation() = site.stance_W;
     sim::RobotSim robot(*robot_, X_WS);
     const Eigen::VectorXd q_home = robot.q();
-    sim::ContactSim contact(*scene_);
+    sim::ContactSim contact(*site.scene);
     const afford::ik::WholeBodyIk ik(*robot_);
     std::vector<int> arm;
     for (const char* g : {"torso", "right_arm"})
@@ -201,12 +243,12 @@ class Verification : public ::testing::Test {
   }
 
   static std::unique_ptr<afford::robot::Robot> robot_;
-  static std::unique_ptr<sim::Scene> scene_;
-  static std::optional<ver::Candidate> locked_, free_;
+  static std::unique_ptr<sim::Scene> scene_, stairs_;
+  static std::optional<ver::Candidate> locked_, free_, rail_;
 };
 std::unique_ptr<afford::robot::Robot> Verification::robot_;
-std::unique_ptr<sim::Scene> Verification::scene_;
-std::optional<ver::Candidate> Verification::locked_, Verification::free_;
+std::unique_ptr<sim::Scene> Verification::scene_, Verification::stairs_;
+std::optional<ver::Candidate> Verification::locked_, Verification::free_, Verification::rail_;
 
 void print(const ver::Result& r) {
   std::printf(
@@ -255,6 +297,46 @@ TEST_F(Verification, LockedWingVerifiedFreeWingRejected) {
   EXPECT_TRUE(run.retracted);
   // Each try ends where its motion began: the next one starts like the first.
   EXPECT_LT(run.home_error_rad, 0.02);
+}
+
+TEST_F(Verification, AHandrailHoldIsVerifiedALooseRailRejected) {
+  ASSERT_TRUE(rail_) << "perception + affordances found no reachable hold on the right handrail";
+  const auto run = verify({*rail_}, Fault::none, {}, {stairs_.get(), kStairsStance_W});
+  ASSERT_EQ(run.results.size(), 1u);
+  const auto& r = run.results[0];
+  print(r);
+  EXPECT_EQ(r.decision, "verified") << r.reason;
+  EXPECT_GE(r.peak_force_n, 20.0);
+  EXPECT_LE(r.displacement_m, 0.01);
+  // Pressed from above, square to the rail (its axis rises at 31.26 deg along +x): the approach is
+  // down and forward, perpendicular to the axis.
+  const double pitch = 31.26 * M_PI / 180;
+  const Eigen::Vector3d axis_W(std::cos(pitch), 0, std::sin(pitch));
+  EXPECT_NEAR(r.approach_W.dot(Eigen::Vector3d(std::sin(pitch), 0, -std::cos(pitch))), 1.0, 0.02)
+      << r.approach_W.transpose();
+  // The rail's axis passes (1.4, -0.45, 1.313): the target on its surface (r = 0.02 m), touched
+  // there (the probe's 1 cm off it).
+  const Eigen::Vector3d p0(1.4, -0.45, 1.313);
+  const auto off_axis = [&](const Eigen::Vector3d& p) {
+    const Eigen::Vector3d d = p - p0;
+    return (d - d.dot(axis_W) * axis_W).norm();
+  };
+  EXPECT_NEAR(off_axis(r.p_W_target), 0.02, 0.01) << r.p_W_target.transpose();
+  EXPECT_NEAR(off_axis(r.p_W_contact), 0.03, 0.01) << r.p_W_contact.transpose();
+  EXPECT_LT(run.joint_motion_force_n, 3.0) << "the joint motions touched nothing";
+  // Back where the try began (the arm below the rail: not behind the contact along the approach).
+  EXPECT_EQ(run.final_force_n, 0.0);
+  EXPECT_LT(run.home_error_rad, 0.02);
+  // The control: the same rail loose on its posts (it gives 1 cm at 3 N) is rejected.
+  sim::Scene loose = *stairs_;
+  for (auto& o : loose.objects)
+    if (o.name == "handrail_right") o.physics = {sim::Physics::Kind::movable, 300.0, 0.05};
+  const auto l = verify({*rail_}, Fault::none, {}, {&loose, kStairsStance_W});
+  ASSERT_EQ(l.results.size(), 1u);
+  print(l.results[0]);
+  EXPECT_EQ(l.results[0].decision, "rejected") << l.results[0].reason;
+  EXPECT_EQ(l.final_force_n, 0.0);
+  EXPECT_LT(l.home_error_rad, 0.02);
 }
 
 TEST_F(Verification, EverySafetyAbortRetracts) {

@@ -172,10 +172,11 @@ bool occludes(const Primitive& plane_W, const BPolygon& hull, const Eigen::Vecto
   return bg::within(BPoint(x_P.x(), x_P.y()), hull);
 }
 
-// A region's position bounds (x, y in its frame w) narrowed to radius_m around p_w (clamped into
-// them first: a contact a little outside the perceived outline).
+// A region's position bounds (in its frame w: x, y on a plane, z along a cylinder's axis; an axis
+// of no extent stays as it is) narrowed to radius_m around p_w (clamped into them first: a
+// contact a little outside the perceived outline).
 void narrow_to(affordances::Tsr& tsr, const Eigen::Vector3d& p_w, double radius_m) {
-  for (int axis = 0; axis < 2; ++axis) {
+  for (int axis = 0; axis < 3; ++axis) {
     const double lo = tsr.bounds(axis, 0), hi = tsr.bounds(axis, 1);
     const double c = std::clamp(p_w[axis], lo, hi);
     tsr.bounds(axis, 0) = std::max(lo, c - radius_m);

@@ -166,14 +166,16 @@ class Planner final : public afford::Component {
       if (h.reachable)
         fmt::print(
             "  h{:<3} {:<8} {:<11} at ({:.2f}, {:.2f}, {:.2f}) m in the stance frame, stability "
-            "{:.2f}\n",
-            h.id, h.affordance, h.end_effector, c.x(), c.y(), c.z(), h.best_stability);
+            "{:.2f}{}\n",
+            h.id, h.affordance, h.end_effector, c.x(), c.y(), c.z(), h.best_stability,
+            h.verification.empty() ? "" : ", " + h.verification);
       out.push_back({{"id", h.id},
                      {"affordance", h.affordance},
                      {"end_effector", h.end_effector},
                      {"reachable", h.reachable},
                      {"best_stability", h.best_stability},
-                     {"centre_S_m", {c.x(), c.y(), c.z()}}});
+                     {"centre_S_m", {c.x(), c.y(), c.z()}},
+                     {"verification", h.verification}});
     }
     return out;
   }

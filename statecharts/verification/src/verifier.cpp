@@ -34,7 +34,7 @@ std::string text(const sc::Send& s, const std::string& name) {
 }  // namespace
 
 Candidate candidate_of(const affordances::Hypothesis& h) {
-  Candidate c{h.id, h.affordance, h.end_effector, h.tsr, {}, h.outline_W, h.primitive, {}};
+  Candidate c{h.id, h.affordance, h.end_effector, h.tsr, {}, h.outline_W, {}};
   for (const auto& b : h.best) c.pose_hints.push_back(b.X_SE);
   return c;
 }
@@ -111,46 +111,120 @@ double Verifier::travel() const {
   return (X->translation() - *current_->p_W_pre).dot(current_->d_W);
 }
 
-ik::Target Verifier::pre_contact_target(const Candidate& c, double offset_m,
-                                        const Eigen::Vector3d& p_S_hand, Eigen::Vector3d* n_S,
-                                        const Eigen::Vector3d* p_S_at) const {
+bool along_axis(const affordances::Tsr& tsr) {
+  const auto& b = tsr.bounds;
+  return b(0, 0) == b(0, 1) && b(1, 0) == b(1, 1) && b(2, 0) < b(2, 1);
+}
+
+namespace {
+
+// The bounds [lo, hi] of one axis kept margin_m inside, or their middle where they are narrower.
+void keep_margin(affordances::Tsr& tsr, int axis, double margin_m) {
+  auto lo = tsr.bounds(axis, 0), hi = tsr.bounds(axis, 1);
+  if (hi - lo > 2 * margin_m) {
+    lo += margin_m;
+    hi -= margin_m;
+  } else {
+    lo = hi = 0.5 * (lo + hi);
+  }
+  tsr.bounds(axis, 0) = lo;
+  tsr.bounds(axis, 1) = hi;
+}
+
+// A plane's pre-contact region: the TSR moved offset_m along the normal towards the hand, margin_m
+// inside the extent box, at the point under p_S_at (inside the outline) where one is given.
+ik::Target plane_pre_contact(const Candidate& c, double offset_m, double margin_m,
+                             const Eigen::Vector3d& p_S_hand, Eigen::Vector3d* n_S,
+                             const Eigen::Vector3d* p_S_at) {
   ik::Target t;
-  t.end_effector = c.end_effector;
-  t.name = fmt::format("h{} {} pre-contact", c.id, c.affordance);
   t.tsr = c.tsr;
-  t.primitive = c.primitive;
   Eigen::Vector3d n = c.tsr.X_SW.linear().col(2);
   // Perception orients normals towards the camera, but a hand below a table or a TSR from
   // elsewhere may see the other side: the normal that matters points towards the hand.
   if (n.dot(p_S_hand - c.tsr.X_SW.translation()) < 0) n = -n;
   const Eigen::Translation3d off(n * offset_m);
   t.tsr.X_SW = off * c.tsr.X_SW;
-  for (int axis = 0; axis < 2; ++axis) {
-    auto lo = t.tsr.bounds(axis, 0), hi = t.tsr.bounds(axis, 1);
-    if (hi - lo > 2 * params_.edge_margin_m) {
-      lo += params_.edge_margin_m;
-      hi -= params_.edge_margin_m;
-    } else {
-      lo = hi = 0.5 * (lo + hi);
-    }
-    t.tsr.bounds(axis, 0) = lo;
-    t.tsr.bounds(axis, 1) = hi;
-  }
+  for (int axis = 0; axis < 2; ++axis) keep_margin(t.tsr, axis, margin_m);
   if (p_S_at) {  // the region's point under p_S_at, a single position
     Eigen::Vector3d p_W = c.tsr.X_SW.inverse() * *p_S_at;
     // The outline is the surface seen; the extent box around it may reach past the surface's
     // edge (a wing seen in perspective, cut by the image border). Inside the outline by the
     // margin is inside the box by as much, as the box encloses it.
-    if (c.outline_W.size() >= 3)
-      p_W.head<2>() = keep_inside(c.outline_W, p_W.head<2>(), params_.edge_margin_m);
+    if (c.outline_W.size() >= 3) p_W.head<2>() = keep_inside(c.outline_W, p_W.head<2>(), margin_m);
     for (int axis = 0; axis < 3; ++axis) {
       const double x = std::clamp(p_W[axis], t.tsr.bounds(axis, 0), t.tsr.bounds(axis, 1));
       t.tsr.bounds(axis, 0) = t.tsr.bounds(axis, 1) = x;
     }
   }
   for (const auto& X : c.pose_hints) t.pose_hints.push_back(off * X);
+  *n_S = n;
+  return t;
+}
+
+// Bars more upright than this are pushed where the push point is, not from above: 45 deg, half
+// way between a rail (31 deg of stair pitch) and a post.
+constexpr double kUprightBarCos = 0.7071;
+
+// A cylinder's pre-contact pose (the region along the axis, a hand wrapped around it): one pose of
+// the region, margin_m inside its ends at the height of p_S_at (else of the hand) along the axis,
+// offset_m along its palm normal. A hold is loaded as the robot would load it: the palm pressing
+// on the bar from above (the weight of the robot hangs on it); an upright bar (a post) is pushed
+// from where p_S_at lies about its axis.
+ik::Target axial_pre_contact(const Candidate& c, double offset_m, double margin_m,
+                             const Eigen::Vector3d& p_S_hand, Eigen::Vector3d* n_S,
+                             const Eigen::Vector3d* p_S_at) {
+  ik::Target t;
+  t.tsr = c.tsr;
+  keep_margin(t.tsr, 2, margin_m);
+  const Eigen::Vector3d p_W = c.tsr.X_SW.inverse() * (p_S_at ? *p_S_at : p_S_hand);
+  const double z = std::clamp(p_W.z(), t.tsr.bounds(2, 0), t.tsr.bounds(2, 1));
+  // The direction about the axis to push from (in W's xy plane): upwards, unless the bar is
+  // upright; the push point's then (the hand's, on the axis).
+  const Eigen::Vector3d up_W = c.tsr.X_SW.linear().transpose() * Eigen::Vector3d::UnitZ();
+  Eigen::Vector2d from = std::abs(up_W.z()) < kUprightBarCos ? up_W.head<2>() : p_W.head<2>();
+  if (from.norm() < 1e-9) from = (c.tsr.X_SW.inverse() * p_S_hand).head<2>();
+  // The palm at yaw 0 (T_we: on the ring, z out of the surface): turned until it faces `from`.
+  const Eigen::Vector3d r0 = c.tsr.T_we.translation().norm() > 1e-9
+                                 ? Eigen::Vector3d(c.tsr.T_we.translation())
+                                 : Eigen::Vector3d(c.tsr.T_we.linear().col(2));
+  const double yaw = r0.head<2>().norm() > 1e-9 && from.norm() > 1e-9
+                         ? std::atan2(from.y(), from.x()) - std::atan2(r0.y(), r0.x())
+                         : 0.0;
+  const Eigen::Isometry3d X_SW_at =
+      c.tsr.X_SW * Eigen::Translation3d(0, 0, z) * Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ());
+  const Eigen::Vector3d n = (X_SW_at * c.tsr.T_we).linear().col(2);  // out of the surface
+  const Eigen::Translation3d off(n * offset_m);
+  t.tsr.X_SW = off * X_SW_at;
+  t.tsr.bounds.setZero();  // that one pose
+  t.pose_hints = {off * X_SW_at * c.tsr.T_we};
+  *n_S = n;
+  return t;
+}
+
+}  // namespace
+
+ik::Target Verifier::pre_contact_target(const Candidate& c, double offset_m,
+                                        const Eigen::Vector3d& p_S_hand, Eigen::Vector3d* n_S,
+                                        const Eigen::Vector3d* p_S_at) const {
+  Eigen::Vector3d n = Eigen::Vector3d::Zero();
+  ik::Target t = along_axis(c.tsr)
+                     ? axial_pre_contact(c, offset_m, params_.edge_margin_m, p_S_hand, &n, p_S_at)
+                     : plane_pre_contact(c, offset_m, params_.edge_margin_m, p_S_hand, &n, p_S_at);
+  t.end_effector = c.end_effector;
+  t.name = fmt::format("h{} {} pre-contact", c.id, c.affordance);
+  // Off the surface (offset_m): the pose touches nothing, so the IK grants the hand no contact with
+  // the surface (Target::primitive): on the way to a bar it grazed the bar within that tolerance.
+  t.primitive = -1;
   if (n_S) *n_S = n;
   return t;
+}
+
+Eigen::Vector3d touch_point(const ik::Target& target, const Eigen::Vector3d& n_S, double offset_m) {
+  const auto& b = target.tsr.bounds;
+  const Eigen::Isometry3d X_SE = target.tsr.X_SW * Eigen::Translation3d(b(0, 0), b(1, 0), b(2, 0)) *
+                                 Eigen::AngleAxisd(b(5, 0), Eigen::Vector3d::UnitZ()) *
+                                 target.tsr.T_we;
+  return X_SE.translation() - n_S * offset_m;
 }
 
 Eigen::Vector2d keep_inside(const std::vector<Eigen::Vector2d>& outline, const Eigen::Vector2d& p,
@@ -286,11 +360,7 @@ void Verifier::request_step(const Eigen::VectorXd& q_prev) {
   const double offset_m =
       c.offset_m + params_.via_offset_m * (1.0 - static_cast<double>(k) / steps);
   const auto target = pre_contact_target(c.candidate, offset_m, c.p_S_hand, &c.n_S, &c.p_S_surface);
-  if (k == steps) {
-    const auto& b = target.tsr.bounds;
-    c.p_S_target =
-        target.tsr.X_SW * Eigen::Vector3d(b(0, 0), b(1, 0), b(2, 0)) - c.n_S * c.offset_m;
-  }
+  if (k == steps) c.p_S_target = touch_point(target, c.n_S, c.offset_m);
   request_plan(target, q_prev);
 }
 

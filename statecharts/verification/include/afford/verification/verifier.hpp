@@ -34,14 +34,15 @@ using Wrench = Eigen::Matrix<double, 6, 1>;  ///< force (N), torque (N m) at the
 /// A hypothesis to verify (affordances::Hypothesis or the AffordanceHypothesis message).
 struct Candidate {
   int id = 0;
-  std::string affordance;                     ///< "lean", "support"
-  std::string end_effector;                   ///< e.g. "right_hand"
-  affordances::Tsr tsr;                       ///< in S; the region frame's z is the surface normal
+  std::string affordance;    ///< "lean", "support", "hold"
+  std::string end_effector;  ///< e.g. "right_hand"
+  /// In S. A plane's: the region frame's z is the surface normal; a cylinder's (along_axis): z is
+  /// the axis, T_we puts the palm on the surface.
+  affordances::Tsr tsr;
   std::vector<Eigen::Isometry3d> pose_hints;  ///< X_SE, best first (Sec. 3.3)
   /// Planes: the perceived surface, convex, in the xy plane of tsr's frame W (counter-clockwise);
   /// empty: only the extent box of tsr.bounds is known.
   std::vector<Eigen::Vector2d> outline_W;
-  int primitive = -1;  ///< the primitive it is on (Primitive::id; -1: unknown)
   /// The scene of the hypothesis' frame in S (ik::obstacles_of its primitives; empty: unknown):
   /// the IK keeps the pre-contact and via poses, and the joint motions between them and from
   /// where the robot is, out of it (issue 17).
@@ -53,6 +54,14 @@ struct Candidate {
 /// outline of fewer than 3 points leaves p as it is.
 Eigen::Vector2d keep_inside(const std::vector<Eigen::Vector2d>& outline, const Eigen::Vector2d& p,
                             double margin_m);
+
+/// Whether a region runs along its frame's z (a cylinder's axis: a hand wrapped around it, the
+/// hold of a handrail) rather than over its xy plane (a plane's extent).
+bool along_axis(const affordances::Tsr& tsr);
+
+/// The surface point a pre-contact target (one pose, from Verifier::pre_contact_target) touches
+/// when it moves offset_m along -n_S: its TCP's position moved back onto the surface.
+Eigen::Vector3d touch_point(const ik::Target& target, const Eigen::Vector3d& n_S, double offset_m);
 
 /// The surface points a try may push (in S), in the order its plans try them: the medoid of the
 /// candidate's pose hints first, then the other hints nearest the hand first (a plan that failed
@@ -190,6 +199,9 @@ class Verifier {
   /// Also gives the unit surface normal n_S pointing towards the hand. With p_S_at, the target's
   /// position is fixed to the region's point under p_S_at (free rotation about the normal kept),
   /// edge_margin inside the plane's outline where the candidate has one (else its extent box).
+  /// A cylinder's (along_axis): the one pose of its region at p_S_at's height along the axis
+  /// (edge_margin inside its ends), the palm on the bar from above (an upright bar: from where
+  /// p_S_at is about the axis), moved offset_m along the palm normal.
   ik::Target pre_contact_target(const Candidate& c, double offset_m,
                                 const Eigen::Vector3d& p_S_hand, Eigen::Vector3d* n_S,
                                 const Eigen::Vector3d* p_S_at = nullptr) const;
