@@ -174,10 +174,11 @@ target_compile_definitions(robot_sim_test PRIVATE AFFORD_ROBOT_MODELS_DIR="${AFF
 afford_test(robot_process_test integration DDS SOURCES sim/robot_process_test.cpp LIBS afford_core afford_msgs_eigen)
 afford_test(contact_process_test integration DDS SOURCES sim/contact_process_test.cpp LIBS afford_core afford_msgs_eigen fmt::fmt)
 
-# The swing-door experiment (Fig. 12) end to end, forces over SocketCAN: natively where the kernel
-# has vcan, else on two PCs, the CAN PC being the vcan VM (swing_door_vm_test).
+# The loop of Fig. 11 end to end, forces over SocketCAN: the swing-door experiment (Fig. 12) and the
+# staircase's handrail; natively where the kernel has vcan, else on two PCs, the CAN PC being the
+# vcan VM (swing_door_vm_test).
 afford_test(swing_door_test e2e DDS SOURCES statecharts/swing_door_test.cpp
-            LIBS afford_can afford_core fmt::fmt yaml-cpp nlohmann_json::nlohmann_json TIMEOUT 1200)
+            LIBS afford_can afford_core fmt::fmt yaml-cpp nlohmann_json::nlohmann_json TIMEOUT 2400)
 set_tests_properties(swing_door_test PROPERTIES LABELS "e2e;socketcan")
 target_compile_definitions(swing_door_test PRIVATE AFFORD_SCENARIOS_DIR="${AFFORD_SCENARIOS_DIR}"
                                                    AFFORD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -185,8 +186,9 @@ add_test(NAME swing_door_vm_test
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/statecharts/swing_door_vm_test.sh
                  ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}
                  ${AFFORD_ROBOT_MODELS_DIR}/armar4_like/armar4_like.yaml)
-# (TIMEOUT: the test waits by progress, at most 900 s, the VM ends by 1100 s: swing_door_test.cpp.)
-set_tests_properties(swing_door_vm_test PROPERTIES LABELS "e2e;socketcan" TIMEOUT 1200 SKIP_RETURN_CODE 77
+# (TIMEOUT: each of its two scenarios waits by progress, at most 900 s, its VM ends by 1100 s:
+# swing_door_test.cpp.)
+set_tests_properties(swing_door_vm_test PROPERTIES LABELS "e2e;socketcan" TIMEOUT 2400 SKIP_RETURN_CODE 77
                                                    RUN_SERIAL TRUE RESOURCE_LOCK afford_map_cache)
 afford_test(verification_params_test unit SOURCES statecharts/verification_params_test.cpp
             LIBS afford_verification afford_statechart yaml-cpp)

@@ -8,10 +8,12 @@
 // the locked wing is verified, the free wing rejected, the memory takes both results and keeps them
 // through a second head scan, the chart's transitions can be followed on
 // afford/statechart/transitions, and the scenario ends with the planner leaning on the verified
-// wing only (issue 18, point 4).
+// wing only (issue 18, point 4). Then scenarios/staircase.yaml with the same wrist-sensor path
+// (the board and the driver added to it): the head scan, the handrail's hold verified by touch, the
+// memory's state, and Fig. 10 planned on the verified hold.
 //
 // Two ways to run it:
-// - On a host with SocketCAN and vcan0: the scenario as it is, on this host. Skips without CAN.
+// - On a host with SocketCAN and vcan0: the scenarios on this host. Skips without CAN.
 // - With AFFORD_SWING_DOOR_VM="TAP HOST_ADDRESS GUEST_CIDR" (ctest's swing_door_vm_test, for
 //   kernels without AF_CAN): two robot PCs. The CAN PC is the vcan VM on the tap device TAP,
 //   running the board and its driver (ft_board, ft_driver); this host is the robot PC with
@@ -23,6 +25,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -85,29 +88,53 @@ std::optional<CanPcVm> can_pc_vm() {
   return vm;
 }
 
-// scenarios/swing-door.yaml as two robot PCs: the board and its driver on the CAN PC, the rest on
-// this host. Paths made absolute (the file is written elsewhere); UDP between the PCs.
-std::string two_pc_scenario(const std::string& scenarios_dir, const CanPcVm& vm,
-                            const fs::path& out) {
-  std::ifstream in(scenarios_dir + "/swing-door.yaml");
+// A scenario of the loop as the test runs it, written to `out`: paths made absolute
+// (${scenario_dir}: the file is written elsewhere), `adapt` applied, and with a VM two robot PCs:
+// the board and its driver on the CAN PC, the rest on this host, UDP between them.
+std::string loop_scenario(const std::string& file, const std::optional<CanPcVm>& vm,
+                          const std::function<void(YAML::Node&)>& adapt, const fs::path& out) {
+  std::ifstream in(std::string(AFFORD_SCENARIOS_DIR) + "/" + file);
   std::stringstream text;
   text << in.rdbuf();
   std::string yaml = text.str();
   for (size_t at; (at = yaml.find("${scenario_dir}")) != std::string::npos;)
-    yaml.replace(at, 15, scenarios_dir);
+    yaml.replace(at, 15, AFFORD_SCENARIOS_DIR);
   YAML::Node root = YAML::Load(yaml);
-  root["dds"]["transport"] = "shm,udp";
-  root["hosts"][kRobotPc]["address"] = vm.host_address;
-  root["hosts"][kCanPc]["address"] = vm.guest_address();
-  for (auto c : root["components"]) {
-    const auto name = c["name"].as<std::string>();
-    c["host"] = (name == "ft_board" || name == "ft_driver") ? kCanPc : kRobotPc;
-    if (c["params_file"])
-      c["params_file"] = scenarios_dir + "/" + c["params_file"].as<std::string>();
+  if (adapt) adapt(root);
+  if (vm) {
+    root["dds"]["transport"] = "shm,udp";
+    root["hosts"][kRobotPc]["address"] = vm->host_address;
+    root["hosts"][kCanPc]["address"] = vm->guest_address();
+    for (auto c : root["components"]) {
+      const auto name = c["name"].as<std::string>();
+      c["host"] = (name == "ft_board" || name == "ft_driver") ? kCanPc : kRobotPc;
+    }
   }
   fs::create_directories(out.parent_path());
   std::ofstream(out) << root;
   return out.string();
+}
+
+// The staircase's wrist sensor over CAN, as on the swing door: the simulated ATI board on vcan0
+// (the contact simulation's wrench in) and the CAN driver, whose wrenches afford-verify reads,
+// instead of the contact simulation's wrench straight to afford-verify (the scenario as shipped
+// runs where there is no CAN: the demo).
+void staircase_over_can(YAML::Node& root) {
+  YAML::Node board, driver;
+  board["name"] = "ft_board";
+  board["executable"] = "afford-ft-sim";
+  board["params"]["interface"] = kBus;
+  board["params"]["source"] = "topic";
+  driver["name"] = "ft_driver";
+  driver["executable"] = "afford-ft-driver";
+  driver["params"]["interface"] = kBus;
+  for (auto c : root["components"]) {
+    if (c["name"].as<std::string>() != "verify") continue;
+    c["params"].remove("wrench_topic");
+    c["after"].push_back("ft_driver");
+  }
+  root["components"].push_back(board);
+  root["components"].push_back(driver);
 }
 
 // The overrides for a CAN path on emulated CPUs: they stall at times (50-60 ms gaps seen idle, a
@@ -171,10 +198,10 @@ std::string tail_of(const fs::path& file, size_t n) {
 
 // The memory's last belief: the lean of the right hand on each wing, as touch said, kept through
 // the second head scan; the planner's result: leaning on the verified (locked) wing.
-template <typename Logs>
 void expect_belief_and_plan(const std::optional<afford::msg::Belief>& belief,
-                            uint64_t frames_at_results, const fs::path& run_dir, const Logs& logs) {
-  ASSERT_TRUE(belief) << "no belief from afford-memory\n" << logs();
+                            uint64_t frames_at_results, const nlohmann::json& j,
+                            const std::string& logs) {
+  ASSERT_TRUE(belief) << "no belief from afford-memory\n" << logs;
   EXPECT_GE(belief->frames(), frames_at_results + 3) << "the second head scan fused no frames";
   std::map<uint32_t, double> y_of_surface;
   for (const auto& p : belief->primitives())
@@ -199,13 +226,7 @@ void expect_belief_and_plan(const std::optional<afford::msg::Belief>& belief,
   }
   EXPECT_EQ(verified, 1) << "the locked wing";
   EXPECT_EQ(rejected, 1) << "the free wing";
-  std::optional<fs::path> result;
-  for (const auto& f : fs::recursive_directory_iterator(run_dir))
-    if (f.path().filename() == "planner-result.json") result = f.path();
-  ASSERT_TRUE(result) << "no planner-result.json under " << run_dir << "\n" << logs();
-  std::ifstream in(*result);
-  const auto j = nlohmann::json::parse(in);
-  ASSERT_EQ(j["goals"].size(), 1u) << j.dump(2);
+  ASSERT_EQ(j.value("goals", nlohmann::json::array()).size(), 1u) << j.dump(2);
   const auto& g = j["goals"][0];
   std::printf("plan '%s': %s\n", g["name"].get<std::string>().c_str(),
               g["status"].get<std::string>().c_str());
@@ -214,147 +235,214 @@ void expect_belief_and_plan(const std::optional<afford::msg::Belief>& belief,
   EXPECT_EQ(g["targets"][0]["hypothesis"], *verified_id) << "the plan leans on the verified wing";
 }
 
-TEST(SwingDoor, LockedWingVerifiedFreeWingRejectedOverCan) {
-  const auto vm = can_pc_vm();
-  if (!vm && !afford::hal::can::Socket::kernel_supports_can())
-    GTEST_SKIP()
-        << "this kernel has no SocketCAN: run through ctest's swing_door_vm_test (the vcan VM)";
-  if (!vm && if_nametoindex(kBus) == 0)
-    GTEST_SKIP() << "no " << kBus << " here (`ip link add vcan0 type vcan`)";
-
-  afford::Node node(afford::Node::Options{"swing-door-test", std::nullopt, std::nullopt});
-  std::mutex m;
-  std::condition_variable cv;
+// What a run of a loop scenario left: what came over DDS while it ran, the launchers' exit
+// statuses, the run folder and the logs (for the failure messages).
+struct LoopRun {
   std::vector<afford::msg::VerificationResult> results;
   std::vector<std::string> transitions;
+  std::optional<afford::msg::Belief> belief;
+  uint64_t frames_at_results = 0;  // the belief's frames when it took the last result
+  int rc = 0, can_pc_rc = 0;
+  fs::path run_dir;
+  std::string logs, waited;  // waited: why the wait for the results ended early ("" if it did not)
+};
+
+// Whether this host can run a loop over CAN (a test skips where not): vcan0 here, or the VM.
+std::optional<std::string> why_no_can(const std::optional<CanPcVm>& vm) {
+  if (!vm && !afford::hal::can::Socket::kernel_supports_can())
+    return "this kernel has no SocketCAN: run through ctest's swing_door_vm_test (the vcan VM)";
+  if (!vm && if_nametoindex(kBus) == 0)
+    return fmt::format("no {} here (`ip link add vcan0 type vcan`)", kBus);
+  return std::nullopt;
+}
+
+// Runs the scenario `file` (adapted) under the launcher until `wanted` verification results came
+// (bounded by progress) and the robot PC's launcher ended; the CAN PC's stopped over DDS.
+LoopRun run_loop(const std::string& name, const std::string& file,
+                 const std::function<void(YAML::Node&)>& adapt, size_t wanted,
+                 const std::optional<CanPcVm>& vm) {
+  afford::Node node(afford::Node::Options{name + "-test", std::nullopt, std::nullopt});
+  std::mutex m;
+  std::condition_variable cv;
+  LoopRun run;
   auto last_progress = std::chrono::steady_clock::now();
   auto result_sub = node.subscribe<afford::msg::VerificationResult>(
       "afford/verification/result",
       [&](const afford::msg::VerificationResult& r) {
         std::lock_guard lock(m);
-        results.push_back(r);
+        run.results.push_back(r);
         last_progress = std::chrono::steady_clock::now();
         cv.notify_all();
       },
       afford::Qos::events());
-  std::optional<afford::msg::Belief> belief;
-  uint64_t frames_at_results = 0;  // the belief's frames when it took the last result
   auto belief_sub = node.subscribe<afford::msg::Belief>(
       "afford/memory/belief",
       [&](const afford::msg::Belief& b) {
         std::lock_guard lock(m);
-        if (!belief || b.results() > belief->results()) frames_at_results = b.frames();
-        belief = b;
+        if (!run.belief || b.results() > run.belief->results()) run.frames_at_results = b.frames();
+        run.belief = b;
       },
       afford::Qos::state());
   auto transition_sub = node.subscribe<afford::msg::StatechartTransition>(
       "afford/statechart/transitions",
       [&](const afford::msg::StatechartTransition& t) {
         std::lock_guard lock(m);
-        transitions.push_back(t.source() + "->" + t.target());
+        run.transitions.push_back(t.source() + "->" + t.target());
         last_progress = std::chrono::steady_clock::now();
       },
       afford::Qos::events());
 
-  // The scenario as a user deploys it (scenarios/swing-door.yaml), on one host or two PCs; the
-  // run folders in the build folder, which the VM shares (its /tmp is its own).
+  // The scenario as a user deploys it, on one host or two PCs; the run folders in the build
+  // folder, which the VM shares (its /tmp is its own).
   const fs::path build = fs::path(bin("afford")).parent_path().parent_path();
-  const fs::path run_dir = build / "test-runs" / ("swing-door-" + std::to_string(::getpid()));
-  std::string scenario = std::string(AFFORD_SCENARIOS_DIR) + "/swing-door.yaml";
-  ASSERT_TRUE(fs::exists(scenario)) << scenario << " is not visible here";
+  run.run_dir = build / "test-runs" / (name + "-" + std::to_string(::getpid()));
+  const auto scenario = loop_scenario(file, vm, adapt, run.run_dir / (name + ".yaml"));
   std::unique_ptr<Child> can_pc;
-  if (vm) {
-    scenario = two_pc_scenario(AFFORD_SCENARIOS_DIR, *vm, run_dir / "swing-door-two-pcs.yaml");
-    can_pc = start_can_pc(*vm, scenario, (run_dir / kCanPc).string());
-  }
-  Child launcher(launcher_argv(scenario, (run_dir / kRobotPc).string(),
+  if (vm) can_pc = start_can_pc(*vm, scenario, (run.run_dir / kCanPc).string());
+  Child launcher(launcher_argv(scenario, (run.run_dir / kRobotPc).string(),
                                vm ? std::optional<std::string>(kRobotPc) : std::nullopt));
 
-  // Two tries, after perception and the IK's start; no longer than the launchers live (they end at
+  // The tries, after perception and the IK's start; no longer than the launchers live (they end at
   // once on a missing or malformed file).
-  bool ended = false;
-  std::string waited;
   {
     std::unique_lock lock(m);
     const auto start = std::chrono::steady_clock::now();
-    while (results.size() < 2 && !ended) {
+    while (run.results.size() < wanted && launcher.running() && (!can_pc || can_pc->running())) {
       cv.wait_for(lock, 500ms);
-      ended = !launcher.running() || (can_pc && !can_pc->running());
       const auto now = std::chrono::steady_clock::now();
       if (now - last_progress > kNoProgress)
-        waited =
-            fmt::format("no transition or result for {} s (last transition: {})",
-                        kNoProgress.count(), transitions.empty() ? "none" : transitions.back());
+        run.waited = fmt::format("no transition or result for {} s (last transition: {})",
+                                 kNoProgress.count(),
+                                 run.transitions.empty() ? "none" : run.transitions.back());
       else if (now - start > kAtMost)
-        waited = fmt::format("{} s in all", kAtMost.count());
-      if (!waited.empty()) break;
+        run.waited = fmt::format("{} s in all", kAtMost.count());
+      if (!run.waited.empty()) break;
     }
   }
-  // The robot PC's launcher ends with the verification; not when the CAN PC ended first.
-  // After the results: the second head scan and the plan (seconds; minutes on a loaded host).
-  const int rc = (can_pc && !can_pc->running()) ? launcher.stop() : launcher.wait(kNoProgress);
-  int can_pc_rc = 0;
+  // The robot PC's launcher ends with the planner; not when the CAN PC ended first.
+  // After the results: the head scan and the plan (seconds; minutes on a loaded host).
+  run.rc = (can_pc && !can_pc->running()) ? launcher.stop() : launcher.wait(kNoProgress);
   if (can_pc) {
-    // The scenario ended on this PC with the verification; the CAN PC's launcher is stopped over
+    // The scenario ended on this PC with the planner; the CAN PC's launcher is stopped over
     // DDS, as `afford scenario stop --host` does on a robot.
     afford::testing::run(
         {bin("afford"), "scenario", "stop", scenario, "--host", kCanPc, "--wait", "10"}, 60s);
-    can_pc_rc = can_pc->wait(kCanPcStop);
+    run.can_pc_rc = can_pc->wait(kCanPcStop);
   }
-  const auto logs = [&] {
-    std::string out = "--- launcher:\n" + launcher.stdout_text() + launcher.stderr_text();
-    if (can_pc)
-      out += "--- the CAN PC (vcan VM):\n" + can_pc->stdout_text() + can_pc->stderr_text();
-    if (!fs::exists(run_dir)) return out;
-    for (const auto& f : fs::recursive_directory_iterator(run_dir))
+  run.logs = "--- launcher:\n" + launcher.stdout_text() + launcher.stderr_text();
+  if (can_pc)
+    run.logs += "--- the CAN PC (vcan VM):\n" + can_pc->stdout_text() + can_pc->stderr_text();
+  if (fs::exists(run.run_dir))
+    for (const auto& f : fs::recursive_directory_iterator(run.run_dir))
       if (f.path().extension() == ".log")
-        out += "--- " + f.path().filename().string() + ":\n" + tail_of(f.path(), 3000);
-    return out;
-  };
-  std::lock_guard lock(m);
-  ASSERT_GE(results.size(), 2u) << "waited for 2 verification results on afford/verification/result"
-                                << (ended
-                                        ? fmt::format(": a launcher ended first (exit {}, the CAN "
-                                                      "PC's {})\n",
-                                                      rc, can_pc_rc)
-                                        : ": " + waited + "\n")
-                                << logs();
-  EXPECT_EQ(rc, 0) << "the scenario ends with the planner, after the verification and a head scan\n"
-                   << logs();
-  EXPECT_EQ(can_pc_rc, 0) << "the CAN PC's launcher, stopped over DDS\n" << logs();
-  int locked = 0, free = 0;
-  for (const auto& r : results) {
-    std::printf(
-        "hypothesis %u aimed at (%.2f, %.2f, %.2f): %s (%s), peak %.1f N, displacement %.2f mm, "
-        "%.1f s, %zu "
-        "profile points\n",
-        r.hypothesis_id(), r.p_W_target().x(), r.p_W_target().y(), r.p_W_target().z(),
-        r.decision().c_str(), r.reason().c_str(), r.peak_force_n(), r.displacement_m() * 1e3,
-        r.duration_s(), r.profile().size());
+        run.logs += "--- " + f.path().filename().string() + ":\n" + tail_of(f.path(), 3000);
+  std::lock_guard lock(m);  // the subscriptions end with this scope
+  return run;
+}
+
+void print(const afford::msg::VerificationResult& r) {
+  std::printf(
+      "hypothesis %u aimed at (%.2f, %.2f, %.2f): %s (%s), peak %.1f N, displacement %.2f mm, "
+      "%.1f s, %zu profile points\n",
+      r.hypothesis_id(), r.p_W_target().x(), r.p_W_target().y(), r.p_W_target().z(),
+      r.decision().c_str(), r.reason().c_str(), r.peak_force_n(), r.displacement_m() * 1e3,
+      r.duration_s(), r.profile().size());
+}
+
+// The launchers' ends and the results' count, the same for every loop.
+void expect_ran(const LoopRun& run, size_t wanted) {
+  ASSERT_GE(run.results.size(), wanted)
+      << "waited for " << wanted << " verification results on afford/verification/result: "
+      << (run.waited.empty() ? fmt::format("a launcher ended first (exit {}, the CAN PC's {})",
+                                           run.rc, run.can_pc_rc)
+                             : run.waited)
+      << "\n"
+      << run.logs;
+  EXPECT_EQ(run.rc, 0) << "the scenario ends with the planner\n" << run.logs;
+  EXPECT_EQ(run.can_pc_rc, 0) << "the CAN PC's launcher, stopped over DDS\n" << run.logs;
+  for (const auto& r : run.results) {
+    print(r);
     EXPECT_LT(r.peak_force_n(), 60.0) << "never above f_max";
+  }
+  // The experiment can be followed live: the transitions of the tries came over DDS.
+  EXPECT_GE(std::count(run.transitions.begin(), run.transitions.end(), "approach->push"), 1);
+  EXPECT_GE(std::count(run.transitions.begin(), run.transitions.end(), "retract->report"),
+            static_cast<long>(wanted));
+}
+
+nlohmann::json planner_result(const LoopRun& run) {
+  for (const auto& f : fs::recursive_directory_iterator(run.run_dir))
+    if (f.path().filename() == "planner-result.json") {
+      std::ifstream in(f.path());
+      return nlohmann::json::parse(in);
+    }
+  ADD_FAILURE() << "no planner-result.json under " << run.run_dir << "\n" << run.logs;
+  return nlohmann::json::object();
+}
+
+TEST(SwingDoor, LockedWingVerifiedFreeWingRejectedOverCan) {
+  const auto vm = can_pc_vm();
+  if (const auto why = why_no_can(vm)) GTEST_SKIP() << *why;
+  const auto run = run_loop("swing-door", "swing-door.yaml", {}, 2, vm);
+  expect_ran(run, 2);
+  if (HasFatalFailure()) return;
+  int locked = 0, free = 0;
+  for (const auto& r : run.results) {
     const double y = r.p_W_target().y();
     if (std::abs(y) > kDoorHalfWidthM - kEdgeM) {
       // Beside the door (the wall, if the scan saw it) or at a wing's outer edge, where the palm
       // touches wing and wall: no claim.
     } else if (y > 0.05) {  // the left wing: locked
       ++locked;
-      EXPECT_EQ(r.decision(), "verified") << r.reason() << "\n" << logs();
+      EXPECT_EQ(r.decision(), "verified") << r.reason() << "\n" << run.logs;
       EXPECT_GE(r.peak_force_n(), 20.0);
       EXPECT_LE(r.displacement_m(), 0.01);
     } else if (y < -0.05) {  // the right wing: free
       ++free;
-      EXPECT_EQ(r.decision(), "rejected") << r.reason() << "\n" << logs();
+      EXPECT_EQ(r.decision(), "rejected") << r.reason() << "\n" << run.logs;
     }
   }
-  EXPECT_EQ(locked, 1) << logs();
+  EXPECT_EQ(locked, 1) << run.logs;
   EXPECT_EQ(free, 1);
-  // The experiment can be followed live: the transitions of both tries came over DDS.
-  EXPECT_GE(std::count(transitions.begin(), transitions.end(), "approach->push"), 1);
-  EXPECT_GE(std::count(transitions.begin(), transitions.end(), "retract->report"), 2);
-  expect_belief_and_plan(belief, frames_at_results, run_dir, logs);
+  expect_belief_and_plan(run.belief, run.frames_at_results, planner_result(run), run.logs);
   if (HasFailure()) return;
   std::error_code ec;
-  fs::remove_all(run_dir, ec);  // kept only when it failed
+  fs::remove_all(run.run_dir, ec);  // kept only when it failed
+}
+
+// The staircase loop with the wrist sensor on CAN: the hold of the right handrail verified by
+// touch (the palm pressing on it from above), the memory's state, and Fig. 10's two
+// configurations planned on the verified hold.
+TEST(Staircase, HandrailHoldVerifiedOverCanThenFig10OnIt) {
+  const auto vm = can_pc_vm();
+  if (const auto why = why_no_can(vm)) GTEST_SKIP() << *why;
+  const auto run = run_loop("staircase", "staircase.yaml", staircase_over_can, 1, vm);
+  expect_ran(run, 1);
+  if (HasFatalFailure()) return;
+  const auto& r = run.results[0];
+  EXPECT_EQ(r.affordance(), "hold");
+  EXPECT_EQ(r.decision(), "verified") << r.reason() << "\n" << run.logs;
+  EXPECT_GE(r.peak_force_n(), 20.0);
+  EXPECT_LE(r.displacement_m(), 0.01);
+  EXPECT_NEAR(r.p_W_target().y(), -0.45, 0.03) << "the right handrail (y = -0.45)";
+  EXPECT_LT(r.approach_W().z(), -0.8) << "pressed from above";
+  ASSERT_TRUE(run.belief);
+  bool in_belief = false;
+  for (const auto& h : run.belief->hypotheses())
+    if (h.id() == r.hypothesis_id()) in_belief = h.verification() == "verified";
+  EXPECT_TRUE(in_belief) << "the memory holds the hold as verified";
+  const auto j = planner_result(run);
+  ASSERT_EQ(j.value("goals", nlohmann::json::array()).size(), 2u) << j.dump(2);
+  for (const auto& g : j["goals"]) {
+    std::printf("plan '%s': %s\n", g["name"].get<std::string>().c_str(),
+                g["status"].get<std::string>().c_str());
+    EXPECT_EQ(g["status"], "solved") << g.dump(2);
+    ASSERT_TRUE(g.contains("targets")) << g.dump(2);
+    EXPECT_EQ(g["targets"][0]["hypothesis"], r.hypothesis_id()) << "on the verified hold";
+  }
+  if (HasFailure()) return;
+  std::error_code ec;
+  fs::remove_all(run.run_dir, ec);  // kept only when it failed
 }
 
 }  // namespace

@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
-# ctest swing_door_vm_test: the swing-door experiment on two robot PCs, for a kernel without AF_CAN.
+# ctest swing_door_vm_test: the loop scenarios over CAN (the swing-door experiment, the staircase's
+# handrail) on two robot PCs, for a kernel without AF_CAN.
 # The CAN PC is the vcan VM (a real kernel with vcan0) running the board and its driver; this host,
 # the robot PC, runs everything else. They are joined by a tap device inside a network namespace
 # the test makes (10.231.78.1 here, .2 in the guest), so DDS goes over a real link and nothing can
 # leave the namespace. Makes the coarse right-hand stability map first (~4 s, cached in the build
-# folder where the scenario's task finds it).
+# folder where the scenarios' tasks find it; the staircase's tasks make its other maps there).
 #   swing_door_vm_test.sh SOURCE_DIR BUILD_DIR ROBOT_YAML
 set -euo pipefail
 src=$1 build=$2 robot=$3
