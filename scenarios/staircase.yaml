@@ -108,6 +108,9 @@ components:
     after: [belief, ik]
     params: {hypotheses_topic: afford/memory/hypotheses, primitives_topic: afford/memory/primitives,
              goals: ["grasp=hold:right_hand:verified",
-                     "grasp_and_step=hold:right_hand:verified+support:right_foot:z=0.1..0.3"]}
+                     "grasp_and_step=hold:right_hand:verified+support:right_foot:z=0.1..0.3"],
+             time_budget: 15, max_seeds: 40}
+    # Per goal: 15 s and 40 starts at most. The step onto the first tread keeps the 0.24 m sole 1 cm
+    # inside the 0.28 m going: 2-13 starts and 1-3 s idle, several times that on a loaded PC.
     restart: never
     ends_scenario: true

@@ -79,6 +79,6 @@ components:
     executable: afford-planner
     after: [belief, ik]
     params: {hypotheses_topic: afford/memory/hypotheses, primitives_topic: afford/memory/primitives,
-             goals: ["lean=lean:right_hand:verified"], time_budget: 15}
+             goals: ["lean=lean:right_hand:verified"], time_budget: 15, max_seeds: 40}
     restart: never
     ends_scenario: true

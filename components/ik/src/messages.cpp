@@ -1,5 +1,6 @@
 #include <afford/ik/messages.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -11,6 +12,9 @@
 namespace afford::ik {
 
 namespace {
+
+// The most solver starts a request may ask for (each one up to the time budget's share).
+constexpr uint32_t kMaxSeeds = 200;
 
 const char* shape_name(robot::CollisionShape::Kind k) {
   switch (k) {
@@ -87,6 +91,7 @@ msg::IkRequest to_msg(const Request& r) {
   m.path_step_rad(r.path_step_rad);
   m.stability_margin_m(r.stability_margin_m);
   m.time_budget_s(r.time_budget_s);
+  m.max_seeds(static_cast<uint32_t>(std::max(0, r.max_seeds)));
   for (const auto& s : r.extra_seeds) m.seeds().emplace_back(s.data(), s.data() + s.size());
   m.initial(std::vector<double>(r.initial.data(), r.initial.data() + r.initial.size()));
   return m;
@@ -117,6 +122,9 @@ Request from_msg(const msg::IkRequest& m, int dof) {
   if (m.path_step_rad() > 0) r.path_step_rad = m.path_step_rad();
   if (m.stability_margin_m() > 0) r.stability_margin_m = m.stability_margin_m();
   if (m.time_budget_s() > 0) r.time_budget_s = m.time_budget_s();
+  // Bounded: a request cannot make the service start more than kMaxSeeds solves.
+  if (m.max_seeds() > 0)
+    r.max_seeds = static_cast<int>(std::min<uint32_t>(m.max_seeds(), kMaxSeeds));
   const auto configuration = [dof](const std::vector<double>& v, const char* what) {
     if (static_cast<int>(v.size()) != dof)
       throw std::invalid_argument(

@@ -172,6 +172,9 @@ bool occludes(const Primitive& plane_W, const BPolygon& hull, const Eigen::Vecto
   return bg::within(BPoint(x_P.x(), x_P.y()), hull);
 }
 
+// A best pose this near a narrowed region still seeds its IK (the grid of the maps' poses).
+constexpr double kHintToleranceM = 0.02, kHintToleranceRad = 0.05;
+
 // A region's position bounds (in its frame w: x, y on a plane, z along a cylinder's axis; an axis
 // of no extent stays as it is) narrowed to radius_m around p_w (clamped into them first: a
 // contact a little outside the perceived outline).
@@ -404,9 +407,15 @@ std::vector<affordances::Hypothesis> AffordanceMemory::proposals(
     const Eigen::Isometry3d X_S2S = X_SW_now * e.X_WS;  // its stance in the one asked for
     auto h = e.h_S;
     h.tsr.X_SW = X_S2S * h.tsr.X_SW;
-    if (e.state == Verification::verified && e.last && e.last->p_W_contact)
-      narrow_to(h.tsr, h.tsr.X_SW.inverse() * (X_SW_now * *e.last->p_W_contact), kVerifiedRadiusM);
     for (auto& b : h.best) b.X_SE = X_S2S * b.X_SE;
+    if (e.state == Verification::verified && e.last && e.last->p_W_contact) {
+      narrow_to(h.tsr, h.tsr.X_SW.inverse() * (X_SW_now * *e.last->p_W_contact), kVerifiedRadiusM);
+      // The best poses outside the narrowed region are no hints for it (the IK seeded from them
+      // and needed all its seeds for Fig. 10's step and grasp on a verified handrail).
+      std::erase_if(h.best, [&](const auto& b) {
+        return !affordances::in_region(h.tsr, b.X_SE, kHintToleranceM, kHintToleranceRad);
+      });
+    }
     h.verification = to_string(e.state);
     out.push_back(std::move(h));
   }

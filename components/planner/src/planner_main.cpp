@@ -18,6 +18,7 @@
 
 #include <afford/affordances/messages.hpp>
 #include <afford/core/component.hpp>
+#include <afford/core/files.hpp>
 #include <afford/core/log.hpp>
 #include <afford/core/service.hpp>
 #include <afford/ik/messages.hpp>
@@ -53,6 +54,9 @@ class Planner final : public afford::Component {
         "NAME=AFFORDANCE:END_EFFECTOR[:z=MIN..MAX][+...] (the defaults: Fig. 10 on the staircase)");
     result_file_ = p.declare<std::string>(
         "result_file", "", "JSON results (default: $AFFORD_RUN_DIR/<name>-result.json)");
+    max_seeds_ =
+        p.declare<int>("max_seeds", afford::ik::Request{}.max_seeds,
+                       "IK starts per goal at most (within time_budget)", {.min = 1, .max = 200});
     budget_s_ = p.declare<double>("time_budget", 5.0, "IK time budget per goal (s)",
                                   {.min = 0.01, .max = 30});
     exit_when_done_ =
@@ -113,13 +117,12 @@ class Planner final : public afford::Component {
       all_solved &= jg["status"] == "solved";
       out["goals"].push_back(std::move(jg));
     }
-    std::ofstream f(result_file_);
-    f << out.dump(2) << "\n";
-    if (!f) {
-      ctx.report_error("cannot write " + result_file_);
-      AFFORD_LOG_ERROR("cannot write the result file {}", result_file_);
-    } else {
+    try {
+      afford::files::write_atomically(result_file_, out.dump(2) + "\n");
       fmt::print("results written to {}\n", result_file_);
+    } catch (const afford::files::FileError& e) {
+      ctx.report_error(e.what());
+      AFFORD_LOG_ERROR("the result file: {}", e.what());
     }
     std::fflush(stdout);
     if (!all_solved) ctx.report_error("not every goal was solved");
@@ -219,6 +222,7 @@ class Planner final : public afford::Component {
       ids.push_back(h->id);
     }
     req.time_budget_s = budget_s_;
+    req.max_seeds = max_seeds_;
     req.obstacles = obstacles;
     const auto r = ik_->call(afford::ik::to_msg(req),
                              std::chrono::milliseconds(static_cast<int>(budget_s_ * 1000) + 30000));
@@ -273,6 +277,7 @@ class Planner final : public afford::Component {
   std::vector<pl::Goal> goals_;
   std::string result_file_;
   double budget_s_ = 5.0;
+  int max_seeds_ = 12;
   bool exit_when_done_ = true;
   bool scene_ = true;
   std::unique_ptr<afford::ServiceClient<IkRequest, IkReply>> ik_;

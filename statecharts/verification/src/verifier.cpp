@@ -260,6 +260,20 @@ Eigen::Vector2d keep_inside(const std::vector<Eigen::Vector2d>& outline, const E
 
 std::vector<Eigen::Vector3d> push_points(const Candidate& c, const Eigen::Vector3d& p_S_hand) {
   if (c.pose_hints.empty()) return {p_S_hand};
+  const auto nearest_hand_first = [&](std::vector<Eigen::Vector3d>& points) {
+    std::stable_sort(points.begin(), points.end(), [&](const auto& a, const auto& b) {
+      return (a - p_S_hand).norm() < (b - p_S_hand).norm();
+    });
+  };
+  if (along_axis(c.tsr)) {
+    // A bar (a handrail) is held where it is nearest: the plan that follows grasps it there (a
+    // press at the far end of what the head saw left Fig. 10's step and grasp at the edge of
+    // reach).
+    std::vector<Eigen::Vector3d> points;
+    for (const auto& X : c.pose_hints) points.push_back(X.translation());
+    nearest_hand_first(points);
+    return points;
+  }
   // The medoid of the best poses (Sec. 3.3): the maps' best pose alone often lies on an edge of
   // the surface (nearest the robot), where a palm would slip off or touch what is beside it; the
   // medoid is a pose of the k best in the middle of the others.
@@ -277,9 +291,7 @@ std::vector<Eigen::Vector3d> push_points(const Candidate& c, const Eigen::Vector
   std::vector<Eigen::Vector3d> rest;
   for (size_t i = 0; i < c.pose_hints.size(); ++i)
     if (i != best) rest.push_back(c.pose_hints[i].translation());
-  std::stable_sort(rest.begin(), rest.end(), [&](const auto& a, const auto& b) {
-    return (a - p_S_hand).norm() < (b - p_S_hand).norm();
-  });
+  nearest_hand_first(rest);
   rest.insert(rest.begin(), c.pose_hints[best].translation());
   return rest;
 }

@@ -66,7 +66,8 @@ Eigen::Vector3d touch_point(const ik::Target& target, const Eigen::Vector3d& n_S
 /// The surface points a try may push (in S), in the order its plans try them: the medoid of the
 /// candidate's pose hints first, then the other hints nearest the hand first (a plan that failed
 /// is retried at a point the hand reaches more easily: a wing seen whole puts the medoid where the
-/// other hand would lean); without hints, the hand's position (then moved onto the region).
+/// other hand would lean); on a bar (along_axis) the hints nearest the hand first; without hints,
+/// the hand's position (then moved onto the region).
 std::vector<Eigen::Vector3d> push_points(const Candidate& c, const Eigen::Vector3d& p_S_hand);
 
 /// The candidate of a hypothesis of the affordance library (pose hints: its best poses).
