@@ -18,6 +18,7 @@
 #include <afford/sim/scene.hpp>
 
 #include "guarded.hpp"
+#include "validators.hpp"
 
 namespace afford::cli {
 namespace {
@@ -121,7 +122,7 @@ void add_ik_commands(CLI::App& app, int& rc) {
   s->add_option("--rules", o->rules, "affordance rules")->capture_default_str();
   s->add_option("--budget", o->budget, "time budget (s)")->capture_default_str();
   s->add_option("--margin", o->margin, "stability margin (m)")->capture_default_str();
-  s->add_option("--seed", o->seed, "camera noise seed")->capture_default_str();
+  s->add_option("--seed", o->seed, "camera noise seed")->check(kCount)->capture_default_str();
   s->add_flag("--json", o->json, "JSON output");
   s->callback([o, &rc] {
     rc = guarded<sim::SceneError, aff::RulesError, robot::ModelError, reachability::MapError,

@@ -21,6 +21,7 @@
 
 #include "cli_node.hpp"
 #include "guarded.hpp"
+#include "validators.hpp"
 
 namespace afford::cli {
 namespace {
@@ -158,15 +159,17 @@ void add_look_command(CLI::App& app, int& rc, const std::atomic<bool>& stop, con
                 "torso (--torso-joint)")
       ->required();
   l->add_option("--dwell", o->dwell_s, "seconds at each view")
-      ->check(CLI::NonNegativeNumber)
+      ->check(kSeconds)
       ->capture_default_str();
   l->add_option("--speed", o->speed_rps, "neck speed between views (rad/s)")
-      ->check(CLI::PositiveNumber)
+      ->check(finite_range(0.01, 10, "a speed in rad/s"))
       ->capture_default_str();
   l->add_option("--yaw-joint", o->yaw_joint)->capture_default_str();
   l->add_option("--pitch-joint", o->pitch_joint)->capture_default_str();
   l->add_option("--torso-joint", o->torso_joint)->capture_default_str();
-  l->add_option("--wait", o->wait_s, "seconds to wait for the robot")->capture_default_str();
+  l->add_option("--wait", o->wait_s, "seconds to wait for the robot")
+      ->check(kSeconds)
+      ->capture_default_str();
   l->callback([o, &rc, &stop, &domain] {
     rc = guarded<>("afford robot look", [&] { return look(*o, domain, stop); });
   });

@@ -30,6 +30,7 @@
 #include "reachability_cmd.hpp"
 #include "robot_cmd.hpp"
 #include "scenario_cmd.hpp"
+#include "validators.hpp"
 #include "verify_cmd.hpp"
 #include "yaml_print.hpp"
 
@@ -277,7 +278,9 @@ void add_topic_commands(CLI::App& app, DdsArgs& a) {
   auto* topic = app.add_subcommand("topic", "inspect DDS topics");
   topic->require_subcommand(1);
   a.list = topic->add_subcommand("list", "list the topics on the domain");
-  a.list->add_option("--wait", a.wait_s, "seconds to wait for discovery")->capture_default_str();
+  a.list->add_option("--wait", a.wait_s, "seconds to wait for discovery")
+      ->check(afford::cli::kSeconds)
+      ->capture_default_str();
   a.list->add_flag("-v,--verbose", a.verbose, "show types and endpoint counts");
   a.echo = topic->add_subcommand("echo", "print the samples of a topic");
   a.echo->add_option("topic", a.topic_name, "topic name")->required();
@@ -285,13 +288,16 @@ void add_topic_commands(CLI::App& app, DdsArgs& a) {
   a.echo->add_flag("--json", a.json, "one JSON object per line");
   a.echo->add_flag("--full", a.full, "print long sequences whole (default: first 16 elements)");
   a.echo->add_option("--wait", a.echo_wait_s, "seconds to wait for a publisher")
+      ->check(afford::cli::kSeconds)
       ->capture_default_str();
   a.hz = topic->add_subcommand("hz", "measure the publication rate of a topic");
   a.hz->add_option("topic", a.topic_name, "topic name")->required();
   a.hz->add_option("--duration", a.duration_s, "exit after this many seconds (0: until Ctrl-C)");
   a.hz->add_option("-w,--window", a.window, "samples in the statistics window")
+      ->check(afford::cli::kCount)
       ->capture_default_str();
   a.hz->add_option("--wait", a.echo_wait_s, "seconds to wait for a publisher")
+      ->check(afford::cli::kSeconds)
       ->capture_default_str();
 }
 
@@ -300,6 +306,7 @@ void add_component_commands(CLI::App& app, DdsArgs& a) {
   comp->require_subcommand(1);
   a.clist = comp->add_subcommand("list", "list components from their heartbeats");
   a.clist->add_option("--wait", a.comp_wait_s, "seconds to wait for discovery")
+      ->check(afford::cli::kSeconds)
       ->capture_default_str();
   a.clist->add_flag("--json", a.json, "one JSON object per line");
   a.clist->add_flag("--watch", a.watch, "print every change until Ctrl-C");

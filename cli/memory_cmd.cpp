@@ -15,6 +15,7 @@
 #include <afford/msg/time.hpp>
 
 #include "cli_node.hpp"
+#include "validators.hpp"
 
 namespace afford::cli {
 namespace {
@@ -108,7 +109,9 @@ void add_memory_commands(CLI::App& app, int& rc, const std::atomic<bool>& stop, 
   auto lo = std::make_shared<ListOptions>();
   auto* l = mem->add_subcommand("list", "print the belief: surfaces and hypotheses with states");
   l->add_flag("--json", lo->json, "the whole Belief message as JSON");
-  l->add_option("--wait", lo->wait_s, "seconds to wait for the belief")->capture_default_str();
+  l->add_option("--wait", lo->wait_s, "seconds to wait for the belief")
+      ->check(kSeconds)
+      ->capture_default_str();
   l->add_option("--topic", lo->topic, "the belief topic")->capture_default_str();
   l->callback([lo, &rc, &stop, &domain] { rc = list(*lo, domain, stop); });
 }

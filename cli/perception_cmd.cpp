@@ -29,6 +29,7 @@
 #include <afford/sim/scene.hpp>
 
 #include "guarded.hpp"
+#include "validators.hpp"
 
 namespace afford::cli {
 namespace {
@@ -92,11 +93,12 @@ Eigen::Vector3d up_from_gravity(const std::vector<double>& g) {
   if (g.empty()) return Eigen::Vector3d(0, -1, 0);  // optical frame: y points down
   if (g.size() != 3) throw std::invalid_argument("--gravity takes x,y,z");
   const Eigen::Vector3d v(g[0], g[1], g[2]);
-  if (!v.allFinite() || v.norm() < 1e-9) {
+  // stableNorm: the plain norm of (1e308, 1e308, 0) overflows, and "up" came out (0, 0, 0).
+  if (!v.allFinite() || !(v.stableNorm() > 1e-9)) {
     throw per::InputError(
         fmt::format("gravity ({}, {}, {}) is zero or not finite", g[0], g[1], g[2]));
   }
-  return -v;
+  return -v.stableNormalized();
 }
 
 void print_human(const per::SegmentationResult& r, const per::Cloud& c, bool timing) {
@@ -242,7 +244,9 @@ void add_perception_commands(CLI::App& app, int& rc) {
                  "point the camera looks at, stance frame x,y,z (m)")
       ->delimiter(',')
       ->expected(3);
-  pc->add_option("--sigma", po->sigma, "Eq. 6 stability threshold")->capture_default_str();
+  pc->add_option("--sigma", po->sigma, "Eq. 6 stability threshold")
+      ->check(finite_range(0, 1))
+      ->capture_default_str();
   pc->add_option("--project", po->project,
                  "PNG: the map's quality on the primitives as the camera saw them, best poses "
                  "marked (Figs. 8d, 9; --affordances)");
@@ -262,7 +266,7 @@ void add_perception_commands(CLI::App& app, int& rc) {
   rd->add_option("scene", ro->scene, "scene file")->required()->check(CLI::ExistingFile);
   rd->add_option("--camera", ro->camera, "camera view of the scene")->required();
   rd->add_option("-o,--out", ro->out, "PCD to write")->required();
-  rd->add_option("--seed", ro->seed, "noise seed")->capture_default_str();
+  rd->add_option("--seed", ro->seed, "noise seed")->check(kCount)->capture_default_str();
   rd->add_flag("--no-noise", ro->no_noise, "exact depth, no missing returns");
   rd->callback([ro, &rc] {
     rc =

@@ -2,6 +2,7 @@
 #include "reachability_cmd.hpp"
 
 #include "guarded.hpp"
+#include "validators.hpp"
 
 #include <unistd.h>
 
@@ -342,8 +343,9 @@ void add_generate(CLI::App* r, int& rc, const std::atomic<bool>& stop) {
   gen->add_option("-o,--out", g->out, "map file to write")->required();
   gen->add_option("--eef", g->eef, "end effector")->capture_default_str();
   gen->add_option("--kind", g->kind, "stability or manipulability")->capture_default_str();
-  gen->add_option("--seed", g->seed, "random seed")->capture_default_str();
+  gen->add_option("--seed", g->seed, "random seed")->check(kCount)->capture_default_str();
   gen->add_option("--samples", g->samples, "total samples the map should have")
+      ->check(kCount)
       ->capture_default_str();
   gen->add_option("--part", g->part,
                   "K/N: draw the K-th of N disjoint parts of the --samples (one per process or "

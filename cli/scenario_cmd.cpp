@@ -3,6 +3,7 @@
 // afford scenario status FILE: every component of every host, from the DDS heartbeats.
 // (afford scenario install FILE: scenario_install.cpp.)
 #include "scenario_cmd.hpp"
+#include "validators.hpp"
 
 #include <arpa/inet.h>
 #include <ifaddrs.h>
@@ -396,6 +397,7 @@ void add_scenario_commands(CLI::App& app, int& rc, const std::atomic<bool>& stop
       "stop", "stop a scenario's components (SIGTERM, then SIGKILL) from any PC");
   common(stop_c, "stop only this host (default: every host)");
   stop_c->add_option("--wait", o->wait_s, "seconds to wait for the launchers")
+      ->check(kSeconds)
       ->capture_default_str();
   stop_c->add_option("--run-dir", o->run_dir,
                      "the launchers' --run-dir (their pid files on this PC)");
@@ -404,6 +406,7 @@ void add_scenario_commands(CLI::App& app, int& rc, const std::atomic<bool>& stop
       sc->add_subcommand("status", "every component of every host, from its DDS heartbeat");
   common(status_c, "unused (the host of this PC is found from its addresses)");
   status_c->add_option("--wait", o->wait_s, "at most this long to listen for heartbeats (s)")
+      ->check(kSeconds)
       ->capture_default_str();
   status_c->callback([o, &rc, bin_dir] { rc = guarded([&] { return status_cmd(*o, bin_dir); }); });
   add_scenario_install_command(*sc, rc, bin_dir);

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include <afford/core/exit_codes.hpp>
+#include <afford/core/files.hpp>
 #include <afford/scenario/systemd.hpp>
 
 #include "scenario_cmd.hpp"
@@ -53,19 +54,10 @@ int install(const InstallOptions& o, const std::string& bin_dir) {
   std::error_code ec;
   fs::create_directories(o.out_dir, ec);
   const bool existed = fs::exists(out);
-  const fs::path part = out.string() + ".part";
-  {
-    std::ofstream f(part);
-    f << sn::systemd_unit(s, u);
-    if (!f.flush()) {
-      fmt::print(stderr, "afford scenario install: cannot write {}\n", part.string());
-      return kExitCantCreate;
-    }
-  }
-  fs::rename(part, out, ec);
-  if (ec) {
-    fmt::print(stderr, "afford scenario install: {}: {}\n", out.string(), ec.message());
-    fs::remove(part, ec);
+  try {
+    afford::files::write_atomically(out.string(), sn::systemd_unit(s, u));
+  } catch (const afford::files::FileError& e) {
+    fmt::print(stderr, "afford scenario install: {}\n", e.what());
     return kExitCantCreate;
   }
   fmt::print("{} {} (scenario '{}', host '{}')\n", existed ? "replaced" : "wrote", out.string(),

@@ -8,14 +8,17 @@
 #include <mutex>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <afford/core/exit_codes.hpp>
 #include <afford/core/node.hpp>
 #include <afford/msg/statechart_traits.hpp>
 #include <afford/msg/time.hpp>
 #include <afford/msg/verification_traits.hpp>
+#include <afford/statechart/statechart.hpp>
 
 #include "cli_node.hpp"
+#include "validators.hpp"
 
 namespace afford::cli {
 namespace {
@@ -123,6 +126,34 @@ int send(const SendOptions& o, int domain, const std::atomic<bool>& stop) {
 
 }  // namespace
 
+struct CheckOptions {
+  std::string file;
+  bool run = false;
+};
+
+// afford statechart check FILE [--run]: loads and validates a chart offline (no DDS); --run also
+// enters it and runs it to stability with no host (every external send fails), so that an
+// eventless loop shows here, not on the robot.
+int check_chart(const CheckOptions& o) {
+  std::shared_ptr<const statechart::Statechart> chart;
+  try {
+    chart = statechart::Statechart::load(o.file);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "afford statechart check: {}\n", e.what());
+    return kExitConfig;
+  }
+  fmt::print("{}: statechart '{}', {} states\n", o.file, chart->name(), chart->states().size());
+  if (!o.run) return kExitOk;
+  statechart::Session session(chart);
+  session.start(statechart::Session::Clock::now());
+  if (!session.failure().empty()) {
+    fmt::print(stderr, "afford statechart check: {}: {}\n", o.file, session.failure());
+    return kExitFailure;
+  }
+  fmt::print("runs to stability in {}\n", fmt::join(session.active(), "/"));
+  return kExitOk;
+}
+
 void add_verify_commands(CLI::App& app, int& rc, const std::atomic<bool>& stop, const int& domain) {
   auto vo = std::make_shared<VerifyOptions>();
   auto* v = app.add_subcommand(
@@ -132,20 +163,30 @@ void add_verify_commands(CLI::App& app, int& rc, const std::atomic<bool>& stop, 
                 "lean/support hypothesis)");
   v->add_option("-n,--count", vo->count,
                 "exit after N results (default: one per id; without ids: until Ctrl-C)");
-  v->add_option("--wait", vo->wait_s, "seconds to wait for afford-verify")->capture_default_str();
+  v->add_option("--wait", vo->wait_s, "seconds to wait for afford-verify")
+      ->check(kSeconds)
+      ->capture_default_str();
   v->add_option("--timeout", vo->timeout_s, "seconds to wait for the results")
+      ->check(kSeconds)
       ->capture_default_str();
   v->callback([vo, &rc, &stop, &domain] { rc = verify(*vo, domain, stop); });
 
   auto so = std::make_shared<SendOptions>();
-  auto* sc = app.add_subcommand("statechart", "talk to running statecharts");
+  auto* sc = app.add_subcommand("statechart", "talk to running statecharts; check a chart");
   sc->require_subcommand(1);
   auto* s = sc->add_subcommand("send", "send an event (e.g. stop) to running statecharts");
   s->add_option("event", so->event, "event name, e.g. stop")->required();
   s->add_option("data", so->data, "event data: name=value (numbers where they parse)");
   s->add_option("--to", so->to, "the statechart instance (default: every one)");
-  s->add_option("--wait", so->wait_s, "seconds to wait for a statechart")->capture_default_str();
+  s->add_option("--wait", so->wait_s, "seconds to wait for a statechart")
+      ->check(kSeconds)
+      ->capture_default_str();
   s->callback([so, &rc, &stop, &domain] { rc = send(*so, domain, stop); });
+  auto co = std::make_shared<CheckOptions>();
+  auto* c = sc->add_subcommand("check", "load and validate an SCXML chart offline (no DDS)");
+  c->add_option("file", co->file, "the SCXML file")->required();
+  c->add_flag("--run", co->run, "also enter it and run it to stability (no host: sends fail)");
+  c->callback([co, &rc] { rc = check_chart(*co); });
 }
 
 }  // namespace afford::cli

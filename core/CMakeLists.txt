@@ -3,9 +3,10 @@ add_library(afford_type_support INTERFACE)
 target_include_directories(afford_type_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(afford_type_support INTERFACE nlohmann_json::nlohmann_json)
 
-# DDS-free utilities every library may use (algorithms included): logging, parameters.
+# DDS-free utilities every library may use (algorithms included): logging, parameters, safe files.
 # shm_cleanup: file locks only, no Fast DDS headers (the tests' process helper uses it too).
-add_library(afford_util STATIC src/log.cpp src/params.cpp src/rate_meter.cpp src/shm_cleanup.cpp src/data_dir.cpp)
+add_library(afford_util STATIC src/log.cpp src/params.cpp src/rate_meter.cpp src/shm_cleanup.cpp src/data_dir.cpp
+            src/files.cpp)
 target_include_directories(afford_util PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(afford_util PUBLIC fmt::fmt yaml-cpp)
 # data_dir(): the installed data folder relative to the prefix, else this source tree.

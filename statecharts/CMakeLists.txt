@@ -5,7 +5,7 @@ find_path(TINYXML2_INCLUDE tinyxml2.h REQUIRED)
 
 add_library(afford_statechart STATIC engine/src/expression.cpp engine/src/statechart.cpp)
 target_include_directories(afford_statechart PUBLIC engine/include PRIVATE ${TINYXML2_INCLUDE})
-target_link_libraries(afford_statechart PRIVATE ${TINYXML2_LIB} fmt::fmt)
+target_link_libraries(afford_statechart PRIVATE ${TINYXML2_LIB} fmt::fmt afford_util)
 afford_target_warnings(afford_statechart)
 
 add_executable(afford-statechart component/statechart_main.cpp)

@@ -30,6 +30,12 @@ endfunction()
 add_test(NAME format_check COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-format.sh)
 set_tests_properties(format_check PROPERTIES LABELS unit TIMEOUT 120 SKIP_RETURN_CODE 77)
 
+# Hostile inputs (issue 25): malformed clouds, URDFs, maps, charts, scenarios, special files as
+# inputs and outputs, absurd numbers; each must end in a clear error, in bounded time and memory.
+add_test(NAME hostile_inputs_test
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/hostile_inputs.py ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(hostile_inputs_test PROPERTIES LABELS fuzz TIMEOUT 180)
+
 # The real test data's manifest and scripts/fetch-test-data.sh (no network: --verify and --from).
 add_test(NAME test_data_manifest_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_data_manifest_test.sh
                                               ${PROJECT_SOURCE_DIR})

@@ -6,6 +6,7 @@
 #include <condition_variable>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <mutex>
 #include <optional>
 #include <thread>
@@ -54,6 +55,10 @@ class Context final : public ComponentContext {
   }
 
   std::unique_ptr<Node> node_;
+  /// configure() runs (loading files: a URDF, maps, a chart): a stop signal then ends the process
+  /// at once, as loading cannot be interrupted; what its participant leaves in /dev/shm is removed
+  /// by the next participant made on this PC.
+  std::atomic<bool> configuring{false};
 
  private:
   std::string name_;
@@ -200,6 +205,21 @@ int make_context(const CommandLine& cl, std::unique_ptr<Context>& ctx) {
   return kExitOk;
 }
 
+// A stop signal before configure(): nothing is loaded, the component ends as stopped.
+struct StoppedEarly {};
+
+// Context::configuring while configure() runs (also when it throws).
+class Configuring {
+ public:
+  explicit Configuring(Context& ctx) : ctx_(ctx) { ctx_.configuring = true; }
+  ~Configuring() { ctx_.configuring = false; }
+  Configuring(const Configuring&) = delete;
+  Configuring& operator=(const Configuring&) = delete;
+
+ private:
+  Context& ctx_;
+};
+
 // configure, run and shut down a component on its context, with its heartbeat and DDS log sink.
 int run_on(Context& ctx, std::string_view kind, const ComponentFactory& factory) {
   std::shared_ptr<DdsLogSink> log_sink;
@@ -226,7 +246,11 @@ int run_on(Context& ctx, std::string_view kind, const ComponentFactory& factory)
   };
   try {
     component = factory();
-    component->configure(ctx);
+    if (ctx.stop_requested()) throw StoppedEarly();  // a stop signal came while DDS started
+    {
+      const Configuring loading(ctx);
+      component->configure(ctx);
+    }
     ctx.params().check_unknown();
     auto params_pub = ctx.node().publish<msg::ParameterSet>(kParametersTopic, Qos::state());
     publish_parameters(params_pub, ctx.name(), ctx.params());
@@ -237,6 +261,8 @@ int run_on(Context& ctx, std::string_view kind, const ComponentFactory& factory)
     heartbeat.set_state(msg::COMPONENT_SHUTTING_DOWN);
     component->shutdown(ctx);
     params_pub.reset();
+  } catch (const StoppedEarly&) {
+    AFFORD_LOG_INFO("stopped before configuring");
   } catch (const ParameterError& e) {
     fail(kExitConfig, e.what());
   } catch (const DdsError& e) {
@@ -266,7 +292,14 @@ int run_component(int argc, char** argv, std::string_view kind, std::string_view
     if (signals.fetch_add(1) == 0) {
       AFFORD_LOG_INFO("received {}, shutting down", sig == SIGINT ? "SIGINT" : "SIGTERM");
     }
-    if (Context* c = ctx_ptr.load()) c->request_stop();
+    Context* c = ctx_ptr.load();
+    if (c && c->configuring) {
+      AFFORD_LOG_INFO("stopped while loading");
+      std::fflush(stdout);
+      std::fflush(stderr);
+      std::_Exit(kExitOk);
+    }
+    if (c) c->request_stop();
   });
   std::unique_ptr<Context> ctx;
   if (const int rc = make_context(cl, ctx); rc != kExitOk) return rc;

@@ -272,20 +272,19 @@ class ShmRoomLock {
   int fd_;
 };
 
-// Shared memory only where /dev/shm has room for this participant's segment (after removing what
-// dead processes left there); else UDP alone, said in the log, or an error naming the problem when
-// shared memory is the only transport. Called under a ShmRoomLock held until the segment exists.
+// Shared memory only where /dev/shm has room for this participant's segment, after removing what
+// dead processes left there (every start does: a crashed or killed process leaves its 64 MB
+// segment, ~1 GB piled up over a fuzzing run); else UDP alone, said in the log, or an error naming
+// the problem when shared memory is the only transport. Called under a ShmRoomLock held until the
+// segment exists.
 void fit_shared_memory(TransportOptions& t, const std::string& name) {
   const uint64_t need = uint64_t{t.shm_segment_bytes} + kShmPortsRoomBytes;
-  auto room = shm::available_bytes(kShmDir);
-  if (!room || *room >= need) return;  // nothing to examine: Fast DDS reports what it finds
   const auto cleaned = shm::clean_stale(kShmDir);
-  room = shm::available_bytes(kShmDir);
-  if (!room || *room >= need) {
-    AFFORD_LOG_INFO("{}: removed {} files that dead processes left in {} to make room", name,
+  if (!cleaned.removed.empty())
+    AFFORD_LOG_INFO("{}: removed {} files that dead processes left in {}", name,
                     cleaned.removed.size(), kShmDir);
-    return;
-  }
+  const auto room = shm::available_bytes(kShmDir);
+  if (!room || *room >= need) return;  // nothing to examine: Fast DDS reports what it finds
   const auto mib = [](uint64_t b) { return static_cast<double>(b) / (1u << 20); };
   const std::string problem = fmt::format(
       "{} has {:.1f} MiB free, a participant's shared-memory segment needs {:.1f} MiB "

@@ -8,6 +8,8 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <afford/core/files.hpp>
+
 namespace afford {
 namespace {
 
@@ -114,11 +116,15 @@ Parameters Parameters::load(const std::string& file, const std::vector<std::stri
   p.file_ = file;
   std::map<std::string, std::string> yaml, origin;
   if (!file.empty()) {
-    std::ifstream in(file);
-    if (!in) throw ParameterError(fmt::format("cannot read parameter file '{}'", file));
+    std::string text;
+    try {
+      text = files::read_input(file, files::kMaxTextBytes, "parameter file");
+    } catch (const files::FileError& e) {
+      throw ParameterError(e.what());
+    }
     YAML::Node root;
     try {
-      root = YAML::Load(in);
+      root = YAML::Load(text);
     } catch (const YAML::Exception& e) {
       throw ParameterError(fmt::format("{}:{}:{}: malformed YAML: {}", file, e.mark.line + 1,
                                        e.mark.column + 1, e.msg));

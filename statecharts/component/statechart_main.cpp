@@ -110,9 +110,11 @@ class StatechartComponent final : public afford::Component {
       session.advance(Clock::now());
       topics_->publish(session);
     }
+    topics_->flush();
+    // A chart stopped by the engine (an eventless loop) is an error, not a finish.
+    if (!session.failure().empty()) throw std::runtime_error(session.failure());
     if (!session.running())
       AFFORD_LOG_INFO("statechart finished in {}", fmt::join(session.active(), "/"));
-    topics_->flush();
   }
 
  private:

@@ -64,7 +64,7 @@ TEST(PerceptionInput, BadCloudsAreClearErrorsAndTheNextFrameIsFine) {
 
 TEST(PerceptionInput, MalformedAndTruncatedFilesAreRefusedByName) {
   expect_throw_with<per::InputError>([] { per::load_cloud("/nonexistent/x.pcd"); },
-                                     {"/nonexistent/x.pcd", "no such file"});
+                                     {"/nonexistent/x.pcd", "No such file"});
   expect_throw_with<per::InputError>([] { per::load_cloud(write_temp_file("", ".pcd")); },
                                      {"empty file"});
   expect_throw_with<per::InputError>(

@@ -17,6 +17,7 @@
 
 #include <afford/affordances/messages.hpp>
 #include <afford/core/component.hpp>
+#include <afford/core/files.hpp>
 #include <afford/core/log.hpp>
 #include <afford/core/service.hpp>
 #include <afford/core/stats.hpp>
@@ -207,9 +208,11 @@ class Memory final : public afford::Component {
                               {"latency_p95_ms", afford::quantile(lat, 0.95)},
                               {"update_median_ms", afford::quantile(upd, 0.5)},
                               {"update_p95_ms", afford::quantile(upd, 0.95)}};
-    std::ofstream f(summary_file_);
-    f << j.dump(2) << "\n";
-    if (!f) AFFORD_LOG_ERROR("cannot write the summary file {}", summary_file_);
+    try {
+      afford::files::write_atomically(summary_file_, j.dump(2) + "\n");
+    } catch (const afford::files::FileError& e) {
+      AFFORD_LOG_ERROR("the summary file: {}", e.what());
+    }
   }
 
   void on_result(const afford::msg::VerificationResult& m) {

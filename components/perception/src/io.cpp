@@ -14,6 +14,8 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
+#include <afford/core/files.hpp>
+
 namespace afford::perception {
 
 namespace {
@@ -51,14 +53,21 @@ PcdHeader read_pcd_header(std::ifstream& in, const std::string& path, size_t* he
   return h;
 }
 
+// Header counts are bounded so that their products cannot overflow (2^31 points).
+constexpr uint64_t kMaxHeaderCount = 1ull << 31;
+// A field's COUNT (PCL's feature histograms have a few hundred).
+constexpr uint64_t kMaxFieldCount = 1u << 16;
+// Point cloud files above this are refused (a 640x480 cloud is ~5 MB, a dense scan ~1 GB).
+constexpr uintmax_t kMaxCloudFileBytes = 4ull << 30;
+
 uint64_t header_number(const std::string& path, const std::string& key, const std::string& text) {
-  try {
-    size_t used = 0;
-    const uint64_t x = std::stoull(text, &used);
-    if (used == text.size()) return x;
-  } catch (const std::exception&) {
-  }
-  throw InputError(fmt::format("{}: PCD header {} '{}' is not a number", path, key, text));
+  // Digits only: std::stoull took "-1" for 2^64 - 1, and the header check passed.
+  const auto x = files::parse_count(text);
+  if (!x) throw InputError(fmt::format("{}: PCD header {} '{}' is not a count", path, key, text));
+  if (*x > kMaxHeaderCount)
+    throw InputError(
+        fmt::format("{}: PCD header {} {} is more than {}", path, key, *x, kMaxHeaderCount));
+  return *x;
 }
 
 // The payload's size against what the header says: binary, binary_compressed or ascii.
@@ -124,20 +133,91 @@ void check_pcd(const std::string& path, uintmax_t file_size) {
   if (sizes.size() != fields.size() || counts.size() != fields.size())
     throw InputError(fmt::format("{}: PCD header: FIELDS, SIZE and COUNT differ in length", path));
   uint64_t point_bytes = 0;
-  for (size_t i = 0; i < sizes.size(); ++i)
-    point_bytes += header_number(path, "SIZE", sizes[i]) * header_number(path, "COUNT", counts[i]);
+  for (size_t i = 0; i < sizes.size(); ++i) {
+    const uint64_t size = header_number(path, "SIZE", sizes[i]);
+    const uint64_t count = header_number(path, "COUNT", counts[i]);
+    if (size != 1 && size != 2 && size != 4 && size != 8)
+      throw InputError(fmt::format("{}: PCD field '{}' has SIZE {} (1, 2, 4 or 8 bytes)", path,
+                                   fields[i], size));
+    if (count == 0 || count > kMaxFieldCount)
+      throw InputError(fmt::format("{}: PCD field '{}' has COUNT {} (1 to {})", path, fields[i],
+                                   count, kMaxFieldCount));
+    point_bytes += size * count;
+  }
   const uintmax_t payload = file_size - std::min<uintmax_t>(file_size, header_bytes);
   check_pcd_payload(in, path, data_kind[0], points, point_bytes, payload);
+}
+
+// The bytes of a PLY scalar type (0: unknown).
+int ply_type_bytes(const std::string& t) {
+  static const std::map<std::string, int> kBytes = {
+      {"char", 1},  {"uchar", 1},   {"int8", 1},   {"uint8", 1},  {"short", 2}, {"ushort", 2},
+      {"int16", 2}, {"uint16", 2},  {"int", 4},    {"uint", 4},   {"int32", 4}, {"uint32", 4},
+      {"float", 4}, {"float32", 4}, {"double", 8}, {"float64", 8}};
+  const auto it = kBytes.find(t);
+  return it == kBytes.end() ? 0 : it->second;
+}
+
+/// Checks a PLY header before PCL sees the file (its reader asserts on an element count past
+/// 2^32): the format, known property types, and element counts the payload can hold (binary: the
+/// rows' bytes, lists counted at their length byte; ascii: a line of at least 2 bytes per row).
+void check_ply(const std::string& path, uintmax_t file_size) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line, format;
+  size_t header_bytes = 0;
+  uint64_t rows = 0, bytes = 0, row_bytes = 0, count = 0;
+  const auto close_element = [&] { bytes += count * row_bytes; };
+  bool end = false;
+  for (int n = 0; n < 1000 && !end && std::getline(in, line); ++n) {
+    header_bytes += line.size() + 1;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::istringstream ls(line);
+    std::string key, a, b, c;
+    ls >> key >> a >> b >> c;
+    if (key == "format") {
+      format = a;
+    } else if (key == "element") {
+      close_element();
+      const auto k = files::parse_count(b);
+      if (!k || *k > kMaxHeaderCount)
+        throw InputError(fmt::format("{}: PLY element '{}' has count '{}' (0 to {})", path, a, b,
+                                     kMaxHeaderCount));
+      count = *k;
+      rows += count;
+      row_bytes = 0;
+    } else if (key == "property") {
+      const bool list = a == "list";
+      const int size = ply_type_bytes(a == "list" ? b : a);
+      if (size == 0 || (list && ply_type_bytes(c) == 0))
+        throw InputError(fmt::format("{}: PLY property '{}': unknown type", path, line));
+      row_bytes += static_cast<uint64_t>(size);  // a list: its length field at least
+    } else if (key == "end_header") {
+      end = true;
+    }
+  }
+  close_element();
+  if (!end) throw InputError(fmt::format("{}: PLY header has no end_header", path));
+  const uintmax_t payload = file_size - std::min<uintmax_t>(file_size, header_bytes);
+  const bool ascii = format == "ascii";
+  if (!ascii && format != "binary_little_endian" && format != "binary_big_endian")
+    throw InputError(fmt::format("{}: PLY format '{}' (ascii or binary)", path, format));
+  if (ascii ? 2 * rows > payload : bytes > payload)
+    throw InputError(
+        fmt::format("{}: truncated: the PLY header's elements need {} bytes, the "
+                    "file has {}",
+                    path, ascii ? 2 * rows : bytes, payload));
 }
 
 }  // namespace
 
 Cloud load_cloud(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw InputError(fmt::format("{}: no such file", path));
-  const uintmax_t size = std::filesystem::file_size(path, ec);
-  if (ec || size == 0) throw InputError(fmt::format("{}: empty file", path));
+  uintmax_t size = 0;
+  try {  // a regular file: a device (/dev/zero) would be read without end
+    size = files::check_input(path, kMaxCloudFileBytes, "point cloud");
+  } catch (const files::FileError& e) {
+    throw InputError(e.what());
+  }
+  if (size == 0) throw InputError(fmt::format("{}: empty file", path));
   const std::string ext = lower_ext(path);
   pcl::PointCloud<pcl::PointXYZ> pc;
   int rc = -1;
@@ -151,6 +231,7 @@ Cloud load_cloud(const std::string& path) {
     std::getline(in, magic);
     if (magic.rfind("ply", 0) != 0)
       throw InputError(fmt::format("{}: not a PLY file (no 'ply' magic)", path));
+    check_ply(path, size);
     pcl::PLYReader reader;
     rc = reader.read(path, pc);
   } else {
@@ -188,8 +269,11 @@ void save_pcd(const Cloud& cloud, const std::string& path) {
     pc[i].z = cloud.points_S[i].z();
   }
   pc.sensor_origin_.head<3>() = cloud.viewpoint_S;
-  if (pcl::io::savePCDFileBinaryCompressed(path, pc) < 0)
-    throw InputError(fmt::format("{}: cannot write", path));
+  // Never over a device, FIFO or link; no half file.
+  files::write_atomically(path, [&](const std::string& tmp) {
+    if (pcl::io::savePCDFileBinaryCompressed(tmp, pc) < 0)
+      throw files::FileError(fmt::format("cannot write '{}'", path));
+  });
 }
 
 }  // namespace afford::perception

@@ -12,6 +12,8 @@ namespace {
 constexpr double kQuarterPi = M_PI / 4;
 // A map larger than this is refused: 4 GiB of one-byte cells would not "fit easily in memory".
 constexpr uint64_t kMaxCells = 4ull << 30;
+// Grid bounds (m, stance frame) beyond this are refused: 50 m is far past any robot's reach.
+constexpr double kMaxBoundM = 50.0;
 
 // Cube faces: the dominant axis k and its sign; (u, v) are the other two axes in cyclic order.
 struct Face {
@@ -58,6 +60,18 @@ void GridSpec::validate() const {
   if (cell_m < 0.005 || cell_m > 1.0) {
     throw std::invalid_argument(
         fmt::format("reachability grid: cell size {} m is outside [0.005, 1] m", cell_m));
+  }
+  // A humanoid's maps span its reach (~2 m); bounds beyond kMaxBoundM are a corrupted header, and
+  // an axis narrower than a cell has no cell at all.
+  if ((min_m.array().abs() > kMaxBoundM).any() || (max_m.array().abs() > kMaxBoundM).any()) {
+    throw std::invalid_argument(
+        fmt::format("reachability grid: bounds beyond +-{} m of the stance", kMaxBoundM));
+  }
+  if (((max_m - min_m).array() < cell_m).any()) {
+    throw std::invalid_argument(
+        fmt::format("reachability grid: an axis narrower than the {} m cell (extent {:.3g} x "
+                    "{:.3g} x {:.3g} m)",
+                    cell_m, max_m.x() - min_m.x(), max_m.y() - min_m.y(), max_m.z() - min_m.z()));
   }
   if (dir_per_face < 1 || dir_per_face > 64 || twist_bins < 1 || twist_bins > 360) {
     throw std::invalid_argument(

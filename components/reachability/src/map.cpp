@@ -1,5 +1,7 @@
 #include <afford/reachability/map.hpp>
 
+#include <afford/core/files.hpp>
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -18,7 +20,9 @@ constexpr char kMagic[8] = {'A', 'F', 'F', 'R', 'M', 'A', 'P', '\0'};
 // sample_offset.
 constexpr uint32_t kVersion = 2;
 constexpr uint32_t kMaxRanges = 1u << 20;  // a guard against a corrupted count
-constexpr int kZstdLevel = 3;              // zstd's default: ~0.3 s for 100 MB of mostly-zero cells
+// Map files above this are refused: the largest grid (4 Gi cells) compresses far below it.
+constexpr uintmax_t kMaxMapFileBytes = 8ull << 30;
+constexpr int kZstdLevel = 3;  // zstd's default: ~0.3 s for 100 MB of mostly-zero cells
 
 uint64_t fnv1a(const uint8_t* p, std::size_t n, uint64_t h = 1469598103934665603ull) {
   for (std::size_t i = 0; i < n; ++i) {
@@ -285,21 +289,24 @@ void ReachabilityMap::save(const std::string& path) const {
   w.u64(zn);
   w.raw(z.data(), zn);
   w.u64(fnv1a(w.buf.data(), w.buf.size()));
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw MapError(fmt::format("cannot write '{}'", tmp));
-    out.write(reinterpret_cast<const char*>(w.buf.data()),
-              static_cast<std::streamsize>(w.buf.size()));
-    if (!out) throw MapError(fmt::format("cannot write '{}' (disk full?)", tmp));
-  }
-  std::filesystem::rename(tmp, path);  // a reader never sees half a file
+  // A reader never sees half a file; a device or link at path is never replaced.
+  files::write_atomically(
+      path, std::string_view(reinterpret_cast<const char*>(w.buf.data()), w.buf.size()));
 }
 
 ReachabilityMap ReachabilityMap::load(const std::string& path) {
+  uintmax_t size = 0;
+  try {  // a regular file: a device (/dev/zero) would be read without end
+    size = files::check_input(path, kMaxMapFileBytes, "map file");
+  } catch (const files::FileError& e) {
+    throw MapError(e.what());
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw MapError(fmt::format("cannot read map file '{}'", path));
-  std::vector<uint8_t> buf((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::vector<uint8_t> buf(size);
+  in.read(reinterpret_cast<char*>(buf.data()), static_cast<std::streamsize>(size));
+  if (static_cast<uintmax_t>(in.gcount()) != size)
+    throw MapError(fmt::format("{}: read {} of its {} bytes", path, in.gcount(), size));
   if (buf.size() < 8 + 4 + 4 + 8 || std::memcmp(buf.data(), kMagic, 8) != 0) {
     throw MapError(fmt::format("{}: not an afford reachability map (bad magic)", path));
   }

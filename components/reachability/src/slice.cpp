@@ -7,6 +7,8 @@
 #include <fmt/format.h>
 #include <stb/stb_image_write.h>
 
+#include <afford/core/files.hpp>
+
 namespace afford::reachability {
 void quality_color(double q, uint8_t* px) {
   const double r = std::clamp(1.5 - std::abs(4 * q - 3), 0.0, 1.0);
@@ -103,9 +105,17 @@ void normalize(SliceImage& img) {
 }
 
 void write_png(const std::string& path, const SliceImage& img) {
-  if (stbi_write_png(path.c_str(), img.width, img.height, 3, img.rgb.data(), img.width * 3) == 0) {
-    throw std::runtime_error(fmt::format("cannot write PNG '{}'", path));
-  }
+  // Encoded in memory, then written with every write checked (stb's own file writer ignores a
+  // failed fclose: "-o /dev/full" said "wrote"), never over a device, FIFO or link.
+  std::string png;
+  const auto append = [](void* out, void* data, int size) {
+    static_cast<std::string*>(out)->append(static_cast<const char*>(data),
+                                           static_cast<size_t>(size));
+  };
+  if (stbi_write_png_to_func(append, &png, img.width, img.height, 3, img.rgb.data(),
+                             img.width * 3) == 0)
+    throw std::runtime_error(fmt::format("cannot encode PNG '{}'", path));
+  files::write_atomically(path, png);  // files::FileError naming path
 }
 
 }  // namespace afford::reachability

@@ -2,14 +2,14 @@
 
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <functional>
 #include <mutex>
-#include <sstream>
 
 #include <console_bridge/console.h>
 #include <fmt/format.h>
 #include <urdf_parser/urdf_parser.h>
+
+#include <afford/core/files.hpp>
 
 namespace afford::robot {
 namespace {
@@ -46,14 +46,39 @@ uint64_t fnv1a(const std::string& s) {
 }  // namespace
 
 RobotModel RobotModel::from_urdf_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ModelError(fmt::format("cannot read URDF file '{}'", path));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return from_urdf_string(ss.str(), path);
+  try {
+    return from_urdf_string(files::read_input(path, files::kMaxUrdfBytes, "URDF file"), path);
+  } catch (const files::FileError& e) {
+    throw ModelError(e.what());
+  }
 }
 
 namespace {
+
+// XML nesting deeper than this is refused before parsing: the XML parser under urdfdom recurses
+// per level and overflowed the stack at 40,000 levels. A URDF nests 4-5 levels (robot, link,
+// visual, geometry, box); 100 leaves room for anything hand-written.
+constexpr int kMaxXmlDepth = 100;
+
+// The deepest element nesting of an XML text (comments, declarations and CDATA not counted), and
+// the line where it first goes past kMaxXmlDepth (0: it does not).
+int too_deep_at_line(const std::string& xml) {
+  int depth = 0, line = 1;
+  for (std::size_t i = 0; i < xml.size(); ++i) {
+    if (xml[i] == '\n') ++line;
+    if (xml[i] != '<' || i + 1 >= xml.size()) continue;
+    const char next = xml[i + 1];
+    if (next == '/') {
+      --depth;
+    } else if (next != '!' && next != '?') {
+      // An element: a self-closing one ("<a/>") does not nest.
+      const std::size_t end = xml.find('>', i);
+      const bool closes = end != std::string::npos && end > i && xml[end - 1] == '/';
+      if (!closes && ++depth > kMaxXmlDepth) return line;
+    }
+  }
+  return 0;
+}
 
 urdf::ModelInterfaceSharedPtr parse_urdf(const std::string& xml, const std::string& source) {
   std::lock_guard lock(g_parse_mutex);
@@ -121,7 +146,17 @@ void read_inertial(const urdf::Link& ul, Link& l, const std::string& source) {
     throw ModelError(fmt::format("{}: link '{}' has a non-finite inertia", source, ul.name));
 }
 
-void read_collisions(const urdf::Link& ul, Link& l) {
+// A collision shape's sizes must be finite and not negative (a negative box is no box).
+void check_sizes(const CollisionShape& s, const std::string& link, const std::string& source) {
+  if (!s.size.allFinite() || (s.size.array() < 0).any())
+    throw ModelError(fmt::format("{}: link '{}' has a collision shape of size ({}, {}, {})", source,
+                                 link, s.size.x(), s.size.y(), s.size.z()));
+  if (!s.X_LS.matrix().allFinite())
+    throw ModelError(
+        fmt::format("{}: link '{}' has a collision origin that is not finite", source, link));
+}
+
+void read_collisions(const urdf::Link& ul, Link& l, const std::string& source) {
   for (const auto& c : ul.collision_array) {
     if (!c || !c->geometry) continue;
     CollisionShape s;
@@ -146,6 +181,7 @@ void read_collisions(const urdf::Link& ul, Link& l) {
       default:
         continue;  // meshes: no mesh files are read (the description may give primitives instead)
     }
+    check_sizes(s, ul.name, source);
     l.collision.push_back(s);
   }
 }
@@ -197,20 +233,26 @@ KinematicStep step_of(const Link& l, int index, bool lazy) {
                        Eigen::Isometry3d::Identity()};
 }
 
-// ancestor[a][b]: link a is b or lies above it.
-std::vector<std::vector<bool>> ancestors(const std::vector<Link>& links) {
-  const std::size_t n = links.size();
-  std::vector<std::vector<bool>> out(n, std::vector<bool>(n, false));
-  for (std::size_t b = 0; b < n; ++b) {
-    for (int a = static_cast<int>(b); a >= 0; a = links[static_cast<std::size_t>(a)].parent)
-      out[static_cast<std::size_t>(a)][b] = true;
-  }
-  return out;
+// The size of each link's subtree (itself included). The links are in depth-first pre-order, a
+// parent before its children and a subtree contiguous: link a is b or above it when
+// a <= b < a + size[a]. Linear in the links (a table of ancestors was quadratic: 68 s for a chain
+// of 50,000 links).
+std::vector<int> subtree_sizes(const std::vector<Link>& links) {
+  std::vector<int> size(links.size(), 1);
+  for (std::size_t i = links.size(); i-- > 1;)
+    size[static_cast<std::size_t>(links[i].parent)] += size[i];
+  return size;
 }
 
 }  // namespace
 
 RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::string& source) {
+  if (xml.size() > files::kMaxUrdfBytes)
+    throw ModelError(fmt::format("{}: {} bytes, more than a URDF may have ({})", source, xml.size(),
+                                 files::kMaxUrdfBytes));
+  if (const int line = too_deep_at_line(xml))
+    throw ModelError(
+        fmt::format("{}:{}: XML nested more than {} elements deep", source, line, kMaxXmlDepth));
   const auto urdf = parse_urdf(xml, source);
   RobotModel m;
   m.name_ = urdf->getName();
@@ -235,7 +277,7 @@ RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::strin
         mimics.emplace_back(static_cast<int>(m.links_.size()), mimic);
     }
     read_inertial(*ul, l, source);
-    read_collisions(*ul, l);
+    read_collisions(*ul, l, source);
     cache_joint_frame(l);
     const int index = static_cast<int>(m.links_.size());
     m.link_index_[l.name] = index;
@@ -259,7 +301,7 @@ RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::strin
         fmt::format("{}: no link has an <inertial> with mass: the CoM is undefined", source));
   }
   m.build_steps();
-  m.ancestor_ = ancestors(m.links_);
+  m.subtree_size_ = subtree_sizes(m.links_);
   return m;
 }
 
@@ -267,11 +309,17 @@ std::shared_ptr<urdf::JointMimic> RobotModel::add_joint(const urdf::Joint& j, Li
                                                         const std::string& source) {
   l.joint_name = j.name;
   l.X_PJ = to_iso(j.parent_to_joint_origin_transform);
+  if (!l.X_PJ.matrix().allFinite())
+    throw ModelError(
+        fmt::format("{}: joint '{}' has an origin that is not finite", source, j.name));
   l.joint_type = joint_type(j.type);
   if (l.joint_type == JointType::fixed) return nullptr;
   const Eigen::Vector3d axis(j.axis.x, j.axis.y, j.axis.z);
-  if (axis.norm() < 1e-9)
-    throw ModelError(fmt::format("{}: joint '{}' has a zero axis", source, j.name));
+  // A huge axis' norm overflows (1e200^2): the normalized axis would be NaN.
+  if (!axis.allFinite() || !std::isfinite(axis.norm()) || axis.norm() < 1e-9)
+    throw ModelError(
+        fmt::format("{}: joint '{}' has the axis ({}, {}, {}): give a finite, non-zero one", source,
+                    j.name, axis.x(), axis.y(), axis.z()));
   l.axis_J = axis.normalized();
   if (j.mimic) {
     l.is_mimic = true;
@@ -342,7 +390,7 @@ Eigen::VectorXd RobotModel::neutral() const {
 }
 
 bool RobotModel::is_ancestor(int a, int b) const {
-  return ancestor_[static_cast<std::size_t>(a)][static_cast<std::size_t>(b)];
+  return a <= b && b < a + subtree_size_[static_cast<std::size_t>(a)];
 }
 
 std::vector<std::string> set_joint_values(const RobotModel& model, Eigen::VectorXd& q,
@@ -356,8 +404,12 @@ std::vector<std::string> set_joint_values(const RobotModel& model, Eigen::Vector
     const std::string v = a.substr(eq + 1);
     char* end = nullptr;
     const double x = std::strtod(v.c_str(), &end);
-    if (v.empty() || *end != '\0' || !std::isfinite(x))
-      throw ModelError(fmt::format("{}: '{}' is not a finite number", a.substr(0, eq), v));
+    // Beyond kMaxJointValue a revolute joint's sine is noise and a prismatic one's position
+    // overflows the kinematics (1e308 gave a NaN pose with "stability index 1.0").
+    if (v.empty() || *end != '\0' || !std::isfinite(x) || std::abs(x) > kMaxJointValue)
+      throw ModelError(
+          fmt::format("{}: '{}' is not a joint value (a number of at most {} rad or m)",
+                      a.substr(0, eq), v, kMaxJointValue));
     const auto& lim = model.limits()[static_cast<std::size_t>(j)];
     if (x < lim.lower || x > lim.upper)
       outside.push_back(fmt::format("{} = {:g} is outside its limits [{:g}, {:g}]", a.substr(0, eq),

@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include <afford/core/component.hpp>
+#include <afford/core/files.hpp>
 #include <afford/core/log.hpp>
 #include <afford/core/service.hpp>
 #include <afford/core/stats.hpp>
@@ -441,9 +442,11 @@ class FtDriverComponent final : public afford::Component {
         {"latency_samples", lat.size()}};
     AFFORD_LOG_INFO("summary: {}", j.dump());
     if (summary_file_.empty()) return;
-    std::ofstream out(summary_file_);
-    out << j.dump(2) << "\n";
-    if (!out) AFFORD_LOG_ERROR("cannot write the summary to '{}'", summary_file_);
+    try {
+      afford::files::write_atomically(summary_file_, j.dump(2) + "\n");
+    } catch (const afford::files::FileError& e) {
+      AFFORD_LOG_ERROR("the summary: {}", e.what());
+    }
   }
 
   std::string interface_;

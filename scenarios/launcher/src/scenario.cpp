@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
@@ -233,6 +234,12 @@ void parse_hosts(const std::string& file, const YAML::Node& root, Scenario& s) {
   }
 }
 
+// Restart bounds (issue 25): a backoff of 1e-9 s restarted a component 151 times in 8 s, one of
+// 1e308 s overflowed the clock. 0.1 s is ten times a process start; an hour is as long as anyone
+// waits; 1000 restarts at the longest backoff span weeks.
+constexpr double kMinBackoffS = 0.1, kMaxBackoffS = 3600.0;
+constexpr int kMaxRestarts = 1000;
+
 // How a component restarts: the policy, its limit and its backoff.
 void parse_restart_policy(const std::string& file, const YAML::Node& n, Component& c) {
   if (n["restart"])
@@ -241,8 +248,9 @@ void parse_restart_policy(const std::string& file, const YAML::Node& n, Componen
     c.restart = Restart::never;
   if (n["max_restarts"]) {
     const double x = y::number<ScenarioError>(file, n["max_restarts"], "max_restarts");
-    if (x < 0 || x != static_cast<int>(x))
-      fail(file, n["max_restarts"], "max_restarts must be a whole number >= 0");
+    if (x < 0 || x > kMaxRestarts || x != std::floor(x))
+      fail(file, n["max_restarts"],
+           fmt::format("max_restarts must be a whole number from 0 to {}", kMaxRestarts));
     c.max_restarts = static_cast<int>(x);
   }
   if (n["backoff_s"]) {
@@ -251,8 +259,10 @@ void parse_restart_policy(const std::string& file, const YAML::Node& n, Componen
       fail(file, b, "backoff_s must be [initial, max] in seconds");
     const double lo = y::number<ScenarioError>(file, b[0], "backoff_s"),
                  hi = y::number<ScenarioError>(file, b[1], "backoff_s");
-    if (!(lo > 0 && hi >= lo))
-      fail(file, b, "backoff_s must be [initial, max] with 0 < initial <= max");
+    if (!(lo >= kMinBackoffS && hi >= lo && hi <= kMaxBackoffS))
+      fail(file, b,
+           fmt::format("backoff_s must be [initial, max] with {} <= initial <= max <= {} s",
+                       kMinBackoffS, kMaxBackoffS));
     c.backoff_initial = std::chrono::milliseconds(static_cast<int64_t>(lo * 1000));
     c.backoff_max = std::chrono::milliseconds(static_cast<int64_t>(hi * 1000));
   }

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <afford/core/shm_cleanup.hpp>
 
@@ -92,18 +93,32 @@ std::string Supervisor::log_tail(const std::string& component) const {
   return out;
 }
 
-bool Supervisor::ready(const Component& c) const {
+std::vector<std::string> Supervisor::unmet(const Component& c) const {
+  std::vector<std::string> out;
   for (const auto& a : c.after) {
     const auto* dep = scenario_.find(a);
     if (dep->task) {  // on this host (the scenario checks it): its exit 0
       const auto it = std::find_if(status_.begin(), status_.end(),
                                    [&](const Status& s) { return s.name == a; });
-      if (it == status_.end() || it->state != State::finished) return false;
+      if (it == status_.end() || it->state != State::finished) out.push_back(a + " (to finish)");
     } else if (!options_.up || !options_.up(a)) {
-      return false;
+      out.push_back(a + " (no heartbeat yet)");
     }
   }
-  return true;
+  return out;
+}
+
+void Supervisor::note_waits(Clock::time_point now) {
+  if (!first_poll_) first_poll_ = now;
+  const auto since = last_wait_note_.value_or(*first_poll_);
+  if (now - since < kWaitNotePeriod) return;
+  last_wait_note_ = now;
+  for (size_t i = 0; i < components_.size(); ++i) {
+    if (status_[i].state != State::waiting) continue;
+    const auto waits = unmet(*components_[i]);
+    if (!waits.empty())
+      say(fmt::format("{}: waits for {}", components_[i]->name, fmt::join(waits, ", ")));
+  }
 }
 
 void Supervisor::start(size_t i, Clock::time_point now) {
@@ -227,6 +242,7 @@ void Supervisor::poll(Clock::time_point now) {
                     ok ? "ended: " : "crashed: ", st.last_exit, st.restarts, c.max_restarts,
                     std::chrono::duration<double>(delay).count(), tail));
   }
+  note_waits(now);
   // Start what waits and is ready.
   for (size_t i = 0; i < components_.size(); ++i) {
     auto& st = status_[i];

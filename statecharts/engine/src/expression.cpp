@@ -1,5 +1,6 @@
 #include <afford/statechart/expression.hpp>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <vector>
@@ -29,9 +30,16 @@ struct Expression::Node {
   Value value;       // literal
   std::string name;  // variable, in_state; operator of unary/binary
   std::shared_ptr<const Node> a, b;
+  int depth = 1;  // of the tree below (evaluation and destruction recurse this deep)
 };
 
 namespace {
+
+// Bounds on an expression (issue 25): parsing, evaluating and freeing recurse per level, and a
+// guard nested 2,000 deep or a chain of 60,000 '+' overflowed the stack. A guard of the shipped
+// charts is a few terms; these leave room for any written by hand.
+constexpr size_t kMaxExpressionChars = 4096;
+constexpr int kMaxExpressionDepth = 256;
 
 using NodePtr = std::shared_ptr<const Expression::Node>;
 using Kind = Expression::Node::Kind;
@@ -41,6 +49,9 @@ class Parser {
   explicit Parser(const std::string& t) : t_(t) {}
 
   NodePtr parse() {
+    if (t_.size() > kMaxExpressionChars)
+      throw ExpressionError(
+          fmt::format("expression of {} characters: more than {}", t_.size(), kMaxExpressionChars));
     auto n = binary(0);
     skip();
     if (i_ != t_.size()) fail("unexpected '" + t_.substr(i_, 1) + "'");
@@ -60,16 +71,28 @@ class Parser {
     i_ += op.size();
     return true;
   }
-  static NodePtr make(Kind k, std::string name, NodePtr a = nullptr, NodePtr b = nullptr,
-                      Value v = 0.0) {
+  NodePtr make(Kind k, std::string name, NodePtr a = nullptr, NodePtr b = nullptr,
+               Value v = 0.0) const {
     auto n = std::make_shared<Expression::Node>();
     n->kind = k;
     n->name = std::move(name);
+    n->depth = 1 + std::max(a ? a->depth : 0, b ? b->depth : 0);
     n->a = std::move(a);
     n->b = std::move(b);
     n->value = std::move(v);
+    if (n->depth > kMaxExpressionDepth)
+      fail(fmt::format("nested more than {} operations deep", kMaxExpressionDepth));
     return n;
   }
+  // The parser's own recursion (a '(' or a unary operator before any node is made), bounded alike.
+  struct Nesting {
+    explicit Nesting(Parser& p) : p_(p) {
+      if (++p_.nesting_ > kMaxExpressionDepth)
+        p_.fail(fmt::format("nested more than {} deep", kMaxExpressionDepth));
+    }
+    ~Nesting() { --p_.nesting_; }
+    Parser& p_;
+  };
 
   // Precedence climbing over binary operators, loosest first.
   NodePtr binary(int level) {
@@ -91,6 +114,7 @@ class Parser {
   }
 
   NodePtr unary() {
+    const Nesting nest(*this);
     skip();
     if (i_ < t_.size() && t_[i_] == '!' && (i_ + 1 >= t_.size() || t_[i_ + 1] != '=')) {
       ++i_;
@@ -157,6 +181,7 @@ class Parser {
 
   const std::string& t_;
   size_t i_ = 0;
+  int nesting_ = 0;
 };
 
 double number(const Value& v, const std::string& op, const std::string& text) {

@@ -7,7 +7,10 @@
 #include <sstream>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <tinyxml2.h>
+
+#include <afford/core/files.hpp>
 
 namespace afford::statechart {
 
@@ -40,7 +43,11 @@ bool event_matches(const std::string& descriptor, const std::string& name) {
 
 namespace {
 
-// CSS2 time values as SCXML's delay uses them: "5s", "250ms", "1.5s".
+// Delays above this are refused: the clock's nanoseconds overflow at 292 years ("10000000000s"
+// fired at once); no timer of a robot's chart is longer than a day.
+constexpr double kMaxDelayS = 86400.0;
+
+// CSS2 time values as SCXML's delay uses them: "5s", "250ms", "1.5s" (at most kMaxDelayS).
 std::optional<double> parse_delay(const std::string& s) {
   size_t used = 0;
   double v = 0;
@@ -50,7 +57,7 @@ std::optional<double> parse_delay(const std::string& s) {
     return std::nullopt;
   }
   const std::string unit = s.substr(used);
-  if (!(v >= 0) || !std::isfinite(v)) return std::nullopt;
+  if (!(v >= 0) || v > kMaxDelayS) return std::nullopt;
   if (unit == "s") return v;
   if (unit == "ms") return v / 1000.0;
   return std::nullopt;
@@ -153,6 +160,7 @@ class ScxmlParser {
     if (c_.find(id) >= 0) fail(e, fmt::format("state id '{}' used twice", id));
     const int k = static_cast<int>(c_.states_.size());
     c_.states_.emplace_back();
+    c_.index_[id] = k;
     c_.states_[k].id = id;
     c_.states_[k].parent = parent;
     c_.states_[k].final = std::string(e->Name()) == "final";
@@ -233,7 +241,8 @@ class ScxmlParser {
         if (e->Attribute("delay")) {
           a->delay_s = parse_delay(attr(e, "delay"));
           if (!a->delay_s)
-            fail(e, fmt::format("delay '{}' (give e.g. \"5s\" or \"250ms\")", attr(e, "delay")));
+            fail(e, fmt::format("delay '{}' (give e.g. \"5s\" or \"250ms\", at most a day)",
+                                attr(e, "delay")));
         }
         if (e->Attribute("delayexpr")) a->delay_expr = expression(e, attr(e, "delayexpr"));
         for (const auto* p = e->FirstChildElement(); p; p = p->NextSiblingElement()) {
@@ -294,9 +303,8 @@ class ScxmlParser {
 };
 
 int Statechart::find(const std::string& id) const {
-  for (size_t i = 0; i < states_.size(); ++i)
-    if (states_[i].id == id) return static_cast<int>(i);
-  return -1;
+  const auto it = index_.find(id);
+  return it == index_.end() ? -1 : it->second;
 }
 
 std::shared_ptr<const Statechart> Statechart::parse(const std::string& xml,
@@ -308,11 +316,13 @@ std::shared_ptr<const Statechart> Statechart::parse(const std::string& xml,
 }
 
 std::shared_ptr<const Statechart> Statechart::load(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ScxmlError(fmt::format("cannot read statechart '{}'", path));
-  std::stringstream s;
-  s << in.rdbuf();
-  return parse(s.str(), path);
+  std::string xml;
+  try {
+    xml = files::read_input(path, files::kMaxTextBytes, "statechart");
+  } catch (const files::FileError& e) {
+    throw ScxmlError(e.what());
+  }
+  return parse(xml, path);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -443,9 +453,11 @@ const Statechart::Transition* Session::select(const Event* e, int* source) {
 void Session::run(Clock::time_point now) {
   // A macrostep: eventless transitions first, then internal events, then one external event.
   for (int guard = 0; running_; ++guard) {
-    if (guard > 100000) {  // a chart that never settles (an eventless loop) must not hang us
-      if (hooks_.log)
-        hooks_.log("error", "statechart did not settle after 100000 microsteps; stopped");
+    if (guard > kMaxMicrosteps) {  // a chart that never settles (an eventless loop) must not hang
+      failure_ = fmt::format(
+          "statechart '{}' did not settle after {} microsteps (an eventless loop?); stopped in {}",
+          chart_->name(), kMaxMicrosteps, fmt::join(active(), "/"));
+      if (hooks_.log) hooks_.log("error", failure_);
       running_ = false;
       break;
     }
@@ -540,13 +552,14 @@ void Session::execute(const std::vector<std::shared_ptr<const Statechart::Action
           double delay = a.delay_s.value_or(0.0);
           if (a.delay_expr) {
             const Value d = eval(*a.delay_expr, e);
-            if (const auto* s = std::get_if<double>(&d)) {
+            if (const auto* s = std::get_if<double>(&d); s && *s <= kMaxDelayS) {
               delay = *s;
             } else if (const auto v = parse_delay(to_string(d))) {
               delay = *v;
             } else {
-              throw ExpressionError(fmt::format("delayexpr '{}' gave '{}', not a time",
-                                                a.delay_expr->text(), to_string(d)));
+              throw ExpressionError(
+                  fmt::format("delayexpr '{}' gave '{}', not a time of at most {} s",
+                              a.delay_expr->text(), to_string(d), kMaxDelayS));
             }
           }
           const bool self = a.target.empty() || a.target == "#_internal";

@@ -13,6 +13,8 @@
 #include <yaml-cpp/yaml.h>
 #include <Eigen/Core>
 
+#include <afford/core/files.hpp>
+
 namespace afford::yaml {
 
 template <class Error>
@@ -20,26 +22,26 @@ template <class Error>
   throw Error(fmt::format("{}:{}: {}", file, n.Mark().line + 1, what));
 }
 
-/// Loads a YAML file; an unreadable or malformed file is an Error naming it (and the line).
+/// The text of a file (for parse_text, so that messages keep the file's own line numbers): a
+/// regular file of at most files::kMaxTextBytes (a device or FIFO would be read without end).
 template <class Error>
-YAML::Node load_file(const std::string& path, const std::string& what) {
+std::string read_text(const std::string& path, const std::string& what) {
   try {
-    return YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw Error(fmt::format("cannot read {} '{}'", what, path));
-  } catch (const YAML::Exception& e) {
-    throw Error(fmt::format("{}:{}: malformed YAML: {}", path, e.mark.line + 1, e.msg));
+    return files::read_input(path, files::kMaxTextBytes, what);
+  } catch (const files::FileError& e) {
+    throw Error(e.what());
   }
 }
 
-/// The text of a file (for parse_text, so that messages keep the file's own line numbers).
+/// Loads a YAML file; an unreadable or malformed file is an Error naming it (and the line).
 template <class Error>
-std::string read_text(const std::string& path, const std::string& what) {
-  std::ifstream in(path);
-  if (!in) throw Error(fmt::format("cannot read {} '{}'", what, path));
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
+YAML::Node load_file(const std::string& path, const std::string& what) {
+  const std::string text = read_text<Error>(path, what);
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw Error(fmt::format("{}:{}: malformed YAML: {}", path, e.mark.line + 1, e.msg));
+  }
 }
 
 /// Parses YAML text; malformed YAML is an Error naming `source` and the line.
@@ -56,8 +58,12 @@ template <class Error>
 void check_keys(const std::string& file, const YAML::Node& map,
                 const std::set<std::string>& allowed, const std::string& where) {
   if (!map.IsMap()) fail<Error>(file, map, fmt::format("{} must be a map", where));
+  std::set<std::string> seen;
   for (const auto& kv : map) {
     const auto key = kv.first.as<std::string>();
+    // YAML keeps both of a duplicate key, a lookup sees the first only: the second is a mistake.
+    if (!seen.insert(key).second)
+      fail<Error>(file, kv.first, fmt::format("duplicate key '{}' in {}", key, where));
     if (!allowed.count(key)) {
       fail<Error>(file, kv.first,
                   fmt::format("unknown key '{}' in {} (expected one of: {})", key, where,

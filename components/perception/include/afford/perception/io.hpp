@@ -12,7 +12,8 @@ namespace afford::perception {
 /// no points).
 Cloud load_cloud(const std::string& path);
 
-/// Writes a binary_compressed PCD (organized clouds keep their width and height).
+/// Writes a binary_compressed PCD (organized clouds keep their width and height); atomic
+/// (files::write_atomically: never over a device, FIFO or link; throws files::FileError).
 void save_pcd(const Cloud& cloud, const std::string& path);
 
 }  // namespace afford::perception

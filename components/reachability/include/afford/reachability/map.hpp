@@ -90,7 +90,8 @@ class ReachabilityMap {
   void merge(const ReachabilityMap& other);
   void check_compatible(const ReachabilityMap& other, const std::string& what) const;
 
-  /// Writes the versioned file (header, zstd payload, checksum); atomic (temp file + rename).
+  /// Writes the versioned file (header, zstd payload, checksum); atomic (files::write_atomically:
+  /// never over a device, FIFO or link; throws files::FileError naming the file).
   void save(const std::string& path) const;
   /// Reads a file; throws MapError on a missing, truncated, corrupted or foreign file.
   static ReachabilityMap load(const std::string& path);

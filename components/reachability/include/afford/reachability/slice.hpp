@@ -30,7 +30,7 @@ SliceImage render_slice(const ReachabilityMap& map, char normal, double value,
 /// and recoloured.
 void normalize(SliceImage& image);
 
-/// Writes the image as PNG; throws std::runtime_error on failure.
+/// Writes the image as PNG (files::write_atomically); throws files::FileError naming the file.
 void write_png(const std::string& path, const SliceImage& image);
 
 }  // namespace afford::reachability

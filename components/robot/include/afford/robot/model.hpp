@@ -146,13 +146,17 @@ class RobotModel {
   std::vector<std::string> joint_names_;
   std::vector<JointLimits> limits_;
   std::map<std::string, int> link_index_, joint_index_;
-  std::vector<std::vector<bool>> ancestor_;  // small models: a dense table is fastest
+  std::vector<int> subtree_size_;  // links in pre-order: a's subtree is [a, a + size)
   double total_mass_ = 0;
   uint64_t urdf_hash_ = 0;
 };
 
+/// Joint values beyond this (rad or m: 159 turns, a kilometre) are no joint positions.
+inline constexpr double kMaxJointValue = 1000.0;
+
 /// Sets joints of q from "name=value" texts (rad or m), e.g. "neck_pitch=0.6". Throws ModelError
-/// naming the text for a missing '=', an unknown joint or a value that is no finite number. Returns
+/// naming the text for a missing '=', an unknown joint or a value that is no finite number of at
+/// most kMaxJointValue. Returns
 /// the texts whose value lies outside its joint's limits (q is set anyway): the caller warns or
 /// refuses.
 std::vector<std::string> set_joint_values(const RobotModel& model, Eigen::VectorXd& q,

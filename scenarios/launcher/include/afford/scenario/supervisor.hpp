@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,8 @@ namespace afford::scenario {
 class Supervisor {
  public:
   using Clock = std::chrono::steady_clock;
+  /// How often a component that waits says for what (a peer on another PC may take a while).
+  static constexpr std::chrono::seconds kWaitNotePeriod{10};
   struct Options {
     std::string host;  ///< which host's components
     std::string
@@ -66,7 +69,12 @@ class Supervisor {
  private:
   struct Proc;
   void start(size_t i, Clock::time_point now);
-  bool ready(const Component& c) const;
+  bool ready(const Component& c) const { return unmet(c).empty(); }
+  /// What c still waits for: the peers without a heartbeat, the tasks not finished.
+  std::vector<std::string> unmet(const Component& c) const;
+  /// Says, every kWaitNotePeriod, what each waiting component waits for (a peer that never sends a
+  /// heartbeat was waited for silently, for ever).
+  void note_waits(Clock::time_point now);
   void say(const std::string& line) const;
 
   const Scenario& scenario_;
@@ -74,6 +82,7 @@ class Supervisor {
   std::vector<const Component*> components_;
   std::vector<Status> status_;
   std::vector<Clock::time_point> restart_at_, started_at_;
+  std::optional<Clock::time_point> first_poll_, last_wait_note_;
   bool killed_any_ = false, scenario_over_ = false;
 };
 

@@ -19,6 +19,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include <afford/statechart/expression.hpp>
@@ -82,6 +83,7 @@ class Statechart {
   friend class ScxmlParser;
   std::string name_, source_;
   std::vector<State> states_;
+  std::unordered_map<std::string, int> index_;  // state id -> index (a chart may have 10^5)
   int initial_ = -1;
   std::vector<std::pair<std::string, std::optional<Expression>>> data_;
 };
@@ -121,6 +123,10 @@ class Session {
   std::optional<Clock::time_point> next_timer() const;
 
   bool running() const { return running_; }  ///< false once a top-level <final> was entered
+  /// Why the session stopped without reaching a final state ("" if it did not): an eventless loop
+  /// that never settles is cut after kMaxMicrosteps.
+  const std::string& failure() const { return failure_; }
+  static constexpr int kMaxMicrosteps = 100000;
   bool in(const std::string& id) const;
   std::vector<std::string> active() const;  ///< outermost first
   /// Data model values (set by <data> and <assign>; the host may set them too: values set before
@@ -152,6 +158,7 @@ class Session {
   std::vector<Timer> timers_;
   uint64_t timer_order_ = 0;
   bool running_ = false;
+  std::string failure_;
   int atomic_ = -1;
 };
 
