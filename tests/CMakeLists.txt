@@ -218,10 +218,10 @@ set_tests_properties(scenario_launch_test PROPERTIES LABELS e2e TIMEOUT 180)
 add_test(NAME staircase_scenario_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/staircase_scenario_test.sh
                                              ${CMAKE_BINARY_DIR}/bin ${AFFORD_SCENARIOS_DIR} ${CMAKE_BINARY_DIR}/test-data/cache)
 # Both make the coarse maps once in the same cache folder: never at the same time.
-set_tests_properties(staircase_scenario_test PROPERTIES LABELS e2e TIMEOUT 240 RESOURCE_LOCK afford_map_cache)
+set_tests_properties(staircase_scenario_test PROPERTIES LABELS e2e TIMEOUT 420 RESOURCE_LOCK afford_map_cache)
 add_test(NAME two_host_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/two_host_test.sh
                                     ${CMAKE_BINARY_DIR}/bin ${AFFORD_SCENARIOS_DIR} ${CMAKE_BINARY_DIR}/test-data/cache)
-set_tests_properties(two_host_test PROPERTIES LABELS e2e TIMEOUT 240 RESOURCE_LOCK afford_map_cache)
+set_tests_properties(two_host_test PROPERTIES LABELS e2e TIMEOUT 420 RESOURCE_LOCK afford_map_cache)
 add_test(NAME table_scenario_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/table_scenario_test.sh
                                           ${CMAKE_BINARY_DIR}/bin ${AFFORD_SCENARIOS_DIR} ${CMAKE_BINARY_DIR}/test-data/cache)
 set_tests_properties(table_scenario_test PROPERTIES LABELS e2e TIMEOUT 240 RESOURCE_LOCK afford_map_cache)

@@ -2,7 +2,10 @@
 // every malformed one refused with the line at fault, before anything starts.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include <afford/scenario/scenario.hpp>
+#include <afford/scenario/supervisor.hpp>
 #include <afford/scenario/systemd.hpp>
 
 #include "test_support.hpp"
@@ -126,6 +129,15 @@ TEST(Scenario, MalformedFilesAreRefusedWithTheLine) {
        "executable: "
        "afford-example-talker}\n",
        {"give every host an address, or none"}},
+      {"scenario: x\ncomponents:\n  - {name: a, executable: afford-example-talker, backoff_s: "
+       "[1e-9, 1e-9]}\n",
+       {":3:", "backoff_s must be [initial, max] with 0.1 <= initial <= max <= 3600 s"}},
+      {"scenario: x\ncomponents:\n  - {name: a, executable: afford-example-talker, max_restarts: "
+       "1e308}\n",
+       {":3:", "max_restarts must be a whole number from 0 to 1000"}},
+      {"scenario: x\ncomponents:\n  - {name: a, executable: afford-example-talker}\n"
+       "components: []\n",
+       {":4:", "duplicate key 'components'"}},
       {"scenario: x\ncomponents: [\n", {":", "malformed YAML"}},
       {"scenario: x\ncomponents: []\n", {"needs a list of components"}},
   };
@@ -143,6 +155,32 @@ TEST(Scenario, MalformedFilesAreRefusedWithTheLine) {
   }
   expect_throw_with<sn::ScenarioError>([] { sn::Scenario::load("/nonexistent.yaml", kBin); },
                                        {"cannot read scenario '/nonexistent.yaml'"});
+}
+
+// A component that waits for a peer which never sends a heartbeat says so every
+// kWaitNotePeriod (it waited silently, for ever); nothing is started meanwhile.
+TEST(Supervisor, AComponentThatWaitsSaysForWhat) {
+  const auto f = file(
+      "scenario: x\nhosts:\n  pc1: {address: 10.0.0.1}\n  pc2: {address: 10.0.0.2}\n"
+      "components:\n  - {name: b, executable: afford-example-talker, host: pc2}\n"
+      "  - {name: a, executable: afford-example-talker, host: pc1, after: [b]}\n");
+  const auto s = sn::Scenario::load(f, kBin);
+  std::vector<std::string> lines;
+  sn::Supervisor::Options o;
+  o.host = "pc1";
+  o.log_dir = (std::filesystem::temp_directory_path() / "afford-supervisor-wait-test").string();
+  o.up = [](const std::string&) { return false; };
+  o.report = [&](const std::string& l) { lines.push_back(l); };
+  sn::Supervisor sup(s, o);
+  const auto t0 = sn::Supervisor::Clock::time_point{};
+  sup.poll(t0);
+  sup.poll(t0 + sn::Supervisor::kWaitNotePeriod / 2);
+  EXPECT_TRUE(lines.empty()) << lines.front();
+  sup.poll(t0 + sn::Supervisor::kWaitNotePeriod);
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_EQ(lines[0], "a: waits for b (no heartbeat yet)");
+  EXPECT_EQ(sup.status()[0].state, sn::Supervisor::State::waiting);
+  std::filesystem::remove_all(o.log_dir);
 }
 
 }  // namespace

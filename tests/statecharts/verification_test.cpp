@@ -64,6 +64,31 @@ struct Wings {
   ver::Candidate locked, free;
 };
 
+// What the robot standing at stance_W sees from a scene camera: the hypotheses of the rules and
+// maps, and the perceived scene as the IK's obstacles.
+struct Seen {
+  Eigen::Isometry3d X_WS = Eigen::Isometry3d::Identity();
+  std::vector<aff::Hypothesis> hypotheses;
+  std::vector<afford::ik::Obstacle> obstacles;
+};
+
+Seen perceive(const sim::Scene& scene, const std::string& camera, const Eigen::Vector3d& stance_W,
+              std::shared_ptr<const reach::MapStore> maps, const afford::robot::Robot& robot) {
+  const auto primitives = afford::perception::Segmenter()
+                              .segment(afford::test::render_cloud(scene, camera, 3),
+                                       afford::test::up_in_camera(scene, camera))
+                              .primitives;
+  Seen seen;
+  seen.X_WS.translation() = stance_W;
+  const Eigen::Isometry3d X_SC = seen.X_WS.inverse() * scene.camera(camera).X_WC;
+  const aff::HypothesisGenerator gen(
+      aff::RuleSet::load(std::string(AFFORD_RULES_DIR) + "/table1.yaml"), robot.description,
+      std::move(maps));
+  seen.hypotheses = gen.generate(primitives, X_SC);
+  seen.obstacles = afford::ik::obstacles_of(primitives, X_SC);
+  return seen;
+}
+
 class Verification : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -74,18 +99,10 @@ class Verification : public ::testing::Test {
     const auto maps =
         std::make_shared<reach::MapStore>(files, robot_->model.name(), robot_->model.urdf_hash());
     scene_ = std::make_unique<sim::Scene>(sim::Scene::load(kScenes + "/swing-door.yaml"));
-    const auto cloud = afford::test::render_cloud(*scene_, "robot_head", 3);
-    const auto primitives = afford::perception::Segmenter()
-                                .segment(cloud, afford::test::up_in_camera(*scene_, "robot_head"))
-                                .primitives;
-    Eigen::Isometry3d X_WS = Eigen::Isometry3d::Identity();
-    X_WS.translation() = kStance_W;
-    const Eigen::Isometry3d X_SC = X_WS.inverse() * scene_->camera("robot_head").X_WC;
-    const aff::HypothesisGenerator gen(
-        aff::RuleSet::load(std::string(AFFORD_RULES_DIR) + "/table1.yaml"), robot_->description,
-        maps);
+    const Seen seen = perceive(*scene_, "robot_head", kStance_W, maps, *robot_);
+    const Eigen::Isometry3d& X_WS = seen.X_WS;
     // The reachable right-hand lean hypotheses: one per wing (left wing y > 0: locked).
-    for (const auto& h : gen.generate(primitives, X_SC)) {
+    for (const auto& h : seen.hypotheses) {
       if (h.affordance != "lean" || !h.reachable || h.end_effector != "right_hand") continue;
       const Eigen::Vector3d c_W = X_WS * h.tsr.X_SW.translation();
       std::printf(
@@ -95,7 +112,7 @@ class Verification : public ::testing::Test {
       auto& slot = c_W.y() > 0 ? locked_ : free_;
       if (slot) continue;
       slot = ver::candidate_of(h);
-      slot->obstacles = afford::ik::obstacles_of(primitives, X_SC);  // the scene as perceived
+      slot->obstacles = seen.obstacles;  // the scene as perceived
     }
     rail_ = hold_of_right_rail(maps);
     for (const auto& f : files) std::remove(f.c_str());
@@ -111,25 +128,16 @@ class Verification : public ::testing::Test {
   static std::optional<ver::Candidate> hold_of_right_rail(
       std::shared_ptr<const reach::MapStore> maps) {
     stairs_ = std::make_unique<sim::Scene>(sim::Scene::load(kScenes + "/staircase.yaml"));
-    const std::string camera = "robot_head_step";
-    const auto primitives = afford::perception::Segmenter()
-                                .segment(afford::test::render_cloud(*stairs_, camera, 3),
-                                         afford::test::up_in_camera(*stairs_, camera))
-                                .primitives;
-    Eigen::Isometry3d X_WS = Eigen::Isometry3d::Identity();
-    X_WS.translation() = kStairsStance_W;
-    const Eigen::Isometry3d X_SC = X_WS.inverse() * stairs_->camera(camera).X_WC;
-    const aff::HypothesisGenerator gen(
-        aff::RuleSet::load(std::string(AFFORD_RULES_DIR) + "/table1.yaml"), robot_->description,
-        maps);
-    for (const auto& h : gen.generate(primitives, X_SC)) {
+    const Seen seen = perceive(*stairs_, "robot_head_step", kStairsStance_W, maps, *robot_);
+    const Eigen::Isometry3d& X_WS = seen.X_WS;
+    for (const auto& h : seen.hypotheses) {
       if (h.affordance != "hold" || !h.reachable || h.end_effector != "right_hand") continue;
       const Eigen::Vector3d c_W = X_WS * h.tsr.X_SW.translation();
       std::printf("hold hypothesis %d at (%.2f, %.2f, %.2f) in W, stability %.2f\n", h.id, c_W.x(),
                   c_W.y(), c_W.z(), h.best_stability);
       if (std::abs(c_W.y() + 0.45) > 0.05) continue;
       auto c = ver::candidate_of(h);
-      c.obstacles = afford::ik::obstacles_of(primitives, X_SC);
+      c.obstacles = seen.obstacles;
       return c;
     }
     return std::nullopt;
