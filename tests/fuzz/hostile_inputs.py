@@ -6,8 +6,9 @@ must end as it is marked:
 
 - invalid: a clear error: exit 1, 64, 65, 70 or 78 (never 0, never a signal, never a timeout),
   and, where the case names a file, the message names it;
-- valid: exit 0 within the timeout (the bounds that must still pass, e.g. 20,000 nested elements
-  are refused but a deep-enough legal URDF loads).
+- valid: exit 0 within the timeout (inputs near the bounds that must still pass: a 50,000-link
+  URDF, a chart of 100,000 states);
+- stopped: SIGTERM while the process loads ends it within 1 s, not by the signal.
 
 Files given as outputs must be left as they were (a device stays a device).
 
@@ -20,6 +21,7 @@ import fcntl
 import os
 import resource
 import shutil
+import signal
 import stat
 import struct
 import subprocess
@@ -39,12 +41,17 @@ JOINT = ('<joint name="j{n}" type="revolute"><parent link="{p}"/><child link="{c
          '<limit lower="-1" upper="1" effort="1" velocity="1"/></joint>\n')
 
 
+STOP_WITHIN_S = 1.0  # a process told to stop (SIGTERM) while it loads ends within this
+
+
 class Case:
-    def __init__(self, name, argv, expect, names=None, check=None, timeout=TIMEOUT_S, stdin=None):
+    def __init__(self, name, argv, expect, names=None, check=None, timeout=TIMEOUT_S,
+                 stop_after=None):
         self.name, self.argv, self.expect = name, argv, expect
         self.names = names  # a file the error message must name
         self.check = check  # after the run: a function returning an error text or None
-        self.timeout, self.stdin = timeout, stdin
+        self.timeout = timeout
+        self.stop_after = stop_after  # expect "stopped": SIGTERM this long after the start
 
 
 # ---------------------------------------------------------------------------------- generators
@@ -157,6 +164,12 @@ def cases(bin_dir, d):
                                                     '</geometry></collision>'})]:
         p = write("bad-%s.urdf" % what.replace(" ", "-"), urdf_chain(3, **kw))
         out.append(Case("urdf " + what, robot + [p], "invalid", names=p))
+    # SIGTERM while a component loads (a 100,000-link URDF: seconds of parsing) ends it at once.
+    p = write("chain100k.urdf", urdf_chain(100000))
+    desc = write("chain100k.yaml", b"robot: fuzz\nurdf: chain100k.urdf\nend_effectors: {}\n")
+    out.append(Case("SIGTERM while loading a URDF", [os.path.join(bin_dir, "afford-sim-robot"),
+                                                     "--set", "robot=" + desc], "stopped",
+                    stop_after=1.0))
     p = link("zero.urdf", "/dev/zero")
     out.append(Case("/dev/zero as a URDF", robot + [p], "invalid", names=p))
     big = os.path.join(d, "big.urdf")
@@ -273,7 +286,33 @@ def limit_memory():
     resource.setrlimit(resource.RLIMIT_CORE, (0, 0))
 
 
+def run_stopped(case, env):
+    """Starts the case, sends SIGTERM after stop_after s: it must end within STOP_WITHIN_S, not
+    by the signal, and say that it stopped before or while loading."""
+    t0 = time.monotonic()
+    p = subprocess.Popen(case.argv, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                         preexec_fn=limit_memory, env=env, start_new_session=True)
+    time.sleep(case.stop_after)
+    p.send_signal(signal.SIGTERM)
+    t1 = time.monotonic()
+    try:
+        out, _ = p.communicate(timeout=STOP_WITHIN_S)
+    except subprocess.TimeoutExpired:
+        p.kill()
+        p.communicate()
+        return "still running %.1f s after SIGTERM" % STOP_WITHIN_S, time.monotonic() - t0
+    text = out.decode(errors="replace")
+    if p.returncode < 0:
+        return "killed by signal %d" % -p.returncode, time.monotonic() - t0
+    if "stopped while loading" not in text and "stopped before configuring" not in text:
+        return "did not stop while loading (exit %d): %s" % (p.returncode, text.strip()[-200:]), \
+            time.monotonic() - t0
+    return None, t1 - t0 + (time.monotonic() - t1)
+
+
 def run(case, env):
+    if case.stop_after is not None:
+        return run_stopped(case, env)
     t0 = time.monotonic()
     try:
         p = subprocess.run(case.argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
