@@ -359,7 +359,8 @@ void add_generate(CLI::App* r, int& rc, const std::atomic<bool>& stop) {
   gen->add_option("--min", g->min_m, "lower position bounds x y z (m)")->expected(3);
   gen->add_option("--max", g->max_m, "upper position bounds x y z (m)")->expected(3);
   gen->add_option("--stance-width", g->stance_width_m,
-                  "distance between the soles (m; 0: as at rest)");
+                  "distance between the soles (m; 0: as at rest)")
+      ->check(finite_range(0, 2, "a distance in m"));
   gen->add_option("--fill-log", g->fill_log,
                   "CSV of fill level over time (elapsed_s,samples,filled)");
   gen->add_flag("--coarse", g->coarse,
@@ -414,7 +415,8 @@ void add_fuse(CLI::App* r, int& rc) {
   fuse->add_option("--op", *fuse_op, "product, weighted or min")
       ->check(CLI::IsMember({"product", "weighted", "min"}))
       ->capture_default_str();
-  fuse->add_option("--weights", *fuse_w, "weights of --op weighted, one per map");
+  fuse->add_option("--weights", *fuse_w, "weights of --op weighted, one per map")
+      ->check(finite_range(0, 1000, "a weight"));
   fuse->callback([=, &rc] {
     rc = guarded([&] {
       std::vector<ReachabilityMap> maps;

@@ -221,6 +221,14 @@ def cases(bin_dir, d):
                     [afford, "reachability", "generate", "--robot", models, "--eef", "right_hand",
                      "--coarse", "--samples", "-1", "-o", os.path.join(d, "neg.afrm")], "invalid"))
 
+    out.append(Case("generate --stance-width nan",
+                    [afford, "reachability", "generate", "--robot", models, "--eef", "right_hand",
+                     "--coarse", "--stance-width", "nan", "-o", os.path.join(d, "nan.afrm")],
+                    "invalid"))
+    out.append(Case("fuse --op weighted --weights 1e308",
+                    [afford, "reachability", "fuse", "--op", "weighted", "--weights", "1e308",
+                     "1e308", template, other, "-o", os.path.join(d, "w.afrm")], "invalid"))
+
     # Outputs: a device, a symlink or a FIFO is never replaced; a failed write is no success.
     merge = [afford, "reachability", "merge", template, other, "-o"]
     out.append(Case("merge -o /dev/full", merge + ["/dev/full"], "invalid",
