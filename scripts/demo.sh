@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
-# Installs what is missing, builds, and runs the staircase demo (scenarios/staircase.yaml, Fig. 8-10
-# of the paper): the simulated head camera on the staircase -> perception -> affordances with the
-# right hand's and foot's reachability maps (made once, cached) -> whole-body IK for Fig. 10's
-# configurations, every component a process, started and stopped by the scenario launcher as a user
-# would (`afford scenario start`). Everything stays on this machine (loopback + shared memory).
+# Installs what is missing, builds, and runs the staircase demo (scenarios/staircase.yaml, Fig. 8-11
+# of the paper): the simulated robot's head scan -> perception -> affordances with the right hand's
+# and foot's reachability maps (made once, cached) -> afford-memory; the handrail's hold verified by
+# touch; whole-body IK for Fig. 10's configurations on the verified hold, every component a process,
+# started and stopped by the scenario launcher as a user would (`afford scenario start`).
+# Everything stays on this machine (loopback + shared memory).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/phases.sh
@@ -21,6 +22,10 @@ import json, sys
 r = json.load(open(sys.argv[1]))
 reach = [h for h in r["hypotheses"] if h["reachable"]]
 print("%d hypotheses, %d reachable" % (len(r["hypotheses"]), len(reach)))
+for h in reach:
+    if h.get("verification") in ("verified", "rejected"):
+        print("  h%d %s %s: %s by touch" % (h["id"], h["affordance"], h["end_effector"],
+                                           h["verification"]))
 for g in r["goals"]:
     print("  %-16s %-10s hypotheses %s, stability index %.2f, %d joints" % (
         g["name"], g["status"], g.get("hypotheses"), g.get("stability_index", 0), len(g.get("q", []))))
