@@ -88,7 +88,10 @@ components:
     after: [robot, camera, perception, affordances, memory]
     args: [robot, look, "--view=0,0.8,0.3", "--view=-0.5,0.8,0.3", "--view=-0.6,0.4,0", "--view=-0.3,0.3,0", --dwell, "2"]
   # Then press on every reachable handrail hold the memory holds (its ids): the wrench straight
-  # from the contact simulation (the CAN path is the swing door's, docs/statecharts.md).
+  # from the contact simulation (the CAN path is the swing door's, docs/statecharts.md). The
+  # simulation's 100 Hz wrench paused over 0.1 s at times with the head camera, perception and the
+  # memory busy on 2 cores (a "wrench stale" abort); 0.3 s without one is 6 mm of hand travel at
+  # the push's top speed (0.02 m/s), within d_max (10 mm).
   - name: verify
     executable: afford-verify
     task: true
@@ -96,7 +99,7 @@ components:
     params_file: "${scenario_dir}/../statecharts/verification/verification.yaml"
     params: {hypotheses_topic: afford/memory/hypotheses, primitives_topic: afford/memory/primitives,
              wrench_topic: afford/sim/ft/applied_wrench, affordances: [hold],
-             auto_verify: true, exit_when_done: true}
+             auto_verify: true, exit_when_done: true, wrench_timeout: 0.3}
   - name: belief
     executable: afford
     task: true

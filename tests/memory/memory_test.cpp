@@ -225,9 +225,9 @@ TEST(Memory, VerificationStatesOutliveReperceptionAndRejectedAreNotProposed) {
 TEST(Memory, ProposalsAreExpressedInTheStanceAskedFor) {
   mem::AffordanceMemory m;
   auto h = hypothesis(0, 0, "support");
-  h.tsr.X_SW.translation() = Eigen::Vector3d(0.5, 0, 0.7);
+  h.tsr.X_SW.translation() = Eigen::Vector3d(0.5, 0, 0.7);  // the table's frame
   h.best.push_back({h.tsr.X_SW, 0.6, 0});
-  m.update(frame(1.0, kCam, {table(0, {-0.3, -0.3}, {0.3, 0.3}, 0.7, kCam)}, {h}));
+  m.update(frame(1.0, kCam, {table(0, {0.2, -0.3}, {0.8, 0.3}, 0.7, kCam)}, {h}));
   // The robot stepped 0.2 m forward and turned 90 deg left.
   Eigen::Isometry3d X_WS2 = Eigen::Isometry3d::Identity();
   X_WS2.linear() = Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitZ()).matrix();
@@ -237,6 +237,87 @@ TEST(Memory, ProposalsAreExpressedInTheStanceAskedFor) {
   EXPECT_TRUE(p[0].tsr.X_SW.translation().isApprox(Eigen::Vector3d(0, -0.3, 0.7), 1e-9))
       << p[0].tsr.X_SW.translation().transpose();
   EXPECT_TRUE(p[0].best[0].X_SE.translation().isApprox(Eigen::Vector3d(0, -0.3, 0.7), 1e-9));
+}
+
+// A rail first seen in two pieces too far apart to be one (two entries), its hold verified on the
+// second; a view of it whole joins them: one entry, the older id, the verified hold kept by its id.
+TEST(Memory, EntriesThatAViewJoinsBecomeOne) {
+  mem::AffordanceMemory m;
+  const auto gap = mem::MemoryOptions{}.overlap_gap_m;
+  const auto r1 = m.update(
+      frame(1.0, kCam, {rail(0, -0.6, -0.2, 0.0, 1.0, 0.02, kCam)}, {hypothesis(0, 0, "hold")}));
+  const auto r2 = m.update(frame(2.0, kCam, {rail(0, -0.2 + 2 * gap, 0.6, 0.0, 1.0, 0.02, kCam)},
+                                 {hypothesis(0, 0, "hold")}));
+  ASSERT_EQ(m.primitives().size(), 2u) << "the pieces stay apart";
+  const uint32_t older = r1.primitive_ids.at(0), younger = r2.primitive_ids.at(0);
+  uint32_t held = 0;
+  for (const auto& h : m.hypotheses())
+    if (h.primitive_id == younger) held = h.id;
+  mem::VerificationRecord v{held, mem::Verification::verified, "resists", 20.1, 0.0007, 2.0, {}};
+  ASSERT_TRUE(m.apply(v));
+  const auto r3 = m.update(
+      frame(3.0, kCam, {rail(0, -0.6, 0.6, 0.0, 1.0, 0.02, kCam)}, {hypothesis(0, 0, "hold")}));
+  EXPECT_EQ(r3.merged, 1);
+  ASSERT_EQ(m.primitives().size(), 1u);
+  EXPECT_EQ(m.primitives()[0].id, older) << "the older id stays";
+  EXPECT_NEAR(m.primitives()[0].p_W.length_m, 1.2, 0.01);
+  EXPECT_EQ(m.primitives()[0].observations, 3);
+  EXPECT_EQ(r3.primitive_ids.at(0), older);
+  ASSERT_EQ(m.hypotheses().size(), 1u) << "one hold of the right hand on the one rail";
+  EXPECT_EQ(m.hypotheses()[0].id, held) << "the verified one, by the id its result named";
+  EXPECT_EQ(m.hypotheses()[0].state, mem::Verification::verified);
+  EXPECT_EQ(m.hypotheses()[0].primitive_id, older);
+}
+
+// A tread seen whole, then half at the last glance: the hypothesis the last view made has the
+// half's region, the proposal the whole tread's (the fused surface), outline and all.
+TEST(Memory, ProposalsCoverTheSurfaceAsFusedOverTheViews) {
+  mem::AffordanceMemory m;
+  const auto support = [](const per::Primitive& p_C) {
+    auto h = hypothesis(0, 0, "support");
+    const auto p_S = per::expressed_in(p_C, kCam);
+    h.tsr.X_SW = p_S.X_SP;
+    h.tsr.bounds << -0.5 * p_S.extent_m.x(), 0.5 * p_S.extent_m.x(), -0.5 * p_S.extent_m.y(),
+        0.5 * p_S.extent_m.y(), 0, 0, 0, 0, 0, 0, -3.14, 3.14;
+    h.outline_W = p_S.hull_P;
+    return h;
+  };
+  const auto whole = table(0, {0.5, -0.5}, {0.78, 0.5}, 0.17, kCam);
+  const auto half = table(0, {0.5, -0.5}, {0.78, 0.0}, 0.17, kCam);
+  m.update(frame(1.0, kCam, {whole}, {support(whole)}));
+  m.update(frame(2.0, kCam, {half}, {support(half)}));
+  ASSERT_EQ(m.hypotheses().size(), 1u);
+  EXPECT_NEAR(m.hypotheses()[0].h_S.tsr.bounds(0, 1), 0.25, 1e-6) << "the last view's half";
+  const auto p = m.proposals(Eigen::Isometry3d::Identity());
+  ASSERT_EQ(p.size(), 1u);
+  const auto& b = p[0].tsr.bounds;
+  EXPECT_NEAR(b(0, 1) - b(0, 0), 1.0, 1e-6) << "the whole tread's length";
+  EXPECT_NEAR(b(1, 1) - b(1, 0), 0.28, 1e-6);
+  EXPECT_NEAR(p[0].tsr.X_SW.translation().y(), 0.0, 1e-6);
+  double lo = 1, hi = -1;
+  for (const auto& q : p[0].outline_W) {
+    lo = std::min(lo, q.x());
+    hi = std::max(hi, q.x());
+  }
+  EXPECT_NEAR(hi - lo, 1.0, 1e-6) << "the outline, too";
+  EXPECT_EQ(b(5, 1), 3.14) << "the rule's free rotation stays";
+}
+
+// A bar fitted twice as thick once (seen under load: r 0.041 for a 0.02 rail), its axis inside the
+// rail: one bar. A bar as thick 4.5 cm beside the rail (outside it) stays a bar of its own.
+TEST(Memory, ABarFittedTooThickOnceJoinsTheBarItLiesIn) {
+  mem::AffordanceMemory m;
+  const auto r1 = m.update(frame(1.0, kCam, {rail(0, -0.5, 0.5, 0.0, 1.0, 0.02, kCam)}));
+  m.update(frame(2.0, kCam, {rail(0, -0.5, 0.5, 0.0, 1.0, 0.02, kCam)}));
+  const auto r3 = m.update(frame(3.0, kCam, {rail(0, -0.4, 0.5, 0.01, 1.0, 0.041, kCam)}));
+  EXPECT_EQ(r3.fused, 1);
+  EXPECT_EQ(r3.primitive_ids.at(0), r1.primitive_ids.at(0));
+  ASSERT_EQ(m.primitives().size(), 1u);
+  EXPECT_NEAR(m.primitives()[0].p_W.radius_m, (2 * 0.02 + 0.041) / 3, 1e-9) << "outvoted";
+  mem::AffordanceMemory control;
+  control.update(frame(1.0, kCam, {rail(0, -0.5, 0.5, 0.0, 1.0, 0.02, kCam)}));
+  const auto c2 = control.update(frame(2.0, kCam, {rail(0, -0.4, 0.5, 0.045, 1.0, 0.041, kCam)}));
+  EXPECT_EQ(c2.added, 1) << "beside the rail, not in it";
 }
 
 TEST(Memory, AVerifiedRegionIsNarrowedToWhereTheHandTouched) {

@@ -57,6 +57,27 @@ Tsr flipped(Tsr t) {
   return t;
 }
 
+}  // namespace
+
+void refit_region(Hypothesis& h, const Primitive& p_S) {
+  Tsr& t = h.tsr;
+  if (p_S.type == PrimitiveType::plane) {
+    t.X_SW = p_S.X_SP;
+    t.bounds.row(0) << -0.5 * p_S.extent_m.x(), 0.5 * p_S.extent_m.x();
+    t.bounds.row(1) << -0.5 * p_S.extent_m.y(), 0.5 * p_S.extent_m.y();
+    h.outline_W = p_S.hull_P;  // W is P, as make_tsr has it
+    return;
+  }
+  const bool was_flipped = t.X_SW.linear().col(2).dot(p_S.X_SP.linear().col(2)) < 0;
+  t.X_SW = p_S.X_SP;
+  if (was_flipped) t = flipped(t);
+  t.bounds.row(2) << -0.5 * p_S.length_m, 0.5 * p_S.length_m;
+  // A wrapping hand's TCP sits on the surface (make_tsr): at the refined radius now.
+  if (t.T_we.translation().norm() > 0) t.T_we.translation() = p_S.radius_m * t.T_we.linear().col(2);
+}
+
+namespace {
+
 // Poses of a wrapping hand on a cylinder's surface (Eq. 5's samples there): rings of TCPs at the
 // radius, `spacing_m` apart along the axis (fewer for a long one: at most max_poses in all) and
 // `step_rad` around it.

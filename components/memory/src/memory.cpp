@@ -80,12 +80,14 @@ std::optional<double> plane_match(const Primitive& e, const Primitive& f, const 
   return std::max(d_fe, d_ef) + gap;
 }
 
-// The same for cylinders: axes parallel and near, radii alike, axis segments overlapping.
+// The same for cylinders: axes parallel and near, axis segments overlapping, radii alike; or one
+// inside the other (its axis within the other's radius, the segments overlapping): two solids
+// cannot be nested, so that is one bar fitted badly once (a radius twice the true one, seen under
+// load), whatever the radii.
 std::optional<double> cylinder_match(const Primitive& e, const Primitive& f,
                                      const MemoryOptions& o) {
   if (std::abs(e.axis_S.dot(f.axis_S)) < std::cos(deg_to_rad(o.normal_tolerance_deg)))
     return std::nullopt;
-  if (std::abs(e.radius_m - f.radius_m) > o.radius_tolerance_m) return std::nullopt;
   const auto off_axis = [](const Primitive& a, const Eigen::Vector3d& q) {
     const Eigen::Vector3d d = q - a.axis_point_S;
     return (d - d.dot(a.axis_S) * a.axis_S).norm();
@@ -93,9 +95,11 @@ std::optional<double> cylinder_match(const Primitive& e, const Primitive& f,
   const double dist = std::max(off_axis(e, f.axis_point_S), off_axis(f, e.axis_point_S));
   if (dist > o.axis_distance_m) return std::nullopt;
   const double s = std::abs(e.axis_S.dot(f.axis_point_S - e.axis_point_S));
-  const double gap = std::max(0.0, s - 0.5 * (e.length_m + f.length_m));
+  const double gap = s - 0.5 * (e.length_m + f.length_m);  // < 0: the segments overlap
   if (gap > o.overlap_gap_m) return std::nullopt;
-  return dist + gap;
+  const bool nested = gap < 0 && dist < std::max(e.radius_m, f.radius_m);
+  if (!nested && std::abs(e.radius_m - f.radius_m) > o.radius_tolerance_m) return std::nullopt;
+  return dist + std::max(0.0, gap);
 }
 
 // A unit vector orthogonal to z, as near to hint as can be.
@@ -310,10 +314,70 @@ UpdateReport AffordanceMemory::update(const Frame& f) {
       ++r.added;
     }
   }
+  merge_matching(seen, r);
   update_hypotheses(f, r);
   forget_unseen(f, seen, r);
   ++updates_;
   return r;
+}
+
+void AffordanceMemory::merge_matching(std::vector<bool>& seen, UpdateReport& r) {
+  for (size_t i = 0; i < primitives_.size(); ++i) {
+    for (size_t j = i + 1; j < primitives_.size();) {
+      const auto& a = primitives_[i].p_W;
+      const auto& b = primitives_[j].p_W;
+      const bool match = a.type == b.type && (a.type == PrimitiveType::plane
+                                                  ? plane_match(a, b, options_).has_value()
+                                                  : cylinder_match(a, b, options_).has_value());
+      if (!match) {
+        ++j;
+        continue;
+      }
+      merge_into(i, j, r);
+      seen[i] = seen[i] || seen[j];
+      seen.erase(seen.begin() + static_cast<std::ptrdiff_t>(j));
+      j = i + 1;  // the grown entry may now match one it did not
+    }
+  }
+}
+
+void AffordanceMemory::merge_into(size_t i, size_t j, UpdateReport& r) {
+  auto& e = primitives_[i];
+  const auto& f = primitives_[j];
+  const double w_e = static_cast<double>(e.observations) / std::max(1, f.observations);
+  if (e.p_W.type == PrimitiveType::plane)
+    fuse_plane(e.p_W, f.p_W, w_e);
+  else
+    fuse_cylinder(e.p_W, f.p_W, w_e);
+  e.observations += f.observations;
+  e.misses = std::min(e.misses, f.misses);
+  e.first_seen_s = std::min(e.first_seen_s, f.first_seen_s);
+  e.last_seen_s = std::max(e.last_seen_s, f.last_seen_s);
+  for (auto& [frame_id, memory_id] : r.primitive_ids)
+    if (memory_id == f.id) memory_id = e.id;
+  // The other's hypotheses move to e; where both have one (same affordance and end effector), the
+  // one touch decided stays (its id is the one the results named), else e's.
+  const auto decided = [](const HypothesisEntry& h) { return h.state != Verification::unverified; };
+  std::vector<uint32_t> dropped;
+  for (auto& h : hypotheses_) {
+    if (h.primitive_id != f.id) continue;
+    const auto twin = std::find_if(hypotheses_.begin(), hypotheses_.end(), [&](const auto& g) {
+      return g.primitive_id == e.id && g.h_S.affordance == h.h_S.affordance &&
+             g.h_S.end_effector == h.h_S.end_effector;
+    });
+    if (twin != hypotheses_.end() && !(decided(h) && !decided(*twin))) {
+      dropped.push_back(h.id);
+      continue;
+    }
+    if (twin != hypotheses_.end()) dropped.push_back(twin->id);
+    h.primitive_id = e.id;
+    h.h_S.primitive = static_cast<int>(e.id);
+  }
+  std::erase_if(hypotheses_, [&](const HypothesisEntry& h) {
+    return std::find(dropped.begin(), dropped.end(), h.id) != dropped.end();
+  });
+  primitives_.erase(primitives_.begin() + static_cast<std::ptrdiff_t>(j));
+  ++r.merged;
 }
 
 void AffordanceMemory::update_hypotheses(const Frame& f, UpdateReport& r) {
@@ -408,6 +472,10 @@ std::vector<affordances::Hypothesis> AffordanceMemory::proposals(
     auto h = e.h_S;
     h.tsr.X_SW = X_S2S * h.tsr.X_SW;
     for (auto& b : h.best) b.X_SE = X_S2S * b.X_SE;
+    // The region is the surface as fused over every view, not as the last view saw it (a tread
+    // seen half at the last glance is whole in the memory; the foot needs all of it).
+    if (const PrimitiveEntry* p = primitive(e.primitive_id))
+      affordances::refit_region(h, perception::expressed_in(p->p_W, X_SW_now));
     if (e.state == Verification::verified && e.last && e.last->p_W_contact) {
       narrow_to(h.tsr, h.tsr.X_SW.inverse() * (X_SW_now * *e.last->p_W_contact), kVerifiedRadiusM);
       // The best poses outside the narrowed region are no hints for it (the IK seeded from them

@@ -63,6 +63,12 @@ struct HypothesisOptions {
   int max_points_per_primitive = 4000;  ///< bigger surfaces are sampled coarser (floors)
 };
 
+/// Moves hypothesis h's region onto a refined estimate p_S of its primitive (in the stance frame S;
+/// afford-memory's, fused across views): the region's frame, a plane's extent and outline, a
+/// cylinder's length and a wrapping hand's radius. The rule's TCP offset, free rotations and the
+/// axis' direction (a cylinder's region may be the flipped one) stay as they were.
+void refit_region(Hypothesis& h, const perception::Primitive& p_S);
+
 /// Whether a pose X_SE lies in a region (within the tolerances on the displacement d).
 bool in_region(const Tsr& tsr, const Eigen::Isometry3d& X_SE, double tol_m = 1e-6,
                double tol_rad = 1e-6);

@@ -101,6 +101,7 @@ struct Frame {
 
 struct UpdateReport {
   int fused = 0, added = 0, forgotten = 0, hypotheses_added = 0;
+  int merged = 0;                         ///< stored entries folded into another (merge_matching)
   std::map<int, uint32_t> primitive_ids;  ///< the frame's Primitive::id -> PrimitiveEntry::id
 };
 
@@ -148,6 +149,12 @@ class AffordanceMemory {
   void fuse(PrimitiveEntry& e, const perception::Primitive& p_W, double stamp_s) const;
   void forget_unseen(const Frame& f, const std::vector<bool>& seen, UpdateReport& r);
   void update_hypotheses(const Frame& f, UpdateReport& r);
+  /// Entries that fusion has made match each other (a rail first seen in two pieces, then whole)
+  /// become one: the older keeps its id and takes the other's surface and hypotheses.
+  void merge_matching(std::vector<bool>& seen, UpdateReport& r);
+  /// Entry j folded into entry i (i older): surfaces fused by their observations, hypotheses
+  /// moved, a decided verification state kept over an undecided one.
+  void merge_into(size_t i, size_t j, UpdateReport& r);
 
   MemoryOptions options_;
   std::vector<PrimitiveEntry> primitives_;
