@@ -23,6 +23,7 @@
 #include <afford/core/type_registry.hpp>
 
 #include "cli_node.hpp"
+#include "doctor_cmd.hpp"
 #include "ik_cmd.hpp"
 #include "look_cmd.hpp"
 #include "memory_cmd.hpp"
@@ -353,6 +354,7 @@ int main(int argc, char** argv) {
   afford::cli::add_verify_commands(app, rc, g_stop, dds.domain);
   afford::cli::add_memory_commands(app, rc, g_stop, dds.domain);
   afford::cli::add_scenario_commands(app, rc, g_stop, afford::cli::own_bin_dir());
+  afford::cli::add_doctor_command(app, rc);
 
   try {
     app.parse(argc, argv);
@@ -365,7 +367,8 @@ int main(int argc, char** argv) {
   if (app.got_subcommand("robot") || app.got_subcommand("reachability") ||
       app.got_subcommand("perceive") || app.got_subcommand("sim") || app.got_subcommand("ik") ||
       app.got_subcommand("verify") || app.got_subcommand("statechart") ||
-      app.got_subcommand("memory") || app.got_subcommand("scenario")) {
+      app.got_subcommand("memory") || app.got_subcommand("scenario") ||
+      app.got_subcommand("doctor")) {
     return rc;
   }
   return run_dds_command(dds, registry);

@@ -33,8 +33,10 @@ set_tests_properties(format_check PROPERTIES LABELS unit TIMEOUT 120 SKIP_RETURN
 # Hostile inputs (issue 25): malformed clouds, URDFs, maps, charts, scenarios, special files as
 # inputs and outputs, absurd numbers; each must end in a clear error, in bounded time and memory.
 add_test(NAME hostile_inputs_test
-         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/hostile_inputs.py ${CMAKE_BINARY_DIR}/bin)
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/hostile_inputs.py ${CMAKE_BINARY_DIR}/bin
+                 --sanitized=${AFFORD_SANITIZE})
 set_tests_properties(hostile_inputs_test PROPERTIES LABELS fuzz TIMEOUT 180)
+add_subdirectory(fuzz)
 
 # The real test data's manifest and scripts/fetch-test-data.sh (no network: --verify and --from).
 add_test(NAME test_data_manifest_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_data_manifest_test.sh

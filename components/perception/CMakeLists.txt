@@ -5,6 +5,7 @@ find_package(PCL 1.13 REQUIRED COMPONENTS common io filters)
 find_package(Boost REQUIRED)
 
 add_library(afford_perception STATIC src/segmentation.cpp src/cylinders.cpp src/outline.cpp src/io.cpp
+                                     src/cloud_headers.cpp
                                      src/organize.cpp src/params.cpp)
 target_include_directories(afford_perception PUBLIC include)
 target_include_directories(afford_perception SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})

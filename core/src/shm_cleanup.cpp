@@ -61,7 +61,8 @@ std::set<std::string> mapped_files(const fs::path& dir, bool own_maps) {
 
 }  // namespace
 
-CleanReport clean_stale(const std::string& dir, std::chrono::milliseconds min_age, bool own_maps) {
+CleanReport clean_stale(const std::string& dir, std::chrono::milliseconds min_age, bool own_maps,
+                        bool dry_run) {
   // Names as Fast DDS 2.9 makes them: segment "fastrtps_<16 hex>" with lock "_el"; port
   // "fastrtps_port<N>" (lock "_el" / "_sl" where it has one) with semaphore
   // "sem.fastrtps_port<N>_mutex"; data-sharing pools "fast_datasharing_*".
@@ -84,8 +85,15 @@ CleanReport clean_stale(const std::string& dir, std::chrono::milliseconds min_ag
     }
     return false;
   };
+  std::set<std::string> gone;
   const auto remove = [&](const std::string& f) {
-    if (fs::remove(d / f, ec)) report.removed.push_back(f);
+    std::error_code size_ec;
+    const uintmax_t bytes = fs::file_size(d / f, size_ec);
+    if (dry_run ? fs::exists(d / f, ec) : fs::remove(d / f, ec)) {
+      report.removed.push_back(f);
+      if (!size_ec) report.removed_bytes += bytes;
+      gone.insert(f);
+    }
   };
   std::smatch m;
   for (const auto& name : names) {
@@ -103,8 +111,8 @@ CleanReport clean_stale(const std::string& dir, std::chrono::milliseconds min_ag
       if (!names.count(m[1].str()) && !young(d / name, min_age) && !locked(d / name)) remove(name);
     } else if (std::regex_match(name, m, sem_re)) {
       // A port's semaphore: goes with its port, when no one maps it.
-      if (!fs::exists(d / m[1].str()) && !mapped.count(name) && !young(d / name, min_age))
-        remove(name);
+      const bool port_gone = gone.count(m[1].str()) || !fs::exists(d / m[1].str());
+      if (port_gone && !mapped.count(name) && !young(d / name, min_age)) remove(name);
     }
   }
   return report;

@@ -24,5 +24,20 @@ echo "exit codes: talker $rt (SIGINT), listener $rl (SIGTERM)"
 left=$(ls /dev/shm)
 if [ -n "$left" ]; then echo "FAIL: left in /dev/shm:"; echo "$left"; exit 1; fi
 echo "nothing left in /dev/shm"
+# A talker killed with SIGKILL leaves its files: afford doctor reports them (exit 0: a warning),
+# --clean removes them. Their times are set back past the 2 s a starting process is given.
+"$bin/afford-example-talker" --name shm-victim --set rate_hz=200 >"$logs/v.log" 2>&1 & v=$!
+timeout 30 "$bin/afford" topic echo afford/examples/pose -n 1 --wait 20 >/dev/null
+kill -KILL $v; wait $v || true
+[ -n "$(ls /dev/shm)" ] || { echo "FAIL: SIGKILL left nothing to find"; exit 1; }
+touch -d '1 minute ago' /dev/shm/*
+"$bin/afford" doctor >"$logs/doctor.txt" || { echo "FAIL: doctor failed"; cat "$logs/doctor.txt"; exit 1; }
+cat "$logs/doctor.txt"
+grep -q '^warn  /dev/shm: [0-9]* files of dead processes' "$logs/doctor.txt" ||
+  { echo "FAIL: doctor did not report the leftovers"; exit 1; }
+"$bin/afford" doctor --clean | grep '/dev/shm: removed'
+left=$(ls /dev/shm)
+if [ -n "$left" ]; then echo "FAIL: left after doctor --clean:"; echo "$left"; exit 1; fi
+echo "doctor --clean left nothing"
 INNER
 echo "1 passed, 0 failed"

@@ -19,6 +19,7 @@ Exit 0 when every case ends as marked; 1 with a line per failing case otherwise.
 import argparse
 import fcntl
 import os
+import re
 import resource
 import shutil
 import signal
@@ -44,10 +45,21 @@ JOINT = ('<joint name="j{n}" type="revolute"><parent link="{p}"/><child link="{c
 STOP_WITHIN_S = 1.0  # a process told to stop (SIGTERM) while it loads ends within this
 
 
+def valid_at_most_input(text):
+    """`afford perceive`'s "N points (W x H), M valid": M <= N."""
+    m = re.search(r"(\d+) points \(\d+ x \d+\), (\d+) valid", text)
+    if not m:
+        return "no 'N points (W x H), M valid' line"
+    if int(m.group(2)) > int(m.group(1)):
+        return "%s valid of %s input points" % (m.group(2), m.group(1))
+    return None
+
+
 class Case:
     def __init__(self, name, argv, expect, names=None, check=None, timeout=TIMEOUT_S,
-                 stop_after=None):
+                 stop_after=None, out_check=None):
         self.name, self.argv, self.expect = name, argv, expect
+        self.out_check = out_check
         self.names = names  # a file the error message must name
         self.check = check  # after the run: a function returning an error text or None
         self.timeout = timeout
@@ -151,6 +163,21 @@ def cases(bin_dir, d):
     out.append(Case("ply without end_header", [afford, "perceive", p], "invalid", names=p))
     p = link("zero.pcd", "/dev/zero")
     out.append(Case("/dev/zero as a cloud", [afford, "perceive", p], "invalid", names=p))
+    # Passed silently: trailing data (PCL pads binary files to a page: real ones end 3.9 KB after
+    # the last point), a corrupt LZF block, an ascii body longer than its POINTS.
+    p = write("trailing.pcd", pcd(1, 1, 1, body=b"\0" * (12 + 5000)))
+    out.append(Case("pcd trailing binary data", [afford, "perceive", p], "invalid", names=p))
+    p = write("trailing-ascii.pcd", pcd(1, 1, 1, data="ascii", body=b"0 0 1\n1 1 1\n"))
+    out.append(Case("pcd trailing ascii lines", [afford, "perceive", p], "invalid", names=p))
+    lzf = bytes([0xE0, 0xFF, 0x10]) + bytes([8]) + b"\0" * 9  # a back reference before the start
+    p = write("bad-lzf.pcd", pcd(1, 1, 1, data="binary_compressed",
+                                 body=struct.pack("<II", len(lzf), 12) + lzf))
+    out.append(Case("pcd corrupt compressed data", [afford, "perceive", p], "invalid", names=p))
+    # An unorganized cloud: at most its own points are valid (its range image reported more).
+    rows = b"".join(b"%.3f %.3f 1.5\n" % (0.01 * (i % 20), 0.01 * (i // 20)) for i in range(400))
+    p = write("unorganized.pcd", pcd(400, 1, 400, data="ascii", body=rows))
+    out.append(Case("unorganized cloud: valid <= input", [afford, "perceive", p], "valid",
+                    out_check=valid_at_most_input))
 
     # URDFs: nesting that overflowed the parser's stack, a long chain (was quadratic), bad numbers.
     robot = [afford, "robot", "info"]
@@ -158,6 +185,21 @@ def cases(bin_dir, d):
     out.append(Case("urdf nested 40000 deep", robot + [p], "invalid", names=p))
     p = write("chain.urdf", urdf_chain(50000))
     out.append(Case("urdf chain of 50000 links", robot + [p], "valid", timeout=20))
+    # Two parents of one link, a cycle beside the tree, an inertial urdfdom could not read.
+    two = urdf_chain(3).replace(b"</robot>", JOINT.format(n=9, p="l0", c="l2", a="0 0 1").encode() +
+                                b"</robot>")
+    p = write("two-parents.urdf", two)
+    out.append(Case("urdf link with two parents", robot + [p], "invalid", names=p))
+    cyc = urdf_chain(2).replace(b"</robot>", (LINK.format(n="a", m="1", c="") +
+                                               LINK.format(n="b", m="1", c="") +
+                                               JOINT.format(n=7, p="a", c="b", a="0 0 1") +
+                                               JOINT.format(n=8, p="b", c="a", a="0 0 1") +
+                                               "</robot>").encode())
+    p = write("cycle.urdf", cyc)
+    out.append(Case("urdf cycle beside the tree", robot + [p], "invalid", names=p))
+    p = write("nan-mass-origin.urdf", urdf_chain(3, mass="nan").replace(
+        b"<mass", b'<origin xyz="0 0 0"/><mass'))
+    out.append(Case("urdf nan mass after an origin", robot + [p], "invalid", names=p))
     for what, kw in [("nan mass", {"mass": "nan"}), ("inf mass", {"mass": "inf"}),
                      ("zero axis", {"axis": "0 0 0"}), ("huge axis", {"axis": "1e200 1e200 0"}),
                      ("negative box", {"collision": '<collision><geometry><box size="-1 1 1"/>'
@@ -289,9 +331,22 @@ def cases(bin_dir, d):
 
 # ---------------------------------------------------------------------------------- the runner
 
+SANITIZED = False  # --sanitized: AddressSanitizer maps terabytes of shadow, so RLIMIT_AS cannot hold
+
+
 def limit_memory():
-    resource.setrlimit(resource.RLIMIT_AS, (MEMORY_BYTES, MEMORY_BYTES))
+    if not SANITIZED:
+        resource.setrlimit(resource.RLIMIT_AS, (MEMORY_BYTES, MEMORY_BYTES))
     resource.setrlimit(resource.RLIMIT_CORE, (0, 0))
+
+
+def sanitizer_env(env):
+    """Under AddressSanitizer the same bound as its own limit on the resident set."""
+    if not SANITIZED:
+        return env
+    opts = env.get("ASAN_OPTIONS", "")
+    limit = "hard_rss_limit_mb=%d" % (MEMORY_BYTES >> 20)
+    return dict(env, ASAN_OPTIONS=(opts + ":" if opts else "") + limit)
 
 
 def run_stopped(case, env):
@@ -342,8 +397,8 @@ def run(case, env):
             return "exit %d (not an error code): %s" % (p.returncode, last), dt
         if case.names and os.path.basename(case.names) not in text:
             return "the message does not name %s: %s" % (os.path.basename(case.names), last), dt
-    if case.check:
-        why = case.check()
+    for why in (case.check() if case.check else None,
+                case.out_check(text) if case.out_check else None):
         if why:
             return why, dt
     return None, dt
@@ -367,11 +422,15 @@ def main():
     ap.add_argument("--only", default="")
     ap.add_argument("--list", action="store_true")
     ap.add_argument("--keep", help="make the corpus in DIR and keep it")
+    ap.add_argument("--sanitized", default="",
+                    help="the build's AFFORD_SANITIZE (address: the memory bound is ASan's)")
     a = ap.parse_args()
+    global SANITIZED
+    SANITIZED = "address" in a.sanitized
     d = a.keep or tempfile.mkdtemp(prefix="afford-fuzz-")
     os.makedirs(d, exist_ok=True)
     domain, _lock = claim_domain()
-    env = dict(os.environ, AFFORD_DOMAIN=str(domain))
+    env = sanitizer_env(dict(os.environ, AFFORD_DOMAIN=str(domain)))
     failed = 0
     try:
         all_cases = [c for c in cases(a.bin_dir, d) if a.only in c.name]

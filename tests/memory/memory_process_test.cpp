@@ -142,7 +142,11 @@ TEST(MemoryProcess, BeliefAcrossFramesWithVerificationFedBack) {
   EXPECT_EQ(h2->verification(), "rejected");
   EXPECT_EQ(h2->last_reason(), "gives way");
   EXPECT_GT(h2->observations(), h1->observations());
-  const auto p = proposals.wait([&](const auto& m) { return m.header().seq() > 0; }, 10s);
+  // The proposals of a frame fused after b2 went out (the result applied): a later stamp. Those
+  // held now may be of a frame before the result (seen under load).
+  const int64_t b2_ns = afford::msg::to_ns(b2->header().stamp());
+  const auto p = proposals.wait(
+      [&](const auto& m) { return afford::msg::to_ns(m.header().stamp()) > b2_ns; }, 10s);
   ASSERT_TRUE(p);
   for (const auto& x : p->hypotheses()) {
     EXPECT_NE(x.id(), id) << "a rejected hypothesis is proposed again";

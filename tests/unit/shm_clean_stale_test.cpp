@@ -60,8 +60,14 @@ TEST(ShmCleanup, RemovesOnlyWhatDeadOwnersLeft) {
   ASSERT_GE(fd, 0);
   ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
 
+  // A dry run (afford doctor) names what the cleaning takes, and takes nothing.
+  const auto dry = afford::shm::clean_stale(d.path.string(), std::chrono::milliseconds(60000), true,
+                                            /*dry_run=*/true);
+  for (const auto& f : dry.removed) EXPECT_TRUE(d.has(f)) << f << " was removed by a dry run";
   const auto r = afford::shm::clean_stale(d.path.string(), std::chrono::milliseconds(60000));
   ::close(fd);
+  EXPECT_EQ(dry.removed.size(), r.removed.size());
+  EXPECT_EQ(dry.removed_bytes, r.removed_bytes);
 
   std::vector<std::string> removed = r.removed;
   std::sort(removed.begin(), removed.end());

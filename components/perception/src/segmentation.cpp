@@ -6,6 +6,7 @@
 #include <limits>
 #include <numbers>
 #include <numeric>
+#include <optional>
 #include <unordered_map>
 
 #include <fmt/format.h>
@@ -128,6 +129,24 @@ void check_input(const Cloud& input, const Eigen::Vector3d& up_in) {
   }
 }
 
+// The range of a point the segmentation uses (finite, not (0, 0, 0), within the range limits),
+// seen from the viewpoint; nullopt for any other.
+std::optional<float> usable_range(const Eigen::Vector3f& p, const Eigen::Vector3f& viewpoint_S,
+                                  const SegmentationParams& P) {
+  if (!perception::valid(p)) return std::nullopt;
+  const float r = (p - viewpoint_S).norm();
+  if (r < P.min_range_m || r > P.max_range_m) return std::nullopt;
+  return r;
+}
+
+// An unorganized cloud's usable points: its own, not the range image's pixels (a pixel may hold
+// an interpolated point: 460 of 400 input points were reported valid).
+int usable_points(const Cloud& c, const SegmentationParams& P) {
+  return static_cast<int>(std::count_if(c.points_S.begin(), c.points_S.end(), [&](const auto& p) {
+    return usable_range(p, c.viewpoint_S, P).has_value();
+  }));
+}
+
 }  // namespace
 
 // The segmenter's scratch data (reused from call to call) and the stages that fill it.
@@ -146,12 +165,10 @@ struct Segmenter::Scratch {
     range.assign(g.N, 0.0f);
     int n_valid = 0;
     for (size_t i = 0; i < g.N; ++i) {
-      const Eigen::Vector3f& p = g.pts()[i];
-      if (!perception::valid(p)) continue;
-      const float r = (p - g.cloud->viewpoint_S).norm();
-      if (r < P.min_range_m || r > P.max_range_m) continue;
+      const auto r = usable_range(g.pts()[i], g.cloud->viewpoint_S, P);
+      if (!r) continue;
       valid[i] = 1;
-      range[i] = r;
+      range[i] = *r;
       ++n_valid;
     }
     return n_valid;
@@ -522,6 +539,7 @@ SegmentationResult Segmenter::segment(const Cloud& input, const Eigen::Vector3d&
   const Grid g(*cloud, P.cell_px);
   Scratch& S = *scratch_;
   res.valid_points = S.mark_valid(g, P);
+  if (!input.organized()) res.valid_points = std::min(res.valid_points, usable_points(input, P));
   res.width = cloud->width;
   res.height = cloud->height;
   if (res.valid_points == 0) {

@@ -307,6 +307,15 @@ ReachabilityMap ReachabilityMap::load(const std::string& path) {
   in.read(reinterpret_cast<char*>(buf.data()), static_cast<std::streamsize>(size));
   if (static_cast<uintmax_t>(in.gcount()) != size)
     throw MapError(fmt::format("{}: read {} of its {} bytes", path, in.gcount(), size));
+  return from_bytes(buf, path);
+}
+
+uint64_t ReachabilityMap::checksum(const uint8_t* data, std::size_t bytes) {
+  return fnv1a(data, bytes);
+}
+
+ReachabilityMap ReachabilityMap::from_bytes(const std::vector<uint8_t>& buf,
+                                            const std::string& path) {
   if (buf.size() < 8 + 4 + 4 + 8 || std::memcmp(buf.data(), kMagic, 8) != 0) {
     throw MapError(fmt::format("{}: not an afford reachability map (bad magic)", path));
   }
@@ -324,21 +333,20 @@ ReachabilityMap ReachabilityMap::load(const std::string& path) {
   for (uint32_t i = 0; i < hlen; ++i) r.u8();
   const uint64_t raw = r.u64();
   const uint64_t zn = r.u64();
-  if (zn + 8 != buf.size() - r.pos()) {
+  if (zn > buf.size() || zn + 8 != buf.size() - r.pos()) {
     throw MapError(fmt::format(
         "{}: truncated or extended file ({} bytes of payload and checksum expected, {} present)",
-        path, zn + 8, buf.size() - r.pos()));
+        path, zn, buf.size() - r.pos()));
   }
   const std::size_t payload = r.pos();
   uint64_t stored;
   std::memcpy(&stored, buf.data() + payload + zn, 8);
   if (stored != fnv1a(buf.data(), payload + zn))
     throw MapError(fmt::format("{}: checksum mismatch: the file is corrupted", path));
+  const std::size_t cells = Grid(header.grid).size();  // before allocating them
+  if (raw != cells)
+    throw MapError(fmt::format("{}: payload of {} cells for a grid of {}", path, raw, cells));
   ReachabilityMap m(std::move(header));
-  if (raw != m.cells_.size()) {
-    throw MapError(
-        fmt::format("{}: payload of {} cells for a grid of {}", path, raw, m.cells_.size()));
-  }
   const std::size_t got =
       ZSTD_decompress(m.cells_.data(), m.cells_.size(), buf.data() + payload, zn);
   if (ZSTD_isError(got) || got != raw) throw MapError(fmt::format("{}: corrupted payload", path));

@@ -3,7 +3,9 @@
 #include <cmath>
 #include <cstdlib>
 #include <functional>
+#include <map>
 #include <mutex>
+#include <set>
 
 #include <console_bridge/console.h>
 #include <fmt/format.h>
@@ -19,8 +21,10 @@ class CollectingHandler : public console_bridge::OutputHandler {
  public:
   void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
     if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) messages.push_back(text);
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) errors.push_back(text);
   }
   std::vector<std::string> messages;
+  std::vector<std::string> errors;  // some of them urdfdom logs and goes on without the part
 };
 
 std::mutex g_parse_mutex;  // console_bridge's handler is global
@@ -80,18 +84,50 @@ int too_deep_at_line(const std::string& xml) {
   return 0;
 }
 
+// One tree: every link a child of at most one joint (urdfdom keeps the last parent and lists the
+// child under both, so the link came twice), and every link reached from the root (a cycle or a
+// second tree beside it was dropped without a word).
+void check_tree(const urdf::ModelInterface& urdf, const std::string& source) {
+  std::map<std::string, std::string> parent_joint;  // child link -> joint
+  for (const auto& [name, j] : urdf.joints_) {
+    const auto [it, fresh] = parent_joint.emplace(j->child_link_name, name);
+    if (!fresh)
+      throw ModelError(fmt::format("{}: link '{}' has two parents (joints '{}' and '{}')", source,
+                                   j->child_link_name, it->second, name));
+  }
+  std::set<std::string> reached;
+  std::vector<urdf::LinkConstSharedPtr> stack{urdf.getRoot()};
+  while (!stack.empty() && stack.back()) {
+    const auto l = stack.back();
+    stack.pop_back();
+    reached.insert(l->name);
+    for (const auto& c : l->child_links) stack.push_back(c);
+  }
+  std::vector<std::string> apart;
+  for (const auto& [name, l] : urdf.links_)
+    if (!reached.count(name)) apart.push_back(name);
+  if (!apart.empty())
+    throw ModelError(fmt::format(
+        "{}: links not connected to the root '{}' (a cycle, or a second tree): {}", source,
+        urdf.getRoot() ? urdf.getRoot()->name : std::string("?"), fmt::join(apart, ", ")));
+}
+
 urdf::ModelInterfaceSharedPtr parse_urdf(const std::string& xml, const std::string& source) {
   std::lock_guard lock(g_parse_mutex);
   CollectingHandler handler;
   console_bridge::useOutputHandler(&handler);
   urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(xml);
   console_bridge::restorePreviousOutputHandler();
-  if (!urdf) {
+  // An <inertial> whose mass is "nan" is logged and dropped (the link weighed nothing): an
+  // error urdfdom went on after is an error here.
+  if (!urdf || !handler.errors.empty()) {
     std::string why;
-    for (const auto& m : handler.messages) why += (why.empty() ? "" : "; ") + m;
+    for (const auto& m : urdf ? handler.errors : handler.messages)
+      why += (why.empty() ? "" : "; ") + m;
     throw ModelError(
         fmt::format("{}: not a valid URDF: {}", source, why.empty() ? "parse error" : why));
   }
+  check_tree(*urdf, source);
   return urdf;
 }
 

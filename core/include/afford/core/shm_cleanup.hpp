@@ -14,7 +14,8 @@
 namespace afford::shm {
 
 struct CleanReport {
-  std::vector<std::string> removed;  // file names (without the directory)
+  std::vector<std::string> removed;  // file names (without the directory); dry run: would be
+  uint64_t removed_bytes = 0;        // their sizes
   int segments_in_use = 0;           // locks held by a living process
 };
 
@@ -25,10 +26,10 @@ struct CleanReport {
 /// own_maps: whether this process's own mappings count as use. Fast DDS keeps the segments of the
 /// peers it talked to mapped until the process ends, also after its participants are deleted: a
 /// process that has deleted all of its participants (the scenario launcher at its end) passes
-/// false.
+/// false. dry_run: reports what it would remove and removes nothing (`afford doctor`).
 CleanReport clean_stale(const std::string& dir = "/dev/shm",
                         std::chrono::milliseconds min_age = std::chrono::milliseconds(2000),
-                        bool own_maps = true);
+                        bool own_maps = true, bool dry_run = false);
 
 /// Bytes a new file in `dir` can still take (statvfs); nullopt where `dir` cannot be examined.
 std::optional<uint64_t> available_bytes(const std::string& dir = "/dev/shm");

@@ -111,6 +111,8 @@ struct SegmentationTiming {
 struct SegmentationResult {
   std::vector<Primitive> primitives;  ///< planes first (largest first), then cylinders
   int input_points = 0;
+  /// Input points the segmentation used (finite, not (0, 0, 0), within the range limits); for an
+  /// unorganized cloud at most those of its range image's pixels that hold one.
   int valid_points = 0;
   /// Per point of the segmented (organized) cloud: index into primitives, or -1.
   std::vector<int32_t> labels;

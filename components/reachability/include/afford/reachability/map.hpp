@@ -95,6 +95,10 @@ class ReachabilityMap {
   void save(const std::string& path) const;
   /// Reads a file; throws MapError on a missing, truncated, corrupted or foreign file.
   static ReachabilityMap load(const std::string& path);
+  /// The same from a file's bytes (`name` for the messages; the fuzz target's entry).
+  static ReachabilityMap from_bytes(const std::vector<uint8_t>& file, const std::string& name);
+  /// The checksum that ends a map file (FNV-1a, 64 bit, over every byte before it).
+  static uint64_t checksum(const uint8_t* data, std::size_t bytes);
 
  private:
   MapHeader header_;
