@@ -335,7 +335,8 @@ ReachabilityMap ReachabilityMap::from_bytes(const std::vector<uint8_t>& buf,
   const uint64_t zn = r.u64();
   if (zn > buf.size() || zn + 8 != buf.size() - r.pos()) {
     throw MapError(fmt::format(
-        "{}: truncated or extended file ({} bytes of payload and checksum expected, {} present)",
+        "{}: truncated or extended file ({} bytes of payload and 8 of checksum expected, {} "
+        "present)",
         path, zn, buf.size() - r.pos()));
   }
   const std::size_t payload = r.pos();

@@ -112,6 +112,16 @@ void check_tree(const urdf::ModelInterface& urdf, const std::string& source) {
         urdf.getRoot() ? urdf.getRoot()->name : std::string("?"), fmt::join(apart, ", ")));
 }
 
+// The links of a cycle own each other (urdfdom's child links are shared pointers): a refused
+// model lets go of them, or it outlives the error (LeakSanitizer found it through fuzz_urdf).
+void release_links(const urdf::ModelInterfaceSharedPtr& urdf) {
+  if (!urdf) return;
+  for (const auto& [name, l] : urdf->links_) {
+    l->child_links.clear();
+    l->child_joints.clear();
+  }
+}
+
 urdf::ModelInterfaceSharedPtr parse_urdf(const std::string& xml, const std::string& source) {
   std::lock_guard lock(g_parse_mutex);
   CollectingHandler handler;
@@ -124,10 +134,16 @@ urdf::ModelInterfaceSharedPtr parse_urdf(const std::string& xml, const std::stri
     std::string why;
     for (const auto& m : urdf ? handler.errors : handler.messages)
       why += (why.empty() ? "" : "; ") + m;
+    release_links(urdf);
     throw ModelError(
         fmt::format("{}: not a valid URDF: {}", source, why.empty() ? "parse error" : why));
   }
-  check_tree(*urdf, source);
+  try {
+    check_tree(*urdf, source);
+  } catch (const ModelError&) {
+    release_links(urdf);
+    throw;
+  }
   return urdf;
 }
 
