@@ -1,6 +1,11 @@
 # Warnings are errors on our own code only; generated code and third-party headers are not ours to fix.
 function(afford_target_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Werror)
+  # GCC 12's -Wmaybe-uninitialized is wrong under -fsanitize=address (std::regex's automaton, in
+  # libstdc++'s own headers); the sanitizer itself checks what the warning guesses at.
+  if(AFFORD_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized)
+  endif()
 endfunction()
 
 # Sanitizers on every target (ours and the generated code; docs/testing.md "Sanitizers"):

@@ -297,7 +297,8 @@ def cases(bin_dir, d):
     for what, line in [("backoff 1e-9 s", "backoff_s: [1e-9, 1e-9]"),
                        ("backoff 1e308 s", "backoff_s: [1e308, 1e308]"),
                        ("a million restarts", "max_restarts: 1000000"),
-                       ("restarts 1e308", "max_restarts: 1e308")]:
+                       ("restarts 1e308", "max_restarts: 1e308"),
+                       ("task: maybe", "task: maybe")]:
         p = write("scn-%s.yaml" % what.replace(" ", "-"), (
             "scenario: fuzz\ncomponents:\n  - name: a\n    executable: afford-example-talker\n"
             "    restart: always\n    %s\n" % line).encode())
@@ -310,6 +311,13 @@ def cases(bin_dir, d):
 
     # Numbers: joint values and gravity that overflow, thresholds that are NaN.
     urdf = os.path.join(os.path.dirname(models), "armar4_like.urdf")
+    # A description without an end effector's link: yaml-cpp said "invalid node; first invalid
+    # key: "link"", naming no file.
+    with open(models) as f:
+        desc = f.read().replace("    link: l_tcp", "    #", 1)
+    p = write("no-link.yaml", desc.replace("urdf: armar4_like.urdf", "urdf: " + urdf).encode())
+    out.append(Case("description without an end effector's link",
+                    [afford, "robot", "info", urdf, "-d", p], "invalid", names=p))
     out.append(Case("fk --q joint=1e308", [afford, "robot", "fk", urdf, "-d", models, "--q",
                                            "neck_pitch=1e308", "--frame", "head_camera"],
                     "invalid"))

@@ -310,8 +310,9 @@ Component parse_component(const std::string& file, const YAML::Node& n, const Sc
   }
   if (n["env"]) c.env = scalar_map(file, n["env"], "env");
   if (n["after"]) c.after = texts(file, n["after"], "after");
-  if (n["task"]) c.task = n["task"].as<bool>();
-  if (n["ends_scenario"]) c.ends_scenario = n["ends_scenario"].as<bool>();
+  if (n["task"]) c.task = y::boolean<ScenarioError>(file, n["task"], "task");
+  if (n["ends_scenario"])
+    c.ends_scenario = y::boolean<ScenarioError>(file, n["ends_scenario"], "ends_scenario");
   parse_restart_policy(file, n, c);
   return c;
 }

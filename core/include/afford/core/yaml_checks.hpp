@@ -19,6 +19,8 @@ namespace afford::yaml {
 
 template <class Error>
 [[noreturn]] void fail(const std::string& file, const YAML::Node& n, const std::string& what) {
+  // A key that is not there has no line: yaml-cpp's Mark() would throw "invalid node" instead.
+  if (!n.IsDefined()) throw Error(fmt::format("{}: {} (the key is missing)", file, what));
   throw Error(fmt::format("{}:{}: {}", file, n.Mark().line + 1, what));
 }
 
@@ -94,6 +96,14 @@ Eigen::Vector3d vec3(const std::string& file, const YAML::Node& n, const std::st
     v[i] = x;
   }
   return v;
+}
+
+template <class Error>
+bool boolean(const std::string& file, const YAML::Node& n, const std::string& what) {
+  bool b;
+  if (!n || !n.IsScalar() || !YAML::convert<bool>::decode(n, b))
+    fail<Error>(file, n, fmt::format("{} must be true or false", what));  // not "bad conversion"
+  return b;
 }
 
 template <class Error>
