@@ -16,6 +16,11 @@ if(AFFORD_SANITIZE)
   add_compile_options(-fsanitize=${AFFORD_SANITIZE} -fno-sanitize-recover=all
                       -fno-omit-frame-pointer)
   add_link_options(-fsanitize=${AFFORD_SANITIZE})
+  # Under ASan, Eigen stops trusting glibc's 16-byte-aligned malloc and offsets its blocks by hand;
+  # PCL (not instrumented, built the usual way) then frees such a block with free(): ASan reports
+  # "free on address which was not malloc()-ed" in pcl::RangeImage. Keep the layout the libraries
+  # were built with.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
 # libFuzzer targets (tests/fuzz, scripts/fuzz-nightly.sh): clang only, with AddressSanitizer and

@@ -348,13 +348,20 @@ def limit_memory():
     resource.setrlimit(resource.RLIMIT_CORE, (0, 0))
 
 
+SANITIZER_EXIT = 86  # a sanitizer's report exits with this: not an error code, so a case fails
+
+
 def sanitizer_env(env):
-    """Under AddressSanitizer the same bound as its own limit on the resident set."""
+    """Under AddressSanitizer the same bound as its own limit on the resident set, and a report's
+    exit code that no case accepts (ASan's default, 1, is one of ERROR_CODES)."""
     if not SANITIZED:
         return env
-    opts = env.get("ASAN_OPTIONS", "")
-    limit = "hard_rss_limit_mb=%d" % (MEMORY_BYTES >> 20)
-    return dict(env, ASAN_OPTIONS=(opts + ":" if opts else "") + limit)
+    def more(name, opts):
+        old = env.get(name, "")
+        return (old + ":" if old else "") + opts
+    return dict(env, ASAN_OPTIONS=more("ASAN_OPTIONS", "hard_rss_limit_mb=%d:exitcode=%d" % (
+        MEMORY_BYTES >> 20, SANITIZER_EXIT)),
+        UBSAN_OPTIONS=more("UBSAN_OPTIONS", "exitcode=%d" % SANITIZER_EXIT))
 
 
 def run_stopped(case, env):

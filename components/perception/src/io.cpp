@@ -5,8 +5,6 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
-#include <map>
-#include <sstream>
 
 #include <fmt/format.h>
 #include <pcl/io/pcd_io.h>
