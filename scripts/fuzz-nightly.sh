@@ -7,6 +7,8 @@
 # FUZZ_TARGETS="urdf map" runs some of them.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+command -v clang++-14 >/dev/null ||
+  { echo "fuzz-nightly: needs clang-14 (apt-get install clang-14 libclang-rt-14-dev)"; exit 2; }
 seconds=${FUZZ_SECONDS:-60}
 targets=${FUZZ_TARGETS:-cloud_headers map urdf expression}
 mkdir -p build-fuzz
