@@ -18,8 +18,6 @@ namespace {
 
 constexpr const char* kShmDir = "/dev/shm";
 constexpr double kMiB = 1024.0 * 1024.0;
-// What one participant's segment and ports take (core/src/node.cpp asks for the same room).
-constexpr uint64_t kShmPortsRoomBytes = 1u << 20;
 
 struct Findings {
   int failed = 0, warned = 0;
@@ -52,7 +50,7 @@ void check_environment(Findings& f, TransportOptions& t) {
 
 void check_shm(Findings& f, const TransportOptions& t, bool clean) {
   if (!t.shm) return;
-  const auto left = shm::clean_stale(kShmDir, std::chrono::milliseconds(2000), true, !clean);
+  const auto left = shm::clean_stale(kShmDir, shm::kYoungFileAge, true, !clean);
   if (left.removed.empty()) {
     f.ok(fmt::format("{}: no files of dead processes ({} segments in use)", kShmDir,
                      left.segments_in_use));
@@ -66,7 +64,7 @@ void check_shm(Findings& f, const TransportOptions& t, bool clean) {
                     kShmDir, left.removed.size(), left.removed_bytes / kMiB));
   }
   const auto room = shm::available_bytes(kShmDir);
-  const uint64_t need = uint64_t{t.shm_segment_bytes} + kShmPortsRoomBytes;
+  const uint64_t need = t.shm_room_bytes();
   if (!room)
     f.fail(fmt::format("{}: cannot be examined: shared memory will fail", kShmDir));
   else if (*room < need)

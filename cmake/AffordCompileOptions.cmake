@@ -8,10 +8,24 @@ function(afford_target_warnings target)
   endif()
 endfunction()
 
+# libFuzzer targets (tests/fuzz, scripts/fuzz-nightly.sh): clang only, with AddressSanitizer and
+# UndefinedBehaviorSanitizer unless AFFORD_SANITIZE says otherwise.
+option(AFFORD_FUZZ "Build the libFuzzer targets (clang: -DCMAKE_CXX_COMPILER=clang++-14)" OFF)
+if(AFFORD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "AFFORD_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++-14 "
+                        "-DCMAKE_C_COMPILER=clang-14")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 # Sanitizers on every target (ours and the generated code; docs/testing.md "Sanitizers"):
 # -DAFFORD_SANITIZE=address,undefined. A report aborts the process (no recovery), so a test whose
 # process reports fails. Use a build folder of its own (build-asan): the flags change every object.
 set(AFFORD_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined")
+if(AFFORD_FUZZ AND NOT AFFORD_SANITIZE)
+  set(AFFORD_SANITIZE address,undefined)
+endif()
 if(AFFORD_SANITIZE)
   add_compile_options(-fsanitize=${AFFORD_SANITIZE} -fno-sanitize-recover=all
                       -fno-omit-frame-pointer)
@@ -21,21 +35,4 @@ if(AFFORD_SANITIZE)
   # "free on address which was not malloc()-ed" in pcl::RangeImage. Keep the layout the libraries
   # were built with.
   add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
-endif()
-
-# libFuzzer targets (tests/fuzz, scripts/fuzz-nightly.sh): clang only, with AddressSanitizer and
-# UndefinedBehaviorSanitizer unless AFFORD_SANITIZE says otherwise.
-option(AFFORD_FUZZ "Build the libFuzzer targets (clang: -DCMAKE_CXX_COMPILER=clang++-14)" OFF)
-if(AFFORD_FUZZ)
-  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
-    message(FATAL_ERROR "AFFORD_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++-14 "
-                        "-DCMAKE_C_COMPILER=clang-14")
-  endif()
-  if(NOT AFFORD_SANITIZE)
-    set(AFFORD_SANITIZE address,undefined)
-    add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
-                        -fno-omit-frame-pointer)
-    add_link_options(-fsanitize=address,undefined)
-  endif()
-  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()

@@ -236,7 +236,6 @@ namespace {
 // crash at start (seen with a 16 MiB /dev/shm; Docker's default is 64 MiB). Its ports take a
 // few 52 KiB files per host more: 1 MiB of room beyond the segment covers them.
 constexpr const char* kShmDir = "/dev/shm";
-constexpr uint64_t kShmPortsRoomBytes = 1u << 20;
 
 // Serialises "is there room?" and the creation of the segment among the processes that share one
 // /dev/shm (a flock on the directory itself: nothing is left behind), so that two starting at once
@@ -278,7 +277,7 @@ class ShmRoomLock {
 // the problem when shared memory is the only transport. Called under a ShmRoomLock held until the
 // segment exists.
 void fit_shared_memory(TransportOptions& t, const std::string& name) {
-  const uint64_t need = uint64_t{t.shm_segment_bytes} + kShmPortsRoomBytes;
+  const uint64_t need = t.shm_room_bytes();
   const auto cleaned = shm::clean_stale(kShmDir);
   if (!cleaned.removed.empty())
     AFFORD_LOG_INFO("{}: removed {} files that dead processes left in {}", name,

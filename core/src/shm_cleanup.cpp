@@ -6,6 +6,7 @@
 #include <sys/statvfs.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -85,14 +86,12 @@ CleanReport clean_stale(const std::string& dir, std::chrono::milliseconds min_ag
     }
     return false;
   };
-  std::set<std::string> gone;
   const auto remove = [&](const std::string& f) {
     std::error_code size_ec;
     const uintmax_t bytes = fs::file_size(d / f, size_ec);
     if (dry_run ? fs::exists(d / f, ec) : fs::remove(d / f, ec)) {
       report.removed.push_back(f);
       if (!size_ec) report.removed_bytes += bytes;
-      gone.insert(f);
     }
   };
   std::smatch m;
@@ -111,7 +110,10 @@ CleanReport clean_stale(const std::string& dir, std::chrono::milliseconds min_ag
       if (!names.count(m[1].str()) && !young(d / name, min_age) && !locked(d / name)) remove(name);
     } else if (std::regex_match(name, m, sem_re)) {
       // A port's semaphore: goes with its port, when no one maps it.
-      const bool port_gone = gone.count(m[1].str()) || !fs::exists(d / m[1].str());
+      // (A dry run leaves the port there: it counts as gone when this pass would remove it.)
+      const bool port_gone = std::find(report.removed.begin(), report.removed.end(), m[1].str()) !=
+                                 report.removed.end() ||
+                             !fs::exists(d / m[1].str());
       if (port_gone && !mapped.count(name) && !young(d / name, min_age)) remove(name);
     }
   }

@@ -19,6 +19,10 @@ struct CleanReport {
   int segments_in_use = 0;           // locks held by a living process
 };
 
+/// Files younger than this are taken to be in use: a starting process creates a file a moment
+/// before it maps or locks it.
+inline constexpr std::chrono::milliseconds kYoungFileAge{2000};
+
 /// Removes the segments, ports, semaphores and data-sharing pools no living process uses from
 /// `dir`. Files younger than `min_age` are left: a starting process creates a file a moment
 /// before it maps or locks it (and a file in use is written, which keeps its time recent).
@@ -28,8 +32,8 @@ struct CleanReport {
 /// process that has deleted all of its participants (the scenario launcher at its end) passes
 /// false. dry_run: reports what it would remove and removes nothing (`afford doctor`).
 CleanReport clean_stale(const std::string& dir = "/dev/shm",
-                        std::chrono::milliseconds min_age = std::chrono::milliseconds(2000),
-                        bool own_maps = true, bool dry_run = false);
+                        std::chrono::milliseconds min_age = kYoungFileAge, bool own_maps = true,
+                        bool dry_run = false);
 
 /// Bytes a new file in `dir` can still take (statvfs); nullopt where `dir` cannot be examined.
 std::optional<uint64_t> available_bytes(const std::string& dir = "/dev/shm");

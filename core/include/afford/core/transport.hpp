@@ -28,6 +28,9 @@ struct TransportOptions {
   /// UDP socket buffers; 4 MiB is the kernel's default maximum (net.core.rmem_max) here.
   uint32_t udp_buffer_bytes = 4u << 20;
 
+  /// What one participant takes in /dev/shm: its segment and about 1 MiB of ports.
+  uint64_t shm_room_bytes() const { return uint64_t{shm_segment_bytes} + (1u << 20); }
+
   /// The defaults overridden by AFFORD_TRANSPORT ("shm,udp", "udp", "shm"), AFFORD_INTERFACES
   /// (comma-separated addresses), AFFORD_PEERS (comma-separated) and AFFORD_SHM_SEGMENT_MB.
   /// Throws std::invalid_argument naming the variable on a malformed value.
