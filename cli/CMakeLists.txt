@@ -1,5 +1,5 @@
 # The `afford` command-line tool.
-add_library(afford_cli_support STATIC yaml_print.cpp)
+add_library(afford_cli_support STATIC yaml_print.cpp suggest.cpp)
 target_link_libraries(afford_cli_support PUBLIC nlohmann_json::nlohmann_json)
 target_include_directories(afford_cli_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 afford_target_warnings(afford_cli_support)
@@ -8,3 +8,5 @@ add_executable(afford main.cpp robot_cmd.cpp reachability_cmd.cpp perception_cmd
                scenario_install.cpp)
 target_link_libraries(afford PRIVATE afford_cli_support afford_core afford_statechart afford_robot afford_reachability afford_perception_msg afford_affordances_msg afford_ik afford_perception_sim afford_scenario CLI11::CLI11 nlohmann_json::nlohmann_json)
 afford_target_warnings(afford)
+target_compile_definitions(afford PRIVATE AFFORD_VERSION="${PROJECT_VERSION}"
+                                          AFFORD_DOC_DIR="${CMAKE_INSTALL_FULL_DOCDIR}")

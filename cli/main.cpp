@@ -1,8 +1,12 @@
 // afford: the project's command-line tool. Subcommands: topic list|echo|hz, component list.
 // Later issues add theirs (robot, reachability, perceive, ik, scenario) in their own files.
+#include <unistd.h>
+
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <map>
 #include <set>
@@ -10,6 +14,7 @@
 #include <thread>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -31,6 +36,7 @@
 #include "reachability_cmd.hpp"
 #include "robot_cmd.hpp"
 #include "scenario_cmd.hpp"
+#include "suggest.hpp"
 #include "validators.hpp"
 #include "verify_cmd.hpp"
 #include "yaml_print.hpp"
@@ -239,24 +245,22 @@ int component_list(int domain, double wait_s, bool json, bool watch) {
     return afford::kExitOk;
   }
   afford::ComponentMonitor mon(*node);
-  // Once discovery has settled, every heartbeat writer's last sample (transient local) follows.
-  const auto deadline =
-      std::chrono::steady_clock::now() + std::chrono::milliseconds(static_cast<int>(wait_s * 1000));
-  const auto eps = settle(*node, std::chrono::milliseconds(static_cast<int>(wait_s * 1000)));
-  std::size_t writers = 0;
-  for (const auto& e : eps) writers += e.is_writer && e.topic == afford::kComponentStatusTopic;
-  mon.wait_until([&](const auto& entries) { return entries.size() >= writers; },
-                 std::chrono::duration_cast<std::chrono::milliseconds>(
-                     std::max(deadline - std::chrono::steady_clock::now(),
-                              std::chrono::steady_clock::duration(500ms))));
-  const auto entries = mon.snapshot();
+  const auto census =
+      afford::take_census(*node, mon, std::chrono::milliseconds(static_cast<int>(wait_s * 1000)),
+                          [] { return g_stop.load(); });
+  const auto& entries = census.entries;
+  const std::string joining =
+      census.joining.empty() ? std::string()
+                             : fmt::format("({} more may still be joining: {})\n",
+                                           census.joining.size(), fmt::join(census.joining, ", "));
   if (entries.empty()) {
-    std::fprintf(stderr, "no components found on domain %d within %.1f s\n", node->domain_id(),
-                 wait_s);
+    std::fprintf(stderr, "no components found on domain %d within %.1f s\n%s", node->domain_id(),
+                 wait_s, joining.c_str());
     return afford::kExitOk;
   }
   header();
   for (const auto& e : entries) print_entry(e);
+  std::fputs(joining.c_str(), stderr);
   return afford::kExitOk;
 }
 
@@ -267,7 +271,7 @@ namespace {
 // The options of the DDS inspection commands (topic list/echo/hz, component list).
 struct DdsArgs {
   int domain = -1;
-  double wait_s = 2.0, echo_wait_s = 5.0, duration_s = 0, comp_wait_s = 1.5;
+  double wait_s = 2.0, echo_wait_s = 5.0, duration_s = 0, comp_wait_s = 5.0;
   bool verbose = false, json = false, full = false, watch = false;
   std::string topic_name;
   int count = 0;
@@ -306,7 +310,10 @@ void add_component_commands(CLI::App& app, DdsArgs& a) {
   auto* comp = app.add_subcommand("component", "inspect running components");
   comp->require_subcommand(1);
   a.clist = comp->add_subcommand("list", "list components from their heartbeats");
-  a.clist->add_option("--wait", a.comp_wait_s, "seconds to wait for discovery")
+  a.clist
+      ->add_option("--wait", a.comp_wait_s,
+                   "at most this many seconds for discovery to settle (it ends earlier once "
+                   "every participant's heartbeat has come)")
       ->check(afford::cli::kSeconds)
       ->capture_default_str();
   a.clist->add_flag("--json", a.json, "one JSON object per line");
@@ -331,6 +338,51 @@ int run_dds_command(const DdsArgs& a, const afford::TypeRegistry& registry) {
   return afford::kExitUsage;
 }
 
+// The components next to this tool, and where the docs are (afford --help's last lines).
+std::string help_footer() {
+  std::vector<std::string> components;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(afford::cli::own_bin_dir(), ec)) {
+    const auto name = e.path().filename().string();
+    if (name.rfind("afford-", 0) == 0 && ::access(e.path().c_str(), X_OK) == 0)
+      components.push_back(name);
+  }
+  std::sort(components.begin(), components.end());
+  return fmt::format(
+      "\nComponents (each a process; `NAME --help` lists its parameters):\n  {}\n\n"
+      "Docs: docs/ of the source tree, or {} once installed (README.md, docs/architecture.md "
+      "first).",
+      components.empty() ? std::string("(none found next to this tool)")
+                         : fmt::format("{}", fmt::join(components, " ")),
+      AFFORD_DOC_DIR);
+}
+
+// "did you mean 'topic list'?" for the first word that names no subcommand where one is expected
+// ("" when there is none, or nothing near it).
+std::string suggestion(CLI::App& app, int argc, char** argv) {
+  CLI::App* at = &app;
+  std::string path;
+  for (int i = 1; i < argc; ++i) {
+    const std::string word = argv[i];
+    if (word.empty() || word[0] == '-' || word.find_first_not_of("0123456789.") == word.npos)
+      continue;  // an option, or an option's number
+    std::vector<std::string> names;
+    for (const auto* sub : at->get_subcommands({})) names.push_back(sub->get_name());
+    if (names.empty()) return "";  // a leaf command's argument
+    if (std::find(names.begin(), names.end(), word) != names.end()) {
+      at = at->get_subcommand(word);
+      path += word + " ";
+      continue;
+    }
+    const auto near = afford::cli::nearest(word, names);
+    if (near.empty())
+      return fmt::format("'{}' is no command of 'afford {}'; it has: {}", word, path,
+                         fmt::join(names, ", "));
+    return fmt::format("'{}' is no command; did you mean 'afford {}{}'?", word, path, near[0]);
+  }
+  return "";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -340,6 +392,7 @@ int main(int argc, char** argv) {
 
   CLI::App app{"afford: whole-body affordance framework tool"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("afford ") + AFFORD_VERSION);
   DdsArgs dds;
   app.add_option("--domain", dds.domain, "DDS domain id (default: AFFORD_DOMAIN, else 0)")
       ->check(CLI::Range(0, 232));
@@ -355,11 +408,16 @@ int main(int argc, char** argv) {
   afford::cli::add_memory_commands(app, rc, g_stop, dds.domain);
   afford::cli::add_scenario_commands(app, rc, g_stop, afford::cli::own_bin_dir());
   afford::cli::add_doctor_command(app, rc);
+  app.footer(help_footer());
 
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? afford::kExitOk : afford::kExitUsage;
+    const int code = app.exit(e);
+    if (code != 0)
+      if (const auto hint = suggestion(app, argc, argv); !hint.empty())
+        std::fprintf(stderr, "afford: %s\n", hint.c_str());
+    return code == 0 ? afford::kExitOk : afford::kExitUsage;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "afford: %s\n", e.what());
     return afford::kExitFailure;

@@ -135,11 +135,12 @@ struct FillLog {
 
 // The progress bar (a line per report when stderr is no terminal).
 void print_progress(const Progress& p, double max_seconds, bool tty) {
-  const double frac =
-      p.target > 0 ? static_cast<double>(p.samples) / static_cast<double>(p.target) : 0;
+  double frac = p.target > 0 ? static_cast<double>(p.samples) / static_cast<double>(p.target) : 0;
   const double eta_s =
       p.samples_per_s > 0 ? static_cast<double>(p.target - p.samples) / p.samples_per_s : NAN;
   const double time_left = max_seconds > 0 ? std::min(eta_s, max_seconds - p.elapsed_s) : eta_s;
+  const bool timed = p.target >= GenerationOptions::kUnlimited && max_seconds > 0;
+  if (timed) frac = std::clamp(p.elapsed_s / max_seconds, 0.0, 1.0);  // only time ends it
   const int width = 30, bar = static_cast<int>(frac * width);
   std::fprintf(stderr, "%s[%s%s] %5.1f%%  %s samples  %s/s  %s cells filled  ETA %s   %s",
                tty ? "\r" : "", std::string(static_cast<std::size_t>(bar), '#').c_str(),
@@ -169,14 +170,20 @@ int generate(const GenerateArgs& a, const std::atomic<bool>& stop) {
   });
   if (tty && !a.quiet) std::fprintf(stderr, "\n");
   map.save(a.out);
+  const std::string ended =
+      stop.load() ? "stopped (signal)"
+      : p.samples >= p.target
+          ? fmt::format("ended: --samples {} drawn", human(static_cast<double>(p.target)))
+          : fmt::format("ended: --minutes {:g} passed", a.minutes);
   std::fprintf(
       stderr,
-      "%s %s: %llu samples (%llu dropped: leg not closable or self-colliding; %llu unstable), "
-      "%llu cells filled (%.2f%%), %.1f s\n",
-      stop.load() ? "stopped; saved" : "saved", a.out.c_str(),
-      static_cast<unsigned long long>(p.samples), static_cast<unsigned long long>(p.dropped),
-      static_cast<unsigned long long>(p.unstable), static_cast<unsigned long long>(p.filled),
-      100.0 * static_cast<double>(p.filled) / static_cast<double>(g.size()), p.elapsed_s);
+      "saved %s: %llu samples (%llu dropped: leg not closable or self-colliding; %llu unstable), "
+      "%llu cells filled (%.2f%%), %.1f s; %s\n",
+      a.out.c_str(), static_cast<unsigned long long>(p.samples),
+      static_cast<unsigned long long>(p.dropped), static_cast<unsigned long long>(p.unstable),
+      static_cast<unsigned long long>(p.filled),
+      100.0 * static_cast<double>(p.filled) / static_cast<double>(g.size()), p.elapsed_s,
+      ended.c_str());
   return kExitOk;
 }
 
@@ -297,7 +304,12 @@ int query(const QueryArgs& a) {
   if (a.json) {
     std::cout << j.dump() << "\n";
   } else {
-    std::cout << fmt::format("quality {:.4f}\n", j["quality"].get<double>());
+    const double q = j["quality"].get<double>();
+    std::cout << fmt::format("quality {:.4f}{}\n", q,
+                             q > 0 ? ""
+                                   : fmt::format(" (cell never reached: none of the map's {} "
+                                                 "samples gave it a quality above 0)",
+                                                 m.header().samples));
   }
   return kExitOk;
 }
@@ -344,13 +356,18 @@ void add_generate(CLI::App* r, int& rc, const std::atomic<bool>& stop) {
   gen->add_option("--eef", g->eef, "end effector")->capture_default_str();
   gen->add_option("--kind", g->kind, "stability or manipulability")->capture_default_str();
   gen->add_option("--seed", g->seed, "random seed")->check(kCount)->capture_default_str();
-  gen->add_option("--samples", g->samples, "total samples the map should have")
+  gen->add_option("--samples", g->samples,
+                  "total samples the map should have (default 10 M; with --minutes alone: no "
+                  "limit, time ends the run)")
       ->check(kCount)
       ->capture_default_str();
   gen->add_option("--part", g->part,
                   "K/N: draw the K-th of N disjoint parts of the --samples (one per process or "
                   "PC; `merge` joins them into the map one process makes)");
-  gen->add_option("--minutes", g->minutes, "stop after this many minutes (0: no limit)");
+  gen->add_option("--minutes", g->minutes,
+                  "stop after this many minutes (0: no limit); without --samples, time alone ends "
+                  "the run")
+      ->check(finite_range(0, 1e6, "minutes"));
   gen->add_option("-j,--threads", g->threads, "threads")->capture_default_str();
   gen->add_option("--cell", g->cell_m, "position cell edge (m)")->capture_default_str();
   gen->add_option("--dir-per-face", g->dir_per_face, "orientation: cube-map cells per face edge")
@@ -380,6 +397,10 @@ void add_generate(CLI::App* r, int& rc, const std::atomic<bool>& stop) {
       if (unset("--min")) g->min_m = {c.grid.min_m.x(), c.grid.min_m.y(), c.grid.min_m.z()};
       if (unset("--max")) g->max_m = {c.grid.max_m.x(), c.grid.max_m.y(), c.grid.max_m.z()};
     }
+    // --minutes alone: the run is as long as asked (10 M samples ended a 5-minute run after 25 s
+    // with the map 0.15 % full). A --part needs a defined total to split.
+    if (g->minutes > 0 && gen->count("--samples") == 0 && !g->coarse && g->part.empty())
+      g->samples = GenerationOptions::kUnlimited;
     rc = guarded([&] { return generate(*g, stop); });
   });
 }
@@ -397,8 +418,8 @@ void add_merge(CLI::App* r, int& rc) {
       for (std::size_t i = 1; i < merge_in->size(); ++i)
         m.merge(ReachabilityMap::load((*merge_in)[i]));
       m.save(*merge_out);
-      std::fprintf(stderr, "merged %zu maps: %llu cells filled\n", merge_in->size(),
-                   static_cast<unsigned long long>(m.filled()));
+      std::fprintf(stderr, "merged %zu maps into %s: %llu cells filled\n", merge_in->size(),
+                   merge_out->c_str(), static_cast<unsigned long long>(m.filled()));
       return kExitOk;
     });
   });
@@ -427,6 +448,9 @@ void add_fuse(CLI::App* r, int& rc) {
                             : *fuse_op == "min"   ? fuse_min(ptrs)
                                                   : fuse_weighted(ptrs, *fuse_w);
       out.save(*fuse_out);
+      std::fprintf(stderr, "fused %zu maps (%s) into %s: %llu cells filled\n", maps.size(),
+                   fuse_op->c_str(), fuse_out->c_str(),
+                   static_cast<unsigned long long>(out.filled()));
       return kExitOk;
     });
   });

@@ -6,15 +6,21 @@
 #include "validators.hpp"
 
 #include <arpa/inet.h>
+#include <fcntl.h>
 #include <ifaddrs.h>
 #include <netinet/in.h>
 #include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
+#include <cstring>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <set>
 #include <thread>
 
@@ -29,6 +35,8 @@
 #include <afford/msg/time.hpp>
 #include <afford/scenario/scenario.hpp>
 #include <afford/scenario/supervisor.hpp>
+
+extern char** environ;
 
 namespace afford::cli {
 namespace {
@@ -48,7 +56,13 @@ struct Options {
   std::string file, host, run_dir;
   std::vector<std::string> sets;  ///< COMPONENT.KEY=VALUE, dds.transport=..., dds.domain=...
   double wait_s = 3.0;
+  bool detach = false;  ///< start: the launcher runs on in the background
 };
+
+// How long `stop` waits for this PC's launchers to exit once their components are gone.
+constexpr std::chrono::seconds kLauncherExitWait{10};
+// How long `start --detach` waits for the background launcher to say it supervises.
+constexpr std::chrono::seconds kDetachWait{30};
 
 }  // namespace
 
@@ -139,11 +153,15 @@ bool claim_pid_file(const fs::path& pid_file, const sn::Scenario& s, const std::
 }
 
 // Polls the supervisor until it is done, a component that ends the scenario has ended (its
-// output, the scenario's result, is shown), or a stop comes.
+// output, the scenario's result, is shown), a required component failed for good, or a stop comes.
 void supervise(sn::Supervisor& sup, const std::vector<const sn::Component*>& mine,
                const std::atomic<bool>& stop, const std::atomic<bool>& commanded) {
   while (!stop && !commanded) {
     sup.poll(Clock::now());
+    if (!sup.failure().empty()) {
+      fmt::print(stderr, "--- the scenario stops: {}\n", sup.failure());
+      return;
+    }
     if (sup.done()) return;
     if (sup.scenario_over()) {
       for (const auto* c : mine) {
@@ -159,6 +177,37 @@ void supervise(sn::Supervisor& sup, const std::vector<const sn::Component*>& min
   }
 }
 
+// At most this long the launcher listens for components already on the domain (it ends once
+// discovery has settled, about kCensusMinWait on a quiet domain).
+constexpr std::chrono::milliseconds kStrayCensusWait{5000};
+
+// Components of this host's part that already run outside the scenario (an `afford-perception &`
+// left from an earlier shell): their samples would mix with the scenario's (the staircase's hold
+// came out at 0.33 m instead of 1.08 m). Says which and returns true: the scenario is refused.
+bool refuse_strays(const Node& node, const ComponentMonitor& monitor, const sn::Scenario& s,
+                   const std::vector<const sn::Component*>& mine, const std::atomic<bool>& stop) {
+  const auto census = take_census(node, monitor, kStrayCensusWait, [&] { return stop.load(); });
+  bool any = false;
+  for (const auto& e : census.entries) {
+    const auto& st = e.status;
+    const bool live = e.liveness == ComponentMonitor::Liveness::alive &&
+                      st.state() != msg::COMPONENT_FINISHED && st.state() != msg::COMPONENT_FAILED;
+    const bool ours = std::any_of(mine.begin(), mine.end(),
+                                  [&](const sn::Component* c) { return c->name == st.name(); });
+    if (!live || !ours) continue;
+    fmt::print(stderr,
+               "scenario '{}': a component named '{}' already runs on DDS domain {} outside this "
+               "scenario ({}, pid {} on host '{}')\n",
+               s.name, st.name(), node.domain_id(), st.kind(), st.pid(), st.host());
+    any = true;
+  }
+  if (any)
+    fmt::print(stderr,
+               "its samples would mix with the scenario's: stop it first, or run the scenario on a "
+               "domain of its own (--set dds.domain=N)\n");
+  return any;
+}
+
 // The host's part of the scenario under a supervisor, with the launcher's heartbeat and its stop
 // command; the exit code, and whether a component had to be killed.
 int run_supervised(const sn::Scenario& s, const std::string& host,
@@ -171,6 +220,7 @@ int run_supervised(const sn::Scenario& s, const std::string& host,
   heartbeat.set_state(msg::COMPONENT_ACTIVE);
   heartbeat.start_thread();
   ComponentMonitor monitor(node);
+  if (refuse_strays(node, monitor, s, mine, stop)) return kExitUnavailable;
   std::atomic<bool> commanded{false};
   auto commands = node.subscribe<msg::ScenarioCommand>(
       kCommandTopic,
@@ -207,6 +257,85 @@ int run_supervised(const sn::Scenario& s, const std::string& host,
   return rc;
 }
 
+// The launcher's command line for the background (the same options, --detach left out).
+std::vector<std::string> launcher_argv(const Options& o, const std::string& host) {
+  std::error_code ec;
+  std::vector<std::string> argv{fs::read_symlink("/proc/self/exe", ec).string(),
+                                "scenario",
+                                "start",
+                                fs::absolute(o.file).string(),
+                                "--host",
+                                host};
+  if (!o.run_dir.empty()) argv.insert(argv.end(), {"--run-dir", o.run_dir});
+  for (const auto& x : o.sets) argv.insert(argv.end(), {"--set", x});
+  return argv;
+}
+
+// A new session, its output to `log`, no terminal; the signal mask cleared (ours blocks SIGTERM
+// for the signal thread). The launcher's pid, or -1 with errno's text in `error`.
+pid_t spawn_detached(const std::vector<std::string>& argv, const fs::path& log,
+                     std::string& error) {
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
+                                   0644);
+  posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  sigset_t none;
+  sigemptyset(&none);
+  posix_spawnattr_setsigmask(&attr, &none);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSID | POSIX_SPAWN_SETSIGMASK);
+  std::vector<char*> cargv;
+  for (const auto& a : argv) cargv.push_back(const_cast<char*>(a.c_str()));
+  cargv.push_back(nullptr);
+  pid_t pid = -1;
+  const int rc = ::posix_spawn(&pid, cargv[0], &fa, &attr, cargv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  posix_spawnattr_destroy(&attr);
+  if (rc != 0) error = std::strerror(rc);
+  return rc == 0 ? pid : -1;
+}
+
+// `start --detach`: the launcher in the background; returns once it supervises (its log says so)
+// or has ended (then with its exit code and its output).
+int detach(const Options& o, const sn::Scenario& s, const std::string& host, const fs::path& base) {
+  const fs::path log = base / (host + "-launcher.log");
+  std::string error;
+  const pid_t pid = spawn_detached(launcher_argv(o, host), log, error);
+  if (pid < 0) {
+    fmt::print(stderr, "cannot start the launcher: {}\n", error);
+    return kExitFailure;
+  }
+  const std::string ready = fmt::format("scenario '{}' on host '{}':", s.name, host);
+  const auto deadline = Clock::now() + kDetachWait;
+  for (;;) {
+    int status = 0;
+    if (::waitpid(pid, &status, WNOHANG) == pid) {
+      std::ifstream in(log);
+      fmt::print(stderr, "the launcher ended at once:\n{}",
+                 std::string(std::istreambuf_iterator<char>(in), {}));
+      return WIFEXITED(status) ? WEXITSTATUS(status) : kExitFailure;
+    }
+    std::ifstream in(log);
+    const std::string text((std::istreambuf_iterator<char>(in)), {});
+    if (text.find(ready) != std::string::npos) break;
+    if (Clock::now() > deadline) {
+      fmt::print(stderr, "the launcher (pid {}) said nothing within {} s; its log: {}\n", pid,
+                 kDetachWait.count(), log.string());
+      return kExitFailure;
+    }
+    std::this_thread::sleep_for(kPollPeriod);  // a log line has no event to wait on
+  }
+  fmt::print(
+      "scenario '{}' runs in the background on host '{}' (launcher pid {})\n"
+      "  its output:  {}\n  status:      afford scenario status {}\n"
+      "  stop:        afford scenario stop {}\n",
+      s.name, host, pid, log.string(), o.file, o.file);
+  return kExitOk;
+}
+
 int start(const Options& o, const std::atomic<bool>& stop, const std::string& bin_dir) {
   auto s = sn::Scenario::load(o.file, bin_dir);
   if (!o.run_dir.empty()) s.run_dir = o.run_dir;
@@ -220,6 +349,7 @@ int start(const Options& o, const std::atomic<bool>& stop, const std::string& bi
   const fs::path base = fs::path(s.run_dir) / s.name;
   fs::create_directories(base);
   const fs::path pid_file = base / (host + ".pid");
+  if (o.detach) return detach(o, s, host, base);
   if (!claim_pid_file(pid_file, s, host)) return kExitFailure;
   const fs::path logs = base / (timestamp() + "-" + host);
   bool killed_any = false;
@@ -236,10 +366,10 @@ int start(const Options& o, const std::atomic<bool>& stop, const std::string& bi
   return rc;
 }
 
-int stop_cmd(const Options& o, const std::string& bin_dir) {
-  auto s = sn::Scenario::load(o.file, bin_dir);
-  if (!o.run_dir.empty()) s.run_dir = o.run_dir;
-  const std::string host = o.host.empty() ? "" : pick_host(s, o.host);
+// Asks the launchers over DDS and this PC's by its pid file (their pids in `local`); true once
+// nothing of the scenario (of `host`, "" for all) is alive.
+bool stop_launchers(const Options& o, const sn::Scenario& s, const std::string& host,
+                    std::vector<pid_t>& local) {
   Node node(node_options(s, local_host(s), "afford-cli"));
   ComponentMonitor monitor(node);
   auto pub = node.publish<msg::ScenarioCommand>(kCommandTopic, Qos::events());
@@ -261,8 +391,10 @@ int stop_cmd(const Options& o, const std::string& bin_dir) {
     if (!host.empty() && h.name != host) continue;
     std::ifstream in(fs::path(s.run_dir) / s.name / (h.name + ".pid"));
     pid_t pid = 0;
-    if (in >> pid && pid > 0 && ::kill(pid, SIGTERM) == 0)
+    if (in >> pid && pid > 0 && ::kill(pid, SIGTERM) == 0) {
       fmt::print("sent SIGTERM to the launcher of '{}' (pid {})\n", h.name, pid);
+      local.push_back(pid);
+    }
   }
   if (!reached)
     fmt::print("no launcher of '{}' answered over DDS within {:.0f} s\n", s.name, o.wait_s);
@@ -285,6 +417,27 @@ int stop_cmd(const Options& o, const std::string& bin_dir) {
       },
       std::chrono::milliseconds(15000));
   fmt::print("{}\n", ended ? "stopped" : "some components still run after 15 s");
+  return ended;
+}
+
+int stop_cmd(const Options& o, const std::string& bin_dir) {
+  auto s = sn::Scenario::load(o.file, bin_dir);
+  if (!o.run_dir.empty()) s.run_dir = o.run_dir;
+  const std::string host = o.host.empty() ? "" : pick_host(s, o.host);
+  std::vector<pid_t> local;
+  const bool ended = stop_launchers(o, s, host, local);
+  // A launcher cleans what killed components left once its participants are gone, but this tool
+  // maps the files of those it talked to until its participant is gone, and each saw the other
+  // alive: the last one out (this one, once this PC's launchers have exited) cleans.
+  const auto deadline = Clock::now() + kLauncherExitWait;
+  for (const pid_t pid : local)
+    while (::kill(pid, 0) == 0 && Clock::now() < deadline)
+      std::this_thread::sleep_for(kPollPeriod);  // not our child: no wait for its exit
+  if (ended) {
+    const auto r = afford::shm::clean_stale("/dev/shm", kFinalCleanMinAge, /*own_maps=*/false);
+    if (!r.removed.empty())
+      fmt::print("removed {} shared-memory files of ended processes\n", r.removed.size());
+  }
   return ended ? kExitOk : kExitFailure;
 }
 
@@ -391,6 +544,9 @@ void add_scenario_commands(CLI::App& app, int& rc, const std::atomic<bool>& stop
   start_c->add_option(
       "--set", o->sets,
       "override for this run: COMPONENT.KEY=VALUE (a parameter), dds.transport=udp, dds.domain=N");
+  start_c->add_flag("-d,--detach", o->detach,
+                    "run the launcher in the background (its output to a log); return once it "
+                    "supervises");
   start_c->callback(
       [o, &rc, &stop, bin_dir] { rc = guarded([&] { return start(*o, stop, bin_dir); }); });
   auto* stop_c = sc->add_subcommand(

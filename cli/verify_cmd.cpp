@@ -6,6 +6,8 @@
 #include <condition_variable>
 #include <cstdlib>
 #include <mutex>
+#include <optional>
+#include <set>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -38,8 +40,61 @@ bool wait_for_reader(Publisher<T>& pub, double wait_s, const std::atomic<bool>& 
 struct VerifyOptions {
   std::vector<uint32_t> ids;
   int count = 0;
-  double wait_s = 5.0, timeout_s = 600.0;
+  double wait_s = 10.0, timeout_s = 600.0;
 };
+
+// What afford-verify said it waits for: "wrench (afford/ft/wrench: none yet), ..." ("" when
+// nothing).
+std::string missing(const msg::VerificationInputs& m) {
+  std::vector<std::string> out;
+  for (const auto& i : m.inputs())
+    if (!i.ready()) out.push_back(fmt::format("{} ({}: {})", i.name(), i.source(), i.detail()));
+  return fmt::format("{}", fmt::join(out, ", "));
+}
+
+// Every input with its state, one line each.
+std::string input_table(const msg::VerificationInputs& m) {
+  std::string out;
+  for (const auto& i : m.inputs())
+    out += fmt::format("  {:<8} {:<12} {:<34} {}\n", i.ready() ? "ok" : "MISSING", i.name(),
+                       i.source(), i.detail());
+  return out;
+}
+
+// The verifier's inputs as they change (afford/verification/inputs); says when what it waits for
+// changes.
+struct InputWatch {
+  std::mutex m;
+  std::condition_variable cv;
+  std::optional<msg::VerificationInputs> last;
+  std::string said;
+  void on(const msg::VerificationInputs& x) {
+    std::lock_guard lock(m);
+    last = x;
+    const auto now = missing(x);
+    if (now != said)
+      fmt::print(stderr, "afford verify: {}\n",
+                 now.empty() ? "afford-verify has all it needs" : "afford-verify waits for " + now);
+    said = now;
+    cv.notify_all();
+  }
+};
+
+// Waits until afford-verify has every input (true), or wait_s have passed: then it prints each
+// input with its state and returns false. A verifier that never says what it has is taken as
+// ready once the wait is over.
+bool inputs_ready(InputWatch& w, double wait_s, const std::atomic<bool>& stop) {
+  std::unique_lock lock(w.m);
+  const auto ready = [&] { return w.last && missing(*w.last).empty(); };
+  if (wait_until(w.cv, lock, wait_s, stop, ready)) return true;
+  if (stop) return false;
+  if (!w.last) return true;
+  fmt::print(stderr,
+             "afford verify: afford-verify cannot try a hypothesis after {:.0f} s (--wait); what "
+             "it needs:\n{}",
+             wait_s, input_table(*w.last));
+  return false;
+}
 
 int verify(const VerifyOptions& o, int domain, const std::atomic<bool>& stop) {
   Node node(cli_node_options(domain));
@@ -62,11 +117,16 @@ int verify(const VerifyOptions& o, int domain, const std::atomic<bool>& stop) {
         cv.notify_all();
       },
       Qos::events());
+  InputWatch watch;
+  auto inputs = node.subscribe<msg::VerificationInputs>(
+      "afford/verification/inputs", [&](const msg::VerificationInputs& x) { watch.on(x); },
+      Qos::state());
   auto pub = node.publish<msg::VerificationRequest>("afford/verification/request", Qos::events());
   if (!wait_for_reader(pub, o.wait_s, stop)) {
     fmt::print(stderr, "afford verify: no afford-verify on the domain within {:.0f} s\n", o.wait_s);
-    return kExitFailure;
+    return kExitUnavailable;
   }
+  if (!inputs_ready(watch, o.wait_s, stop)) return kExitUnavailable;
   msg::VerificationRequest req;
   msg::stamp(req.header(), 1);
   req.hypothesis_ids(o.ids);
@@ -88,6 +148,30 @@ struct SendOptions {
   std::vector<std::string> data;
   double wait_s = 5.0;
 };
+
+// Whether the statechart `name` runs (its last state, kept for late joiners, names it); else says
+// which ones do.
+bool statechart_there(Node& node, const std::string& name, double wait_s,
+                      const std::atomic<bool>& stop) {
+  std::mutex m;
+  std::condition_variable cv;
+  std::set<std::string> seen;
+  auto sub = node.subscribe<msg::StatechartState>(
+      "afford/statechart/state",
+      [&](const msg::StatechartState& x) {
+        std::lock_guard lock(m);
+        seen.insert(x.statechart());
+        cv.notify_all();
+      },
+      Qos::state());
+  std::unique_lock lock(m);
+  if (wait_until(cv, lock, wait_s, stop, [&] { return seen.count(name) > 0; })) return true;
+  fmt::print(stderr, "afford statechart send: no statechart '{}' on the domain within {:.0f} s{}\n",
+             name, wait_s,
+             seen.empty() ? std::string(" (none runs)")
+                          : fmt::format(" (running: {})", fmt::join(seen, ", ")));
+  return false;
+}
 
 int send(const SendOptions& o, int domain, const std::atomic<bool>& stop) {
   msg::StatechartEvent e;
@@ -113,6 +197,7 @@ int send(const SendOptions& o, int domain, const std::atomic<bool>& stop) {
     e.data().push_back(x);
   }
   Node node(cli_node_options(domain));
+  if (!o.to.empty() && !statechart_there(node, o.to, o.wait_s, stop)) return kExitUnavailable;
   auto pub = node.publish<msg::StatechartEvent>("afford/statechart/events", Qos::events());
   if (!wait_for_reader(pub, o.wait_s, stop)) {
     fmt::print(stderr, "afford statechart send: no statechart on the domain within {:.0f} s\n",
@@ -121,6 +206,9 @@ int send(const SendOptions& o, int domain, const std::atomic<bool>& stop) {
   }
   pub.publish(e);
   pub.flush(std::chrono::milliseconds(2000));  // reliable: it must arrive before we go
+  fmt::print("sent '{}' to {} ({} listening)\n", o.event,
+             o.to.empty() ? "every statechart" : "statechart '" + o.to + "'",
+             pub.matched_subscriptions());
   return kExitOk;
 }
 
@@ -163,7 +251,9 @@ void add_verify_commands(CLI::App& app, int& rc, const std::atomic<bool>& stop, 
                 "lean/support hypothesis)");
   v->add_option("-n,--count", vo->count,
                 "exit after N results (default: one per id; without ids: until Ctrl-C)");
-  v->add_option("--wait", vo->wait_s, "seconds to wait for afford-verify")
+  v->add_option("--wait", vo->wait_s,
+                "seconds to wait for afford-verify and for what it needs (hypotheses, the robot "
+                "state, a live wrench, the IK service); then it gives up, saying what is missing")
       ->check(kSeconds)
       ->capture_default_str();
   v->add_option("--timeout", vo->timeout_s, "seconds to wait for the results")

@@ -26,6 +26,33 @@ function(afford_test name label)
   set_tests_properties(${name} PROPERTIES LABELS ${label} TIMEOUT ${ARG_TIMEOUT})
 endfunction()
 
+# Under sanitizers the code runs several times slower (ASan+UBSan: 2-5x in the IK and perception
+# tests, docs/testing.md "Sanitizers"). afford_scale_tests(), called at the end of each tests folder,
+# multiplies every test's TIMEOUT by AFFORD_TEST_TIME_SCALE and hands it to the test, so the tests'
+# own bounded waits and the time budgets they give the code stretch alike (test_support's
+# time_scale(), $AFFORD_TEST_TIME_SCALE in the scripts).
+if(AFFORD_SANITIZE)
+  set(afford_default_time_scale 4)
+else()
+  set(afford_default_time_scale 1)
+endif()
+set(AFFORD_TEST_TIME_SCALE ${afford_default_time_scale} CACHE STRING
+    "Factor (a whole number >= 1) on every test's timeouts and time budgets")
+if(NOT AFFORD_TEST_TIME_SCALE MATCHES "^[1-9][0-9]*$")
+  message(FATAL_ERROR "AFFORD_TEST_TIME_SCALE must be a whole number >= 1, not '${AFFORD_TEST_TIME_SCALE}'")
+endif()
+function(afford_scale_tests)
+  get_property(tests DIRECTORY PROPERTY TESTS)
+  foreach(t IN LISTS tests)
+    get_test_property(${t} TIMEOUT timeout)
+    if(timeout)
+      math(EXPR timeout "${timeout} * ${AFFORD_TEST_TIME_SCALE}")
+      set_tests_properties(${t} PROPERTIES TIMEOUT ${timeout})
+    endif()
+    set_property(TEST ${t} APPEND PROPERTY ENVIRONMENT AFFORD_TEST_TIME_SCALE=${AFFORD_TEST_TIME_SCALE})
+  endforeach()
+endfunction()
+
 # The C++ sources as .clang-format says (skips without Debian 12's clang-format or outside git).
 add_test(NAME format_check COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-format.sh)
 set_tests_properties(format_check PROPERTIES LABELS unit TIMEOUT 120 SKIP_RETURN_CODE 77)
@@ -46,6 +73,7 @@ set_tests_properties(test_data_manifest_test PROPERTIES LABELS unit TIMEOUT 60)
 afford_test(params_test unit SOURCES unit/params_test.cpp LIBS afford_util)
 afford_test(data_dir_test unit SOURCES unit/data_dir_test.cpp LIBS afford_util)
 afford_test(goals_test unit SOURCES unit/goals_test.cpp LIBS afford_planner)
+afford_test(cli_suggest_test unit SOURCES unit/cli_suggest_test.cpp LIBS afford_cli_support)
 afford_test(introspection_test unit SOURCES unit/introspection_test.cpp LIBS afford_core afford_cli_support)
 afford_test(transport_test unit SOURCES unit/transport_test.cpp LIBS afford_core)
 afford_test(shm_clean_stale_test unit SOURCES unit/shm_clean_stale_test.cpp LIBS afford_util)
@@ -57,6 +85,9 @@ set_tests_properties(idl_introspect_test PROPERTIES LABELS unit TIMEOUT 60)
 afford_test(node_test integration DDS SOURCES integration/node_test.cpp LIBS afford_core)
 afford_test(process_test integration DDS SOURCES integration/process_test.cpp LIBS afford_core
             TIMEOUT 240)
+# Issue 24: component list complete against 8 live components; a scenario refused beside a stray.
+afford_test(cli_discovery_test integration DDS SOURCES integration/cli_discovery_test.cpp
+            LIBS afford_core TIMEOUT 240)
 
 add_test(NAME shm_cleanup_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/shm_cleanup_test.sh
                                        ${CMAKE_BINARY_DIR}/bin)
@@ -240,3 +271,5 @@ afford_test(memory_process_test integration DDS SOURCES memory/memory_process_te
             LIBS afford_reachability afford_core TIMEOUT 180)
 target_compile_definitions(memory_process_test PRIVATE AFFORD_ROBOT_MODELS_DIR="${AFFORD_ROBOT_MODELS_DIR}"
                                                        AFFORD_SCENES_DIR="${AFFORD_SCENES_DIR}")
+
+afford_scale_tests()

@@ -267,6 +267,8 @@ int run_on(Context& ctx, std::string_view kind, const ComponentFactory& factory)
     fail(kExitConfig, e.what());
   } catch (const DdsError& e) {
     fail(kExitUnavailable, fmt::format("DDS: {}", e.what()));
+  } catch (const UnavailableError& e) {
+    fail(kExitUnavailable, e.what());
   } catch (const std::exception& e) {
     fail(kExitFailure, e.what());
   } catch (...) {

@@ -1,8 +1,12 @@
 #include <afford/core/monitor.hpp>
 
+#include <algorithm>
 #include <set>
+#include <thread>
+#include <tuple>
 
 #include <afford/core/component.hpp>
+#include <afford/core/heartbeat.hpp>
 #include <afford/core/service.hpp>
 
 namespace afford {
@@ -73,6 +77,65 @@ std::vector<ComponentMonitor::Entry> ComponentMonitor::snapshot() const {
   std::vector<Entry> out;
   for (const auto& [n, e] : state_->entries) out.push_back(e);
   return out;
+}
+
+std::set<Guid> ComponentMonitor::writers_heard() const {
+  std::lock_guard lock(state_->mutex);
+  std::set<Guid> out;
+  for (const auto& [g, names] : state_->names_of_writer) out.insert(g);
+  return out;
+}
+
+namespace {
+
+// The participants that may still be joining: no endpoint announced yet, or a heartbeat writer
+// whose status has not come.
+bool same_participant(const Guid& a, const Guid& b) {
+  return std::equal(a.begin(), a.begin() + 12, b.begin());
+}
+
+std::vector<std::string> still_joining(const std::vector<DiscoveredParticipant>& participants,
+                                       const std::vector<EndpointInfo>& endpoints,
+                                       const std::set<Guid>& heard) {
+  std::vector<std::string> out;
+  for (const auto& p : participants) {
+    bool announced = false, waiting = false;
+    for (const auto& e : endpoints) {
+      if (!same_participant(e.guid, p.guid)) continue;
+      announced = true;
+      waiting |= e.is_writer && e.topic == kComponentStatusTopic && !heard.count(e.guid);
+    }
+    if (!announced || waiting) out.push_back(p.name);
+  }
+  return out;
+}
+
+}  // namespace
+
+ComponentCensus take_census(const Node& node, const ComponentMonitor& monitor,
+                            std::chrono::milliseconds wait, const std::function<bool()>& stop) {
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  auto last_change = start;
+  std::tuple<size_t, size_t, size_t> last_counts{};
+  std::vector<std::string> joining;
+  for (;;) {
+    const auto participants = discovered_participants(node);
+    const auto endpoints = node.endpoints();
+    const auto heard = monitor.writers_heard();
+    joining = still_joining(participants, endpoints, heard);
+    const auto now = Clock::now();
+    const std::tuple counts{participants.size(), endpoints.size(), heard.size()};
+    if (counts != last_counts) {
+      last_counts = counts;
+      last_change = now;
+    }
+    const bool settled =
+        joining.empty() && now - start >= kCensusMinWait && now - last_change >= kCensusQuiet;
+    if (settled || now - start >= wait || (stop && stop())) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));  // discovery has no "done" event
+  }
+  return {monitor.snapshot(), joining};
 }
 
 bool ComponentMonitor::wait_until(const std::function<bool(const std::vector<Entry>&)>& pred,

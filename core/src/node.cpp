@@ -1,5 +1,6 @@
 // Fast DDS behind afford's Node API. docs/fastdds.md lists the measured traps of Fast DDS 2.9 that
 // the choices below avoid.
+#include <afford/core/monitor.hpp>
 #include <afford/core/node.hpp>
 
 #include <fcntl.h>
@@ -144,6 +145,9 @@ const eprosima::fastrtps::Duration_t kHeartbeatPeriod{0, 50'000'000};
 }  // namespace
 
 namespace detail {
+
+// Seconds between a participant's periodic announcements (Fast DDS's default: 3).
+constexpr double kAnnouncementPeriodS = 1.0;
 
 // Records what discovery reports, so tools can list topics and match a writer's QoS.
 class DiscoveryListener : public fdds::DomainParticipantListener {
@@ -313,6 +317,12 @@ NodeImpl::NodeImpl(const Node::Options& options) : name(options.name) {
 
   fdds::DomainParticipantQos pq = fdds::PARTICIPANT_QOS_DEFAULT;
   pq.name(name);
+  // A participant that misses another's first announcement hears of it at the next periodic one:
+  // Fast DDS's 3 s period made 1 discovery in 5-15 take ~2.6 s (docs/fastdds.md), and a tool's
+  // census of a domain incomplete (`afford component list`). One DATA(p) a second per participant
+  // costs nothing on a robot PC's loopback.
+  pq.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod =
+      eprosima::fastrtps::Duration_t(kAnnouncementPeriodS);
   pq.transport().use_builtin_transports = false;
   if (t.shm) {
     auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
@@ -594,6 +604,13 @@ std::vector<std::string> Node::participants() const {
   std::lock_guard lock(impl_->discovery.mutex);
   std::vector<std::string> out;
   for (const auto& [g, n] : impl_->discovery.participants) out.push_back(n);
+  return out;
+}
+
+std::vector<DiscoveredParticipant> discovered_participants(const Node& node) {
+  std::lock_guard lock(node.impl()->discovery.mutex);
+  std::vector<DiscoveredParticipant> out;
+  for (const auto& [g, n] : node.impl()->discovery.participants) out.push_back({g, n});
   return out;
 }
 

@@ -68,5 +68,16 @@ grep -q "^talker .* alive" "$logs/status2.txt" || fail "the talker should still 
 grep -q "no supervision" "$logs/status2.txt" || fail "status does not say the components are unsupervised"
 for p in $orphans; do kill -TERM "$p" 2>/dev/null || true; done
 for p in $orphans; do timeout 10 tail --pid="$p" -f /dev/null || fail "process $p did not end"; done
-echo "PASS: ordered start, crash reported and restarted, clean stop: no process, nothing in /dev/shm; a dead launcher shown"
+# In the background: --detach returns once the launcher supervises; status and stop find it.
+for p in $orphans; do ! kill -0 "$p" 2>/dev/null || fail "orphan $p still runs"; done
+"$bin/afford" scenario start --detach "$logs/demo.yaml" >"$logs/detach.txt" 2>&1 || fail "detach: $(cat "$logs/detach.txt")"
+cat "$logs/detach.txt"
+grep -q "runs in the background on host 'localhost' (launcher pid [0-9]*)" "$logs/detach.txt" || fail "detach says nothing"
+dpid=$(sed -n 's/.*launcher pid \([0-9]*\).*/\1/p' "$logs/detach.txt")
+trap 'kill -TERM $dpid 2>/dev/null || true' EXIT
+until_ok "both components up under the detached launcher" "$bin/afford" scenario status "$logs/demo.yaml" --wait 5
+"$bin/afford" scenario stop "$logs/demo.yaml" >"$logs/stop2.txt" || fail "stop of the detached: $(cat "$logs/stop2.txt")"
+timeout 30 tail --pid="$dpid" -f /dev/null || fail "the detached launcher did not end"
+grep -q "talker: stopped" "$logs"/runs/launch-test/localhost-launcher.log || fail "the detached launcher's log"
+echo "PASS: ordered start, crash reported and restarted, clean stop: no process, nothing in /dev/shm; a dead launcher shown; --detach"
 INNER

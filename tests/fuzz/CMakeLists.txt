@@ -20,3 +20,5 @@ foreach(t cloud_headers map urdf expression)
     afford_target_warnings(fuzz_${t})
   endif()
 endforeach()
+
+afford_scale_tests()

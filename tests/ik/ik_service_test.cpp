@@ -89,11 +89,11 @@ TEST(IkService, SolvesReportsInfeasibleAndRefusesBadRequests) {
   Eigen::Isometry3d far = Eigen::Isometry3d::Identity();
   far.translation() = Eigen::Vector3d(3, 0, 1);
   req.targets() = {target("right_hand", far)};
-  req.time_budget_s(0.5);
+  req.time_budget_s(0.5 * afford::testing::time_scale());
   r = client.call(req, 20s);
   ASSERT_TRUE(r.ok()) << r.error;
   EXPECT_EQ(r.reply.status(), "infeasible");
-  EXPECT_LT(r.reply.solve_time_s(), 1.5);
+  EXPECT_LT(r.reply.solve_time_s(), 1.5 * afford::testing::time_scale());
 
   req.targets() = {target("tentacle", far)};
   r = client.call(req, 20s);

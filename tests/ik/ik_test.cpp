@@ -14,6 +14,8 @@
 #include <afford/robot/kinematics.hpp>
 #include <afford/robot/stability.hpp>
 
+#include "test_support.hpp"
+
 namespace {
 
 namespace ik = afford::ik;
@@ -218,7 +220,7 @@ TEST_F(WholeBodyIkTest, ATargetBehindAWallIsNotSolved) {
   t.tsr.X_SW.translation() = s.X_SE.translation();
   t.tsr.bounds.bottomRows(3) << -M_PI, M_PI, -M_PI / 2, M_PI / 2, -M_PI, M_PI;  // any orientation
   req.targets.push_back(t);
-  req.time_budget_s = 1.0;
+  req.time_budget_s = 1.0 * afford::testing::time_scale();
   const auto free = solver.solve(req);
   ASSERT_EQ(free.status, ik::Result::Status::solved) << "without the wall";
   EXPECT_TRUE(std::isinf(free.scene_clearance_m)) << "no scene: no clearance";
@@ -283,7 +285,7 @@ TEST_F(WholeBodyIkTest, APathThroughAnObstacleIsRefused) {
   t.tsr.bounds.bottomRows(3) << -M_PI, M_PI, -M_PI / 2, M_PI / 2, -M_PI, M_PI;
   req.targets.push_back(t);
   req.initial = a.q;
-  req.time_budget_s = 2.0;
+  req.time_budget_s = 2.0 * afford::testing::time_scale();
   const auto direct = solver.solve(req);
   ASSERT_EQ(direct.status, ik::Result::Status::solved);
   // The box around the hand half way along the direct line.
@@ -333,12 +335,13 @@ TEST_F(WholeBodyIkTest, UnreachableTargetIsInfeasibleWithinItsBudget) {
   t.name = "far";
   t.tsr.X_SW.translation() = Eigen::Vector3d(3.0, 0.0, 1.0);  // 3 m ahead
   req.targets.push_back(t);
-  req.time_budget_s = 0.5;
+  req.time_budget_s = 0.5 * afford::testing::time_scale();
   const auto t0 = std::chrono::steady_clock::now();
   const auto r = solver.solve(req);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(r.status, ik::Result::Status::infeasible);
-  EXPECT_LT(s, 1.5) << "within the budget (0.5 s) plus one iteration";
+  EXPECT_LT(s, 1.5 * afford::testing::time_scale())
+      << "within the budget (0.5 s) plus one iteration";
   EXPECT_GE(r.seeds_tried, 1);
   bool reported = false;
   for (const auto& res : r.residuals) reported |= res.name == "far position" && res.value > 1.0;

@@ -10,6 +10,7 @@
 #include <afford/robot/stability.hpp>
 
 #include "scene_accuracy.hpp"
+#include "test_support.hpp"
 
 namespace {
 
@@ -158,7 +159,7 @@ TEST(StaircaseIk, Figure10Configurations) {
   const afford::ik::WholeBodyIk solver(robot);
   afford::ik::Request grasp;
   grasp.targets.push_back(afford::ik::target_of(*hold));
-  grasp.time_budget_s = 5.0;
+  grasp.time_budget_s = 5.0 * afford::testing::time_scale();
   grasp.obstacles = afford::ik::obstacles_of(prims, X_SC);  // the scene as perceived
   const auto r1 = solver.solve(grasp);
   EXPECT_EQ(r1.status, afford::ik::Result::Status::solved) << r1.solver_status;

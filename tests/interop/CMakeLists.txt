@@ -27,3 +27,5 @@ add_test(NAME cyclone_interop_test
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cyclone_interop_test.sh ${CMAKE_BINARY_DIR}/bin
                  $<TARGET_FILE:cyclone_pose_subscriber> ${CMAKE_CURRENT_SOURCE_DIR}/cyclone-loopback.xml)
 set_tests_properties(cyclone_interop_test PROPERTIES LABELS integration TIMEOUT 120)
+
+afford_scale_tests()

@@ -40,6 +40,20 @@ set +e; "$bin/afford" reachability generate --robot "$R" -o "$d/p3.afrm" --sampl
 [ $rc -eq 64 ] && grep -q "K/N" "$d/err" || fail "--part 3/2: rc $rc $(cat "$d/err")"
 "$bin/afford" reachability fuse --op product "$d/a.afrm" "$d/b.afrm" -o "$d/f.afrm"
 "$bin/afford" reachability info "$d/f.afrm" | grep -q "fused-product" || fail "fused kind"
+# --minutes alone runs to its time (it stopped at the default 10 M samples); the end line says which
+# limit ended the run; with --samples as well, whichever comes first.
+"$bin/afford" reachability generate --robot "$R" -o "$d/t.afrm" --minutes 0.05 -q "${grid[@]}" 2>"$d/err"
+python3 - "$(tail -1 "$d/err")" <<'PY'
+import re, sys
+line = sys.argv[1]
+m = re.search(r"([0-9.]+) s; ended: --minutes 0.05 passed$", line)
+assert m and float(m.group(1)) >= 2.95, line
+PY
+"$bin/afford" reachability generate --robot "$R" -o "$d/s.afrm" --minutes 1 --samples 1000 -q "${grid[@]}" 2>"$d/err"
+tail -1 "$d/err" | grep -q "ended: --samples 1.0k drawn" || fail "samples end: $(tail -1 "$d/err")"
+# A query on a cell no sample reached says so.
+"$bin/afford" reachability query "$d/s.afrm" --point 0.75,0.35,0.45 --axis z --direction 0,0,1 | grep -q "cell never reached" ||
+  fail "empty cell: $("$bin/afford" reachability query "$d/s.afrm" --point 0.75,0.35,0.45)"
 # Bad files.
 head -c 300 "$d/a.afrm" > "$d/cut.afrm"
 set +e; "$bin/afford" reachability info "$d/cut.afrm" 2>"$d/err"; rc=$?; set -e

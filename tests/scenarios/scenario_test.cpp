@@ -2,7 +2,11 @@
 // every malformed one refused with the line at fault, before anything starts.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <filesystem>
+#include <fstream>
+#include <functional>
 
 #include <afford/scenario/scenario.hpp>
 #include <afford/scenario/supervisor.hpp>
@@ -181,6 +185,131 @@ TEST(Supervisor, AComponentThatWaitsSaysForWhat) {
   EXPECT_EQ(lines[0], "a: waits for b (no heartbeat yet)");
   EXPECT_EQ(sup.status()[0].state, sn::Supervisor::State::waiting);
   std::filesystem::remove_all(o.log_dir);
+}
+
+// A folder with a scenario file and shell scripts as its components' executables.
+struct ScriptScenario {
+  std::filesystem::path dir;
+  explicit ScriptScenario(const std::string& tag)
+      : dir(std::filesystem::temp_directory_path() /
+            ("afford-supervisor-" + tag + "-" + std::to_string(::getpid()))) {
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+  }
+  ~ScriptScenario() { std::filesystem::remove_all(dir); }
+  void script(const std::string& name, const std::string& body) const {
+    std::ofstream(dir / name) << "#!/bin/sh\n" << body;
+    std::filesystem::permissions(dir / name, std::filesystem::perms::owner_all);
+  }
+  sn::Scenario load(const std::string& yaml) const {
+    std::ofstream(dir / "s.yaml") << yaml;
+    return sn::Scenario::load((dir / "s.yaml").string(), kBin);
+  }
+  sn::Supervisor::Options options(std::vector<std::string>& lines) const {
+    sn::Supervisor::Options o;
+    o.host = "localhost";
+    o.log_dir = (dir / "logs").string();
+    o.up = [](const std::string&) { return false; };
+    o.report = [&lines](const std::string& l) { lines.push_back(l); };
+    return o;
+  }
+};
+
+// Polls the supervisor (real children) until pred holds; bounded.
+bool poll_until(sn::Supervisor& sup, const std::function<bool()>& pred) {
+  return afford::testing::eventually(
+      [&] {
+        sup.poll(sn::Supervisor::Clock::now());
+        return pred();
+      },
+      std::chrono::seconds(20));
+}
+
+std::string joined(const std::vector<std::string>& lines) {
+  std::string out;
+  for (const auto& l : lines) out += l + "\n";
+  return out;
+}
+
+// Exit 78 (a configuration error) is not restarted: a restart cannot fix it. The component is
+// required (the default), so the scenario stops, and what waits for it fails at once (it waited
+// for ever: swing-door's verifier on a driver that had given up).
+TEST(Supervisor, AConfigurationErrorIsNotRestartedAndEndsTheScenario) {
+  const ScriptScenario f("exit78");
+  f.script("bad.sh", "echo 'rate_hz: -3 is below 0.1'\nexit 78\n");
+  const auto s = f.load(
+      "scenario: x\ncomponents:\n  - {name: bad, executable: ./bad.sh, restart: always}\n"
+      "  - {name: waiter, executable: afford-example-talker, after: [bad]}\n");
+  std::vector<std::string> lines;
+  sn::Supervisor sup(s, f.options(lines));
+  ASSERT_TRUE(poll_until(sup, [&] { return sup.scenario_over(); })) << joined(lines);
+  EXPECT_EQ(sup.status()[0].state, sn::Supervisor::State::failed);
+  EXPECT_EQ(sup.status()[0].starts, 1) << "not restarted";
+  EXPECT_EQ(sup.status()[1].state, sn::Supervisor::State::failed);
+  EXPECT_EQ(sup.status()[1].starts, 0);
+  EXPECT_TRUE(sup.done());
+  EXPECT_NE(sup.failure().find("'bad' failed for good (exit status 78)"), std::string::npos)
+      << sup.failure();
+  const auto all = joined(lines);
+  EXPECT_NE(all.find("bad: crashed: exit status 78; not restarted: a configuration error, which a "
+                     "restart cannot fix"),
+            std::string::npos)
+      << all;
+  EXPECT_NE(all.find("rate_hz: -3 is below 0.1"), std::string::npos) << "its log tail: " << all;
+  EXPECT_NE(all.find("waiter: can never start: bad failed"), std::string::npos) << all;
+}
+
+// Usage errors (64) and "unavailable" (69: no SocketCAN on this host) are not restarted either;
+// a component with required: false that fails lets the rest go on.
+TEST(Supervisor, UnavailableIsNotRestartedAndAnOptionalComponentDoesNotEndTheScenario) {
+  const ScriptScenario f("exit69");
+  f.script("nocan.sh", "echo 'this kernel has no SocketCAN'\nexit 69\n");
+  f.script("usage.sh", "exit 64\n");
+  const auto s = f.load(
+      "scenario: x\ncomponents:\n  - {name: ft, executable: ./nocan.sh, required: false}\n"
+      "  - {name: cli, executable: ./usage.sh, required: false}\n");
+  std::vector<std::string> lines;
+  sn::Supervisor sup(s, f.options(lines));
+  ASSERT_TRUE(poll_until(sup, [&] { return sup.done(); })) << joined(lines);
+  for (const auto& st : sup.status()) {
+    EXPECT_EQ(st.state, sn::Supervisor::State::failed) << st.name;
+    EXPECT_EQ(st.starts, 1) << st.name << " not restarted";
+  }
+  EXPECT_FALSE(sup.scenario_over());
+  EXPECT_TRUE(sup.failure().empty()) << sup.failure();
+  const auto all = joined(lines);
+  EXPECT_NE(all.find("not restarted: something it needs is unavailable on this host"),
+            std::string::npos)
+      << all;
+  EXPECT_NE(all.find("not restarted: a usage error"), std::string::npos) << all;
+}
+
+// A crash that a restart may fix is restarted; each report shows the log of that run only (the
+// appended log made every report longer than the last), and after max_restarts it gives up.
+TEST(Supervisor, ACrashIsRestartedAndEachReportShowsItsOwnRun) {
+  const ScriptScenario f("crash");
+  f.script("crash.sh", "echo \"run of pid $$\"\nexit 1\n");
+  const auto s = f.load(
+      "scenario: x\ncomponents:\n  - {name: c, executable: ./crash.sh, max_restarts: 2, "
+      "backoff_s: [0.1, 0.1]}\n");
+  std::vector<std::string> lines;
+  sn::Supervisor sup(s, f.options(lines));
+  ASSERT_TRUE(poll_until(sup, [&] { return sup.done(); })) << joined(lines);
+  EXPECT_EQ(sup.status()[0].starts, 3);
+  EXPECT_TRUE(sup.scenario_over()) << "required by default";
+  std::vector<std::string> reports;
+  for (const auto& l : lines)
+    if (l.rfind("c: crashed", 0) == 0) reports.push_back(l);
+  ASSERT_EQ(reports.size(), 3u) << joined(lines);
+  for (const auto& r : reports) {
+    size_t runs = 0;
+    for (size_t at = r.find("run of pid"); at != std::string::npos;
+         at = r.find("run of pid", at + 1))
+      ++runs;
+    EXPECT_EQ(runs, 1u) << r;
+  }
+  EXPECT_NE(reports[2].find("not restarted (2 restarts in a row)"), std::string::npos)
+      << reports[2];
 }
 
 }  // namespace

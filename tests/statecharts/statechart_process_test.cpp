@@ -91,6 +91,18 @@ TEST(StatechartProcess, EventsInTransitionsOut) {
     events.publish(e);
   };
   send("go", "someone_else");  // not for this chart
+  // `afford statechart send --to` a chart that does not run is an error naming the ones that do;
+  // one that runs gets it, and the tool says so.
+  auto r = afford::testing::run(
+      {bin("afford"), "statechart", "send", "noop", "--to", "nosuch", "--wait", "3"}, 30s);
+  EXPECT_EQ(r.exit_code, 69) << r.out << r.err;
+  EXPECT_NE(r.err.find("no statechart 'nosuch' on the domain within 3 s (running: push1)"),
+            std::string::npos)
+      << r.err;
+  r = afford::testing::run({bin("afford"), "statechart", "send", "noop", "--to", "push1"}, 30s);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("sent 'noop' to statechart 'push1' (1 listening)"), std::string::npos)
+      << r.out;
   send("go");
   ASSERT_TRUE(log.wait(
       [&] { return !log.transitions.empty() && log.transitions.back().target() == "pushing"; },

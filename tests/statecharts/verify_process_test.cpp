@@ -7,10 +7,12 @@
 // would (`afford topic echo`).
 #include <condition_variable>
 #include <mutex>
+#include <optional>
 
 #include <gtest/gtest.h>
 
 #include <afford/core/node.hpp>
+#include <afford/msg/affordances_traits.hpp>
 #include <afford/msg/eigen_conversions.hpp>
 #include <afford/msg/robot_traits.hpp>
 #include <afford/msg/statechart_traits.hpp>
@@ -98,7 +100,9 @@ class VerifyProcess : public ::testing::Test {
                   "--set", "wrench_timeout=0.5", "--set", "ik_time_budget=20", "--set",
                   "data=[push_rate_nps=2, push_timeout_s=30, plan_timeout_s=150]"});
     // As a user would: ask for every reachable lean/support hypothesis, wait for two results.
-    Child ask({bin("afford"), "verify", "--count", "2", "--wait", "20", "--timeout", "300"});
+    // (--wait: until afford-verify has hypotheses, robot state, wrench and IK: the whole pipeline
+    // starts meanwhile, slow under load.)
+    Child ask({bin("afford"), "verify", "--count", "2", "--wait", "240", "--timeout", "300"});
 
     const auto logs = [&] {
       return "verify:\n" + verify.stdout_text() + verify.stderr_text() + "\nask:\n" +
@@ -151,6 +155,54 @@ TEST_F(VerifyProcess, OperatorStopWhilePushingRetracts) {
 
 TEST_F(VerifyProcess, DeadWrenchSourceWhilePushingRetracts) {
   run(Fault::wrench_source_dies);
+}
+
+// `afford verify` says what afford-verify waits for and gives up, naming it (it waited silently for
+// up to 600 s). Here everything is there but the IK service.
+TEST(VerifyInputs, AMissingIkServiceIsNamedAndVerifyExits) {
+  afford::Node node(afford::Node::Options{"verify-inputs-test", std::nullopt, std::nullopt});
+  std::mutex m;
+  std::optional<afford::msg::VerificationInputs> last;
+  auto sub = node.subscribe<afford::msg::VerificationInputs>(
+      "afford/verification/inputs",
+      [&](const afford::msg::VerificationInputs& x) {
+        std::lock_guard lock(m);
+        last = x;
+      },
+      afford::Qos::state());
+  auto hypotheses = node.publish<afford::msg::AffordanceHypotheses>("afford/affordances/hypotheses",
+                                                                    afford::Qos::events(50));
+  Child robot({bin("afford-sim-robot"), "--set", "stance=[0.9, 0, 0]"});
+  Child contact({bin("afford-sim-contact"), "--set", "scene=" + kScene});
+  Child verify({bin("afford-verify"), "--set", "wrench_topic=afford/sim/ft/applied_wrench", "--set",
+                "wrench_timeout=5"});
+  // The test is the hypotheses' source (an empty message); the rest comes from the simulators.
+  const auto ready = [&](const std::string& name) {
+    std::lock_guard lock(m);
+    if (!last) return false;
+    for (const auto& i : last->inputs())
+      if (i.name() == name) return i.ready();
+    return false;
+  };
+  ASSERT_TRUE(afford::testing::eventually(
+      [&] {
+        afford::msg::AffordanceHypotheses h;
+        h.header().seq(1);
+        hypotheses.publish(h);
+        return ready("hypotheses") && ready("robot state") && ready("wrench");
+      },
+      60s))
+      << verify.stderr_text();
+  EXPECT_FALSE(ready("IK service"));
+  const auto r = afford::testing::run({bin("afford"), "verify", "--wait", "3"}, 60s);
+  EXPECT_EQ(r.exit_code, 69) << r.out << r.err;
+  EXPECT_NE(r.err.find("afford-verify waits for IK service (afford/ik/solve: no server)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("cannot try a hypothesis after 3 s"), std::string::npos) << r.err;
+  for (const char* ok :
+       {"ok       hypotheses", "ok       robot state", "ok       wrench", "MISSING  IK service"})
+    EXPECT_NE(r.err.find(ok), std::string::npos) << ok << " in\n" << r.err;
 }
 
 }  // namespace

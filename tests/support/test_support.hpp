@@ -41,6 +41,12 @@ int claim_domain();
 ///   if (!cloud) GTEST_SKIP() << "no test data";
 std::optional<std::string> test_data(const std::string& file);
 
+/// How many times slower than a plain build this build runs: $AFFORD_TEST_TIME_SCALE (CTest sets
+/// it to AFFORD_TEST_TIME_SCALE, 4 under AFFORD_SANITIZE), else 1. The bounded waits below
+/// (Child::wait, run, eventually) stretch by it, as do time budgets the tests give the code.
+double time_scale();
+std::chrono::milliseconds scaled(std::chrono::milliseconds timeout);
+
 /// Path of an executable of the build (bin/ next to the test binaries).
 std::string bin(const std::string& name);
 

@@ -115,7 +115,13 @@ class FtDriverComponent final : public afford::Component {
     period_ = std::chrono::nanoseconds(static_cast<int64_t>(1e9 / rate_hz_));
     o.answer_timeout = std::chrono::microseconds(static_cast<int64_t>(answer_timeout_ms * 1000));
     options_ = o;
-    open_socket();  // a missing interface at start is a configuration error of the robot PC
+    try {
+      open_socket();
+    } catch (const can::CanError& e) {
+      // No SocketCAN, or no such interface, at start: the robot PC lacks it; a restart cannot
+      // fix that (exit 69, not restarted by the launcher).
+      throw afford::UnavailableError(e.what());
+    }
     driver_ = std::make_unique<ft::FtDriver>(*socket_, o);
     driver_->set_low_pass(low_pass_hz_, rate_hz_);
     wrench_pub_ =

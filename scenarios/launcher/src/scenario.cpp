@@ -313,6 +313,7 @@ Component parse_component(const std::string& file, const YAML::Node& n, const Sc
   if (n["task"]) c.task = y::boolean<ScenarioError>(file, n["task"], "task");
   if (n["ends_scenario"])
     c.ends_scenario = y::boolean<ScenarioError>(file, n["ends_scenario"], "ends_scenario");
+  if (n["required"]) c.required = y::boolean<ScenarioError>(file, n["required"], "required");
   parse_restart_policy(file, n, c);
   return c;
 }
@@ -389,7 +390,7 @@ Scenario Scenario::load(const std::string& file, const std::string& bin_dir) {
     y::check_keys<ScenarioError>(
         file, n,
         {"name", "executable", "host", "params", "params_file", "args", "env", "after", "task",
-         "restart", "max_restarts", "backoff_s", "ends_scenario"},
+         "restart", "max_restarts", "backoff_s", "ends_scenario", "required"},
         "a component");
     in_file.push_back(parse_component(file, n, s, bin_dir, nodes));
   }

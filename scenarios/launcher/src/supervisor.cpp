@@ -16,6 +16,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <afford/core/exit_codes.hpp>
 #include <afford/core/shm_cleanup.hpp>
 
 extern char** environ;
@@ -27,6 +28,22 @@ namespace fs = std::filesystem;
 
 // A component that ran this long without failing has its restart count (and back-off) reset.
 constexpr std::chrono::seconds kHealthyRun{30};
+
+// Exit codes (sysexits.h, core/exit_codes.hpp) that no restart can fix: a wrong command line, a
+// service or device this host lacks (no SocketCAN), a bad parameter or file. Empty for the others.
+std::string hopeless(int status) {
+  if (!WIFEXITED(status)) return "";
+  switch (WEXITSTATUS(status)) {
+    case kExitUsage:
+      return "a usage error";
+    case kExitUnavailable:
+      return "something it needs is unavailable on this host";
+    case kExitConfig:
+      return "a configuration error";
+    default:
+      return "";
+  }
+}
 
 std::string describe(int status) {
   if (WIFEXITED(status)) return fmt::format("exit status {}", WEXITSTATUS(status));
@@ -85,6 +102,7 @@ std::string Supervisor::log_tail(const std::string& component) const {
   std::ifstream in(log_path(component));
   std::deque<std::string> lines;
   for (std::string l; std::getline(in, l);) {
+    if (l.rfind("=== start ", 0) == 0) lines.clear();  // the last run's lines only
     lines.push_back(l);
     if (lines.size() > options_.log_tail_lines) lines.pop_front();
   }
@@ -128,9 +146,8 @@ void Supervisor::start(size_t i, Clock::time_point now) {
   const auto log = log_path(c.name);
   const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (fd < 0) {
-    st.state = State::failed;
     st.last_exit = fmt::format("cannot open its log {}: {}", log, std::strerror(errno));
-    say(fmt::format("{}: {}", c.name, st.last_exit));
+    give_up(i, st.last_exit);
     return;
   }
   const auto argv = c.argv();
@@ -184,9 +201,8 @@ void Supervisor::start(size_t i, Clock::time_point now) {
   ::close(fd);
   ++st.starts;
   if (rc != 0) {
-    st.state = State::failed;
     st.last_exit = fmt::format("cannot start {}: {}", c.path, std::strerror(rc));
-    say(fmt::format("{}: {}", c.name, st.last_exit));
+    give_up(i, st.last_exit);
     return;
   }
   st.pid = pid;
@@ -197,50 +213,11 @@ void Supervisor::start(size_t i, Clock::time_point now) {
 }
 
 void Supervisor::poll(Clock::time_point now) {
-  // Reap.
   for (size_t i = 0; i < components_.size(); ++i) {
     auto& st = status_[i];
     if (st.state != State::running) continue;
     int status = 0;
-    const pid_t r = ::waitpid(st.pid, &status, WNOHANG);
-    if (r != st.pid) continue;
-    const auto& c = *components_[i];
-    st.pid = -1;
-    st.last_exit = describe(status);
-    const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-    if (WIFSIGNALED(status)) {
-      killed_any_ = true;
-      afford::shm::clean_stale();  // what a killed process left in /dev/shm (its segment)
-    }
-    if (now - started_at_[i] >= kHealthyRun) st.restarts = 0;
-    const bool again = c.restart == Restart::always || (c.restart == Restart::on_failure && !ok);
-    if (ok && !again) {
-      st.state = State::finished;
-      scenario_over_ |= c.ends_scenario;
-      say(fmt::format("{}: finished ({})", c.name, st.last_exit));
-      continue;
-    }
-    const std::string tail = ok ? std::string() : "\n" + log_tail(c.name);
-    if (!again || st.restarts >= c.max_restarts) {
-      st.state = State::failed;
-      scenario_over_ |= c.ends_scenario;
-      say(fmt::format("{}: {}{}; not restarted ({}){}", c.name,
-                      ok ? "ended" : "crashed: ", st.last_exit,
-                      again ? fmt::format("{} restarts in a row", st.restarts)
-                            : "restart: " + std::string(to_string(c.restart)),
-                      tail));
-      continue;
-    }
-    // Back-off: initial, doubled per restart in a row, at most max.
-    auto delay = c.backoff_initial;
-    for (int k = 0; k < st.restarts && delay < c.backoff_max; ++k) delay *= 2;
-    delay = std::min(delay, c.backoff_max);
-    ++st.restarts;
-    st.state = State::backing_off;
-    restart_at_[i] = now + delay;
-    say(fmt::format("{}: {}{}; restart {} of {} in {:.1f} s{}", c.name,
-                    ok ? "ended: " : "crashed: ", st.last_exit, st.restarts, c.max_restarts,
-                    std::chrono::duration<double>(delay).count(), tail));
+    if (::waitpid(st.pid, &status, WNOHANG) == st.pid) reap(i, status, now);
   }
   note_waits(now);
   // Start what waits and is ready.
@@ -249,6 +226,70 @@ void Supervisor::poll(Clock::time_point now) {
     if ((st.state == State::waiting && ready(*components_[i])) ||
         (st.state == State::backing_off && now >= restart_at_[i])) {
       start(i, now);
+    }
+  }
+}
+
+void Supervisor::reap(size_t i, int status, Clock::time_point now) {
+  const auto& c = *components_[i];
+  auto& st = status_[i];
+  st.pid = -1;
+  st.last_exit = describe(status);
+  const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  if (WIFSIGNALED(status)) {
+    killed_any_ = true;
+    afford::shm::clean_stale();  // what a killed process left in /dev/shm (its segment)
+  }
+  if (now - started_at_[i] >= kHealthyRun) st.restarts = 0;
+  const std::string why_not = hopeless(status);
+  const bool again = why_not.empty() &&
+                     (c.restart == Restart::always || (c.restart == Restart::on_failure && !ok));
+  if (ok && !again) {
+    st.state = State::finished;
+    scenario_over_ |= c.ends_scenario;
+    say(fmt::format("{}: finished ({})", c.name, st.last_exit));
+    return;
+  }
+  const std::string what = (ok ? "ended: " : "crashed: ") + st.last_exit;
+  const std::string tail = ok ? std::string() : "\n" + log_tail(c.name);
+  if (!why_not.empty()) {
+    give_up(
+        i, fmt::format("{}; not restarted: {}, which a restart cannot fix{}", what, why_not, tail));
+  } else if (!again || st.restarts >= c.max_restarts) {
+    give_up(i, fmt::format("{}; not restarted ({}){}", what,
+                           again ? fmt::format("{} restarts in a row", st.restarts)
+                                 : "restart: " + std::string(to_string(c.restart)),
+                           tail));
+  } else {
+    // Back-off: initial, doubled per restart in a row, at most max.
+    auto delay = c.backoff_initial;
+    for (int k = 0; k < st.restarts && delay < c.backoff_max; ++k) delay *= 2;
+    delay = std::min(delay, c.backoff_max);
+    ++st.restarts;
+    st.state = State::backing_off;
+    restart_at_[i] = now + delay;
+    say(fmt::format("{}: {}; restart {} of {} in {:.1f} s{}", c.name, what, st.restarts,
+                    c.max_restarts, std::chrono::duration<double>(delay).count(), tail));
+  }
+}
+
+void Supervisor::give_up(size_t i, const std::string& why) {
+  const auto& c = *components_[i];
+  status_[i].state = State::failed;
+  say(fmt::format("{}: {}", c.name, why));
+  scenario_over_ |= c.ends_scenario;
+  if (c.required && failure_.empty()) {
+    scenario_over_ = true;
+    failure_ = fmt::format("'{}' failed for good ({}), and the scenario needs it (required: true)",
+                           c.name, status_[i].last_exit);
+  }
+  // What waits for it here can never start.
+  for (size_t j = 0; j < components_.size(); ++j) {
+    const auto& after = components_[j]->after;
+    if (status_[j].state == State::waiting &&
+        std::find(after.begin(), after.end(), c.name) != after.end()) {
+      status_[j].last_exit = "never started";
+      give_up(j, fmt::format("can never start: {} failed", c.name));
     }
   }
 }

@@ -526,6 +526,20 @@ void Verifier::on_robot(const RobotView& state, Clock::time_point now) {
   flush();
 }
 
+std::vector<Verifier::InputState> Verifier::input_states(Clock::time_point now) const {
+  std::vector<InputState> out;
+  out.push_back({"robot state", robot_.has_value(), robot_ ? "received" : "none yet"});
+  std::string wrench = "none yet";
+  if (last_wrench_) {
+    wrench = sensor_live(now) ? "live"
+                              : fmt::format("last {:.1f} s ago (stale after {:.1f} s)",
+                                            seconds(now - *last_wrench_), params_.wrench_timeout_s);
+  }
+  out.push_back({"wrench", sensor_live(now), wrench});
+  out.push_back({"IK service", planner_available_, planner_available_ ? "a server" : "no server"});
+  return out;
+}
+
 void Verifier::on_wrench(const Wrench& w_S, Clock::time_point now) {
   now_ = now;
   last_wrench_ = now;

@@ -80,6 +80,8 @@ class VerifyComponent final : public afford::Component {
     cartesian_pub_ = node.publish<afford::msg::CartesianVelocity>("afford/robot/cartesian_velocity",
                                                                   afford::Qos::events());
     result_pub_ = node.publish<afford::msg::VerificationResult>(t.result, afford::Qos::events());
+    inputs_pub_ = node.publish<afford::msg::VerificationInputs>(t.inputs, afford::Qos::state());
+    sources_ = {t.hypotheses, "afford/robot/state", t.wrench, t.ik_service};
     ik_ = std::make_unique<afford::ServiceClient<IkRequest, IkReply>>(node, t.ik_service);
     verifier_ = std::make_unique<ver::Verifier>(chart, vp, actions(), chart_hooks());
     for (const auto& [k, v] : overrides) verifier_->session().set_data(k, v);
@@ -128,6 +130,7 @@ class VerifyComponent final : public afford::Component {
         ctx.report_error(reported_error_);
       }
       topics_->publish(verifier_->session());
+      publish_inputs(now);
       if (exit_when_done_ && asked_ && !verifier_->busy() && verifier_->queued() == 0) break;
     }
     if (plan_pending_) ik_->abandon(plan_request_id_);
@@ -194,7 +197,7 @@ class VerifyComponent final : public afford::Component {
 
   struct Topics {
     std::string hypotheses, primitives, request, result, wrench, status, ik_service, events, state,
-        transitions;
+        transitions, inputs;
   };
   static Topics declare_topics(afford::Parameters& p) {
     Topics t;
@@ -215,6 +218,8 @@ class VerifyComponent final : public afford::Component {
                                            "transitions out");
     t.primitives = p.declare<std::string>("primitives_topic", "afford/perception/primitives",
                                           "Primitives in (the scene)");
+    t.inputs = p.declare<std::string>("inputs_topic", "afford/verification/inputs",
+                                      "VerificationInputs out (what it waits for)");
     return t;
   }
 
@@ -457,6 +462,41 @@ class VerifyComponent final : public afford::Component {
     enqueue(std::move(out));
   }
 
+  // What a try needs and its state (mutex_ held): on a change of a ready flag, and every
+  // kInputsPeriod for the ages.
+  void publish_inputs(Clock::time_point now) {
+    afford::msg::VerificationInputs m;
+    m.verifier(name_);
+    std::vector<afford::msg::VerificationInput> inputs;
+    afford::msg::VerificationInput h;
+    h.name("hypotheses");
+    h.ready(latest_msg_.has_value());
+    h.detail(latest_msg_ ? fmt::format("{} hypotheses (frame {})", latest_.size(),
+                                       latest_msg_->header().seq())
+                         : "none yet");
+    inputs.push_back(h);
+    for (const auto& x : verifier_->input_states(now)) {
+      afford::msg::VerificationInput i;
+      i.name(x.name);
+      i.ready(x.ready);
+      i.detail(x.detail);
+      inputs.push_back(i);
+    }
+    std::vector<bool> ready;
+    for (size_t k = 0; k < inputs.size(); ++k) {
+      inputs[k].source(k < sources_.size() ? sources_[k] : "");
+      ready.push_back(inputs[k].ready());
+    }
+    if (ready == last_ready_ && now - last_inputs_ < kInputsPeriod) return;
+    last_ready_ = ready;
+    last_inputs_ = now;
+    m.inputs(inputs);
+    m.queued(static_cast<uint32_t>(verifier_->queued()));
+    m.busy(verifier_->busy());
+    afford::msg::stamp(m.header(), ++inputs_seq_);
+    inputs_pub_.publish(m);
+  }
+
   void on_robot(const afford::msg::RobotState& m) {
     ver::RobotView v;
     v.X_WS = afford::msg::from_msg(m.X_WS());
@@ -492,6 +532,12 @@ class VerifyComponent final : public afford::Component {
   afford::Publisher<afford::msg::JointTrajectory> trajectory_pub_;
   afford::Publisher<afford::msg::CartesianVelocity> cartesian_pub_;
   afford::Publisher<afford::msg::VerificationResult> result_pub_;
+  afford::Publisher<afford::msg::VerificationInputs> inputs_pub_;
+  static constexpr std::chrono::seconds kInputsPeriod{1};
+  std::vector<std::string> sources_;  // of the inputs, in publish_inputs' order
+  std::vector<bool> last_ready_;
+  Clock::time_point last_inputs_{};
+  uint64_t inputs_seq_ = 0;
   std::vector<afford::Subscription> subs_;
   std::mutex mutex_;
 };

@@ -35,6 +35,14 @@ inline constexpr const char* kLogTopic = "afford/system/log";
 /// Log records a component keeps for late-joining readers of kLogTopic.
 inline constexpr int32_t kLogHistory = 100;
 
+/// Something a component needs is not on this host (a kernel feature, a device): thrown from
+/// configure() it ends the process with exit 69 (EX_UNAVAILABLE), which the scenario launcher does
+/// not restart.
+class UnavailableError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 class ComponentContext {
  public:
   virtual ~ComponentContext() = default;

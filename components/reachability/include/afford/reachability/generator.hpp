@@ -28,6 +28,8 @@ struct GenerationOptions {
   int threads = 1;
   uint64_t samples =
       1'000'000;  ///< total samples the map should have (resuming continues up to it)
+  /// `samples` for a run that only time ends (max_seconds): 4.6e18, a few 100 000 years of drawing.
+  static constexpr uint64_t kUnlimited = uint64_t{1} << 62;
   /// Index of the map's first sample: the map draws samples [first_sample, first_sample +
   /// samples) of the seed. Disjoint parts of one seed (part_options) made by several processes or
   /// machines merge to the map one process makes.

@@ -48,6 +48,10 @@ struct Component {
   bool task = false;  ///< runs to completion (exit 0) instead of serving; no heartbeat
   bool ends_scenario =
       false;  ///< when it ends for good (finished or failed), its host's scenario stops
+  /// When it fails for good (not restarted any more), its host's scenario stops, non-zero: what
+  /// needs it would wait for ever. false: the rest goes on without it (and what waits for it
+  /// fails too).
+  bool required = true;
   Restart restart = Restart::on_failure;
   int max_restarts = 5;  ///< in a row; then it is left failed
   std::chrono::milliseconds backoff_initial{500}, backoff_max{8000};  ///< doubled per restart

@@ -2,7 +2,8 @@
 // Starts the components of one host of a scenario in dependency order and supervises them:
 // a component waits until what it is `after` is up (another component's heartbeat, or a task's
 // exit 0), a crash is reported with its exit status and the tail of its log and restarted with
-// back-off per its policy, stop() ends everything cleanly (SIGTERM, SIGKILL after a grace) and
+// back-off per its policy (not after exit 64/69/78), a required component that fails for good ends
+// the scenario, stop() ends everything cleanly (SIGTERM, SIGKILL after a grace) and
 // removes what killed processes left in /dev/shm. No DDS here: `up` says whether a component's
 // heartbeat is alive (the launcher asks a ComponentMonitor), so tests can drive it.
 #include <sys/types.h>
@@ -60,15 +61,26 @@ class Supervisor {
   /// Whether a component ended by a signal this run (it may have left files in /dev/shm that only
   /// a clean-up after every participant of the host has gone can take: see the launcher).
   bool killed_any() const { return killed_any_; }
-  /// A component marked ends_scenario has ended for good: the launcher stops the rest.
+  /// A component marked ends_scenario has ended for good, or a required one failed for good: the
+  /// launcher stops the rest.
   bool scenario_over() const { return scenario_over_; }
-  /// The last lines of a component's log.
+  /// Why the scenario cannot go on: the first required component that failed for good ("" if
+  /// none did).
+  const std::string& failure() const { return failure_; }
+  /// The last lines of a component's log (of its last start).
   std::string log_tail(const std::string& component) const;
   std::string log_path(const std::string& component) const;
 
  private:
   struct Proc;
   void start(size_t i, Clock::time_point now);
+  /// A child ended with `status` (waitpid's): finished, restarted with back-off, or given up. Exit
+  /// 64, 69 and 78 are never restarted (usage, unavailable, configuration: a restart cannot fix
+  /// them), and each crash shows the log of that run only.
+  void reap(size_t i, int status, Clock::time_point now);
+  /// Leaves component i failed, says why; a required one ends the scenario, and what waits for it
+  /// on this host fails too (it can never start).
+  void give_up(size_t i, const std::string& why);
   bool ready(const Component& c) const { return unmet(c).empty(); }
   /// What c still waits for: the peers without a heartbeat, the tasks not finished.
   std::vector<std::string> unmet(const Component& c) const;
@@ -84,6 +96,7 @@ class Supervisor {
   std::vector<Clock::time_point> restart_at_, started_at_;
   std::optional<Clock::time_point> first_poll_, last_wait_note_;
   bool killed_any_ = false, scenario_over_ = false;
+  std::string failure_;
 };
 
 const char* to_string(Supervisor::State s);

@@ -177,6 +177,14 @@ class Verifier {
   bool waiting_for_inputs(Clock::time_point now) const {
     return !current_ && !queue_.empty() && (!robot_ || !sensor_live(now) || !planner_available_);
   }
+  /// One input a try needs (the robot state, a live wrench, the planner) and its state, for the
+  /// host to show (afford/verification/inputs).
+  struct InputState {
+    std::string name;
+    bool ready = false;
+    std::string detail;
+  };
+  std::vector<InputState> input_states(Clock::time_point now) const;
   /// Whether Actions::plan can be answered now (a host whose IK is a service: a server is
   /// matched); tries wait while it is not. True unless the host says otherwise.
   void set_planner_available(bool available) { planner_available_ = available; }
