@@ -1,6 +1,6 @@
 # The `afford` command-line tool.
 add_library(afford_cli_support STATIC yaml_print.cpp suggest.cpp)
-target_link_libraries(afford_cli_support PUBLIC nlohmann_json::nlohmann_json)
+target_link_libraries(afford_cli_support PUBLIC nlohmann_json::nlohmann_json PRIVATE yaml-cpp fmt::fmt)
 target_include_directories(afford_cli_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 afford_target_warnings(afford_cli_support)
 

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <thread>
@@ -24,6 +25,7 @@
 #include <afford/core/monitor.hpp>
 #include <afford/core/node.hpp>
 #include <afford/core/rate_meter.hpp>
+#include <afford/core/service.hpp>
 #include <afford/core/signals.hpp>
 #include <afford/core/type_registry.hpp>
 
@@ -139,12 +141,19 @@ int open_topic(Subscribed& s, int domain, const std::string& topic, double wait_
   return afford::kExitOk;
 }
 
-int topic_echo(int domain, const std::string& topic, int count, bool json, bool full, double wait_s,
-               const afford::TypeRegistry& registry) {
+// Elements of a sequence `topic echo` shows without --full (YAML) or --truncate: a cloud has
+// millions; ros2 topic echo cuts at 128.
+constexpr std::size_t kEchoHead = 16;
+
+int topic_echo(int domain, const std::string& topic, int count, bool json, bool full, int truncate,
+               double wait_s, const afford::TypeRegistry& registry) {
   std::mutex mutex;
   std::condition_variable cv;
   int printed = 0;
-  const afford::JsonOptions jo{full ? 0u : 16u};
+  // YAML cuts long sequences unless --full; JSON keeps the whole schema unless --truncate N.
+  const afford::JsonOptions jo{truncate >= 0  ? static_cast<std::size_t>(truncate)
+                               : json || full ? 0u
+                                              : kEchoHead};
   afford::ReaderCallbacks cb;
   Subscribed s;
   cb.on_sample = [&](const void* sample, const afford::SampleInfo&) {
@@ -168,6 +177,170 @@ int topic_echo(int domain, const std::string& topic, int count, bool json, bool 
   lock.unlock();
   s.sub.reset();
   return afford::kExitOk;
+}
+
+// The project's type named `name` (afford::msg::Primitives), written with slashes
+// (afford/msg/Primitives) or by its last part (Primitives); nullptr when none or several match.
+const afford::TypeSupport* find_type(const afford::TypeRegistry& registry, std::string name) {
+  for (std::size_t at; (at = name.find('/')) != std::string::npos;) name.replace(at, 1, "::");
+  if (const auto* t = registry.find(name)) return t;
+  const afford::TypeSupport* found = nullptr;
+  for (const auto& n : registry.names()) {
+    if (n.size() <= name.size() + 2 || n.compare(n.size() - name.size(), name.size(), name) != 0 ||
+        n.compare(n.size() - name.size() - 2, 2, "::") != 0)
+      continue;
+    if (found) return nullptr;  // ambiguous
+    found = registry.find(n);
+  }
+  return found;
+}
+
+struct PubArgs {
+  std::string topic, type, data = "{}";
+  double rate_hz = 1.0;
+  int count = 1;
+  double wait_s = 2.0;
+};
+
+// `afford topic pub`: a sample of any project type from YAML/JSON, --count times at --rate (0:
+// until Ctrl-C), once a subscriber is there (at most --wait).
+int topic_pub(int domain, const PubArgs& a, const afford::TypeRegistry& registry) {
+  const auto* type = find_type(registry, a.type);
+  if (type == nullptr) {
+    std::fprintf(stderr,
+                 "afford topic pub: '%s' names none (or several) of the project's types: %s\n",
+                 a.type.c_str(), fmt::format("{}", fmt::join(registry.names(), ", ")).c_str());
+    return afford::kExitUsage;
+  }
+  auto sample = type->make_sample();
+  try {
+    type->from_json(afford::cli::json_from_yaml(a.data), sample.get());
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "afford topic pub: %s: %s\n", std::string(type->name).c_str(), e.what());
+    return afford::kExitUsage;
+  }
+  auto node = make_node(domain);
+  // Reliable and transient local: it matches every reader's QoS, and a late one still gets the
+  // last.
+  auto pub = node->publish_any(a.topic, *type, afford::Qos::state());
+  pub.wait_for_subscriptions(1, std::chrono::milliseconds(static_cast<int>(a.wait_s * 1000)));
+  const auto period = std::chrono::duration<double>(1.0 / a.rate_hz);
+  auto next = std::chrono::steady_clock::now();
+  int sent = 0;
+  for (; !g_stop && (a.count == 0 || sent < a.count); ++sent) {
+    while (!g_stop && std::chrono::steady_clock::now() < next)
+      std::this_thread::sleep_for(std::min<std::chrono::steady_clock::duration>(
+          std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+              next - std::chrono::steady_clock::now()),
+          100ms));  // the rate's pacing, not synchronisation
+    if (g_stop) break;
+    pub.publish(sample.get());
+    next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
+  }
+  pub.flush(2s);  // reliable: delivered before we go
+  std::printf("published %d %s on %s (%zu subscriber(s))\n", sent, std::string(type->name).c_str(),
+              a.topic.c_str(), pub.matched_subscriptions());
+  return afford::kExitOk;
+}
+
+struct CallArgs {
+  std::string service, data = "{}";
+  double wait_s = 5.0, timeout_s = 60.0;
+  bool json = false;
+};
+
+// The server's request reader and reply writer of a service, once discovered (their types are
+// the request's and the reply's).
+struct ServiceEnds {
+  const afford::TypeSupport *request = nullptr, *reply = nullptr;
+};
+ServiceEnds find_service(afford::Node& node, const std::string& name, double wait_s,
+                         const afford::TypeRegistry& registry) {
+  ServiceEnds ends;
+  node.wait_for_endpoints(
+      [&](const std::vector<EndpointInfo>& eps) {
+        for (const auto& e : eps) {
+          if (!e.is_writer && e.topic == afford::service_request_topic(name))
+            ends.request = registry.find(e.type);
+          if (e.is_writer && e.topic == afford::service_reply_topic(name))
+            ends.reply = registry.find(e.type);
+        }
+        return (ends.request && ends.reply) || g_stop.load();
+      },
+      std::chrono::milliseconds(static_cast<int>(wait_s * 1000)));
+  return ends;
+}
+
+// The reply's JSON once it comes for this client (its reply reader's GUID) and request 1.
+struct ReplyInbox {
+  std::mutex m;
+  std::condition_variable cv;
+  std::optional<nlohmann::ordered_json> reply;
+};
+
+// `afford service call NAME 'YAML'`: the request of any project service from YAML/JSON (its
+// rpc header filled here), the reply printed; exit 0 on REPLY_OK, 64 on a bad request, 69 without
+// a server, 1 on a server error or no reply within --timeout.
+int service_call(int domain, const CallArgs& a, const afford::TypeRegistry& registry) {
+  auto node = make_node(domain);
+  const auto ends = find_service(*node, a.service, a.wait_s, registry);
+  if (!ends.request || !ends.reply) {
+    std::fprintf(stderr, "afford service call: no server of '%s' on domain %d within %.1f s\n",
+                 a.service.c_str(), node->domain_id(), a.wait_s);
+    return afford::kExitUnavailable;
+  }
+  ReplyInbox inbox;
+  afford::ReaderCallbacks cb;
+  nlohmann::ordered_json me;
+  cb.on_sample = [&](const void* sample, const afford::SampleInfo&) {
+    nlohmann::ordered_json j;
+    ends.reply->to_json(j, sample, afford::JsonOptions{0});
+    std::lock_guard lock(inbox.m);
+    if (j["rpc"]["client_id"] != me || j["rpc"]["request_id"] != 1) return;  // another client's
+    inbox.reply = std::move(j);
+    inbox.cv.notify_all();
+  };
+  auto replies = node->subscribe_any(afford::service_reply_topic(a.service), *ends.reply,
+                                     std::move(cb), afford::Qos::events());
+  {
+    std::lock_guard lock(inbox.m);
+    for (const auto b : replies.guid()) me.push_back(b);
+  }
+  auto request = ends.request->make_sample();
+  try {
+    ends.request->from_json(afford::cli::json_from_yaml(a.data), request.get());
+    ends.request->from_json({{"rpc", {{"client_id", me}, {"request_id", 1}}}}, request.get());
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "afford service call: %s: %s\n", std::string(ends.request->name).c_str(),
+                 e.what());
+    return afford::kExitUsage;
+  }
+  auto requests = node->publish_any(afford::service_request_topic(a.service), *ends.request,
+                                    afford::Qos::events());
+  const auto wait = std::chrono::milliseconds(static_cast<int>(a.wait_s * 1000));
+  // The server answers only a client whose reply reader its writer has matched.
+  if (!requests.wait_for_subscriptions(1, wait) || !replies.wait_for_publications(1, wait)) {
+    std::fprintf(stderr, "afford service call: the server of '%s' did not match within %.1f s\n",
+                 a.service.c_str(), a.wait_s);
+    return afford::kExitUnavailable;
+  }
+  requests.publish(request.get());
+  std::unique_lock lock(inbox.m);
+  if (!afford::cli::wait_until(inbox.cv, lock, a.timeout_s, g_stop,
+                               [&] { return inbox.reply.has_value(); })) {
+    std::fprintf(stderr, "afford service call: no reply from '%s' within %.1f s\n",
+                 a.service.c_str(), a.timeout_s);
+    return afford::kExitFailure;
+  }
+  if (a.json)
+    std::cout << inbox.reply->dump() << "\n";
+  else
+    afford::cli::print_yaml(std::cout, *inbox.reply);
+  const auto status = (*inbox.reply)["rpc"]["status"];
+  if (status == "REPLY_OK") return afford::kExitOk;
+  std::fprintf(stderr, "afford service call: %s: %s\n", status.get<std::string>().c_str(),
+               (*inbox.reply)["rpc"]["error_message"].get<std::string>().c_str());
+  return status == "REPLY_BAD_REQUEST" ? afford::kExitUsage : afford::kExitFailure;
 }
 
 int topic_hz(int domain, const std::string& topic, double duration_s, std::size_t window,
@@ -274,9 +447,12 @@ struct DdsArgs {
   double wait_s = 2.0, echo_wait_s = 5.0, duration_s = 0, comp_wait_s = 5.0;
   bool verbose = false, json = false, full = false, watch = false;
   std::string topic_name;
-  int count = 0;
+  int count = 0, truncate = -1;
   std::size_t window = 10000;
-  CLI::App *list = nullptr, *echo = nullptr, *hz = nullptr, *clist = nullptr;
+  PubArgs pub;
+  CallArgs call;
+  CLI::App *list = nullptr, *echo = nullptr, *hz = nullptr, *clist = nullptr, *pubc = nullptr,
+           *callc = nullptr;
 };
 
 void add_topic_commands(CLI::App& app, DdsArgs& a) {
@@ -290,9 +466,34 @@ void add_topic_commands(CLI::App& app, DdsArgs& a) {
   a.echo = topic->add_subcommand("echo", "print the samples of a topic");
   a.echo->add_option("topic", a.topic_name, "topic name")->required();
   a.echo->add_option("-n,--count", a.count, "exit after N samples (0: until Ctrl-C)");
-  a.echo->add_flag("--json", a.json, "one JSON object per line");
+  a.echo->add_flag("--json", a.json, "one JSON object per line, every sequence whole");
   a.echo->add_flag("--full", a.full, "print long sequences whole (default: first 16 elements)");
+  a.echo
+      ->add_option("--truncate", a.truncate,
+                   "show the first N elements of each sequence ({\"size\": M, \"head\": [...]} "
+                   "in JSON)")
+      ->check(CLI::Range(0, 1 << 30));
   a.echo->add_option("--wait", a.echo_wait_s, "seconds to wait for a publisher")
+      ->check(afford::cli::kSeconds)
+      ->capture_default_str();
+  a.pubc = topic->add_subcommand("pub", "publish a sample of any project type, from YAML or JSON");
+  a.pubc->add_option("topic", a.pub.topic, "topic name")->required();
+  a.pubc
+      ->add_option("type", a.pub.type,
+                   "type: afford::msg::Primitives, afford/msg/Primitives or Primitives")
+      ->required();
+  a.pubc
+      ->add_option("data", a.pub.data,
+                   "the sample in YAML or JSON, e.g. '{up: {z: 1}, primitives: [{id: 3}]}' "
+                   "(members left out keep their defaults)")
+      ->capture_default_str();
+  a.pubc->add_option("-r,--rate", a.pub.rate_hz, "samples per second")
+      ->check(CLI::Range(1e-3, 1e4))
+      ->capture_default_str();
+  a.pubc->add_option("-n,--count", a.pub.count, "samples to send (0: until Ctrl-C)")
+      ->check(CLI::Range(0, 1 << 30))
+      ->capture_default_str();
+  a.pubc->add_option("--wait", a.pub.wait_s, "at most this long for a subscriber first (s)")
       ->check(afford::cli::kSeconds)
       ->capture_default_str();
   a.hz = topic->add_subcommand("hz", "measure the publication rate of a topic");
@@ -304,6 +505,26 @@ void add_topic_commands(CLI::App& app, DdsArgs& a) {
   a.hz->add_option("--wait", a.echo_wait_s, "seconds to wait for a publisher")
       ->check(afford::cli::kSeconds)
       ->capture_default_str();
+}
+
+void add_service_commands(CLI::App& app, DdsArgs& a) {
+  auto* svc = app.add_subcommand("service", "call the project's services");
+  svc->require_subcommand(1);
+  a.callc = svc->add_subcommand("call",
+                                "call a service (afford/ik/solve, ...) with a request in "
+                                "YAML or JSON; print the reply");
+  a.callc->add_option("name", a.call.service, "service name, e.g. afford/ik/solve")->required();
+  a.callc
+      ->add_option("request", a.call.data,
+                   "the request without its rpc header (members left out keep their defaults)")
+      ->capture_default_str();
+  a.callc->add_option("--wait", a.call.wait_s, "at most this long for the server (s)")
+      ->check(afford::cli::kSeconds)
+      ->capture_default_str();
+  a.callc->add_option("--timeout", a.call.timeout_s, "at most this long for the reply (s)")
+      ->check(afford::cli::kSeconds)
+      ->capture_default_str();
+  a.callc->add_flag("--json", a.call.json, "the reply as one JSON object");
 }
 
 void add_component_commands(CLI::App& app, DdsArgs& a) {
@@ -324,7 +545,10 @@ int run_dds_command(const DdsArgs& a, const afford::TypeRegistry& registry) {
   try {
     if (*a.list) return topic_list(a.domain, a.wait_s, a.verbose);
     if (*a.echo)
-      return topic_echo(a.domain, a.topic_name, a.count, a.json, a.full, a.echo_wait_s, registry);
+      return topic_echo(a.domain, a.topic_name, a.count, a.json, a.full, a.truncate, a.echo_wait_s,
+                        registry);
+    if (*a.pubc) return topic_pub(a.domain, a.pub, registry);
+    if (*a.callc) return service_call(a.domain, a.call, registry);
     if (*a.hz)
       return topic_hz(a.domain, a.topic_name, a.duration_s, a.window, a.echo_wait_s, registry);
     if (*a.clist) return component_list(a.domain, a.comp_wait_s, a.json, a.watch);
@@ -398,6 +622,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 232));
   add_topic_commands(app, dds);
   add_component_commands(app, dds);
+  add_service_commands(app, dds);
   int rc = afford::kExitUsage;
   afford::cli::add_robot_commands(app, rc);
   afford::cli::add_look_command(app, rc, g_stop, dds.domain);

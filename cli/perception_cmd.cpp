@@ -138,6 +138,12 @@ int perceive(const PerceiveOptions& o) {
   const per::SegmentationParams sp = per::declare_segmentation_params(params);
   params.check_unknown();
   const Eigen::Vector3d up = up_from_gravity(o.gravity);
+  // PCD/PLY files carry no IMU data: a wrong guess turns the floor into a wall, so say it.
+  if (o.gravity.empty())
+    fmt::print(stderr,
+               "{}: no --gravity given (the file has no IMU data): gravity taken as 0,1,0, the "
+               "optical frame of an upright camera (y down)\n",
+               o.file);
   const per::Cloud cloud = per::load_cloud(o.file);
   per::Segmenter seg(sp);
   const auto r = seg.segment(cloud, up);

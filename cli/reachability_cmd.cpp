@@ -318,7 +318,7 @@ struct SliceArgs {
   std::string map, out, normal = "z", axis, direction = "0,0,1";
   double value = 1.0;
   int scale = 8;
-  bool normalize = false;
+  bool normalize = false, plain = false;
 };
 
 int slice(const SliceArgs& a) {
@@ -328,12 +328,18 @@ int slice(const SliceArgs& a) {
   if (a.normal.size() != 1) throw std::invalid_argument("--normal must be x, y or z");
   auto img = render_slice(m, a.normal[0], a.value, set ? &*set : nullptr, a.scale);
   if (a.normalize) normalize(img);
-  write_png(a.out, img);
+  const std::string title =
+      fmt::format("{}: {} = {:.2f} m, {}{}", m.header().note, a.normal, a.value,
+                  a.axis.empty() ? "best of all orientations"
+                                 : fmt::format("TCP {} along ({})", a.axis, a.direction),
+                  a.normalize ? ", scaled to [0, 1]" : "");
+  const auto figure = a.plain ? img : annotated(img, annotation_of(m, a.normal[0], a.value, title));
+  write_png(a.out, figure);
   const auto reached =
       std::count_if(img.quality.begin(), img.quality.end(), [](double q) { return q > 0; });
   std::fprintf(stderr, "wrote %s: %d x %d px, %d x %d cells at %s = %.3f m, %ld reached\n",
-               a.out.c_str(), img.width, img.height, img.cells_u, img.cells_v, a.normal.c_str(),
-               a.value, static_cast<long>(reached));
+               a.out.c_str(), figure.width, figure.height, img.cells_u, img.cells_v,
+               a.normal.c_str(), a.value, static_cast<long>(reached));
   return kExitOk;
 }
 
@@ -481,6 +487,9 @@ void add_slice(CLI::App* r, int& rc) {
   slc->add_option("--scale", sl->scale, "pixels per cell")->capture_default_str();
   slc->add_flag("--normalize", sl->normalize,
                 "scale the slice's qualities to the full range [0, 1] (Fig. 4)");
+  slc->add_flag("--plain", sl->plain,
+                "the heat map alone, one cell per --scale pixels (default: framed with a title, "
+                "metre axes, S's origin and a colour bar)");
   slc->callback([sl, &rc] { rc = guarded([&] { return slice(*sl); }); });
 }
 

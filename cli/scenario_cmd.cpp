@@ -441,6 +441,14 @@ int stop_cmd(const Options& o, const std::string& bin_dir) {
   return ended ? kExitOk : kExitFailure;
 }
 
+// One row of `scenario status`: host is the scenario's, machine the heartbeat's host name.
+void status_row(const std::string& name, const std::string& host, const std::string& liveness,
+                const std::string& state, const std::string& pid, const std::string& uptime,
+                const std::string& machine, const std::string& note) {
+  fmt::print("{:<20} {:<12} {:<10} {:<14} {:>8} {:>10}  {:<14} {}\n", name, host, liveness, state,
+             pid, uptime, machine, note);
+}
+
 int status_cmd(const Options& o, const std::string& bin_dir) {
   const auto s = sn::Scenario::load(o.file, bin_dir);
   Node node(node_options(s, local_host(s), "afford-cli"));
@@ -461,9 +469,8 @@ int status_cmd(const Options& o, const std::string& bin_dir) {
       },
       std::chrono::milliseconds(static_cast<int>(o.wait_s * 1000)));
   const auto entries = monitor.snapshot();
-  fmt::print("scenario '{}' ({} hosts)\n{:<20} {:<12} {:<10} {:<14} {:>8} {:>10}  {}\n", s.name,
-             s.hosts.size(), "component", "host", "liveness", "state", "pid", "uptime_s",
-             "last error");
+  fmt::print("scenario '{}' ({} hosts)\n", s.name, s.hosts.size());
+  status_row("component", "host", "liveness", "state", "pid", "uptime_s", "machine", "last error");
   int up = 0, expected = 0, launchers_up = 0;
   const auto find = [&](const std::string& name) {
     return std::find_if(entries.begin(), entries.end(),
@@ -474,32 +481,30 @@ int status_cmd(const Options& o, const std::string& bin_dir) {
     const auto it = find(launcher_name(s, h.name));
     const bool alive = it != entries.end() && it->liveness == ComponentMonitor::Liveness::alive;
     launchers_up += alive;
-    fmt::print("{:<20} {:<12} {:<10} {:<14} {:>8} {:>10}  {}\n", "(launcher)", h.name,
-               it == entries.end() ? "absent" : to_string(it->liveness),
-               it == entries.end() ? "-" : to_string(it->status.state()),
-               it == entries.end() ? "-" : std::to_string(it->status.pid()),
-               it == entries.end() ? "-" : fmt::format("{:.1f}", it->status.uptime_s()),
-               alive ? it->status.host() : "no supervision: `afford scenario start` on that host");
+    if (it == entries.end())
+      status_row("(launcher)", h.name, "absent", "-", "-", "-", "-",
+                 "no supervision: `afford scenario start` on that host");
+    else
+      status_row("(launcher)", h.name, to_string(it->liveness), to_string(it->status.state()),
+                 std::to_string(it->status.pid()), fmt::format("{:.1f}", it->status.uptime_s()),
+                 it->status.host(),
+                 alive ? "" : "no supervision: `afford scenario start` on that host");
   }
   for (const auto& c : s.components) {
     if (c.task) {
-      fmt::print("{:<20} {:<12} {:<10} {:<14} {:>8} {:>10}  {}\n", c.name, c.host, "-", "(task)",
-                 "-", "-", "");
+      status_row(c.name, c.host, "-", "(task)", "-", "-", "-", "");
       continue;
     }
     ++expected;
     const auto it = find(c.name);
     if (it == entries.end()) {
-      fmt::print("{:<20} {:<12} {:<10} {:<14} {:>8} {:>10}  {}\n", c.name, c.host, "absent", "-",
-                 "-", "-", "");
+      status_row(c.name, c.host, "absent", "-", "-", "-", "-", "");
       continue;
     }
     up += it->liveness == ComponentMonitor::Liveness::alive;
-    // host: the scenario's; the heartbeat's machine name after it, then the last error.
-    fmt::print("{:<20} {:<12} {:<10} {:<14} {:>8} {:>10.1f}  {}{}\n", c.name, c.host,
-               to_string(it->liveness), to_string(it->status.state()), it->status.pid(),
-               it->status.uptime_s(), it->status.host(),
-               it->status.last_error().empty() ? "" : ", " + it->status.last_error());
+    status_row(c.name, c.host, to_string(it->liveness), to_string(it->status.state()),
+               std::to_string(it->status.pid()), fmt::format("{:.1f}", it->status.uptime_s()),
+               it->status.host(), it->status.last_error());
   }
   const int launchers = static_cast<int>(s.hosts.size());
   fmt::print("{} of {} components alive, {} of {} launchers\n", up, expected, launchers_up,

@@ -5,7 +5,8 @@ fastddsgen writes the data types and their Fast DDS type support; this script ad
 X_traits.hpp/.cpp with:
   * afford::MessageTraits<T> for every struct: the type name and a TypeSupport that core/ uses to
     create the DDS type support, so components never include Fast DDS headers;
-  * afford::JsonCodec<T> for every struct and enum, used by `afford topic echo`;
+  * afford::JsonCodec<T> for every struct and enum: to_json (`afford topic echo`) and from_json
+    (`afford topic pub`, which names the path of a member it refuses);
 and, per target, register_<target>.cpp with a function that registers every struct of the target.
 
 It reads the IDL 4 subset the project uses: modules, structs (no inheritance), enums, typedefs,
@@ -264,18 +265,31 @@ def gen_traits(root, out, path):
     for e in p.enums:
         q = qualified(e["scope"], e["name"])
         hdr += ["template <>", f"struct JsonCodec<{q}> {{",
-                f"  static void to_json(nlohmann::ordered_json& j, const {q}& v, const JsonOptions& o);", "};"]
+                f"  static void to_json(nlohmann::ordered_json& j, const {q}& v, const JsonOptions& o);",
+                f"  static void from_json(const nlohmann::ordered_json& j, {q}& v, const std::string& path);",
+                "};"]
+        ns = "::".join(q.split("::")[:-1])
         src += [f"void JsonCodec<{q}>::to_json(nlohmann::ordered_json& j, const {q}& v, const JsonOptions&) {{",
                 "  switch (v) {"]
         for val in e["values"]:
-            src.append(f'    case {"::".join(q.split("::")[:-1])}::{val}: j = "{val}"; return;')
+            src.append(f'    case {ns}::{val}: j = "{val}"; return;')
         src += ["  }", "  j = static_cast<long long>(v);  // a value this build does not know", "}", ""]
+        # From its name (what to_json writes); a number is refused: it may name no value.
+        src += [f"void JsonCodec<{q}>::from_json(const nlohmann::ordered_json& j, {q}& v, const std::string& path) {{",
+                '  if (!j.is_string()) json_mismatch(path, "the name of a value", j);',
+                "  const auto name = j.get<std::string>();"]
+        for val in e["values"]:
+            src.append(f'  if (name == "{val}") {{ v = {ns}::{val}; return; }}')
+        src += [f'  throw std::invalid_argument(path + ": \'" + name + "\' is none of {", ".join(e["values"])}");',
+                "}", ""]
     for s in p.structs:
         q = qualified(s["scope"], s["name"])
         name = "::".join(s["scope"] + [s["name"]])
         pubsub = qualified(s["scope"], s["name"] + "PubSubType")
         hdr += ["template <>", f"struct JsonCodec<{q}> {{",
-                f"  static void to_json(nlohmann::ordered_json& j, const {q}& v, const JsonOptions& o);", "};",
+                f"  static void to_json(nlohmann::ordered_json& j, const {q}& v, const JsonOptions& o);",
+                f"  static void from_json(const nlohmann::ordered_json& j, {q}& v, const std::string& path);",
+                "};",
                 "template <>", f"struct MessageTraits<{q}> {{",
                 f'  static constexpr const char* kTypeName = "{name}";',
                 f"  static constexpr bool kKeyed = {'true' if s['keyed'] else 'false'};",
@@ -284,7 +298,15 @@ def gen_traits(root, out, path):
                 "  j = nlohmann::ordered_json::object();"]
         for m in s["members"]:
             src.append(f'  to_json_value(j["{m["name"]}"], v.{m["name"]}(), o);')
-        src += ["}", f"const TypeSupport& MessageTraits<{q}>::support() {{",
+        names = [m["name"] for m in s["members"]]
+        src += ["}", f"void JsonCodec<{q}>::from_json(const nlohmann::ordered_json& j, {q}& v, const std::string& path) {{",
+                '  if (!j.is_object()) json_mismatch(path, "an object", j);',
+                "  for (const auto& [key, x] : j.items()) {"]
+        for k, n in enumerate(names):
+            src.append(f'    {"if" if k == 0 else "else if"} (key == "{n}") from_json_value(x, v.{n}(), member_path(path, "{n}"));')
+        src += [f'    {"else " if names else ""}throw std::invalid_argument(member_path(path, key.c_str()) + ": {name} has no such member (it has: {", ".join(names)})");',
+                "  }", "}"]
+        src += [f"const TypeSupport& MessageTraits<{q}>::support() {{",
                 f"  static const TypeSupport s = detail::make_type_support<{q}, {pubsub}>(",
                 f'      "{name}", {"true" if s["keyed"] else "false"});', "  return s;", "}", ""]
     hdr += ["}  // namespace afford", ""]

@@ -88,6 +88,9 @@ afford_test(process_test integration DDS SOURCES integration/process_test.cpp LI
 # Issue 24: component list complete against 8 live components; a scenario refused beside a stray.
 afford_test(cli_discovery_test integration DDS SOURCES integration/cli_discovery_test.cpp
             LIBS afford_core TIMEOUT 240)
+# Issue 24: topic pub into topic echo.
+afford_test(topic_pub_test integration DDS SOURCES integration/topic_pub_test.cpp LIBS afford_core
+            TIMEOUT 180)
 
 add_test(NAME shm_cleanup_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/shm_cleanup_test.sh
                                        ${CMAKE_BINARY_DIR}/bin)
@@ -168,8 +171,8 @@ target_compile_definitions(affordances_process_test PRIVATE AFFORD_ROBOT_MODELS_
 # Whole-body IK (Ipopt).
 afford_test(ik_test unit SOURCES ik/ik_test.cpp LIBS afford_ik afford_reachability TIMEOUT 300)
 target_compile_definitions(ik_test PRIVATE AFFORD_ROBOT_MODELS_DIR="${AFFORD_ROBOT_MODELS_DIR}")
-afford_test(staircase_ik_test integration SOURCES ik/staircase_ik_test.cpp LIBS afford_ik afford_scene_accuracy
-            TIMEOUT 300)
+afford_test(staircase_ik_test integration DDS SOURCES ik/staircase_ik_test.cpp
+            LIBS afford_ik afford_ik_msg afford_scene_accuracy TIMEOUT 300)
 target_compile_definitions(staircase_ik_test PRIVATE AFFORD_ROBOT_MODELS_DIR="${AFFORD_ROBOT_MODELS_DIR}"
                                                      AFFORD_SCENES_DIR="${AFFORD_SCENES_DIR}")
 afford_test(ik_service_test integration DDS SOURCES ik/ik_service_test.cpp LIBS afford_ik afford_ik_msg afford_reachability afford_core afford_msgs_eigen

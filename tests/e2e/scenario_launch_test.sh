@@ -52,6 +52,9 @@ ls "$logs/runs/launch-test/"*/talker.log >/dev/null || fail "no per-component lo
 grep -c "=== start" "$logs"/runs/launch-test/*/talker.log | grep -q 2 || fail "the talker's log lacks its two starts"
 echo "--- launcher:"; cat "$logs/launcher.log"
 grep -q "^(launcher) *localhost *alive *active" "$logs/status1.txt" || fail "status does not show the launcher alive"
+# The machine (the heartbeat's host name) has its column, not the last error's.
+grep -q "^component *host *liveness *state *pid *uptime_s *machine *last error$" "$logs/status1.txt" || fail "status columns"
+grep -qE "^talker +localhost +alive +active +[0-9]+ +[0-9.]+ +$(hostname) *$" "$logs/status1.txt" || fail "the talker's row"
 # A launcher killed with SIGKILL leaves its components running unsupervised: status says so.
 "$bin/afford" scenario start "$logs/demo.yaml" >"$logs/launcher2.log" 2>&1 & launcher=$!
 until_ok "both components up under a second launcher" "$bin/afford" scenario status "$logs/demo.yaml" --wait 5

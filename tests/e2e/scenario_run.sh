@@ -27,7 +27,7 @@ fail() {
 stop_scenario() {
   "$bin/afford" scenario stop "$scenarios/$scenario_name.yaml" --run-dir "$logs/runs" || fail "stop failed"
   local rc=0
-  timeout 30 tail --pid="$launcher" -f /dev/null || rc=$?
+  timeout $((30 * ${AFFORD_TEST_TIME_SCALE:-1})) tail --pid="$launcher" -f /dev/null || rc=$?
   [ $rc -eq 0 ] || fail "the launcher did not end within 30 s of stop"
   wait "$launcher" || fail "launcher exit $?"
   expect_nothing_left

@@ -24,8 +24,9 @@ for _ in $(seq 100); do grep -q "perception: started" "$logs/launcher.log" && br
 for _ in $(seq 100); do grep -qs "active on DDS" "$logs"/runs/staircase/*/perception.log && break; sleep 0.1; done
 pid=$(grep "perception: started" "$logs/launcher.log" | head -1 | sed 's/.*pid \([0-9]*\).*/\1/')
 kill -KILL "$pid"
-rc=0; timeout 300 tail --pid=$launcher -f /dev/null || rc=$?
-[ $rc -eq 0 ] || { kill -TERM $launcher; fail "the scenario did not end within 300 s"; }
+end_s=$((300 * ${AFFORD_TEST_TIME_SCALE:-1}))  # stretched under sanitizers, as every test's time
+rc=0; timeout "$end_s" tail --pid=$launcher -f /dev/null || rc=$?
+[ $rc -eq 0 ] || { kill -TERM $launcher; fail "the scenario did not end within $end_s s"; }
 wait $launcher || fail "launcher exit $?"
 grep -q "perception: crashed: killed by signal 9" "$logs/launcher.log" || fail "the crash was not reported"
 grep -q "perception: started (pid [0-9]*, start 2)" "$logs/launcher.log" || fail "perception was not restarted"

@@ -18,8 +18,8 @@ source "$5/scenario_run.sh"
 export XDG_CACHE_HOME=$cache                    # the map is made once per build folder
 start_scenario table
 # The first hypotheses come after the map (~4 s when not cached) and one camera frame (1 Hz).
-"$bin/afford" topic echo afford/affordances/hypotheses -n 1 --json --full --wait 120 >"$logs/hypotheses.json" ||
-  fail "no hypotheses within 120 s"
+"$bin/afford" topic echo afford/affordances/hypotheses -n 1 --json --full --wait $((120 * ${AFFORD_TEST_TIME_SCALE:-1})) >"$logs/hypotheses.json" ||
+  fail "no hypotheses within $((120 * ${AFFORD_TEST_TIME_SCALE:-1})) s"
 python3 - "$logs/hypotheses.json" <<'PY' || fail "wrong hypotheses"
 import json, sys
 hyps = json.loads(open(sys.argv[1]).readline())

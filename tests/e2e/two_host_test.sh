@@ -64,12 +64,12 @@ done
 cat "$LOGDIR/status.txt"
 grep -q "^camera *pc1 *alive" "$LOGDIR/status.txt" || fail "status from pc1 does not see pc1's camera"
 grep -q "^(launcher) *pc1 *alive" "$LOGDIR/status.txt" || fail "status from pc1 does not see pc1's launcher"
-rc=0; timeout 300 tail --pid=$pc2 -f /dev/null || rc=$?
+rc=0; timeout $((300 * ${AFFORD_TEST_TIME_SCALE:-1})) tail --pid=$pc2 -f /dev/null || rc=$?
 [ $rc -eq 0 ] || fail "pc2's scenario did not end within 300 s"
 wait $pc2 || fail "pc2's launcher failed"
 # pc2's launcher has ended: the tool runs in pc2's network namespace, over UDP to pc1.
 ip netns exec "$ns-2" "$bin/afford" scenario stop "$file" --host pc1 --wait 5 || fail "stop from pc2"
-rc=0; timeout 30 tail --pid=$pc1 -f /dev/null || rc=$?
+rc=0; timeout $((30 * ${AFFORD_TEST_TIME_SCALE:-1})) tail --pid=$pc1 -f /dev/null || rc=$?
 [ $rc -eq 0 ] || fail "pc1's launcher did not stop"
 wait $pc1 || fail "pc1's launcher failed"
 after=$(tx)

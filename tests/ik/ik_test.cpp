@@ -3,6 +3,7 @@
 // free rotation are respected; an unreachable target comes back infeasible within its budget.
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <tuple>
 
 #include <gtest/gtest.h>
@@ -60,6 +61,14 @@ class WholeBodyIkTest : public ::testing::Test {
 };
 std::unique_ptr<rb::Robot> WholeBodyIkTest::robot_;
 
+// A request whose time budget is the default's, stretched by the build's time scale (the
+// default is set for an uninstrumented build).
+ik::Request scaled_request() {
+  ik::Request r;
+  r.time_budget_s *= afford::testing::time_scale();
+  return r;
+}
+
 TEST_F(WholeBodyIkTest, SolvesTargetsFromFkOfRandomStableConfigurations) {
   afford::reachability::GenerationOptions o;  // right hand, double support: the IK's stance
   const afford::reachability::Generator gen(*robot_, o);
@@ -69,7 +78,7 @@ TEST_F(WholeBodyIkTest, SolvesTargetsFromFkOfRandomStableConfigurations) {
     const auto s = gen.sample(i);
     if (!s.valid || s.quality < 0.3) continue;  // stable with a margin: feasible by construction
     ++tried;
-    ik::Request req;
+    ik::Request req = scaled_request();
     ik::Target t;
     t.end_effector = "right_hand";
     t.name = "target";
@@ -95,7 +104,7 @@ TEST_F(WholeBodyIkTest, FreeRotationTsrIsRespected) {
   // A support TSR (Eq. 7) on a 0.4 x 0.3 m table top 0.8 m high in front of the right hand: palm
   // flat on it anywhere, any rotation about the normal.
   const ik::WholeBodyIk solver(*robot_);
-  ik::Request req;
+  ik::Request req = scaled_request();
   ik::Target t;
   t.end_effector = "right_hand";
   t.name = "support";
@@ -122,7 +131,7 @@ TEST_F(WholeBodyIkTest, PoseHintsOfTheMapsSeedTheSolver) {
   uint64_t i = 0;
   auto s = gen.sample(i);
   while (!s.valid || s.quality < 0.3) s = gen.sample(++i);
-  ik::Request req;
+  ik::Request req = scaled_request();
   ik::Target t;
   t.end_effector = "right_hand";
   t.name = "hinted";
@@ -168,7 +177,7 @@ TEST_F(WholeBodyIkTest, EitherFootSteps) {
       ++tried;
       rb::forward_kinematics(m, d, s.q, root);
       const auto& h = robot_->description.end_effector(hand);
-      ik::Request req;
+      ik::Request req = scaled_request();
       ik::Target tf, th;
       tf.end_effector = foot;
       tf.name = foot;
@@ -213,7 +222,7 @@ TEST_F(WholeBodyIkTest, ATargetBehindAWallIsNotSolved) {
   uint64_t i = 0;
   auto s = gen.sample(i);
   while (!s.valid || s.quality < 0.3 || s.X_SE.translation().x() < 0.35) s = gen.sample(++i);
-  ik::Request req;
+  ik::Request req = scaled_request();
   ik::Target t;
   t.end_effector = "right_hand";
   t.name = "behind";
@@ -277,7 +286,7 @@ TEST_F(WholeBodyIkTest, APathThroughAnObstacleIsRefused) {
   auto b = gen.sample(++i);
   while (!b.valid || b.quality < 0.3 || (b.X_SE.translation() - a.X_SE.translation()).norm() < 0.3)
     b = gen.sample(++i);
-  ik::Request req;
+  ik::Request req = scaled_request();
   ik::Target t;
   t.end_effector = "right_hand";
   t.name = "across";
@@ -329,19 +338,26 @@ TEST_F(WholeBodyIkTest, APathThroughAnObstacleIsRefused) {
 
 TEST_F(WholeBodyIkTest, UnreachableTargetIsInfeasibleWithinItsBudget) {
   const ik::WholeBodyIk solver(*robot_);
-  ik::Request req;
+  ik::Request req = scaled_request();
   ik::Target t;
   t.end_effector = "right_hand";
   t.name = "far";
   t.tsr.X_SW.translation() = Eigen::Vector3d(3.0, 0.0, 1.0);  // 3 m ahead
   req.targets.push_back(t);
   req.time_budget_s = 0.5 * afford::testing::time_scale();
-  const auto t0 = std::chrono::steady_clock::now();
+  // The budget is on the solving thread's CPU clock (Options::budget_clock): a busy machine
+  // stretches the wall time (1.9 s once beside a sanitizer run), not this.
+  const auto cpu_s = [] {
+    timespec ts{};
+    ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+  };
+  const double t0 = cpu_s();
   const auto r = solver.solve(req);
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double s = cpu_s() - t0;
   EXPECT_EQ(r.status, ik::Result::Status::infeasible);
   EXPECT_LT(s, 1.5 * afford::testing::time_scale())
-      << "within the budget (0.5 s) plus one iteration";
+      << "within the budget (0.5 s of CPU) plus one iteration";
   EXPECT_GE(r.seeds_tried, 1);
   bool reported = false;
   for (const auto& res : r.residuals) reported |= res.name == "far position" && res.value > 1.0;

@@ -9,6 +9,10 @@
 #include <afford/robot/collision.hpp>
 #include <afford/robot/stability.hpp>
 
+#include <afford/ik/messages.hpp>
+#include <afford/msg/ik_traits.hpp>
+#include <nlohmann/json.hpp>
+
 #include "scene_accuracy.hpp"
 #include "test_support.hpp"
 
@@ -176,6 +180,27 @@ TEST(StaircaseIk, Figure10Configurations) {
                 what, palm.axis_distance_m, rail.radius, palm.depth_m);
   };
   check_palm(r1, "grasp");
+  // The same hold through `afford service call` (a user's way to the IK service, issue 24):
+  // the request as JSON, solved by afford-ik, the palm on the rail as above.
+  {
+    afford::testing::Child ik({afford::testing::bin("afford-ik"), "--set", "robot=" + kRobot});
+    const auto msg = afford::ik::to_msg(grasp);
+    nlohmann::ordered_json j;
+    afford::MessageTraits<afford::msg::IkRequest>::support().to_json(j, &msg,
+                                                                     afford::JsonOptions{0});
+    j.erase("rpc");  // the tool fills it
+    const auto call =
+        afford::testing::run({afford::testing::bin("afford"), "service", "call", "afford/ik/solve",
+                              j.dump(), "--json", "--wait", "60", "--timeout", "120"},
+                             std::chrono::seconds(240));
+    ASSERT_EQ(call.exit_code, 0) << call.err << ik.stderr_text();
+    const auto reply = nlohmann::json::parse(call.out);
+    EXPECT_EQ(reply["status"], "solved") << reply["solver_status"];
+    afford::ik::Result via_cli = r1;
+    via_cli.q = Eigen::Map<const Eigen::VectorXd>(reply["q"].get<std::vector<double>>().data(),
+                                                  static_cast<long>(reply["q"].size()));
+    check_palm(via_cli, "grasp via afford service call");
+  }
   constexpr double kMaxDepth = 0.01;  // issue 17: no link more than 1 cm into the true scene
   const auto check_scene = [&](const afford::ik::Result& r, const char* what) {
     const Deepest d = deepest_into_scene(robot, solver, r.q, scene, X_WS);

@@ -55,7 +55,7 @@ echo "== afford --help from the package"
 echo "== the table scenario from the installed paths"
 export XDG_CACHE_HOME=$work/cache
 start_scenario table
-"$bin/afford" topic echo afford/affordances/hypotheses -n 1 --json --full --wait 120 > "$work/hypotheses.json" ||
+"$bin/afford" topic echo afford/affordances/hypotheses -n 1 --json --full --wait $((120 * ${AFFORD_TEST_TIME_SCALE:-1})) > "$work/hypotheses.json" ||
   fail "no hypotheses within 120 s"
 python3 - "$work/hypotheses.json" <<'PY' || fail "wrong hypotheses"
 import json, sys

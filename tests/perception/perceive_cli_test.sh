@@ -10,6 +10,9 @@ out=$("$bin/afford" sim render "$scenes/table.yaml" --camera front_1m -o "$tmp/t
 echo "$out" | grep -q "640 x 480" || fail "render: $out"
 g=${out##*frame: }
 json=$("$bin/afford" perceive "$tmp/table.pcd" --gravity "$g" --json)
+# Without --gravity it says which gravity it assumed (a file has no IMU data).
+"$bin/afford" perceive "$tmp/table.pcd" 2>&1 >/dev/null | grep -q "no --gravity given .*: gravity taken as 0,1,0" ||
+  fail "no word on the assumed gravity"
 python3 - "$json" <<'PY'
 import json, sys
 j = json.loads(sys.argv[1])
@@ -78,7 +81,9 @@ list=$("$bin/afford" ik solve "$scenes/staircase.yaml" --camera robot_head_step 
 hold=$(echo "$list" | awk '$2 == "hold" && $3 == "right_hand" {print substr($1, 2); exit}')
 step=$(echo "$list" | awk '$2 == "support" && $3 == "right_foot" && $NF == "m" && $0 ~ /\+0\.1[6-8]\)/ {print substr($1, 2); exit}')
 [ -n "$hold" ] && [ -n "$step" ] || fail "ik solve: no hold or first-step hypothesis in: $list"
-"$bin/afford" ik solve "$scenes/staircase.yaml" --camera robot_head_step --stance 0.65,-0.25 --hypotheses "$hold,$step" --json |
+# (The IK's 2 s budget is for an uninstrumented build: stretched as every test's time.)
+"$bin/afford" ik solve "$scenes/staircase.yaml" --camera robot_head_step --stance 0.65,-0.25 --hypotheses "$hold,$step" --json \
+    --budget $((2 * ${AFFORD_TEST_TIME_SCALE:-1})) |
   python3 -c 'import json,sys; j=json.load(sys.stdin); assert j["status"] == "solved" and all(r["satisfied"] for r in j["residuals"]), j'
 set +e
 err=$("$bin/afford" ik solve "$scenes/staircase.yaml" --camera robot_head_step --hypotheses 999 2>&1); rc=$?

@@ -223,4 +223,14 @@ TEST(PerceptionProcess, ZeroGravityParameterIsAConfigurationError) {
       << perception.stderr_text();
 }
 
+// A camera asked for more frames than it can render says so (its rate is what downstream gets).
+TEST(PerceptionProcess, SimCameraSaysWhenItCannotKeepItsRate) {
+  Child camera({bin("afford-sim-camera"), "--set", "scene=" + kScenes + "/staircase.yaml", "--set",
+                "camera=front_2m", "--set", "rate_hz=1000", "--set", "imu_rate_hz=0"});
+  EXPECT_TRUE(eventually(
+      [&] { return camera.stderr_text().find("cannot keep rate_hz 1000") != std::string::npos; },
+      60s))
+      << camera.stderr_text();
+}
+
 }  // namespace

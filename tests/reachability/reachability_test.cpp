@@ -480,6 +480,46 @@ TEST(Slice, HeatMapOfAKnownCell) {
   std::remove(f.c_str());
   EXPECT_THROW(render_slice(map, 'z', 5.0, nullptr, 4), std::invalid_argument);
   EXPECT_THROW(render_slice(map, 'w', 1.0, nullptr, 4), std::invalid_argument);
+
+  // Framed as a figure: the heat map itself unchanged inside margins, a title, the colour bar's
+  // red top and blue bottom, S's origin as a black cross at its metre position.
+  const auto big = render_slice(map, 'z', 1.05, nullptr, 8);
+  const auto a = annotation_of(map, 'z', 1.05, "test map: z = 1.05 m");
+  EXPECT_EQ(a.u_label, "x (m)");
+  EXPECT_EQ(a.v_label, "y (m)");
+  ASSERT_TRUE(a.origin_uv_m.has_value()) << "a z slice shows where S's origin is below it";
+  const auto fig = annotated(big, a);
+  ASSERT_GT(fig.width, big.width + 100);
+  ASSERT_GT(fig.height, big.height + 60);
+  const int left = 64, top = 34;  // slice.cpp's kLeft, kTop
+  const auto at = [&](const SliceImage& im, int x, int y) {
+    return static_cast<std::size_t>((y * im.width + x) * 3);
+  };
+  int same = 0;
+  for (int y = 0; y < big.height; y += 7)
+    for (int x = 0; x < big.width; x += 7)
+      same += std::equal(big.rgb.begin() + static_cast<std::ptrdiff_t>(at(big, x, y)),
+                         big.rgb.begin() + static_cast<std::ptrdiff_t>(at(big, x, y) + 3),
+                         fig.rgb.begin() + static_cast<std::ptrdiff_t>(at(fig, x + left, y + top)));
+  int samples = 0;
+  for (int y = 0; y < big.height; y += 7)
+    for (int x = 0; x < big.width; x += 7) ++samples;
+  // (The origin's cross covers a few of them.)
+  EXPECT_GE(same, samples - 20) << "the heat map is inside the frame, unscaled";
+  int dark_in_title = 0;
+  for (int y = 0; y < top; ++y)
+    for (int x = 0; x < fig.width; ++x) dark_in_title += fig.rgb[at(fig, x, y)] < 50;
+  EXPECT_GT(dark_in_title, 50) << "title text";
+  const int bar_x = left + big.width + 16 + 9;
+  EXPECT_GT(fig.rgb[at(fig, bar_x, top + 1)], 100) << "q = 1 at the bar's top: red";
+  EXPECT_GT(fig.rgb[at(fig, bar_x, top + big.height - 2) + 2], 100) << "q = 0 at the bottom: blue";
+  const auto& spec = map.grid().spec();
+  const int ox = left + static_cast<int>((0.0 - a.u_min_m) / (a.u_max_m - a.u_min_m) * big.width);
+  const int oy =
+      top + big.height - static_cast<int>((0.0 - a.v_min_m) / (a.v_max_m - a.v_min_m) * big.height);
+  EXPECT_EQ(fig.rgb[at(fig, ox, oy)], 0) << "the origin's cross";
+  EXPECT_LT(a.u_min_m, 0.0);
+  EXPECT_NEAR(a.u_min_m, spec.min_m.x(), 1e-12);
 }
 
 TEST(Storage, RoundTripAndEveryKindOfBadFile) {

@@ -110,7 +110,7 @@ class VerifyProcess : public ::testing::Test {
     };
     {
       std::unique_lock lock(m);
-      ASSERT_TRUE(cv.wait_for(lock, 240s,  // a plan retried under load (see above)
+      ASSERT_TRUE(cv.wait_for(lock, afford::testing::scaled(240s),  // a plan retried under load
                               [&] {
                                 return std::count(seen.transitions.begin(), seen.transitions.end(),
                                                   "approach->push") > 0;
@@ -125,7 +125,7 @@ class VerifyProcess : public ::testing::Test {
       contact->signal(SIGKILL);  // the wrench source dies mid-push
     }
     std::unique_lock lock(m);
-    ASSERT_TRUE(cv.wait_for(lock, 60s, [&] {
+    ASSERT_TRUE(cv.wait_for(lock, afford::testing::scaled(60s), [&] {
       return !seen.results.empty() && seen.results.back().decision() == "aborted";
     })) << logs();
     const auto aborted = seen.results.back();

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include <fmt/format.h>
+#include <stb/stb_easy_font.h>
 #include <stb/stb_image_write.h>
 
 #include <afford/core/files.hpp>
@@ -102,6 +103,140 @@ void normalize(SliceImage& img) {
                                           ((row * scale + y) * img.width + iu * scale + x) * 3));
     }
   }
+}
+
+namespace {
+
+// Margins of the framed figure (px): the title above, tick labels left and below, the colour bar
+// and its labels on the right.
+constexpr int kTop = 34, kBottom = 46, kLeft = 64, kRight = 96;
+constexpr int kFontScale = 2;  // stb_easy_font's glyphs are ~7 px high: 14 px
+constexpr int kBarWidth = 18;
+
+struct Canvas {
+  int width, height;
+  std::vector<uint8_t> rgb;
+  void fill(int x0, int y0, int x1, int y1, const uint8_t* c) {
+    for (int y = std::max(0, y0); y < std::min(height, y1); ++y)
+      for (int x = std::max(0, x0); x < std::min(width, x1); ++x)
+        std::copy(c, c + 3, rgb.begin() + (static_cast<std::ptrdiff_t>(y) * width + x) * 3);
+  }
+  // Text at (x, y) (its top-left), in stb_easy_font's quads scaled by kFontScale.
+  void text(int x, int y, const std::string& s, const uint8_t* c) {
+    std::vector<char> buf(s.size() * 300 + 1000);  // stb_easy_font: ~270 bytes per glyph
+    const int quads = stb_easy_font_print(0, 0, const_cast<char*>(s.c_str()), nullptr, buf.data(),
+                                          static_cast<int>(buf.size()));
+    const auto* v = reinterpret_cast<const float*>(buf.data());  // x, y, z, colour: 16 bytes
+    for (int q = 0; q < quads; ++q, v += 16) {
+      const auto px = [&](int i) { return x + static_cast<int>(v[4 * i] * kFontScale); };
+      const auto py = [&](int i) { return y + static_cast<int>(v[4 * i + 1] * kFontScale); };
+      fill(px(0), py(0), px(2), py(2), c);
+    }
+  }
+  int text_width(const std::string& s) const {
+    return stb_easy_font_width(const_cast<char*>(s.c_str())) * kFontScale;
+  }
+};
+
+// Tick positions: a 1-2-5 step giving at most about 8 ticks over [lo, hi].
+std::vector<double> ticks(double lo, double hi) {
+  const double raw = (hi - lo) / 8;
+  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+  const double step = raw <= mag       ? mag
+                      : raw <= 2 * mag ? 2 * mag
+                      : raw <= 5 * mag ? 5 * mag
+                                       : 10 * mag;
+  std::vector<double> out;
+  for (double t = std::ceil(lo / step - 1e-9) * step; t <= hi + 1e-9; t += step)
+    out.push_back(std::abs(t) < 1e-12 ? 0.0 : t);
+  return out;
+}
+
+void draw_axes(Canvas& c, const SliceImage& img, const SliceAnnotation& a) {
+  static const uint8_t black[3] = {0, 0, 0};
+  const auto x_of = [&](double u) {
+    return kLeft + static_cast<int>((u - a.u_min_m) / (a.u_max_m - a.u_min_m) * img.width);
+  };
+  const auto y_of = [&](double v) {
+    return kTop + img.height -
+           static_cast<int>((v - a.v_min_m) / (a.v_max_m - a.v_min_m) * img.height);
+  };
+  for (const double u : ticks(a.u_min_m, a.u_max_m)) {
+    const int x = x_of(u);
+    c.fill(x, kTop + img.height, x + 1, kTop + img.height + 5, black);
+    const auto label = fmt::format("{:g}", u);
+    c.text(x - c.text_width(label) / 2, kTop + img.height + 8, label, black);
+  }
+  for (const double v : ticks(a.v_min_m, a.v_max_m)) {
+    const int y = y_of(v);
+    c.fill(kLeft - 5, y, kLeft, y + 1, black);
+    const auto label = fmt::format("{:g}", v);
+    c.text(kLeft - 8 - c.text_width(label), y - 6, label, black);
+  }
+  c.text(kLeft + (img.width - c.text_width(a.u_label)) / 2, kTop + img.height + 28, a.u_label,
+         black);
+  c.text(4, kTop - 16, a.v_label, black);
+  c.text(kLeft, 6, a.title, black);
+  if (a.origin_uv_m) {  // S's origin: a black cross
+    const int x = x_of(a.origin_uv_m->first), y = y_of(a.origin_uv_m->second);
+    c.fill(x - 8, y - 1, x + 9, y + 2, black);
+    c.fill(x - 1, y - 8, x + 2, y + 9, black);
+    c.text(x + 5, y + 4, "S", black);
+  }
+}
+
+void draw_colour_bar(Canvas& c, const SliceImage& img, const SliceAnnotation& a) {
+  static const uint8_t black[3] = {0, 0, 0};
+  const int x0 = kLeft + img.width + 16;
+  for (int y = 0; y < img.height; ++y) {
+    uint8_t px[3];
+    quality_color(1.0 - static_cast<double>(y) / std::max(1, img.height - 1), px);
+    c.fill(x0, kTop + y, x0 + kBarWidth, kTop + y + 1, px);
+  }
+  for (const double q : {0.0, 0.25, 0.5, 0.75, 1.0}) {
+    const int y = kTop + static_cast<int>((1.0 - q) * (img.height - 1));
+    c.fill(x0 + kBarWidth, y, x0 + kBarWidth + 4, y + 1, black);
+    c.text(x0 + kBarWidth + 7, y - 6, fmt::format("{:g}", q), black);
+  }
+  c.text(x0 - 6, kTop - 16, a.colour_label, black);
+}
+
+}  // namespace
+
+SliceImage annotated(const SliceImage& img, const SliceAnnotation& a) {
+  Canvas c{img.width + kLeft + kRight, img.height + kTop + kBottom, {}};
+  c.rgb.assign(static_cast<std::size_t>(c.width) * static_cast<std::size_t>(c.height) * 3, 255);
+  for (int y = 0; y < img.height; ++y)
+    std::copy(img.rgb.begin() + static_cast<std::ptrdiff_t>(y) * img.width * 3,
+              img.rgb.begin() + static_cast<std::ptrdiff_t>(y + 1) * img.width * 3,
+              c.rgb.begin() + (static_cast<std::ptrdiff_t>(kTop + y) * c.width + kLeft) * 3);
+  draw_axes(c, img, a);
+  draw_colour_bar(c, img, a);
+  SliceImage out = img;
+  out.width = c.width;
+  out.height = c.height;
+  out.rgb = std::move(c.rgb);
+  return out;
+}
+
+SliceAnnotation annotation_of(const ReachabilityMap& map, char normal, double value,
+                              std::string title) {
+  const int k = normal == 'x' ? 0 : normal == 'y' ? 1 : 2;
+  const int u = k == 0 ? 1 : 0, v = k == 2 ? 1 : 2;  // as render_slice
+  const auto& s = map.grid().spec();
+  const auto dims = map.grid().position_dims();
+  static const char* const names[3] = {"x (m)", "y (m)", "z (m)"};
+  SliceAnnotation a;
+  a.title = std::move(title);
+  a.u_label = names[u];
+  a.v_label = names[v];
+  a.u_min_m = s.min_m[u];
+  a.u_max_m = s.min_m[u] + dims[static_cast<std::size_t>(u)] * s.cell_m;
+  a.v_min_m = s.min_m[v];
+  a.v_max_m = s.min_m[v] + dims[static_cast<std::size_t>(v)] * s.cell_m;
+  // S's origin lies in the plane when the plane passes through it (within half a cell).
+  if (std::abs(value) <= s.cell_m / 2 || k == 2) a.origin_uv_m = std::pair{0.0, 0.0};
+  return a;
 }
 
 void write_png(const std::string& path, const SliceImage& img) {

@@ -89,6 +89,7 @@ class SimCamera final : public afford::Component {
     ctx.every(std::chrono::nanoseconds(static_cast<int64_t>(1e9 / rate_hz_)), [&] {
       const auto pose = pose_now();
       if (!pose) return;
+      const auto render_start = std::chrono::steady_clock::now();
       const auto frame = camera_->render(*caster_, pose->second, seed_ + seq);
       afford::msg::stamp(m.header(), seq, pose->first);
       m.width(static_cast<uint32_t>(frame.width));
@@ -102,6 +103,7 @@ class SimCamera final : public afford::Component {
         pts[3 * i + 2] = frame.points_C[i].z();
       }
       cloud_pub_.publish(m);
+      watch_rate(render_start);
       ++seq;
       if (frames_ > 0 && static_cast<int64_t>(seq) >= frames_) ctx.request_stop();
     });
@@ -109,6 +111,31 @@ class SimCamera final : public afford::Component {
   }
 
  private:
+  // Says, at most once per kRateWindow, when the frames of the last window came slower than
+  // rate_hz (a big image or scene on a slow PC): downstream rates and latencies follow from it.
+  void watch_rate(std::chrono::steady_clock::time_point render_start) {
+    const auto now = std::chrono::steady_clock::now();
+    render_s_ += std::chrono::duration<double>(now - render_start).count();
+    ++window_frames_;
+    if (window_start_ == std::chrono::steady_clock::time_point{}) window_start_ = now;
+    const double elapsed = std::chrono::duration<double>(now - window_start_).count();
+    if (elapsed < kRateWindow.count()) return;
+    const double achieved = (window_frames_ - 1) / elapsed;  // intervals between the frames
+    if (achieved < kRateTolerance * rate_hz_)
+      AFFORD_LOG_WARN(
+          "cannot keep rate_hz {:g}: {:.2f} Hz over the last {:.0f} s (a frame takes {:.0f} ms to "
+          "render); lower rate_hz or the image size",
+          rate_hz_, achieved, elapsed, 1e3 * render_s_ / window_frames_);
+    window_start_ = now;
+    window_frames_ = 1;
+    render_s_ = 0;
+  }
+  static constexpr std::chrono::seconds kRateWindow{5};
+  static constexpr double kRateTolerance = 0.9;  // below 90 % of rate_hz: said
+  std::chrono::steady_clock::time_point window_start_{};
+  int window_frames_ = 0;
+  double render_s_ = 0;
+
   // Where the camera is: a scene view, a pose in the world, or a link of the robot.
   struct Placement {
     std::string view, mount, state_topic, robot_file;

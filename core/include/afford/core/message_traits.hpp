@@ -29,6 +29,12 @@ struct TypeSupport {
   /// Renders a sample (pointing to an object of this type) as JSON.
   void (*to_json)(nlohmann::ordered_json& j, const void* sample,
                   const JsonOptions& options) = nullptr;
+  /// A new default-valued sample of this type (for tools that publish any type).
+  std::shared_ptr<void> (*make_sample)() = nullptr;
+  /// Sets the members a JSON object names (the others keep their values). An unknown member, a
+  /// value of the wrong type or out of the member's range is a std::invalid_argument naming its
+  /// path ("primitives[1].type: 'PLANE' is none of PRIMITIVE_PLANE, PRIMITIVE_CYLINDER").
+  void (*from_json)(const nlohmann::ordered_json& j, void* sample) = nullptr;
 };
 
 template <class T>

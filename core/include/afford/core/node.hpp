@@ -117,6 +117,25 @@ class Publisher {
   std::shared_ptr<detail::WriterImpl> impl_;
 };
 
+/// Writer of a type known at run time by its TypeSupport (`afford topic pub`); samples are objects
+/// of that type (TypeSupport::make_sample).
+class AnyPublisher {
+ public:
+  AnyPublisher() = default;
+  explicit AnyPublisher(std::shared_ptr<detail::WriterImpl> impl) : impl_(std::move(impl)) {}
+  bool publish(const void* sample) { return detail::writer_write(*impl_, sample); }
+  std::size_t matched_subscriptions() const { return detail::writer_matched(*impl_); }
+  bool wait_for_subscriptions(std::size_t n, std::chrono::milliseconds timeout) const {
+    return detail::writer_wait_matched(*impl_, n, timeout);
+  }
+  bool flush(std::chrono::milliseconds timeout) const {
+    return detail::writer_wait_acknowledged(*impl_, timeout);
+  }
+
+ private:
+  std::shared_ptr<detail::WriterImpl> impl_;
+};
+
 /// Handle of a subscription; destroying it deletes the DDS reader (no callback runs after that).
 class Subscription {
  public:
@@ -152,6 +171,10 @@ class Node {
   template <Message T>
   Publisher<T> publish(const std::string& topic, const Qos& qos = Qos::sensor()) {
     return Publisher<T>(detail::make_writer(impl_, topic, MessageTraits<T>::support(), qos));
+  }
+
+  AnyPublisher publish_any(const std::string& topic, const TypeSupport& type, const Qos& qos) {
+    return AnyPublisher(detail::make_writer(impl_, topic, type, qos));
   }
 
   template <Message T>

@@ -1,7 +1,9 @@
 #pragma once
 // Heat-map slices through a map (like Fig. 3/4 of the paper): the best quality per position cell
 // of a horizontal (or vertical) plane, over all orientations or over an orientation set.
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <afford/reachability/query.hpp>
@@ -29,6 +31,25 @@ SliceImage render_slice(const ReachabilityMap& map, char normal, double value,
 /// Fig. 4's "scaled to the full range of [0, 1]": the slice's qualities divided by their maximum,
 /// and recoloured.
 void normalize(SliceImage& image);
+
+/// What a person needs to read a slice (Fig. 3/4): a title, the two in-plane axes in metres, the
+/// stance frame's origin where it lies in the plane.
+struct SliceAnnotation {
+  std::string title;
+  std::string u_label, v_label;  ///< "x (m)", "y (m)"
+  double u_min_m = 0, u_max_m = 1, v_min_m = 0, v_max_m = 1;
+  std::optional<std::pair<double, double>> origin_uv_m;  ///< S's origin (u, v), if in the plane
+  std::string colour_label = "quality";
+};
+
+/// The slice framed as a figure: the title above, metre ticks on both axes, the origin marked by
+/// a black cross, and a colour bar of the quality ramp (0 to 1, grey: unreached) on the right.
+SliceImage annotated(const SliceImage& image, const SliceAnnotation& a);
+
+/// The annotation of a slice of `map` at `value` along `normal` (the axes' extents from its grid;
+/// S's origin when the plane holds it), titled `title`.
+SliceAnnotation annotation_of(const ReachabilityMap& map, char normal, double value,
+                              std::string title);
 
 /// Writes the image as PNG (files::write_atomically); throws files::FileError naming the file.
 void write_png(const std::string& path, const SliceImage& image);

@@ -21,6 +21,10 @@ TypeSupport make_type_support(std::string_view name, bool keyed) {
   s.to_json = [](nlohmann::ordered_json& j, const void* sample, const JsonOptions& o) {
     to_json_value(j, *static_cast<const T*>(sample), o);
   };
+  s.make_sample = []() -> std::shared_ptr<void> { return std::make_shared<T>(); };
+  s.from_json = [](const nlohmann::ordered_json& j, void* sample) {
+    from_json_value(j, *static_cast<T*>(sample), "");
+  };
   return s;
 }
 
