@@ -2,7 +2,9 @@
 # The whole suite under AddressSanitizer and UndefinedBehaviorSanitizer (docs/testing.md
 # "Sanitizers"): builds build-asan/ with -DAFFORD_SANITIZE=address,undefined, runs ctest with every
 # report written to build-asan/sanitizer-reports/ (a report also fails its test: exit code 86), and
-# ends with the number of reports. Extra arguments go to ctest (-L unit, -R name).
+# ends with the number of reports. Extra arguments go to ctest (-L unit, -R name). Export
+# AFFORD_TEST_DATA (scripts/fetch-test-data.sh) to include the real-data tests. Every test's timeout
+# and bounded waits are stretched by AFFORD_TEST_TIME_SCALE (4 in this build).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \

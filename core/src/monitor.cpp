@@ -88,12 +88,13 @@ std::set<Guid> ComponentMonitor::writers_heard() const {
 
 namespace {
 
-// The participants that may still be joining: no endpoint announced yet, or a heartbeat writer
-// whose status has not come.
+// GUIDs of one participant share their 12-byte prefix.
 bool same_participant(const Guid& a, const Guid& b) {
   return std::equal(a.begin(), a.begin() + 12, b.begin());
 }
 
+// The participants that may still be joining: no endpoint announced yet, or a heartbeat writer
+// whose status has not come.
 std::vector<std::string> still_joining(const std::vector<DiscoveredParticipant>& participants,
                                        const std::vector<EndpointInfo>& endpoints,
                                        const std::set<Guid>& heard) {

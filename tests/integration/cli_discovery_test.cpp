@@ -89,4 +89,29 @@ TEST(ScenarioStart, RefusesBesideAStrayComponentOfTheSameName) {
   std::filesystem::remove_all(dir);
 }
 
+// A required component that exits 78 is started once, the launcher says why it is not restarted,
+// what waited for it fails, and `afford scenario start` exits 1 (swing-door ran on for ever).
+TEST(ScenarioStart, AConfigurationErrorEndsTheScenarioNonZero) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("afford-exit78-test-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "bad.sh") << "#!/bin/sh\necho 'rate_hz: -3 is below 0.1'\nexit 78\n";
+  std::filesystem::permissions(dir / "bad.sh", std::filesystem::perms::owner_all);
+  std::ofstream(dir / "s.yaml") << "scenario: exit78-test\nrun_dir: " << (dir / "runs").string()
+                                << "\ncomponents:\n  - {name: bad, executable: ./bad.sh}\n"
+                                   "  - {name: waiter, executable: afford-example-talker, after: "
+                                   "[bad]}\n";
+  const auto r = run({bin("afford"), "scenario", "start", (dir / "s.yaml").string()}, 60s);
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+  EXPECT_NE(r.err.find("--- the scenario stops: 'bad' failed for good (exit status 78)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.out.find("bad: crashed: exit status 78; not restarted: a configuration error"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("rate_hz: -3 is below 0.1"), std::string::npos) << "the log tail";
+  EXPECT_NE(r.out.find("waiter: can never start: bad failed"), std::string::npos) << r.out;
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace

@@ -491,7 +491,7 @@ TEST(Slice, HeatMapOfAKnownCell) {
   const auto fig = annotated(big, a);
   ASSERT_GT(fig.width, big.width + 100);
   ASSERT_GT(fig.height, big.height + 60);
-  const int left = 64, top = 34;  // slice.cpp's kLeft, kTop
+  const int left = 64, top = 52;  // slice.cpp's kLeft, kTop
   const auto at = [&](const SliceImage& im, int x, int y) {
     return static_cast<std::size_t>((y * im.width + x) * 3);
   };

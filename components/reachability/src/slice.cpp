@@ -109,7 +109,7 @@ namespace {
 
 // Margins of the framed figure (px): the title above, tick labels left and below, the colour bar
 // and its labels on the right.
-constexpr int kTop = 34, kBottom = 46, kLeft = 64, kRight = 96;
+constexpr int kTop = 52, kBottom = 46, kLeft = 64, kRight = 96;
 constexpr int kFontScale = 2;  // stb_easy_font's glyphs are ~7 px high: 14 px
 constexpr int kBarWidth = 18;
 
@@ -176,7 +176,6 @@ void draw_axes(Canvas& c, const SliceImage& img, const SliceAnnotation& a) {
   c.text(kLeft + (img.width - c.text_width(a.u_label)) / 2, kTop + img.height + 28, a.u_label,
          black);
   c.text(4, kTop - 16, a.v_label, black);
-  c.text(kLeft, 6, a.title, black);
   if (a.origin_uv_m) {  // S's origin: a black cross
     const int x = x_of(a.origin_uv_m->first), y = y_of(a.origin_uv_m->second);
     c.fill(x - 8, y - 1, x + 9, y + 2, black);
@@ -204,12 +203,27 @@ void draw_colour_bar(Canvas& c, const SliceImage& img, const SliceAnnotation& a)
 }  // namespace
 
 SliceImage annotated(const SliceImage& img, const SliceAnnotation& a) {
-  Canvas c{img.width + kLeft + kRight, img.height + kTop + kBottom, {}};
+  // The title on two lines when it is wider than the figure (the map, then the slice: "...: z =
+  // 1.00 m, ..."), and the figure as wide as its longest line (a long title was cut at the edge).
+  const int frame_width = img.width + kLeft + kRight;
+  const auto width_of = [](const std::string& t) {
+    return stb_easy_font_width(const_cast<char*>(t.c_str())) * kFontScale + 2 * 8;
+  };
+  std::vector<std::string> lines{a.title};
+  if (const auto colon = a.title.find(": ");
+      width_of(a.title) > frame_width && colon != std::string::npos)
+    lines = {a.title.substr(0, colon + 1), a.title.substr(colon + 2)};
+  int width = frame_width;
+  for (const auto& l : lines) width = std::max(width, width_of(l));
+  Canvas c{width, img.height + kTop + kBottom, {}};
   c.rgb.assign(static_cast<std::size_t>(c.width) * static_cast<std::size_t>(c.height) * 3, 255);
   for (int y = 0; y < img.height; ++y)
     std::copy(img.rgb.begin() + static_cast<std::ptrdiff_t>(y) * img.width * 3,
               img.rgb.begin() + static_cast<std::ptrdiff_t>(y + 1) * img.width * 3,
               c.rgb.begin() + (static_cast<std::ptrdiff_t>(kTop + y) * c.width + kLeft) * 3);
+  static const uint8_t black[3] = {0, 0, 0};
+  for (std::size_t i = 0; i < lines.size(); ++i)
+    c.text(8, 4 + 16 * static_cast<int>(i), lines[i], black);
   draw_axes(c, img, a);
   draw_colour_bar(c, img, a);
   SliceImage out = img;
