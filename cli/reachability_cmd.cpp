@@ -21,6 +21,7 @@
 #include <afford/reachability/generator.hpp>
 #include <afford/reachability/query.hpp>
 #include <afford/reachability/slice.hpp>
+#include <afford/robot/stance.hpp>
 
 namespace afford::cli {
 namespace {
@@ -315,11 +316,27 @@ int query(const QueryArgs& a) {
 }
 
 struct SliceArgs {
-  std::string map, out, normal = "z", axis, direction = "0,0,1";
+  std::string map, out, normal = "z", axis, direction = "0,0,1", robot;
   double value = 1.0;
   int scale = 8;
   bool normalize = false, plain = false;
 };
+
+// The soles the map's samples stood on, seen along `normal`: both, or for a foot's map the other.
+std::vector<std::vector<std::pair<double, double>>> soles_of(const std::string& robot_file,
+                                                             const MapHeader& h, char normal) {
+  const auto robot = robot::Robot::load(robot_file);
+  if (h.robot_name != robot.model.name() || h.urdf_hash != robot.model.urdf_hash())
+    throw MapError(fmt::format(
+        "--robot {}: the map is for robot '{}' (URDF hash {:016x}), not '{}' "
+        "({:016x})",
+        robot_file, h.robot_name, h.urdf_hash, robot.model.name(), robot.model.urdf_hash()));
+  const auto stance = robot::double_support_stance(robot, h.stance_width_m);
+  std::vector<std::vector<Eigen::Vector3d>> soles;
+  if (h.end_effector != "left_foot") soles.push_back(stance.left_contacts_S);
+  if (h.end_effector != "right_foot") soles.push_back(stance.right_contacts_S);
+  return footprint_uv(soles, normal);
+}
 
 int slice(const SliceArgs& a) {
   const auto m = ReachabilityMap::load(a.map);
@@ -333,7 +350,9 @@ int slice(const SliceArgs& a) {
                   a.axis.empty() ? "best of all orientations"
                                  : fmt::format("TCP {} along ({})", a.axis, a.direction),
                   a.normalize ? ", scaled to [0, 1]" : "");
-  const auto figure = a.plain ? img : annotated(img, annotation_of(m, a.normal[0], a.value, title));
+  auto annotation = annotation_of(m, a.normal[0], a.value, title);
+  if (!a.robot.empty()) annotation.footprint_uv_m = soles_of(a.robot, m.header(), a.normal[0]);
+  const auto figure = a.plain ? img : annotated(img, annotation);
   write_png(a.out, figure);
   const auto reached =
       std::count_if(img.quality.begin(), img.quality.end(), [](double q) { return q > 0; });
@@ -487,9 +506,12 @@ void add_slice(CLI::App* r, int& rc) {
   slc->add_option("--scale", sl->scale, "pixels per cell")->capture_default_str();
   slc->add_flag("--normalize", sl->normalize,
                 "scale the slice's qualities to the full range [0, 1] (Fig. 4)");
+  slc->add_option("--robot", sl->robot,
+                  "the map's robot description YAML: its soles drawn on the figure")
+      ->check(CLI::ExistingFile);
   slc->add_flag("--plain", sl->plain,
                 "the heat map alone, one cell per --scale pixels (default: framed with a title, "
-                "metre axes, S's origin and a colour bar)");
+                "metre axes, S's origin, the soles with --robot, and a colour bar)");
   slc->callback([sl, &rc] { rc = guarded([&] { return slice(*sl); }); });
 }
 

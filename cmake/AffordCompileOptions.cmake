@@ -35,4 +35,11 @@ if(AFFORD_SANITIZE)
   # "free on address which was not malloc()-ed" in pcl::RangeImage. Keep the layout the libraries
   # were built with.
   add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+  # Instrumented code runs several times slower (ASan+UBSan: 2-5x in the IK and perception tests):
+  # time budgets that stand for an amount of compute (the IK's: ik::effective_budget_s) grow by
+  # this factor, and the tests' waits by AFFORD_TEST_TIME_SCALE (tests/CMakeLists.txt).
+  set(AFFORD_BUILD_SLOWDOWN 4)
+  add_compile_definitions(AFFORD_BUILD_SLOWDOWN=${AFFORD_BUILD_SLOWDOWN})
+else()
+  set(AFFORD_BUILD_SLOWDOWN 1)
 endif()

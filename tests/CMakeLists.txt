@@ -29,14 +29,9 @@ endfunction()
 # Under sanitizers the code runs several times slower (ASan+UBSan: 2-5x in the IK and perception
 # tests, docs/testing.md "Sanitizers"). afford_scale_tests(), called at the end of each tests folder,
 # multiplies every test's TIMEOUT by AFFORD_TEST_TIME_SCALE and hands it to the test, so the tests'
-# own bounded waits and the time budgets they give the code stretch alike (test_support's
-# time_scale(), $AFFORD_TEST_TIME_SCALE in the scripts).
-if(AFFORD_SANITIZE)
-  set(afford_default_time_scale 4)
-else()
-  set(afford_default_time_scale 1)
-endif()
-set(AFFORD_TEST_TIME_SCALE ${afford_default_time_scale} CACHE STRING
+# own bounded waits stretch alike (test_support's time_scale(), $AFFORD_TEST_TIME_SCALE in the
+# scripts); the IK stretches its own budgets (AFFORD_BUILD_SLOWDOWN, cmake/AffordCompileOptions).
+set(AFFORD_TEST_TIME_SCALE ${AFFORD_BUILD_SLOWDOWN} CACHE STRING
     "Factor (a whole number >= 1) on every test's timeouts and time budgets")
 if(NOT AFFORD_TEST_TIME_SCALE MATCHES "^[1-9][0-9]*$")
   message(FATAL_ERROR "AFFORD_TEST_TIME_SCALE must be a whole number >= 1, not '${AFFORD_TEST_TIME_SCALE}'")
@@ -261,6 +256,10 @@ set_tests_properties(two_host_test PROPERTIES LABELS e2e TIMEOUT 420 RESOURCE_LO
 add_test(NAME table_scenario_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/table_scenario_test.sh
                                           ${CMAKE_BINARY_DIR}/bin ${AFFORD_SCENARIOS_DIR} ${CMAKE_BINARY_DIR}/test-data/cache)
 set_tests_properties(table_scenario_test PROPERTIES LABELS e2e TIMEOUT 240 RESOURCE_LOCK afford_map_cache)
+# The README's "Using it" lines, one by one, each against what the README says it does.
+add_test(NAME readme_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/e2e/readme_test.sh
+                                  ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(readme_test PROPERTIES LABELS e2e TIMEOUT 900 RESOURCE_LOCK afford_map_cache)
 
 # Installed as a robot PC gets it: cmake --install + find_package(afford) from a user's project, the
 # Debian packages (CPack) running a scenario, with the source tree and the build folder hidden.

@@ -89,11 +89,14 @@ TEST(IkService, SolvesReportsInfeasibleAndRefusesBadRequests) {
   Eigen::Isometry3d far = Eigen::Isometry3d::Identity();
   far.translation() = Eigen::Vector3d(3, 0, 1);
   req.targets() = {target("right_hand", far)};
-  req.time_budget_s(0.5 * afford::testing::time_scale());
+  req.time_budget_s(0.5);
   r = client.call(req, 20s);
   ASSERT_TRUE(r.ok()) << r.error;
   EXPECT_EQ(r.reply.status(), "infeasible");
-  EXPECT_LT(r.reply.solve_time_s(), 1.5 * afford::testing::time_scale());
+  // Its budget is CPU time; however loaded the machine, the wall ceiling ends it (and one
+  // iteration after it).
+  EXPECT_LT(r.reply.solve_time_s(),
+            afford::ik::kCpuBudgetWallCeiling * afford::ik::effective_budget_s(0.5) + 0.5);
 
   req.targets() = {target("tentacle", far)};
   r = client.call(req, 20s);

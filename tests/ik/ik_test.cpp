@@ -61,14 +61,6 @@ class WholeBodyIkTest : public ::testing::Test {
 };
 std::unique_ptr<rb::Robot> WholeBodyIkTest::robot_;
 
-// A request whose time budget is the default's, stretched by the build's time scale (the
-// default is set for an uninstrumented build).
-ik::Request scaled_request() {
-  ik::Request r;
-  r.time_budget_s *= afford::testing::time_scale();
-  return r;
-}
-
 TEST_F(WholeBodyIkTest, SolvesTargetsFromFkOfRandomStableConfigurations) {
   afford::reachability::GenerationOptions o;  // right hand, double support: the IK's stance
   const afford::reachability::Generator gen(*robot_, o);
@@ -78,7 +70,7 @@ TEST_F(WholeBodyIkTest, SolvesTargetsFromFkOfRandomStableConfigurations) {
     const auto s = gen.sample(i);
     if (!s.valid || s.quality < 0.3) continue;  // stable with a margin: feasible by construction
     ++tried;
-    ik::Request req = scaled_request();
+    ik::Request req;  // its budget stretched by an instrumented build (ik::effective_budget_s)
     ik::Target t;
     t.end_effector = "right_hand";
     t.name = "target";
@@ -104,7 +96,7 @@ TEST_F(WholeBodyIkTest, FreeRotationTsrIsRespected) {
   // A support TSR (Eq. 7) on a 0.4 x 0.3 m table top 0.8 m high in front of the right hand: palm
   // flat on it anywhere, any rotation about the normal.
   const ik::WholeBodyIk solver(*robot_);
-  ik::Request req = scaled_request();
+  ik::Request req;
   ik::Target t;
   t.end_effector = "right_hand";
   t.name = "support";
@@ -131,7 +123,7 @@ TEST_F(WholeBodyIkTest, PoseHintsOfTheMapsSeedTheSolver) {
   uint64_t i = 0;
   auto s = gen.sample(i);
   while (!s.valid || s.quality < 0.3) s = gen.sample(++i);
-  ik::Request req = scaled_request();
+  ik::Request req;
   ik::Target t;
   t.end_effector = "right_hand";
   t.name = "hinted";
@@ -177,7 +169,7 @@ TEST_F(WholeBodyIkTest, EitherFootSteps) {
       ++tried;
       rb::forward_kinematics(m, d, s.q, root);
       const auto& h = robot_->description.end_effector(hand);
-      ik::Request req = scaled_request();
+      ik::Request req;
       ik::Target tf, th;
       tf.end_effector = foot;
       tf.name = foot;
@@ -222,14 +214,14 @@ TEST_F(WholeBodyIkTest, ATargetBehindAWallIsNotSolved) {
   uint64_t i = 0;
   auto s = gen.sample(i);
   while (!s.valid || s.quality < 0.3 || s.X_SE.translation().x() < 0.35) s = gen.sample(++i);
-  ik::Request req = scaled_request();
+  ik::Request req;
   ik::Target t;
   t.end_effector = "right_hand";
   t.name = "behind";
   t.tsr.X_SW.translation() = s.X_SE.translation();
   t.tsr.bounds.bottomRows(3) << -M_PI, M_PI, -M_PI / 2, M_PI / 2, -M_PI, M_PI;  // any orientation
   req.targets.push_back(t);
-  req.time_budget_s = 1.0 * afford::testing::time_scale();
+  req.time_budget_s = 1.0;
   const auto free = solver.solve(req);
   ASSERT_EQ(free.status, ik::Result::Status::solved) << "without the wall";
   EXPECT_TRUE(std::isinf(free.scene_clearance_m)) << "no scene: no clearance";
@@ -251,6 +243,115 @@ TEST_F(WholeBodyIkTest, ATargetBehindAWallIsNotSolved) {
   EXPECT_LT(clear.scene_clearance_m, 0.35);
   ASSERT_EQ(clear.X_SE.size(), 1u);
   EXPECT_LT((clear.X_SE[0].translation() - s.X_SE.translation()).norm(), 1e-3);
+}
+
+TEST_F(WholeBodyIkTest, AnElbowInTheWayIsSolvedByAnotherArmPosture) {
+  // A hand position (any orientation) solved without a scene; then a 10 cm box where that
+  // solution's elbow was, clear of the hand. The posture cost alone leads every seed back to that
+  // elbow: the IK must find another posture of the arm's redundancy (the swing door's lean: the
+  // forearm in a neighbouring plane), clear of the box.
+  afford::reachability::GenerationOptions o;
+  const afford::reachability::Generator gen(*robot_, o);
+  const ik::WholeBodyIk solver(*robot_);
+  const auto& m = robot_->model;
+  const auto& lf = robot_->description.end_effector("left_foot");
+  const rb::Root root{lf.link, solver.X_S_left_sole() * lf.X_LE.inverse()};
+  const int forearm = m.link_index("r_forearm");
+  ik::SceneRules depth;  // the plain depth of every link in the box
+  depth.collision_tolerance_m = 0;
+  int solved = 0, tried = 0;
+  for (uint64_t i = 0; tried < 4; ++i) {
+    const auto s = gen.sample(i);
+    if (!s.valid || s.quality < 0.3 || s.X_SE.translation().x() < 0.35) continue;
+    ik::Request req;
+    ik::Target t;
+    t.end_effector = "right_hand";
+    t.name = "reach";
+    t.tsr.X_SW.translation() = s.X_SE.translation();
+    t.tsr.bounds.bottomRows(3) << -M_PI, M_PI, -M_PI / 2, M_PI / 2, -M_PI, M_PI;
+    req.targets.push_back(t);
+    const auto free = solver.solve(req);
+    if (free.status != ik::Result::Status::solved) continue;
+    rb::RobotData d(m);
+    rb::forward_kinematics(m, d, free.q, root);
+    const Eigen::Vector3d p_elbow = rb::frame_pose(m, d, forearm).translation();
+    ik::Obstacle box;
+    box.name = "box";
+    box.shape = {rb::CollisionShape::Kind::box, Eigen::Matrix3d::Identity(), p_elbow,
+                 Eigen::Vector3d::Constant(0.1)};
+    req.obstacles = {box};
+    ASSERT_GT(ik::worst_penetration(rb::link_shapes(m, d), req.obstacles, depth).value_m, 0.02)
+        << "the first solution's elbow is in the box";
+    ++tried;
+    const auto r = solver.solve(req);
+    std::printf("target %d: elbow box: %s, %d seed(s), clearance %.3f m (%s)\n", tried,
+                ik::to_string(r.status), r.seeds_tried, r.scene_clearance_m,
+                r.scene_clearance_between.c_str());
+    if (r.status != ik::Result::Status::solved) continue;
+    ++solved;
+    EXPECT_GT(r.seeds_tried, 1) << "the first seed is the colliding posture";
+    rb::forward_kinematics(m, d, r.q, root);
+    EXPECT_LE(ik::worst_penetration(rb::link_shapes(m, d), req.obstacles, depth).value_m,
+              req.collision_tolerance_m + 1e-9)
+        << "clear of the box (the test's own check)";
+    const auto& e = robot_->description.end_effector("right_hand");
+    EXPECT_LT(((rb::frame_pose(m, d, e.link) * e.X_LE).translation() - s.X_SE.translation()).norm(),
+              1e-3);
+  }
+  EXPECT_GE(solved, 3) << "of 4 targets";
+}
+
+// A perceived plane's obstacle box (as ik::obstacles_of makes it): its surface at p_S facing
+// -x (towards a robot at the origin), sides_m along z and y, the box behind the surface.
+ik::Obstacle facing_plane(int id, const Eigen::Vector3d& p_S, const Eigen::Vector2d& sides_m,
+                          double yaw_rad = 0) {
+  Eigen::Matrix3d R;
+  R.col(0) = Eigen::Vector3d::UnitZ();
+  R.col(1) = Eigen::Vector3d::UnitY();
+  R.col(2) = -Eigen::Vector3d::UnitX();
+  R = Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix() * R;
+  ik::Obstacle o;
+  o.name = "p" + std::to_string(id) + " plane";
+  o.primitive = id;
+  o.shape = {rb::CollisionShape::Kind::box, R, p_S - R.col(2) * (ik::kPlaneObstacleThicknessM / 2),
+             Eigen::Vector3d(sides_m.x(), sides_m.y(), ik::kPlaneObstacleThicknessM)};
+  return o;
+}
+
+TEST(Scene, ASecondPerceptionOfTheTouchedSurfaceIsTouchedToo) {
+  // The swing door's locked wing (p2, the hand's target), and the wall beside it as afford-memory
+  // once fused it (p7): 4 cm in front of the wing, its outline grown over the wing. A hand on the
+  // wing is inside the wall's box; the wall is a second perception of the wing's surface.
+  const auto wing = facing_plane(2, {0.58, 0.30, 1.0}, {2.0, 0.6});
+  const auto merged_wall = facing_plane(7, {0.54, 1.05, 1.3}, {2.6, 2.5});
+  const auto real_wall = facing_plane(8, {0.43, 0.3, 1.0}, {2.0, 0.6});     // 15 cm before it
+  const auto beside = facing_plane(9, {0.54, 1.5, 1.3}, {2.6, 1.6});        // y 0.7..2.3
+  const auto tilted = facing_plane(10, {0.56, 0.3, 1.0}, {2.0, 0.6}, 0.5);  // 29 degrees off
+  ik::Obstacle post = wing;  // a cylinder's capsule of the same primitive id range
+  post.primitive = 11;
+  post.shape.kind = rb::CollisionShape::Kind::capsule;
+  post.shape.size = {0.05, 1.0, 0};
+  const std::vector<ik::Obstacle> scene{wing, merged_wall, real_wall, beside, tilted, post};
+  EXPECT_EQ(ik::second_perceptions(scene, 2), (std::vector<int>{7}));
+  EXPECT_EQ(ik::second_perceptions(scene, 7), (std::vector<int>{2, 9}))
+      << "the wall's own other perception beside the wing, too";
+  EXPECT_TRUE(ik::second_perceptions(scene, 11).empty()) << "a cylinder is no plane";
+  EXPECT_TRUE(ik::second_perceptions(scene, 42).empty()) << "no such primitive";
+
+  // A link inside the merged wall: checked, unless the rules ignore that pair.
+  const rb::LinkShape forearm{
+      5,
+      {rb::CollisionShape::Kind::capsule,
+       Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix(),  // along x
+       Eigen::Vector3d(0.50, 0.3, 1.0), Eigen::Vector3d(0.04, 0.2, 0)}};
+  ik::SceneRules rules;
+  const auto hit = ik::worst_penetration({forearm}, {merged_wall}, rules);
+  EXPECT_GT(hit.value_m, 0.01);
+  rules.ignored.emplace_back(5, 7);
+  EXPECT_EQ(ik::worst_penetration({forearm}, {merged_wall}, rules).value_m, 0.0);
+  EXPECT_TRUE(std::isinf(ik::smallest_clearance({forearm}, {merged_wall}, rules).value_m));
+  EXPECT_GT(ik::worst_penetration({forearm}, {real_wall}, rules).value_m, 0.01)
+      << "the wall before the wing is still an obstacle";
 }
 
 // The worst depth of a link in the obstacles on the joint line a -> b (ends excluded), sampled
@@ -286,7 +387,7 @@ TEST_F(WholeBodyIkTest, APathThroughAnObstacleIsRefused) {
   auto b = gen.sample(++i);
   while (!b.valid || b.quality < 0.3 || (b.X_SE.translation() - a.X_SE.translation()).norm() < 0.3)
     b = gen.sample(++i);
-  ik::Request req = scaled_request();
+  ik::Request req;
   ik::Target t;
   t.end_effector = "right_hand";
   t.name = "across";
@@ -294,7 +395,7 @@ TEST_F(WholeBodyIkTest, APathThroughAnObstacleIsRefused) {
   t.tsr.bounds.bottomRows(3) << -M_PI, M_PI, -M_PI / 2, M_PI / 2, -M_PI, M_PI;
   req.targets.push_back(t);
   req.initial = a.q;
-  req.time_budget_s = 2.0 * afford::testing::time_scale();
+  req.time_budget_s = 2.0;
   const auto direct = solver.solve(req);
   ASSERT_EQ(direct.status, ik::Result::Status::solved);
   // The box around the hand half way along the direct line.
@@ -338,13 +439,13 @@ TEST_F(WholeBodyIkTest, APathThroughAnObstacleIsRefused) {
 
 TEST_F(WholeBodyIkTest, UnreachableTargetIsInfeasibleWithinItsBudget) {
   const ik::WholeBodyIk solver(*robot_);
-  ik::Request req = scaled_request();
+  ik::Request req;
   ik::Target t;
   t.end_effector = "right_hand";
   t.name = "far";
   t.tsr.X_SW.translation() = Eigen::Vector3d(3.0, 0.0, 1.0);  // 3 m ahead
   req.targets.push_back(t);
-  req.time_budget_s = 0.5 * afford::testing::time_scale();
+  req.time_budget_s = 0.5;
   // The budget is on the solving thread's CPU clock (Options::budget_clock): a busy machine
   // stretches the wall time (1.9 s once beside a sanitizer run), not this.
   const auto cpu_s = [] {
@@ -356,8 +457,8 @@ TEST_F(WholeBodyIkTest, UnreachableTargetIsInfeasibleWithinItsBudget) {
   const auto r = solver.solve(req);
   const double s = cpu_s() - t0;
   EXPECT_EQ(r.status, ik::Result::Status::infeasible);
-  EXPECT_LT(s, 1.5 * afford::testing::time_scale())
-      << "within the budget (0.5 s of CPU) plus one iteration";
+  EXPECT_LT(s, ik::effective_budget_s(1.5))
+      << "within the budget (0.5 s of CPU, more in an instrumented build) plus one iteration";
   EXPECT_GE(r.seeds_tried, 1);
   bool reported = false;
   for (const auto& res : r.residuals) reported |= res.name == "far position" && res.value > 1.0;

@@ -163,7 +163,7 @@ TEST(StaircaseIk, Figure10Configurations) {
   const afford::ik::WholeBodyIk solver(robot);
   afford::ik::Request grasp;
   grasp.targets.push_back(afford::ik::target_of(*hold));
-  grasp.time_budget_s = 5.0 * afford::testing::time_scale();
+  grasp.time_budget_s = 5.0;
   grasp.obstacles = afford::ik::obstacles_of(prims, X_SC);  // the scene as perceived
   const auto r1 = solver.solve(grasp);
   EXPECT_EQ(r1.status, afford::ik::Result::Status::solved) << r1.solver_status;

@@ -83,7 +83,7 @@ step=$(echo "$list" | awk '$2 == "support" && $3 == "right_foot" && $NF == "m" &
 [ -n "$hold" ] && [ -n "$step" ] || fail "ik solve: no hold or first-step hypothesis in: $list"
 # (The IK's 2 s budget is for an uninstrumented build: stretched as every test's time.)
 "$bin/afford" ik solve "$scenes/staircase.yaml" --camera robot_head_step --stance 0.65,-0.25 --hypotheses "$hold,$step" --json \
-    --budget $((2 * ${AFFORD_TEST_TIME_SCALE:-1})) |
+    --budget 2 |
   python3 -c 'import json,sys; j=json.load(sys.stdin); assert j["status"] == "solved" and all(r["satisfied"] for r in j["residuals"]), j'
 set +e
 err=$("$bin/afford" ik solve "$scenes/staircase.yaml" --camera robot_head_step --hypotheses 999 2>&1); rc=$?

@@ -13,6 +13,7 @@
 #include <afford/robot/kinematics.hpp>
 #include <afford/robot/manipulability.hpp>
 #include <afford/robot/stability.hpp>
+#include <afford/robot/stance.hpp>
 
 #include "test_support.hpp"
 
@@ -520,6 +521,44 @@ TEST(Slice, HeatMapOfAKnownCell) {
   EXPECT_EQ(fig.rgb[at(fig, ox, oy)], 0) << "the origin's cross";
   EXPECT_LT(a.u_min_m, 0.0);
   EXPECT_NEAR(a.u_min_m, spec.min_m.x(), 1e-12);
+}
+
+TEST(Slice, TheSolesAreOutlined) {
+  // The bundled robot's stance: two soles, each a closed convex outline from above, a segment on
+  // the floor from the side; drawn black on the figure where they lie.
+  const auto stance = robot::double_support_stance(bundled(), 0.2);
+  const std::vector<std::vector<Eigen::Vector3d>> soles{stance.left_contacts_S,
+                                                        stance.right_contacts_S};
+  const auto top = footprint_uv(soles, 'z');
+  ASSERT_EQ(top.size(), 2u);
+  for (const auto& o : top) {
+    ASSERT_GE(o.size(), 4u);
+    EXPECT_EQ(o.front(), o.back()) << "closed";
+  }
+  double y_left = 0, y_right = 0;
+  for (const auto& [x, y] : top[0]) y_left += y / static_cast<double>(top[0].size());
+  for (const auto& [x, y] : top[1]) y_right += y / static_cast<double>(top[1].size());
+  EXPECT_NEAR(y_left - y_right, 0.2, 0.01) << "the soles' centres, the stance width apart";
+  const auto side = footprint_uv(soles, 'y');
+  ASSERT_EQ(side.size(), 2u);
+  ASSERT_EQ(side[0].size(), 2u);
+  EXPECT_NEAR(side[0][0].second, 0.0, 1e-6) << "on the floor";
+  EXPECT_GT(side[0][1].first - side[0][0].first, 0.1) << "a sole's length along x";
+
+  ReachabilityMap map = hand_made(QualityKind::stability);
+  const auto img = render_slice(map, 'z', 1.05, nullptr, 8);
+  auto a = annotation_of(map, 'z', 1.05, "soles");
+  const auto plain = annotated(img, a);
+  a.footprint_uv_m = top;
+  const auto fig = annotated(img, a);
+  const int left = 64, top_px = 52;  // slice.cpp's kLeft, kTop
+  const auto [u, v] = top[0][0];     // a corner of the left sole
+  const int x = left + static_cast<int>((u - a.u_min_m) / (a.u_max_m - a.u_min_m) * img.width);
+  const int y = top_px + img.height -
+                static_cast<int>((v - a.v_min_m) / (a.v_max_m - a.v_min_m) * img.height);
+  const auto px = static_cast<std::size_t>((y * fig.width + x) * 3);
+  EXPECT_EQ(fig.rgb[px], 0) << "the sole's outline";
+  EXPECT_NE(plain.rgb[px], 0) << "not there without it";
 }
 
 TEST(Storage, RoundTripAndEveryKindOfBadFile) {

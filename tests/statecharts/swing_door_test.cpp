@@ -340,6 +340,13 @@ LoopRun run_loop(const std::string& name, const std::string& file,
   return run;
 }
 
+// A passed run's folder goes, unless AFFORD_KEEP_RUNS is set (a failed one is always kept).
+void remove_unless_kept(const fs::path& run_dir) {
+  if (std::getenv("AFFORD_KEEP_RUNS")) return;
+  std::error_code ec;
+  fs::remove_all(run_dir, ec);
+}
+
 void print(const afford::msg::VerificationResult& r) {
   std::printf(
       "hypothesis %u aimed at (%.2f, %.2f, %.2f): %s (%s), peak %.1f N, displacement %.2f mm, "
@@ -406,8 +413,7 @@ TEST(SwingDoor, LockedWingVerifiedFreeWingRejectedOverCan) {
   EXPECT_EQ(free, 1);
   expect_belief_and_plan(run.belief, run.frames_at_results, planner_result(run), run.logs);
   if (HasFailure()) return;
-  std::error_code ec;
-  fs::remove_all(run.run_dir, ec);  // kept only when it failed
+  remove_unless_kept(run.run_dir);
 }
 
 // The staircase loop with the wrist sensor on CAN: the hold of the right handrail verified by
@@ -441,8 +447,7 @@ TEST(Staircase, HandrailHoldVerifiedOverCanThenFig10OnIt) {
     EXPECT_EQ(g["targets"][0]["hypothesis"], r.hypothesis_id()) << "on the verified hold";
   }
   if (HasFailure()) return;
-  std::error_code ec;
-  fs::remove_all(run.run_dir, ec);  // kept only when it failed
+  remove_unless_kept(run.run_dir);
 }
 
 }  // namespace

@@ -162,7 +162,7 @@ class Problem : public Ipopt::TNLP {
         right_fixed_(right_fixed),
         targets_(std::move(targets)),
         polygon_(polygon),
-        q_rest_(q_rest),
+        q_ref_(q_rest),
         q0_(q0),
         data_(m),
         best_(q0) {
@@ -200,18 +200,23 @@ class Problem : public Ipopt::TNLP {
     best_ = q0;
     have_ = false;
   }
+  /// The configuration the posture cost pulls towards.
+  void set_reference(const Eigen::VectorXd& q_ref) { q_ref_ = q_ref; }
   /// End of this solve on the budget's clock (Ipopt's own max_cpu_time counts the process's CPU
   /// time, and across re-optimisations of one application).
-  void set_deadline(BudgetClock clock, double end_s) {
+  void set_deadline(BudgetClock clock, double end_s,
+                    std::chrono::steady_clock::time_point wall_end) {
     clock_ = clock;
     deadline_s_ = end_s;
+    wall_deadline_ = wall_end;
   }
 
   bool intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index, Ipopt::Number, Ipopt::Number,
                              Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number,
                              Ipopt::Number, Ipopt::Number, Ipopt::Index, const Ipopt::IpoptData*,
                              Ipopt::IpoptCalculatedQuantities*) override {
-    return budget_now_s(clock_) < deadline_s_;  // false: Ipopt stops (User_Requested_Stop)
+    // false: Ipopt stops (User_Requested_Stop)
+    return budget_now_s(clock_) < deadline_s_ && std::chrono::steady_clock::now() < wall_deadline_;
   }
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
@@ -270,11 +275,11 @@ class Problem : public Ipopt::TNLP {
 
   bool eval_f(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number& f) override {
     f = 0;
-    for (int j = 0; j < n_; ++j) f += 0.5 * (x[j] - q_rest_[j]) * (x[j] - q_rest_[j]);
+    for (int j = 0; j < n_; ++j) f += 0.5 * (x[j] - q_ref_[j]) * (x[j] - q_ref_[j]);
     return true;
   }
   bool eval_grad_f(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number* g) override {
-    for (int j = 0; j < n_; ++j) g[j] = x[j] - q_rest_[j];
+    for (int j = 0; j < n_; ++j) g[j] = x[j] - q_ref_[j];
     return true;
   }
 
@@ -402,7 +407,7 @@ class Problem : public Ipopt::TNLP {
   bool right_fixed_ = true;
   std::vector<TargetData> targets_;
   robot::SupportPolygon polygon_;
-  Eigen::VectorXd q_rest_, q0_;
+  Eigen::VectorXd q_ref_, q0_;  // the posture cost's reference (the rest posture), the seed
   robot::RobotData data_;
   Jacobian6 J6_;
   Jacobian3 J3_;
@@ -411,6 +416,8 @@ class Problem : public Ipopt::TNLP {
   bool have_ = false;
   BudgetClock clock_ = BudgetClock::thread_cpu;
   double deadline_s_ = std::numeric_limits<double>::infinity();
+  std::chrono::steady_clock::time_point wall_deadline_ =
+      std::chrono::steady_clock::time_point::max();
 };
 
 }  // namespace
@@ -540,14 +547,14 @@ std::vector<Residual> WholeBodyIk::residuals(const Eigen::VectorXd& q, const Req
     out.push_back({w.value_m > 0 ? fmt::format("scene collision {} / {}", m.links()[w.link].name,
                                                req.obstacles[w.obstacle].name)
                                  : std::string("scene collision"),
-                   std::max(0.0, w.value_m), 0.0});
+                   std::max(0.0, w.value_m), 0.0, true});
   }
   std::pair<int, int> pair;
   const bool collides = collision_.in_collision(m, data, &pair);
   out.push_back({collides ? fmt::format("self-collision {} / {}", m.links()[pair.first].name,
                                         m.links()[pair.second].name)
                           : std::string("self-collision"),
-                 collides ? 1.0 : 0.0, 0.0});
+                 collides ? 1.0 : 0.0, 0.0, true});
   if (stability) *stability = robot::stability_index(poly, c.head<2>());
   const auto path = path_residuals(q, req);
   out.insert(out.end(), path.begin(), path.end());
@@ -586,12 +593,12 @@ std::vector<Residual> WholeBodyIk::path_residuals(const Eigen::VectorXd& q,
                                                  m.links()[worst.link].name,
                                                  req.obstacles[worst.obstacle].name, at(worst_s))
                                    : std::string("path: scene collision"),
-                 worst.value_m, 0.0});
+                 worst.value_m, 0.0, true});
   out.push_back(
       {self ? fmt::format("path: self-collision {} / {} at {}", m.links()[self->second.first].name,
                           m.links()[self->second.second].name, at(self->first))
             : std::string("path: self-collision"),
-       self ? 1.0 : 0.0, 0.0});
+       self ? 1.0 : 0.0, 0.0, true});
   return out;
 }
 
@@ -606,13 +613,16 @@ SceneRules WholeBodyIk::scene_rules(const Request& req) const {
   for (const auto& t : req.targets) {
     if (t.primitive < 0) continue;
     const int effector = shaped_link(m, robot_.description.end_effector(t.end_effector).link);
-    r.contacts.emplace_back(effector, t.primitive);
     // The link that carries the hand or foot (forearm, shank) ends at the wrist or ankle, within a
     // palm's or sole's thickness of what it is pressed on: a palm flat on a wall put the forearm's
     // capsule 8.6 mm into it (the swing door's lean), deeper than any other link may reach.
-    if (effector >= 0) {
-      const int carrier = shaped_link(m, m.links()[static_cast<std::size_t>(effector)].parent);
-      if (carrier >= 0) r.contacts.emplace_back(carrier, t.primitive);
+    const int carrier =
+        effector >= 0 ? shaped_link(m, m.links()[static_cast<std::size_t>(effector)].parent) : -1;
+    const auto seconds = second_perceptions(req.obstacles, t.primitive);
+    for (const int link : {effector, carrier}) {
+      if (link < 0) continue;
+      r.contacts.emplace_back(link, t.primitive);
+      for (const int other : seconds) r.ignored.emplace_back(link, other);
     }
   }
   return r;
@@ -799,9 +809,20 @@ std::vector<Eigen::VectorXd> WholeBodyIk::seeds(const Request& req) const {
   return seeds;
 }
 
+// An instrumented build (-DAFFORD_SANITIZE: cmake/AffordCompileOptions.cmake) computes several
+// times slower; there a budget buys the compute it buys in an uninstrumented build.
+#ifndef AFFORD_BUILD_SLOWDOWN
+#define AFFORD_BUILD_SLOWDOWN 1
+#endif
+
+double effective_budget_s(double time_budget_s) {
+  return time_budget_s * AFFORD_BUILD_SLOWDOWN;
+}
+
 Result WholeBodyIk::solve(const Request& req) const {
   const auto t0 = std::chrono::steady_clock::now();
   const double budget_t0 = budget_now_s(options_.budget_clock);
+  const double budget_s = effective_budget_s(req.time_budget_s);
   const auto& m = robot_.model;
   const std::vector<TargetData> targets = target_data(robot_.description, req);
   // A target on a foot (a step, Fig. 9/10) frees it: the other sole alone supports the robot.
@@ -812,6 +833,7 @@ Result WholeBodyIk::solve(const Request& req) const {
   check_start(req, m.dof());
   Result best;
   double best_violation = std::numeric_limits<double>::infinity();
+  bool spread = false;  // a seed's solution collided: later seeds keep to their own posture
   std::unique_ptr<Workspace> ws;
   // Back to the pool however this ends (an exception too: the workspace is still sound).
   struct Release {
@@ -821,9 +843,11 @@ Result WholeBodyIk::solve(const Request& req) const {
       if (ws) self.release(std::move(ws));
     }
   } release_guard{*this, ws};
+  const auto wall_end = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                 std::chrono::duration<double>(kCpuBudgetWallCeiling * budget_s));
   for (const auto& q0 : seeds(req)) {
     const double elapsed = budget_now_s(options_.budget_clock) - budget_t0;
-    if (elapsed >= req.time_budget_s) break;
+    if (elapsed >= budget_s || std::chrono::steady_clock::now() >= wall_end) break;
     if (!ws) {
       ws = acquire(sup.key, Problem::count_rows(right_fixed, targets, poly));
       if (ws) {
@@ -840,32 +864,43 @@ Result WholeBodyIk::solve(const Request& req) const {
       ws->nlp->set_seed(q0);
     }
     Problem* nlp = Ipopt::GetRawPtr(ws->nlp);
+    // The posture cost pulls every seed to the same optimum: once that collides, each later seed
+    // is pulled towards itself instead (its nearest configuration on the constraints), so that
+    // the seeds spread over the targets' regions and the arm's redundancy.
+    nlp->set_reference(spread ? q0 : robot_.description.rest_posture);
     // At least 50 ms per seed, as before: a seed cut off at once would be a wasted set-up.
-    nlp->set_deadline(options_.budget_clock, budget_now_s(options_.budget_clock) +
-                                                 std::max(0.05, req.time_budget_s - elapsed));
+    nlp->set_deadline(
+        options_.budget_clock,
+        budget_now_s(options_.budget_clock) + std::max(0.05, budget_s - elapsed),
+        std::max(wall_end, std::chrono::steady_clock::now() + std::chrono::milliseconds(50)));
     const Ipopt::ApplicationReturnStatus status =
         ws->optimized ? ws->app->ReOptimizeTNLP(ws->nlp) : ws->app->OptimizeTNLP(ws->nlp);
     ws->optimized = true;
     ++best.seeds_tried;
-    if (keep_if_better(nlp->solution(), req, static_cast<int>(status), best, best_violation)) {
+    const SeedOutcome outcome =
+        keep_if_better(nlp->solution(), req, static_cast<int>(status), best, best_violation);
+    if (outcome == SeedOutcome::solved) {
       best.status = Result::Status::solved;
       break;
     }
+    spread |= outcome == SeedOutcome::collides;
   }
   describe_solution(robot_, sup.root, req, scene_rules(req), best);
   best.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return best;
 }
 
-bool WholeBodyIk::keep_if_better(const Eigen::VectorXd& q, const Request& req, int ipopt_status,
-                                 Result& best, double& best_violation) const {
+WholeBodyIk::SeedOutcome WholeBodyIk::keep_if_better(const Eigen::VectorXd& q, const Request& req,
+                                                     int ipopt_status, Result& best,
+                                                     double& best_violation) const {
   double stab = 0;
   const auto res = residuals(q, req, &stab);
   double violation = 0;
-  bool ok = true;
+  bool ok = true, constraints_ok = true;
   for (const auto& r : res) {
     violation += r.value;
     ok &= r.satisfied();
+    constraints_ok &= r.collision || r.satisfied();
   }
   if (violation < best_violation || ok) {
     best_violation = violation;
@@ -874,7 +909,7 @@ bool WholeBodyIk::keep_if_better(const Eigen::VectorXd& q, const Request& req, i
     best.stability_index = stab;
     best.solver_status = fmt::format("Ipopt status {}", ipopt_status);
   }
-  return ok;
+  return ok ? SeedOutcome::solved : constraints_ok ? SeedOutcome::collides : SeedOutcome::violates;
 }
 
 }  // namespace afford::ik

@@ -1,6 +1,8 @@
 #include <afford/ik/scene.hpp>
 
 #include <algorithm>
+#include <cmath>
+#include <numbers>
 
 #include <fmt/format.h>
 
@@ -37,6 +39,46 @@ bool is_contact(const SceneRules& rules, int link, int primitive) {
          rules.contacts.end();
 }
 
+bool is_ignored(const SceneRules& rules, int link, int primitive) {
+  return std::find(rules.ignored.begin(), rules.ignored.end(), std::make_pair(link, primitive)) !=
+         rules.ignored.end();
+}
+
+// A plane obstacle's surface: the box's face towards the sensor (its +z), as plane_box makes it.
+struct Surface {
+  Eigen::Isometry3d X_SF;  // z: the normal, towards the sensor
+  Eigen::Vector2d half;    // the rectangle's half sides (m)
+};
+
+Surface surface_of(const robot::PlacedShape& box) {
+  Surface f;
+  f.X_SF.linear() = box.R;
+  f.X_SF.translation() = box.p + box.R.col(2) * (0.5 * box.size.z());
+  f.half = 0.5 * box.size.head<2>();
+  return f;
+}
+
+// Whether a point of a surface's plane lies inside b's rectangle (seen along b's normal).
+bool inside(const Surface& b, const Eigen::Vector3d& p_S) {
+  const Eigen::Vector3d p_F = b.X_SF.inverse() * p_S;
+  return std::abs(p_F.x()) <= b.half.x() && std::abs(p_F.y()) <= b.half.y();
+}
+
+// Whether the rectangles overlap: a corner or the centre of either inside the other.
+bool overlap(const Surface& a, const Surface& b) {
+  for (const auto& [u, w] : {std::pair{a, b}, std::pair{b, a}})
+    for (const double sx : {-1.0, 0.0, 1.0})
+      for (const double sy : {-1.0, 0.0, 1.0})
+        if ((sx == 0) == (sy == 0) &&
+            inside(w, u.X_SF * Eigen::Vector3d(sx * u.half.x(), sy * u.half.y(), 0)))
+          return true;
+  return false;
+}
+
+bool is_plane_box(const Obstacle& o) {
+  return o.primitive >= 0 && o.shape.kind == robot::CollisionShape::Kind::box;
+}
+
 // The bounding spheres' gap: a lower bound on the shapes' distance.
 double sphere_gap(const robot::PlacedShape& a, const robot::PlacedShape& b) {
   return (a.p - b.p).norm() - robot::bounding_radius(a) - robot::bounding_radius(b);
@@ -64,6 +106,26 @@ std::vector<Obstacle> obstacles_of(const std::vector<perception::Primitive>& pri
   return out;
 }
 
+std::vector<int> second_perceptions(const std::vector<Obstacle>& obstacles, int primitive) {
+  const auto own = std::find_if(obstacles.begin(), obstacles.end(), [&](const Obstacle& o) {
+    return o.primitive == primitive && is_plane_box(o);
+  });
+  if (own == obstacles.end()) return {};
+  const Surface p = surface_of(own->shape);
+  const Eigen::Vector3d n_P = p.X_SF.linear().col(2);
+  std::vector<int> out;
+  for (const auto& o : obstacles) {
+    if (o.primitive == primitive || !is_plane_box(o)) continue;
+    const Surface f = surface_of(o.shape);
+    const Eigen::Vector3d n_F = f.X_SF.linear().col(2);
+    const double apart_m = std::abs(n_F.dot(p.X_SF.translation() - f.X_SF.translation()));
+    if (n_F.dot(n_P) >= std::cos(kSameSurfaceDeg * std::numbers::pi / 180) &&
+        apart_m <= kSameSurfaceM && overlap(p, f))
+      out.push_back(o.primitive);
+  }
+  return out;
+}
+
 ScenePair worst_penetration(const std::vector<robot::LinkShape>& shapes,
                             const std::vector<Obstacle>& obstacles, const SceneRules& rules) {
   ScenePair worst{0.0, -1, -1};
@@ -71,7 +133,9 @@ ScenePair worst_penetration(const std::vector<robot::LinkShape>& shapes,
     if (contains(rules.unchecked_links, s.link)) continue;
     for (std::size_t k = 0; k < obstacles.size(); ++k) {
       const auto& o = obstacles[k];
-      if (sphere_gap(s.shape, o.shape) > 0 || !robot::intersect(s.shape, o.shape)) continue;
+      if (is_ignored(rules, s.link, o.primitive) || sphere_gap(s.shape, o.shape) > 0 ||
+          !robot::intersect(s.shape, o.shape))
+        continue;
       const double allowed = is_contact(rules, s.link, o.primitive) ? rules.contact_tolerance_m
                                                                     : rules.collision_tolerance_m;
       const double excess = robot::penetration_depth(s.shape, o.shape) - allowed;
@@ -88,7 +152,8 @@ ScenePair smallest_clearance(const std::vector<robot::LinkShape>& shapes,
     if (contains(rules.unchecked_links, s.link)) continue;
     for (std::size_t k = 0; k < obstacles.size(); ++k) {
       const auto& o = obstacles[k];
-      if (is_contact(rules, s.link, o.primitive) || sphere_gap(s.shape, o.shape) >= best.value_m)
+      if (is_contact(rules, s.link, o.primitive) || is_ignored(rules, s.link, o.primitive) ||
+          sphere_gap(s.shape, o.shape) >= best.value_m)
         continue;
       const double d = robot::intersect(s.shape, o.shape)
                            ? -robot::penetration_depth(s.shape, o.shape)

@@ -44,6 +44,9 @@ std::optional<double> axis_distance(const afford::affordances::Hypothesis& h,
   return (h.tsr.X_SW.inverse() * X_SE.translation()).head<2>().norm();
 }
 
+// Beyond the IK's own time: the service's transport and the solver's set-up (s of slack).
+constexpr int kReplyMarginMs = 30000;
+
 class Planner final : public afford::Component {
  public:
   void configure(afford::ComponentContext& ctx) override {
@@ -224,8 +227,12 @@ class Planner final : public afford::Component {
     req.time_budget_s = budget_s_;
     req.max_seeds = max_seeds_;
     req.obstacles = obstacles;
-    const auto r = ik_->call(afford::ik::to_msg(req),
-                             std::chrono::milliseconds(static_cast<int>(budget_s_ * 1000) + 30000));
+    // The IK's budget counts its CPU time: on a loaded PC it answers by its wall ceiling.
+    const auto r = ik_->call(
+        afford::ik::to_msg(req),
+        std::chrono::milliseconds(static_cast<int>(afford::ik::effective_budget_s(budget_s_) *
+                                                   afford::ik::kCpuBudgetWallCeiling * 1000) +
+                                  kReplyMarginMs));
     jg["hypotheses"] = ids;
     if (r.status != afford::CallStatus::ok) {
       fmt::print("goal {}: the IK service: {}\n", g.name, r.error);
@@ -243,10 +250,14 @@ class Planner final : public afford::Component {
     fmt::print("goal {} (hypotheses {}): {} in {:.2f} s, {} seed(s), stability index {:.2f}\n",
                g.name, fmt::join(ids, ", "), rep.status(), rep.solve_time_s(), rep.seeds_tried(),
                rep.stability_index());
+    jg["violated"] = nlohmann::json::array();
     for (const auto& x : rep.residuals())
-      if (!x.satisfied())
+      if (!x.satisfied()) {
         fmt::print("    violated: {} {:.4f} (tolerance {:.4f})\n", x.name(), x.value(),
                    x.tolerance());
+        jg["violated"].push_back(
+            {{"name", x.name()}, {"value", x.value()}, {"tolerance", x.tolerance()}});
+      }
     jg["targets"] = nlohmann::json::array();
     for (std::size_t k = 0; k < chosen.size() && k < rep.tcp_poses().size(); ++k) {
       const Eigen::Isometry3d X_SE = afford::msg::from_msg(rep.tcp_poses()[k]);
@@ -269,6 +280,7 @@ class Planner final : public afford::Component {
     }
     jg["status"] = rep.status();
     jg["solve_time_s"] = rep.solve_time_s();
+    jg["seeds_tried"] = rep.seeds_tried();
     jg["stability_index"] = rep.stability_index();
     jg["joint_names"] = rep.joint_names();
     jg["q"] = rep.q();

@@ -9,6 +9,7 @@
 #include <stb/stb_image_write.h>
 
 #include <afford/core/files.hpp>
+#include <afford/robot/stability.hpp>
 
 namespace afford::reachability {
 void quality_color(double q, uint8_t* px) {
@@ -133,6 +134,14 @@ struct Canvas {
       fill(px(0), py(0), px(2), py(2), c);
     }
   }
+  // A line 2 px wide from (x0, y0) to (x1, y1).
+  void line(int x0, int y0, int x1, int y1, const uint8_t* c) {
+    const int n = std::max({std::abs(x1 - x0), std::abs(y1 - y0), 1});
+    for (int i = 0; i <= n; ++i) {
+      const int x = x0 + (x1 - x0) * i / n, y = y0 + (y1 - y0) * i / n;
+      fill(x, y, x + 2, y + 2, c);
+    }
+  }
   int text_width(const std::string& s) const {
     return stb_easy_font_width(const_cast<char*>(s.c_str())) * kFontScale;
   }
@@ -176,6 +185,10 @@ void draw_axes(Canvas& c, const SliceImage& img, const SliceAnnotation& a) {
   c.text(kLeft + (img.width - c.text_width(a.u_label)) / 2, kTop + img.height + 28, a.u_label,
          black);
   c.text(4, kTop - 16, a.v_label, black);
+  for (const auto& outline : a.footprint_uv_m)  // the soles
+    for (std::size_t i = 0; i + 1 < outline.size(); ++i)
+      c.line(x_of(outline[i].first), y_of(outline[i].second), x_of(outline[i + 1].first),
+             y_of(outline[i + 1].second), black);
   if (a.origin_uv_m) {  // S's origin: a black cross
     const int x = x_of(a.origin_uv_m->first), y = y_of(a.origin_uv_m->second);
     c.fill(x - 8, y - 1, x + 9, y + 2, black);
@@ -251,6 +264,32 @@ SliceAnnotation annotation_of(const ReachabilityMap& map, char normal, double va
   // S's origin lies in the plane when the plane passes through it (within half a cell).
   if (std::abs(value) <= s.cell_m / 2 || k == 2) a.origin_uv_m = std::pair{0.0, 0.0};
   return a;
+}
+
+std::vector<std::vector<std::pair<double, double>>> footprint_uv(
+    const std::vector<std::vector<Eigen::Vector3d>>& soles_contacts_S, char normal) {
+  const int k = normal == 'x' ? 0 : normal == 'y' ? 1 : 2;
+  const int u = k == 0 ? 1 : 0;  // as render_slice
+  std::vector<std::vector<std::pair<double, double>>> out;
+  for (const auto& contacts : soles_contacts_S) {
+    if (contacts.empty()) continue;
+    std::vector<std::pair<double, double>> outline;
+    if (k == 2) {
+      for (const auto& v : robot::support_polygon(contacts).vertices)
+        outline.emplace_back(v.x(), v.y());
+      if (!outline.empty()) outline.push_back(outline.front());
+    } else {
+      double lo = contacts.front()[u], hi = lo, z = 0;
+      for (const auto& p : contacts) {
+        lo = std::min(lo, p[u]);
+        hi = std::max(hi, p[u]);
+        z += p.z() / static_cast<double>(contacts.size());
+      }
+      outline = {{lo, z}, {hi, z}};
+    }
+    out.push_back(std::move(outline));
+  }
+  return out;
 }
 
 void write_png(const std::string& path, const SliceImage& img) {

@@ -87,6 +87,9 @@ struct Residual {
                      ///< margin", ...
   double value = 0;  ///< violation: 0 when satisfied (m or rad)
   double tolerance = 0;
+  /// A collision check (scene, self, along the path): checked on each seed's solution, not a
+  /// constraint the solver sees.
+  bool collision = false;
   bool satisfied() const { return value <= tolerance; }
 };
 
@@ -112,6 +115,17 @@ const char* to_string(Result::Status s);
 /// only later; the tests and CI rely on that. wall: elapsed time, for a caller with a real-time
 /// deadline that prefers a worse answer in time.
 enum class BudgetClock { thread_cpu, wall };
+
+/// On the thread_cpu clock a solve also ends after this many times its budget in wall time: a
+/// machine loaded beyond it (the solver getting under a quarter of a core) gets a worse answer
+/// rather than none. 4: the swing door's lean (15 s budget) took 47 s of wall time for 35 seeds
+/// beside a second scenario run on 2 cores. A caller waiting for the answer waits this long and
+/// its transport's margin.
+inline constexpr double kCpuBudgetWallCeiling = 4.0;
+
+/// The budget a request's time_budget_s gives a solve in this build: the same, or, in a build with
+/// sanitizers (several times slower), that many times more, for the same compute.
+double effective_budget_s(double time_budget_s);
 
 struct Options {
   double stance_width_m = 0;  ///< <= 0: as at the rest posture (same as the reachability maps)
@@ -184,9 +198,12 @@ class WholeBodyIk {
   const Support& support_of(const Request& request) const;
   /// The seeds of a request, in the order they are tried.
   std::vector<Eigen::VectorXd> seeds(const Request& request) const;
-  /// Takes q into best when it violates less (or satisfies every residual); true when it does.
-  bool keep_if_better(const Eigen::VectorXd& q, const Request& request, int ipopt_status,
-                      Result& best, double& best_violation) const;
+  /// How one seed's solution q fared: it satisfies every residual, only collision checks fail,
+  /// or a constraint of the solver's fails too.
+  enum class SeedOutcome { solved, collides, violates };
+  /// Takes q into best when it violates less (or satisfies every residual).
+  SeedOutcome keep_if_better(const Eigen::VectorXd& q, const Request& request, int ipopt_status,
+                             Result& best, double& best_violation) const;
 
   // Ipopt applications kept between solves (solve() is const and may run on several threads:
   // each call takes a workspace out of the pool and puts it back).

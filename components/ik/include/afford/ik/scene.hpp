@@ -35,12 +35,28 @@ constexpr double kOutlineInsetM = 0.01;
 std::vector<Obstacle> obstacles_of(const std::vector<perception::Primitive>& primitives,
                                    const Eigen::Isometry3d& X_SC);
 
+/// Two perceptions of one surface lie this near each other (m) and their normals within
+/// kSameSurfaceDeg: afford-memory fuses planes within 3 cm and 10 degrees (MemoryOptions), and a
+/// fused outline can take in a neighbour a little further off: the swing door's wall took in the
+/// locked wing 4 cm behind it, so that the palm on the wing lay inside the wall's box.
+constexpr double kSameSurfaceM = 0.05;
+constexpr double kSameSurfaceDeg = 10.0;
+
+/// The plane obstacles (boxes of a primitive, as obstacles_of makes them) other than
+/// `primitive`'s own that are a second perception of its surface: facing the same way within
+/// kSameSurfaceDeg, their surfaces within kSameSurfaceM, their rectangles overlapping. Their
+/// primitive ids; none when `primitive` has no plane obstacle.
+std::vector<int> second_perceptions(const std::vector<Obstacle>& obstacles, int primitive);
+
 /// Which link may touch what.
 struct SceneRules {
   std::vector<int> unchecked_links;           ///< the stance soles: they stand where they stand
   std::vector<std::pair<int, int>> contacts;  ///< (link, primitive): an intended contact
-  double collision_tolerance_m = 0.005;       ///< any other link may reach in this deep
-  double contact_tolerance_m = 0.01;          ///< an intended contact this deep
+  /// (link, primitive) not checked: a second perception of an intended contact's surface
+  /// (second_perceptions), which the hand and the link that carries it touch as they touch it.
+  std::vector<std::pair<int, int>> ignored;
+  double collision_tolerance_m = 0.005;  ///< any other link may reach in this deep
+  double contact_tolerance_m = 0.01;     ///< an intended contact this deep
 };
 
 /// A link and an obstacle, and a value between them.

@@ -6,6 +6,8 @@
 #include <utility>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include <afford/reachability/query.hpp>
 
 namespace afford::reachability {
@@ -39,17 +41,27 @@ struct SliceAnnotation {
   std::string u_label, v_label;  ///< "x (m)", "y (m)"
   double u_min_m = 0, u_max_m = 1, v_min_m = 0, v_max_m = 1;
   std::optional<std::pair<double, double>> origin_uv_m;  ///< S's origin (u, v), if in the plane
+  /// The robot's footprint seen along the normal: each sole's outline in (u, v), closed (a
+  /// vertical slice sees a sole as a segment on the floor).
+  std::vector<std::vector<std::pair<double, double>>> footprint_uv_m;
   std::string colour_label = "quality";
 };
 
 /// The slice framed as a figure: the title above, metre ticks on both axes, the origin marked by
-/// a black cross, and a colour bar of the quality ramp (0 to 1, grey: unreached) on the right.
+/// a black cross, the soles' outlines in black, and a colour bar of the quality ramp (0 to 1,
+/// grey: unreached) on the right.
 SliceImage annotated(const SliceImage& image, const SliceAnnotation& a);
 
 /// The annotation of a slice of `map` at `value` along `normal` (the axes' extents from its grid;
 /// S's origin when the plane holds it), titled `title`.
 SliceAnnotation annotation_of(const ReachabilityMap& map, char normal, double value,
                               std::string title);
+
+/// The soles' outlines (each sole's contact points in S, e.g. robot::Stance's) seen along
+/// `normal`, in the slice's (u, v) axes: their convex hull, or on a vertical slice the segment
+/// they cover on the floor.
+std::vector<std::vector<std::pair<double, double>>> footprint_uv(
+    const std::vector<std::vector<Eigen::Vector3d>>& soles_contacts_S, char normal);
 
 /// Writes the image as PNG (files::write_atomically); throws files::FileError naming the file.
 void write_png(const std::string& path, const SliceImage& image);
