@@ -30,6 +30,7 @@
 #include <afford/core/type_registry.hpp>
 
 #include "cli_node.hpp"
+#include "describe_cmd.hpp"
 #include "doctor_cmd.hpp"
 #include "ik_cmd.hpp"
 #include "look_cmd.hpp"
@@ -527,9 +528,10 @@ void add_service_commands(CLI::App& app, DdsArgs& a) {
   a.callc->add_flag("--json", a.call.json, "the reply as one JSON object");
 }
 
-void add_component_commands(CLI::App& app, DdsArgs& a) {
+void add_component_commands(CLI::App& app, DdsArgs& a, int& rc) {
   auto* comp = app.add_subcommand("component", "inspect running components");
   comp->require_subcommand(1);
+  afford::cli::add_describe_command(*comp, rc, g_stop, a.domain);
   a.clist = comp->add_subcommand("list", "list components from their heartbeats");
   a.clist
       ->add_option("--wait", a.comp_wait_s,
@@ -620,10 +622,10 @@ int main(int argc, char** argv) {
   DdsArgs dds;
   app.add_option("--domain", dds.domain, "DDS domain id (default: AFFORD_DOMAIN, else 0)")
       ->check(CLI::Range(0, 232));
-  add_topic_commands(app, dds);
-  add_component_commands(app, dds);
-  add_service_commands(app, dds);
   int rc = afford::kExitUsage;
+  add_topic_commands(app, dds);
+  add_component_commands(app, dds, rc);
+  add_service_commands(app, dds);
   afford::cli::add_robot_commands(app, rc);
   afford::cli::add_look_command(app, rc, g_stop, dds.domain);
   afford::cli::add_reachability_commands(app, rc, g_stop);
@@ -651,7 +653,9 @@ int main(int argc, char** argv) {
       app.got_subcommand("perceive") || app.got_subcommand("sim") || app.got_subcommand("ik") ||
       app.got_subcommand("verify") || app.got_subcommand("statechart") ||
       app.got_subcommand("memory") || app.got_subcommand("scenario") ||
-      app.got_subcommand("doctor")) {
+      app.got_subcommand("doctor") ||
+      (app.got_subcommand("component") &&
+       app.get_subcommand("component")->got_subcommand("describe"))) {
     return rc;
   }
   return run_dds_command(dds, registry);

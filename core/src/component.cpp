@@ -149,6 +149,7 @@ struct CommandLine {
   std::string name, params_file, level;
   std::vector<std::string> sets;
   int domain = -1;
+  bool help = false;  ///< --help: the options were printed, the parameters follow
 };
 
 // The common options of every component; nullopt to go on, else the exit code (--help, errors).
@@ -168,6 +169,9 @@ std::optional<int> parse_command_line(int argc, char** argv, std::string_view ki
   app.set_version_flag("--version", AFFORD_VERSION);
   try {
     app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    app.exit(e);
+    cl.help = true;
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
     return rc == 0 ? kExitOk : kExitUsage;
@@ -281,12 +285,38 @@ int run_on(Context& ctx, std::string_view kind, const ComponentFactory& factory)
   return rc;
 }
 
+// --help, after the options: the parameters the component declares, with their defaults and
+// checks. They are declared in configure(), so it runs here without a file or --set (nothing is
+// started; its log quiet); what it declared before an input it needs was missing is printed.
+int print_parameters(const CommandLine& cl, const ComponentFactory& factory) {
+  log::set_level(log::Level::off);
+  std::unique_ptr<Context> ctx;
+  if (make_context(cl, ctx) != kExitOk) return kExitOk;
+  ctx->params().set_unchecked(true);
+  std::string stopped;
+  try {
+    const auto component = factory();
+    const Configuring loading(*ctx);
+    component->configure(*ctx);
+  } catch (const std::exception& e) {
+    stopped = e.what();
+  }
+  fmt::print("\nParameters (-p FILE, --set NAME=VALUE):\n");
+  for (const auto& p : ctx->params().effective())
+    fmt::print("  {}: {} = {}{}\n      {}\n", p.name, p.type, p.default_value,
+               p.range.empty() ? "" : ", " + p.range, p.description);
+  if (!stopped.empty())
+    fmt::print("  (the component's setup stopped early without its inputs: {})\n", stopped);
+  return kExitOk;
+}
+
 }  // namespace
 
 int run_component(int argc, char** argv, std::string_view kind, std::string_view description,
                   const ComponentFactory& factory) {
   CommandLine cl;
   if (const auto rc = parse_command_line(argc, argv, kind, description, cl)) return *rc;
+  if (cl.help) return print_parameters(cl, factory);
   std::atomic<Context*> ctx_ptr{nullptr};
   std::atomic<int> signals{0};
   // Before any thread exists (see StopSignals).

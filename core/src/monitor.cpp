@@ -86,12 +86,11 @@ std::set<Guid> ComponentMonitor::writers_heard() const {
   return out;
 }
 
-namespace {
-
-// GUIDs of one participant share their 12-byte prefix.
 bool same_participant(const Guid& a, const Guid& b) {
   return std::equal(a.begin(), a.begin() + 12, b.begin());
 }
+
+namespace {
 
 // The participants that may still be joining: no endpoint announced yet, or a heartbeat writer
 // whose status has not come.

@@ -157,30 +157,9 @@ Parameters Parameters::load(const std::string& file, const std::vector<std::stri
   return p;
 }
 
-template <class T>
-T Parameters::declare(const std::string& name, const T& default_value,
-                      const std::string& description, const ParamCheck<T>& check) {
-  for (const auto& e : effective_) {
-    if (e.name == name) throw ParameterError(fmt::format("parameter '{}' is declared twice", name));
-  }
-  T value = default_value;
-  bool from_default = true;
-  std::string origin = "default";
-  if (auto it = given_.find(name); it != given_.end()) {
-    YAML::Node node;
-    try {
-      node = YAML::Load(it->second.yaml);
-    } catch (const YAML::Exception& e) {
-      throw ParameterError(fmt::format("parameter '{}' ({}): {}", name, it->second.origin, e.msg));
-    }
-    value = convert<T>(node, name, it->second.origin);
-    from_default = false;
-    origin = it->second.origin;
-  }
-  const auto fail = [&](const std::string& why) {
-    return ParameterError(
-        fmt::format("parameter '{}' ({}): value {} {}", name, origin, to_yaml(value), why));
-  };
+// Throws fail(why) when value breaks one of the checks.
+template <class T, class Fail>
+void check_value(const T& value, const ParamCheck<T>& check, const Fail& fail) {
   if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) {
     if (check.min && static_cast<double>(value) < *check.min) {
       throw fail(fmt::format("is below the minimum {}", *check.min));
@@ -205,7 +184,52 @@ T Parameters::declare(const std::string& name, const T& default_value,
   if (check.custom) {
     if (auto why = check.custom(value); !why.empty()) throw fail(why);
   }
-  effective_.push_back(ParamInfo{name, TypeName<T>::v, to_yaml(value), description, from_default});
+}
+
+// A parameter's checks in words, for --help and the docs ("" when it has none but its type).
+template <class T>
+std::string range_of(const ParamCheck<T>& c) {
+  std::vector<std::string> parts;
+  if (c.min && c.max)
+    parts.push_back(fmt::format("[{}, {}]", *c.min, *c.max));
+  else if (c.min)
+    parts.push_back(fmt::format(">= {}", *c.min));
+  else if (c.max)
+    parts.push_back(fmt::format("<= {}", *c.max));
+  if (!c.one_of.empty()) parts.push_back(fmt::format("one of: {}", fmt::join(c.one_of, ", ")));
+  if (!c.sizes.empty()) parts.push_back(fmt::format("{} elements", fmt::join(c.sizes, " or ")));
+  if (c.custom) parts.push_back("checked");
+  return fmt::format("{}", fmt::join(parts, "; "));
+}
+
+template <class T>
+T Parameters::declare(const std::string& name, const T& default_value,
+                      const std::string& description, const ParamCheck<T>& check) {
+  for (const auto& e : effective_) {
+    if (e.name == name) throw ParameterError(fmt::format("parameter '{}' is declared twice", name));
+  }
+  T value = default_value;
+  bool from_default = true;
+  std::string origin = "default";
+  if (auto it = given_.find(name); it != given_.end()) {
+    YAML::Node node;
+    try {
+      node = YAML::Load(it->second.yaml);
+    } catch (const YAML::Exception& e) {
+      throw ParameterError(fmt::format("parameter '{}' ({}): {}", name, it->second.origin, e.msg));
+    }
+    value = convert<T>(node, name, it->second.origin);
+    from_default = false;
+    origin = it->second.origin;
+  }
+  effective_.push_back(ParamInfo{name, TypeName<T>::v, to_yaml(value), description, from_default,
+                                 to_yaml(default_value), range_of(check)});
+  if (unchecked_) return value;
+  check_value(value, check, [&](const std::string& why) {
+    effective_.pop_back();
+    return ParameterError(
+        fmt::format("parameter '{}' ({}): value {} {}", name, origin, to_yaml(value), why));
+  });
   return value;
 }
 

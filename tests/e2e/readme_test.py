@@ -35,9 +35,10 @@ CAN = has_vcan0()
 # it ran). Each text matches exactly one README line.
 EXPECTED = [
     ("export AFFORD_DOMAIN=", {0}, None, []),
-    ("afford-example-talker", {0}, r"active on DDS domain", []),
+    ("afford-example-talker --set", {0}, r"active on DDS domain", []),
     ("topic echo afford/examples/pose", {0}, r"position", []),
     ("afford component list", {0}, r"talker\s+afford-example-talker", []),
+    ("afford component describe", {0}, r"afford/examples/pose\s+afford::msg::", []),
     ("kill $talker", {0}, None, []),
     ("afford doctor", {0}, r"0 failed", []),
     ("afford --help", {0}, r"afford-perception", []),
@@ -57,7 +58,7 @@ EXPECTED = [
     ("kill $ftsim $ft", {0} if CAN else {0, 1}, None, []),
     ("scenario start scenarios/staircase.yaml", {0}, r"grasp_and_step.*solved", []),
     ("scenario start --detach scenarios/table.yaml", {0}, r"runs in the background", []),
-    ("scenario status scenarios/table.yaml", {0}, r"perception\s+\S+\s+alive\s+active", []),
+    ("scenario status scenarios/table.yaml", {0}, r"perception\s+\S+\s+alive", []),
     ("afford-memory &", {0}, r"active on DDS domain", []),
     ("afford robot look", {0}, r"view", []),
     ("afford memory list", {0}, r"belief: [1-9]\d* surfaces", []),

@@ -205,6 +205,16 @@ TEST_F(WholeBodyIkTest, EitherFootSteps) {
   EXPECT_THROW(solver.solve(both), std::invalid_argument);
 }
 
+// A target of the right hand's TCP at a point, in any orientation.
+ik::Target right_hand_at(const std::string& name, const Eigen::Vector3d& p_S) {
+  ik::Target t;
+  t.end_effector = "right_hand";
+  t.name = name;
+  t.tsr.X_SW.translation() = p_S;
+  t.tsr.bounds.bottomRows(3) << -M_PI, M_PI, -M_PI / 2, M_PI / 2, -M_PI, M_PI;
+  return t;
+}
+
 TEST_F(WholeBodyIkTest, ATargetBehindAWallIsNotSolved) {
   // A pose the right hand reaches stably (a generator sample), 0.35 m or more ahead; a 5 cm wall
   // (a perceived plane's obstacle) 10 cm in front of the TCP: the arm would have to pass through.
@@ -215,12 +225,7 @@ TEST_F(WholeBodyIkTest, ATargetBehindAWallIsNotSolved) {
   auto s = gen.sample(i);
   while (!s.valid || s.quality < 0.3 || s.X_SE.translation().x() < 0.35) s = gen.sample(++i);
   ik::Request req;
-  ik::Target t;
-  t.end_effector = "right_hand";
-  t.name = "behind";
-  t.tsr.X_SW.translation() = s.X_SE.translation();
-  t.tsr.bounds.bottomRows(3) << -M_PI, M_PI, -M_PI / 2, M_PI / 2, -M_PI, M_PI;  // any orientation
-  req.targets.push_back(t);
+  req.targets.push_back(right_hand_at("behind", s.X_SE.translation()));
   req.time_budget_s = 1.0;
   const auto free = solver.solve(req);
   ASSERT_EQ(free.status, ik::Result::Status::solved) << "without the wall";
@@ -264,12 +269,7 @@ TEST_F(WholeBodyIkTest, AnElbowInTheWayIsSolvedByAnotherArmPosture) {
     const auto s = gen.sample(i);
     if (!s.valid || s.quality < 0.3 || s.X_SE.translation().x() < 0.35) continue;
     ik::Request req;
-    ik::Target t;
-    t.end_effector = "right_hand";
-    t.name = "reach";
-    t.tsr.X_SW.translation() = s.X_SE.translation();
-    t.tsr.bounds.bottomRows(3) << -M_PI, M_PI, -M_PI / 2, M_PI / 2, -M_PI, M_PI;
-    req.targets.push_back(t);
+    req.targets.push_back(right_hand_at("reach", s.X_SE.translation()));
     const auto free = solver.solve(req);
     if (free.status != ik::Result::Status::solved) continue;
     rb::RobotData d(m);
@@ -388,12 +388,7 @@ TEST_F(WholeBodyIkTest, APathThroughAnObstacleIsRefused) {
   while (!b.valid || b.quality < 0.3 || (b.X_SE.translation() - a.X_SE.translation()).norm() < 0.3)
     b = gen.sample(++i);
   ik::Request req;
-  ik::Target t;
-  t.end_effector = "right_hand";
-  t.name = "across";
-  t.tsr.X_SW.translation() = b.X_SE.translation();
-  t.tsr.bounds.bottomRows(3) << -M_PI, M_PI, -M_PI / 2, M_PI / 2, -M_PI, M_PI;
-  req.targets.push_back(t);
+  req.targets.push_back(right_hand_at("across", b.X_SE.translation()));
   req.initial = a.q;
   req.time_budget_s = 2.0;
   const auto direct = solver.solve(req);

@@ -114,4 +114,65 @@ TEST(ScenarioStart, AConfigurationErrorEndsTheScenarioNonZero) {
   std::filesystem::remove_all(dir);
 }
 
+// `afford component describe`: a running component's parameters (as it declared them, with what
+// was given), the topics it publishes and the services it serves; a mistyped name is refused with
+// the nearest live one.
+TEST(ComponentDescribe, NamesParametersTopicsAndServices) {
+  Child ik({bin("afford-ik"), "--name", "described-ik", "--set", "budget_clock=wall"});
+  Child talker({bin("afford-example-talker"), "--name", "described-talker", "--set",
+                "topic=test/described"});
+  const auto describe = [](const std::string& name) {
+    return run({bin("afford"), "component", "describe", name, "--json"}, 60s);
+  };
+  ASSERT_TRUE(afford::testing::eventually(
+      [&] {
+        const auto r = describe("described-ik");
+        return r.exit_code == 0 && r.out.find("afford/ik/solve") != std::string::npos;
+      },
+      60s));
+  const auto j = nlohmann::json::parse(describe("described-ik").out);
+  EXPECT_EQ(j["kind"], "afford-ik");
+  EXPECT_EQ(j["state"], "active");
+  bool clock = false;
+  for (const auto& p : j["parameters"])
+    if (p["name"] == "budget_clock") {
+      clock = true;
+      EXPECT_EQ(p["value"], "wall");
+      EXPECT_FALSE(p["from_default"].get<bool>()) << "given with --set";
+      EXPECT_FALSE(p["description"].get<std::string>().empty());
+    }
+  EXPECT_TRUE(clock) << j.dump(2);
+  EXPECT_EQ(j["serves"], nlohmann::json::array({"afford/ik/solve"})) << j.dump(2);
+
+  ASSERT_TRUE(afford::testing::eventually(
+      [&] { return describe("described-talker").out.find("test/described") != std::string::npos; },
+      60s));
+  const auto t = nlohmann::json::parse(describe("described-talker").out);
+  ASSERT_TRUE(t["publishes"].contains("test/described")) << t.dump(2);
+  EXPECT_NE(t["publishes"]["test/described"].get<std::string>().find("Pose"), std::string::npos);
+  EXPECT_TRUE(t["serves"].empty());
+
+  const auto text = run({bin("afford"), "component", "describe", "described-ik"}, 60s);
+  EXPECT_NE(text.out.find("budget_clock"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("serves: afford/ik/solve"), std::string::npos) << text.out;
+  const auto typo = run({bin("afford"), "component", "describe", "described-ikk"}, 60s);
+  EXPECT_EQ(typo.exit_code, 69);
+  EXPECT_NE(typo.err.find("did you mean 'described-ik'"), std::string::npos) << typo.err;
+}
+
+// Each component's --help lists its parameters with their defaults and checks; one that needs an
+// input to set up (the camera's scene) lists them all the same and says where it stopped.
+TEST(ComponentHelp, ListsParametersWithDefaultsAndChecks) {
+  const auto ik = run({bin("afford-ik"), "--help"}, 60s);
+  EXPECT_EQ(ik.exit_code, 0) << ik.err;
+  EXPECT_NE(ik.out.find("--set"), std::string::npos) << "the options first";
+  EXPECT_NE(ik.out.find("max_time_budget: double = 30, [0.01, 3600]"), std::string::npos) << ik.out;
+  EXPECT_NE(ik.out.find("budget_clock: string = cpu"), std::string::npos) << ik.out;
+  const auto camera = run({bin("afford-sim-camera"), "--help"}, 60s);
+  EXPECT_EQ(camera.exit_code, 0) << camera.err;
+  EXPECT_NE(camera.out.find("scene: string"), std::string::npos) << camera.out;
+  EXPECT_NE(camera.out.find("rate_hz: double"), std::string::npos) << camera.out;
+  EXPECT_NE(camera.out.find("stopped early"), std::string::npos) << camera.out;
+}
+
 }  // namespace

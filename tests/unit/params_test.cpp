@@ -66,6 +66,34 @@ TEST(Parameters, RangeOneOfAndNonFinite) {
   expect_error([&] { p.declare<double>("y", 0, ""); }, {"finite"});
 }
 
+TEST(Parameters, DefaultsAndChecksInWordsAndUncheckedForHelp) {
+  // What a component's --help lists: each parameter's default and its checks in words.
+  auto p = Parameters::load("", {"rate=5"});
+  EXPECT_EQ(p.declare<double>("rate", 1, "Hz", {.min = 0.01, .max = 30}), 5.0);
+  p.declare<std::string>("mode", "slow", "", {.one_of = {"slow", "fast"}});
+  p.declare<std::vector<double>>("point", {0, 0, 0}, "", {.sizes = {3}});
+  p.declare<int>("n", 2, "");
+  const auto& e = p.effective();
+  ASSERT_EQ(e.size(), 4u);
+  EXPECT_EQ(e[0].value, "5");
+  EXPECT_EQ(e[0].default_value, "1");
+  EXPECT_EQ(e[0].range, "[0.01, 30]");
+  EXPECT_EQ(e[1].range, "one of: slow, fast");
+  EXPECT_EQ(e[2].range, "3 elements");
+  EXPECT_EQ(e[3].range, "");
+  // A required parameter: its default fails its own check. Unchecked, it is listed all the same.
+  auto help = Parameters::load("", {});
+  help.set_unchecked(true);
+  help.declare<std::string>("scene", "", "scene file", {.custom = [](const std::string& s) {
+                              return s.empty() ? std::string("is required") : std::string();
+                            }});
+  ASSERT_EQ(help.effective().size(), 1u);
+  EXPECT_EQ(help.effective()[0].range, "checked");
+  auto strict = Parameters::load("", {});
+  expect_error([&] { strict.declare<double>("rate", -1, "", {.min = 0}); }, {"below the minimum"});
+  EXPECT_TRUE(strict.effective().empty()) << "a refused parameter is not listed as effective";
+}
+
 TEST(Parameters, ListSizes) {
   auto p = Parameters::load("", {"point=[1, 2]", "maybe=[]", "ok=[1, 2, 3]"});
   expect_error([&] { p.declare<std::vector<double>>("point", {}, "", {.sizes = {3}}); },

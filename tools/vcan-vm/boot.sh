@@ -41,6 +41,12 @@ vm_write_ctl() {  # vm_write_ctl HOSTDIR SHARE... -- COMMAND...: the guest's ins
   printf '%s\n' "$fault" > "$vm_ctl/fault"
   printf '%s\n' "${VCAN_VM_NET_CIDR:-}" > "$vm_ctl/net"
   {
+    # The host's settings the command needs in the guest too: the sanitizers' options (without
+    # them a sanitized build reports the libraries' own known faults there), the tests' time scale.
+    local v
+    for v in ${VCAN_VM_PASS_ENV:-ASAN_OPTIONS UBSAN_OPTIONS AFFORD_TEST_TIME_SCALE}; do
+      [ -z "${!v+set}" ] || printf 'export %s=%q\n' "$v" "${!v}"
+    done
     printf 'cd %q || { echo "vcan-vm: no folder %q in the guest"; exit 126; }\n' "$dir" "$dir"
     echo 'echo started > /run/vcan-vm/started'
     [ "$fault" != panic ] || echo 'echo "vcan-vm: fault injected: kernel panic"; echo c > /proc/sysrq-trigger'

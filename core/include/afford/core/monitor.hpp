@@ -49,6 +49,8 @@ struct DiscoveredParticipant {
   std::string name;  ///< a component's instance name, "afford-cli" for the tool
 };
 std::vector<DiscoveredParticipant> discovered_participants(const Node& node);
+/// Whether two GUIDs (endpoints', participants') are of one participant: their 12-byte prefix.
+bool same_participant(const Guid& a, const Guid& b);
 
 /// The components of a domain once discovery has settled (`afford component list`, the launcher's
 /// check for strays).

@@ -37,6 +37,8 @@ struct ParamInfo {
   std::string value;  ///< YAML text
   std::string description;
   bool from_default = true;
+  std::string default_value;  ///< YAML text
+  std::string range;          ///< its checks in words: "[0.01, 30]", "one of: cpu, wall", or ""
 };
 
 class Parameters {
@@ -60,6 +62,9 @@ class Parameters {
   void check_unknown() const;
 
   const std::vector<ParamInfo>& effective() const { return effective_; }
+  /// A component's --help: declare() records every parameter without checking its value (a
+  /// required one has a default that its check refuses), so that all of them can be listed.
+  void set_unchecked(bool unchecked) { unchecked_ = unchecked; }
   const std::string& source_file() const { return file_; }
 
  private:
@@ -70,6 +75,7 @@ class Parameters {
   std::string file_;
   std::map<std::string, Given> given_;
   std::vector<ParamInfo> effective_;
+  bool unchecked_ = false;
 };
 
 }  // namespace afford
