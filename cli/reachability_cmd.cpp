@@ -326,11 +326,11 @@ struct SliceArgs {
 std::vector<std::vector<std::pair<double, double>>> soles_of(const std::string& robot_file,
                                                              const MapHeader& h, char normal) {
   const auto robot = robot::Robot::load(robot_file);
-  if (h.robot_name != robot.model.name() || h.urdf_hash != robot.model.urdf_hash())
-    throw MapError(fmt::format(
-        "--robot {}: the map is for robot '{}' (URDF hash {:016x}), not '{}' "
-        "({:016x})",
-        robot_file, h.robot_name, h.urdf_hash, robot.model.name(), robot.model.urdf_hash()));
+  try {
+    check_map_robot(h, robot.model);
+  } catch (const MapError& e) {
+    throw MapError(fmt::format("--robot {}: {}", robot_file, e.what()));
+  }
   const auto stance = robot::double_support_stance(robot, h.stance_width_m);
   std::vector<std::vector<Eigen::Vector3d>> soles;
   if (h.end_effector != "left_foot") soles.push_back(stance.left_contacts_S);

@@ -153,16 +153,18 @@ void staircase_over_can(YAML::Node& root) {
 // sanitized build the IK's budgets grow 4x (ik::effective_budget_s), and a plan of 120 s ran out.
 std::vector<std::string> overrides() {
   const int k = static_cast<int>(afford::testing::time_scale());
+  const std::vector<std::string> sets{
+      "ft_driver.stale_after_ms=5000",
+      "ft_driver.rate_hz=200",
+      "ik.max_time_budget=60",
+      "verify.ik_time_budget=30",
+      "verify.wrench_timeout=5.0",
+      fmt::format("verify.data=[plan_timeout_s={}, move_timeout_s={}, approach_timeout_s={}, "
+                  "push_timeout_s={}, retract_timeout_s={}, approach_speed_mps=0.003]",
+                  120 * k, 120 * k, 120 * k, 60 * k, 120 * k),
+      "verify.push_speed_max=0.003"};
   std::vector<std::string> out;
-  for (const std::string& s :
-       {std::string("ft_driver.stale_after_ms=5000"), std::string("ft_driver.rate_hz=200"),
-        std::string("ik.max_time_budget=60"), std::string("verify.ik_time_budget=30"),
-        std::string("verify.wrench_timeout=5.0"),
-        fmt::format("verify.data=[plan_timeout_s={}, move_timeout_s={}, approach_timeout_s={}, "
-                    "push_timeout_s={}, retract_timeout_s={}, approach_speed_mps=0.003]",
-                    120 * k, 120 * k, 120 * k, 60 * k, 120 * k),
-        std::string("verify.push_speed_max=0.003")})
-    out.insert(out.end(), {"--set", s});
+  for (const auto& s : sets) out.insert(out.end(), {"--set", s});
   return out;
 }
 

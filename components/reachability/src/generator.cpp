@@ -173,13 +173,16 @@ ReachabilityMap Generator::make_map() const {
   return ReachabilityMap(h);
 }
 
-void Generator::check_resumable(const ReachabilityMap& map) const {
-  const auto& h = map.header();
-  const auto& m = impl_->robot.model;
+void check_map_robot(const MapHeader& h, const robot::RobotModel& m) {
   if (h.robot_name != m.name() || h.urdf_hash != m.urdf_hash()) {
     throw MapError(fmt::format("the map is for robot '{}' (URDF hash {:016x}), not '{}' ({:016x})",
                                h.robot_name, h.urdf_hash, m.name(), m.urdf_hash()));
   }
+}
+
+void Generator::check_resumable(const ReachabilityMap& map) const {
+  const auto& h = map.header();
+  check_map_robot(h, impl_->robot.model);
   if (h.end_effector != options_.end_effector || h.kind != options_.kind ||
       !(h.grid == options_.grid) || h.seed != options_.seed ||
       std::abs(h.stance_width_m - impl_->stance_width) > 1e-12) {

@@ -50,6 +50,9 @@ struct Progress {
   double samples_per_s = 0;  ///< this run
 };
 
+/// Throws MapError when the map was not made for `model` (its name and URDF hash).
+void check_map_robot(const MapHeader& header, const robot::RobotModel& model);
+
 class Generator {
  public:
   /// Throws robot::ModelError (unknown end effector) or std::invalid_argument (bad options).
