@@ -69,9 +69,11 @@ Interfaces interfaces_of(const Node& node, const Guid& participant) {
   return out;
 }
 
-// The component's last ParameterSet, waited for up to wait_s.
-std::optional<msg::ParameterSet> parameters_of(Node& node, const std::string& name, double wait_s,
-                                               const std::atomic<bool>& stop) {
+}  // namespace
+
+std::optional<msg::ParameterSet> parameters_of(
+    Node& node, const std::string& name, double wait_s, const std::atomic<bool>& stop,
+    const std::function<bool(const msg::ParameterSet&)>& until) {
   std::mutex m;
   std::condition_variable cv;
   std::optional<msg::ParameterSet> got;
@@ -85,9 +87,11 @@ std::optional<msg::ParameterSet> parameters_of(Node& node, const std::string& na
       },
       Qos::state());
   std::unique_lock lock(m);
-  wait_until(cv, lock, wait_s, stop, [&] { return got.has_value(); });
+  wait_until(cv, lock, wait_s, stop, [&] { return got && (!until || until(*got)); });
   return got;
 }
+
+namespace {
 
 void print_text(const msg::ComponentStatus& s, const std::optional<msg::ParameterSet>& params,
                 const Interfaces& io) {
@@ -101,8 +105,10 @@ void print_text(const msg::ComponentStatus& s, const std::optional<msg::Paramete
                                       ? std::string()
                                       : fmt::format(" (file {})", params->source_file()));
     for (const auto& p : params->parameters())
-      fmt::print("  {:<24} {:<12} {:<28} {}{}\n", p.name(), p.type(), p.value(), p.description(),
-                 p.from_default() ? "" : "  [given]");
+      fmt::print("  {} = {}{}  ({}, default {}{}{})\n      {}\n", p.name(), p.value(),
+                 p.from_default() ? "" : " [given]", p.type(), p.default_value(),
+                 p.range().empty() ? "" : ", " + p.range(),
+                 p.runtime() ? ", changeable at run time" : "", p.description());
   }
   const auto topics = [](const char* what, const std::map<std::string, std::string>& t) {
     fmt::print("{}:{}\n", what, t.empty() ? " none" : "");
@@ -132,7 +138,10 @@ void print_json(const msg::ComponentStatus& s, const std::optional<msg::Paramete
                                  {"type", p.type()},
                                  {"value", p.value()},
                                  {"description", p.description()},
-                                 {"from_default", p.from_default()}});
+                                 {"from_default", p.from_default()},
+                                 {"default", p.default_value()},
+                                 {"range", p.range()},
+                                 {"runtime", p.runtime()}});
   j["publishes"] = io.publishes;
   j["subscribes"] = io.subscribes;
   j["serves"] = io.serves;

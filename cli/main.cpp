@@ -35,6 +35,7 @@
 #include "ik_cmd.hpp"
 #include "look_cmd.hpp"
 #include "memory_cmd.hpp"
+#include "param_cmd.hpp"
 #include "perception_cmd.hpp"
 #include "reachability_cmd.hpp"
 #include "robot_cmd.hpp"
@@ -625,6 +626,7 @@ int main(int argc, char** argv) {
   int rc = afford::kExitUsage;
   add_topic_commands(app, dds);
   add_component_commands(app, dds, rc);
+  afford::cli::add_param_commands(app, rc, g_stop, dds.domain);
   add_service_commands(app, dds);
   afford::cli::add_robot_commands(app, rc);
   afford::cli::add_look_command(app, rc, g_stop, dds.domain);
@@ -653,7 +655,7 @@ int main(int argc, char** argv) {
       app.got_subcommand("perceive") || app.got_subcommand("sim") || app.got_subcommand("ik") ||
       app.got_subcommand("verify") || app.got_subcommand("statechart") ||
       app.got_subcommand("memory") || app.got_subcommand("scenario") ||
-      app.got_subcommand("doctor") ||
+      app.got_subcommand("doctor") || app.got_subcommand("param") ||
       (app.got_subcommand("component") &&
        app.get_subcommand("component")->got_subcommand("describe"))) {
     return rc;

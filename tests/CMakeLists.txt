@@ -83,6 +83,10 @@ afford_test(process_test integration DDS SOURCES integration/process_test.cpp LI
 # Issue 24: component list complete against 8 live components; a scenario refused beside a stray.
 afford_test(cli_discovery_test integration DDS SOURCES integration/cli_discovery_test.cpp
             LIBS afford_core TIMEOUT 240)
+# Issue 24: afford param get|set on a live camera.
+afford_test(param_test integration DDS SOURCES integration/param_test.cpp LIBS afford_core
+            TIMEOUT 180)
+target_compile_definitions(param_test PRIVATE AFFORD_SCENES_DIR="${AFFORD_SCENES_DIR}")
 # Issue 24: topic pub into topic echo.
 afford_test(topic_pub_test integration DDS SOURCES integration/topic_pub_test.cpp LIBS afford_core
             TIMEOUT 180)

@@ -2,7 +2,9 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <condition_variable>
 #include <csignal>
 #include <cstdio>
@@ -15,6 +17,7 @@
 #include <CLI/CLI.hpp>
 
 #include <afford/core/log.hpp>
+#include <afford/core/service.hpp>
 #include <afford/core/signals.hpp>
 #include <afford/msg/system_traits.hpp>
 #include <afford/msg/time.hpp>
@@ -113,29 +116,81 @@ class DdsLogSink final : public log::Sink {
   msg::LogRecord rec_;  // guarded by the logger's lock
 };
 
+msg::Parameter to_msg(const ParamInfo& e) {
+  msg::Parameter m;
+  m.name(e.name);
+  m.type(e.type);
+  m.value(e.value);
+  m.description(e.description);
+  m.from_default(e.from_default);
+  m.default_value(e.default_value);
+  m.range(e.range);
+  m.runtime(e.runtime);
+  return m;
+}
+
 void publish_parameters(Publisher<msg::ParameterSet>& pub, const std::string& name,
                         const Parameters& p) {
   msg::ParameterSet set;
   set.component_name(name);
   set.source_file(p.source_file());
-  for (const auto& e : p.effective()) {
-    msg::Parameter m;
-    m.name(e.name);
-    m.type(e.type);
-    m.value(e.value);
-    m.description(e.description);
-    m.from_default(e.from_default);
-    set.parameters().push_back(std::move(m));
-  }
+  for (const auto& e : p.effective()) set.parameters().push_back(to_msg(e));
   pub.publish(set);
+}
+
+// Every component's own runtime parameter: its log level (as --log-level, which gives its default).
+void declare_log_level(Parameters& p, log::Level start_level) {
+  std::string start(log::level_name(start_level));  // "INFO": the log's own spelling
+  std::transform(start.begin(), start.end(), start.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const auto level = p.declare_runtime<std::string>(
+      "log_level", start,
+      "the least severe log record written (default: --log-level, AFFORD_LOG_LEVEL, else info)",
+      {.one_of = {"trace", "debug", "info", "warn", "error", "fatal", "off"}},
+      [](const std::string& v) { log::set_level(log::parse_level(v)); });
+  log::set_level(log::parse_level(level));
+}
+
+// The component's parameter service (parameter_service_name): changes a runtime parameter and
+// republishes the ParameterSet.
+using ParameterServer = ServiceServer<msg::ParameterSetRequest, msg::ParameterSetReply>;
+std::unique_ptr<ParameterServer> serve_parameters(Context& ctx,
+                                                  Publisher<msg::ParameterSet>& params_pub) {
+  return std::make_unique<ParameterServer>(
+      ctx.node(), parameter_service_name(ctx.name()),
+      [&ctx, &params_pub](const msg::ParameterSetRequest& req) {
+        const auto before = ctx.params().effective();
+        const auto old = std::find_if(before.begin(), before.end(),
+                                      [&](const ParamInfo& e) { return e.name == req.name(); });
+        ParamInfo now;
+        try {
+          now = ctx.params().set(req.name(), req.value());
+        } catch (const ParameterError& e) {
+          AFFORD_LOG_WARN("refused a parameter change: {}", e.what());
+          throw BadRequest(e.what());
+        }
+        AFFORD_LOG_INFO("parameter {} set at run time: {} (was {})", now.name, now.value,
+                        old->value);
+        publish_parameters(params_pub, ctx.name(), ctx.params());
+        msg::ParameterSetReply reply;
+        reply.parameter(to_msg(now));
+        reply.previous_value(old->value);
+        return reply;
+      });
 }
 
 }  // namespace
 
 void ComponentContext::every(std::chrono::nanoseconds period, const std::function<void()>& fn) {
+  every([period] { return period; }, fn);
+}
+
+void ComponentContext::every(const std::function<std::chrono::nanoseconds()>& period_now,
+                             const std::function<void()>& fn) {
   auto next = std::chrono::steady_clock::now();
   while (!stop_requested()) {
     fn();
+    const auto period = period_now();
     next += period;
     const auto now = std::chrono::steady_clock::now();
     if (next < now) next = now + period - (now - next) % period;  // skip missed periods
@@ -251,6 +306,7 @@ int run_on(Context& ctx, std::string_view kind, const ComponentFactory& factory)
   try {
     component = factory();
     if (ctx.stop_requested()) throw StoppedEarly();  // a stop signal came while DDS started
+    declare_log_level(ctx.params(), log::level());
     {
       const Configuring loading(ctx);
       component->configure(ctx);
@@ -258,11 +314,13 @@ int run_on(Context& ctx, std::string_view kind, const ComponentFactory& factory)
     ctx.params().check_unknown();
     auto params_pub = ctx.node().publish<msg::ParameterSet>(kParametersTopic, Qos::state());
     publish_parameters(params_pub, ctx.name(), ctx.params());
+    auto params_server = serve_parameters(ctx, params_pub);
     heartbeat.set_state(msg::COMPONENT_ACTIVE);
     heartbeat.start_thread();
     AFFORD_LOG_INFO("active on DDS domain {}", ctx.node().domain_id());
     component->run(ctx);
     heartbeat.set_state(msg::COMPONENT_SHUTTING_DOWN);
+    params_server.reset();  // no change reaches the component while it shuts down
     component->shutdown(ctx);
     params_pub.reset();
   } catch (const StoppedEarly&) {
@@ -289,12 +347,15 @@ int run_on(Context& ctx, std::string_view kind, const ComponentFactory& factory)
 // checks. They are declared in configure(), so it runs here without a file or --set (nothing is
 // started; its log quiet); what it declared before an input it needs was missing is printed.
 int print_parameters(const CommandLine& cl, const ComponentFactory& factory) {
+  const log::Level start_level = log::level();
   log::set_level(log::Level::off);
   std::unique_ptr<Context> ctx;
   if (make_context(cl, ctx) != kExitOk) return kExitOk;
   ctx->params().set_unchecked(true);
   std::string stopped;
   try {
+    declare_log_level(ctx->params(), start_level);
+    log::set_level(log::Level::off);
     const auto component = factory();
     const Configuring loading(*ctx);
     component->configure(*ctx);
@@ -303,8 +364,9 @@ int print_parameters(const CommandLine& cl, const ComponentFactory& factory) {
   }
   fmt::print("\nParameters (-p FILE, --set NAME=VALUE):\n");
   for (const auto& p : ctx->params().effective())
-    fmt::print("  {}: {} = {}{}\n      {}\n", p.name, p.type, p.default_value,
-               p.range.empty() ? "" : ", " + p.range, p.description);
+    fmt::print("  {}: {} = {}{}{}\n      {}\n", p.name, p.type, p.default_value,
+               p.range.empty() ? "" : ", " + p.range, p.runtime ? " (changeable at run time)" : "",
+               p.description);
   if (!stopped.empty())
     fmt::print("  (the component's setup stopped early without its inputs: {})\n", stopped);
   return kExitOk;

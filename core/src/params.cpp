@@ -1,5 +1,6 @@
 #include <afford/core/params.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
@@ -203,8 +204,10 @@ std::string range_of(const ParamCheck<T>& c) {
 }
 
 template <class T>
-T Parameters::declare(const std::string& name, const T& default_value,
-                      const std::string& description, const ParamCheck<T>& check) {
+T Parameters::declare_impl(const std::string& name, const T& default_value,
+                           const std::string& description, const ParamCheck<T>& check,
+                           bool runtime) {
+  std::lock_guard lock(*mutex_);
   for (const auto& e : effective_) {
     if (e.name == name) throw ParameterError(fmt::format("parameter '{}' is declared twice", name));
   }
@@ -223,7 +226,7 @@ T Parameters::declare(const std::string& name, const T& default_value,
     origin = it->second.origin;
   }
   effective_.push_back(ParamInfo{name, TypeName<T>::v, to_yaml(value), description, from_default,
-                                 to_yaml(default_value), range_of(check)});
+                                 to_yaml(default_value), range_of(check), runtime});
   if (unchecked_) return value;
   check_value(value, check, [&](const std::string& why) {
     effective_.pop_back();
@@ -234,7 +237,81 @@ T Parameters::declare(const std::string& name, const T& default_value,
 }
 
 template <class T>
+T Parameters::declare(const std::string& name, const T& default_value,
+                      const std::string& description, const ParamCheck<T>& check) {
+  return declare_impl(name, default_value, description, check, false);
+}
+
+template <class T>
+T Parameters::declare_runtime(const std::string& name, const T& default_value,
+                              const std::string& description, const ParamCheck<T>& check,
+                              std::function<void(const T&)> on_change) {
+  const T value = declare_impl(name, default_value, description, check, true);
+  setters_[name] = [name, check, on_change = std::move(on_change)](const std::string& yaml,
+                                                                   const std::string& origin) {
+    YAML::Node node;
+    try {
+      node = YAML::Load(yaml);
+    } catch (const YAML::Exception& e) {
+      throw ParameterError(fmt::format("parameter '{}' ({}): '{}' is not valid YAML: {}", name,
+                                       origin, yaml, e.msg));
+    }
+    const T v = convert<T>(node, name, origin);
+    check_value(v, check, [&](const std::string& why) {
+      return ParameterError(
+          fmt::format("parameter '{}' ({}): value {} {}", name, origin, to_yaml(v), why));
+    });
+    if (on_change) on_change(v);
+    return to_yaml(v);
+  };
+  return value;
+}
+
+ParamInfo Parameters::set(const std::string& name, const std::string& yaml) {
+  Setter setter;
+  {
+    std::lock_guard lock(*mutex_);
+    const bool declared = std::any_of(effective_.begin(), effective_.end(),
+                                      [&](const ParamInfo& e) { return e.name == name; });
+    if (!declared)
+      throw ParameterError(
+          fmt::format("no parameter '{}'; this component has: {}", name, known_names(false)));
+    const auto it = setters_.find(name);
+    if (it == setters_.end())
+      throw ParameterError(fmt::format(
+          "parameter '{}' is fixed at start (give it in the parameter file or with --set "
+          "{}=...); changeable at run time: {}",
+          name, name, known_names(true)));
+    setter = it->second;
+  }
+  // Unlocked: on_change may read the parameters.
+  const std::string value = setter(yaml, "set at run time");
+  std::lock_guard lock(*mutex_);
+  for (auto& e : effective_) {
+    if (e.name != name) continue;
+    e.value = value;
+    e.from_default = false;
+    return e;
+  }
+  throw ParameterError(fmt::format("parameter '{}' vanished while it was set", name));
+}
+
+std::vector<ParamInfo> Parameters::effective() const {
+  std::lock_guard lock(*mutex_);
+  return effective_;
+}
+
+// The declared names, for an error message ("none" when there are none); mutex_ held.
+std::string Parameters::known_names(bool runtime_only) const {
+  std::vector<std::string> names;
+  for (const auto& e : effective_)
+    if (!runtime_only || e.runtime) names.push_back(e.name);
+  return names.empty() ? "none" : fmt::format("{}", fmt::join(names, ", "));
+}
+
+template <class T>
 T Parameters::get(const std::string& name) const {
+  std::lock_guard lock(*mutex_);
   for (const auto& e : effective_) {
     if (e.name != name) continue;
     if (e.type != TypeName<T>::v) {
@@ -247,6 +324,7 @@ T Parameters::get(const std::string& name) const {
 }
 
 void Parameters::check_unknown() const {
+  std::lock_guard lock(*mutex_);
   std::vector<std::string> unknown;
   for (const auto& [k, g] : given_) {
     bool declared = false;
@@ -254,18 +332,17 @@ void Parameters::check_unknown() const {
     if (!declared) unknown.push_back(fmt::format("'{}' ({})", k, g.origin));
   }
   if (unknown.empty()) return;
-  std::vector<std::string> known;
-  for (const auto& e : effective_) known.push_back(e.name);
-  throw ParameterError(
-      fmt::format("unknown parameter{} {}; this component has: {}", unknown.size() > 1 ? "s" : "",
-                  fmt::join(unknown, ", "),
-                  known.empty() ? "none" : fmt::format("{}", fmt::join(known, ", "))));
+  throw ParameterError(fmt::format("unknown parameter{} {}; this component has: {}",
+                                   unknown.size() > 1 ? "s" : "", fmt::join(unknown, ", "),
+                                   known_names(false)));
 }
 
-#define AFFORD_PARAM_INSTANTIATE(T)                                                   \
-  template T Parameters::declare<T>(const std::string&, const T&, const std::string&, \
-                                    const ParamCheck<T>&);                            \
-  template T Parameters::get<T>(const std::string&) const;
+#define AFFORD_PARAM_INSTANTIATE(T)                                                           \
+  template T Parameters::declare<T>(const std::string&, const T&, const std::string&,         \
+                                    const ParamCheck<T>&);                                    \
+  template T Parameters::get<T>(const std::string&) const;                                    \
+  template T Parameters::declare_runtime<T>(const std::string&, const T&, const std::string&, \
+                                            const ParamCheck<T>&, std::function<void(const T&)>);
 AFFORD_PARAM_INSTANTIATE(bool)
 AFFORD_PARAM_INSTANTIATE(int)
 AFFORD_PARAM_INSTANTIATE(int64_t)

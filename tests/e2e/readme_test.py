@@ -51,6 +51,7 @@ EXPECTED = [
     ("afford-sim-camera --set scene", {0}, r"active on DDS domain", []),
     ("afford-perception &", {0}, r"active on DDS domain", []),
     ("topic echo afford/perception/primitives", {0}, r"primitives:", []),
+    ("afford param set afford-perception", {0}, r"segmentation\.cylinders = false \(was true\)", []),
     ("kill $cam $perc", {0}, None, []),
     ("afford-ft-sim", {0}, r"active on DDS domain" if CAN else r"SocketCAN", []),
     ("afford-ft-driver", {0}, r"active on DDS domain" if CAN else r"SocketCAN", []),

@@ -142,7 +142,9 @@ TEST(ComponentDescribe, NamesParametersTopicsAndServices) {
       EXPECT_FALSE(p["description"].get<std::string>().empty());
     }
   EXPECT_TRUE(clock) << j.dump(2);
-  EXPECT_EQ(j["serves"], nlohmann::json::array({"afford/ik/solve"})) << j.dump(2);
+  EXPECT_EQ(j["serves"],
+            nlohmann::json::array({"afford/ik/solve", "afford/system/parameters/described-ik"}))
+      << "its service, and every component's parameter service: " << j.dump(2);
 
   ASSERT_TRUE(afford::testing::eventually(
       [&] { return describe("described-talker").out.find("test/described") != std::string::npos; },
@@ -150,7 +152,7 @@ TEST(ComponentDescribe, NamesParametersTopicsAndServices) {
   const auto t = nlohmann::json::parse(describe("described-talker").out);
   ASSERT_TRUE(t["publishes"].contains("test/described")) << t.dump(2);
   EXPECT_NE(t["publishes"]["test/described"].get<std::string>().find("Pose"), std::string::npos);
-  EXPECT_TRUE(t["serves"].empty());
+  EXPECT_EQ(t["serves"], nlohmann::json::array({"afford/system/parameters/described-talker"}));
 
   const auto text = run({bin("afford"), "component", "describe", "described-ik"}, 60s);
   EXPECT_NE(text.out.find("budget_clock"), std::string::npos) << text.out;

@@ -147,6 +147,29 @@ TEST(PerceptionInput, SegmentationParametersAreChecked) {
                                             {"cell_px"});
 }
 
+// At run time (afford param set) each change is checked against the other parameters and handed
+// on as the whole new set; a refused one leaves the set as it was.
+TEST(PerceptionInput, SegmentationParametersChangeAtRunTimeAsAWholeSet) {
+  auto p = afford::Parameters::load("", {"segmentation.max_radius_m=0.2"});
+  std::vector<per::SegmentationParams> sets;
+  const auto start = per::declare_segmentation_params(
+      p, [&](const per::SegmentationParams& s) { sets.push_back(s); });
+  EXPECT_DOUBLE_EQ(start.max_radius_m, 0.2);
+  p.set("segmentation.cylinders", "false");
+  p.set("segmentation.cell_px", "12");
+  ASSERT_EQ(sets.size(), 2u);
+  EXPECT_FALSE(sets[1].cylinders) << "an earlier change is kept in the later set";
+  EXPECT_EQ(sets[1].cell_px, 12);
+  EXPECT_DOUBLE_EQ(sets[1].max_radius_m, 0.2);
+  expect_throw_with<afford::ParameterError>([&] { p.set("segmentation.min_radius_m", "0.3"); },
+                                            {"max_radius_m must exceed min_radius_m"});
+  EXPECT_EQ(sets.size(), 2u);
+  p.set("segmentation.seed", "7");
+  ASSERT_EQ(sets.size(), 3u);
+  EXPECT_EQ(sets[2].seed, 7u);
+  EXPECT_DOUBLE_EQ(sets[2].min_radius_m, start.min_radius_m) << "the refused value is not kept";
+}
+
 TEST(Simulator, RaysHitBoxesCylindersAndPlanesWhereGeometrySaysSo) {
   const auto scene = sim::Scene::parse(R"(
 name: t

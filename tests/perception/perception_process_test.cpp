@@ -85,6 +85,43 @@ TEST(PerceptionProcess, ImuMountedRotatedInTheCamera) {
   camera_to_primitives("[90, 0, -30]");
 }
 
+int cylinders_in(const afford::msg::Primitives& p) {
+  int n = 0;
+  for (const auto& q : p.primitives()) n += q.type() == afford::msg::PRIMITIVE_CYLINDER;
+  return n;
+}
+
+// `afford param set` (issue 24): the segmentation parameters change while perception runs; the
+// frames after the change are segmented with them (here: no cylinder search).
+TEST(PerceptionProcess, SegmentationParametersChangeWhileItRuns) {
+  afford::Node node(afford::Node::Options{"test", std::nullopt, std::nullopt});
+  Inbox inbox;
+  auto sub = listen(node, inbox, "afford/perception/primitives");
+  Child perception({bin("afford-perception"), "--name", "tuned-perception"});
+  Child camera({bin("afford-sim-camera"), "--set", "scene=" + kScenes + "/staircase.yaml", "--set",
+                "camera=front_2m", "--set", "rate_hz=4", "--set", "noise.enabled=false"});
+  ASSERT_TRUE(inbox.wait_for(1, 60s)) << perception.stderr_text() << camera.stderr_text();
+  {
+    std::lock_guard lock(inbox.m);
+    EXPECT_GE(cylinders_in(inbox.got.back()), 3) << "handrails and posts";
+  }
+  const auto set = afford::testing::run(
+      {bin("afford"), "param", "set", "tuned-perception", "segmentation.cylinders", "false"}, 60s);
+  ASSERT_EQ(set.exit_code, 0) << set.err << perception.stderr_text();
+  EXPECT_NE(set.out.find("segmentation.cylinders = false (was true)"), std::string::npos)
+      << set.out;
+  // A frame being segmented at the change, and one already waiting, may still use the old set.
+  size_t after = 0;
+  {
+    std::lock_guard lock(inbox.m);
+    after = inbox.got.size() + 2;
+  }
+  ASSERT_TRUE(inbox.wait_for(after + 2, 60s)) << perception.stderr_text();
+  std::lock_guard lock(inbox.m);
+  for (size_t i = after; i < inbox.got.size(); ++i)
+    EXPECT_EQ(cylinders_in(inbox.got[i]), 0) << "frame " << inbox.got[i].header().seq();
+}
+
 afford::msg::PointCloud to_msg(const afford::perception::Cloud& c, uint64_t seq) {
   afford::msg::PointCloud m;
   m.header().frame_id("camera_optical");

@@ -123,4 +123,38 @@ TEST(Parameters, DeclareTwiceAndUndeclaredGet) {
   expect_error([&] { p.get<double>("a"); }, {"is a int"});
 }
 
+// `afford param set`: a runtime parameter changes, checked as at start, and its on_change sees the
+// new value; a refused value, a parameter fixed at start and an unknown one change nothing and say
+// why; on_change may refuse a value too.
+TEST(Parameters, RuntimeChangesAreCheckedAndReachTheComponent) {
+  auto p = Parameters::load("", {"rate_hz=2"});
+  std::vector<double> seen;
+  EXPECT_EQ(p.declare_runtime<double>("rate_hz", 10, "Hz", {.min = 0.01, .max = 1000},
+                                      [&](const double& v) { seen.push_back(v); }),
+            2.0);
+  p.declare<int>("width", 640, "px");
+  p.declare_runtime<int>("odd", 1, "", {}, [](const int& v) {
+    if (v % 2 == 0) throw ParameterError("odd must be odd");
+  });
+  const auto info = p.set("rate_hz", "20");
+  EXPECT_EQ(info.value, "20");
+  EXPECT_TRUE(info.runtime);
+  EXPECT_EQ(seen, std::vector<double>{20.0});
+  EXPECT_EQ(p.get<double>("rate_hz"), 20.0);
+  EXPECT_EQ(p.effective()[0].value, "20");
+  EXPECT_FALSE(p.effective()[1].runtime);
+
+  expect_error([&] { p.set("rate_hz", "5000"); }, {"'rate_hz'", "above the maximum 1000"});
+  expect_error([&] { p.set("rate_hz", "fast"); }, {"'rate_hz'", "expected double"});
+  expect_error([&] { p.set("rate_hz", "[1"); }, {"'rate_hz'", "not valid YAML"});
+  expect_error([&] { p.set("width", "320"); },
+               {"'width' is fixed at start", "--set width=", "run time: rate_hz, odd"});
+  expect_error([&] { p.set("nosuch", "1"); }, {"no parameter 'nosuch'", "rate_hz, width, odd"});
+  expect_error([&] { p.set("odd", "4"); }, {"odd must be odd"});
+  EXPECT_EQ(seen, std::vector<double>{20.0}) << "refused values never reach on_change";
+  EXPECT_EQ(p.get<double>("rate_hz"), 20.0);
+  EXPECT_EQ(p.get<int>("odd"), 1);
+  EXPECT_EQ(p.set("odd", "3").value, "3");
+}
+
 }  // namespace

@@ -34,7 +34,10 @@ class Perception final : public afford::Component {
  public:
   void configure(afford::ComponentContext& ctx) override {
     auto& p = ctx.params();
-    params_ = per::declare_segmentation_params(p);
+    params_ = per::declare_segmentation_params(p, [this](const per::SegmentationParams& next) {
+      std::lock_guard lock(mutex_);
+      next_params_ = next;  // the next frame is segmented with them (afford param set)
+    });
     const auto gravity = p.declare<std::vector<double>>(
         "gravity", {},
         "gravity in the cloud's frame (m/s^2, any length); empty: from the IMU topic",
@@ -112,6 +115,11 @@ class Perception final : public afford::Component {
         if (!pending_) continue;
         frame = std::move(*pending_);
         pending_.reset();
+        if (next_params_) {
+          params_ = *next_params_;
+          next_params_.reset();
+          segmenter_ = std::make_unique<per::Segmenter>(params_);
+        }
         if (fixed_up_) {
           up = *fixed_up_;
         } else if (imu_up_I_.norm() > 0 &&
@@ -182,6 +190,7 @@ class Perception final : public afford::Component {
   }
 
   per::SegmentationParams params_;
+  std::optional<per::SegmentationParams> next_params_;  // changed at run time; guarded by mutex_
   std::unique_ptr<per::Segmenter> segmenter_;
   std::optional<Eigen::Vector3d> fixed_up_;
   Eigen::Matrix3d R_CI_ = Eigen::Matrix3d::Identity();

@@ -45,8 +45,9 @@ class SimCamera final : public afford::Component {
     const Placement where = declare_placement(p);
     const sim::Intrinsics k = declare_intrinsics(p);
     const sim::DepthNoise n = declare_noise(p);
-    rate_hz_ =
-        p.declare<double>("rate_hz", 10.0, "point cloud rate (Hz)", {.min = 0.01, .max = 1000});
+    rate_hz_ = p.declare_runtime<double>(
+        "rate_hz", 10.0, "point cloud rate (Hz; a change takes effect after the current frame)",
+        {.min = 0.01, .max = 1000}, [this](const double& hz) { rate_hz_ = hz; });
     declare_imu(p);
     seed_ = static_cast<uint64_t>(p.declare<int64_t>("seed", 1, "noise seed", {.min = 0}));
     frames_ = p.declare<int64_t>("frames", 0, "stop after this many clouds (0: run until stopped)",
@@ -86,7 +87,10 @@ class SimCamera final : public afford::Component {
     afford::msg::PointCloud m;
     m.header().frame_id(frame_id_);
     uint64_t seq = 0;
-    ctx.every(std::chrono::nanoseconds(static_cast<int64_t>(1e9 / rate_hz_)), [&] {
+    const auto period = [this] {
+      return std::chrono::nanoseconds(static_cast<int64_t>(1e9 / rate_hz_.load()));
+    };
+    ctx.every(period, [&] {
       const auto pose = pose_now();
       if (!pose) return;
       const auto render_start = std::chrono::steady_clock::now();
@@ -121,11 +125,12 @@ class SimCamera final : public afford::Component {
     const double elapsed = std::chrono::duration<double>(now - window_start_).count();
     if (elapsed < kRateWindow.count()) return;
     const double achieved = (window_frames_ - 1) / elapsed;  // intervals between the frames
-    if (achieved < kRateTolerance * rate_hz_)
+    const double rate_hz = rate_hz_.load();
+    if (achieved < kRateTolerance * rate_hz)
       AFFORD_LOG_WARN(
           "cannot keep rate_hz {:g}: {:.2f} Hz over the last {:.0f} s (a frame takes {:.0f} ms to "
           "render); lower rate_hz or the image size",
-          rate_hz_, achieved, elapsed, 1e3 * render_s_ / window_frames_);
+          rate_hz, achieved, elapsed, 1e3 * render_s_ / window_frames_);
     window_start_ = now;
     window_frames_ = 1;
     render_s_ = 0;
@@ -198,12 +203,13 @@ class SimCamera final : public afford::Component {
     if (tracker_) {
       AFFORD_LOG_INFO("scene '{}' ({} objects), camera on the robot's {} ('{}'), {}x{} at {} Hz",
                       scene_.name, scene_.objects.size(), w.mount, w.state_topic, k.width, k.height,
-                      rate_hz_);
+                      rate_hz_.load());
       return;
     }
     AFFORD_LOG_INFO("scene '{}' ({} objects), camera at ({:.2f}, {:.2f}, {:.2f}), {}x{} at {} Hz",
                     scene_.name, scene_.objects.size(), X_WC_.translation().x(),
-                    X_WC_.translation().y(), X_WC_.translation().z(), k.width, k.height, rate_hz_);
+                    X_WC_.translation().y(), X_WC_.translation().z(), k.width, k.height,
+                    rate_hz_.load());
   }
 
   static sim::Intrinsics declare_intrinsics(afford::Parameters& p) {
@@ -294,7 +300,8 @@ class SimCamera final : public afford::Component {
   std::unique_ptr<sim::Camera> camera_;
   Eigen::Isometry3d X_WC_ = Eigen::Isometry3d::Identity();
   Eigen::Matrix3d R_CI_ = Eigen::Matrix3d::Identity();
-  double rate_hz_ = 10, imu_rate_hz_ = 100, imu_sigma_ = 0.02;
+  std::atomic<double> rate_hz_{10};  // runtime: afford param set
+  double imu_rate_hz_ = 100, imu_sigma_ = 0.02;
   uint64_t seed_ = 1;
   int64_t frames_ = 0;
   std::string frame_id_, imu_frame_id_;

@@ -12,9 +12,9 @@
 //
 // run_component parses the command line (--name, --params FILE, --set key=value, --domain,
 // --log-level), creates the Node, publishes the ComponentStatus heartbeat (with DDS liveliness),
-// the effective parameters and the log, handles SIGINT/SIGTERM (the component's run() sees
-// stop_requested()), deletes every DDS entity on the way out and returns an exit code of
-// exit_codes.hpp.
+// the effective parameters (and serves changes of the runtime ones) and the log, handles
+// SIGINT/SIGTERM (the component's run() sees stop_requested()), deletes every DDS entity on the way
+// out and returns an exit code of exit_codes.hpp.
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -32,6 +32,11 @@ namespace afford {
 /// Topics every component uses (docs/topics.md; kComponentStatusTopic: heartbeat.hpp).
 inline constexpr const char* kParametersTopic = "afford/system/parameters";
 inline constexpr const char* kLogTopic = "afford/system/log";
+/// The service that changes a component's runtime parameters (`afford param set`; IDL
+/// ParameterSetRequest): one per component, named after its instance.
+inline std::string parameter_service_name(const std::string& component_name) {
+  return std::string(kParametersTopic) + "/" + component_name;
+}
 /// Log records a component keeps for late-joining readers of kLogTopic.
 inline constexpr int32_t kLogHistory = 100;
 
@@ -63,6 +68,9 @@ class ComponentContext {
   }
   /// Calls fn every period (no drift; skips missed periods) until stop is requested.
   void every(std::chrono::nanoseconds period, const std::function<void()>& fn);
+  /// The same with a period read before each wait (a rate that changes at run time).
+  void every(const std::function<std::chrono::nanoseconds()>& period,
+             const std::function<void()>& fn);
 };
 
 class Component {

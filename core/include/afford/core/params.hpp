@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <memory>
+#include <mutex>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -39,6 +41,7 @@ struct ParamInfo {
   bool from_default = true;
   std::string default_value;  ///< YAML text
   std::string range;          ///< its checks in words: "[0.01, 30]", "one of: cpu, wall", or ""
+  bool runtime = false;       ///< changeable while the component runs (set())
 };
 
 class Parameters {
@@ -54,6 +57,17 @@ class Parameters {
   T declare(const std::string& name, const T& default_value, const std::string& description,
             const ParamCheck<T>& check = {});
 
+  /// A parameter that can also change while the component runs (`afford param set`): on_change gets
+  /// each new value after the checks, on the thread of the change (the component's parameter
+  /// service); it may refuse the value by throwing ParameterError, and then nothing changes.
+  template <class T>
+  T declare_runtime(const std::string& name, const T& default_value, const std::string& description,
+                    const ParamCheck<T>& check, std::function<void(const T&)> on_change);
+
+  /// Changes a runtime parameter to `yaml`, checked as at start, and returns its entry. Throws
+  /// ParameterError naming the problem: no such parameter, one fixed at start, a refused value.
+  ParamInfo set(const std::string& name, const std::string& yaml);
+
   /// Value of a declared parameter; throws ParameterError for an undeclared one.
   template <class T>
   T get(const std::string& name) const;
@@ -61,7 +75,9 @@ class Parameters {
   /// Throws ParameterError naming every given key that was not declared.
   void check_unknown() const;
 
-  const std::vector<ParamInfo>& effective() const { return effective_; }
+  /// Every declared parameter with its current value (a copy: runtime changes come from another
+  /// thread).
+  std::vector<ParamInfo> effective() const;
   /// A component's --help: declare() records every parameter without checking its value (a
   /// required one has a default that its check refuses), so that all of them can be listed.
   void set_unchecked(bool unchecked) { unchecked_ = unchecked; }
@@ -72,9 +88,18 @@ class Parameters {
     std::string yaml;    ///< the value as YAML text
     std::string origin;  ///< "file.yaml:12" or "--set"
   };
+  /// Converts and checks YAML text, passes the value to on_change, returns it as YAML text.
+  using Setter = std::function<std::string(const std::string& yaml, const std::string& origin)>;
+  template <class T>
+  T declare_impl(const std::string& name, const T& default_value, const std::string& description,
+                 const ParamCheck<T>& check, bool runtime);
+  std::string known_names(bool runtime_only) const;
+
   std::string file_;
   std::map<std::string, Given> given_;
-  std::vector<ParamInfo> effective_;
+  std::vector<ParamInfo> effective_;  // guarded by *mutex_ once the component runs
+  std::map<std::string, Setter> setters_;
+  std::shared_ptr<std::mutex> mutex_ = std::make_shared<std::mutex>();  // shared: movable
   bool unchecked_ = false;
 };
 
