@@ -109,15 +109,6 @@ std::optional<EndpointInfo> find_writer(afford::Node& node, const std::string& t
   return found;
 }
 
-afford::Qos reader_qos_for(const EndpointInfo& w) {
-  // A reader requesting no more than the writer offers always matches; transient-local is asked
-  // for when offered so that echo shows the last state at once.
-  afford::Qos q = afford::Qos::sensor(100);
-  q.reliability = w.reliability;
-  q.durability = w.durability;
-  return q;
-}
-
 struct Subscribed {
   std::unique_ptr<afford::Node> node;
   const afford::TypeSupport* type = nullptr;
@@ -139,7 +130,7 @@ int open_topic(Subscribed& s, int domain, const std::string& topic, double wait_
                  topic.c_str(), w->type.c_str());
     return afford::kExitUnavailable;
   }
-  s.sub = s.node->subscribe_any(topic, *s.type, std::move(cb), reader_qos_for(*w));
+  s.sub = s.node->subscribe_any(topic, *s.type, std::move(cb), afford::reader_qos_matching(*w));
   return afford::kExitOk;
 }
 

@@ -35,20 +35,33 @@ PACKAGES=(
   can-utils qemu-system-x86 kmod cpio xz-utils
   # Statecharts: SCXML files are read with tinyxml2
   libtinyxml2-dev
+  # The viewer: HTTP and WebSocket with Boost.Beast (in libboost-dev); its tests fetch its page
+  curl
 )
 missing=()
 for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
+# The viewer's JavaScript comes from the npm registry (below): Debian's Node.js and npm, unless a
+# Node.js with npm is there already (another vendor's nodejs package conflicts with Debian's npm).
+command -v npm >/dev/null 2>&1 || missing+=(nodejs npm)
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install-deps: all ${#PACKAGES[@]} packages are installed"
-  exit 0
-fi
-if [ "$(id -u)" -ne 0 ]; then
+elif [ "$(id -u)" -ne 0 ]; then
   echo "install-deps: missing packages: ${missing[*]}; run this script as root" >&2
   exit 1
+else
+  echo "install-deps: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
-echo "install-deps: installing ${missing[*]}"
-export DEBIAN_FRONTEND=noninteractive
-apt-get update -qq
-apt-get install -y -qq --no-install-recommends "${missing[@]}"
+
+# The viewer's JavaScript, pinned by its package-lock.json, into components/viewer/web/node_modules
+# (served from there; nothing is loaded from the internet at run time).
+web=$(cd "$(dirname "$0")/.." && pwd)/components/viewer/web
+if ! cmp -s "$web/package-lock.json" "$web/node_modules/.afford-installed-lock.json"; then
+  echo "install-deps: npm ci in components/viewer/web"
+  (cd "$web" && npm ci --no-audit --no-fund --loglevel=error &&
+    cp package-lock.json node_modules/.afford-installed-lock.json)
+fi

@@ -16,6 +16,7 @@
 #include <set>
 #include <thread>
 
+#include <fastdds/rtps/common/SerializedPayload.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
@@ -520,6 +521,7 @@ class ReaderImpl : public fdds::DataReaderListener {
       si.reception_timestamp_ns = to_ns(info.reception_timestamp);
       si.publication_guid = to_guid(info.publication_handle);
       if (info.valid_data) {
+        if (cb_.on_cdr) pass_cdr(si);
         if (cb_.on_sample) cb_.on_sample(sample_, si);
       } else if (cb_.on_instance_state) {
         cb_.on_instance_state(sample_, si);
@@ -542,9 +544,24 @@ class ReaderImpl : public fdds::DataReaderListener {
                     topic_, s.last_policy_id);
   }
 
+  // The sample as its type serializes it: the bytes a writer of the type sends (re-encoded from the
+  // typed sample, which is all the DataReader hands out).
+  void pass_cdr(const SampleInfo& si) {
+    const uint32_t bound = type_->getSerializedSizeProvider(sample_)();
+    if (cdr_.max_size < bound) cdr_.reserve(bound);
+    cdr_.length = 0;
+    if (!type_->serialize(sample_, &cdr_)) {
+      AFFORD_LOG_WARN("topic '{}': a sample could not be serialized again ({} bytes bound)", topic_,
+                      bound);
+      return;
+    }
+    cb_.on_cdr(cdr_.data, cdr_.length, si);
+  }
+
   std::shared_ptr<NodeImpl> node_;
   std::string topic_;
   ReaderCallbacks cb_;
+  eprosima::fastrtps::rtps::SerializedPayload_t cdr_;  // reused: a cloud's buffer stays
   fdds::DataReader* reader_ = nullptr;
   fdds::TypeSupport type_;
   void* sample_ = nullptr;  // reused for every sample: a cloud's buffers are not reallocated

@@ -24,6 +24,9 @@ struct JsonOptions {
 struct TypeSupport {
   std::string_view name;  ///< fully qualified IDL name, e.g. "afford::msg::Pose"
   bool keyed = false;     ///< has @key members (one DDS instance per key)
+  /// The type's IDL with every type it uses and no #include: one text a reader that knows none of
+  /// the project's files can parse (the Foxglove channels' and recordings' `omgidl` schemas).
+  std::string_view idl;
   /// A new Fast DDS type support object (the caller owns it).
   std::unique_ptr<eprosima::fastdds::dds::TopicDataType> (*make_topic_type)() = nullptr;
   /// Renders a sample (pointing to an object of this type) as JSON.

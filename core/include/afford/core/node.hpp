@@ -48,6 +48,11 @@ struct ReaderCallbacks {
   std::function<void(const Guid& writer, bool alive)> on_liveliness;
   /// Number of matched writers changed.
   std::function<void(int matched)> on_matched;
+  /// The sample's CDR bytes as a writer of its type puts them on the wire: the 4-byte
+  /// encapsulation header (CDR, little endian), then the data. For tools that pass samples on
+  /// without knowing their type (the viewer's Foxglove channels, a recorder). Called before
+  /// on_sample; the bytes are valid during the call.
+  std::function<void(const uint8_t* cdr, std::size_t size, const SampleInfo& info)> on_cdr;
 };
 
 /// An endpoint of another participant, learnt from DDS discovery (for tools: topic list, echo).
@@ -59,6 +64,15 @@ struct EndpointInfo {
   Qos::Reliability reliability = Qos::Reliability::best_effort;
   Qos::Durability durability = Qos::Durability::volatile_;
 };
+
+/// A reader's QoS that matches `writer` (asks no more than it offers) and, when it offers transient
+/// local, gets its last samples at once (tools that read any topic: echo, the viewer).
+inline Qos reader_qos_matching(const EndpointInfo& writer, int32_t depth = 100) {
+  Qos q = Qos::sensor(depth);
+  q.reliability = writer.reliability;
+  q.durability = writer.durability;
+  return q;
+}
 
 namespace detail {
 class NodeImpl;

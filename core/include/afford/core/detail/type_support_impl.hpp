@@ -11,10 +11,11 @@
 namespace afford::detail {
 
 template <class T, class PubSubType>
-TypeSupport make_type_support(std::string_view name, bool keyed) {
+TypeSupport make_type_support(std::string_view name, bool keyed, std::string_view idl) {
   TypeSupport s;
   s.name = name;
   s.keyed = keyed;
+  s.idl = idl;
   s.make_topic_type = []() -> std::unique_ptr<eprosima::fastdds::dds::TopicDataType> {
     return std::make_unique<PubSubType>();
   };

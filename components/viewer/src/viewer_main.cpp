@@ -1,0 +1,191 @@
+// afford-viewer: the system as Foxglove (or Lichtblick) sees it. Every topic of the project's
+// types on the domain becomes a Foxglove WebSocket channel (schema: the type's self-contained IDL,
+// encoding omgidl; messages: the samples' CDR bytes), read from DDS only while a client watches it.
+#include <chrono>
+#include <condition_variable>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <regex>
+
+#include <fmt/format.h>
+
+#include <afford/core/component.hpp>
+#include <afford/core/log.hpp>
+#include <afford/core/type_registry.hpp>
+#include <afford/viewer/bridge.hpp>
+#include <afford/viewer/ws_server.hpp>
+
+namespace {
+
+namespace vw = afford::viewer;
+// How often the channels follow DDS discovery: a topic appears in a client within this.
+constexpr std::chrono::milliseconds kDiscoveryPeriod{500};
+
+class Viewer final : public afford::Component, public vw::ClientSink {
+ public:
+  void configure(afford::ComponentContext& ctx) override {
+    auto& p = ctx.params();
+    vw::ServerOptions o;
+    o.address = p.declare<std::string>("address", o.address,
+                                       "listen address (0.0.0.0: every interface, for other PCs)");
+    o.port = static_cast<uint16_t>(
+        p.declare<int>("port", o.port, "HTTP and WebSocket port (0: any free one, logged)",
+                       {.min = 0, .max = 65535}));
+    o.web_root = p.declare<std::string>("web_root", "", "folder of the web page's files");
+    o.max_queued_frames = static_cast<std::size_t>(p.declare<int>(
+        "client_queue_frames", static_cast<int>(o.max_queued_frames),
+        "messages waiting per client before its oldest are dropped", {.min = 1, .max = 10000}));
+    const auto exclude =
+        p.declare<std::string>("exclude", "", "topics not offered (ECMAScript regex; empty: none)",
+                               {.custom = [](const std::string& r) { return regex_error(r); }});
+    if (!exclude.empty()) {
+      exclude_ = std::regex(exclude);
+      has_exclude_ = true;
+    }
+    afford::register_afford_msgs(registry_);
+    bridge_ = std::make_unique<vw::Bridge>(*this, "afford-viewer " + ctx.name(),
+                                           std::to_string(afford::now_stamp().sec));
+    bridge_->set_on_wanted_changed([this] { wake(); });
+    try {
+      server_ = std::make_unique<vw::WsServer>(o, handlers());
+    } catch (const std::runtime_error& e) {
+      throw afford::UnavailableError(e.what());
+    }
+    server_->start();
+    AFFORD_LOG_INFO(
+        "serving http://{}:{}/ (Foxglove: open a Foxglove WebSocket connection to "
+        "ws://{}:{})",
+        o.address, server_->port(), o.address, server_->port());
+  }
+
+  void run(afford::ComponentContext& ctx) override {
+    while (!ctx.stop_requested()) {
+      bridge_->offer(channels_on(ctx.node()));
+      follow_wanted(ctx.node());
+      std::unique_lock lock(mutex_);
+      cv_.wait_for(lock, kDiscoveryPeriod, [&] { return woken_ || ctx.stop_requested(); });
+      woken_ = false;
+    }
+  }
+
+  void shutdown(afford::ComponentContext&) override {
+    readers_.clear();  // no sample reaches the bridge after this
+    for (const auto& [client, c] : server_->counters())
+      AFFORD_LOG_INFO("client {}: {} messages sent, {} dropped (it read too slowly)", client,
+                      c.data_sent, c.data_dropped);
+    server_.reset();
+  }
+
+  void send_text(vw::ClientId client, std::string text) override {
+    server_->send_text(client, std::move(text));
+  }
+  void send_data(vw::ClientId client, std::string frame) override {
+    server_->send_data(client, std::move(frame));
+  }
+
+ private:
+  static std::string regex_error(const std::string& r) {
+    try {
+      (void)std::regex(r);
+      return "";
+    } catch (const std::regex_error& e) {
+      return fmt::format("is not a regex: {}", e.what());
+    }
+  }
+
+  vw::ServerHandlers handlers() {
+    vw::ServerHandlers h;
+    h.on_open = [this](vw::ClientId c) {
+      AFFORD_LOG_INFO("client {} connected", c);
+      bridge_->open(c);
+    };
+    h.on_text = [this](vw::ClientId c, std::string_view t) { bridge_->on_text(c, t); };
+    h.on_close = [this](vw::ClientId c) {
+      AFFORD_LOG_INFO("client {} left", c);
+      bridge_->close(c);
+    };
+    h.index_html = [this] { return index_page(); };
+    return h;
+  }
+
+  void wake() {
+    {
+      std::lock_guard lock(mutex_);
+      woken_ = true;
+    }
+    cv_.notify_all();
+  }
+
+  // The topics of the project's types that some other participant writes, one channel each.
+  std::vector<vw::Channel> channels_on(const afford::Node& node) {
+    std::map<std::string, vw::Channel> by_topic;
+    writers_.clear();
+    for (const auto& e : node.endpoints()) {
+      if (!e.is_writer || by_topic.count(e.topic)) continue;
+      if (excluded(e.topic)) continue;
+      const auto* type = registry_.find(e.type);
+      if (!type) continue;
+      by_topic[e.topic] =
+          vw::Channel{0, e.topic, "cdr", std::string(type->name), std::string(type->idl), "omgidl"};
+      writers_[e.topic] = e;
+    }
+    std::vector<vw::Channel> out;
+    for (auto& [t, c] : by_topic) out.push_back(std::move(c));
+    return out;
+  }
+
+  bool excluded(const std::string& topic) const {
+    return has_exclude_ && std::regex_search(topic, exclude_);
+  }
+
+  // A DDS reader for each topic a client watches, and none for the others.
+  void follow_wanted(afford::Node& node) {
+    const auto wanted = bridge_->wanted_topics();
+    std::erase_if(readers_, [&](const auto& r) { return !wanted.count(r.first); });
+    for (const auto& topic : wanted) {
+      if (readers_.count(topic) || !writers_.count(topic)) continue;
+      const auto& w = writers_.at(topic);
+      afford::ReaderCallbacks cb;
+      cb.on_cdr = [this, topic](const uint8_t* cdr, std::size_t n, const afford::SampleInfo& i) {
+        bridge_->deliver(topic, static_cast<uint64_t>(i.reception_timestamp_ns), cdr, n);
+      };
+      readers_[topic] = node.subscribe_any(topic, *registry_.find(w.type), std::move(cb),
+                                           afford::reader_qos_matching(w, kReaderDepth));
+      AFFORD_LOG_INFO("reading '{}' ({}) for the clients", topic, w.type);
+    }
+  }
+  static constexpr int32_t kReaderDepth = 2;  // the newest samples: a viewer shows the present
+
+  std::string index_page() const {
+    std::string rows;
+    for (const auto& c : bridge_->channels())
+      rows += fmt::format("<tr><td>{}</td><td>{}</td></tr>\n", c.topic, c.schema_name);
+    return fmt::format(
+        "<!doctype html><html><head><meta charset=\"utf-8\"><title>afford-viewer</title></head>"
+        "<body><h1>afford-viewer</h1><p>Foxglove or Lichtblick: open a <b>Foxglove WebSocket</b> "
+        "connection to <code>ws://HOST:{}</code> (docs/viewer.md).</p>"
+        "<table><tr><th>topic</th><th>type</th></tr>\n{}</table></body></html>\n",
+        server_->port(), rows);
+  }
+
+  afford::TypeRegistry registry_;
+  std::regex exclude_;
+  bool has_exclude_ = false;
+  std::unique_ptr<vw::Bridge> bridge_;
+  std::unique_ptr<vw::WsServer> server_;
+  std::map<std::string, afford::EndpointInfo> writers_;  // run() thread
+  std::map<std::string, afford::Subscription> readers_;  // run() thread
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  bool woken_ = false;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return afford::run_component(
+      argc, argv, "afford-viewer",
+      "The system in Foxglove or Lichtblick: every topic as a Foxglove WebSocket channel",
+      [] { return std::make_unique<Viewer>(); });
+}

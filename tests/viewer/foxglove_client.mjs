@@ -1,0 +1,69 @@
+// An independent Foxglove WebSocket client (Foxglove's own @foxglove/ws-protocol, in Node.js):
+// connects to afford-viewer, subscribes to one topic, decodes a message's CDR with
+// @foxglove/omgidl-serialization from the schema the server advertised (it knows none of the
+// project's files), and prints it as one JSON line, enum values by name as `afford topic echo`
+// writes them. Then the advertised channel, as a second line. Exit 0 on a message, 2 on an error,
+// 3 on no message within the timeout.
+//   node foxglove_client.mjs WS_URL TOPIC [TIMEOUT_S]
+import { createRequire } from "node:module";
+
+const require = createRequire(process.env.AFFORD_VIEWER_WEB + "/package.json");
+const { FoxgloveClient } = require("@foxglove/ws-protocol");
+const WebSocket = require("ws");
+const { parseIDL } = require("@foxglove/omgidl-parser");
+const { MessageReader } = require("@foxglove/omgidl-serialization");
+
+const [url, topic, timeoutS = "60"] = process.argv.slice(2);
+const fail = (code, why) => {
+  console.error(`foxglove_client: ${why}`);
+  process.exit(code);
+};
+setTimeout(() => fail(3, `no message on '${topic}' within ${timeoutS} s`), Number(timeoutS) * 1000);
+
+// Plain JSON values: typed arrays as arrays, 64-bit integers as numbers, enums by name.
+function plain(value, fieldType, defs) {
+  if (typeof value === "bigint") return Number(value);
+  if (ArrayBuffer.isView(value)) return Array.from(value, (v) => plain(v));
+  if (Array.isArray(value)) return value.map((v) => plain(v, fieldType, defs));
+  if (value !== null && typeof value === "object") return plainStruct(value, fieldType, defs);
+  return value;
+}
+function plainStruct(value, typeName, defs) {
+  const def = defs.get(typeName);
+  const out = {};
+  for (const [k, v] of Object.entries(value)) {
+    const field = def?.definitions.find((f) => f.name === k && !f.isConstant);
+    if (field?.enumType) {
+      const names = defs.get(field.enumType)?.definitions ?? [];
+      const byValue = (x) => names.find((c) => c.isConstant && c.value === x)?.name ?? x;
+      out[k] = Array.isArray(v) || ArrayBuffer.isView(v) ? Array.from(v, byValue) : byValue(v);
+    } else {
+      out[k] = plain(v, field?.type, defs);
+    }
+  }
+  return out;
+}
+
+const client = new FoxgloveClient({
+  ws: new WebSocket(url, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]),
+});
+let reader, defs, channel;
+client.on("error", (e) => fail(2, `connection error: ${e?.message ?? e}`));
+client.on("advertise", (channels) => {
+  const ch = channels.find((c) => c.topic === topic);
+  if (!ch || reader) return;
+  if (ch.encoding !== "cdr" || ch.schemaEncoding !== "omgidl")
+    fail(2, `channel '${topic}': encoding ${ch.encoding}, schema ${ch.schemaEncoding}`);
+  const parsed = parseIDL(ch.schema);
+  defs = new Map(parsed.map((d) => [d.name, d]));
+  reader = new MessageReader(ch.schemaName, parsed);
+  channel = ch;
+  client.subscribe(ch.id);
+});
+client.on("message", ({ data }) => {
+  const msg = reader.readMessage(data);
+  console.log(JSON.stringify(plainStruct(msg, channel.schemaName, defs)));
+  const { schema, ...rest } = channel;
+  console.log(JSON.stringify({ ...rest, schemaBytes: schema.length }));
+  process.exit(0);
+});

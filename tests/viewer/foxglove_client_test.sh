@@ -1,0 +1,83 @@
+#!/usr/bin/env bash
+# ctest viewer_foxglove_test (issue 19): afford-viewer as an independent Foxglove client sees it.
+# A Primitives message with every member set (the one topic_pub_test round-trips) is published
+# with `afford topic pub`; Foxglove's own client library in Node.js subscribes to the viewer's
+# channel and decodes the CDR from the advertised omgidl schema alone: every field must equal what
+# was published. The viewer's index page lists the channel. Then a client that subscribes to the
+# camera's 640x480 clouds and reads nothing: another client still gets clouds, the stalled one's
+# oldest frames are dropped, and the viewer's memory stays bounded.
+#   foxglove_client_test.sh SOURCE_DIR BIN_DIR
+set -euo pipefail
+src=$1 bin=$2
+source "$src/tests/e2e/lib.sh"
+claim_domain
+export AFFORD_VIEWER_WEB=$src/components/viewer/web
+if [ ! -d "$AFFORD_VIEWER_WEB/node_modules/@foxglove/ws-protocol" ]; then
+  echo "SKIP: components/viewer/web has no node_modules (scripts/install-deps.sh runs npm ci)"
+  exit 77
+fi
+scale=${AFFORD_TEST_TIME_SCALE:-1}
+topic=test/viewer/primitives
+sent=$(sed -n '/^const char\* const kPrimitives = R"(/,/^})";/p' "$src/tests/integration/topic_pub_test.cpp" |
+  sed '1s/.*R"(//; $s/)";$//')
+
+start_bg viewer "$bin/afford-viewer" --set port=0
+port=""
+for _ in $(seq $((300 * scale))); do
+  port=$(sed -n 's|.*serving http://127.0.0.1:\([0-9]*\)/.*|\1|p' "$LOGDIR/viewer.log" | head -1)
+  [ -n "$port" ] && break
+  sleep 0.1
+done
+[ -n "$port" ] || { echo "FAIL: the viewer never said its port"; cat "$LOGDIR/viewer.log"; exit 1; }
+start_bg pub "$bin/afford" topic pub "$topic" afford::msg::Primitives "$sent" --rate 2 --count 0
+
+timeout $((120 * scale)) node "$src/tests/viewer/foxglove_client.mjs" "ws://127.0.0.1:$port" "$topic" \
+  $((90 * scale)) > "$LOGDIR/client.out" 2> "$LOGDIR/client.err" || {
+  echo "FAIL: the client got no message"; cat "$LOGDIR/client.err" "$LOGDIR/viewer.log"; exit 1; }
+
+python3 - "$LOGDIR/client.out" "$sent" <<'PY'
+import json, sys
+lines = open(sys.argv[1]).read().splitlines()
+got, channel = json.loads(lines[0]), json.loads(lines[1])
+sent = json.loads(sys.argv[2])
+ok = True
+if got != sent:
+    ok = False
+    print("FAIL: decoded != published\nsent:", json.dumps(sent, indent=1), "\ngot:", json.dumps(got, indent=1))
+for k, v in {"encoding": "cdr", "schemaEncoding": "omgidl", "schemaName": "afford::msg::Primitives"}.items():
+    if channel.get(k) != v:
+        ok = False
+        print(f"FAIL: channel {k} = {channel.get(k)!r}, expected {v!r}")
+print("decoded every field as published" if ok else "", channel)
+sys.exit(0 if ok else 1)
+PY
+curl -sf "http://127.0.0.1:$port/" | grep -q "$topic" || { echo "FAIL: the index page does not list $topic"; exit 1; }
+echo "the index page lists $topic"
+stop_bg pub || true
+
+# A stalled client: the clouds (3.7 MB each at 10 Hz) would pile up without the bounded queue.
+stall_s=$((20 * scale))
+start_bg camera "$bin/afford-sim-camera" --set scene="$src/components/sim/scenes/staircase.yaml" \
+  --set camera=front_2m --set rate_hz=10 --set imu_rate_hz=0
+start_bg stalled python3 "$src/tests/viewer/stalled_client.py" 127.0.0.1 "$port" afford/camera/points "$stall_s"
+sleep_until() { for _ in $(seq $((600 * scale))); do eval "$1" && return 0; sleep 0.1; done; return 1; }
+sleep_until '[ -s "$LOGDIR/stalled.log" ]' || { echo "FAIL: the stalled client never subscribed"; cat "$LOGDIR/stalled.log"; exit 1; }
+timeout $((120 * scale)) node "$src/tests/viewer/foxglove_client.mjs" "ws://127.0.0.1:$port" afford/camera/points \
+  $((90 * scale)) > "$LOGDIR/cloud.out" 2> "$LOGDIR/cloud.err" || {
+  echo "FAIL: beside a stalled client, another got no cloud"; cat "$LOGDIR/cloud.err"; exit 1; }
+python3 -c "import json,sys; m=json.loads(open(sys.argv[1]).readline()); assert m['width']==640 and len(m['points'])==3*640*480, m.keys()" "$LOGDIR/cloud.out"
+echo "beside a stalled client, another decoded a 640x480 cloud"
+wait "${PIDS[stalled]}" || true
+peak_kb=$(awk '/VmHWM/ {print $2}' "/proc/${PIDS[viewer]}/status")
+stop_bg camera || true
+stop_bg viewer
+grep "messages sent" "$LOGDIR/viewer.log" || true
+grep -q "client 1: [1-9][0-9]* messages sent" "$LOGDIR/viewer.log" || {
+  echo "FAIL: the viewer did not count what it sent"; cat "$LOGDIR/viewer.log"; exit 1; }
+dropped=$(sed -n 's/.*client 2: [0-9]* messages sent, \([0-9]*\) dropped.*/\1/p' "$LOGDIR/viewer.log")
+[ "${dropped:-0}" -gt 0 ] || { echo "FAIL: nothing was dropped for the stalled client"; exit 1; }
+# The bound: the viewer's own code and DDS (~100 MB) and at most client_queue_frames clouds per
+# client; unbounded, 20 s of clouds are ~740 MB.
+echo "peak memory ${peak_kb} kB, ${dropped} clouds dropped for the stalled client"
+[ "$peak_kb" -lt $((400 * 1024)) ] || { echo "FAIL: the viewer's memory grew to ${peak_kb} kB"; exit 1; }
+echo PASS
