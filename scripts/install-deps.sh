@@ -63,5 +63,6 @@ web=$(cd "$(dirname "$0")/.." && pwd)/components/viewer/web
 if ! cmp -s "$web/package-lock.json" "$web/node_modules/.afford-installed-lock.json"; then
   echo "install-deps: npm ci in components/viewer/web"
   (cd "$web" && npm ci --no-audit --no-fund --loglevel=error &&
-    cp package-lock.json node_modules/.afford-installed-lock.json)
+    cp package-lock.json node_modules/.afford-installed-lock.json) ||
+    echo "install-deps: npm ci failed (no npm registry here?): the viewer's Node.js tests will be skipped" >&2
 fi
