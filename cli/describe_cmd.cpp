@@ -71,6 +71,17 @@ Interfaces interfaces_of(const Node& node, const Guid& participant) {
 
 }  // namespace
 
+nlohmann::ordered_json parameter_json(const msg::Parameter& p) {
+  return {{"name", p.name()},
+          {"type", p.type()},
+          {"value", p.value()},
+          {"default", p.default_value()},
+          {"range", p.range()},
+          {"runtime", p.runtime()},
+          {"from_default", p.from_default()},
+          {"description", p.description()}};
+}
+
 std::optional<msg::ParameterSet> parameters_of(
     Node& node, const std::string& name, double wait_s, const std::atomic<bool>& stop,
     const std::function<bool(const msg::ParameterSet&)>& until) {
@@ -133,15 +144,7 @@ void print_json(const msg::ComponentStatus& s, const std::optional<msg::Paramete
                            {"last_error", s.last_error()}};
   j["parameters"] = nlohmann::json::array();
   if (params)
-    for (const auto& p : params->parameters())
-      j["parameters"].push_back({{"name", p.name()},
-                                 {"type", p.type()},
-                                 {"value", p.value()},
-                                 {"description", p.description()},
-                                 {"from_default", p.from_default()},
-                                 {"default", p.default_value()},
-                                 {"range", p.range()},
-                                 {"runtime", p.runtime()}});
+    for (const auto& p : params->parameters()) j["parameters"].push_back(parameter_json(p));
   j["publishes"] = io.publishes;
   j["subscribes"] = io.subscribes;
   j["serves"] = io.serves;

@@ -5,6 +5,7 @@
 #include <string>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include <afford/core/node.hpp>
 #include <afford/msg/system_traits.hpp>
@@ -14,6 +15,9 @@ namespace afford::cli {
 /// parameters, topics and services; the callback stores the exit code in rc.
 void add_describe_command(CLI::App& component, int& rc, const std::atomic<bool>& stop,
                           const int& domain);
+
+/// A parameter as `--json` prints it (describe, param).
+nlohmann::ordered_json parameter_json(const msg::Parameter& p);
 
 /// The last ParameterSet of component `name`, waited for up to wait_s (or Ctrl-C), and, with
 /// `until`, until one satisfies it (the last one seen is returned either way); nullopt: none came.

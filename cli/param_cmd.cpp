@@ -31,17 +31,6 @@ struct ParamArgs {
   bool json = false;
 };
 
-nlohmann::ordered_json to_json(const msg::Parameter& p) {
-  return {{"name", p.name()},
-          {"type", p.type()},
-          {"value", p.value()},
-          {"default", p.default_value()},
-          {"range", p.range()},
-          {"runtime", p.runtime()},
-          {"from_default", p.from_default()},
-          {"description", p.description()}};
-}
-
 // The parameter `name` of the set; nullptr (and a message with the nearest names) when it has none.
 const msg::Parameter* find_parameter(const msg::ParameterSet& set, const std::string& name) {
   std::vector<std::string> names;
@@ -71,7 +60,7 @@ int get(const ParamArgs& a, int domain, const std::atomic<bool>& stop) {
   if (a.name.empty()) {
     for (const auto& p : set->parameters()) {
       if (a.json)
-        std::cout << to_json(p).dump() << "\n";
+        std::cout << parameter_json(p).dump() << "\n";
       else
         fmt::print("{}: {}{}\n", p.name(), p.value(), p.runtime() ? "  (runtime)" : "");
     }
@@ -80,7 +69,7 @@ int get(const ParamArgs& a, int domain, const std::atomic<bool>& stop) {
   const auto* p = find_parameter(*set, a.name);
   if (!p) return kExitUsage;
   if (a.json)
-    std::cout << to_json(*p).dump() << "\n";
+    std::cout << parameter_json(*p).dump() << "\n";
   else
     fmt::print("{}\n", p->value());
   return kExitOk;
@@ -112,7 +101,7 @@ int set(const ParamArgs& a, int domain) {
   }
   const auto& p = r.reply.parameter();
   if (a.json)
-    std::cout << to_json(p).dump() << "\n";
+    std::cout << parameter_json(p).dump() << "\n";
   else
     fmt::print("{}: {} = {} (was {})\n", a.component, p.name(), p.value(),
                r.reply.previous_value());

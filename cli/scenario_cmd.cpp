@@ -56,13 +56,16 @@ struct Options {
   std::string file, host, run_dir;
   std::vector<std::string> sets;  ///< COMPONENT.KEY=VALUE, dds.transport=..., dds.domain=...
   double wait_s = 3.0;
-  bool detach = false;  ///< start: the launcher runs on in the background
+  bool detach = false;     ///< start: the launcher runs on in the background
+  double up_wait_s = 300;  ///< start --detach: at most this long for the components to be up
 };
 
 // How long `stop` waits for this PC's launchers to exit once their components are gone.
 constexpr std::chrono::seconds kLauncherExitWait{10};
 // How long `start --detach` waits for the background launcher to say it supervises.
 constexpr std::chrono::seconds kDetachWait{30};
+// How often `start --detach` says what it still waits for.
+constexpr std::chrono::seconds kUpProgressPeriod{5};
 
 }  // namespace
 
@@ -122,12 +125,17 @@ std::string launcher_name(const sn::Scenario& s, const std::string& host) {
   return "afford-scenario-" + s.name + "-" + host;
 }
 
-bool alive_and_active(const ComponentMonitor& mon, const std::string& name) {
-  for (const auto& e : mon.snapshot())
+// A component is up once its heartbeat says it is active.
+bool is_up(const std::vector<ComponentMonitor::Entry>& entries, const std::string& name) {
+  for (const auto& e : entries)
     if (e.status.name() == name)
       return e.liveness == ComponentMonitor::Liveness::alive &&
              e.status.state() == msg::COMPONENT_ACTIVE;
   return false;
+}
+
+bool alive_and_active(const ComponentMonitor& mon, const std::string& name) {
+  return is_up(mon.snapshot(), name);
 }
 
 std::string timestamp() {
@@ -298,8 +306,54 @@ pid_t spawn_detached(const std::vector<std::string>& argv, const fs::path& log,
   return rc == 0 ? pid : -1;
 }
 
-// `start --detach`: the launcher in the background; returns once it supervises (its log says so)
-// or has ended (then with its exit code and its output).
+// The components of `host` that are not up (alive and active) yet; tasks are not waited for.
+std::vector<std::string> not_up(const std::vector<ComponentMonitor::Entry>& entries,
+                                const sn::Scenario& s, const std::string& host) {
+  std::vector<std::string> out;
+  for (const auto* c : s.on_host(host))
+    if (!c->task && !is_up(entries, c->name)) out.push_back(c->name);
+  return out;
+}
+
+// `start --detach`, after the launcher supervises: waits until every component of this host is up
+// (its tasks, such as map generation, come first and may take minutes), saying what it waits for,
+// so that `scenario status` then finds them; kExitOk, or why not (the launcher ended, too long).
+int wait_until_up(const Options& o, const sn::Scenario& s, const std::string& host, pid_t pid,
+                  const fs::path& log) {
+  if (o.up_wait_s <= 0) return kExitOk;
+  Node node(node_options(s, host, "afford-cli"));
+  ComponentMonitor monitor(node);
+  const auto deadline = Clock::now() + std::chrono::duration<double>(o.up_wait_s);
+  auto next_progress = Clock::now() + kUpProgressPeriod;
+  for (;;) {
+    monitor.wait_until([&](const auto& es) { return not_up(es, s, host).empty(); },
+                       std::chrono::milliseconds(500));
+    const auto waiting = not_up(monitor.snapshot(), s, host);
+    if (waiting.empty()) return kExitOk;
+    int status = 0;
+    if (::waitpid(pid, &status, WNOHANG) == pid) {
+      std::ifstream in(log);
+      fmt::print(stderr, "the launcher ended before {} came up:\n{}", fmt::join(waiting, ", "),
+                 std::string(std::istreambuf_iterator<char>(in), {}));
+      return WIFEXITED(status) && WEXITSTATUS(status) != 0 ? WEXITSTATUS(status) : kExitFailure;
+    }
+    if (Clock::now() > deadline) {
+      fmt::print(stderr,
+                 "not up within {:g} s: {} (the launcher, pid {}, runs on: afford scenario status "
+                 "{}; its log: {})\n",
+                 o.up_wait_s, fmt::join(waiting, ", "), pid, o.file, log.string());
+      return kExitFailure;
+    }
+    if (Clock::now() > next_progress) {
+      fmt::print("waiting for {} to be up\n", fmt::join(waiting, ", "));
+      std::fflush(stdout);
+      next_progress += kUpProgressPeriod;
+    }
+  }
+}
+
+// `start --detach`: the launcher in the background; returns once it supervises and this host's
+// components are up, or once it has ended (then with its exit code and its output).
 int detach(const Options& o, const sn::Scenario& s, const std::string& host, const fs::path& base) {
   const fs::path log = base / (host + "-launcher.log");
   std::string error;
@@ -328,6 +382,8 @@ int detach(const Options& o, const sn::Scenario& s, const std::string& host, con
     }
     std::this_thread::sleep_for(kPollPeriod);  // a log line has no event to wait on
   }
+  const int up = wait_until_up(o, s, host, pid, log);
+  if (up != kExitOk) return up;
   fmt::print(
       "scenario '{}' runs in the background on host '{}' (launcher pid {})\n"
       "  its output:  {}\n  status:      afford scenario status {}\n"
@@ -550,8 +606,14 @@ void add_scenario_commands(CLI::App& app, int& rc, const std::atomic<bool>& stop
       "--set", o->sets,
       "override for this run: COMPONENT.KEY=VALUE (a parameter), dds.transport=udp, dds.domain=N");
   start_c->add_flag("-d,--detach", o->detach,
-                    "run the launcher in the background (its output to a log); return once it "
-                    "supervises");
+                    "run the launcher in the background (its output to a log); return once this "
+                    "host's components are up");
+  start_c
+      ->add_option("--up-wait", o->up_wait_s,
+                   "with --detach: at most this many seconds for the components to be up (0: "
+                   "return once the launcher supervises)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   start_c->callback(
       [o, &rc, &stop, bin_dir] { rc = guarded([&] { return start(*o, stop, bin_dir); }); });
   auto* stop_c = sc->add_subcommand(

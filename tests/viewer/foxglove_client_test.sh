@@ -51,6 +51,22 @@ for k, v in {"encoding": "cdr", "schemaEncoding": "omgidl", "schemaName": "affor
 print("decoded every field as published" if ok else "", channel)
 sys.exit(0 if ok else 1)
 PY
+# The same primitives in Foxglove's 3D schema, for its 3D panel: a derived channel in JSON.
+timeout $((120 * scale)) node "$src/tests/viewer/foxglove_client.mjs" "ws://127.0.0.1:$port" "$topic/scene" \
+  $((90 * scale)) > "$LOGDIR/scene.out" 2> "$LOGDIR/scene.err" || {
+  echo "FAIL: no scene on $topic/scene"; cat "$LOGDIR/scene.err"; exit 1; }
+python3 - "$LOGDIR/scene.out" <<'PY'
+import json, sys
+lines = open(sys.argv[1]).read().splitlines()
+scene, channel = json.loads(lines[0]), json.loads(lines[1])
+assert channel["schemaName"] == "foxglove.SceneUpdate" and channel["encoding"] == "json", channel
+ids = [e["id"] for e in scene["entities"]]
+assert ids == ["primitive-3", "primitive-7"], ids
+plane, rail = scene["entities"]
+assert plane["frame_id"] == "camera_optical" and len(plane["lines"][0]["points"]) == 3, plane
+assert rail["cylinders"][0]["size"] == {"x": 0.04, "y": 0.04, "z": 1.1}, rail
+print("the scene channel: a plane outline and the rail's cylinder, in camera_optical")
+PY
 curl -sf "http://127.0.0.1:$port/" | grep -q "$topic" || { echo "FAIL: the index page does not list $topic"; exit 1; }
 echo "the index page lists $topic"
 stop_bg pub || true
@@ -74,8 +90,10 @@ stop_bg viewer
 grep "messages sent" "$LOGDIR/viewer.log" || true
 grep -q "client 1: [1-9][0-9]* messages sent" "$LOGDIR/viewer.log" || {
   echo "FAIL: the viewer did not count what it sent"; cat "$LOGDIR/viewer.log"; exit 1; }
-dropped=$(sed -n 's/.*client 2: [0-9]* messages sent, \([0-9]*\) dropped.*/\1/p' "$LOGDIR/viewer.log")
-[ "${dropped:-0}" -gt 0 ] || { echo "FAIL: nothing was dropped for the stalled client"; exit 1; }
+# The stalled client drops nearly every cloud of its 20 s (the others at most the few that came
+# while they read their one message).
+dropped=$(sed -n 's/.*client [0-9]*: [0-9]* messages sent, \([0-9]*\) dropped.*/\1/p' "$LOGDIR/viewer.log" | sort -n | tail -1)
+[ "${dropped:-0}" -ge 10 ] || { echo "FAIL: the stalled client's clouds were not dropped"; exit 1; }
 # The bound: the viewer's own code and DDS (~100 MB) and at most client_queue_frames clouds per
 # client; unbounded, 20 s of clouds are ~740 MB.
 echo "peak memory ${peak_kb} kB, ${dropped} clouds dropped for the stalled client"

@@ -1,19 +1,23 @@
 // afford-viewer: the system as Foxglove (or Lichtblick) sees it. Every topic of the project's
 // types on the domain becomes a Foxglove WebSocket channel (schema: the type's self-contained IDL,
-// encoding omgidl; messages: the samples' CDR bytes), read from DDS only while a client watches it.
+// encoding omgidl; messages: the samples' CDR bytes), and some also a derived channel in one of
+// Foxglove's 3D schemas (JSON); each is read from DDS only while a client watches it.
 #include <chrono>
 #include <condition_variable>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <regex>
+#include <set>
 
 #include <fmt/format.h>
 
 #include <afford/core/component.hpp>
 #include <afford/core/log.hpp>
 #include <afford/core/type_registry.hpp>
+#include <afford/msg/perception_traits.hpp>
 #include <afford/viewer/bridge.hpp>
+#include <afford/viewer/scenes.hpp>
 #include <afford/viewer/ws_server.hpp>
 
 namespace {
@@ -21,6 +25,26 @@ namespace {
 namespace vw = afford::viewer;
 // How often the channels follow DDS discovery: a topic appears in a client within this.
 constexpr std::chrono::milliseconds kDiscoveryPeriod{500};
+
+// A channel the viewer makes from another topic's samples, in one of Foxglove's 3D schemas.
+struct Derived {
+  const char* suffix;       // its topic: the source's topic and this
+  const char* source_type;  // the source topic's IDL type
+  const vw::FoxgloveSchema& (*schema)();
+  std::string (*convert)(const void* sample);
+};
+
+const std::vector<Derived>& derived_channels() {
+  static const std::vector<Derived> d = {
+      {"/scene", afford::MessageTraits<afford::msg::Primitives>::kTypeName,
+       &vw::scene_update_schema, [](const void* s) {
+         return vw::scene_update_json(*static_cast<const afford::msg::Primitives*>(s));
+       }}};
+  return d;
+}
+
+// A derived channel's topic and how its messages are made.
+using DerivedOf = std::vector<std::pair<std::string, const Derived*>>;
 
 class Viewer final : public afford::Component, public vw::ClientSink {
  public:
@@ -117,10 +141,12 @@ class Viewer final : public afford::Component, public vw::ClientSink {
     cv_.notify_all();
   }
 
-  // The topics of the project's types that some other participant writes, one channel each.
+  // The topics of the project's types that some other participant writes, one channel each, and
+  // the channels derived from them.
   std::vector<vw::Channel> channels_on(const afford::Node& node) {
     std::map<std::string, vw::Channel> by_topic;
     writers_.clear();
+    derived_.clear();
     for (const auto& e : node.endpoints()) {
       if (!e.is_writer || by_topic.count(e.topic)) continue;
       if (excluded(e.topic)) continue;
@@ -129,6 +155,14 @@ class Viewer final : public afford::Component, public vw::ClientSink {
       by_topic[e.topic] =
           vw::Channel{0, e.topic, "cdr", std::string(type->name), std::string(type->idl), "omgidl"};
       writers_[e.topic] = e;
+      for (const auto& d : derived_channels()) {
+        if (type->name != d.source_type) continue;
+        const std::string topic = e.topic + d.suffix;
+        const auto& schema = d.schema();
+        by_topic[topic] =
+            vw::Channel{0, topic, "json", schema.name, schema.json_schema, "jsonschema"};
+        derived_[topic] = e.topic;
+      }
     }
     std::vector<vw::Channel> out;
     for (auto& [t, c] : by_topic) out.push_back(std::move(c));
@@ -139,21 +173,42 @@ class Viewer final : public afford::Component, public vw::ClientSink {
     return has_exclude_ && std::regex_search(topic, exclude_);
   }
 
-  // A DDS reader for each topic a client watches, and none for the others.
+  // A DDS reader for each topic a client watches (itself, or a channel derived from it), and none
+  // for the others.
   void follow_wanted(afford::Node& node) {
-    const auto wanted = bridge_->wanted_topics();
-    std::erase_if(readers_, [&](const auto& r) { return !wanted.count(r.first); });
-    for (const auto& topic : wanted) {
-      if (readers_.count(topic) || !writers_.count(topic)) continue;
-      const auto& w = writers_.at(topic);
-      afford::ReaderCallbacks cb;
-      cb.on_cdr = [this, topic](const uint8_t* cdr, std::size_t n, const afford::SampleInfo& i) {
-        bridge_->deliver(topic, static_cast<uint64_t>(i.reception_timestamp_ns), cdr, n);
-      };
-      readers_[topic] = node.subscribe_any(topic, *registry_.find(w.type), std::move(cb),
-                                           afford::reader_qos_matching(w, kReaderDepth));
-      AFFORD_LOG_INFO("reading '{}' ({}) for the clients", topic, w.type);
+    std::set<std::string> sources;
+    for (const auto& topic : bridge_->wanted_topics())
+      sources.insert(derived_.count(topic) ? derived_.at(topic) : topic);
+    std::erase_if(readers_, [&](const auto& r) { return !sources.count(r.first); });
+    for (const auto& source : sources) {
+      if (readers_.count(source) || !writers_.count(source)) continue;
+      const auto& w = writers_.at(source);
+      readers_[source] = node.subscribe_any(source, *registry_.find(w.type), callbacks(source, w),
+                                            afford::reader_qos_matching(w, kReaderDepth));
+      AFFORD_LOG_INFO("reading '{}' ({}) for the clients", source, w.type);
     }
+  }
+
+  // A source topic's samples to its own channel (CDR) and to the derived ones that are watched.
+  afford::ReaderCallbacks callbacks(const std::string& source, const afford::EndpointInfo& w) {
+    DerivedOf derived;
+    for (const auto& d : derived_channels())
+      if (w.type == d.source_type) derived.emplace_back(source + d.suffix, &d);
+    afford::ReaderCallbacks cb;
+    cb.on_cdr = [this, source](const uint8_t* cdr, std::size_t n, const afford::SampleInfo& i) {
+      bridge_->deliver(source, static_cast<uint64_t>(i.reception_timestamp_ns), cdr, n);
+    };
+    if (!derived.empty())
+      cb.on_sample = [this, derived](const void* sample, const afford::SampleInfo& i) {
+        const auto wanted = bridge_->wanted_topics();
+        for (const auto& [topic, d] : derived) {
+          if (!wanted.count(topic)) continue;
+          const std::string json = d->convert(sample);
+          bridge_->deliver(topic, static_cast<uint64_t>(i.reception_timestamp_ns),
+                           reinterpret_cast<const uint8_t*>(json.data()), json.size());
+        }
+      };
+    return cb;
   }
   static constexpr int32_t kReaderDepth = 2;  // the newest samples: a viewer shows the present
 
@@ -175,6 +230,7 @@ class Viewer final : public afford::Component, public vw::ClientSink {
   std::unique_ptr<vw::Bridge> bridge_;
   std::unique_ptr<vw::WsServer> server_;
   std::map<std::string, afford::EndpointInfo> writers_;  // run() thread
+  std::map<std::string, std::string> derived_;           // derived topic -> source; run() thread
   std::map<std::string, afford::Subscription> readers_;  // run() thread
   std::mutex mutex_;
   std::condition_variable cv_;
