@@ -55,8 +55,17 @@ echo "== afford --help from the package"
 echo "== the table scenario from the installed paths"
 export XDG_CACHE_HOME=$work/cache
 start_scenario table
-"$bin/afford" topic echo afford/affordances/hypotheses -n 1 --json --full --wait $((120 * ${AFFORD_TEST_TIME_SCALE:-1})) > "$work/hypotheses.json" ||
-  fail "no hypotheses within 120 s"
+# From an empty cache the scenario first makes both maps of the right hand (seconds here, 205 s
+# each under ASan): the wait for hypotheses starts once affordances, which waits for them, has.
+scale=${AFFORD_TEST_TIME_SCALE:-1}
+for _ in $(seq $((6000 * scale))); do
+  grep -q "^affordances: started" "$logs/launcher.log" 2>/dev/null && break
+  kill -0 "$launcher" 2>/dev/null || break
+  sleep 0.1  # a log line has no event to wait on
+done
+grep -q "^affordances: started" "$logs/launcher.log" || fail "the map tasks did not end within $((600 * scale)) s"
+"$bin/afford" topic echo afford/affordances/hypotheses -n 1 --json --full --wait $((120 * scale)) > "$work/hypotheses.json" ||
+  fail "no hypotheses within 120 s of the affordances' start"
 python3 - "$work/hypotheses.json" <<'PY' || fail "wrong hypotheses"
 import json, sys
 h = json.loads(open(sys.argv[1]).readline())
