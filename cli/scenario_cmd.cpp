@@ -319,7 +319,7 @@ std::vector<std::string> not_up(const std::vector<ComponentMonitor::Entry>& entr
 // (its tasks, such as map generation, come first and may take minutes), saying what it waits for,
 // so that `scenario status` then finds them; kExitOk, or why not (the launcher ended, too long).
 int wait_until_up(const Options& o, const sn::Scenario& s, const std::string& host, pid_t pid,
-                  const fs::path& log) {
+                  const fs::path& log, const std::atomic<bool>& stop) {
   if (o.up_wait_s <= 0) return kExitOk;
   Node node(node_options(s, host, "afford-cli"));
   ComponentMonitor monitor(node);
@@ -330,6 +330,12 @@ int wait_until_up(const Options& o, const sn::Scenario& s, const std::string& ho
                        std::chrono::milliseconds(500));
     const auto waiting = not_up(monitor.snapshot(), s, host);
     if (waiting.empty()) return kExitOk;
+    if (stop) {  // Ctrl-C ends the wait, not the scenario
+      fmt::print(stderr,
+                 "no longer waiting for {}; the scenario runs on (afford scenario stop {})\n",
+                 fmt::join(waiting, ", "), o.file);
+      return kExitFailure;
+    }
     int status = 0;
     if (::waitpid(pid, &status, WNOHANG) == pid) {
       std::ifstream in(log);
@@ -354,7 +360,8 @@ int wait_until_up(const Options& o, const sn::Scenario& s, const std::string& ho
 
 // `start --detach`: the launcher in the background; returns once it supervises and this host's
 // components are up, or once it has ended (then with its exit code and its output).
-int detach(const Options& o, const sn::Scenario& s, const std::string& host, const fs::path& base) {
+int detach(const Options& o, const sn::Scenario& s, const std::string& host, const fs::path& base,
+           const std::atomic<bool>& stop) {
   const fs::path log = base / (host + "-launcher.log");
   std::string error;
   const pid_t pid = spawn_detached(launcher_argv(o, host), log, error);
@@ -382,7 +389,7 @@ int detach(const Options& o, const sn::Scenario& s, const std::string& host, con
     }
     std::this_thread::sleep_for(kPollPeriod);  // a log line has no event to wait on
   }
-  const int up = wait_until_up(o, s, host, pid, log);
+  const int up = wait_until_up(o, s, host, pid, log, stop);
   if (up != kExitOk) return up;
   fmt::print(
       "scenario '{}' runs in the background on host '{}' (launcher pid {})\n"
@@ -405,7 +412,7 @@ int start(const Options& o, const std::atomic<bool>& stop, const std::string& bi
   const fs::path base = fs::path(s.run_dir) / s.name;
   fs::create_directories(base);
   const fs::path pid_file = base / (host + ".pid");
-  if (o.detach) return detach(o, s, host, base);
+  if (o.detach) return detach(o, s, host, base, stop);
   if (!claim_pid_file(pid_file, s, host)) return kExitFailure;
   const fs::path logs = base / (timestamp() + "-" + host);
   bool killed_any = false;
