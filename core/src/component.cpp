@@ -138,16 +138,23 @@ void publish_parameters(Publisher<msg::ParameterSet>& pub, const std::string& na
   pub.publish(set);
 }
 
+// A log level as --log-level and the log_level parameter spell it ("info"; the log writes "INFO").
+std::string level_word(log::Level level) {
+  std::string w(log::level_name(level));
+  std::transform(w.begin(), w.end(), w.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return w;
+}
+
 // Every component's own runtime parameter: its log level (as --log-level, which gives its default).
 void declare_log_level(Parameters& p, log::Level start_level) {
-  std::string start(log::level_name(start_level));  // "INFO": the log's own spelling
-  std::transform(start.begin(), start.end(), start.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::vector<std::string> levels;
+  for (int l = static_cast<int>(log::Level::trace); l <= static_cast<int>(log::Level::off); ++l)
+    levels.push_back(level_word(static_cast<log::Level>(l)));
   const auto level = p.declare_runtime<std::string>(
-      "log_level", start,
+      "log_level", level_word(start_level),
       "the least severe log record written (default: --log-level, AFFORD_LOG_LEVEL, else info)",
-      {.one_of = {"trace", "debug", "info", "warn", "error", "fatal", "off"}},
-      [](const std::string& v) { log::set_level(log::parse_level(v)); });
+      {.one_of = levels}, [](const std::string& v) { log::set_level(log::parse_level(v)); });
   log::set_level(log::parse_level(level));
 }
 

@@ -16,13 +16,22 @@ uint32_t Bridge::id_for(const Channel& c) {
   return it->second;
 }
 
-void Bridge::offer(const std::vector<Channel>& channels) {
-  std::vector<Channel> added;
-  std::vector<uint32_t> removed;
-  bool wanted_changed = false;
+template <class F>
+void Bridge::changing_wanted(F change) {
+  bool changed = false;
   {
     std::lock_guard lock(mutex_);
     const auto before = wanted_locked();
+    change();
+    changed = wanted_locked() != before;
+  }
+  if (changed && on_wanted_changed_) on_wanted_changed_();
+}
+
+void Bridge::offer(const std::vector<Channel>& channels) {
+  changing_wanted([&] {
+    std::vector<Channel> added;
+    std::vector<uint32_t> removed;
     std::map<uint32_t, Channel> now;
     for (Channel c : channels) {
       c.id = id_for(c);
@@ -38,9 +47,7 @@ void Bridge::offer(const std::vector<Channel>& channels) {
       if (!removed.empty()) sink_.send_text(client_id, unadvertise_json(removed));
       if (!added.empty()) sink_.send_text(client_id, advertise_json(added));
     }
-    wanted_changed = wanted_locked() != before;
-  }
-  if (wanted_changed && on_wanted_changed_) on_wanted_changed_();
+  });
 }
 
 std::vector<Channel> Bridge::channels() const {
@@ -60,14 +67,7 @@ void Bridge::open(ClientId client) {
 }
 
 void Bridge::close(ClientId client) {
-  bool wanted_changed = false;
-  {
-    std::lock_guard lock(mutex_);
-    const auto before = wanted_locked();
-    clients_.erase(client);
-    wanted_changed = wanted_locked() != before;
-  }
-  if (wanted_changed && on_wanted_changed_) on_wanted_changed_();
+  changing_wanted([&] { clients_.erase(client); });
 }
 
 void Bridge::subscribe(ClientId id, Client& client, const Subscribe& s) {
@@ -87,12 +87,9 @@ void Bridge::subscribe(ClientId id, Client& client, const Subscribe& s) {
 
 void Bridge::on_text(ClientId client, std::string_view text) {
   const ClientRequest request = parse_client_text(text);
-  bool wanted_changed = false;
-  {
-    std::lock_guard lock(mutex_);
+  changing_wanted([&] {
     const auto it = clients_.find(client);
     if (it == clients_.end()) return;
-    const auto before = wanted_locked();
     if (const auto* s = std::get_if<Subscribe>(&request)) {
       subscribe(client, it->second, *s);
     } else if (const auto* u = std::get_if<Unsubscribe>(&request)) {
@@ -101,9 +98,7 @@ void Bridge::on_text(ClientId client, std::string_view text) {
       sink_.send_text(client,
                       status_json(StatusLevel::warning, std::get<Unsupported>(request).why));
     }
-    wanted_changed = wanted_locked() != before;
-  }
-  if (wanted_changed && on_wanted_changed_) on_wanted_changed_();
+  });
 }
 
 std::set<std::string> Bridge::wanted_locked() const {
@@ -117,6 +112,14 @@ std::set<std::string> Bridge::wanted_locked() const {
 std::set<std::string> Bridge::wanted_topics() const {
   std::lock_guard lock(mutex_);
   return wanted_locked();
+}
+
+bool Bridge::is_wanted(const std::string& topic) const {
+  std::lock_guard lock(mutex_);
+  for (const auto& [id, client] : clients_)
+    for (const auto& [sub, channel] : client.subscriptions)
+      if (offered_.at(channel).topic == topic) return true;
+  return false;
 }
 
 void Bridge::deliver(const std::string& topic, uint64_t receive_time_ns, const uint8_t* cdr,

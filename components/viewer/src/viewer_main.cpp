@@ -7,6 +7,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <regex>
 #include <set>
 
@@ -63,10 +64,7 @@ class Viewer final : public afford::Component, public vw::ClientSink {
     const auto exclude =
         p.declare<std::string>("exclude", "", "topics not offered (ECMAScript regex; empty: none)",
                                {.custom = [](const std::string& r) { return regex_error(r); }});
-    if (!exclude.empty()) {
-      exclude_ = std::regex(exclude);
-      has_exclude_ = true;
-    }
+    if (!exclude.empty()) exclude_ = std::regex(exclude);
     afford::register_afford_msgs(registry_);
     bridge_ = std::make_unique<vw::Bridge>(*this, "afford-viewer " + ctx.name(),
                                            std::to_string(afford::now_stamp().sec));
@@ -170,7 +168,7 @@ class Viewer final : public afford::Component, public vw::ClientSink {
   }
 
   bool excluded(const std::string& topic) const {
-    return has_exclude_ && std::regex_search(topic, exclude_);
+    return exclude_ && std::regex_search(topic, *exclude_);
   }
 
   // A DDS reader for each topic a client watches (itself, or a channel derived from it), and none
@@ -200,9 +198,8 @@ class Viewer final : public afford::Component, public vw::ClientSink {
     };
     if (!derived.empty())
       cb.on_sample = [this, derived](const void* sample, const afford::SampleInfo& i) {
-        const auto wanted = bridge_->wanted_topics();
         for (const auto& [topic, d] : derived) {
-          if (!wanted.count(topic)) continue;
+          if (!bridge_->is_wanted(topic)) continue;
           const std::string json = d->convert(sample);
           bridge_->deliver(topic, static_cast<uint64_t>(i.reception_timestamp_ns),
                            reinterpret_cast<const uint8_t*>(json.data()), json.size());
@@ -225,8 +222,7 @@ class Viewer final : public afford::Component, public vw::ClientSink {
   }
 
   afford::TypeRegistry registry_;
-  std::regex exclude_;
-  bool has_exclude_ = false;
+  std::optional<std::regex> exclude_;
   std::unique_ptr<vw::Bridge> bridge_;
   std::unique_ptr<vw::WsServer> server_;
   std::map<std::string, afford::EndpointInfo> writers_;  // run() thread

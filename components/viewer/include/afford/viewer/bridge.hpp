@@ -41,6 +41,7 @@ class Bridge {
 
   /// Topics at least one client subscribes to.
   std::set<std::string> wanted_topics() const;
+  bool is_wanted(const std::string& topic) const;
   /// Called (without the bridge's lock) when wanted_topics() changed.
   void set_on_wanted_changed(std::function<void()> f) { on_wanted_changed_ = std::move(f); }
 
@@ -55,6 +56,9 @@ class Bridge {
   uint32_t id_for(const Channel& c);
   void subscribe(ClientId id, Client& client, const Subscribe& s);
   std::set<std::string> wanted_locked() const;
+  /// Runs change(lock held), then on_wanted_changed_ (lock released) if the wanted topics changed.
+  template <class F>
+  void changing_wanted(F change);
 
   ClientSink& sink_;
   std::string name_, session_;
