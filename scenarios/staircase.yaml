@@ -117,3 +117,10 @@ components:
     # inside the 0.28 m going: 2-13 starts and 1-3 s idle, several times that on a loaded PC.
     restart: never
     ends_scenario: true
+  # The live 3D view: open http://127.0.0.1:8765/ (docs/viewer.md; Foxglove connects to
+  # ws://127.0.0.1:8765). With that port taken (another scenario's viewer) it takes a free one and
+  # logs it: <run folder>/viewer.log says "serving http://...".
+  - name: viewer
+    executable: afford-viewer
+    params: {port_if_busy: any}
+    required: false

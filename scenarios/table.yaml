@@ -41,3 +41,10 @@ components:
     after: [fuse_right_hand]
     params:
       maps: ["${cache_dir}/armar4_like-right_hand-coarse.afrm", "${cache_dir}/armar4_like-right_hand-coarse-fused.afrm"]
+  # The live 3D view: open http://127.0.0.1:8765/ (docs/viewer.md; Foxglove connects to
+  # ws://127.0.0.1:8765). With that port taken (another scenario's viewer) it takes a free one and
+  # logs it: <run folder>/viewer.log says "serving http://...".
+  - name: viewer
+    executable: afford-viewer
+    params: {port_if_busy: any}
+    required: false

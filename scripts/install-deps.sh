@@ -28,6 +28,8 @@ PACKAGES=(
   # Perception: PCL (point cloud files, voxel grid, outlier removal, range images; the benchmark's
   # baselines), Boost.Geometry (convex hulls)
   libpcl-dev libboost-dev
+  # afford-viewer's page in a real browser: `afford snapshot` and the browser test (headless)
+  chromium
   # Whole-body IK: Ipopt (with MUMPS)
   coinor-libipopt-dev
   # HAL: CAN tools; the QEMU VM of tools/vcan-vm that runs the SocketCAN tests where the kernel
@@ -65,4 +67,8 @@ if ! cmp -s "$web/package-lock.json" "$web/node_modules/.afford-installed-lock.j
   (cd "$web" && npm ci --no-audit --no-fund --loglevel=error &&
     cp package-lock.json node_modules/.afford-installed-lock.json) ||
     echo "install-deps: npm ci failed (no npm registry here?): the viewer's Node.js tests will be skipped" >&2
+fi
+# The page's bundle (also rebuilt by the build when its sources change: components/viewer).
+if [ -x "$web/node_modules/.bin/esbuild" ]; then
+  (cd "$web" && npm run --silent build) || echo "install-deps: the viewer's page did not build" >&2
 fi

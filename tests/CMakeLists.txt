@@ -88,12 +88,21 @@ afford_test(param_test integration DDS SOURCES integration/param_test.cpp LIBS a
             TIMEOUT 180)
 target_compile_definitions(param_test PRIVATE AFFORD_SCENES_DIR="${AFFORD_SCENES_DIR}")
 afford_test(viewer_bridge_test unit SOURCES viewer/bridge_test.cpp viewer/scenes_test.cpp
-            LIBS afford_viewer afford_viewer_scenes nlohmann_json::nlohmann_json)
+                                         viewer/robot_page_test.cpp viewer/send_queue_test.cpp
+            LIBS afford_viewer afford_viewer_scenes afford_viewer_server nlohmann_json::nlohmann_json)
 # Issue 19: afford-viewer's Foxglove channels, read by Foxglove's own client in Node.js.
 add_test(NAME viewer_foxglove_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer/foxglove_client_test.sh
                                            ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(viewer_foxglove_test PROPERTIES LABELS integration TIMEOUT 240
                                                      SKIP_RETURN_CODE 77)
+# Issue 19: every IDL file's advertised schema parses with Foxglove's own OMG IDL parser.
+add_test(NAME viewer_idl_schemas_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer/idl_schemas_test.sh
+                                              ${PROJECT_SOURCE_DIR})
+set_tests_properties(viewer_idl_schemas_test PROPERTIES LABELS unit TIMEOUT 120 SKIP_RETURN_CODE 77)
+# Issue 19: the viewer's page in headless Chromium beside the staircase scene's perception.
+add_test(NAME viewer_browser_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer/browser_test.sh
+                                          ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(viewer_browser_test PROPERTIES LABELS e2e TIMEOUT 420 SKIP_RETURN_CODE 77)
 # Issue 24: topic pub into topic echo.
 afford_test(topic_pub_test integration DDS SOURCES integration/topic_pub_test.cpp LIBS afford_core
             TIMEOUT 180)

@@ -65,3 +65,16 @@ veth_link() {
     ip netns exec "$n" ip link set "$dev" up
   done
 }
+
+# start_viewer: afford-viewer on a free port (log $LOGDIR/viewer.log); sets $port once it listens
+# (its log says so), or fails the test. Bounded by 30 s times AFFORD_TEST_TIME_SCALE.
+start_viewer() {
+  start_bg viewer "$bin/afford-viewer" --set port=0
+  port=""
+  for _ in $(seq $((300 * ${AFFORD_TEST_TIME_SCALE:-1}))); do
+    port=$(sed -n 's|.*serving http://127.0.0.1:\([0-9]*\)/.*|\1|p' "$LOGDIR/viewer.log" | head -1)
+    [ -n "$port" ] && return 0
+    sleep 0.1
+  done
+  echo "FAIL: the viewer never said its port"; cat "$LOGDIR/viewer.log"; exit 1
+}

@@ -15,7 +15,9 @@ struct Recorder : vw::ClientSink {
   std::vector<std::pair<vw::ClientId, Json>> texts;
   std::vector<std::pair<vw::ClientId, std::string>> data;
   void send_text(vw::ClientId c, std::string t) override { texts.emplace_back(c, Json::parse(t)); }
-  void send_data(vw::ClientId c, std::string f) override { data.emplace_back(c, std::move(f)); }
+  void send_data(vw::ClientId c, uint32_t, std::string f) override {
+    data.emplace_back(c, std::move(f));
+  }
   Json last(vw::ClientId c) const {
     for (auto it = texts.rbegin(); it != texts.rend(); ++it)
       if (it->first == c) return it->second;

@@ -61,7 +61,7 @@ TEST(Scenes, PrimitivesBecomeASceneUpdate) {
 TEST(Scenes, TheSchemaNamesTheMembersWritten) {
   const auto& s = afford::viewer::scene_update_schema();
   EXPECT_EQ(s.name, "foxglove.SceneUpdate");
-  const auto schema = Json::parse(s.json_schema);
+  const auto schema = Json::parse(s.text);
   const auto& entity = schema["properties"]["entities"]["items"]["properties"];
   const auto written = Json::parse(afford::viewer::scene_update_json(two_primitives()));
   for (const auto& [key, value] : written["entities"][0].items())

@@ -128,7 +128,7 @@ void Bridge::deliver(const std::string& topic, uint64_t receive_time_ns, const u
   for (const auto& [client_id, client] : clients_)
     for (const auto& [sub, channel] : client.subscriptions)
       if (offered_.at(channel).topic == topic)
-        sink_.send_data(client_id, message_data(sub, receive_time_ns, cdr, size));
+        sink_.send_data(client_id, sub, message_data(sub, receive_time_ns, cdr, size));
 }
 
 }  // namespace afford::viewer

@@ -1,9 +1,10 @@
 // afford-viewer: the system as Foxglove (or Lichtblick) sees it. Every topic of the project's
 // types on the domain becomes a Foxglove WebSocket channel (schema: the type's self-contained IDL,
 // encoding omgidl; messages: the samples' CDR bytes), and some also a derived channel in one of
-// Foxglove's 3D schemas (JSON); each is read from DDS only while a client watches it.
+// Foxglove's 3D schemas; each is read from DDS only while a client watches it.
 #include <chrono>
 #include <condition_variable>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -14,10 +15,17 @@
 #include <fmt/format.h>
 
 #include <afford/core/component.hpp>
+#include <afford/core/data_dir.hpp>
+#include <afford/core/files.hpp>
 #include <afford/core/log.hpp>
 #include <afford/core/type_registry.hpp>
 #include <afford/msg/perception_traits.hpp>
+#include <afford/msg/robot_traits.hpp>
+#include <afford/msg/sensors_traits.hpp>
+#include <afford/robot/description.hpp>
 #include <afford/viewer/bridge.hpp>
+#include <afford/viewer/foxglove_cdr.hpp>
+#include <afford/viewer/robot_page.hpp>
 #include <afford/viewer/scenes.hpp>
 #include <afford/viewer/ws_server.hpp>
 
@@ -35,12 +43,22 @@ struct Derived {
   std::string (*convert)(const void* sample);
 };
 
+template <class T>
+const char* type_name() {
+  return afford::MessageTraits<T>::kTypeName;
+}
+
 const std::vector<Derived>& derived_channels() {
+  using afford::msg::PointCloud, afford::msg::Primitives, afford::msg::RobotState;
   static const std::vector<Derived> d = {
-      {"/scene", afford::MessageTraits<afford::msg::Primitives>::kTypeName,
-       &vw::scene_update_schema, [](const void* s) {
-         return vw::scene_update_json(*static_cast<const afford::msg::Primitives*>(s));
-       }}};
+      {"/scene", type_name<Primitives>(), &vw::scene_update_schema,
+       [](const void* s) { return vw::scene_update_json(*static_cast<const Primitives*>(s)); }},
+      {"/tf", type_name<Primitives>(), &vw::frame_transforms_schema,
+       [](const void* s) { return vw::frame_transforms_cdr(*static_cast<const Primitives*>(s)); }},
+      {"/tf", type_name<RobotState>(), &vw::frame_transforms_schema,
+       [](const void* s) { return vw::frame_transforms_cdr(*static_cast<const RobotState*>(s)); }},
+      {"/pointcloud", type_name<PointCloud>(), &vw::point_cloud_schema,
+       [](const void* s) { return vw::point_cloud_cdr(*static_cast<const PointCloud*>(s)); }}};
   return d;
 }
 
@@ -57,7 +75,11 @@ class Viewer final : public afford::Component, public vw::ClientSink {
     o.port = static_cast<uint16_t>(
         p.declare<int>("port", o.port, "HTTP and WebSocket port (0: any free one, logged)",
                        {.min = 0, .max = 65535}));
-    o.web_root = p.declare<std::string>("web_root", "", "folder of the web page's files");
+    o.web_root = p.declare<std::string>("web_root", default_web_root(),
+                                        "folder of the web page's files (empty: none)");
+    const auto robot =
+        p.declare<std::string>("robot", afford::robot::bundled_robot_path(),
+                               "robot description YAML the page draws (empty: no robot)");
     o.max_queued_frames = static_cast<std::size_t>(p.declare<int>(
         "client_queue_frames", static_cast<int>(o.max_queued_frames),
         "messages waiting per client before its oldest are dropped", {.min = 1, .max = 10000}));
@@ -69,11 +91,17 @@ class Viewer final : public afford::Component, public vw::ClientSink {
     bridge_ = std::make_unique<vw::Bridge>(*this, "afford-viewer " + ctx.name(),
                                            std::to_string(afford::now_stamp().sec));
     bridge_->set_on_wanted_changed([this] { wake(); });
-    try {
-      server_ = std::make_unique<vw::WsServer>(o, handlers());
-    } catch (const std::runtime_error& e) {
-      throw afford::UnavailableError(e.what());
-    }
+    auto h = handlers();
+    if (!robot.empty()) add_robot_pages(robot, h.pages);
+    if (o.web_root.empty())
+      AFFORD_LOG_WARN(
+          "no web page to serve (web_root empty: run scripts/install-deps.sh, which "
+          "builds components/viewer/web/dist); Foxglove can still connect");
+    const auto if_busy = p.declare<std::string>(
+        "port_if_busy", "fail",
+        "when the port is taken: fail (exit 69) or any (a free port instead, logged)",
+        {.one_of = {"fail", "any"}});
+    server_ = listen(o, std::move(h), if_busy == "any");
     server_->start();
     AFFORD_LOG_INFO(
         "serving http://{}:{}/ (Foxglove: open a Foxglove WebSocket connection to "
@@ -102,8 +130,8 @@ class Viewer final : public afford::Component, public vw::ClientSink {
   void send_text(vw::ClientId client, std::string text) override {
     server_->send_text(client, std::move(text));
   }
-  void send_data(vw::ClientId client, std::string frame) override {
-    server_->send_data(client, std::move(frame));
+  void send_data(vw::ClientId client, uint32_t subscription, std::string frame) override {
+    server_->send_data(client, subscription, std::move(frame));
   }
 
  private:
@@ -113,6 +141,45 @@ class Viewer final : public afford::Component, public vw::ClientSink {
       return "";
     } catch (const std::regex_error& e) {
       return fmt::format("is not a regex: {}", e.what());
+    }
+  }
+
+  // The page, as scripts/install-deps.sh builds it into the data folder; "" when it is not built.
+  static std::string default_web_root() {
+    const auto dir = afford::data_file("components/viewer/web/dist");
+    std::error_code ec;
+    return std::filesystem::is_regular_file(dir + "/index.html", ec) ? dir : "";
+  }
+
+  // The robot the page draws (/robot.json: its URDF and end effectors) and its URDF for
+  // Foxglove's 3D panel (/robot.urdf); a bad description fails the start.
+  static void add_robot_pages(const std::string& description,
+                              std::map<std::string, vw::Page>& pages) {
+    try {
+      const auto robot = afford::robot::Robot::load(description);
+      const auto urdf = afford::files::read_input(robot.description.urdf_path,
+                                                  afford::files::kMaxUrdfBytes, "URDF");
+      pages["/robot.json"] = {"application/json", vw::robot_page_json(robot, urdf)};
+      pages["/robot.urdf"] = {"application/xml", urdf};
+    } catch (const std::exception& e) {
+      throw afford::ParameterError(fmt::format("parameter robot: {}", e.what()));
+    }
+  }
+
+  // The server on o.port, or (any_if_busy) on a free port when that one is taken.
+  static std::unique_ptr<vw::WsServer> listen(vw::ServerOptions o, vw::ServerHandlers h,
+                                              bool any_if_busy) {
+    try {
+      return std::make_unique<vw::WsServer>(o, h);
+    } catch (const std::runtime_error& e) {
+      if (!any_if_busy || o.port == 0) throw afford::UnavailableError(e.what());
+      AFFORD_LOG_WARN("{}: taking a free port instead (port_if_busy: any)", e.what());
+    }
+    o.port = 0;
+    try {
+      return std::make_unique<vw::WsServer>(o, std::move(h));
+    } catch (const std::runtime_error& e) {
+      throw afford::UnavailableError(e.what());
     }
   }
 
@@ -157,8 +224,8 @@ class Viewer final : public afford::Component, public vw::ClientSink {
         if (type->name != d.source_type) continue;
         const std::string topic = e.topic + d.suffix;
         const auto& schema = d.schema();
-        by_topic[topic] =
-            vw::Channel{0, topic, "json", schema.name, schema.json_schema, "jsonschema"};
+        by_topic[topic] = vw::Channel{0,           topic,       schema.encoding,
+                                      schema.name, schema.text, schema.schema_encoding};
         derived_[topic] = e.topic;
       }
     }

@@ -1,5 +1,6 @@
 #include <afford/viewer/ws_server.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <deque>
 #include <filesystem>
@@ -26,6 +27,13 @@ namespace http = beast::http;
 namespace websocket = beast::websocket;
 using tcp = asio::ip::tcp;
 namespace fs = std::filesystem;
+
+// Beyond this many bytes waiting for a client, an older frame of a stream with a newer one waiting
+// goes (a 640x480 cloud is 3.7 MB: one cloud waits, not several).
+constexpr std::size_t kCoalesceBytes = 1u << 20;
+// The kernel's send buffer of a client's socket (it doubles what is asked; Linux's default grows
+// to 4 MB, more than a cloud).
+constexpr int kSocketSendBufferBytes = 256 << 10;
 
 // Files larger than this are not served (the page's scripts and meshes are a few MB).
 constexpr std::uintmax_t kMaxStaticFileBytes = 64u << 20;
@@ -61,6 +69,18 @@ std::optional<fs::path> file_below(const std::string& root, std::string_view tar
 
 }  // namespace
 
+std::optional<std::size_t> frame_to_drop(const std::vector<std::optional<uint32_t>>& streams,
+                                         std::size_t first) {
+  std::optional<std::size_t> oldest;
+  for (std::size_t i = first; i < streams.size(); ++i) {
+    if (!streams[i]) continue;
+    if (!oldest) oldest = i;
+    for (std::size_t k = i + 1; k < streams.size(); ++k)
+      if (streams[k] == streams[i]) return i;
+  }
+  return oldest;
+}
+
 // Handlers hold the Impl by plain pointer: it outlives the io thread (~WsServer joins it first).
 struct WsServer::Impl {
   class Session;
@@ -78,7 +98,8 @@ struct WsServer::Impl {
   void serve_http(std::shared_ptr<beast::tcp_stream> stream);
   using Response = http::response<http::string_body>;
   std::shared_ptr<Response> respond(const http::request<http::string_body>& req);
-  void push(ClientId id, std::string bytes, bool binary, bool droppable);
+  /// stream: the subscription of a droppable data frame; nullopt for control messages.
+  void push(ClientId id, std::string bytes, bool binary, std::optional<uint32_t> stream);
   void count(ClientId id, bool sent) {
     std::lock_guard lock(counters_mutex);
     (sent ? counters[id].data_sent : counters[id].data_dropped) += 1;
@@ -107,26 +128,30 @@ class WsServer::Impl::Session : public std::enable_shared_from_this<Session> {
     });
   }
 
-  // On the io thread: a data frame beyond the queue's bounds drops the oldest waiting one.
-  void push(std::string bytes, bool binary, bool droppable) {
-    queue_.push_back(Out{std::move(bytes), binary, droppable});
+  // On the io thread: a data frame beyond the queue's bounds drops a waiting one (drop_one).
+  void push(std::string bytes, bool binary, std::optional<uint32_t> stream) {
+    queue_.push_back(Out{std::move(bytes), binary, stream});
     std::size_t frames = 0, bytes_queued = 0;
     for (const auto& o : queue_) {
-      if (!o.droppable) continue;
+      if (!o.stream) continue;
       ++frames;
       bytes_queued += o.bytes.size();
     }
     const auto& opt = server_->options;
-    for (auto it = queue_.begin() + (writing_ ? 1 : 0);
-         it != queue_.end() &&
-         (frames > opt.max_queued_frames || bytes_queued > opt.max_queued_bytes);) {
-      if (!it->droppable) {
-        ++it;
-        continue;
-      }
+    // Big frames (clouds) wait only as the newest of their stream: a client that draws slower than
+    // they come gets the latest one next, not the one that waited longest.
+    while (bytes_queued > kCoalesceBytes) {
+      const auto dropped = drop_superseded();
+      if (!dropped) break;
       --frames;
-      bytes_queued -= it->bytes.size();
-      it = queue_.erase(it);
+      bytes_queued -= *dropped;
+      server_->count(id_, false);
+    }
+    while (frames > opt.max_queued_frames || bytes_queued > opt.max_queued_bytes) {
+      const auto dropped = drop_one();
+      if (!dropped) break;
+      --frames;
+      bytes_queued -= *dropped;
       server_->count(id_, false);
     }
     if (!writing_) write();
@@ -135,8 +160,32 @@ class WsServer::Impl::Session : public std::enable_shared_from_this<Session> {
  private:
   struct Out {
     std::string bytes;
-    bool binary, droppable;
+    bool binary;
+    std::optional<uint32_t> stream;  // a data frame's subscription; none: never dropped
   };
+
+  // Drops a waiting data frame (frame_to_drop); its size, nullopt when there is none.
+  std::optional<std::size_t> drop_one() { return drop(false); }
+  // Drops a waiting data frame that a newer one of its stream follows, if there is one.
+  std::optional<std::size_t> drop_superseded() { return drop(true); }
+  std::optional<std::size_t> drop(bool superseded_only) {
+    std::vector<std::optional<uint32_t>> streams;
+    streams.reserve(queue_.size());
+    for (const auto& o : queue_) streams.push_back(o.stream);
+    const std::size_t first = writing_ ? 1 : 0;
+    const auto victim = frame_to_drop(streams, first);
+    if (!victim || (superseded_only && !superseded(streams, *victim))) return std::nullopt;
+    return erase(queue_.begin() + static_cast<std::ptrdiff_t>(*victim));
+  }
+  static bool superseded(const std::vector<std::optional<uint32_t>>& streams, std::size_t i) {
+    return std::find(streams.begin() + static_cast<std::ptrdiff_t>(i) + 1, streams.end(),
+                     streams[i]) != streams.end();
+  }
+  std::size_t erase(std::deque<Out>::iterator it) {
+    const std::size_t n = it->bytes.size();
+    queue_.erase(it);
+    return n;
+  }
 
   void read() {
     ws_.async_read(buffer_, [self = shared_from_this()](beast::error_code ec, std::size_t) {
@@ -156,7 +205,7 @@ class WsServer::Impl::Session : public std::enable_shared_from_this<Session> {
                     [self = shared_from_this()](beast::error_code ec, std::size_t) {
                       self->writing_ = false;
                       if (ec) return self->closed();
-                      if (self->queue_.front().droppable) self->server_->count(self->id_, true);
+                      if (self->queue_.front().stream) self->server_->count(self->id_, true);
                       self->queue_.pop_front();
                       self->write();
                     });
@@ -180,6 +229,10 @@ class WsServer::Impl::Session : public std::enable_shared_from_this<Session> {
 void WsServer::Impl::accept() {
   acceptor.async_accept([self = this](beast::error_code ec, tcp::socket socket) {
     if (ec) return;  // the acceptor was closed
+    // A small kernel send buffer: frames that cannot go wait in the client's queue, where newer
+    // ones replace them, not several clouds deep in the socket (seconds of latency to a slow page).
+    beast::error_code ignored;
+    socket.set_option(asio::socket_base::send_buffer_size(kSocketSendBufferBytes), ignored);
     self->serve_http(std::make_shared<beast::tcp_stream>(std::move(socket)));
     self->accept();
   });
@@ -222,22 +275,26 @@ std::shared_ptr<WsServer::Impl::Response> WsServer::Impl::respond(
   if (req.method() != http::verb::get && req.method() != http::verb::head)
     return text(http::status::method_not_allowed, "text/plain", "GET only\n");
   const std::string target(req.target());
+  const std::string path = target.substr(0, target.find('?'));
+  if (const auto page = handlers.pages.find(path); page != handlers.pages.end())
+    return text(http::status::ok, page->second.content_type, page->second.body);
   if (const auto file = file_below(options.web_root, target)) {
     std::ifstream in(*file, std::ios::binary);
     std::ostringstream body;
     body << in.rdbuf();
     return text(http::status::ok, content_type(*file), body.str());
   }
-  if ((target == "/" || target.rfind("/?", 0) == 0) && handlers.index_html)
+  if ((path == "/" || path == "/channels") && handlers.index_html)
     return text(http::status::ok, "text/html; charset=utf-8", handlers.index_html());
   return text(http::status::not_found, "text/plain", fmt::format("{}: not found\n", target));
 }
 
-void WsServer::Impl::push(ClientId id, std::string bytes, bool binary, bool droppable) {
-  asio::post(ioc, [self = this, id, bytes = std::move(bytes), binary, droppable]() mutable {
+void WsServer::Impl::push(ClientId id, std::string bytes, bool binary,
+                          std::optional<uint32_t> stream) {
+  asio::post(ioc, [self = this, id, bytes = std::move(bytes), binary, stream]() mutable {
     const auto it = self->sessions.find(id);
     if (it == self->sessions.end()) return;
-    if (const auto s = it->second.lock()) s->push(std::move(bytes), binary, droppable);
+    if (const auto s = it->second.lock()) s->push(std::move(bytes), binary, stream);
   });
 }
 
@@ -279,11 +336,11 @@ uint16_t WsServer::port() const {
 }
 
 void WsServer::send_text(ClientId client, std::string text) {
-  impl_->push(client, std::move(text), false, false);
+  impl_->push(client, std::move(text), false, std::nullopt);
 }
 
-void WsServer::send_data(ClientId client, std::string frame) {
-  impl_->push(client, std::move(frame), true, true);
+void WsServer::send_data(ClientId client, uint32_t subscription, std::string frame) {
+  impl_->push(client, std::move(frame), true, subscription);
 }
 
 std::map<ClientId, ClientCounters> WsServer::counters() const {

@@ -22,8 +22,9 @@ class ClientSink {
  public:
   virtual ~ClientSink() = default;
   virtual void send_text(ClientId client, std::string text) = 0;
-  /// A Message Data frame: the server may drop it for a client that reads too slowly.
-  virtual void send_data(ClientId client, std::string frame) = 0;
+  /// A Message Data frame of one subscription: the server may drop it for a client that reads too
+  /// slowly (an older frame of the same subscription first).
+  virtual void send_data(ClientId client, uint32_t subscription, std::string frame) = 0;
 };
 
 class Bridge {

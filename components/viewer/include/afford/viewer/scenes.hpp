@@ -8,10 +8,13 @@
 
 namespace afford::viewer {
 
-/// A Foxglove schema: its name (the 3D panel picks channels by it) and its JSON Schema text.
+/// A Foxglove schema: its name (the 3D panel picks channels by it), its text, and the encodings of
+/// the schema and of the messages (JSON Schema and JSON here; OMG IDL and CDR: foxglove_cdr.hpp).
 struct FoxgloveSchema {
   std::string name;
-  std::string json_schema;
+  std::string text;
+  std::string encoding = "json";
+  std::string schema_encoding = "jsonschema";
 };
 
 /// foxglove.SceneUpdate, with the members scene_update_json writes.
