@@ -156,9 +156,13 @@ std::string frame_transforms_cdr(const msg::Primitives& primitives) {
 }
 
 std::string frame_transforms_cdr(const msg::RobotState& state) {
+  return frame_transforms_cdr(state.header().stamp(), {{kWorldFrame, kStanceFrame, state.X_WS()}});
+}
+
+std::string frame_transforms_cdr(const msg::Time& stamp, const std::vector<FrameTransform>& tfs) {
   CdrWriter w;
-  w.put(uint32_t{1});
-  put_transform(w, state.header().stamp(), kWorldFrame, kStanceFrame, state.X_WS());
+  w.put(static_cast<uint32_t>(tfs.size()));
+  for (const auto& t : tfs) put_transform(w, stamp, t.parent, t.child, t.X_PC);
   return w.take();
 }
 

@@ -15,9 +15,9 @@ Json pose_json(const Eigen::Isometry3d& X) {
           {"orientation", {{"x", q.x()}, {"y", q.y()}, {"z", q.z()}, {"w", q.w()}}}};
 }
 
-// The left sole is the kinematic root of the simulated robot and of the IK (docs/statecharts.md,
-// docs/ik.md): the page places the robot, and an IK solution's ghost, by it.
-std::string anchor_of(const robot::RobotDescription& d) {
+}  // namespace
+
+std::string anchor_end_effector(const robot::RobotDescription& d) {
   std::string first_foot;
   for (const auto& e : d.end_effectors) {
     if (e.name == "left_foot") return e.name;
@@ -27,8 +27,6 @@ std::string anchor_of(const robot::RobotDescription& d) {
   return d.end_effectors.empty() ? "" : d.end_effectors.front().name;
 }
 
-}  // namespace
-
 std::string robot_page_json(const robot::Robot& robot, const std::string& urdf_text) {
   Json ees = Json::object();
   for (const auto& e : robot.description.end_effectors)
@@ -36,7 +34,7 @@ std::string robot_page_json(const robot::Robot& robot, const std::string& urdf_t
                    {"X_LE", pose_json(e.X_LE)}};
   return Json{{"name", robot.description.robot_name},
               {"urdf", urdf_text},
-              {"anchor", anchor_of(robot.description)},
+              {"anchor", anchor_end_effector(robot.description)},
               {"end_effectors", ees}}
       .dump();
 }

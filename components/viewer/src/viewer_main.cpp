@@ -5,6 +5,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -25,6 +26,7 @@
 #include <afford/robot/description.hpp>
 #include <afford/viewer/bridge.hpp>
 #include <afford/viewer/foxglove_cdr.hpp>
+#include <afford/viewer/robot_frames.hpp>
 #include <afford/viewer/robot_page.hpp>
 #include <afford/viewer/scenes.hpp>
 #include <afford/viewer/ws_server.hpp>
@@ -40,7 +42,7 @@ struct Derived {
   const char* suffix;       // its topic: the source's topic and this
   const char* source_type;  // the source topic's IDL type
   const vw::FoxgloveSchema& (*schema)();
-  std::string (*convert)(const void* sample);
+  std::function<std::string(const void* sample)> convert;
 };
 
 template <class T>
@@ -48,18 +50,21 @@ const char* type_name() {
   return afford::MessageTraits<T>::kTypeName;
 }
 
-const std::vector<Derived>& derived_channels() {
+// robot_frames: the robot's links for Foxglove's URDF layer (nullptr: the stance only).
+std::vector<Derived> derived_channels(std::shared_ptr<vw::RobotFrames> robot_frames) {
   using afford::msg::PointCloud, afford::msg::Primitives, afford::msg::RobotState;
-  static const std::vector<Derived> d = {
+  auto robot_tf = [robot_frames](const void* s) {
+    const auto& state = *static_cast<const RobotState*>(s);
+    return robot_frames ? robot_frames->transforms_cdr(state) : vw::frame_transforms_cdr(state);
+  };
+  return {
       {"/scene", type_name<Primitives>(), &vw::scene_update_schema,
        [](const void* s) { return vw::scene_update_json(*static_cast<const Primitives*>(s)); }},
       {"/tf", type_name<Primitives>(), &vw::frame_transforms_schema,
        [](const void* s) { return vw::frame_transforms_cdr(*static_cast<const Primitives*>(s)); }},
-      {"/tf", type_name<RobotState>(), &vw::frame_transforms_schema,
-       [](const void* s) { return vw::frame_transforms_cdr(*static_cast<const RobotState*>(s)); }},
+      {"/tf", type_name<RobotState>(), &vw::frame_transforms_schema, robot_tf},
       {"/pointcloud", type_name<PointCloud>(), &vw::point_cloud_schema,
        [](const void* s) { return vw::point_cloud_cdr(*static_cast<const PointCloud*>(s)); }}};
-  return d;
 }
 
 // A derived channel's topic and how its messages are made.
@@ -92,7 +97,9 @@ class Viewer final : public afford::Component, public vw::ClientSink {
                                            std::to_string(afford::now_stamp().sec));
     bridge_->set_on_wanted_changed([this] { wake(); });
     auto h = handlers();
-    if (!robot.empty()) add_robot_pages(robot, h.pages);
+    std::shared_ptr<vw::RobotFrames> frames;
+    if (!robot.empty()) frames = add_robot(robot, h.pages);
+    derived_defs_ = derived_channels(frames);
     if (o.web_root.empty())
       AFFORD_LOG_WARN(
           "no web page to serve (web_root empty: run scripts/install-deps.sh, which "
@@ -151,16 +158,17 @@ class Viewer final : public afford::Component, public vw::ClientSink {
     return std::filesystem::is_regular_file(dir + "/index.html", ec) ? dir : "";
   }
 
-  // The robot the page draws (/robot.json: its URDF and end effectors) and its URDF for
-  // Foxglove's 3D panel (/robot.urdf); a bad description fails the start.
-  static void add_robot_pages(const std::string& description,
-                              std::map<std::string, vw::Page>& pages) {
+  // The robot the page draws (/robot.json: its URDF and end effectors), its URDF for Foxglove's
+  // 3D panel (/robot.urdf), and its links' frames for Foxglove; a bad description fails the start.
+  static std::shared_ptr<vw::RobotFrames> add_robot(const std::string& description,
+                                                    std::map<std::string, vw::Page>& pages) {
     try {
-      const auto robot = afford::robot::Robot::load(description);
+      auto robot = afford::robot::Robot::load(description);
       const auto urdf = afford::files::read_input(robot.description.urdf_path,
                                                   afford::files::kMaxUrdfBytes, "URDF");
       pages["/robot.json"] = {"application/json", vw::robot_page_json(robot, urdf)};
       pages["/robot.urdf"] = {"application/xml", urdf};
+      return std::make_shared<vw::RobotFrames>(std::move(robot));
     } catch (const std::exception& e) {
       throw afford::ParameterError(fmt::format("parameter robot: {}", e.what()));
     }
@@ -220,7 +228,7 @@ class Viewer final : public afford::Component, public vw::ClientSink {
       by_topic[e.topic] =
           vw::Channel{0, e.topic, "cdr", std::string(type->name), std::string(type->idl), "omgidl"};
       writers_[e.topic] = e;
-      for (const auto& d : derived_channels()) {
+      for (const auto& d : derived_defs_) {
         if (type->name != d.source_type) continue;
         const std::string topic = e.topic + d.suffix;
         const auto& schema = d.schema();
@@ -257,7 +265,7 @@ class Viewer final : public afford::Component, public vw::ClientSink {
   // A source topic's samples to its own channel (CDR) and to the derived ones that are watched.
   afford::ReaderCallbacks callbacks(const std::string& source, const afford::EndpointInfo& w) {
     DerivedOf derived;
-    for (const auto& d : derived_channels())
+    for (const auto& d : derived_defs_)
       if (w.type == d.source_type) derived.emplace_back(source + d.suffix, &d);
     afford::ReaderCallbacks cb;
     cb.on_cdr = [this, source](const uint8_t* cdr, std::size_t n, const afford::SampleInfo& i) {
@@ -288,6 +296,7 @@ class Viewer final : public afford::Component, public vw::ClientSink {
         server_->port(), rows);
   }
 
+  std::vector<Derived> derived_defs_;  // fixed after configure()
   afford::TypeRegistry registry_;
   std::optional<std::regex> exclude_;
   std::unique_ptr<vw::Bridge> bridge_;

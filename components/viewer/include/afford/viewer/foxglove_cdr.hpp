@@ -5,6 +5,7 @@
 // be base64 text ten times the time to make. Written by a small CDR writer of our own (plain CDR,
 // little endian): these types are not the project's IDL, so there is no generated code for them.
 #include <string>
+#include <vector>
 
 #include <afford/msg/perception.h>
 #include <afford/msg/robot.h>
@@ -29,5 +30,13 @@ std::string frame_transforms_cdr(const msg::Primitives& primitives);
 
 /// The robot's stance in the world from its state: world -> stance (X_WS).
 std::string frame_transforms_cdr(const msg::RobotState& state);
+
+/// One transform of a FrameTransforms: child's pose X_PC in parent.
+struct FrameTransform {
+  std::string parent, child;
+  msg::Pose X_PC;
+};
+/// Any transforms at one stamp.
+std::string frame_transforms_cdr(const msg::Time& stamp, const std::vector<FrameTransform>& tfs);
 
 }  // namespace afford::viewer
