@@ -2,6 +2,8 @@
 // hull's outline in its own frame, a cylinder with its radius and length, colours by affordance.
 #include <afford/viewer/scenes.hpp>
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -66,6 +68,43 @@ TEST(Scenes, TheSchemaNamesTheMembersWritten) {
   const auto written = Json::parse(afford::viewer::scene_update_json(two_primitives()));
   for (const auto& [key, value] : written["entities"][0].items())
     EXPECT_TRUE(entity.contains(key)) << key;
+}
+
+}  // namespace
+
+namespace {
+
+TEST(Scenes, ReachableHypothesesBecomeArrowsOntoTheirBestPoses) {
+  msg::AffordanceHypotheses f;
+  f.header().frame_id("head_camera");
+  f.stance_frame("stance");
+  msg::AffordanceHypothesis reachable, not_reachable;
+  reachable.id(4);
+  reachable.affordance("support");
+  reachable.end_effector("right_foot");
+  reachable.reachable(true);
+  msg::Pose X_SE;  // the TCP 0.2 m up, its z up: the sole presses down onto it
+  X_SE.position().z(0.2);
+  X_SE.orientation().w(1);
+  reachable.best_poses({X_SE});
+  not_reachable.id(5);
+  not_reachable.best_poses({X_SE});
+  f.hypotheses({reachable, not_reachable});
+  const auto j = Json::parse(afford::viewer::scene_update_json(f));
+  ASSERT_EQ(j["entities"].size(), 1u) << "only the reachable one";
+  const auto& e = j["entities"][0];
+  EXPECT_EQ(e["id"], "hypothesis-4");
+  EXPECT_EQ(e["frame_id"], "stance");
+  const auto& a = e["arrows"][0];
+  // It starts above the TCP and points down (+90 deg about y: its x onto -z).
+  EXPECT_NEAR(a["pose"]["position"]["z"].get<double>(), 0.2 + 0.15, 1e-12);
+  EXPECT_NEAR(a["pose"]["orientation"]["y"].get<double>(), std::sqrt(0.5), 1e-12);
+  EXPECT_NEAR(a["pose"]["orientation"]["w"].get<double>(), std::sqrt(0.5), 1e-12);
+  EXPECT_NEAR(a["shaft_length"].get<double>() + a["head_length"].get<double>(), 0.15, 1e-12);
+  EXPECT_GT(a["color"]["g"].get<double>(), 0.5) << "support: green";
+  const auto schema = Json::parse(afford::viewer::scene_update_schema().text);
+  for (const auto& [key, value] : e.items())
+    EXPECT_TRUE(schema["properties"]["entities"]["items"]["properties"].contains(key)) << key;
 }
 
 }  // namespace

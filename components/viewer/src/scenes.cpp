@@ -1,5 +1,8 @@
 #include <afford/viewer/scenes.hpp>
 
+#include <cmath>
+
+#include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
 namespace afford::viewer {
@@ -16,14 +19,19 @@ constexpr Rgba kSupportColor{0.20, 0.75, 0.30, 1.0};
 constexpr Rgba kLeanColor{0.20, 0.45, 0.95, 1.0};
 constexpr Rgba kGraspColor{1.00, 0.55, 0.10, 0.6};
 constexpr Rgba kOtherColor{0.60, 0.60, 0.60, 1.0};
+constexpr Rgba kHoldColor{0.70, 0.30, 0.90, 1.0};
+// An end-effector pose's arrow (m): a hand's length, thin enough not to hide the surface.
+constexpr double kPoseArrowLength_m = 0.15;
+constexpr double kPoseArrowShaft_m = 0.01;
+constexpr double kPoseArrowHead_m = 0.04;
 // Outline width of a plane (m): visible from a few metres, thinner than a handrail.
 constexpr double kOutlineThickness_m = 0.01;
 // foxglove.LinePrimitive's type LINE_LOOP; foxglove.SceneEntityDeletion's type ALL.
 constexpr int kLineLoop = 1;
 constexpr int kDeleteAll = 1;
 
-Json stamp(const msg::Primitives& frame) {
-  return {{"sec", frame.header().stamp().sec()}, {"nsec", frame.header().stamp().nanosec()}};
+Json stamp(const msg::Header& h) {
+  return {{"sec", h.stamp().sec()}, {"nsec", h.stamp().nanosec()}};
 }
 
 Json color(const Rgba& c) {
@@ -46,7 +54,7 @@ Rgba plane_color(const msg::Primitive& p) {
 }
 
 Json entity(const msg::Primitives& frame, const msg::Primitive& p) {
-  Json e{{"timestamp", stamp(frame)},
+  Json e{{"timestamp", stamp(frame.header())},
          {"frame_id", frame.header().frame_id()},
          {"id", "primitive-" + std::to_string(p.id())},
          {"lifetime", {{"sec", 0}, {"nsec", 0}}},
@@ -76,6 +84,55 @@ Json entity(const msg::Primitives& frame, const msg::Primitive& p) {
          {"color", color(kGraspColor)}});
   }
   return e;
+}
+
+Rgba affordance_color(const std::string& affordance) {
+  if (affordance == "support") return kSupportColor;
+  if (affordance == "lean") return kLeanColor;
+  if (affordance == "grasp") return {kGraspColor.r, kGraspColor.g, kGraspColor.b, 1.0};
+  if (affordance == "hold") return kHoldColor;
+  return kOtherColor;
+}
+
+// foxglove.ArrowPrimitive points along its pose's x. The TCP's z points out of the surface into the
+// end effector (Fig. 7): the arrow starts kPoseArrowLength_m up that axis and ends at the TCP,
+// pointing where the palm or sole presses (+90 deg about y turns x onto -z).
+msg::Pose arrow_pose(const msg::Pose& X_SE) {
+  const Eigen::Quaterniond q_SE(X_SE.orientation().w(), X_SE.orientation().x(),
+                                X_SE.orientation().y(), X_SE.orientation().z());
+  const Eigen::Vector3d p_SE(X_SE.position().x(), X_SE.position().y(), X_SE.position().z());
+  const Eigen::Vector3d start = p_SE + q_SE * Eigen::Vector3d(0, 0, kPoseArrowLength_m);
+  const Eigen::Quaterniond q(q_SE * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()));
+  msg::Pose p;
+  p.position().x(start.x());
+  p.position().y(start.y());
+  p.position().z(start.z());
+  p.orientation().x(q.x());
+  p.orientation().y(q.y());
+  p.orientation().z(q.z());
+  p.orientation().w(q.w());
+  return p;
+}
+
+Json hypothesis_entity(const msg::AffordanceHypotheses& frame, const msg::AffordanceHypothesis& h) {
+  Json meta = Json::array();
+  for (const auto& [k, v] : {std::pair<std::string, std::string>{"affordance", h.affordance()},
+                             {"end_effector", h.end_effector()},
+                             {"stability", std::to_string(h.best_stability())}})
+    meta.push_back({{"key", k}, {"value", v}});
+  return {{"timestamp", stamp(frame.header())},
+          {"frame_id", frame.stance_frame()},
+          {"id", "hypothesis-" + std::to_string(h.id())},
+          {"lifetime", {{"sec", 0}, {"nsec", 0}}},
+          {"frame_locked", false},
+          {"metadata", meta},
+          {"arrows",
+           {{{"pose", pose(arrow_pose(h.best_poses().front()))},
+             {"shaft_length", kPoseArrowLength_m - kPoseArrowHead_m},
+             {"shaft_diameter", kPoseArrowShaft_m},
+             {"head_length", kPoseArrowHead_m},
+             {"head_diameter", 2.5 * kPoseArrowShaft_m},
+             {"color", color(affordance_color(h.affordance()))}}}}};
 }
 
 }  // namespace
@@ -110,6 +167,14 @@ const FoxgloveSchema& scene_update_schema() {
                               {"bottom_scale", number},
                               {"top_scale", number},
                               {"color", rgba}}}};
+        const Json arrow{{"type", "object"},
+                         {"properties",
+                          {{"pose", pose_s},
+                           {"shaft_length", number},
+                           {"shaft_diameter", number},
+                           {"head_length", number},
+                           {"head_diameter", number},
+                           {"color", rgba}}}};
         const Json text{{"type", "string"}};
         const Json key_value{{"type", "object"}, {"properties", {{"key", text}, {"value", text}}}};
         const Json ent{{"type", "object"},
@@ -121,7 +186,8 @@ const FoxgloveSchema& scene_update_schema() {
                          {"frame_locked", {{"type", "boolean"}}},
                          {"metadata", {{"type", "array"}, {"items", key_value}}},
                          {"lines", {{"type", "array"}, {"items", line}}},
-                         {"cylinders", {{"type", "array"}, {"items", cylinder}}}}}};
+                         {"cylinders", {{"type", "array"}, {"items", cylinder}}},
+                         {"arrows", {{"type", "array"}, {"items", arrow}}}}}};
         const Json deletion{
             {"type", "object"},
             {"properties", {{"timestamp", time}, {"type", number}, {"id", {{"type", "string"}}}}}};
@@ -137,9 +203,20 @@ const FoxgloveSchema& scene_update_schema() {
 
 std::string scene_update_json(const msg::Primitives& frame) {
   // The last frame's primitives go; this frame's replace them.
-  Json out{{"deletions", {{{"timestamp", stamp(frame)}, {"type", kDeleteAll}, {"id", ""}}}},
-           {"entities", Json::array()}};
+  Json out{
+      {"deletions", {{{"timestamp", stamp(frame.header())}, {"type", kDeleteAll}, {"id", ""}}}},
+      {"entities", Json::array()}};
   for (const auto& p : frame.primitives()) out["entities"].push_back(entity(frame, p));
+  return out.dump();
+}
+
+std::string scene_update_json(const msg::AffordanceHypotheses& frame) {
+  Json out{
+      {"deletions", {{{"timestamp", stamp(frame.header())}, {"type", kDeleteAll}, {"id", ""}}}},
+      {"entities", Json::array()}};
+  for (const auto& h : frame.hypotheses())
+    if (h.reachable() && !h.best_poses().empty())
+      out["entities"].push_back(hypothesis_entity(frame, h));
   return out.dump();
 }
 

@@ -20,6 +20,7 @@
 #include <afford/core/files.hpp>
 #include <afford/core/log.hpp>
 #include <afford/core/type_registry.hpp>
+#include <afford/msg/affordances_traits.hpp>
 #include <afford/msg/perception_traits.hpp>
 #include <afford/msg/robot_traits.hpp>
 #include <afford/msg/sensors_traits.hpp>
@@ -52,7 +53,8 @@ const char* type_name() {
 
 // robot_frames: the robot's links for Foxglove's URDF layer (nullptr: the stance only).
 std::vector<Derived> derived_channels(std::shared_ptr<vw::RobotFrames> robot_frames) {
-  using afford::msg::PointCloud, afford::msg::Primitives, afford::msg::RobotState;
+  using afford::msg::AffordanceHypotheses, afford::msg::PointCloud, afford::msg::Primitives,
+      afford::msg::RobotState;
   auto robot_tf = [robot_frames](const void* s) {
     const auto& state = *static_cast<const RobotState*>(s);
     return robot_frames ? robot_frames->transforms_cdr(state) : vw::frame_transforms_cdr(state);
@@ -60,6 +62,10 @@ std::vector<Derived> derived_channels(std::shared_ptr<vw::RobotFrames> robot_fra
   return {
       {"/scene", type_name<Primitives>(), &vw::scene_update_schema,
        [](const void* s) { return vw::scene_update_json(*static_cast<const Primitives*>(s)); }},
+      {"/scene", type_name<AffordanceHypotheses>(), &vw::scene_update_schema,
+       [](const void* s) {
+         return vw::scene_update_json(*static_cast<const AffordanceHypotheses*>(s));
+       }},
       {"/tf", type_name<Primitives>(), &vw::frame_transforms_schema,
        [](const void* s) { return vw::frame_transforms_cdr(*static_cast<const Primitives*>(s)); }},
       {"/tf", type_name<RobotState>(), &vw::frame_transforms_schema, robot_tf},

@@ -4,6 +4,7 @@
 // derived channel beside the message's own (docs/viewer.md).
 #include <string>
 
+#include <afford/msg/affordances.h>
 #include <afford/msg/perception.h>
 
 namespace afford::viewer {
@@ -26,5 +27,11 @@ const FoxgloveSchema& scene_update_schema();
 /// the previous frame are replaced (a deletion of all first). Colours by what the surface affords
 /// (kSupportColor: facing up, kLeanColor: vertical, kGraspColor: cylinders, kOtherColor).
 std::string scene_update_json(const msg::Primitives& primitives);
+
+/// The reachable hypotheses of one frame as a foxglove.SceneUpdate in the stance frame: each best
+/// end-effector pose X_SE as an arrow down the TCP's z onto the TCP (where the palm or sole
+/// presses), in its affordance's colour, entity `hypothesis-<id>` with the
+/// affordance, end effector and stability as metadata.
+std::string scene_update_json(const msg::AffordanceHypotheses& hypotheses);
 
 }  // namespace afford::viewer
