@@ -87,5 +87,6 @@ components:
   # logs it: <run folder>/viewer.log says "serving http://...".
   - name: viewer
     executable: afford-viewer
-    params: {port_if_busy: any}
+    # the map the page may show on demand (its panel's "Reachability maps")
+    params: {port_if_busy: any, maps: ["${cache_dir}/armar4_like-right_hand-coarse.afrm"]}
     required: false

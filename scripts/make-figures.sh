@@ -25,8 +25,9 @@ stop "$table"
 
 # Fig. 8-10: the staircase, which ends by itself once the planner is done (within a minute with
 # its maps cached): each view is opened at its start and taken of the page's last state, when the
-# scenario has ended. What the robot believes after its head scan and the press (Fig. 8), the
-# stepping hypotheses of the right foot (Fig. 9), and the planner's whole-body configurations as
+# scenario has ended (without the cloud: the last one may have come after the last fused frame,
+# and the memory's surfaces are what the figure shows). What the robot believes after its head
+# scan and the press (Fig. 8), the stepping hypotheses of the right foot (Fig. 9), and the planner's whole-body configurations as
 # ghosts (Fig. 10: the hold of the handrail, and the hold with the right foot on the first tread).
 at_end() {  # at_end SCENARIO SNAPSHOT-ARGS...: views taken when it ends, opened at its start
   local scenario=$1; shift
@@ -46,8 +47,8 @@ at_end() {  # at_end SCENARIO SNAPSHOT-ARGS...: views taken when it ends, opened
 }
 rc=0
 at_end "$here/scenarios/staircase.yaml" \
-  "--view overview --source memory --need reachable,robot,verified -o $out/viewer_fig8_staircase.png" \
-  "--view overview --source memory --only support:right_foot --need reachable -o $out/viewer_fig9_stepping.png" \
+  "--view overview --source memory --need reachable,robot --hide cloud -o $out/viewer_fig8_staircase.png" \
+  "--view overview --source memory --only support:right_foot --need reachable --hide cloud,ghosts -o $out/viewer_fig9_stepping.png" \
   "--view robot --source memory --need ghosts,robot --hide cloud -o $out/viewer_fig10_staircase_ik.png" || rc=1
 
 # Fig. 12: the swing-door experiment. Its scenario reads the wrist sensor over CAN; on a PC

@@ -89,7 +89,7 @@ afford_test(param_test integration DDS SOURCES integration/param_test.cpp LIBS a
 target_compile_definitions(param_test PRIVATE AFFORD_SCENES_DIR="${AFFORD_SCENES_DIR}")
 afford_test(viewer_bridge_test unit SOURCES viewer/bridge_test.cpp viewer/scenes_test.cpp
                                          viewer/robot_page_test.cpp viewer/send_queue_test.cpp
-                                         viewer/robot_frames_test.cpp
+                                         viewer/robot_frames_test.cpp viewer/reachability_page_test.cpp
             LIBS afford_viewer afford_viewer_scenes afford_viewer_server nlohmann_json::nlohmann_json)
 # Issue 19: afford-viewer's Foxglove channels, read by Foxglove's own client in Node.js.
 add_test(NAME viewer_foxglove_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer/foxglove_client_test.sh

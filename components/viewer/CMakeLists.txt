@@ -9,9 +9,10 @@ afford_target_warnings(afford_viewer)
 
 # The project's messages in Foxglove's 3D schemas.
 add_library(afford_viewer_scenes STATIC src/scenes.cpp src/robot_page.cpp src/foxglove_cdr.cpp
-                                src/robot_frames.cpp)
+                                src/robot_frames.cpp src/reachability_page.cpp)
 target_link_libraries(afford_viewer_scenes PUBLIC afford_viewer afford_msgs afford_robot
-                                           PRIVATE nlohmann_json::nlohmann_json)
+                                                  afford_reachability
+                                           PRIVATE nlohmann_json::nlohmann_json fmt::fmt)
 afford_target_warnings(afford_viewer_scenes)
 
 add_library(afford_viewer_server STATIC src/ws_server.cpp)

@@ -22,11 +22,13 @@
 #include <afford/core/type_registry.hpp>
 #include <afford/msg/affordances_traits.hpp>
 #include <afford/msg/perception_traits.hpp>
+#include <afford/msg/reachability_traits.hpp>
 #include <afford/msg/robot_traits.hpp>
 #include <afford/msg/sensors_traits.hpp>
 #include <afford/robot/description.hpp>
 #include <afford/viewer/bridge.hpp>
 #include <afford/viewer/foxglove_cdr.hpp>
+#include <afford/viewer/reachability_page.hpp>
 #include <afford/viewer/robot_frames.hpp>
 #include <afford/viewer/robot_page.hpp>
 #include <afford/viewer/scenes.hpp>
@@ -103,6 +105,15 @@ class Viewer final : public afford::Component, public vw::ClientSink {
                                            std::to_string(afford::now_stamp().sec));
     bridge_->set_on_wanted_changed([this] { wake(); });
     auto h = handlers();
+    reachability_ = std::make_unique<vw::ReachabilityPages>(p.declare<std::vector<std::string>>(
+        "maps", {}, "reachability map files the page may show (besides afford/reachability/maps)"));
+    h.dynamic = [this](const std::string& path, const std::string& query) {
+      return reachability_->page(path, query);
+    };
+    maps_sub_ = ctx.node().subscribe<afford::msg::ReachabilityMapInfo>(
+        "afford/reachability/maps",
+        [this](const afford::msg::ReachabilityMapInfo& m) { reachability_->announced(m.file()); },
+        afford::Qos::state());
     std::shared_ptr<vw::RobotFrames> frames;
     if (!robot.empty()) frames = add_robot(robot, h.pages);
     derived_defs_ = derived_channels(frames);
@@ -303,6 +314,8 @@ class Viewer final : public afford::Component, public vw::ClientSink {
   }
 
   std::vector<Derived> derived_defs_;  // fixed after configure()
+  std::unique_ptr<vw::ReachabilityPages> reachability_;
+  afford::Subscription maps_sub_;
   afford::TypeRegistry registry_;
   std::optional<std::regex> exclude_;
   std::unique_ptr<vw::Bridge> bridge_;

@@ -278,6 +278,15 @@ std::shared_ptr<WsServer::Impl::Response> WsServer::Impl::respond(
   const std::string path = target.substr(0, target.find('?'));
   if (const auto page = handlers.pages.find(path); page != handlers.pages.end())
     return text(http::status::ok, page->second.content_type, page->second.body);
+  if (handlers.dynamic) {
+    const auto q = target.find('?');
+    try {
+      if (auto page = handlers.dynamic(path, q == std::string::npos ? "" : target.substr(q + 1)))
+        return text(http::status::ok, page->content_type, std::move(page->body));
+    } catch (const std::invalid_argument& e) {
+      return text(http::status::bad_request, "text/plain", std::string(e.what()) + "\n");
+    }
+  }
   if (const auto file = file_below(options.web_root, target)) {
     std::ifstream in(*file, std::ios::binary);
     std::ostringstream body;

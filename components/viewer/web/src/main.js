@@ -204,6 +204,7 @@ fetch("robot.json").then((r) => (r.ok ? r.json() : Promise.reject(new Error(`rob
   .catch((e) => console.info(`no robot model: ${e.message}`));
 
 conn.subscribe(ofType("afford::msg::RobotState"), (s) => {
+  state.X_WS = matrixOf(s.X_WS);
   if (!state.robot || !state.robot.setState(s)) return;
   if (!state.robotShown) view.setRobot(state.robot.model);
   state.robotShown = true;
@@ -236,6 +237,31 @@ conn.subscribe(ofType("afford::msg::VerificationResult"), (r) => {
 conn.subscribe(ofType("afford::msg::StatechartState"), (s) => panel.statechartState(s));
 conn.subscribe(ofType("afford::msg::ComponentStatus"), (s) => panel.componentStatus(s));
 
+// --- reachability maps on demand: the best quality of each reached cell, in the stance ------------
+const kMapsRefreshMs = 10000;  // the maps on offer change when a map service starts
+async function listMaps() {
+  try {
+    const r = await fetch("reachability/maps.json");
+    state.maps = r.ok ? await r.json() : [];
+  } catch (e) {
+    state.maps = [];
+  }
+  panel.setMaps(state.maps, state.mapShown, showMap);
+}
+async function showMap(file) {
+  state.mapShown = file;
+  panel.setMaps(state.maps, file, showMap);
+  if (!file) return view.setReachability(null);
+  const r = await fetch(`reachability/points.json?file=${encodeURIComponent(file)}`);
+  if (!r.ok) return console.warn(`map ${file}: ${await r.text()}`);
+  const map = await r.json();
+  if (state.mapShown !== file) return;  // another was chosen meanwhile
+  state.mapCells = map.quality.length;
+  view.setReachability(map, state.X_WS ?? new THREE.Matrix4());
+}
+listMaps().then(() => params.get("map") && showMap(params.get("map")));  // ?map=FILE: at once
+setInterval(listMaps, kMapsRefreshMs);
+
 // --- the page's interface for tests and `afford snapshot` ----------------------------------------
 function median(xs) {
   if (!xs.length) return null;
@@ -263,6 +289,8 @@ function stats() {
     })),
     robot: !!state.robotShown,
     ghosts: state.ghosts.length,
+    maps: (state.maps ?? []).map((m) => m.file),
+    mapCells: state.mapShown ? state.mapCells ?? 0 : 0,
     selected: state.selected,
   };
 }
@@ -275,6 +303,7 @@ window.afford = {
   project: (p_W) => view.project(p_W),
   pixel: (x, y) => view.pixel(x, y),
   select,
+  showMap,
   setView: (name) => view.setView(name, state.X_WC),
   show: (layer, visible) => view.show(layer, visible),
   countPixels: (rgb, tol) => view.countPixels(rgb, tol),

@@ -75,6 +75,17 @@ export class Panel {
         `peak ${x.peak_force_n.toFixed(1)} N`)));
   }
 
+  // maps: [{file, end_effector, kind}] of /reachability/maps.json; shown: the file drawn or null.
+  setMaps(maps, shown, onToggle) {
+    this.root.querySelector("#maps").replaceChildren(...maps.map((m) => {
+      const row = el("li", "map" + (m.file === shown ? " selected" : ""),
+        m.error ? `${m.file}: ${m.error}` : `${m.end_effector} ${m.kind} · ${m.file.split("/").pop()}`);
+      row.dataset.file = m.file;
+      if (!m.error) row.addEventListener("click", () => onToggle(m.file === shown ? null : m.file));
+      return row;
+    }));
+  }
+
   // hypotheses: afford::msg::AffordanceHypothesis[]; selected: the selected id or null.
   setHypotheses(hypotheses, selected) {
     // Redrawn only when it changed: a list rebuilt at the camera's rate could not be clicked.

@@ -17,6 +17,7 @@ const kPoseAxes_m = 0.08;
 const kWrenchArrowPerNewton_m = 0.01;
 const kWrenchArrowMax_m = 0.6;
 const kCloudPointSize_px = 2;
+const kReachabilityPointOfCell = 0.5;  // a map cell's point, of the cell's edge: the grid shows
 const kDefaultFov_deg = 50;  // vertical, of the views but "camera" (which takes the sensor's)
 
 // Named views: where the eye is, relative to the centre of what is drawn, in units of its size.
@@ -52,7 +53,7 @@ export class View3D {
     grid.rotation.x = Math.PI / 2;  // GridHelper lies in three's xz plane; ours is xy
     this.scene.add(grid, new THREE.AxesHelper(0.3));
     this.layers = {};
-    for (const name of ["cloud", "primitives", "hypotheses", "robot", "ghosts", "wrench"]) {
+    for (const name of ["cloud", "primitives", "hypotheses", "robot", "ghosts", "wrench", "reachability"]) {
       this.layers[name] = new THREE.Group();
       this.scene.add(this.layers[name]);
     }
@@ -153,6 +154,21 @@ export class View3D {
 
   setGhosts(objects) {
     View3D.replace(this.layers.ghosts, objects);
+    this.requestRender();
+  }
+
+  // A reachability map's reached cells (points, rgb: flat arrays, in the stance frame) placed by
+  // X_WS; null: none.
+  setReachability(map, X_WS) {
+    if (!map) return View3D.replace(this.layers.reachability, []);
+    const g = new THREE.BufferGeometry();
+    g.setAttribute("position", new THREE.BufferAttribute(Float32Array.from(map.points), 3));
+    g.setAttribute("color", new THREE.BufferAttribute(Uint8Array.from(map.rgb), 3, true));
+    const cells = new THREE.Points(g, new THREE.PointsMaterial({
+      size: map.cell_m * kReachabilityPointOfCell, vertexColors: true, transparent: true, opacity: 0.6,
+    }));
+    setPose(cells, X_WS);
+    View3D.replace(this.layers.reachability, [cells]);
     this.requestRender();
   }
 

@@ -40,6 +40,9 @@ struct ServerHandlers {
   std::function<std::string()> index_html;
   /// Pages by path ("/robot.json"), served before web_root's files.
   std::map<std::string, Page> pages;
+  /// Pages made on request (on the server's thread): path and query ("file=..."), nullopt: none
+  /// here. It may throw std::invalid_argument: a 400 with its message.
+  std::function<std::optional<Page>(const std::string& path, const std::string& query)> dynamic;
 };
 
 /// Which waiting frame a client's full queue drops: of the frames from `first` on (the one being
