@@ -4,8 +4,9 @@
 #  1. The page's own measurement: clouds per second drawn, the median latency from the viewer's DDS
 #     reception to the page's drawing and from the cloud's stamp (the latter adds the simulator's
 #     rendering and DDS), and how many clouds the page skipped to stay current.
-#  2. The pipeline with no client, with a client that subscribes to the clouds and reads nothing,
-#     and with the page open: afford-perception's output rate (`afford topic hz`) and its
+#  2. The same latency at a protocol-only client (Foxglove's client in Node.js).
+#  3. The pipeline with no client, with a client that subscribes to the clouds and reads nothing,
+#     with the Node.js client and with the page open: afford-perception's output rate (`afford topic hz`) and its
 #     processing time per frame, and the viewer's peak memory.
 # docs/performance.md quotes it.
 #   bash bench/viewer_latency.sh [build/bin]     # VIEWER_BENCH_SECONDS=30 VIEWER_BENCH_RATE_HZ=10
@@ -46,6 +47,12 @@ python3 "$here/tests/viewer/stalled_client.py" 127.0.0.1 $port afford/camera/poi
 stalled=$!
 pipeline "a client that reads nothing"
 wait $stalled 2>/dev/null
+# The protocol alone: Foxglove's client in Node.js, no decoding, no drawing.
+node "$web/client_latency.mjs" "ws://127.0.0.1:$port" afford/camera/points "$seconds" >"$out/client.json" 2>&1 &
+client=$!
+pipeline "a Node.js Foxglove client"
+wait $client
+echo "  Node.js client: $(cat "$out/client.json")"
 # The page as a user opens it (1280x800, antialiased), and small without multisampling (the
 # software renderer of a headless Chromium without a GPU draws the cloud several times faster).
 for view in "1280x800 ?" "640x480 ?aa=0&snapshot"; do
