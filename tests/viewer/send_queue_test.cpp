@@ -17,6 +17,9 @@ TEST(SendQueue, AnOlderCloudGoesBeforeTheLoneIkReply) {
 
 TEST(SendQueue, WithOneFrameOfEachStreamTheOldestGoes) {
   EXPECT_EQ(frame_to_drop(Streams{kIkReply, kClouds}, 0), 0u);
+  // ... unless only superseded frames may go (a big queue within its bounds).
+  EXPECT_EQ(frame_to_drop(Streams{kIkReply, kClouds}, 0, true), std::nullopt);
+  EXPECT_EQ(frame_to_drop(Streams{kIkReply, kClouds, kClouds}, 0, true), 1u);
 }
 
 TEST(SendQueue, NeverTheFrameBeingWrittenNorAControlMessage) {

@@ -143,16 +143,11 @@ std::string point_cloud_cdr(const msg::PointCloud& cloud) {
 }
 
 std::string frame_transforms_cdr(const msg::Primitives& primitives) {
-  CdrWriter w;
-  if (!primitives.has_robot_pose()) {
-    w.put(uint32_t{0});
-    return w.take();
-  }
-  const auto& t = primitives.header().stamp();
-  w.put(uint32_t{2});
-  put_transform(w, t, kWorldFrame, kStanceFrame, primitives.X_WS());
-  put_transform(w, t, kStanceFrame, primitives.header().frame_id(), primitives.X_SC());
-  return w.take();
+  std::vector<FrameTransform> tfs;
+  if (primitives.has_robot_pose())
+    tfs = {{kWorldFrame, kStanceFrame, primitives.X_WS()},
+           {kStanceFrame, primitives.header().frame_id(), primitives.X_SC()}};
+  return frame_transforms_cdr(primitives.header().stamp(), tfs);
 }
 
 std::string frame_transforms_cdr(const msg::RobotState& state) {

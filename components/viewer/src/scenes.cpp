@@ -5,6 +5,8 @@
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
+#include <afford/msg/eigen_conversions.hpp>
+
 namespace afford::viewer {
 namespace {
 
@@ -98,20 +100,10 @@ Rgba affordance_color(const std::string& affordance) {
 // end effector (Fig. 7): the arrow starts kPoseArrowLength_m up that axis and ends at the TCP,
 // pointing where the palm or sole presses (+90 deg about y turns x onto -z).
 msg::Pose arrow_pose(const msg::Pose& X_SE) {
-  const Eigen::Quaterniond q_SE(X_SE.orientation().w(), X_SE.orientation().x(),
-                                X_SE.orientation().y(), X_SE.orientation().z());
-  const Eigen::Vector3d p_SE(X_SE.position().x(), X_SE.position().y(), X_SE.position().z());
-  const Eigen::Vector3d start = p_SE + q_SE * Eigen::Vector3d(0, 0, kPoseArrowLength_m);
-  const Eigen::Quaterniond q(q_SE * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()));
-  msg::Pose p;
-  p.position().x(start.x());
-  p.position().y(start.y());
-  p.position().z(start.z());
-  p.orientation().x(q.x());
-  p.orientation().y(q.y());
-  p.orientation().z(q.z());
-  p.orientation().w(q.w());
-  return p;
+  const Eigen::Isometry3d X = msg::from_msg(X_SE);
+  Eigen::Isometry3d X_arrow = X * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY());
+  X_arrow.translation() = X * Eigen::Vector3d(0, 0, kPoseArrowLength_m);
+  return msg::to_msg(X_arrow);
 }
 
 Json hypothesis_entity(const msg::AffordanceHypotheses& frame, const msg::AffordanceHypothesis& h) {

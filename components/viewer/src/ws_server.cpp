@@ -70,7 +70,7 @@ std::optional<fs::path> file_below(const std::string& root, std::string_view tar
 }  // namespace
 
 std::optional<std::size_t> frame_to_drop(const std::vector<std::optional<uint32_t>>& streams,
-                                         std::size_t first) {
+                                         std::size_t first, bool superseded_only) {
   std::optional<std::size_t> oldest;
   for (std::size_t i = first; i < streams.size(); ++i) {
     if (!streams[i]) continue;
@@ -78,7 +78,7 @@ std::optional<std::size_t> frame_to_drop(const std::vector<std::optional<uint32_
     for (std::size_t k = i + 1; k < streams.size(); ++k)
       if (streams[k] == streams[i]) return i;
   }
-  return oldest;
+  return superseded_only ? std::nullopt : oldest;
 }
 
 // Handlers hold the Impl by plain pointer: it outlives the io thread (~WsServer joins it first).
@@ -128,7 +128,9 @@ class WsServer::Impl::Session : public std::enable_shared_from_this<Session> {
     });
   }
 
-  // On the io thread: a data frame beyond the queue's bounds drops a waiting one (drop_one).
+  // On the io thread: a data frame beyond the queue's bounds drops a waiting one (frame_to_drop).
+  // Beyond kCoalesceBytes, big frames (clouds) wait only as the newest of their stream: a client
+  // that draws slower than they come gets the latest one next, not the one that waited longest.
   void push(std::string bytes, bool binary, std::optional<uint32_t> stream) {
     queue_.push_back(Out{std::move(bytes), binary, stream});
     std::size_t frames = 0, bytes_queued = 0;
@@ -138,17 +140,10 @@ class WsServer::Impl::Session : public std::enable_shared_from_this<Session> {
       bytes_queued += o.bytes.size();
     }
     const auto& opt = server_->options;
-    // Big frames (clouds) wait only as the newest of their stream: a client that draws slower than
-    // they come gets the latest one next, not the one that waited longest.
-    while (bytes_queued > kCoalesceBytes) {
-      const auto dropped = drop_superseded();
-      if (!dropped) break;
-      --frames;
-      bytes_queued -= *dropped;
-      server_->count(id_, false);
-    }
-    while (frames > opt.max_queued_frames || bytes_queued > opt.max_queued_bytes) {
-      const auto dropped = drop_one();
+    for (;;) {
+      const bool over = frames > opt.max_queued_frames || bytes_queued > opt.max_queued_bytes;
+      if (!over && bytes_queued <= kCoalesceBytes) break;
+      const auto dropped = drop(/*superseded_only=*/!over);
       if (!dropped) break;
       --frames;
       bytes_queued -= *dropped;
@@ -165,23 +160,13 @@ class WsServer::Impl::Session : public std::enable_shared_from_this<Session> {
   };
 
   // Drops a waiting data frame (frame_to_drop); its size, nullopt when there is none.
-  std::optional<std::size_t> drop_one() { return drop(false); }
-  // Drops a waiting data frame that a newer one of its stream follows, if there is one.
-  std::optional<std::size_t> drop_superseded() { return drop(true); }
   std::optional<std::size_t> drop(bool superseded_only) {
     std::vector<std::optional<uint32_t>> streams;
     streams.reserve(queue_.size());
     for (const auto& o : queue_) streams.push_back(o.stream);
-    const std::size_t first = writing_ ? 1 : 0;
-    const auto victim = frame_to_drop(streams, first);
-    if (!victim || (superseded_only && !superseded(streams, *victim))) return std::nullopt;
-    return erase(queue_.begin() + static_cast<std::ptrdiff_t>(*victim));
-  }
-  static bool superseded(const std::vector<std::optional<uint32_t>>& streams, std::size_t i) {
-    return std::find(streams.begin() + static_cast<std::ptrdiff_t>(i) + 1, streams.end(),
-                     streams[i]) != streams.end();
-  }
-  std::size_t erase(std::deque<Out>::iterator it) {
+    const auto victim = frame_to_drop(streams, writing_ ? 1 : 0, superseded_only);
+    if (!victim) return std::nullopt;
+    const auto it = queue_.begin() + static_cast<std::ptrdiff_t>(*victim);
     const std::size_t n = it->bytes.size();
     queue_.erase(it);
     return n;

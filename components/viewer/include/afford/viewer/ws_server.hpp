@@ -47,10 +47,10 @@ struct ServerHandlers {
 
 /// Which waiting frame a client's full queue drops: of the frames from `first` on (the one being
 /// written is not), the oldest data frame (a stream: its subscription) that a newer frame of the
-/// same stream follows, else the oldest data frame; nullopt when there is none (control messages,
-/// stream nullopt, are never dropped).
+/// same stream follows, else (unless superseded_only) the oldest data frame; nullopt when there is
+/// none (control messages, stream nullopt, are never dropped).
 std::optional<std::size_t> frame_to_drop(const std::vector<std::optional<uint32_t>>& streams,
-                                         std::size_t first);
+                                         std::size_t first, bool superseded_only = false);
 
 /// Per client, what it was sent and what was dropped for it.
 struct ClientCounters {
