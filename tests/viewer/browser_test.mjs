@@ -82,9 +82,10 @@ try {
   await page.evaluate(() => { window.afford.show("cloud", true); window.afford.show("primitives", true); });
 
   // The list: one row per hypothesis, with the (affordance, end effector) pairs published on DDS.
-  const rows = await page.$$eval("#hypotheses li", (ls) =>
-    ls.map((l) => ({ id: Number(l.dataset.hypothesisId), text: l.textContent, selected: l.classList.contains("selected") })));
-  const now = await page.evaluate(() => window.afford.stats());
+  // Read in one evaluation: a frame drawn between two reads would redraw the list.
+  const [rows, now] = await page.evaluate(() => [[...document.querySelectorAll("#hypotheses li")].map((l) =>
+    ({ id: Number(l.dataset.hypothesisId), text: l.textContent, selected: l.classList.contains("selected") })),
+  window.afford.stats()]);
   check(rows.length === now.hypotheses.length, `the list has a row per hypothesis (${rows.length})`);
   const pairs = new Set(now.hypotheses.map((h) => `${h.affordance}/${h.end_effector}`));
   check([...expectedPairs].every((p) => pairs.has(p)) && [...pairs].every((p) => expectedPairs.has(p)),
@@ -96,6 +97,7 @@ try {
   const rgb = await page.evaluate(() => window.afford.highlightRgb);
   const before = await page.evaluate((rgb) => window.afford.countPixels(rgb, 12), rgb);
   const target = now.hypotheses.find((h) => h.affordance === "grasp") ?? now.hypotheses[0];
+  if (!target) throw new Error("no hypothesis drawn to click");
   // The list is redrawn with each frame: the click goes to the row there is now.
   const colorings = (await page.evaluate(() => window.afford.stats())).colorings;
   await page.$eval(`#hypotheses li[data-hypothesis-id="${target.id}"]`, (row) => row.click());
@@ -105,7 +107,8 @@ try {
   const sel = await page.evaluate(() => window.afford.stats().selected);
   const marked = await page.$$eval("#hypotheses li.selected", (ls) => ls.map((l) => Number(l.dataset.hypothesisId)));
   check(sel === target.id && marked.length === 1 && marked[0] === target.id,
-    `a click on #${target.id} (${target.affordance}) selects it and marks its row`);
+    `a click on #${target.id} (${target.affordance}) selects it and marks its row (selected ${sel}, ` +
+    `rows marked [${marked}])`);
   check(before === 0 && after > 50, `its surface is highlighted: ${before} -> ${after} highlight pixels`);
 
   check(page.afford_errors.length === 0, `no console errors (${page.afford_errors.join("; ") || "none"})`);

@@ -18,9 +18,15 @@ const kSources = {
 };
 const source = kSources[params.get("source") ?? "perception"] ?? kSources.perception;
 const cloudTopic = params.get("cloud") ?? "afford/camera/points";
-// How long a frame's primitives wait for their hypotheses before they are drawn without (ms):
-// afford-affordances takes up to a few hundred ms per frame on a loaded PC, more with many maps.
+// A frame's primitives wait for their hypotheses. Before any hypotheses came (afford-affordances
+// not running, or starting) they are drawn alone after this wait (ms): afford-affordances takes up
+// to a few hundred ms per frame on a loaded PC, more with many maps.
 const kHypothesesWaitMs = 3000;
+// Once hypotheses came, a frame whose own are late is not drawn alone: that would blank the list
+// and the colours of the frame shown. Only after this many frames in a row without any hypotheses
+// (afford-affordances stopped) are frames drawn alone again. Counted in messages, not in time: a
+// page stalled by its renderer runs its timers before the messages that waited meanwhile.
+const kFramesWithoutHypotheses = 10;
 const kLatencyWindow = 100;  // latency samples the median is taken over
 const kRateWindowMs = 3000;  // the frame rate is over this
 const kFramesKept = 8;       // recent frames (cloud, primitives, hypotheses) by stamp
@@ -36,6 +42,7 @@ view.viewName = params.get("view") ?? "overview";
 const state = {
   frames: new Map(), cloud: null, drawn: null, selected: null, robot: null, ghosts: [],
   clouds: 0, colorings: 0, arrivals: [], latencies: [], stampLatencies: [], framesDrawn: 0, X_WC: null,
+  hypothesesSeen: false, framesWithoutHypotheses: 0,
 };
 
 function frame(header) {
@@ -92,7 +99,11 @@ conn.subscribe(ofType("afford::msg::Primitives", source.primitives), (msg) => {
   if (f.X_WC) state.X_WC = view.lastX_WC = f.X_WC;
   // Without a hypotheses topic the primitives are drawn at once; else with their hypotheses.
   if (f.hypotheses || !conn.channels.has(source.hypotheses)) return drawIfNewest(f);
-  setTimeout(() => !f.drawn && drawIfNewest(f), kHypothesesWaitMs);
+  if (state.hypothesesSeen) {
+    if (++state.framesWithoutHypotheses >= kFramesWithoutHypotheses) drawIfNewest(f);
+    return;
+  }
+  setTimeout(() => !f.drawn && !f.hypotheses && !state.hypothesesSeen && drawIfNewest(f), kHypothesesWaitMs);
 });
 
 // ?only=AFFORDANCE[:END_EFFECTOR][,...]: only those hypotheses (e.g. only=support:right_foot, the
@@ -103,6 +114,8 @@ const shown = (h) => !only.length ||
 
 conn.subscribe(ofType("afford::msg::AffordanceHypotheses", source.hypotheses), (msg) => {
   const f = frame(msg.header);
+  state.hypothesesSeen = true;
+  state.framesWithoutHypotheses = 0;
   f.hypotheses = { ...msg, hypotheses: msg.hypotheses.filter(shown) };
   if (f.primitives) drawIfNewest(f);
 });
