@@ -4,7 +4,11 @@
 // segmentation; region growing + RANSAC). One thread; median and p95 over --repeat runs per cloud.
 //
 //   AFFORD_TEST_DATA=... build/bin/perception_bench [--repeat 21] [--pcl-repeat 5]
-//   [--no-region-growing]
+//   [--no-region-growing] [--cape PATH_TO_cape_pcd]
+//
+// --cape: CAPE (Proenca & Gao, IROS 2018; a harness that times its process() on PCD files, with
+// its planes and cylinders as JSON) on each real scan right after ours, in the same run, and the
+// ratio of the two medians.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -25,7 +29,11 @@
 #include <pcl/segmentation/region_growing.h>
 #include <pcl/segmentation/sac_segmentation.h>
 #include <pcl/surface/convex_hull.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include <afford/perception/io.hpp>
 #include <afford/perception/segmentation.hpp>
@@ -42,6 +50,7 @@ using PointCloud = pcl::PointCloud<pcl::PointXYZ>;
 
 struct Input {
   std::string name;
+  std::string path;  // of a real scan's file; empty for a rendered scene
   per::Cloud cloud;
   Eigen::Vector3d up;
 };
@@ -203,6 +212,97 @@ std::pair<int, int> pcl_region_growing(const PointCloud::Ptr& pc) {
   return {planes, cylinders};
 }
 
+// CAPE's JSON line for one PCD file (cape_pcd FILE --repeat N --up X,Y,Z), or null when it failed
+// or cannot take the file (e.g. 512x424 is no multiple of its 20 px cell). Its stdout is read
+// through a pipe; no shell.
+nlohmann::json run_cape(const std::string& cape, const std::string& file, const Eigen::Vector3d& up,
+                        int repeat) {
+  const std::vector<std::string> args = {cape,
+                                         "--repeat",
+                                         std::to_string(repeat),
+                                         "--up",
+                                         fmt::format("{},{},{}", up.x(), up.y(), up.z()),
+                                         file};
+  int out[2];
+  if (pipe(out) != 0) return nullptr;
+  const pid_t pid = fork();
+  if (pid == 0) {
+    dup2(out[1], STDOUT_FILENO);
+    close(out[0]);
+    close(out[1]);
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(cape.c_str(), argv.data());
+    _exit(127);
+  }
+  close(out[1]);
+  std::string text;
+  char buf[4096];
+  for (ssize_t n; (n = read(out[0], buf, sizeof buf)) > 0;)
+    text.append(buf, static_cast<size_t>(n));
+  close(out[0]);
+  int status = 0;
+  if (pid > 0) waitpid(pid, &status, 0);
+  const auto j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
+  if (j.is_discarded() || !j.contains("median_ms")) {
+    fmt::print(stderr, "perception_bench: CAPE on {}: {}\n", file,
+               j.is_object() && j.contains("error") ? j["error"].get<std::string>() : text);
+    return nullptr;
+  }
+  return j;
+}
+
+// One cloud's row: afford's timings and stage split, CAPE's (real scans, with --cape), PCL's.
+struct Row {
+  Stats afford;
+  double cape_ms = 0;  // 0: not run
+  std::string cells;   // the table's cells after the size, joined with " | "
+};
+
+Row bench_one(const Input& in, int repeat, int pcl_repeat, bool region_growing,
+              const std::string& cape) {
+  per::Segmenter seg;
+  std::vector<double> t, t_grow, t_refine, t_hulls, t_cyl;
+  per::SegmentationResult r;
+  for (int k = 0; k < repeat; ++k) {
+    r = seg.segment(in.cloud, in.up);
+    t.push_back(r.timing.total);
+    t_grow.push_back(r.timing.prepare + r.timing.cells + r.timing.grow);
+    t_refine.push_back(r.timing.refine);
+    t_hulls.push_back(r.timing.hulls);
+    t_cyl.push_back(r.timing.cylinders);
+  }
+  Row row;
+  row.afford = stats(t);
+  int np = 0, nc = 0;
+  for (const auto& p : r.primitives) (p.type == per::PrimitiveType::plane ? np : nc)++;
+  std::string cape_cells = "- | - | -";
+  if (!cape.empty() && !in.path.empty()) {
+    if (const auto j = run_cape(cape, in.path, in.up, repeat); !j.is_null()) {
+      row.cape_ms = j["median_ms"].get<double>();
+      cape_cells =
+          fmt::format("{:.2f} | {:.1f}x | {} / {}", row.cape_ms, row.afford.median / row.cape_ms,
+                      j["planes"].size(), j["cylinders"].size());
+    }
+  }
+  const auto pc = to_pcl(in.cloud);
+  std::vector<double> tp;
+  for (int k = 0; k < pcl_repeat; ++k) tp.push_back(time_ms([&] { pcl_organized_planes(pc); }));
+  const int pcl_planes = pcl_organized_planes(pc);
+  std::string rg = "- | -";
+  if (region_growing) {
+    std::pair<int, int> counts;
+    const double ms = time_ms([&] { counts = pcl_region_growing(pc); });
+    rg = fmt::format("{:.0f} | {} / {}", ms, counts.first, counts.second);
+  }
+  row.cells = fmt::format(
+      "{:.1f} | {:.1f} | {} / {} | {:.1f} / {:.1f} / {:.1f} / {:.1f} | {} | {:.1f} | {} | {}",
+      row.afford.median, row.afford.p95, np, nc, stats(t_grow).median, stats(t_refine).median,
+      stats(t_hulls).median, stats(t_cyl).median, cape_cells, stats(tp).median, pcl_planes, rg);
+  return row;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -217,6 +317,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--no-region-growing", no_rg,
                "skip PCL's region growing + RANSAC pipeline (seconds per cloud)");
+  std::string cape;
+  app.add_option("--cape", cape, "CAPE's cape_pcd harness, run on each real scan in the same run")
+      ->check(CLI::ExistingFile);
   CLI11_PARSE(app, argc, argv);
 
   std::vector<Input> inputs;
@@ -249,54 +352,32 @@ int main(int argc, char** argv) {
   for (const auto& [f, up] : real ? scans : decltype(scans){}) {
     Input in;
     in.name = f;
-    in.cloud = per::load_cloud(std::string(real) + "/pointclouds/" + f);
+    in.path = std::string(real) + "/pointclouds/" + f;
+    in.cloud = per::load_cloud(in.path);
     in.up = up;
     inputs.push_back(std::move(in));
   }
 
   fmt::print(
       "| cloud | size | afford median (ms) | afford p95 (ms) | planes / cylinders | stage medians: "
-      "cells+grow / refine / hulls / cylinders (ms) | PCL OMPS planes median (ms) | planes | PCL "
-      "RG + RANSAC (ms) | planes / cylinders |\n");
-  fmt::print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
-  std::vector<double> all_medians_scenes, all_medians_real;
+      "cells+grow / refine / hulls / cylinders (ms) | CAPE median (ms) | afford / CAPE | CAPE "
+      "planes / cylinders | PCL OMPS planes median (ms) | planes | PCL RG + RANSAC (ms) | planes / "
+      "cylinders |\n");
+  constexpr int kColumns = 13;
+  fmt::print("|");
+  for (int k = 0; k < kColumns; ++k) fmt::print(" --- |");
+  fmt::print("\n");
+  std::vector<double> all_medians_scenes, all_medians_real, ratios;
   for (const auto& in : inputs) {
-    per::Segmenter seg;
-    std::vector<double> t, t_grow, t_refine, t_hulls, t_cyl;
-    per::SegmentationResult r;
-    for (int k = 0; k < repeat; ++k) {
-      r = seg.segment(in.cloud, in.up);
-      t.push_back(r.timing.total);
-      t_grow.push_back(r.timing.prepare + r.timing.cells + r.timing.grow);
-      t_refine.push_back(r.timing.refine);
-      t_hulls.push_back(r.timing.hulls);
-      t_cyl.push_back(r.timing.cylinders);
-    }
-    int np = 0, nc = 0;
-    for (const auto& p : r.primitives) (p.type == per::PrimitiveType::plane ? np : nc)++;
-    const auto pc = to_pcl(in.cloud);
-    std::vector<double> tp;
-    int pcl_planes = 0;
-    for (int k = 0; k < pcl_repeat; ++k) tp.push_back(time_ms([&] { pcl_organized_planes(pc); }));
-    pcl_planes = pcl_organized_planes(pc);
-    std::string rg = "-", rg_counts = "-";
-    if (!no_rg) {
-      std::pair<int, int> counts;
-      const double ms = time_ms([&] { counts = pcl_region_growing(pc); });
-      rg = fmt::format("{:.0f}", ms);
-      rg_counts = fmt::format("{} / {}", counts.first, counts.second);
-    }
-    const Stats s = stats(t);
-    (in.name.find(".pcd") == std::string::npos ? all_medians_scenes : all_medians_real)
-        .push_back(s.median);
-    fmt::print(
-        "| {} | {}x{} | {:.1f} | {:.1f} | {} / {} | {:.1f} / {:.1f} / {:.1f} / {:.1f} | {:.1f} | "
-        "{} | {} | {} |\n",
-        in.name, in.cloud.width, in.cloud.height, s.median, s.p95, np, nc, stats(t_grow).median,
-        stats(t_refine).median, stats(t_hulls).median, stats(t_cyl).median, stats(tp).median,
-        pcl_planes, rg, rg_counts);
+    const Row row = bench_one(in, repeat, pcl_repeat, !no_rg, cape);
+    (in.path.empty() ? all_medians_scenes : all_medians_real).push_back(row.afford.median);
+    if (row.cape_ms > 0) ratios.push_back(row.afford.median / row.cape_ms);
+    fmt::print("| {} | {}x{} | {} |\n", in.name, in.cloud.width, in.cloud.height, row.cells);
     std::fflush(stdout);
   }
+  if (!ratios.empty())
+    fmt::print("\nafford / CAPE, median over the scans CAPE takes: {:.1f}x\n",
+               stats(ratios).median);
   fmt::print("\nmedian of the medians: scenes {:.1f} ms, real scans {:.1f} ms\n",
              stats(all_medians_scenes).median, stats(all_medians_real).median);
   return 0;

@@ -161,6 +161,11 @@ afford_test(head_scan_test integration SOURCES perception/head_scan_test.cpp
 target_compile_definitions(head_scan_test PRIVATE AFFORD_SCENES_DIR="${AFFORD_SCENES_DIR}")
 afford_test(perception_realdata_test unit SOURCES perception/perception_realdata_test.cpp LIBS afford_perception
             TIMEOUT 300)
+# The labelled scans' per-point labels are read with PCL (afford's loader keeps x, y, z only).
+find_package(PCL 1.13 REQUIRED COMPONENTS common io)
+afford_test(cylinder_precision_test unit SOURCES perception/cylinder_precision_test.cpp
+            LIBS afford_perception fmt::fmt pcl_common pcl_io TIMEOUT 300)
+target_include_directories(cylinder_precision_test SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 afford_test(perception_input_test unit SOURCES perception/perception_input_test.cpp
             LIBS afford_scene_accuracy afford_perception afford_sim afford_util)
 target_compile_definitions(perception_input_test PRIVATE AFFORD_SCENES_DIR="${AFFORD_SCENES_DIR}")

@@ -45,6 +45,15 @@ constexpr double kStripElongation = 4.0;  // a strip: long side >= 4 x short sid
 constexpr double kStripWidthM = 0.1;      // ... and at most 10 cm wide
 constexpr double kStripFit = 1.1;         // RMS ratio cylinder / plane allowed on a strip
 constexpr double kBetterFit = 1.0;  // RMS ratio cylinder / plane on a tentative plane's points
+// A fold (a box's edge, which the sensor rounds) is two planes: each of two planes split at some
+// angle around the axis holds this share of the inliers at least.
+constexpr double kMinFoldShare = 0.15;
+// ... and the test applies from a radius of this many noise sigmas: below, the arc departs from
+// two planes by less than the noise (a post or a can 2 m away), and only its shape keeps it.
+constexpr double kFoldTestSigmas = 8.0;
+// A ray's far crossing of the cylinder (its inside) is taken only where the two crossings are
+// this many noise sigmas apart.
+constexpr double kInsideChordSigmas = 6.0;
 
 struct Model {
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
@@ -151,7 +160,14 @@ double range_residual(const Model& m, const Eigen::Vector3d& vp, const Eigen::Ve
     const double t = -B / (2.0 * A);  // closest approach of the ray to the axis
     return ((o_p + t * u_p).norm() - m.r) / sigma;
   }
-  const double t_hit = (-B - std::sqrt(disc)) / (2.0 * A);
+  // The nearer crossing is the outside seen from outside; the farther one the inside of an open
+  // container (a mug's inner wall seen over its rim): the observed range picks which.
+  const double t_in = (-B - std::sqrt(disc)) / (2.0 * A),
+               t_out = (-B + std::sqrt(disc)) / (2.0 * A);
+  // Only where the two are far apart in noise: near the silhouette noise alone flips the choice.
+  const bool inside =
+      std::abs(t_obs - t_out) < std::abs(t_obs - t_in) && t_out - t_in > kInsideChordSigmas * sigma;
+  const double t_hit = inside ? t_out : t_in;
   return (t_obs - t_hit) / sigma;
 }
 
@@ -218,6 +234,21 @@ struct PlaneVerdict {
 // The band around a cylinder a sub-grid point counts as an inlier in (m).
 double band(const Point& q) {
   return std::clamp(2.0 * q.sigma, 0.003, 0.02);
+}
+
+// The bin of the circumference of a point at (along_x, along_y) from the axis in the cylinder's
+// frame (x towards the sensor).
+int arc_bin(double along_x, double along_y) {
+  const double ang = std::atan2(along_y, along_x);
+  return std::clamp(static_cast<int>((ang + std::numbers::pi) / (2 * std::numbers::pi) * kArcBins),
+                    0, kArcBins - 1);
+}
+
+// The RMS distance of points to their best plane, from their moments.
+double plane_rms(const Moments& m) {
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+  es.computeDirect(m.covariance(), Eigen::EigenvaluesOnly);
+  return std::sqrt(std::max(0.0, es.eigenvalues()[0]));
 }
 
 // Along the line of sight a cylinder is barely observable (and strips seen in depth look like one).
@@ -663,6 +694,7 @@ class CylinderSearch {
     return prim.length_m >= std::max(P_.min_cylinder_length_m, m.r) &&
            prim.arc_deg >= P_.min_arc_deg && prim.rms_m <= 2.0 * P_.sigma(mean_range) + 0.002 &&
            on_plane <= static_cast<int>(q.size()) / 2 && !flat(m, in, prim, mean_range) &&
+           !fold(m, in, prim, mean_range) &&
            (planes.took_plane ||
             unexplained - on_plane >=
                 static_cast<int>(kMinUnexplained * static_cast<double>(q.size()))) &&
@@ -698,10 +730,7 @@ class CylinderSearch {
       ts.push_back(v.dot(a));
       const double e = m.residual(p);
       sq += e * e;
-      const double ang = std::atan2(v.dot(y), v.dot(x));
-      ++bins[std::clamp(
-          static_cast<int>((ang + std::numbers::pi) / (2 * std::numbers::pi) * kArcBins), 0,
-          kArcBins - 1)];
+      ++bins[arc_bin(v.dot(x), v.dot(y))];
     }
     std::sort(ts.begin(), ts.end());
     const double t_lo = ts[ts.size() * 2 / 100], t_hi = ts[ts.size() * 98 / 100];
@@ -776,6 +805,32 @@ class CylinderSearch {
       }
     }
     return beside > 0 && 2 * beside_nearer > beside;
+  }
+
+  // A box's edge fits a cylinder of about its own size within the noise. The inliers split by
+  // their angle around the axis at each bin boundary: a fold when some two planes, one each side,
+  // fit them with an RMS below min_fold_rms_ratio times the cylinder's. Thinner cylinders (below
+  // kFoldTestSigmas) cannot be told from a fold by their residuals and are kept.
+  bool fold(const Model& m, const Inliers& in, const Primitive& prim, double mean_range) const {
+    if (m.r < kFoldTestSigmas * P_.sigma(mean_range)) return false;
+    Moments bins[kArcBins], total;
+    const Eigen::Vector3d x = prim.X_SP.linear().col(0), y = prim.X_SP.linear().col(1);
+    for (const auto& p : in.points) {
+      const Eigen::Vector3d v = p - prim.axis_point_S;
+      bins[arc_bin(v.dot(x), v.dot(y))].add(p - prim.centroid_S);
+    }
+    for (const auto& b : bins) total.add(b);
+    const double min_side = kMinFoldShare * total.n;
+    Moments left;
+    double best_sq = std::numeric_limits<double>::infinity();
+    for (int k = 0; k + 1 < kArcBins; ++k) {
+      left.add(bins[k]);
+      const Moments right{total.n - left.n, total.s - left.s, total.ss - left.ss};
+      if (left.n < min_side || right.n < min_side) continue;
+      const double l = plane_rms(left), r = plane_rms(right);
+      best_sq = std::min(best_sq, (left.n * l * l + right.n * r * r) / total.n);
+    }
+    return std::sqrt(best_sq) < P_.min_fold_rms_ratio * prim.rms_m;
   }
 
   // A plane that fits as well makes a wide, flat "cylinder" a plane; only thin cylinders (radius

@@ -77,6 +77,10 @@ SegmentationParams declare_segmentation_params(Parameters& p, SegmentationChange
         10000000);
   real("min_arc_deg", &S::min_arc_deg, "inliers must cover this much of the circumference (deg)", 0,
        360);
+  real("min_fold_rms_ratio", &S::min_fold_rms_ratio,
+       "a cylinder is refused when two planes fit its inliers below this times its RMS: higher = "
+       "fewer false cylinders, more missed",
+       0, 10);
   count("ransac_iterations", &S::ransac_iterations, "cylinder hypotheses per search", 1, 100000);
   count("max_cylinders", &S::max_cylinders, "most cylinders per frame", 0, 10000);
   real("orientation_tolerance_deg", &S::orientation_tolerance_deg,

@@ -29,23 +29,6 @@ double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-/// Sums of points and their outer products: the plane fit of any union of point sets.
-struct Moments {
-  double n = 0;
-  Eigen::Vector3d s = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d ss = Eigen::Matrix3d::Zero();
-  void add(const Eigen::Vector3d& p) {
-    n += 1;
-    s += p;
-    ss.noalias() += p * p.transpose();
-  }
-  void add(const Moments& o) {
-    n += o.n;
-    s += o.s;
-    ss += o.ss;
-  }
-};
-
 struct PlaneFit {
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
@@ -58,7 +41,7 @@ struct PlaneFit {
 PlaneFit fit(const Moments& m, bool accurate) {
   PlaneFit f;
   f.centroid = m.s / m.n;
-  const Eigen::Matrix3d C = m.ss / m.n - f.centroid * f.centroid.transpose();
+  const Eigen::Matrix3d C = m.covariance();
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
   if (accurate) {
     es.compute(C);

@@ -56,7 +56,13 @@ struct SegmentationParams {
   double max_radius_m = 0.25;
   int min_cylinder_points = 120;  ///< inliers at full resolution
   double min_cylinder_length_m = 0.04;
-  double min_arc_deg = 50.0;    ///< the inliers must cover this much of the circumference
+  double min_arc_deg = 50.0;  ///< the inliers must cover this much of the circumference
+  /// The precision/recall trade-off of the cylinders. A cylinder fitted to a box's edge (two faces
+  /// and the edge the sensor rounds between them) fits within the noise; it is refused when two
+  /// planes, split at some angle around its axis, fit its inliers with an RMS below this times the
+  /// cylinder's. Higher refuses more false cylinders (box edges, steps, folds) and loses more real
+  /// ones seen over a narrow arc; lower keeps both; 0 turns the check off.
+  double min_fold_rms_ratio = 1.0;
   int ransac_iterations = 150;  ///< per cylinder search in one connected component
   int max_cylinders = 30;
   uint64_t seed = 1;  ///< RANSAC stream (results are deterministic for a seed)
