@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <fmt/format.h>
@@ -223,27 +224,32 @@ nlohmann::json run_cape(const std::string& cape, const std::string& file, const 
                                          "--up",
                                          fmt::format("{},{},{}", up.x(), up.y(), up.z()),
                                          file};
-  int out[2];
-  if (pipe(out) != 0) return nullptr;
+  // The pipe's two ends, closed on every path.
+  struct Fd {
+    int fd = -1;
+    ~Fd() {
+      if (fd >= 0) close(fd);
+    }
+  } read_end, write_end;
+  int ends[2];
+  if (pipe(ends) != 0) return nullptr;
+  read_end.fd = ends[0];
+  write_end.fd = ends[1];
   const pid_t pid = fork();
   if (pid == 0) {
-    dup2(out[1], STDOUT_FILENO);
-    close(out[0]);
-    close(out[1]);
+    dup2(write_end.fd, STDOUT_FILENO);
     std::vector<char*> argv;
     for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
     execv(cape.c_str(), argv.data());
     _exit(127);
   }
-  close(out[1]);
+  close(std::exchange(write_end.fd, -1));  // so that the read ends when the child exits
   std::string text;
   char buf[4096];
-  for (ssize_t n; (n = read(out[0], buf, sizeof buf)) > 0;)
+  for (ssize_t n; (n = read(read_end.fd, buf, sizeof buf)) > 0;)
     text.append(buf, static_cast<size_t>(n));
-  close(out[0]);
-  int status = 0;
-  if (pid > 0) waitpid(pid, &status, 0);
+  if (pid > 0) waitpid(pid, nullptr, 0);
   const auto j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (j.is_discarded() || !j.contains("median_ms")) {
     fmt::print(stderr, "perception_bench: CAPE on {}: {}\n", file,
@@ -256,8 +262,8 @@ nlohmann::json run_cape(const std::string& cape, const std::string& file, const 
 // One cloud's row: afford's timings and stage split, CAPE's (real scans, with --cape), PCL's.
 struct Row {
   Stats afford;
-  double cape_ms = 0;  // 0: not run
-  std::string cells;   // the table's cells after the size, joined with " | "
+  double cape_ratio = 0;  // afford's median / CAPE's; 0: CAPE not run
+  std::string cells;      // the table's cells after the size, joined with " | "
 };
 
 Row bench_one(const Input& in, int repeat, int pcl_repeat, bool region_growing,
@@ -280,10 +286,10 @@ Row bench_one(const Input& in, int repeat, int pcl_repeat, bool region_growing,
   std::string cape_cells = "- | - | -";
   if (!cape.empty() && !in.path.empty()) {
     if (const auto j = run_cape(cape, in.path, in.up, repeat); !j.is_null()) {
-      row.cape_ms = j["median_ms"].get<double>();
-      cape_cells =
-          fmt::format("{:.2f} | {:.1f}x | {} / {}", row.cape_ms, row.afford.median / row.cape_ms,
-                      j["planes"].size(), j["cylinders"].size());
+      const double cape_ms = j["median_ms"].get<double>();
+      row.cape_ratio = row.afford.median / cape_ms;
+      cape_cells = fmt::format("{:.2f} | {:.1f}x | {} / {}", cape_ms, row.cape_ratio,
+                               j["planes"].size(), j["cylinders"].size());
     }
   }
   const auto pc = to_pcl(in.cloud);
@@ -371,7 +377,7 @@ int main(int argc, char** argv) {
   for (const auto& in : inputs) {
     const Row row = bench_one(in, repeat, pcl_repeat, !no_rg, cape);
     (in.path.empty() ? all_medians_scenes : all_medians_real).push_back(row.afford.median);
-    if (row.cape_ms > 0) ratios.push_back(row.afford.median / row.cape_ms);
+    if (row.cape_ratio > 0) ratios.push_back(row.cape_ratio);
     fmt::print("| {} | {}x{} | {} |\n", in.name, in.cloud.width, in.cloud.height, row.cells);
     std::fflush(stdout);
   }
