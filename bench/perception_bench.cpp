@@ -43,6 +43,8 @@
 #include <afford/sim/raycast.hpp>
 #include <afford/sim/scene.hpp>
 
+#include "real_scans.hpp"
+
 namespace {
 
 namespace per = afford::perception;
@@ -341,26 +343,17 @@ int main(int argc, char** argv) {
       inputs.push_back(std::move(in));
     }
   }
-  const std::vector<std::pair<std::string, Eigen::Vector3d>> scans = {
-      {"table_scene_mug_stereo_textured.pcd", {0.016, -0.838, -0.546}},
-      {"milk_cartoon_all_small_clorox.pcd", {0.006, -0.821, -0.570}},
-      {"office1.pcd", {-0.078, -0.997, 0.008}},
-      {"region_growing_rgb_tutorial.pcd", {0.068, -0.845, -0.530}},
-      {"mOSD_test33.pcd", {0.004, -0.829, -0.560}},
-      {"mOSD_test50.pcd", {-0.001, -0.803, -0.597}},
-      {"stairs_kinect2_0000_cloud.pcd", {-1, 0, 0}},
-      {"stairs_kinect2_0001_cloud.pcd", {-1, 0, 0}},
-      {"stairs_kinect_1347691665.301914845.pcd", {0.053, -0.621, -0.782}}};
   if (!real)
     fmt::print(stderr,
                "perception_bench: AFFORD_TEST_DATA is not set: the shipped scenes only "
                "(the real scans: bash scripts/fetch-test-data.sh)\n");
-  for (const auto& [f, up] : real ? scans : decltype(scans){}) {
+  for (const auto& scan :
+       real ? afford::testing::real_scans_up() : std::vector<afford::testing::RealScanUp>{}) {
     Input in;
-    in.name = f;
-    in.path = std::string(real) + "/pointclouds/" + f;
+    in.name = scan.file;
+    in.path = std::string(real) + "/pointclouds/" + in.name;
     in.cloud = per::load_cloud(in.path);
-    in.up = up;
+    in.up = scan.up;
     inputs.push_back(std::move(in));
   }
 

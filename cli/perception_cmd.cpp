@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <memory>
 
@@ -18,6 +19,7 @@
 #include <afford/core/json_introspection.hpp>
 #include <afford/msg/affordances_traits.hpp>
 #include <afford/msg/perception_traits.hpp>
+#include <afford/perception/gravity.hpp>
 #include <afford/perception/io.hpp>
 #include <afford/perception/messages.hpp>
 #include <afford/perception/params.hpp>
@@ -41,7 +43,7 @@ namespace aff = afford::affordances;
 struct PerceiveOptions {
   std::string file, params;
   std::vector<std::string> sets;
-  std::vector<double> gravity;
+  std::vector<std::string> gravity;  // x,y,z or auto
   bool json = false, timing = false;
   // --affordances
   bool affordances = false;
@@ -89,16 +91,53 @@ void print_hypotheses(const std::vector<aff::Hypothesis>& hs) {
   }
 }
 
-Eigen::Vector3d up_from_gravity(const std::vector<double>& g) {
-  if (g.empty()) return Eigen::Vector3d(0, -1, 0);  // optical frame: y points down
-  if (g.size() != 3) throw std::invalid_argument("--gravity takes x,y,z");
-  const Eigen::Vector3d v(g[0], g[1], g[2]);
+// --gravity x,y,z: "up" is against it.
+Eigen::Vector3d up_from_gravity(const std::vector<std::string>& text) {
+  if (text.size() != 3) throw std::invalid_argument("--gravity takes x,y,z or auto");
+  Eigen::Vector3d g;
+  for (int k = 0; k < 3; ++k) {
+    const std::string& t = text[static_cast<size_t>(k)];
+    char* end = nullptr;
+    g[k] = std::strtod(t.c_str(), &end);
+    if (t.empty() || *end != '\0')
+      throw std::invalid_argument(fmt::format("--gravity: '{}' is not a number", t));
+  }
   // stableNorm: the plain norm of (1e308, 1e308, 0) overflows, and "up" came out (0, 0, 0).
-  if (!v.allFinite() || !(v.stableNorm() > 1e-9)) {
+  if (!g.allFinite() || !(g.stableNorm() > 1e-9)) {
     throw per::InputError(
         fmt::format("gravity ({}, {}, {}) is zero or not finite", g[0], g[1], g[2]));
   }
-  return -v.stableNormalized();
+  return -g.stableNormalized();
+}
+
+// "Up" in the file's frame: from --gravity, from the scene (auto), or the optical frame's -y; what
+// was assumed goes to stderr, since a wrong guess turns the floor into a wall.
+Eigen::Vector3d up_for(const PerceiveOptions& o, const per::Cloud& cloud,
+                       const per::SegmentationParams& sp) {
+  const bool automatic = o.gravity.size() == 1 && o.gravity[0] == "auto";
+  if (!o.gravity.empty() && !automatic) return up_from_gravity(o.gravity);
+  if (!automatic) {
+    fmt::print(stderr,
+               "{}: no --gravity given (the file has no IMU data): gravity taken as 0,1,0, the "
+               "optical frame of an upright camera (y down); --gravity auto estimates it\n",
+               o.file);
+    return Eigen::Vector3d(0, -1, 0);
+  }
+  const per::UpEstimate e = per::estimate_up(cloud, sp);
+  if (!e.from_scene) {
+    fmt::print(stderr,
+               "{}: --gravity auto: no support surface (a floor or table top holding 5 % of the "
+               "points) faces the camera within {:.0f} deg of its -y: gravity taken as 0,1,0 (an "
+               "upright camera's y); give --gravity\n",
+               o.file, per::kMaxCameraTiltDeg);
+    return e.up_S;
+  }
+  fmt::print(stderr,
+             "{}: --gravity auto: gravity taken as {:.3f},{:.3f},{:.3f}: against the normal of {} "
+             "parallel support plane(s) ({:.2f} m2, {} points), {:.1f} deg from the optical y\n",
+             o.file, -e.up_S.x(), -e.up_S.y(), -e.up_S.z(), e.planes, e.area_m2, e.inliers,
+             e.tilt_deg);
+  return e.up_S;
 }
 
 void print_human(const per::SegmentationResult& r, const per::Cloud& c, bool timing) {
@@ -137,14 +176,8 @@ int perceive(const PerceiveOptions& o) {
   Parameters params = Parameters::load(o.params, o.sets);
   const per::SegmentationParams sp = per::declare_segmentation_params(params);
   params.check_unknown();
-  const Eigen::Vector3d up = up_from_gravity(o.gravity);
-  // PCD/PLY files carry no IMU data: a wrong guess turns the floor into a wall, so say it.
-  if (o.gravity.empty())
-    fmt::print(stderr,
-               "{}: no --gravity given (the file has no IMU data): gravity taken as 0,1,0, the "
-               "optical frame of an upright camera (y down)\n",
-               o.file);
   const per::Cloud cloud = per::load_cloud(o.file);
+  const Eigen::Vector3d up = up_for(o, cloud, sp);
   per::Segmenter seg(sp);
   const auto r = seg.segment(cloud, up);
   std::vector<aff::Hypothesis> hs;
@@ -229,9 +262,10 @@ void add_perception_commands(CLI::App& app, int& rc) {
                                 "segment a point cloud file (PCD/PLY) into planes and cylinders");
   pc->add_option("file", po->file, "point cloud file")->required();
   pc->add_option("--gravity", po->gravity,
-                 "gravity in the file's frame x,y,z (default 0,1,0: optical frame)")
+                 "gravity in the file's frame x,y,z, or auto: from the scene's support surfaces "
+                 "(default 0,1,0: an upright camera's optical frame)")
       ->delimiter(',')
-      ->expected(3);
+      ->expected(1, 3);
   pc->add_option("--params", po->params, "YAML file of segmentation.* parameters");
   pc->add_option("--set", po->sets, "override a parameter: segmentation.key=value");
   pc->add_flag("--json", po->json, "print the Primitives message as JSON");

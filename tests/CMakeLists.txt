@@ -166,6 +166,11 @@ find_package(PCL 1.13 REQUIRED COMPONENTS common io)
 afford_test(cylinder_precision_test unit SOURCES perception/cylinder_precision_test.cpp
             LIBS afford_perception fmt::fmt pcl_common pcl_io TIMEOUT 300)
 target_include_directories(cylinder_precision_test SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_include_directories(cylinder_precision_test PRIVATE data)
+afford_test(gravity_estimate_test unit SOURCES perception/gravity_estimate_test.cpp
+            LIBS afford_scene_accuracy afford_perception fmt::fmt TIMEOUT 300)
+target_compile_definitions(gravity_estimate_test PRIVATE AFFORD_SCENES_DIR="${AFFORD_SCENES_DIR}")
+target_include_directories(gravity_estimate_test PRIVATE data)
 afford_test(perception_input_test unit SOURCES perception/perception_input_test.cpp
             LIBS afford_scene_accuracy afford_perception afford_sim afford_util)
 target_compile_definitions(perception_input_test PRIVATE AFFORD_SCENES_DIR="${AFFORD_SCENES_DIR}")

@@ -4,7 +4,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(PCL 1.13 REQUIRED COMPONENTS common io filters)
 find_package(Boost REQUIRED)
 
-add_library(afford_perception STATIC src/segmentation.cpp src/cylinders.cpp src/outline.cpp src/io.cpp
+add_library(afford_perception STATIC src/segmentation.cpp src/cylinders.cpp src/gravity.cpp src/outline.cpp src/io.cpp
                                      src/cloud_headers.cpp
                                      src/organize.cpp src/params.cpp)
 target_include_directories(afford_perception PUBLIC include)

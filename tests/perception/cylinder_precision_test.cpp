@@ -21,6 +21,7 @@
 #include <afford/perception/io.hpp>
 #include <afford/perception/segmentation.hpp>
 
+#include "real_scans.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -43,7 +44,6 @@ struct Expected {
 
 struct LabelledScan {
   const char* file;
-  Eigen::Vector3d up;  // tests/data/README.md
   std::vector<Object> objects;
   Expected expected;
 };
@@ -51,7 +51,6 @@ struct LabelledScan {
 const std::vector<LabelledScan>& labelled_scans() {
   static const std::vector<LabelledScan> scans = {
       {"mOSD_test33.pcd",
-       {0.004, -0.829, -0.560},
        {{{1}, Shape::table, "table"},
         {{20}, Shape::cylinder, "round biscuit tin, standing"},
         {{30}, Shape::cylinder, "Pringles can, standing"},
@@ -59,7 +58,6 @@ const std::vector<LabelledScan>& labelled_scans() {
         {{50, 51}, Shape::cylinder, "mug (outside, inside)"}},
        {0, 3}},
       {"mOSD_test50.pcd",
-       {-0.001, -0.803, -0.597},
        {{{1, 2}, Shape::table, "table (and the part seen under the can)"},
         {{20}, Shape::planar, "book"},
         {{30}, Shape::planar, "small box, standing"},
@@ -68,7 +66,7 @@ const std::vector<LabelledScan>& labelled_scans() {
         {{60}, Shape::planar, "cereal box, left"},
         {{70}, Shape::planar, "cereal box, behind"},
         {{80}, Shape::cylinder, "Pringles can, lying across the boxes"}},
-       {1, 2}}};
+       {0, 2}}};
   return scans;
 }
 
@@ -95,7 +93,8 @@ std::optional<Score> score(const LabelledScan& s, const per::SegmentationParams&
   if (pcl::io::loadPCDFile(*path, labelled) != 0) ADD_FAILURE() << "cannot read " << *path;
   const per::Cloud cloud = per::load_cloud(*path);
   EXPECT_EQ(labelled.size(), cloud.size());
-  const per::SegmentationResult r = per::Segmenter(params).segment(cloud, s.up.normalized());
+  const per::SegmentationResult r =
+      per::Segmenter(params).segment(cloud, afford::testing::real_scan_up(s.file).normalized());
   // Per primitive: its inlier pixels by ground-truth object.
   std::map<int, std::map<const Object*, int>> pixels;
   for (size_t i = 0; i < r.labels.size() && i < labelled.size(); ++i) {
@@ -140,8 +139,7 @@ TEST(CylinderPrecision, PrecisionAndRecallOnTheLabelledScans) {
                 precision, sc->true_positives, reported, recall, sc->cylinders_found,
                 sc->cylinders_total, sc->report.c_str());
     // Measured with min_fold_rms_ratio 1 (the default): test33 3 of 3 true (was 2 of 2), test50 2
-    // of 3 (was 2 of 7: five cylinders on box edges). Issue 22 asks for none false: test50's one
-    // left lies on the cereal box behind the others, seen only partly under the lying can.
+    // of 2 (was 2 of 7: four cylinders on box edges, one on the corner of the cereal box behind).
     const Expected& e = s.expected;
     EXPECT_LE(sc->false_positives, e.max_false) << s.file << "\n" << sc->report;
     EXPECT_GE(sc->cylinders_found, e.min_found) << s.file << "\n" << sc->report;
@@ -164,35 +162,37 @@ TEST(CylinderPrecision, TheFoldRatioTradesPrecisionForRecall) {
   }
 }
 
-// The mug scene (one mug on a table): the mug is found, standing, and no cylinder lies on the table
-// top. Measured: 5 cylinders, 4 of them on the mug (its front, flattened by the stereo matching,
-// fits r 0.079 m tilted 15 deg; both sides together r 0.046 m vertical; the handle; the inside)
-// and one 2.2 m away in the clutter behind. Issue 22 asks for the mug alone: not yet.
-TEST(CylinderPrecision, TheMugSceneGivesTheMugAndNoCylinderOnTheTable) {
+// The mug scene (one mug on a table) gives the mug and only it: standing, its radius, and no
+// cylinder on the table top. Before the parts of one object were merged it gave 5: the mug's front
+// (flattened by the stereo matching: r 0.079 m, tilted 15 deg), both sides together, its inside,
+// its handle, and one 2.2 m away in the clutter behind (r 0.013 m, 1.6 noise sigmas, 0.1 m long).
+TEST(CylinderPrecision, TheMugSceneGivesTheMugAndOnlyIt) {
   const auto path = afford::testing::test_data("pointclouds/table_scene_mug_stereo_textured.pcd");
   if (!path) GTEST_SKIP() << "no test data";
   const per::Cloud cloud = per::load_cloud(*path);
-  const auto r =
-      per::Segmenter().segment(cloud, Eigen::Vector3d(0.016, -0.838, -0.546).normalized());
+  const auto r = per::Segmenter().segment(
+      cloud, afford::testing::real_scan_up("table_scene_mug_stereo_textured.pcd").normalized());
   ASSERT_FALSE(r.primitives.empty());
   const per::Primitive& table = r.primitives[0];  // the largest plane
   ASSERT_EQ(table.type, per::PrimitiveType::plane);
   std::string report;
-  int mugs = 0, on_table = 0;
+  int cylinders = 0, mugs = 0, on_table = 0;
   for (const auto& p : r.primitives) {
     if (p.type != per::PrimitiveType::cylinder) continue;
+    ++cylinders;
     report += fmt::format("  #{} r {:.3f} m at ({:.2f}, {:.2f}, {:.2f}), {:.0f} deg to up\n", p.id,
                           p.radius_m, p.centroid_S.x(), p.centroid_S.y(), p.centroid_S.z(),
                           p.angle_to_up_deg);
-    // The mug: r ~ 4.5 cm (its sides), standing 0.75 m from the camera.
-    mugs += p.radius_m > 0.03 && p.radius_m < 0.06 && p.angle_to_up_deg < 10.0 &&
+    // The mug: a mug is 6-10 cm across; this one stands 0.75 m from the camera.
+    mugs += p.radius_m > 0.03 && p.radius_m < 0.05 && p.angle_to_up_deg < 10.0 &&
             p.centroid_S.norm() < 1.0;
     // Lying in the table top: its axis within the table's noise band, nearly parallel to it.
     const double height_m = table.normal_S.dot(p.axis_point_S) + table.offset_m;
     on_table += std::abs(height_m) < 0.01 && std::abs(table.normal_S.dot(p.axis_S)) < 0.2;
   }
   std::printf("mug scene cylinders:\n%s", report.c_str());
-  EXPECT_GE(mugs, 1) << report;
+  EXPECT_EQ(cylinders, 1) << report;
+  EXPECT_EQ(mugs, 1) << report;
   EXPECT_EQ(on_table, 0) << report;
 }
 

@@ -25,6 +25,22 @@ assert ("PRIMITIVE_CYLINDER", "GRAVITY_VERTICAL") in kinds, kinds     # can, mug
 plane = next(p for p in prims if p["type"] == "PRIMITIVE_PLANE")
 assert len(plane["coefficients"]) == 4 and len(plane["hull"]) >= 3 and plane["area"] > 0, plane
 PY
+# --gravity auto: the table top's normal, printed; the same classes as with the true gravity.
+auto_err=$("$bin/afford" perceive "$tmp/table.pcd" --gravity auto --json 2>&1 >"$tmp/auto.json")
+echo "$auto_err" | grep -q -- "--gravity auto: gravity taken as .* support plane" ||
+  fail "--gravity auto did not say what it took: $auto_err"
+python3 - "$g" "$auto_err" "$tmp/auto.json" <<'PY'
+import json, math, re, sys
+truth = [float(v) for v in sys.argv[1].split(",")]
+took = [float(v) for v in re.search(r"taken as ([-0-9.]+),([-0-9.]+),([-0-9.]+)", sys.argv[2]).groups()]
+cos = sum(a * b for a, b in zip(truth, took)) / math.hypot(*truth) / math.hypot(*took)
+assert math.degrees(math.acos(min(1.0, cos))) < 1.0, (truth, took)
+kinds = [p["gravity_relation"] for p in json.load(open(sys.argv[3]))["primitives"]]
+assert "GRAVITY_HORIZONTAL_UP" in kinds and "GRAVITY_VERTICAL" in kinds, kinds
+PY
+expect_2() { set +e; "$@" >/dev/null 2>"$tmp/err"; rc=$?; set -e; [ "$rc" -ne 0 ] || fail "exit 0: $*"; }
+expect_2 "$bin/afford" perceive "$tmp/table.pcd" --gravity up
+grep -q "'up' is not a number\|x,y,z or auto" "$tmp/err" || fail "--gravity up: $(cat "$tmp/err")"
 if stairs=$(test_data pointclouds/stairs_kinect_1347691665.301914845.pcd); then
   human=$("$bin/afford" perceive "$stairs" --gravity -0.053,0.621,0.782 --timing)
   echo "$human" | grep -q "horizontal_up" || fail "perceive (ascii .7 PCD): $human"

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <numeric>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
@@ -51,9 +52,27 @@ constexpr double kMinFoldShare = 0.15;
 // ... and the test applies from a radius of this many noise sigmas: below, the arc departs from
 // two planes by less than the noise (a post or a can 2 m away), and only its shape keeps it.
 constexpr double kFoldTestSigmas = 8.0;
+// A corner (three planes) is refused where three planes fit this much better than the fold test
+// asks of two. Three planes follow a true cylinder's arc about as well as it fits itself (measured
+// on the labelled mOSD scans: three-plane RMS 0.95-1.1 times the cylinder's for the cans, the mug
+// and the tube), and a box's corner at half its RMS.
+constexpr double kCornerRmsRatio = 0.6;
 // A ray's far crossing of the cylinder (its inside) is taken only where the two crossings are
 // this many noise sigmas apart.
 constexpr double kInsideChordSigmas = 6.0;
+// Below this many noise sigmas a cylinder's cross-section hides in the noise, and only a long
+// straight run of points (a rail, a post) tells it from a patch of clutter: such a thin cylinder
+// must be this long at least (the scenes' posts are 0.98 m, a chair's leg about 0.4 m).
+constexpr double kThinRadiusSigmas = 2.0;
+constexpr double kMinThinLengthM = 0.3;
+// One object, one cylinder: a cylinder with this share of its inliers inside another's solid
+// (grown by kPartBandSigmas noise sigmas) is a part of the same object. So is one attached to the
+// other (depth continuous across their touching pixels, kMinTouchingPixels of them at least) with
+// that share within its own diameter of the other's surface: a handle.
+constexpr double kPartShare = 0.5;
+constexpr double kPartBandSigmas = 3.0;
+constexpr int kMinTouchingPixels = 10;
+constexpr size_t kMaxPartTestPoints = 500;
 
 struct Model {
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
@@ -225,6 +244,29 @@ struct Inliers {
   std::vector<Eigen::Vector3d> points;
 };
 
+// A cylinder accepted: its model and its inliers.
+struct Found {
+  Model m;
+  Inliers in;
+};
+
+// The inliers of a and b (disjoint: a pixel is one cylinder's), still in row-major order.
+Inliers united(const Inliers& a, const Inliers& b) {
+  Inliers u;
+  u.pixels.reserve(a.pixels.size() + b.pixels.size());
+  u.points.reserve(u.pixels.capacity());
+  size_t i = 0, j = 0;
+  while (i < a.pixels.size() || j < b.pixels.size()) {
+    const bool from_a = j == b.pixels.size() || (i < a.pixels.size() && a.pixels[i] < b.pixels[j]);
+    const Inliers& src = from_a ? a : b;
+    size_t& k = from_a ? i : j;
+    u.pixels.push_back(src.pixels[k]);
+    u.points.push_back(src.points[k]);
+    ++k;
+  }
+  return u;
+}
+
 // How a cylinder's inliers relate to the planes found before it.
 struct PlaneVerdict {
   bool beats_planes = true;  // fits the planes' points it takes better (or is no plane's)
@@ -296,6 +338,7 @@ class CylinderSearch {
       if (found_ >= P_.max_cylinders) break;
       search(k, components[k]);
     }
+    merge_parts();
   }
 
  private:
@@ -651,8 +694,105 @@ class CylinderSearch {
     const int id = static_cast<int>(prims_.size());
     for (size_t i : in.pixels) label_[i] = id;
     prims_.push_back(std::move(prim));
+    accepted_.push_back({m, in});
     ++found_;
     return true;
+  }
+
+  // Most of cylinder a's inliers lie inside cylinder b's solid, grown by the noise and by grow_m.
+  bool inside(const Found& a, const Primitive& b, double grow_m) const {
+    const auto pts = strided(a.in.points, kMaxPartTestPoints);
+    int inside = 0;
+    for (const auto& p : pts) {
+      const Eigen::Vector3d v = p - b.axis_point_S;
+      const double t = v.dot(b.axis_S);
+      const double radial = (v - t * b.axis_S).norm();
+      const double grow = grow_m + kPartBandSigmas * P_.sigma((p - vp_).norm());
+      inside += radial <= b.radius_m + grow && std::abs(t) <= 0.5 * b.length_m + b.radius_m;
+    }
+    return static_cast<double>(inside) >= kPartShare * static_cast<double>(pts.size());
+  }
+
+  // Cylinder a's pixels touch label b's with no jump in depth (the jump of the components' growth).
+  bool attached(const Found& a, int b) const {
+    int touching = 0;
+    for (size_t i : a.in.pixels) {
+      const int u = static_cast<int>(i % W_), v = static_cast<int>(i / W_);
+      const float jump = 3.0f * static_cast<float>(P_.sigma(range_[i])) + 0.03f * range_[i];
+      const int off[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+      for (const auto& o : off) {
+        const int nu = u + o[0], nv = v + o[1];
+        if (nu < 0 || nv < 0 || nu >= W_ || nv >= H_) continue;
+        const size_t ni = static_cast<size_t>(nv) * W_ + nu;
+        touching += label_[ni] == b && std::abs(range_[ni] - range_[i]) <= jump;
+      }
+      if (touching >= kMinTouchingPixels) return true;
+    }
+    return false;
+  }
+
+  // Cylinder i is a part of cylinder j's object (both indices into accepted_).
+  bool part_of(int i, int j, int first) const {
+    const Found& a = accepted_[i];
+    const Primitive& b = prims_[first + j];
+    return inside(a, b, 0.0) || (inside(a, b, 2.0 * a.m.r) && attached(a, first + j));
+  }
+
+  // One object, one cylinder. A sensor sees one object as several cylinders: a mug's flattened
+  // front, its inside over the rim, its handle. A cylinder inside another's solid is a part of the
+  // same object; each group of parts keeps the one seen over the widest arc (its radius is the best
+  // determined), described on all of the group's inliers, which it labels.
+  void merge_parts() {
+    const int n = static_cast<int>(accepted_.size()), first = static_cast<int>(prims_.size()) - n;
+    std::vector<int> root(n);
+    std::iota(root.begin(), root.end(), 0);
+    const auto find = [&](int i) {
+      while (root[i] != i) i = root[i] = root[root[i]];
+      return i;
+    };
+    for (int i = 0; i < n; ++i) {
+      for (int j = i + 1; j < n; ++j) {
+        if (part_of(i, j, first) || part_of(j, i, first)) root[find(i)] = find(j);
+      }
+    }
+    std::vector<int> keeper(n, -1);  // per group root: the member kept
+    for (int i = 0; i < n; ++i) {
+      int& k = keeper[find(i)];
+      const auto better = [&](int a, int b) {
+        const Primitive &pa = prims_[first + a], &pb = prims_[first + b];
+        return pa.arc_deg != pb.arc_deg ? pa.arc_deg > pb.arc_deg : pa.inliers > pb.inliers;
+      };
+      if (k < 0 || better(i, k)) k = i;
+    }
+    absorb_parts(first, [&](int i) { return keeper[find(i)]; });
+  }
+
+  // Moves each cylinder's inliers to the one its group keeps, and drops the others (renumbering
+  // the labels of the cylinders after them).
+  template <typename KeeperOf>
+  void absorb_parts(int first, KeeperOf keeper_of) {
+    const int n = static_cast<int>(accepted_.size());
+    std::vector<int> new_id(n, -1);
+    int next = first;
+    for (int i = 0; i < n; ++i) {
+      if (keeper_of(i) == i) new_id[i] = next++;
+    }
+    if (next == first + n) return;
+    for (int i = 0; i < n; ++i) {
+      const int k = keeper_of(i);
+      if (k != i) accepted_[k].in = united(accepted_[k].in, accepted_[i].in);
+    }
+    std::vector<Primitive> kept;
+    for (int i = 0; i < n; ++i) {
+      if (new_id[i] < 0) continue;
+      Found& f = accepted_[i];
+      for (size_t px : f.in.pixels) label_[px] = new_id[i];
+      describe(f.m, f.in, prims_[first + i]);
+      kept.push_back(std::move(prims_[first + i]));
+    }
+    prims_.resize(first);
+    prims_.insert(prims_.end(), std::make_move_iterator(kept.begin()),
+                  std::make_move_iterator(kept.end()));
   }
 
   void fit_along_rays(const Inliers& in, Model& m) const {
@@ -691,8 +831,10 @@ class CylinderSearch {
       ++unexplained;
       on_plane += on_found_plane(q[j], P_.sigma((q[j] - vp_).norm())) ? 1 : 0;
     }
+    const bool thin = m.r < kThinRadiusSigmas * P_.sigma(mean_range);
     return prim.length_m >= std::max(P_.min_cylinder_length_m, m.r) &&
-           prim.arc_deg >= P_.min_arc_deg && prim.rms_m <= 2.0 * P_.sigma(mean_range) + 0.002 &&
+           (!thin || prim.length_m >= kMinThinLengthM) && prim.arc_deg >= P_.min_arc_deg &&
+           prim.rms_m <= 2.0 * P_.sigma(mean_range) + 0.002 &&
            on_plane <= static_cast<int>(q.size()) / 2 && !flat(m, in, prim, mean_range) &&
            !fold(m, in, prim, mean_range) &&
            (planes.took_plane ||
@@ -807,10 +949,12 @@ class CylinderSearch {
     return beside > 0 && 2 * beside_nearer > beside;
   }
 
-  // A box's edge fits a cylinder of about its own size within the noise. The inliers split by
-  // their angle around the axis at each bin boundary: a fold when some two planes, one each side,
-  // fit them with an RMS below min_fold_rms_ratio times the cylinder's. Thinner cylinders (below
-  // kFoldTestSigmas) cannot be told from a fold by their residuals and are kept.
+  // A box's edge fits a cylinder of about its own size within the noise, and so does its corner
+  // (two sides and the top). The inliers split by their angle around the axis: a fold when two
+  // planes, one each side of some bin boundary, fit them with an RMS below min_fold_rms_ratio times
+  // the cylinder's; a corner when three planes fit them with kCornerRmsRatio times that (three
+  // planes follow a true cylinder's arc within the noise: only a clearly better fit tells). Thinner
+  // cylinders (below kFoldTestSigmas) cannot be told from a fold by their residuals and are kept.
   bool fold(const Model& m, const Inliers& in, const Primitive& prim, double mean_range) const {
     if (m.r < kFoldTestSigmas * P_.sigma(mean_range)) return false;
     Moments bins[kArcBins], total;
@@ -820,17 +964,37 @@ class CylinderSearch {
       bins[arc_bin(v.dot(x), v.dot(y))].add(p - prim.centroid_S);
     }
     for (const auto& b : bins) total.add(b);
-    const double min_side = kMinFoldShare * total.n;
-    Moments left;
+    const double limit = P_.min_fold_rms_ratio * prim.rms_m;
+    return split_rms(bins, total, 2) < limit || split_rms(bins, total, 3) < kCornerRmsRatio * limit;
+  }
+
+  // The RMS of the best split of the arc's bins into `pieces` (2 or 3) runs, one plane each, each
+  // with kMinFoldShare of the points at least.
+  static double split_rms(const Moments (&bins)[kArcBins], const Moments& total, int pieces) {
+    const double min_piece = kMinFoldShare * total.n;
+    const auto piece_sq = [&](const Moments& p) {
+      const double r = plane_rms(p);
+      return p.n * r * r;
+    };
     double best_sq = std::numeric_limits<double>::infinity();
-    for (int k = 0; k + 1 < kArcBins; ++k) {
-      left.add(bins[k]);
-      const Moments right{total.n - left.n, total.s - left.s, total.ss - left.ss};
-      if (left.n < min_side || right.n < min_side) continue;
-      const double l = plane_rms(left), r = plane_rms(right);
-      best_sq = std::min(best_sq, (left.n * l * l + right.n * r * r) / total.n);
+    Moments first;
+    for (int k1 = 0; k1 + 1 < kArcBins; ++k1) {
+      first.add(bins[k1]);
+      if (first.n < min_piece) continue;
+      const Moments rest = total.minus(first);
+      if (pieces == 2) {
+        if (rest.n >= min_piece) best_sq = std::min(best_sq, piece_sq(first) + piece_sq(rest));
+        continue;
+      }
+      Moments second;
+      for (int k2 = k1 + 1; k2 + 1 < kArcBins; ++k2) {
+        second.add(bins[k2]);
+        const Moments third = rest.minus(second);
+        if (second.n < min_piece || third.n < min_piece) continue;
+        best_sq = std::min(best_sq, piece_sq(first) + piece_sq(second) + piece_sq(third));
+      }
     }
-    return std::sqrt(best_sq) < P_.min_fold_rms_ratio * prim.rms_m;
+    return std::sqrt(best_sq / total.n);
   }
 
   // A plane that fits as well makes a wide, flat "cylinder" a plane; only thin cylinders (radius
@@ -862,6 +1026,7 @@ class CylinderSearch {
   SplitMix64 rng_;
   std::vector<int> member_of_;
   std::vector<Eigen::Vector3d> nb_;  // neighbourhood of a hypothesis (reused)
+  std::vector<Found> accepted_;      // per cylinder found: its model and inliers
   int found_ = 0;
 };
 

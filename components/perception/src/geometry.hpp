@@ -26,6 +26,8 @@ struct Moments {
     s += o.s;
     ss += o.ss;
   }
+  /// The moments of the points of this set that are not in o (a subset of it).
+  Moments minus(const Moments& o) const { return {n - o.n, s - o.s, ss - o.ss}; }
   /// The covariance of the points (n > 0).
   Eigen::Matrix3d covariance() const {
     const Eigen::Vector3d mean = s / n;
