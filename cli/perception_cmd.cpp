@@ -43,7 +43,7 @@ namespace aff = afford::affordances;
 struct PerceiveOptions {
   std::string file, params;
   std::vector<std::string> sets;
-  std::vector<std::string> gravity;  // x,y,z or auto
+  std::string gravity;  // x,y,z or auto
   bool json = false, timing = false;
   // --affordances
   bool affordances = false;
@@ -92,7 +92,14 @@ void print_hypotheses(const std::vector<aff::Hypothesis>& hs) {
 }
 
 // --gravity x,y,z: "up" is against it.
-Eigen::Vector3d up_from_gravity(const std::vector<std::string>& text) {
+Eigen::Vector3d up_from_gravity(const std::string& arg) {
+  std::vector<std::string> text;
+  for (size_t start = 0;;) {
+    const size_t comma = arg.find(',', start);
+    text.push_back(arg.substr(start, comma - start));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
   if (text.size() != 3) throw std::invalid_argument("--gravity takes x,y,z or auto");
   Eigen::Vector3d g;
   for (int k = 0; k < 3; ++k) {
@@ -114,7 +121,7 @@ Eigen::Vector3d up_from_gravity(const std::vector<std::string>& text) {
 // was assumed goes to stderr, since a wrong guess turns the floor into a wall.
 Eigen::Vector3d up_for(const PerceiveOptions& o, const per::Cloud& cloud,
                        const per::SegmentationParams& sp) {
-  const bool automatic = o.gravity.size() == 1 && o.gravity[0] == "auto";
+  const bool automatic = o.gravity == "auto";
   if (!o.gravity.empty() && !automatic) return up_from_gravity(o.gravity);
   if (!automatic) {
     fmt::print(stderr,
@@ -264,8 +271,7 @@ void add_perception_commands(CLI::App& app, int& rc) {
   pc->add_option("--gravity", po->gravity,
                  "gravity in the file's frame x,y,z, or auto: from the scene's support surfaces "
                  "(default 0,1,0: an upright camera's optical frame)")
-      ->delimiter(',')
-      ->expected(1, 3);
+      ->type_name("X,Y,Z|auto");
   pc->add_option("--params", po->params, "YAML file of segmentation.* parameters");
   pc->add_option("--set", po->sets, "override a parameter: segmentation.key=value");
   pc->add_flag("--json", po->json, "print the Primitives message as JSON");

@@ -18,6 +18,7 @@
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>
 
+#include <afford/perception/gravity.hpp>
 #include <afford/perception/io.hpp>
 #include <afford/perception/segmentation.hpp>
 
@@ -163,15 +164,13 @@ TEST(CylinderPrecision, TheFoldRatioTradesPrecisionForRecall) {
 }
 
 // The mug scene (one mug on a table) gives the mug and only it: standing, its radius, and no
-// cylinder on the table top. Before the parts of one object were merged it gave 5: the mug's front
-// (flattened by the stereo matching: r 0.079 m, tilted 15 deg), both sides together, its inside,
-// its handle, and one 2.2 m away in the clutter behind (r 0.013 m, 1.6 noise sigmas, 0.1 m long).
-TEST(CylinderPrecision, TheMugSceneGivesTheMugAndOnlyIt) {
-  const auto path = afford::testing::test_data("pointclouds/table_scene_mug_stereo_textured.pcd");
-  if (!path) GTEST_SKIP() << "no test data";
-  const per::Cloud cloud = per::load_cloud(*path);
-  const auto r = per::Segmenter().segment(
-      cloud, afford::testing::real_scan_up("table_scene_mug_stereo_textured.pcd").normalized());
+// cylinder on the table top; with the README's up and with the up `--gravity auto` estimates (0.1
+// deg apart, which is enough to change what RANSAC finds). Before the parts of one object were
+// merged it gave 5: the mug's front (flattened by the stereo matching: r 0.079 m, tilted 15 deg),
+// both sides together, its inside, its handle, and one 2.2 m away in the clutter behind (r 0.013 m,
+// 1.6 noise sigmas, 0.1 m long).
+void expect_the_mug_alone(const per::Cloud& cloud, const Eigen::Vector3d& up, const char* which) {
+  const auto r = per::Segmenter().segment(cloud, up.normalized());
   ASSERT_FALSE(r.primitives.empty());
   const per::Primitive& table = r.primitives[0];  // the largest plane
   ASSERT_EQ(table.type, per::PrimitiveType::plane);
@@ -190,10 +189,19 @@ TEST(CylinderPrecision, TheMugSceneGivesTheMugAndOnlyIt) {
     const double height_m = table.normal_S.dot(p.axis_point_S) + table.offset_m;
     on_table += std::abs(height_m) < 0.01 && std::abs(table.normal_S.dot(p.axis_S)) < 0.2;
   }
-  std::printf("mug scene cylinders:\n%s", report.c_str());
-  EXPECT_EQ(cylinders, 1) << report;
-  EXPECT_EQ(mugs, 1) << report;
-  EXPECT_EQ(on_table, 0) << report;
+  std::printf("mug scene cylinders, %s:\n%s", which, report.c_str());
+  EXPECT_EQ(cylinders, 1) << which << "\n" << report;
+  EXPECT_EQ(mugs, 1) << which << "\n" << report;
+  EXPECT_EQ(on_table, 0) << which << "\n" << report;
+}
+
+TEST(CylinderPrecision, TheMugSceneGivesTheMugAndOnlyIt) {
+  const char* file = "table_scene_mug_stereo_textured.pcd";
+  const auto path = afford::testing::test_data(std::string("pointclouds/") + file);
+  if (!path) GTEST_SKIP() << "no test data";
+  const per::Cloud cloud = per::load_cloud(*path);
+  expect_the_mug_alone(cloud, afford::testing::real_scan_up(file), "the README's up");
+  expect_the_mug_alone(cloud, per::estimate_up(cloud).up_S, "the estimated up");
 }
 
 }  // namespace

@@ -26,7 +26,7 @@ plane = next(p for p in prims if p["type"] == "PRIMITIVE_PLANE")
 assert len(plane["coefficients"]) == 4 and len(plane["hull"]) >= 3 and plane["area"] > 0, plane
 PY
 # --gravity auto: the table top's normal, printed; the same classes as with the true gravity.
-auto_err=$("$bin/afford" perceive "$tmp/table.pcd" --gravity auto --json 2>&1 >"$tmp/auto.json")
+auto_err=$("$bin/afford" perceive --gravity auto "$tmp/table.pcd" --json 2>&1 >"$tmp/auto.json")
 echo "$auto_err" | grep -q -- "--gravity auto: gravity taken as .* support plane" ||
   fail "--gravity auto did not say what it took: $auto_err"
 python3 - "$g" "$auto_err" "$tmp/auto.json" <<'PY'

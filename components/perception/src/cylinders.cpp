@@ -740,8 +740,8 @@ class CylinderSearch {
 
   // One object, one cylinder. A sensor sees one object as several cylinders: a mug's flattened
   // front, its inside over the rim, its handle. A cylinder inside another's solid is a part of the
-  // same object; each group of parts keeps the one seen over the widest arc (its radius is the best
-  // determined), described on all of the group's inliers, which it labels.
+  // same object; each group of parts keeps the model that fits all of the object's points best.
+  // The object's pixels all take its label; the primitive is described on those the model fits.
   void merge_parts() {
     const int n = static_cast<int>(accepted_.size()), first = static_cast<int>(prims_.size()) - n;
     std::vector<int> root(n);
@@ -755,44 +755,61 @@ class CylinderSearch {
         if (part_of(i, j, first) || part_of(j, i, first)) root[find(i)] = find(j);
       }
     }
-    std::vector<int> keeper(n, -1);  // per group root: the member kept
-    for (int i = 0; i < n; ++i) {
-      int& k = keeper[find(i)];
-      const auto better = [&](int a, int b) {
-        const Primitive &pa = prims_[first + a], &pb = prims_[first + b];
-        return pa.arc_deg != pb.arc_deg ? pa.arc_deg > pb.arc_deg : pa.inliers > pb.inliers;
-      };
-      if (k < 0 || better(i, k)) k = i;
-    }
-    absorb_parts(first, [&](int i) { return keeper[find(i)]; });
-  }
-
-  // Moves each cylinder's inliers to the one its group keeps, and drops the others (renumbering
-  // the labels of the cylinders after them).
-  template <typename KeeperOf>
-  void absorb_parts(int first, KeeperOf keeper_of) {
-    const int n = static_cast<int>(accepted_.size());
-    std::vector<int> new_id(n, -1);
-    int next = first;
-    for (int i = 0; i < n; ++i) {
-      if (keeper_of(i) == i) new_id[i] = next++;
-    }
-    if (next == first + n) return;
-    for (int i = 0; i < n; ++i) {
-      const int k = keeper_of(i);
-      if (k != i) accepted_[k].in = united(accepted_[k].in, accepted_[i].in);
-    }
     std::vector<Primitive> kept;
-    for (int i = 0; i < n; ++i) {
-      if (new_id[i] < 0) continue;
-      Found& f = accepted_[i];
-      for (size_t px : f.in.pixels) label_[px] = new_id[i];
-      describe(f.m, f.in, prims_[first + i]);
-      kept.push_back(std::move(prims_[first + i]));
+    for (int g = 0; g < n; ++g) {
+      if (find(g) != g) continue;
+      Inliers object;
+      std::vector<int> members;
+      for (int i = 0; i < n; ++i) {
+        if (find(i) != g) continue;
+        members.push_back(i);
+        object = united(object, accepted_[i].in);
+      }
+      const int id = first + static_cast<int>(kept.size());
+      kept.push_back(object_cylinder(members, object, first));
+      for (size_t px : object.pixels) label_[px] = id;
     }
     prims_.resize(first);
     prims_.insert(prims_.end(), std::make_move_iterator(kept.begin()),
                   std::make_move_iterator(kept.end()));
+  }
+
+  // The primitive of one object seen as `members`: the member's model whose silhouette matches the
+  // object's (see silhouette_error), described on the object's points within its inlier band.
+  Primitive object_cylinder(const std::vector<int>& members, const Inliers& object, int first) {
+    if (members.size() == 1) return std::move(prims_[first + members[0]]);
+    int best = members[0];
+    double best_err = std::numeric_limits<double>::infinity();
+    for (int i : members) {
+      const double err = silhouette_error(accepted_[i].m, object);
+      if (err < best_err) best_err = err, best = i;
+    }
+    Model m = accepted_[best].m;
+    Inliers fitted;
+    for (size_t j = 0; j < object.points.size(); ++j) {
+      const double band_m = std::max(P_.inlier_sigmas * P_.sigma(range_[object.pixels[j]]), 0.003);
+      if (std::abs(m.residual(object.points[j])) > band_m) continue;
+      fitted.pixels.push_back(object.pixels[j]);
+      fitted.points.push_back(object.points[j]);
+    }
+    Primitive prim = std::move(prims_[first + best]);
+    if (static_cast<int>(fitted.points.size()) >= P_.min_cylinder_points) describe(m, fitted, prim);
+    return prim;
+  }
+
+  // Seen from the side, a cylinder's outline lies r either side of its axis, across the line of
+  // sight; its surface's curvature is what a stereo sensor flattens (a mug's front fits r 79 mm,
+  // its outline r 46 mm). The error: how far the object's nearer outline (2nd or 98th percentile
+  // across; the other side may carry a handle) lies from r.
+  double silhouette_error(const Model& m, const Inliers& object) const {
+    const Eigen::Vector3d view = (vp_ - m.c).normalized();
+    const Eigen::Vector3d across = m.a.cross(view).normalized();
+    std::vector<double> t;
+    for (const auto& p : strided(object.points, kMaxPartTestPoints))
+      t.push_back((p - m.c).dot(across));
+    std::sort(t.begin(), t.end());
+    const double left = -t[t.size() * 2 / 100], right = t[t.size() * 98 / 100];
+    return std::abs(std::min(left, right) - m.r);
   }
 
   void fit_along_rays(const Inliers& in, Model& m) const {
