@@ -22,7 +22,7 @@ find_package(PCL 1.13 REQUIRED COMPONENTS common io filters features segmentatio
 add_executable(perception_bench perception_bench.cpp)
 target_include_directories(perception_bench SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_include_directories(perception_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/data)  # real_scans.hpp
-target_link_libraries(perception_bench PRIVATE afford_perception_sim CLI11::CLI11 fmt::fmt pcl_common pcl_io
+target_link_libraries(perception_bench PRIVATE afford_perception_sim afford_scene_accuracy CLI11::CLI11 fmt::fmt pcl_common pcl_io
                       pcl_filters pcl_features pcl_segmentation pcl_surface pcl_sample_consensus pcl_search pcl_kdtree)
 target_compile_definitions(perception_bench PRIVATE AFFORD_SCENES_DIR="${AFFORD_SCENES_DIR}")
 afford_target_warnings(perception_bench)

@@ -7,12 +7,17 @@
 //   [--no-region-growing] [--cape PATH_TO_cape_pcd]
 //
 // --cape: CAPE (Proenca & Gao, IROS 2018; a harness that times its process() on PCD files, with
-// its planes and cylinders as JSON) on each real scan right after ours, in the same run, and the
-// ratio of the two medians.
+// its planes and cylinders as JSON) on each cloud right after ours, in the same run (the rendered
+// scenes through a temporary PCD file), and the ratio of the two medians. Then the plane accuracy
+// of both on the scenes' ground truth: every visible planar face (the accuracy test's criteria)
+// matched to each one's planes by the same geometric rule, and afford's also by its pixels.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -44,6 +49,7 @@
 #include <afford/sim/scene.hpp>
 
 #include "real_scans.hpp"
+#include "scene_accuracy.hpp"
 
 namespace {
 
@@ -53,9 +59,32 @@ using PointCloud = pcl::PointCloud<pcl::PointXYZ>;
 
 struct Input {
   std::string name;
-  std::string path;  // of a real scan's file; empty for a rendered scene
+  std::string path;  // the cloud's PCD file: a real scan's, or a rendered view's temporary one
+  bool rendered = false;
   per::Cloud cloud;
   Eigen::Vector3d up;
+  // Rendered views: the scene, the camera, the faces it shows.
+  std::shared_ptr<const afford::sim::Scene> scene;
+  std::string camera;
+  std::vector<afford::test::VisibleFace> faces;
+};
+
+// A temporary folder, removed with what it holds.
+struct TempDir {
+  std::string path;
+  TempDir() {
+    std::string tmpl =
+        (std::filesystem::temp_directory_path() / "perception_bench.XXXXXX").string();
+    if (mkdtemp(tmpl.data()) == nullptr)
+      throw std::runtime_error("perception_bench: mkdtemp failed");
+    path = tmpl;
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
 };
 
 struct Stats {
@@ -266,7 +295,28 @@ struct Row {
   Stats afford;
   double cape_ratio = 0;  // afford's median / CAPE's; 0: CAPE not run
   std::string cells;      // the table's cells after the size, joined with " | "
+  std::vector<afford::test::PlaneFit> afford_planes, cape_planes;
+  bool cape_ran = false;
 };
+
+std::vector<afford::test::PlaneFit> planes_of(const per::SegmentationResult& r) {
+  std::vector<afford::test::PlaneFit> out;
+  for (const auto& p : r.primitives) {
+    if (p.type == per::PrimitiveType::plane) out.push_back({p.normal_S, p.offset_m, p.centroid_S});
+  }
+  return out;
+}
+
+std::vector<afford::test::PlaneFit> planes_of(const nlohmann::json& cape) {
+  std::vector<afford::test::PlaneFit> out;
+  for (const auto& p : cape["planes"]) {
+    const auto n = p["normal"].get<std::vector<double>>();
+    const auto c = p["centroid_m"].get<std::vector<double>>();
+    out.push_back({Eigen::Vector3d(n[0], n[1], n[2]).normalized(), p["d_m"].get<double>(),
+                   Eigen::Vector3d(c[0], c[1], c[2])});
+  }
+  return out;
+}
 
 Row bench_one(const Input& in, int repeat, int pcl_repeat, bool region_growing,
               const std::string& cape) {
@@ -285,11 +335,14 @@ Row bench_one(const Input& in, int repeat, int pcl_repeat, bool region_growing,
   row.afford = stats(t);
   int np = 0, nc = 0;
   for (const auto& p : r.primitives) (p.type == per::PrimitiveType::plane ? np : nc)++;
+  row.afford_planes = planes_of(r);
   std::string cape_cells = "- | - | -";
   if (!cape.empty() && !in.path.empty()) {
     if (const auto j = run_cape(cape, in.path, in.up, repeat); !j.is_null()) {
       const double cape_ms = j["median_ms"].get<double>();
       row.cape_ratio = row.afford.median / cape_ms;
+      row.cape_planes = planes_of(j);
+      row.cape_ran = true;
       cape_cells = fmt::format("{:.2f} | {:.1f}x | {} / {}", cape_ms, row.cape_ratio,
                                j["planes"].size(), j["cylinders"].size());
     }
@@ -311,44 +364,45 @@ Row bench_one(const Input& in, int repeat, int pcl_repeat, bool region_growing,
   return row;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{"perception latency: afford vs plain PCL pipelines"};
-  int repeat = 21, pcl_repeat = 5;
-  bool no_rg = false;
-  const std::string scenes = AFFORD_SCENES_DIR;
-  const char* real = std::getenv("AFFORD_TEST_DATA");
-  app.add_option("--repeat", repeat, "runs of our segmentation per cloud")->capture_default_str();
-  app.add_option("--pcl-repeat", pcl_repeat,
-                 "runs of PCL's organized multi-plane pipeline per cloud")
-      ->capture_default_str();
-  app.add_flag("--no-region-growing", no_rg,
-               "skip PCL's region growing + RANSAC pipeline (seconds per cloud)");
-  std::string cape;
-  app.add_option("--cape", cape, "CAPE's cape_pcd harness, run on each real scan in the same run")
-      ->check(CLI::ExistingFile);
-  CLI11_PARSE(app, argc, argv);
-
+// The shipped scenes' views, rendered with noise (seed 7); with a folder, each also as a PCD file
+// in it, for CAPE.
+std::vector<Input> scene_inputs(const std::string& scenes, const TempDir* pcd_dir) {
   std::vector<Input> inputs;
   for (const char* s : {"staircase", "table", "swing-door"}) {
-    const auto scene = afford::sim::Scene::load(scenes + "/" + s + ".yaml");
-    const afford::sim::RayCaster rc(scene);
+    auto scene = std::make_shared<const afford::sim::Scene>(
+        afford::sim::Scene::load(scenes + "/" + s + ".yaml"));
+    const afford::sim::RayCaster rc(*scene);
     const afford::sim::Camera cam;
-    for (const auto& v : scene.cameras) {
+    for (const auto& v : scene->cameras) {
       Input in;
       in.name = fmt::format("{} {}", s, v.name);
-      in.cloud = afford::perception::to_cloud(cam.render(rc, v.X_WC, 7), "");
-      in.up = afford::perception::up_in_camera(scene, v.X_WC);
+      in.rendered = true;
+      const afford::sim::DepthFrame frame = cam.render(rc, v.X_WC, 7);
+      in.cloud = afford::perception::to_cloud(frame, "");
+      in.up = afford::perception::up_in_camera(*scene, v.X_WC);
+      in.faces = afford::test::visible_planar_faces(*scene, v.name, frame);
+      in.scene = scene;
+      in.camera = v.name;
+      if (pcd_dir) {
+        in.path = fmt::format("{}/{}_{}.pcd", pcd_dir->path, s, v.name);
+        per::save_pcd(in.cloud, in.path);
+      }
       inputs.push_back(std::move(in));
     }
   }
-  if (!real)
+  return inputs;
+}
+
+// The real scans of $AFFORD_TEST_DATA/pointclouds (none without it).
+std::vector<Input> real_inputs(const char* real) {
+  std::vector<Input> inputs;
+  if (!real) {
     fmt::print(stderr,
                "perception_bench: AFFORD_TEST_DATA is not set: the shipped scenes only "
                "(the real scans: bash scripts/fetch-test-data.sh)\n");
-  for (const auto& scan :
-       real ? afford::testing::real_scans_up() : std::vector<afford::testing::RealScanUp>{}) {
+    return inputs;
+  }
+  for (const auto& scan : afford::testing::real_scans_up()) {
     Input in;
     in.name = scan.file;
     in.path = std::string(real) + "/pointclouds/" + in.name;
@@ -356,7 +410,12 @@ int main(int argc, char** argv) {
     in.up = scan.up;
     inputs.push_back(std::move(in));
   }
+  return inputs;
+}
 
+// The latency table, one row per cloud, and its summary lines.
+std::vector<Row> timing_table(const std::vector<Input>& inputs, int repeat, int pcl_repeat,
+                              bool region_growing, const std::string& cape) {
   fmt::print(
       "| cloud | size | afford median (ms) | afford p95 (ms) | planes / cylinders | stage medians: "
       "cells+grow / refine / hulls / cylinders (ms) | CAPE median (ms) | afford / CAPE | CAPE "
@@ -366,18 +425,103 @@ int main(int argc, char** argv) {
   fmt::print("|");
   for (int k = 0; k < kColumns; ++k) fmt::print(" --- |");
   fmt::print("\n");
-  std::vector<double> all_medians_scenes, all_medians_real, ratios;
+  std::vector<Row> rows;
+  std::vector<double> medians_scenes, medians_real, ratios_scenes, ratios_real;
   for (const auto& in : inputs) {
-    const Row row = bench_one(in, repeat, pcl_repeat, !no_rg, cape);
-    (in.path.empty() ? all_medians_scenes : all_medians_real).push_back(row.afford.median);
-    if (row.cape_ratio > 0) ratios.push_back(row.cape_ratio);
+    rows.push_back(bench_one(in, repeat, pcl_repeat, region_growing, cape));
+    const Row& row = rows.back();
+    (in.rendered ? medians_scenes : medians_real).push_back(row.afford.median);
+    if (row.cape_ratio > 0) (in.rendered ? ratios_scenes : ratios_real).push_back(row.cape_ratio);
     fmt::print("| {} | {}x{} | {} |\n", in.name, in.cloud.width, in.cloud.height, row.cells);
     std::fflush(stdout);
   }
-  if (!ratios.empty())
-    fmt::print("\nafford / CAPE, median over the scans CAPE takes: {:.1f}x\n",
-               stats(ratios).median);
+  const auto ratio = [](const std::vector<double>& r) {
+    return r.empty() ? std::string("-") : fmt::format("{:.1f}x", stats(r).median);
+  };
+  if (!ratios_scenes.empty() || !ratios_real.empty())
+    fmt::print("\nafford / CAPE, median over the clouds CAPE takes: scenes {}, real scans {}\n",
+               ratio(ratios_scenes), ratio(ratios_real));
   fmt::print("\nmedian of the medians: scenes {:.1f} ms, real scans {:.1f} ms\n",
-             stats(all_medians_scenes).median, stats(all_medians_real).median);
+             stats(medians_scenes).median, stats(medians_real).median);
+  return rows;
+}
+
+// One segmenter's matches on one view: faces found within tolerance, and the errors of those a
+// plane lay on.
+struct Accuracy {
+  int found = 0;
+  std::vector<double> normal_deg, offset_mm;
+  void add(const afford::test::FaceMatch& m) {
+    found += m.found;
+    if (m.plane < 0) return;
+    normal_deg.push_back(m.normal_deg);
+    offset_mm.push_back(m.offset_m * 1e3);
+  }
+  std::string cells(size_t faces) const {
+    return fmt::format("{} of {} | {:.2f} | {:.1f}", found, faces, stats(normal_deg).median,
+                       stats(offset_mm).median);
+  }
+};
+
+// The plane accuracy of afford and CAPE on the scenes' ground truth (3 deg, 2 cm, as the accuracy
+// test holds afford to).
+void accuracy_table(const std::vector<Input>& inputs, const std::vector<Row>& rows) {
+  fmt::print(
+      "\n| view | visible faces | afford by its pixels (the accuracy test) | afford by geometry | "
+      "normal error median (deg) | offset error median (mm) | CAPE by geometry | normal error "
+      "median (deg) | offset error median (mm) |\n| --- | --- | --- | --- | --- | --- | --- | --- "
+      "| --- |\n");
+  Accuracy all_afford, all_cape;
+  size_t all_faces = 0;
+  int all_pixels = 0;
+  for (size_t k = 0; k < inputs.size(); ++k) {
+    const Input& in = inputs[k];
+    if (!in.rendered || !rows[k].cape_ran) continue;
+    const auto rep = afford::test::check_view(*in.scene, in.camera, {}, {}, /*seed=*/7);
+    int by_pixels = 0;
+    for (const auto& c : rep.checks) by_pixels += !c.cylinder && c.found;
+    Accuracy afford, cape;
+    for (const auto& f : in.faces) {
+      const auto a = afford::test::match_face(f, rows[k].afford_planes);
+      const auto c = afford::test::match_face(f, rows[k].cape_planes);
+      afford.add(a);
+      all_afford.add(a);
+      cape.add(c);
+      all_cape.add(c);
+    }
+    all_faces += in.faces.size();
+    all_pixels += by_pixels;
+    fmt::print("| {} | {} | {} | {} | {} |\n", in.name, in.faces.size(), by_pixels,
+               afford.cells(in.faces.size()), cape.cells(in.faces.size()));
+  }
+  fmt::print("| all | {} | {} | {} | {} |\n", all_faces, all_pixels, all_afford.cells(all_faces),
+             all_cape.cells(all_faces));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"perception latency: afford vs CAPE and plain PCL pipelines"};
+  int repeat = 21, pcl_repeat = 5;
+  bool no_rg = false;
+  const std::string scenes = AFFORD_SCENES_DIR;
+  app.add_option("--repeat", repeat, "runs of our segmentation per cloud")->capture_default_str();
+  app.add_option("--pcl-repeat", pcl_repeat,
+                 "runs of PCL's organized multi-plane pipeline per cloud")
+      ->capture_default_str();
+  app.add_flag("--no-region-growing", no_rg,
+               "skip PCL's region growing + RANSAC pipeline (seconds per cloud)");
+  std::string cape;
+  app.add_option("--cape", cape,
+                 "CAPE's cape_pcd harness, run on each cloud in the same run; adds the plane "
+                 "accuracy of both on the scenes' ground truth")
+      ->check(CLI::ExistingFile);
+  CLI11_PARSE(app, argc, argv);
+
+  const std::unique_ptr<TempDir> pcd_dir = cape.empty() ? nullptr : std::make_unique<TempDir>();
+  std::vector<Input> inputs = scene_inputs(scenes, pcd_dir.get());
+  for (auto& in : real_inputs(std::getenv("AFFORD_TEST_DATA"))) inputs.push_back(std::move(in));
+  const std::vector<Row> rows = timing_table(inputs, repeat, pcl_repeat, !no_rg, cape);
+  if (!cape.empty()) accuracy_table(inputs, rows);
   return 0;
 }

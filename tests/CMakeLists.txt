@@ -148,10 +148,7 @@ afford_test(reachability_service_test integration DDS SOURCES reachability/servi
 target_compile_definitions(reachability_service_test PRIVATE AFFORD_ROBOT_MODELS_DIR="${AFFORD_ROBOT_MODELS_DIR}")
 
 # Perception: accuracy on the shipped scenes, real scans, bad input.
-add_library(afford_scene_accuracy STATIC perception/scene_accuracy.cpp)
-target_include_directories(afford_scene_accuracy PUBLIC perception)
-target_link_libraries(afford_scene_accuracy PUBLIC afford_perception_sim PRIVATE fmt::fmt)
-afford_target_warnings(afford_scene_accuracy)
+# afford_scene_accuracy (the scenes' ground truth) comes from tests/perception/CMakeLists.txt.
 afford_test(perception_accuracy_test unit SOURCES perception/perception_accuracy_test.cpp
             LIBS afford_scene_accuracy fmt::fmt TIMEOUT 300)
 target_compile_definitions(perception_accuracy_test PRIVATE AFFORD_SCENES_DIR="${AFFORD_SCENES_DIR}")

@@ -31,6 +31,107 @@ Eigen::Vector3d up_in_camera(const sim::Scene& scene, const std::string& camera)
   return perception::up_in_camera(scene, scene.camera(camera).X_WC);
 }
 
+namespace {
+
+// Pixels of each ground-truth label: their count, centroid moments and image position.
+struct LabelStats {
+  int pixels = 0;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d sq = Eigen::Matrix3d::Zero();
+  Eigen::Vector2d uv = Eigen::Vector2d::Zero();  // sum of the pixel coordinates
+  int interior = 0;  // pixels whose whole (2 r + 1)^2 neighbourhood has the label
+};
+
+std::map<int, LabelStats> label_stats(const sim::DepthFrame& frame, double min_image_width_px) {
+  std::map<int, LabelStats> acc;
+  for (size_t i = 0; i < frame.label.size(); ++i) {
+    const int l = frame.label[i];
+    if (l < 0) continue;
+    auto& a = acc[l];
+    ++a.pixels;
+    const Eigen::Vector3d p = frame.points_C[i].cast<double>();
+    a.sum += p;
+    a.sq += p * p.transpose();
+    a.uv +=
+        Eigen::Vector2d(static_cast<double>(i % frame.width), static_cast<double>(i / frame.width));
+  }
+  // None for a sliver seen through a gap narrower than 2 r + 1 pixels.
+  const int r = static_cast<int>(min_image_width_px / 2);
+  for (int v = r; v < frame.height - r; ++v) {
+    for (int u = r; u < frame.width - r; ++u) {
+      const int l = frame.label[static_cast<size_t>(v) * frame.width + u];
+      if (l < 0) continue;
+      bool all = true;
+      for (int dv = -r; dv <= r && all; dv += r) {
+        for (int du = -r; du <= r && all; du += r) {
+          all = frame.label[static_cast<size_t>(v + dv) * frame.width + (u + du)] == l;
+        }
+      }
+      acc[l].interior += all ? 1 : 0;
+    }
+  }
+  return acc;
+}
+
+// The primitive holding most of a label's pixels, or -1.
+int best_primitive(const std::map<int, int>& by_primitive) {
+  int best = -1, count = 0;
+  for (const auto& [prim, n] : by_primitive) {
+    if (prim >= 0 && n > count) best = prim, count = n;
+  }
+  return best;
+}
+
+}  // namespace
+
+std::vector<VisibleFace> visible_planar_faces(const sim::Scene& scene, const std::string& camera,
+                                              const sim::DepthFrame& frame,
+                                              const VisibleSurfaceCriteria& crit) {
+  const auto acc = label_stats(frame, crit.min_image_width_px);
+  const Eigen::Isometry3d X_CW = scene.camera(camera).X_WC.inverse();
+  std::vector<VisibleFace> faces;
+  for (const auto& f : sim::planar_faces(scene)) {
+    const int l = f.object * kFacesPerObject + f.face;
+    const auto* vis = frame.visibility(f.object, f.face);
+    const auto it = acc.find(l);
+    if (!vis || it == acc.end()) continue;
+    const LabelStats& a = it->second;
+    const Eigen::Vector3d c = a.sum / a.pixels;
+    // Visible width: a uniform strip of width w has variance w^2 / 12 across it.
+    const Eigen::Matrix3d cov = a.sq / a.pixels - c * c.transpose();
+    const Eigen::Vector3d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvalues();
+    const double visible_width = std::sqrt(12.0 * std::max(0.0, ev[1]));
+    const double image_width = a.interior > 0 ? crit.min_image_width_px : 0.0;
+    if (vis->area_m2 < crit.min_plane_area_m2 ||
+        std::min(f.size.minCoeff(), visible_width) < crit.min_plane_width_m ||
+        image_width < crit.min_image_width_px || vis->pixels < crit.min_plane_pixels ||
+        c.norm() > crit.max_range_m) {
+      continue;
+    }
+    faces.push_back({f.name, l, X_CW.linear() * f.n_W, c, std::sqrt(12.0 * std::max(0.0, ev[2])),
+                     vis->pixels, a.uv / a.pixels});
+  }
+  return faces;
+}
+
+FaceMatch match_face(const VisibleFace& face, const std::vector<PlaneFit>& planes,
+                     double max_normal_deg, double max_offset_m) {
+  FaceMatch best;
+  for (size_t j = 0; j < planes.size(); ++j) {
+    const PlaneFit& p = planes[j];
+    // On the face: its centroid within the face's visible length of the face's centroid.
+    if ((p.centroid - face.centroid_C).norm() > face.visible_length_m) continue;
+    const double deg = std::acos(std::min(1.0, std::abs(face.n_C.dot(p.n)))) / kDeg;
+    const double off = std::abs(p.n.dot(face.centroid_C) + p.d);
+    const bool ok = deg <= max_normal_deg && off <= max_offset_m;
+    // The best: one within tolerance first, then the nearest in angle.
+    if (best.plane < 0 || (ok && !best.found) || (ok == best.found && deg < best.normal_deg)) {
+      best = {static_cast<int>(j), ok, deg, off};
+    }
+  }
+  return best;
+}
+
 ViewReport check_view(const sim::Scene& scene, const std::string& camera,
                       const perception::SegmentationParams& sp, const VisibleSurfaceCriteria& crit,
                       uint64_t seed, double max_normal_deg, double max_offset_m,
@@ -42,90 +143,25 @@ ViewReport check_view(const sim::Scene& scene, const std::string& camera,
   rep.result = seg.segment(cloud, up_in_camera(scene, camera));
   const auto& prims = rep.result.primitives;
   const Eigen::Isometry3d X_CW = scene.camera(camera).X_WC.inverse();
-
-  // Pixels of each label: their centroid and range, and which primitive holds most of them.
-  struct Acc {
-    int pixels = 0;
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    Eigen::Matrix3d sq = Eigen::Matrix3d::Zero();
-    Eigen::Vector3d uv = Eigen::Vector3d::Zero();    // sums of u, v, 1 ...
-    Eigen::Matrix3d uvsq = Eigen::Matrix3d::Zero();  // ... and their products
-    std::map<int, int> by_primitive;
-  };
-  std::map<int, Acc> acc;
+  // Per ground-truth label: the primitives its pixels went to.
+  std::map<int, std::map<int, int>> by_primitive;
   for (size_t i = 0; i < frame.label.size(); ++i) {
-    const int l = frame.label[i];
-    if (l < 0) continue;
-    auto& a = acc[l];
-    ++a.pixels;
-    const Eigen::Vector3d p = frame.points_C[i].cast<double>();
-    a.sum += p;
-    a.sq += p * p.transpose();
-    const Eigen::Vector3d px(static_cast<double>(i % frame.width),
-                             static_cast<double>(i / frame.width), 1.0);
-    a.uv += px;
-    a.uvsq += px * px.transpose();
-    ++a.by_primitive[rep.result.labels[i]];
+    if (frame.label[i] >= 0) ++by_primitive[frame.label[i]][rep.result.labels[i]];
   }
-  // Pixels of a label whose whole (2 r + 1)^2 neighbourhood has that label: none for a sliver seen
-  // through a gap narrower than 2 r + 1 pixels.
-  std::map<int, int> interior;
-  {
-    const int r = static_cast<int>(crit.min_image_width_px / 2);
-    for (int v = r; v < frame.height - r; ++v) {
-      for (int u = r; u < frame.width - r; ++u) {
-        const int l = frame.label[static_cast<size_t>(v) * frame.width + u];
-        if (l < 0) continue;
-        bool all = true;
-        for (int dv = -r; dv <= r && all; dv += r) {
-          for (int du = -r; du <= r && all; du += r) {
-            all = frame.label[static_cast<size_t>(v + dv) * frame.width + (u + du)] == l;
-          }
-        }
-        interior[l] += all ? 1 : 0;
-      }
-    }
-  }
-  const auto image_width = [&](int l) { return interior[l] > 0 ? crit.min_image_width_px : 0.0; };
-  const auto best_primitive = [&](const Acc& a) {
-    int best = -1, count = 0;
-    for (const auto& kv : a.by_primitive) {
-      if (kv.first >= 0 && kv.second > count) {
-        best = kv.first;
-        count = kv.second;
-      }
-    }
-    return best;
-  };
-  for (const auto& f : sim::planar_faces(scene)) {
-    const int l = f.object * kFacesPerObject + f.face;
-    const auto* vis = frame.visibility(f.object, f.face);
-    if (!vis || !acc.count(l)) continue;
-    const Acc& a = acc[l];
-    const Eigen::Vector3d c = a.sum / a.pixels;
-    // Visible width: a uniform strip of width w has variance w^2 / 12 across it.
-    const Eigen::Matrix3d cov = a.sq / a.pixels - c * c.transpose();
-    const double visible_width = std::sqrt(
-        12.0 * std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvalues()[1]));
-    if (vis->area_m2 < crit.min_plane_area_m2 ||
-        std::min(f.size.minCoeff(), visible_width) < crit.min_plane_width_m ||
-        image_width(l) < crit.min_image_width_px || vis->pixels < crit.min_plane_pixels ||
-        c.norm() > crit.max_range_m) {
-      continue;
-    }
+  for (const auto& f : visible_planar_faces(scene, camera, frame, crit)) {
     SurfaceCheck chk;
     chk.name = f.name;
-    chk.range_m = c.norm();
-    chk.pixels = vis->pixels;
-    chk.image_centre = a.uv.head<2>() / a.pixels;
-    const int p = best_primitive(a);
+    chk.range_m = f.centroid_C.norm();
+    chk.pixels = f.pixels;
+    chk.image_centre = f.image_centre;
+    const int p = best_primitive(by_primitive[f.label]);
     chk.primitive = p;
     if (p < 0 || prims[p].type != perception::PrimitiveType::plane) {
       chk.why = p < 0 ? "no primitive on its pixels" : "its pixels went to a cylinder";
     } else {
-      const Eigen::Vector3d n_C = X_CW.linear() * f.n_W;
-      chk.normal_error_deg = std::acos(std::min(1.0, std::abs(n_C.dot(prims[p].normal_S)))) / kDeg;
-      chk.offset_error_m = std::abs(prims[p].normal_S.dot(c) + prims[p].offset_m);
+      chk.normal_error_deg =
+          std::acos(std::min(1.0, std::abs(f.n_C.dot(prims[p].normal_S)))) / kDeg;
+      chk.offset_error_m = std::abs(prims[p].normal_S.dot(f.centroid_C) + prims[p].offset_m);
       // Centroid of noisy points: its own noise is sigma / sqrt(pixels), far below the tolerance.
       chk.found = chk.normal_error_deg <= max_normal_deg && chk.offset_error_m <= max_offset_m;
       if (!chk.found) chk.why = "outside tolerance";
@@ -133,19 +169,20 @@ ViewReport check_view(const sim::Scene& scene, const std::string& camera,
     rep.found += chk.found;
     rep.checks.push_back(chk);
   }
+  const auto acc = label_stats(frame, crit.min_image_width_px);
   for (const auto& cyl : sim::cylinder_surfaces(scene)) {
     const int l = cyl.object * kFacesPerObject + 0;
     const auto* vis = frame.visibility(cyl.object, 0);
-    if (!vis || !acc.count(l)) continue;
-    const Acc& a = acc[l];
-    const Eigen::Vector3d c = a.sum / a.pixels;
+    const auto it = acc.find(l);
+    if (!vis || it == acc.end()) continue;
+    const Eigen::Vector3d c = it->second.sum / it->second.pixels;
     if (vis->pixels < crit.min_cylinder_pixels || c.norm() > crit.max_range_m) continue;
     SurfaceCheck chk;
     chk.name = cyl.name;
     chk.cylinder = true;
     chk.range_m = c.norm();
     chk.pixels = vis->pixels;
-    const int p = best_primitive(a);
+    const int p = best_primitive(by_primitive[l]);
     chk.primitive = p;
     if (p < 0 || prims[p].type != perception::PrimitiveType::cylinder) {
       chk.why = p < 0 ? "no primitive on its pixels" : "its pixels went to a plane";

@@ -57,6 +57,39 @@ ViewReport check_view(const sim::Scene& scene, const std::string& camera,
                       uint64_t seed, double max_normal_deg = 3.0, double max_offset_m = 0.02,
                       double max_radius_m = 0.01, double max_axis_deg = 5.0);
 
+/// A planar face of the scene that the view shows by the criteria (the faces check_view checks).
+struct VisibleFace {
+  std::string name;
+  int label = -1;                                        // object * 8 + face, as in DepthFrame
+  Eigen::Vector3d n_C = Eigen::Vector3d::Zero();         // its normal in the camera frame
+  Eigen::Vector3d centroid_C = Eigen::Vector3d::Zero();  // of its visible pixels
+  double visible_length_m = 0;                           // the visible part's long side
+  int pixels = 0;
+  Eigen::Vector2d image_centre = Eigen::Vector2d::Zero();
+};
+std::vector<VisibleFace> visible_planar_faces(const sim::Scene& scene, const std::string& camera,
+                                              const sim::DepthFrame& frame,
+                                              const VisibleSurfaceCriteria& crit = {});
+
+/// A plane as any segmenter reports it, in the camera frame: n . p + d = 0, and its points'
+/// centroid.
+struct PlaneFit {
+  Eigen::Vector3d n = Eigen::Vector3d::UnitZ();
+  double d = 0;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+};
+struct FaceMatch {
+  int plane = -1;  // index into the planes; -1: none lies on the face
+  bool found = false;
+  double normal_deg = 0, offset_m = 0;
+};
+/// Matches a face by geometry alone (for a segmenter whose pixel labels are not at hand, e.g.
+/// CAPE): among the planes whose centroid lies within the face's visible length of its centroid,
+/// one within max_normal_deg and max_offset_m (of the face's visible centroid), else the nearest in
+/// angle.
+FaceMatch match_face(const VisibleFace& face, const std::vector<PlaneFit>& planes,
+                     double max_normal_deg = 3.0, double max_offset_m = 0.02);
+
 /// A rendered view as a Cloud, and the scene's up vector in the camera frame.
 perception::Cloud render_cloud(const sim::Scene& scene, const std::string& camera, uint64_t seed,
                                sim::DepthFrame* frame_out = nullptr);
