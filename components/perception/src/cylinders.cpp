@@ -4,6 +4,7 @@
 #include <limits>
 #include <numbers>
 #include <numeric>
+#include <optional>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
@@ -149,9 +150,13 @@ void refine(const std::vector<Eigen::Vector3d>& q, Model& m) {
       const double f = d - m.r;
       Eigen::Matrix<double, 5, 1> J;
       J << -t * wh.dot(b1), -t * wh.dot(b2), -wh.dot(b1), -wh.dot(b2), -1.0;
-      JtJ.noalias() += J * J.transpose();
+      // JtJ is symmetric: its upper triangle only (the lower is copied after the loop).
+      for (int r = 0; r < 5; ++r) {
+        for (int c = r; c < 5; ++c) JtJ(r, c) += J[r] * J[c];
+      }
       Jtf += J * f;
     }
+    JtJ.triangularView<Eigen::StrictlyLower>() = JtJ.transpose();
     JtJ.diagonal().array() += 1e-9 + 1e-6 * JtJ.diagonal().array();  // a little damping (LM-like)
     const Eigen::Matrix<double, 5, 1> dx = JtJ.ldlt().solve(-Jtf);
     if (!dx.allFinite()) return;
@@ -244,11 +249,33 @@ struct Inliers {
   std::vector<Eigen::Vector3d> points;
 };
 
+// A connected component's pixels that may be a cylinder's inliers (parallel arrays, row-major).
+struct ComponentPixels {
+  std::vector<size_t> pixel;       // index in the image
+  std::vector<Eigen::Vector3d> p;  // its point
+  std::vector<double> band;        // its inlier band (m)
+  std::vector<int> sub;            // its sub-grid cell
+};
+
+// The verdicts of evaluate() that depend on the inliers alone, not on the model refined between
+// its two calls; empty until computed.
+struct InlierVerdicts {
+  std::optional<std::pair<int, int>> on_plane_unexplained;  // counts of explained_by_planes
+  std::optional<bool> through_gap;
+};
+
 // A cylinder accepted: its model and its inliers.
 struct Found {
   Model m;
   Inliers in;
 };
+
+// The p-th percentile of v (reorders v).
+double percentile(std::vector<double>& v, int p) {
+  const auto nth = v.begin() + static_cast<std::ptrdiff_t>(v.size() * static_cast<size_t>(p) / 100);
+  std::nth_element(v.begin(), nth, v.end());
+  return *nth;
+}
 
 // The inliers of a and b (disjoint: a pixel is one cylinder's), still in row-major order.
 Inliers united(const Inliers& a, const Inliers& b) {
@@ -400,10 +427,29 @@ class CylinderSearch {
     return order;
   }
 
-  // On (near and within the extent of) a plane that was found, other than the tentative ones.
-  bool on_found_plane(const Eigen::Vector3d& p, double sigma) const {
+  // The found planes (not the tentative ones) that may hold a point within radius_m of centre: near
+  // it and with their extent box around it (so the per-point test looks at a few planes, not all).
+  std::vector<int> planes_near(const Eigen::Vector3d& centre, double radius_m) const {
+    std::vector<int> near;
     for (int pi = 0; pi < n_planes_; ++pi) {
       if (tentative_[pi]) continue;
+      const Primitive& pl = prims_[pi];
+      // A point within radius_m lies at most this far from the plane when it is on it (+1 um for
+      // the float ranges its sigma comes from).
+      const double reach =
+          radius_m + 1e-6 + 2.0 * P_.inlier_sigmas * P_.sigma((centre - vp_).norm() + radius_m);
+      if (std::abs(pl.normal_S.dot(centre) + pl.offset_m) > reach) continue;
+      const Eigen::Vector3d l = pl.X_SP.inverse() * centre;
+      if (std::abs(l.x()) <= 0.5 * pl.extent_m.x() + kExtentMarginM + radius_m &&
+          std::abs(l.y()) <= 0.5 * pl.extent_m.y() + kExtentMarginM + radius_m)
+        near.push_back(pi);
+    }
+    return near;
+  }
+
+  // On (near and within the extent of) one of the planes `near` (indices into prims_).
+  bool on_found_plane(const Eigen::Vector3d& p, double sigma, const std::vector<int>& near) const {
+    for (int pi : near) {
       const Primitive& pl = prims_[pi];
       if (std::abs(pl.normal_S.dot(p) + pl.offset_m) > 2.0 * P_.inlier_sigmas * sigma) continue;
       const Eigen::Vector3d l = pl.X_SP.inverse() * p;
@@ -464,6 +510,7 @@ class CylinderSearch {
   void search(int k, const std::vector<int>& members) {
     std::vector<Point> cp = points_of(members);
     estimate_normals(cp, k);
+    const ComponentPixels px = pixels_of(members, k);
     std::vector<int> active(cp.size());
     for (size_t m = 0; m < cp.size(); ++m) active[m] = static_cast<int>(m);
     int in_component = 0, failures = 0;
@@ -478,7 +525,7 @@ class CylinderSearch {
         ++failures;
         continue;
       }
-      const Inliers in = refine_on_pixels(cp, active, k, m);
+      const Inliers in = refine_on_pixels(cp, active, px, m);
       if (accept(m, in)) {
         ++in_component;
         failures = 0;
@@ -629,21 +676,57 @@ class CylinderSearch {
   // lying on a plane that was found.
   bool promising(const Model& best, const std::vector<Point>& cp, const std::vector<int>& active,
                  const std::vector<int>& scoring) const {
-    int n_in = 0, n_on_plane = 0;
+    std::vector<const Point*> in;
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
     for (int idx : scoring) {
-      const Point& q = cp[idx];
-      if (std::abs(best.residual(q.p)) >= band(q)) continue;
-      ++n_in;
-      n_on_plane += on_found_plane(q.p, q.sigma) ? 1 : 0;
+      if (std::abs(best.residual(cp[idx].p)) >= band(cp[idx])) continue;
+      in.push_back(&cp[idx]);
+      centre += cp[idx].p;
+    }
+    const int n_in = static_cast<int>(in.size());
+    int n_on_plane = 0;
+    if (n_in > 0) {
+      centre /= n_in;
+      double radius_sq = 0;
+      for (const Point* q : in) radius_sq = std::max(radius_sq, (q->p - centre).squaredNorm());
+      const std::vector<int> near = planes_near(centre, std::sqrt(radius_sq));
+      for (const Point* q : in) n_on_plane += on_found_plane(q->p, q->sigma, near) ? 1 : 0;
     }
     const double scale =
         static_cast<double>(active.size()) / static_cast<double>(scoring.size()) * s_ * s_;
     return !(n_in * scale < P_.min_cylinder_points || 2 * n_on_plane > n_in || end_on(best, vp_));
   }
 
-  // Refine on full-resolution points of the component's box, re-selecting inliers (two rounds).
-  Inliers refine_on_pixels(const std::vector<Point>& cp, const std::vector<int>& active, int k,
-                           Model& m) const {
+  // The component's full-resolution pixels that no plane took (its candidates for every model tried
+  // on it), in row-major order, with their points and inlier bands: gathered once per component.
+  ComponentPixels pixels_of(const std::vector<int>& members, int k) const {
+    std::vector<int> by_row = members;
+    std::sort(by_row.begin(), by_row.end());
+    ComponentPixels px;
+    for (size_t a = 0, b = 0; a < by_row.size(); a = b) {
+      const int sv = by_row[a] / SW_;
+      while (b < by_row.size() && by_row[b] / SW_ == sv) ++b;
+      for (int v = sv * s_; v < std::min(H_, sv * s_ + s_); ++v) {
+        for (size_t c = a; c < b; ++c) {
+          const int su = by_row[c] % SW_;
+          for (int u = su * s_; u < std::min(W_, su * s_ + s_); ++u) {
+            const size_t i = static_cast<size_t>(v) * W_ + u;
+            if (!residual(i) || comp_[sv * SW_ + su] != k) continue;
+            px.pixel.push_back(i);
+            px.p.push_back(cloud_.points_S[i].cast<double>());
+            px.band.push_back(std::max(2.5 * P_.sigma(range_[i]), 0.003));
+            px.sub.push_back(sv * SW_ + su);
+          }
+        }
+      }
+    }
+    return px;
+  }
+
+  // Refine on the component's pixels within the active points' box, re-selecting inliers (two
+  // rounds); they come out in row-major order.
+  Inliers refine_on_pixels(const std::vector<Point>& cp, const std::vector<int>& active,
+                           const ComponentPixels& px, Model& m) const {
     int u0 = SW_, v0 = SH_, u1 = 0, v1 = 0;
     for (int idx : active) {
       u0 = std::min(u0, cp[idx].su);
@@ -655,14 +738,14 @@ class CylinderSearch {
     for (int round = 0; round < 2; ++round) {
       in.pixels.clear();
       in.points.clear();
-      for (int v = v0 * s_; v <= std::min(H_ - 1, v1 * s_ + s_ - 1); ++v) {
-        for (int u = u0 * s_; u <= std::min(W_ - 1, u1 * s_ + s_ - 1); ++u) {
-          const size_t i = static_cast<size_t>(v) * W_ + u;
-          if (on_side(cp, k, m, u, v)) {
-            in.pixels.push_back(i);
-            in.points.push_back(cloud_.points_S[i].cast<double>());
-          }
-        }
+      for (size_t j = 0; j < px.pixel.size(); ++j) {
+        const int su = px.sub[j] % SW_, sv = px.sub[j] / SW_;
+        if (su < u0 || su > u1 || sv < v0 || sv > v1) continue;
+        // A cylinder found earlier in this component took it.
+        if (label_[px.pixel[j]] >= n_planes_) continue;
+        if (!on_side(cp, m, px.p[j], px.band[j], px.sub[j])) continue;
+        in.pixels.push_back(px.pixel[j]);
+        in.points.push_back(px.p[j]);
       }
       if (static_cast<int>(in.points.size()) < P_.min_cylinder_points) break;
       refine(strided(in.points, kMaxRefinePoints), m);
@@ -670,15 +753,13 @@ class CylinderSearch {
     return in;
   }
 
-  // Pixel (u, v) of component k lies on the side of cylinder m.
-  bool on_side(const std::vector<Point>& cp, int k, const Model& m, int u, int v) const {
-    const size_t i = static_cast<size_t>(v) * W_ + u;
-    const int su = u / s_, sv = v / s_;
-    if (!residual(i) || comp_[sv * SW_ + su] != k) return false;
-    const double band_full = std::max(2.5 * P_.sigma(range_[i]), 0.003);
-    if (std::abs(m.residual(cloud_.points_S[i].cast<double>())) > band_full) return false;
+  // A pixel of the component (point p, inlier band band_m, sub-grid cell sub) lies on the side of
+  // cylinder m.
+  bool on_side(const std::vector<Point>& cp, const Model& m, const Eigen::Vector3d& p,
+               double band_m, int sub) const {
+    if (std::abs(m.residual(p)) > band_m) return false;
     // Where normals are trustworthy, a cap or the surface the cylinder stands on is not its side.
-    const int mi = member_of_[sv * SW_ + su];
+    const int mi = member_of_[sub];
     return !(mi >= 0 && cp[mi].normal_ok && cp[mi].sigma < kNormalGateRadii * m.r &&
              std::abs(cp[mi].n.dot(m.a)) > 0.5);
   }
@@ -687,9 +768,10 @@ class CylinderSearch {
   // passes them, then the checks again; an accepted cylinder is appended and labels its inliers.
   bool accept(Model& m, const Inliers& in) {
     Primitive prim;
-    bool ok = evaluate(m, in, prim);
+    InlierVerdicts once;  // what depends on the inliers alone, for both evaluations
+    bool ok = evaluate(m, in, prim, once);
     if (ok) fit_along_rays(in, m);
-    if (ok) ok = evaluate(m, in, prim);
+    if (ok) ok = evaluate(m, in, prim, once);
     if (!ok) return false;
     const int id = static_cast<int>(prims_.size());
     for (size_t i : in.pixels) label_[i] = id;
@@ -807,8 +889,7 @@ class CylinderSearch {
     std::vector<double> t;
     for (const auto& p : strided(object.points, kMaxPartTestPoints))
       t.push_back((p - m.c).dot(across));
-    std::sort(t.begin(), t.end());
-    const double left = -t[t.size() * 2 / 100], right = t[t.size() * 98 / 100];
+    const double left = -percentile(t, 2), right = percentile(t, 98);
     return std::abs(std::min(left, right) - m.r);
   }
 
@@ -829,35 +910,55 @@ class CylinderSearch {
   }
 
   // Acceptance of a model for the inliers (recentres m on them and fills prim).
-  bool evaluate(Model& m, const Inliers& in, Primitive& prim) const {
+  // The checks run cheapest first and stop at the first that fails; those that depend on the
+  // inliers alone are kept in `once`.
+  bool evaluate(Model& m, const Inliers& in, Primitive& prim, InlierVerdicts& once) const {
     const auto& q = in.points;
     if (!(static_cast<int>(q.size()) >= P_.min_cylinder_points && m.r >= P_.min_radius_m &&
           m.r <= P_.max_radius_m && m.a.allFinite()))
       return false;
     describe(m, in, prim);
-    const double mean_range = [&] {
-      double rsum = 0;
-      for (size_t j : in.pixels) rsum += range_[j];
-      return rsum / static_cast<double>(q.size());
-    }();
+    double rsum = 0;
+    for (size_t j : in.pixels) rsum += range_[j];
+    const double mean_range = rsum / static_cast<double>(q.size());
+    const bool thin = m.r < kThinRadiusSigmas * P_.sigma(mean_range);
+    if (!(prim.length_m >= std::max(P_.min_cylinder_length_m, m.r) &&
+          (!thin || prim.length_m >= kMinThinLengthM) && prim.arc_deg >= P_.min_arc_deg &&
+          prim.rms_m <= 2.0 * P_.sigma(mean_range) + 0.002 && !end_on(m, vp_)))
+      return false;
     const PlaneVerdict planes = against_planes(m, in);
-    const bool beats_planes = planes.beats_planes && !seen_through_gap(in) && !end_on(m, vp_);
+    if (!planes.beats_planes) return false;
+    if (!once.on_plane_unexplained) once.on_plane_unexplained = plane_counts(in, prim);
+    if (explained_by_planes(*once.on_plane_unexplained, in.points.size(), planes.took_plane) ||
+        flat(m, in, prim, mean_range) || fold(m, in, prim, mean_range))
+      return false;
+    if (!once.through_gap) once.through_gap = seen_through_gap(in);
+    return !*once.through_gap;
+  }
+
+  // Of the inliers: those on a plane that was found, and those no plane took (not a tentative
+  // plane's).
+  std::pair<int, int> plane_counts(const Inliers& in, const Primitive& prim) const {
+    const auto& q = in.points;
+    double radius_sq = 0;  // of the inliers around their centroid
+    for (const auto& p : q) radius_sq = std::max(radius_sq, (p - prim.centroid_S).squaredNorm());
+    const std::vector<int> near = planes_near(prim.centroid_S, std::sqrt(radius_sq));
     int on_plane = 0, unexplained = 0;
     for (size_t j = 0; j < q.size(); ++j) {
       if (label_[in.pixels[j]] >= 0) continue;  // a tentative plane's point
       ++unexplained;
-      on_plane += on_found_plane(q[j], P_.sigma((q[j] - vp_).norm())) ? 1 : 0;
+      on_plane += on_found_plane(q[j], P_.sigma((q[j] - vp_).norm()), near) ? 1 : 0;
     }
-    const bool thin = m.r < kThinRadiusSigmas * P_.sigma(mean_range);
-    return prim.length_m >= std::max(P_.min_cylinder_length_m, m.r) &&
-           (!thin || prim.length_m >= kMinThinLengthM) && prim.arc_deg >= P_.min_arc_deg &&
-           prim.rms_m <= 2.0 * P_.sigma(mean_range) + 0.002 &&
-           on_plane <= static_cast<int>(q.size()) / 2 && !flat(m, in, prim, mean_range) &&
-           !fold(m, in, prim, mean_range) &&
-           (planes.took_plane ||
-            unexplained - on_plane >=
-                static_cast<int>(kMinUnexplained * static_cast<double>(q.size()))) &&
-           beats_planes;
+    return {on_plane, unexplained};
+  }
+
+  // Most of the inliers lie on planes that were found (a step's edge), or too few are unexplained
+  // by any plane (unless the cylinder takes a tentative plane it fits better).
+  static bool explained_by_planes(std::pair<int, int> counts, size_t n, bool took_plane) {
+    const auto [on_plane, unexplained] = counts;
+    return on_plane > static_cast<int>(n) / 2 ||
+           (!took_plane &&
+            unexplained - on_plane < static_cast<int>(kMinUnexplained * static_cast<double>(n)));
   }
 
   // The primitive of model m on its inliers: m's axis point moved to the inliers' centroid, the
@@ -891,8 +992,7 @@ class CylinderSearch {
       sq += e * e;
       ++bins[arc_bin(v.dot(x), v.dot(y))];
     }
-    std::sort(ts.begin(), ts.end());
-    const double t_lo = ts[ts.size() * 2 / 100], t_hi = ts[ts.size() * 98 / 100];
+    const double t_lo = percentile(ts, 2), t_hi = percentile(ts, 98);
     const int bin_min = std::max(2, static_cast<int>(q.size()) / 200);
     int covered = 0;
     for (int b : bins) covered += b >= bin_min ? 1 : 0;
@@ -948,7 +1048,10 @@ class CylinderSearch {
   // of a background: the pixels beside the inliers are mostly nearer.
   bool seen_through_gap(const Inliers& in) const {
     const auto& inl = in.pixels;
-    const auto in_set = [&](size_t i) { return std::binary_search(inl.begin(), inl.end(), i); };
+    const uint32_t mark = ++epoch_;  // in_set_[i] == mark: pixel i is an inlier
+    if (in_set_.empty()) in_set_.assign(static_cast<size_t>(W_) * H_, 0);
+    for (size_t i : inl) in_set_[i] = mark;
+    const auto in_set = [&](size_t i) { return in_set_[i] == mark; };
     int beside = 0, beside_nearer = 0;
     for (size_t j = 0; j < inl.size(); j += 3) {
       const int u = static_cast<int>(inl[j] % W_), v = static_cast<int>(inl[j] / W_);
@@ -1044,6 +1147,9 @@ class CylinderSearch {
   std::vector<int> member_of_;
   std::vector<Eigen::Vector3d> nb_;  // neighbourhood of a hypothesis (reused)
   std::vector<Found> accepted_;      // per cylinder found: its model and inliers
+  // Per pixel: the epoch that last marked it as an inlier (seen_through_gap's set, O(1) lookups).
+  mutable std::vector<uint32_t> in_set_;
+  mutable uint32_t epoch_ = 0;
   int found_ = 0;
 };
 

@@ -146,13 +146,19 @@ struct Segmenter::Scratch {
   int mark_valid(const Grid& g, const SegmentationParams& P) {
     valid.assign(g.N, 0);
     range.assign(g.N, 0.0f);
+    // usable_range without branches (this loop sees every pixel): a NaN or infinite coordinate
+    // fails both range comparisons, (0, 0, 0) is the invalid marker.
+    const Eigen::Vector3f vp = g.cloud->viewpoint_S;
+    const Eigen::Vector3f* pts = g.pts().data();
     int n_valid = 0;
     for (size_t i = 0; i < g.N; ++i) {
-      const auto r = usable_range(g.pts()[i], g.cloud->viewpoint_S, P);
-      if (!r) continue;
-      valid[i] = 1;
-      range[i] = *r;
-      ++n_valid;
+      const Eigen::Vector3f& p = pts[i];
+      const bool marker = (p.x() == 0.0f) & (p.y() == 0.0f) & (p.z() == 0.0f);
+      const float r = (p - vp).norm();
+      const bool ok = !marker & (r >= P.min_range_m) & (r <= P.max_range_m);
+      valid[i] = ok;
+      range[i] = ok ? r : 0.0f;
+      n_valid += ok;
     }
     return n_valid;
   }
@@ -276,13 +282,15 @@ struct Segmenter::Scratch {
       if (r < 0 || !candidate[r]) continue;
       const int cx = ci % g.CW, cy = ci / g.CW;
       const int u1 = std::min(g.W, (cx + 1) * g.c), v1 = std::min(g.H, (cy + 1) * g.c);
+      // Only the cell's border pixels go on the growth queue: an inside pixel's neighbours are the
+      // cell's own, all decided here by the same test, so growing from it would change nothing.
       for (int v = cy * g.c; v < v1; ++v) {
         for (int u = cx * g.c; u < u1; ++u) {
           const size_t i = static_cast<size_t>(v) * g.W + u;
-          if (valid[i] && near_plane(r, i)) {
-            label[i] = r;
+          if (!valid[i] || !near_plane(r, i)) continue;
+          label[i] = r;
+          if (u == cx * g.c || u == u1 - 1 || v == cy * g.c || v == v1 - 1)
             queue.push_back(static_cast<int32_t>(i));
-          }
         }
       }
     }
