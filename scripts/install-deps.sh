@@ -8,6 +8,8 @@ PACKAGES=(
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   # Libraries the runtime uses: YAML parameters, CLI, JSON output, formatting (docs/dependencies.md)
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libfmt-dev libeigen3-dev libzstd-dev
+  # Recording (MCAP): zlib for the CRC-32 the format uses (zstd above compresses its chunks)
+  zlib1g-dev
   # PNG output of map slices (stb_image_write)
   libstb-dev
   # Tests and benchmarks

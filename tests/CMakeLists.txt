@@ -302,4 +302,13 @@ afford_test(memory_process_test integration DDS SOURCES memory/memory_process_te
 target_compile_definitions(memory_process_test PRIVATE AFFORD_ROBOT_MODELS_DIR="${AFFORD_ROBOT_MODELS_DIR}"
                                                        AFFORD_SCENES_DIR="${AFFORD_SCENES_DIR}")
 
+# Issue 20: the MCAP container (round trip, files cut short, corrupt files, a full disk).
+afford_test(mcap_test unit SOURCES recorder/mcap_test.cpp LIBS afford_mcap afford_util)
+# ... and the file read by the ecosystem's MCAP library (npm @mcap/core) in Node.js.
+afford_test(mcap_node_test integration SOURCES recorder/mcap_node_test.cpp
+            LIBS afford_mcap afford_util nlohmann_json::nlohmann_json)
+target_compile_definitions(mcap_node_test PRIVATE
+                           AFFORD_VIEWER_WEB="${PROJECT_SOURCE_DIR}/components/viewer/web"
+                           AFFORD_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
 afford_scale_tests()
