@@ -29,6 +29,7 @@
 #include <afford/core/signals.hpp>
 #include <afford/core/type_registry.hpp>
 
+#include "bag_cmd.hpp"
 #include "cli_node.hpp"
 #include "describe_cmd.hpp"
 #include "doctor_cmd.hpp"
@@ -628,6 +629,7 @@ int main(int argc, char** argv) {
   afford::cli::add_verify_commands(app, rc, g_stop, dds.domain);
   afford::cli::add_memory_commands(app, rc, g_stop, dds.domain);
   afford::cli::add_scenario_commands(app, rc, g_stop, afford::cli::own_bin_dir());
+  afford::cli::add_bag_commands(app, rc);
   afford::cli::add_doctor_command(app, rc);
   afford::cli::add_snapshot_command(app, rc, g_stop, afford::cli::own_bin_dir());
   app.footer(help_footer());
@@ -649,7 +651,7 @@ int main(int argc, char** argv) {
       app.got_subcommand("verify") || app.got_subcommand("statechart") ||
       app.got_subcommand("memory") || app.got_subcommand("scenario") ||
       app.got_subcommand("doctor") || app.got_subcommand("param") ||
-      app.got_subcommand("snapshot") ||
+      app.got_subcommand("snapshot") || app.got_subcommand("bag") ||
       (app.got_subcommand("component") &&
        app.get_subcommand("component")->got_subcommand("describe"))) {
     return rc;

@@ -304,6 +304,8 @@ target_compile_definitions(memory_process_test PRIVATE AFFORD_ROBOT_MODELS_DIR="
 
 # Issue 20: the MCAP container (round trip, files cut short, corrupt files, a full disk).
 afford_test(mcap_test unit SOURCES recorder/mcap_test.cpp LIBS afford_mcap afford_util)
+afford_test(bag_cli_test integration SOURCES recorder/bag_cli_test.cpp
+            LIBS afford_mcap nlohmann_json::nlohmann_json)
 # ... and the file read by the ecosystem's MCAP library (npm @mcap/core) in Node.js.
 afford_test(mcap_node_test integration SOURCES recorder/mcap_node_test.cpp
             LIBS afford_mcap afford_util nlohmann_json::nlohmann_json)

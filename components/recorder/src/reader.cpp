@@ -223,13 +223,20 @@ void Reader::read_messages(const OnMessage& on_message) {
                   r.size);
 }
 
-Summary Reader::scan() {
+Summary Reader::scan(std::string* damage) {
   Summary s;
-  read_messages([&](const Channel& c, const Schema* sc, const Message& m) {
+  const auto add = [&](const Channel& c, const Schema* sc, const Message& m) {
     s.channels[c.id] = c;
     if (sc) s.schemas[sc->id] = *sc;
     detail::count(s.statistics, m);
-  });
+  };
+  if (damage) damage->clear();
+  try {
+    read_messages(add);
+  } catch (const McapError& e) {
+    if (!damage) throw;
+    *damage = e.what();
+  }
   s.statistics.chunk_count = impl_->chunks;
   return s;
 }

@@ -126,8 +126,10 @@ class Reader {
   void read_messages(const OnMessage& on_message);
   /// The file's summary section when it has one (nullopt otherwise: an unfinished recording).
   std::optional<Summary> summary();
-  /// The summary by a full scan (counts every message; schemas and channels as found).
-  Summary scan();
+  /// The summary by a full scan (counts every message; schemas and channels as found). With
+  /// `damage`, a file cut short or corrupt is scanned up to where it stops and *damage says why
+  /// (empty when whole); without, that throws McapError.
+  Summary scan(std::string* damage = nullptr);
   uint64_t file_size() const;
   /// The end of the last complete data-section record read_messages() got to.
   uint64_t valid_bytes() const;
