@@ -304,6 +304,12 @@ target_compile_definitions(memory_process_test PRIVATE AFFORD_ROBOT_MODELS_DIR="
 
 # Issue 20: the MCAP container (round trip, files cut short, corrupt files, a full disk).
 afford_test(mcap_test unit SOURCES recorder/mcap_test.cpp LIBS afford_mcap afford_util)
+afford_test(recorder_test unit SOURCES recorder/recorder_test.cpp LIBS afford_recorder)
+afford_test(record_test integration DDS SOURCES recorder/record_test.cpp
+            LIBS nlohmann_json::nlohmann_json TIMEOUT 240)
+target_compile_definitions(record_test PRIVATE
+                           AFFORD_VIEWER_WEB="${PROJECT_SOURCE_DIR}/components/viewer/web"
+                           AFFORD_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 afford_test(bag_cli_test integration SOURCES recorder/bag_cli_test.cpp
             LIBS afford_mcap nlohmann_json::nlohmann_json)
 # ... and the file read by the ecosystem's MCAP library (npm @mcap/core) in Node.js.

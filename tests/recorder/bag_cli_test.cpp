@@ -41,8 +41,8 @@ CliRun run(const std::string& args, bool stdout_only = false) {
 }
 
 TEST(BagCli, InfoAndRecover) {
-  std::string tmpl = (fs::temp_directory_path() / "bag_cli.XXXXXX").string();
-  const fs::path dir = mkdtemp(tmpl.data());
+  const afford::testing::TempDir tmp("bag_cli");
+  const fs::path& dir = tmp.path();
   const std::string file = (dir / "run.mcap").string();
   {
     mcap::WriterOptions opt;
@@ -100,7 +100,6 @@ TEST(BagCli, InfoAndRecover) {
   const CliRun text = run("bag info " + (dir / "text.mcap").string());
   EXPECT_EQ(text.rc, 78) << text.out;
   EXPECT_NE(text.out.find("not an MCAP file"), std::string::npos) << text.out;
-  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -17,6 +17,8 @@
 #include <afford/core/random.hpp>
 #include <afford/mcap/mcap.hpp>
 
+#include "test_support.hpp"
+
 namespace {
 
 namespace mcap = afford::mcap;
@@ -42,8 +44,8 @@ TEST(McapNode, TheEcosystemsReaderReadsWhatWasWritten) {
   const std::string web = AFFORD_VIEWER_WEB;
   if (!fs::exists(web + "/node_modules/@mcap/core") || !output_of("node --version"))
     GTEST_SKIP() << "no node or no " << web << "/node_modules (scripts/install-deps.sh: npm ci)";
-  std::string tmpl = (fs::temp_directory_path() / "mcap_node.XXXXXX").string();
-  const fs::path dir = mkdtemp(tmpl.data());
+  const afford::testing::TempDir tmp("mcap_node");
+  const fs::path& dir = tmp.path();
   const std::string file = (dir / "a.mcap").string();
   std::map<std::string, int> counts;
   uint32_t hash = 2166136261u;
@@ -75,7 +77,6 @@ TEST(McapNode, TheEcosystemsReaderReadsWhatWasWritten) {
   const auto out =
       output_of("timeout 60 env AFFORD_VIEWER_WEB=" + web + " node " +
                 std::string(AFFORD_TESTS_DIR) + "/recorder/mcap_read.mjs " + file + " 2>&1");
-  fs::remove_all(dir);
   ASSERT_TRUE(out.has_value()) << "node could not read the file";
   std::istringstream lines(*out);
   int ways = 0;

@@ -13,21 +13,14 @@
 #include <afford/core/random.hpp>
 #include <afford/mcap/mcap.hpp>
 
+#include "test_support.hpp"
+
 namespace {
 
 namespace mcap = afford::mcap;
 namespace fs = std::filesystem;
 
-// A fresh folder for one test's files, removed afterwards.
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    std::string t = (fs::temp_directory_path() / "mcap_test.XXXXXX").string();
-    path = mkdtemp(t.data());
-  }
-  ~TempDir() { fs::remove_all(path); }
-  std::string file(const std::string& name) const { return (path / name).string(); }
-};
+using afford::testing::TempDir;
 
 // What a test wrote: the messages per channel, in order.
 struct Written {

@@ -4,6 +4,7 @@
 #include <sys/types.h>
 
 #include <chrono>
+#include <filesystem>
 #include <functional>
 #include <initializer_list>
 #include <map>
@@ -85,6 +86,21 @@ struct RunResult {
 };
 RunResult run(const std::vector<std::string>& argv, std::chrono::milliseconds timeout,
               const std::map<std::string, std::string>& env = {});
+
+/// A fresh folder under the temporary directory, removed with what it holds when this goes.
+class TempDir {
+ public:
+  explicit TempDir(const std::string& prefix = "afford_test");
+  ~TempDir();
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+  /// A file name in it.
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+
+ private:
+  std::filesystem::path path_;
+};
 
 /// Polls pred every 10 ms until it holds or the timeout passes (for conditions with no event).
 bool eventually(const std::function<bool()>& pred, std::chrono::milliseconds timeout);

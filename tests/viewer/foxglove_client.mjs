@@ -6,6 +6,7 @@
 // 3 on no message within the timeout.
 //   node foxglove_client.mjs WS_URL TOPIC [TIMEOUT_S]
 import { createRequire } from "node:module";
+import { plainStruct } from "../support/idl_json.mjs";
 
 const require = createRequire(process.env.AFFORD_VIEWER_WEB + "/package.json");
 const { FoxgloveClient } = require("@foxglove/ws-protocol");
@@ -19,30 +20,6 @@ const fail = (code, why) => {
   process.exit(code);
 };
 setTimeout(() => fail(3, `no message on '${topic}' within ${timeoutS} s`), Number(timeoutS) * 1000);
-
-// Plain JSON values: typed arrays as arrays, 64-bit integers as numbers, enums by name.
-function plain(value, fieldType, defs) {
-  if (typeof value === "bigint") return Number(value);
-  if (ArrayBuffer.isView(value)) return Array.from(value, (v) => plain(v));
-  if (Array.isArray(value)) return value.map((v) => plain(v, fieldType, defs));
-  if (value !== null && typeof value === "object") return plainStruct(value, fieldType, defs);
-  return value;
-}
-function plainStruct(value, typeName, defs) {
-  const def = defs.get(typeName);
-  const out = {};
-  for (const [k, v] of Object.entries(value)) {
-    const field = def?.definitions.find((f) => f.name === k && !f.isConstant);
-    if (field?.enumType) {
-      const names = defs.get(field.enumType)?.definitions ?? [];
-      const byValue = (x) => names.find((c) => c.isConstant && c.value === x)?.name ?? x;
-      out[k] = Array.isArray(v) || ArrayBuffer.isView(v) ? Array.from(v, byValue) : byValue(v);
-    } else {
-      out[k] = plain(v, field?.type, defs);
-    }
-  }
-  return out;
-}
 
 const client = new FoxgloveClient({
   ws: new WebSocket(url, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]),

@@ -18,7 +18,7 @@ if [ ! -d "$AFFORD_VIEWER_WEB/node_modules/@foxglove/ws-protocol" ]; then
 fi
 scale=${AFFORD_TEST_TIME_SCALE:-1}
 topic=test/viewer/primitives
-sent=$(sed -n '/^const char\* const kPrimitives = R"(/,/^})";/p' "$src/tests/integration/topic_pub_test.cpp" |
+sent=$(sed -n '/^const char\* const kPrimitives = R"(/,/^})";/p' "$src/tests/support/sample_messages.hpp" |
   sed '1s/.*R"(//; $s/)";$//')
 
 start_viewer  # sets $port

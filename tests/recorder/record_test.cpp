@@ -1,0 +1,76 @@
+// Issue 20: `afford record` over DDS. A Primitives message with every member set is published
+// three times while the recorder runs; the file holds three messages on that topic with the
+// writer's QoS as metadata, and Foxglove's own OMG IDL reader, given only the schema in the file,
+// decodes each to the same field values as the project's JSON (so the schema is self-contained).
+#include <csignal>
+#include <filesystem>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "sample_messages.hpp"
+#include "test_support.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using afford::testing::bin;
+using afford::testing::Child;
+using afford::testing::kPrimitives;
+using afford::testing::run;
+using namespace std::chrono_literals;
+
+TEST(Record, ATopicIntoAFileThatFoxglovesReaderDecodes) {
+  const afford::testing::TempDir tmp("record_test");
+  const fs::path& dir = tmp.path();
+  const std::string file = (dir / "run.mcap").string();
+  const std::string topic = "test/record/primitives";
+  Child rec({bin("afford"), "record", topic, "-o", file, "--duration", "120"});
+  // topic pub waits for the recorder's reader, which comes once the recorder has seen its writer;
+  // reliable: flushed to the reader before it exits.
+  const auto pub = run({bin("afford"), "topic", "pub", topic, "afford::msg::Primitives",
+                        kPrimitives, "--count", "3", "--rate", "20", "--wait", "60"},
+                       90s);
+  ASSERT_EQ(pub.exit_code, 0) << pub.err;
+  ASSERT_NE(pub.out.find("(1 subscriber(s))"), std::string::npos) << pub.out;
+  rec.signal(SIGINT);
+  ASSERT_EQ(rec.wait(60s), 0) << rec.stderr_text();
+  EXPECT_NE(rec.stderr_text().find("recording '" + topic + "' (afford::msg::Primitives)"),
+            std::string::npos)
+      << rec.stderr_text();
+
+  const auto info = run({bin("afford"), "bag", "info", "--json", file}, 30s);
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  const auto j = nlohmann::json::parse(info.out);
+  ASSERT_EQ(j["channels"].size(), 1u) << info.out;
+  const auto& ch = j["channels"][0];
+  EXPECT_EQ(ch["topic"], topic);
+  EXPECT_EQ(ch["type"], "afford::msg::Primitives");
+  EXPECT_EQ(ch["encoding"], "cdr");
+  EXPECT_EQ(ch["messages"].get<int>(), 3);
+  EXPECT_EQ(ch["metadata"]["reliability"], "reliable");
+  EXPECT_EQ(ch["metadata"]["durability"], "transient_local");
+
+  const std::string web = AFFORD_VIEWER_WEB;
+  if (!fs::exists(web + "/node_modules/@foxglove/omgidl-serialization")) {
+    GTEST_SKIP() << "no " << web << "/node_modules (scripts/install-deps.sh: npm ci)";
+  }
+  const auto decoded =
+      run({"node", std::string(AFFORD_TESTS_DIR) + "/recorder/mcap_export.mjs", file, topic}, 60s,
+          {{"AFFORD_VIEWER_WEB", web}});
+  ASSERT_EQ(decoded.exit_code, 0) << decoded.err;
+  const auto sent = nlohmann::json::parse(kPrimitives);
+  std::istringstream lines(decoded.out);
+  int n = 0;
+  for (std::string line; std::getline(lines, line); ++n) {
+    const auto got = nlohmann::json::parse(line);
+    EXPECT_EQ(got, sent) << "message " << n << ":\nsent:\n"
+                         << sent.dump(2) << "\ngot:\n"
+                         << got.dump(2);
+  }
+  EXPECT_EQ(n, 3) << decoded.out;
+}
+
+}  // namespace
