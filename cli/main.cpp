@@ -38,6 +38,7 @@
 #include "memory_cmd.hpp"
 #include "param_cmd.hpp"
 #include "perception_cmd.hpp"
+#include "play_cmd.hpp"
 #include "reachability_cmd.hpp"
 #include "record_cmd.hpp"
 #include "robot_cmd.hpp"
@@ -632,6 +633,7 @@ int main(int argc, char** argv) {
   afford::cli::add_scenario_commands(app, rc, g_stop, afford::cli::own_bin_dir());
   afford::cli::add_bag_commands(app, rc);
   afford::cli::add_record_command(app, rc, g_stop, dds.domain);
+  afford::cli::add_play_command(app, rc, g_stop, dds.domain);
   afford::cli::add_doctor_command(app, rc);
   afford::cli::add_snapshot_command(app, rc, g_stop, afford::cli::own_bin_dir());
   app.footer(help_footer());
@@ -654,6 +656,7 @@ int main(int argc, char** argv) {
       app.got_subcommand("memory") || app.got_subcommand("scenario") ||
       app.got_subcommand("doctor") || app.got_subcommand("param") ||
       app.got_subcommand("snapshot") || app.got_subcommand("bag") || app.got_subcommand("record") ||
+      app.got_subcommand("play") ||
       (app.got_subcommand("component") &&
        app.get_subcommand("component")->got_subcommand("describe"))) {
     return rc;

@@ -15,7 +15,7 @@ target_compile_definitions(afford_util PRIVATE AFFORD_SOURCE_DIR="${PROJECT_SOUR
 afford_target_warnings(afford_util)
 
 # The component runtime: everything that touches Fast DDS.
-add_library(afford_core STATIC src/signals.cpp src/node.cpp src/transport.cpp src/component.cpp
+add_library(afford_core STATIC src/signals.cpp src/node.cpp src/cdr.cpp src/transport.cpp src/component.cpp
             src/heartbeat.cpp src/monitor.cpp)
 target_link_libraries(afford_core PUBLIC afford_util afford_msgs Threads::Threads
                                   PRIVATE fastrtps fastcdr CLI11::CLI11)

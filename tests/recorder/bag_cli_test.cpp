@@ -100,6 +100,13 @@ TEST(BagCli, InfoAndRecover) {
   const CliRun text = run("bag info " + (dir / "text.mcap").string());
   EXPECT_EQ(text.rc, 78) << text.out;
   EXPECT_NE(text.out.find("not an MCAP file"), std::string::npos) << text.out;
+  // afford play refuses them before it starts DDS.
+  const CliRun play_text = run("play " + (dir / "text.mcap").string());
+  EXPECT_EQ(play_text.rc, 78) << play_text.out;
+  EXPECT_NE(play_text.out.find("not an MCAP file"), std::string::npos) << play_text.out;
+  const CliRun bad_remap = run("play " + file + " --remap a=b");
+  EXPECT_EQ(bad_remap.rc, 64) << bad_remap.out;
+  EXPECT_NE(bad_remap.out.find("FROM:=TO"), std::string::npos) << bad_remap.out;
 }
 
 }  // namespace

@@ -1,7 +1,10 @@
-// Issue 20: `afford record` over DDS. A Primitives message with every member set is published
-// three times while the recorder runs; the file holds three messages on that topic with the
-// writer's QoS as metadata, and Foxglove's own OMG IDL reader, given only the schema in the file,
-// decodes each to the same field values as the project's JSON (so the schema is self-contained).
+// Issue 20: `afford record` and `afford play` over DDS. A Primitives message with every member set
+// is published three times while the recorder runs; the file holds three messages on that topic
+// with the writer's QoS as metadata, and Foxglove's own OMG IDL reader, given only the schema in
+// the file, decodes each to the same field values as the project's JSON (so the schema is
+// self-contained). Replayed under another name, `afford topic echo` gets the same three, no sooner
+// than the recording took.
+#include <chrono>
 #include <csignal>
 #include <filesystem>
 #include <sstream>
@@ -22,7 +25,7 @@ using afford::testing::kPrimitives;
 using afford::testing::run;
 using namespace std::chrono_literals;
 
-TEST(Record, ATopicIntoAFileThatFoxglovesReaderDecodes) {
+TEST(Record, ATopicIntoAFileThatFoxglovesReaderDecodesAndPlayReplays) {
   const afford::testing::TempDir tmp("record_test");
   const fs::path& dir = tmp.path();
   const std::string file = (dir / "run.mcap").string();
@@ -53,6 +56,26 @@ TEST(Record, ATopicIntoAFileThatFoxglovesReaderDecodes) {
   EXPECT_EQ(ch["metadata"]["reliability"], "reliable");
   EXPECT_EQ(ch["metadata"]["durability"], "transient_local");
 
+  // Replayed (remapped): the same samples, at the recorded timing.
+  Child echo(
+      {bin("afford"), "topic", "echo", topic + "/replayed", "-n", "3", "--json", "--wait", "60"});
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto play = run(
+      {bin("afford"), "play", file, "--remap", topic + ":=" + topic + "/replayed", "--wait", "60"},
+      90s);
+  const double took_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_EQ(play.exit_code, 0) << play.err;
+  EXPECT_NE(play.out.find("3 messages replayed"), std::string::npos) << play.out;
+  EXPECT_GE(took_s, j["duration_s"].get<double>()) << "faster than recorded";
+  ASSERT_EQ(echo.wait(60s), 0) << echo.stderr_text();
+  const auto sent = nlohmann::json::parse(kPrimitives);
+  std::istringstream echoed(echo.stdout_text());
+  int replayed = 0;
+  for (std::string line; std::getline(echoed, line); ++replayed)
+    EXPECT_EQ(nlohmann::json::parse(line), sent) << "replayed message " << replayed;
+  EXPECT_EQ(replayed, 3) << echo.stdout_text();
+
   const std::string web = AFFORD_VIEWER_WEB;
   if (!fs::exists(web + "/node_modules/@foxglove/omgidl-serialization")) {
     GTEST_SKIP() << "no " << web << "/node_modules (scripts/install-deps.sh: npm ci)";
@@ -61,7 +84,6 @@ TEST(Record, ATopicIntoAFileThatFoxglovesReaderDecodes) {
       run({"node", std::string(AFFORD_TESTS_DIR) + "/recorder/mcap_export.mjs", file, topic}, 60s,
           {{"AFFORD_VIEWER_WEB", web}});
   ASSERT_EQ(decoded.exit_code, 0) << decoded.err;
-  const auto sent = nlohmann::json::parse(kPrimitives);
   std::istringstream lines(decoded.out);
   int n = 0;
   for (std::string line; std::getline(lines, line); ++n) {
