@@ -306,7 +306,7 @@ target_compile_definitions(memory_process_test PRIVATE AFFORD_ROBOT_MODELS_DIR="
 afford_test(mcap_test unit SOURCES recorder/mcap_test.cpp LIBS afford_mcap afford_util)
 afford_test(recorder_test unit SOURCES recorder/recorder_test.cpp LIBS afford_recorder)
 afford_test(record_test integration DDS SOURCES recorder/record_test.cpp
-            LIBS nlohmann_json::nlohmann_json TIMEOUT 240)
+            LIBS afford_mcap nlohmann_json::nlohmann_json TIMEOUT 300)
 target_compile_definitions(record_test PRIVATE
                            AFFORD_VIEWER_WEB="${PROJECT_SOURCE_DIR}/components/viewer/web"
                            AFFORD_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

@@ -9,9 +9,12 @@
 #include <filesystem>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+
+#include <afford/mcap/mcap.hpp>
 
 #include "sample_messages.hpp"
 #include "test_support.hpp"
@@ -93,6 +96,48 @@ TEST(Record, ATopicIntoAFileThatFoxglovesReaderDecodesAndPlayReplays) {
                          << got.dump(2);
   }
   EXPECT_EQ(n, 3) << decoded.out;
+}
+
+// SIGKILL of the recorder mid-recording (200 Hz of Pose): the file on disk reads up to its last
+// complete chunk (a chunk is written at least every second), and `afford bag recover` makes it
+// whole: every message up to there, with no gap in the sequence numbers, so only the tail is lost.
+TEST(Record, SigkillLosesOnlyTheLastChunkAndRecoverMakesTheFileWhole) {
+  const afford::testing::TempDir tmp("record_kill");
+  const std::string file = tmp.file("killed.mcap");
+  const std::string topic = "test/record/fast";
+  Child rec({bin("afford"), "record", topic, "-o", file, "--duration", "120"});
+  Child pub({bin("afford"), "topic", "pub", topic, "afford::msg::Pose", "{position: {x: 2.5}}",
+             "--count", "0", "--rate", "200", "--wait", "60"});
+  // What a reader of the file sees so far (complete chunks only).
+  const auto readable = [&] {
+    std::string damage;
+    try {
+      return afford::mcap::Reader(file).scan(&damage).statistics.message_count;
+    } catch (const afford::mcap::McapError&) {
+      return uint64_t{0};  // not created yet
+    }
+  };
+  uint64_t seen = 0;
+  ASSERT_TRUE(afford::testing::eventually([&] { return (seen = readable()) >= 400; }, 90s))
+      << "the file held " << seen << " messages\n"
+      << rec.stderr_text();
+  rec.signal(SIGKILL);
+  EXPECT_EQ(rec.wait(30s), 128 + SIGKILL);
+  pub.stop();
+  const auto recovered =
+      run({bin("afford"), "bag", "recover", file, "-o", tmp.file("whole.mcap")}, 60s);
+  ASSERT_EQ(recovered.exit_code, 0) << recovered.err << recovered.out;
+  afford::mcap::Reader whole(tmp.file("whole.mcap"));
+  ASSERT_TRUE(whole.summary().has_value());
+  std::vector<uint32_t> sequences;
+  whole.read_messages([&](const afford::mcap::Channel& c, const afford::mcap::Schema*,
+                          const afford::mcap::Message& m) {
+    EXPECT_EQ(c.topic, topic);
+    sequences.push_back(m.sequence);
+  });
+  EXPECT_GE(sequences.size(), seen);
+  for (size_t i = 0; i < sequences.size(); ++i)
+    ASSERT_EQ(sequences[i], i) << "a gap before the end";
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
 // The recorder (recorder.hpp): a bounded queue to one writing thread.
 #include <afford/recorder/recorder.hpp>
 
+#include <chrono>
+
 #include <fmt/format.h>
 
 namespace afford::recorder {
@@ -47,16 +49,32 @@ void Recorder::offer(int channel, const uint8_t* data, size_t size, uint64_t pub
 }
 
 void Recorder::run() {
+  const auto age = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(options_.max_chunk_age_s));
   std::unique_lock lock(mutex_);
   for (;;) {
-    wake_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
+    // Woken by a sample, by stop(), or to write a chunk that has grown old.
+    wake_.wait_for(lock, age, [&] { return stopping_ || !queue_.empty(); });
     if (queue_.empty() && stopping_) return;
     std::deque<Queued> batch;
     batch.swap(queue_);
     queued_bytes_ = 0;
     lock.unlock();
     write_batch(batch);
+    flush_old_chunk();
     lock.lock();
+  }
+}
+
+void Recorder::flush_old_chunk() {
+  std::lock_guard writing(writer_mutex_);
+  if (!accepting_ || writer_.open_chunk_age_s() < options_.max_chunk_age_s) return;
+  try {
+    writer_.flush();
+  } catch (const mcap::McapError& e) {
+    std::lock_guard lock(mutex_);
+    stopped_because_ = e.what();
+    accepting_ = false;
   }
 }
 

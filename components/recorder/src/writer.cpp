@@ -1,5 +1,6 @@
 // The MCAP writer (mcap.hpp): records built in memory, one chunk at a time, written by write(2).
 #include <cerrno>
+#include <chrono>
 #include <cstring>
 #include <vector>
 
@@ -41,6 +42,7 @@ struct Writer::Impl {
   // The open chunk: its records, time range and per-channel (log time, offset) index.
   std::string chunk;
   uint64_t chunk_start_ns = 0, chunk_end_ns = 0;
+  std::chrono::steady_clock::time_point chunk_opened;
   std::map<uint16_t, std::vector<std::pair<uint64_t, uint64_t>>> chunk_index;
   std::vector<ChunkIndexEntry> chunk_indexes;
 
@@ -266,7 +268,10 @@ void Writer::write(const Message& m) {
   if (w.closed) throw McapError(fmt::format("{}: write after close", w.path));
   if (!w.channels.count(m.channel_id))
     throw McapError(fmt::format("{}: message on unknown channel {}", w.path, m.channel_id));
-  if (w.chunk.empty()) w.chunk_start_ns = w.chunk_end_ns = m.log_time_ns;
+  if (w.chunk.empty()) {
+    w.chunk_start_ns = w.chunk_end_ns = m.log_time_ns;
+    w.chunk_opened = std::chrono::steady_clock::now();
+  }
   w.chunk_start_ns = std::min(w.chunk_start_ns, m.log_time_ns);
   w.chunk_end_ns = std::max(w.chunk_end_ns, m.log_time_ns);
   w.chunk_index[m.channel_id].emplace_back(m.log_time_ns, w.chunk.size());
@@ -294,6 +299,17 @@ void Writer::close() {
   o.end_record(at);
   w.put(end);
   w.write_summary();
+}
+
+void Writer::flush() {
+  if (impl_->closed) throw McapError(fmt::format("{}: flush after close", impl_->path));
+  impl_->flush_chunk();
+}
+
+double Writer::open_chunk_age_s() const {
+  if (impl_->chunk.empty()) return 0.0;
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - impl_->chunk_opened)
+      .count();
 }
 
 uint64_t Writer::bytes_written() const {

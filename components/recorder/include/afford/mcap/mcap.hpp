@@ -90,6 +90,10 @@ class Writer {
   /// Appends a message to the open chunk (closing the chunk when it is full). Throws McapError on
   /// an unknown channel or a failed write (the file keeps every chunk written before).
   void write(const Message& m);
+  /// Writes the open chunk now (a recorder bounds what a crash loses in time, not only in bytes).
+  void flush();
+  /// Seconds since the open chunk's first message was written (0: no open chunk).
+  double open_chunk_age_s() const;
   /// Closes the open chunk, writes the data end, the summary and the footer. Idempotent.
   void close();
 

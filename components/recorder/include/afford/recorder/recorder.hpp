@@ -31,6 +31,9 @@ struct RecorderOptions {
   std::string path;
   size_t max_queue_bytes = size_t{512} << 20;  ///< samples waiting for the disk, at most
   uint64_t max_file_bytes = 0;                 ///< stop at this size (0: no limit)
+  /// A chunk is written once its first message is this old (s), however small: what a crash
+  /// (SIGKILL, power loss) loses is bounded in time as well as in bytes.
+  double max_chunk_age_s = 1.0;
   mcap::WriterOptions writer;
 };
 
@@ -70,6 +73,7 @@ class Recorder {
   };
   void run();
   void write_batch(std::deque<Queued>& batch);
+  void flush_old_chunk();
 
   RecorderOptions options_;
   // Lock order: writer_mutex_, then mutex_. offer() takes mutex_ alone, never the disk's lock.
