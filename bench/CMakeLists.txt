@@ -42,3 +42,8 @@ afford_target_warnings(ik_bench)
 add_executable(ft_driver_bench ft_driver_bench.cpp)
 target_link_libraries(ft_driver_bench PRIVATE afford_ft benchmark::benchmark)
 afford_target_warnings(ft_driver_bench)
+
+# Issue 20: afford record under load (a timed run; docs/performance.md).
+add_executable(record_bench record_bench.cpp)
+target_link_libraries(record_bench PRIVATE afford_core afford_mcap CLI11::CLI11 fmt::fmt)
+afford_target_warnings(record_bench)

@@ -41,6 +41,7 @@ struct RecordOptions {
   std::string exclude;
   double duration_s = 0;
   double max_size_mb = 0;
+  std::string compression = "zstd";
 };
 
 // afford_YYYYmmdd_HHMMSS.mcap in the working folder, as rosbag2 names its bags.
@@ -143,6 +144,8 @@ int record(const RecordOptions& o, const std::atomic<bool>& stop, int domain) {
   recorder::RecorderOptions ro;
   ro.path = o.out.empty() ? default_name() : o.out;
   ro.max_file_bytes = static_cast<uint64_t>(o.max_size_mb * 1e6);
+  ro.writer.compression =
+      o.compression == "none" ? mcap::Compression::none : mcap::Compression::zstd;
   Node node(cli_node_options(domain));
   recorder::Recorder rec(ro);
   Session session(o, node, rec);
@@ -187,6 +190,11 @@ void add_record_command(CLI::App& app, int& rc, const std::atomic<bool>& stop, c
       ->check(CLI::PositiveNumber);
   r->add_option("--max-size", o->max_size_mb, "stop when the file reaches this size (MB)")
       ->check(CLI::PositiveNumber);
+  r->add_option(
+       "--compression", o->compression,
+       "of the chunks: zstd (level 1) or none (clouds of floats gain little, and cost CPU)")
+      ->check(CLI::IsMember({"zstd", "none"}))
+      ->capture_default_str();
   r->callback([&rc, &stop, &domain, o] {
     rc = guarded<mcap::McapError, std::regex_error>("afford record",
                                                     [&] { return record(*o, stop, domain); });
