@@ -1,7 +1,9 @@
 #include "record_cmd.hpp"
 
 #include <chrono>
+#include <cstdlib>
 #include <ctime>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <optional>
@@ -35,7 +37,7 @@ constexpr auto kDiscoveryWait = std::chrono::milliseconds(200);
 constexpr auto kProgressEvery = std::chrono::seconds(10);
 
 struct RecordOptions {
-  std::string out;
+  std::string out, folder;
   std::vector<std::string> topics;
   bool all = false;
   std::string exclude;
@@ -44,14 +46,18 @@ struct RecordOptions {
   std::string compression = "zstd";
 };
 
-// afford_YYYYmmdd_HHMMSS.mcap in the working folder, as rosbag2 names its bags.
-std::string default_name() {
+// Where the recording goes without -o: a new afford_YYYYmmdd_HHMMSS.mcap (as rosbag2 names its
+// bags) in --folder, else recording.mcap in the scenario's run folder (AFFORD_RUN_DIR: beside the
+// logs), else a new file in the working folder.
+std::string default_path(const std::string& folder) {
+  const char* run_dir = std::getenv("AFFORD_RUN_DIR");
+  if (folder.empty() && run_dir && *run_dir) return std::string(run_dir) + "/recording.mcap";
   const std::time_t t = std::time(nullptr);
   std::tm tm{};
   localtime_r(&t, &tm);
   char buf[64];
   std::strftime(buf, sizeof buf, "afford_%Y%m%d_%H%M%S.mcap", &tm);
-  return buf;
+  return folder.empty() ? std::string(buf) : folder + "/" + buf;
 }
 
 std::map<std::string, std::string> qos_metadata(const EndpointInfo& w) {
@@ -142,7 +148,10 @@ void print_counts(const recorder::Recorder& rec, const std::string& out) {
 int record(const RecordOptions& o, const std::atomic<bool>& stop, int domain) {
   if (!o.all && o.topics.empty()) throw std::invalid_argument("record: name topics, or --all");
   recorder::RecorderOptions ro;
-  ro.path = o.out.empty() ? default_name() : o.out;
+  if (!o.out.empty() && !o.folder.empty())
+    throw std::invalid_argument("record: -o and --folder name the file twice: give one");
+  if (!o.folder.empty()) std::filesystem::create_directories(o.folder);
+  ro.path = o.out.empty() ? default_path(o.folder) : o.out;
   ro.max_file_bytes = static_cast<uint64_t>(o.max_size_mb * 1e6);
   ro.writer.compression =
       o.compression == "none" ? mcap::Compression::none : mcap::Compression::zstd;
@@ -182,7 +191,10 @@ void add_record_command(CLI::App& app, int& rc, const std::atomic<bool>& stop, c
   auto o = std::make_shared<RecordOptions>();
   auto* r = app.add_subcommand("record", "record topics into an MCAP file (docs/recording.md)");
   r->add_option("topics", o->topics, "topics to record");
-  r->add_option("-o,--output", o->out, "the file (default: afford_YYYYmmdd_HHMMSS.mcap)");
+  r->add_option("-o,--output", o->out,
+                "the file (default: $AFFORD_RUN_DIR/recording.mcap in a scenario, else "
+                "afford_YYYYmmdd_HHMMSS.mcap)");
+  r->add_option("--folder", o->folder, "a new afford_YYYYmmdd_HHMMSS.mcap in this folder");
   r->add_flag("--all", o->all, "every topic of a project type, also those that appear later");
   r->add_option("--exclude", o->exclude,
                 "topics matching this regular expression are not recorded");

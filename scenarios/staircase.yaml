@@ -13,6 +13,12 @@
 scenario: staircase
 description: look around, press on the handrail, plan Fig. 10 on the verified hold
 dds: {transport: "shm,udp"}   # domain: AFFORD_DOMAIN, else 0
+# Every run leaves <run folder>/recording.mcap (docs/recording.md): the wrist's wrench, the robot's
+# state, the statechart's transitions and the verification results. `afford bag info` lists it,
+# Foxglove opens it, `afford play` replays it.
+record:
+  topics: [afford/ft/wrench, afford/robot/state, afford/statechart/transitions,
+           afford/verification/result]
 components:
   # Coarse stability maps (10 cm cells, 3x3 directions per cube face, 6 twists; 1.5 M samples):
   # --resume leaves a finished map as it is, so they are made once.

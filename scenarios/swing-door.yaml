@@ -11,6 +11,12 @@
 # results: afford/verification/result, the belief, <run folder>/planner-result.json
 scenario: swing-door
 description: look around, verify the lean hypotheses by touch (forces over CAN), plan on what held (Fig. 11-12)
+# Every run leaves <run folder>/recording.mcap (docs/recording.md): the wrist's wrench, the robot's
+# state, the statechart's transitions and the verification results. `afford bag info` lists it,
+# Foxglove opens it, `afford play` replays it.
+record:
+  topics: [afford/ft/wrench, afford/robot/state, afford/statechart/transitions,
+           afford/verification/result]
 components:
   - name: map_right_hand
     executable: afford

@@ -4,7 +4,8 @@
 # belief), then Fig. 10's configurations on the verified hold in the result file (the right hand's
 # hold on the handrail solved; with the right foot on the first tread solved; the palm on the rail's
 # surface where it was pressed and no link in the perceived scene); perception killed mid-run
-# (SIGKILL) is reported, restarted, and the pipeline goes on to the result; the end leaves no
+# (SIGKILL) is reported, restarted, and the pipeline goes on to the result; the run's recording
+# (the record block) is whole and holds the verification's topics; the end leaves no
 # process and nothing in /dev/shm (a private one, so that parallel tests cannot hide or fake a file).
 #   staircase_scenario_test.sh BIN_DIR SCENARIOS_DIR CACHE_DIR
 set -euo pipefail
@@ -71,7 +72,18 @@ for name in ("grasp", "grasp_and_step"):
     assert 0.012 < hold["tcp_to_axis_m"] < 0.03, hold
     assert g["scene_clearance_m"] >= -0.005, g["scene_clearance_m"]
 PY
+# Issue 20: the scenario's record block left a whole recording beside the logs.
+info=$("$bin/afford" bag info --json "$run/recording.mcap") || fail "no whole recording: $info"
+python3 - "$info" <<'PY' || fail "the recording lacks its topics"
+import json, sys
+j = json.loads(sys.argv[1])
+counts = {c["topic"]: c["messages"] for c in j["channels"]}
+print("recording.mcap:", counts)
+assert j["indexed"], "no index: the recorder was not stopped cleanly"
+for t in ("afford/robot/state", "afford/statechart/transitions", "afford/verification/result"):
+    assert counts.get(t, 0) > 0, t
+PY
 expect_nothing_left
 cat "$logs/launcher.log"
-echo "PASS: staircase results, perception restarted, nothing left behind"
+echo "PASS: staircase results, perception restarted, its recording, nothing left behind"
 INNER

@@ -90,6 +90,31 @@ components:
       << "a --set override reaches the task";
 }
 
+// Issue 20: a record block becomes an `afford record` of its topics; optional, never restarted.
+TEST(Scenario, ARecordBlockRecordsItsTopics) {
+  const auto f = file(R"(scenario: demo
+components:
+  - {name: talker, executable: afford-example-talker}
+record:
+  topics: [afford/ft/wrench, afford/statechart/transitions]
+  exclude: "debug$"
+  folder: "${scenario_dir}/runs"
+)");
+  const auto s = sn::Scenario::load(f, kBin);
+  const sn::Component* r = s.find("record");
+  ASSERT_NE(r, nullptr);
+  EXPECT_EQ(r->path, kBin + "/afford");
+  EXPECT_FALSE(r->required);
+  EXPECT_TRUE(r->task);
+  EXPECT_EQ(r->restart, sn::Restart::never);
+  EXPECT_EQ(r->line, 5);  // the block's first entry
+  const auto argv = r->argv();
+  const std::string dir = std::filesystem::path(f).parent_path().string();
+  EXPECT_EQ(argv, (std::vector<std::string>{kBin + "/afford", "record", "afford/ft/wrench",
+                                            "afford/statechart/transitions", "--exclude", "debug$",
+                                            "--folder", dir + "/runs"}));
+}
+
 TEST(Scenario, SingleHostStaysOnLoopback) {
   const auto s = sn::Scenario::load(
       file("scenario: one\ncomponents:\n  - {name: t, executable: afford-example-talker}\n"), kBin);
@@ -144,6 +169,15 @@ TEST(Scenario, MalformedFilesAreRefusedWithTheLine) {
        {":4:", "duplicate key 'components'"}},
       {"scenario: x\ncomponents: [\n", {":", "malformed YAML"}},
       {"scenario: x\ncomponents: []\n", {"needs a list of components"}},
+      {"scenario: x\ncomponents:\n  - {name: a, executable: afford-example-talker}\n"
+       "record: {topics: [a/b], folders: x}\n",
+       {":4:", "unknown key 'folders'"}},
+      {"scenario: x\ncomponents:\n  - {name: a, executable: afford-example-talker}\n"
+       "record: {exclude: x}\n",
+       {":4:", "record needs topics: [...] or all: true"}},
+      {"scenario: x\ncomponents:\n  - {name: record, executable: afford-example-talker}\n"
+       "record: {all: true}\n",
+       {":4:", "a component is named 'record' already (line 3)"}},
   };
   for (const auto& c : cases) {
     const auto f = file(c.text);

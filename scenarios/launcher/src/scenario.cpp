@@ -366,15 +366,59 @@ std::vector<Component> start_order(const std::string& file, const std::vector<Co
   return out;
 }
 
+// The `record:` block (issue 20): an `afford record` of the topics it names, as a task named
+// "record" on the first host, which runs until the scenario stops. It writes <run
+// folder>/recording.mcap (AFFORD_RUN_DIR), or a new file in `folder`. Not required (the scenario
+// goes on without its recording), never restarted (a restart would begin a new file), stopped with
+// the scenario (SIGTERM: the file is closed whole).
+void parse_record(const std::string& file, const YAML::Node& root, const Scenario& s,
+                  const std::string& bin_dir, NodesByName& nodes, std::vector<Component>& out) {
+  const auto r = root["record"];
+  if (!r) return;
+  if (!r.IsMap())
+    fail(file, r, "record must be a map: {topics: [...] | all: true, exclude, folder}");
+  y::check_keys<ScenarioError>(file, r, {"topics", "all", "exclude", "folder", "compression"},
+                               "record");
+  YAML::Node args;
+  args.push_back("record");
+  const bool all = r["all"] && y::boolean<ScenarioError>(file, r["all"], "record.all");
+  if (all) args.push_back("--all");
+  if (r["topics"]) {
+    if (!r["topics"].IsSequence() || r["topics"].size() == 0)
+      fail(file, r["topics"], "record.topics must be a list of topics");
+    for (const auto& t : r["topics"]) args.push_back(text(file, t, "record.topics"));
+  }
+  if (!all && !r["topics"]) fail(file, r, "record needs topics: [...] or all: true");
+  for (const char* key : {"exclude", "folder", "compression"}) {
+    if (!r[key]) continue;
+    const std::string v = text(file, r[key], std::string("record.") + key);
+    args.push_back(std::string("--") + key);
+    args.push_back(std::string(key) == "folder" ? expand(v, s.dir, bin_dir) : v);
+  }
+  YAML::Node c;
+  c["name"] = "record";
+  c["executable"] = "afford";
+  c["args"] = args;
+  c["task"] = true;  // a tool's command line (no --name), and no heartbeat to wait for
+  c["required"] = false;
+  c["restart"] = "never";
+  if (nodes.count("record"))
+    fail(file, r,
+         fmt::format("record: a component is named 'record' already (line {})",
+                     nodes.at("record").Mark().line + 1));
+  out.push_back(parse_component(file, c, s, bin_dir, nodes));
+  out.back().line = r.Mark().line + 1;
+}
+
 }  // namespace
 
 Scenario Scenario::load(const std::string& file, const std::string& bin_dir) {
   const auto root =
       y::parse_text<ScenarioError>(y::read_text<ScenarioError>(file, "scenario"), file);
   if (!root || !root.IsMap()) throw ScenarioError(file + ": a scenario must be a YAML map");
-  y::check_keys<ScenarioError>(file, root,
-                               {"scenario", "description", "dds", "hosts", "components", "run_dir"},
-                               "the scenario");
+  y::check_keys<ScenarioError>(
+      file, root, {"scenario", "description", "dds", "hosts", "components", "run_dir", "record"},
+      "the scenario");
   Scenario s;
   s.file = file;
   s.dir = fs::absolute(fs::path(file)).parent_path().lexically_normal().string();
@@ -394,6 +438,7 @@ Scenario Scenario::load(const std::string& file, const std::string& bin_dir) {
         "a component");
     in_file.push_back(parse_component(file, n, s, bin_dir, nodes));
   }
+  parse_record(file, root, s, bin_dir, nodes, in_file);
   check_dependencies(file, in_file, nodes);
   s.components = start_order(file, in_file, nodes);
   return s;
