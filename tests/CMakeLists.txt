@@ -310,6 +310,11 @@ afford_test(record_test integration DDS SOURCES recorder/record_test.cpp
 target_compile_definitions(record_test PRIVATE
                            AFFORD_VIEWER_WEB="${PROJECT_SOURCE_DIR}/components/viewer/web"
                            AFFORD_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+# ... and the round trip: a recording's clouds replayed into perception and affordances give the
+# live run's primitives and hypotheses.
+add_test(NAME replay_perception_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/recorder/replay_perception_test.sh
+                                             ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(replay_perception_test PROPERTIES LABELS e2e TIMEOUT 300 SKIP_RETURN_CODE 77)
 afford_test(bag_cli_test integration SOURCES recorder/bag_cli_test.cpp
             LIBS afford_mcap nlohmann_json::nlohmann_json)
 # ... and the file read by the ecosystem's MCAP library (npm @mcap/core) in Node.js.
