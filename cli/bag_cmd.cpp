@@ -1,13 +1,16 @@
 #include "bag_cmd.hpp"
 
 #include <iostream>
+#include <map>
 #include <memory>
 #include <string>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <afford/core/cdr.hpp>
 #include <afford/core/exit_codes.hpp>
+#include <afford/core/type_registry.hpp>
 #include <afford/mcap/mcap.hpp>
 
 #include "guarded.hpp"
@@ -110,10 +113,46 @@ int recover(const std::string& in, std::string out) {
   return kExitOk;
 }
 
+// The messages of one topic as JSON lines, decoded by the project's type the channel's schema
+// names (every member; sequences whole). Decoding by the file's schema alone, for a type this
+// build does not know, is not written yet (docs/recording.md).
+int export_json(const std::string& file, const std::string& topic) {
+  TypeRegistry registry;
+  register_afford_msgs(registry);
+  std::map<uint16_t, std::pair<std::unique_ptr<CdrDecoder>, std::shared_ptr<void>>> decoders;
+  const TypeSupport* type = nullptr;
+  uint64_t n = 0;
+  mcap::Reader reader(file);
+  reader.read_messages([&](const mcap::Channel& c, const mcap::Schema* sc, const mcap::Message& m) {
+    if (c.topic != topic) return;
+    auto& d = decoders[c.id];
+    if (!d.first) {
+      type = sc ? registry.find(sc->name) : nullptr;
+      if (!type || c.message_encoding != "cdr")
+        throw mcap::McapError(fmt::format(
+            "{}: '{}' is of type '{}' ({}), none of this build's: decoding by the file's schema "
+            "alone is not written yet",
+            file, topic, sc ? sc->name : "no schema", c.message_encoding));
+      d = {std::make_unique<CdrDecoder>(*type), type->make_sample()};
+    }
+    if (!d.first->decode(reinterpret_cast<const uint8_t*>(m.data.data()), m.data.size(),
+                         d.second.get()))
+      throw mcap::McapError(
+          fmt::format("{}: message {} on '{}' is no {}", file, m.sequence, topic, type->name));
+    nlohmann::ordered_json j;
+    type->to_json(j, d.second.get(), JsonOptions{0});
+    std::cout << j.dump() << "\n";
+    ++n;
+  });
+  if (n == 0) throw std::invalid_argument(fmt::format("{} has no message on '{}'", file, topic));
+  return kExitOk;
+}
+
 }  // namespace
 
 void add_bag_commands(CLI::App& app, int& rc) {
-  auto* bag = app.add_subcommand("bag", "MCAP recordings: info, recover (docs/recording.md)");
+  auto* bag =
+      app.add_subcommand("bag", "MCAP recordings: info, export, recover (docs/recording.md)");
   bag->require_subcommand(1);
   auto file = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);
@@ -123,6 +162,15 @@ void add_bag_commands(CLI::App& app, int& rc) {
   i->add_flag("--json", *json, "print it as JSON");
   i->callback([&rc, file, json] {
     rc = guarded<mcap::McapError>("afford bag info", [&] { return info(*file, *json); });
+  });
+  auto topic = std::make_shared<std::string>();
+  auto* e = bag->add_subcommand("export", "one topic's messages as JSON lines");
+  e->add_option("file", *file, "MCAP file")->required();
+  e->add_option("topic", *topic, "topic")->required();
+  auto lines = std::make_shared<bool>(true);
+  e->add_flag("--json", *lines, "JSON lines (the one format so far)");
+  e->callback([&rc, file, topic] {
+    rc = guarded<mcap::McapError>("afford bag export", [&] { return export_json(*file, *topic); });
   });
   auto out = std::make_shared<std::string>();
   auto* r = bag->add_subcommand(

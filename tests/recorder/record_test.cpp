@@ -59,6 +59,18 @@ TEST(Record, ATopicIntoAFileThatFoxglovesReaderDecodesAndPlayReplays) {
   EXPECT_EQ(ch["metadata"]["reliability"], "reliable");
   EXPECT_EQ(ch["metadata"]["durability"], "transient_local");
 
+  // `afford bag export`: every field, as the project's JSON renders it.
+  const auto exported = run({bin("afford"), "bag", "export", file, topic, "--json"}, 30s);
+  ASSERT_EQ(exported.exit_code, 0) << exported.err;
+  {
+    std::istringstream lines(exported.out);
+    int n = 0;
+    for (std::string line; std::getline(lines, line); ++n)
+      EXPECT_EQ(nlohmann::json::parse(line), nlohmann::json::parse(kPrimitives))
+          << "exported " << n;
+    EXPECT_EQ(n, 3) << exported.out;
+  }
+
   // Replayed (remapped): the same samples, at the recorded timing.
   Child echo(
       {bin("afford"), "topic", "echo", topic + "/replayed", "-n", "3", "--json", "--wait", "60"});
