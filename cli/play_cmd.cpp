@@ -129,13 +129,13 @@ class Player {
   }
 
   void flush_and_report() {
+    uint64_t sent = 0, bad = 0;
     for (auto& [id, out] : outputs_) {
       if (!out) continue;
       out->pub.flush(2s);  // reliable: delivered before we go
+      sent += out->sent;
+      bad += out->undecodable;
     }
-    uint64_t sent = 0, bad = 0;
-    for (const auto& [id, out] : outputs_)
-      sent += out ? out->sent : 0, bad += out ? out->undecodable : 0;
     fmt::print("{}: {} messages replayed{}\n", o_.file, sent,
                bad ? fmt::format(", {} not decodable by their type (skipped)", bad) : "");
   }

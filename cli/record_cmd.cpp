@@ -72,8 +72,7 @@ class Session {
  public:
   Session(const RecordOptions& o, Node& node, recorder::Recorder& rec)
       : o_(o), node_(node), rec_(rec) {
-    registry_ = std::make_unique<TypeRegistry>();
-    register_afford_msgs(*registry_);
+    register_afford_msgs(registry_);
     if (!o.exclude.empty()) exclude_ = std::regex(o.exclude);
   }
 
@@ -82,7 +81,7 @@ class Session {
     bool added = false;
     for (const auto& e : node_.endpoints()) {
       if (!e.is_writer || readers_.count(e.topic) || !chosen(e.topic)) continue;
-      const TypeSupport* type = registry_->find(e.type);
+      const TypeSupport* type = registry_.find(e.type);
       if (!type) {
         if (warned_.insert(e.topic).second)
           fmt::print(stderr,
@@ -126,7 +125,7 @@ class Session {
   const RecordOptions& o_;
   Node& node_;
   recorder::Recorder& rec_;
-  std::unique_ptr<TypeRegistry> registry_;
+  TypeRegistry registry_;
   std::optional<std::regex> exclude_;
   std::map<std::string, Subscription> readers_;
   std::set<std::string> warned_;

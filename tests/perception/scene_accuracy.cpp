@@ -82,12 +82,11 @@ int best_primitive(const std::map<int, int>& by_primitive) {
   return best;
 }
 
-}  // namespace
-
-std::vector<VisibleFace> visible_planar_faces(const sim::Scene& scene, const std::string& camera,
-                                              const sim::DepthFrame& frame,
-                                              const VisibleSurfaceCriteria& crit) {
-  const auto acc = label_stats(frame, crit.min_image_width_px);
+// The faces the criteria count as visible, from the frame's label statistics.
+std::vector<VisibleFace> faces_of(const sim::Scene& scene, const std::string& camera,
+                                  const sim::DepthFrame& frame,
+                                  const std::map<int, LabelStats>& acc,
+                                  const VisibleSurfaceCriteria& crit) {
   const Eigen::Isometry3d X_CW = scene.camera(camera).X_WC.inverse();
   std::vector<VisibleFace> faces;
   for (const auto& f : sim::planar_faces(scene)) {
@@ -112,6 +111,14 @@ std::vector<VisibleFace> visible_planar_faces(const sim::Scene& scene, const std
                      vis->pixels, a.uv / a.pixels});
   }
   return faces;
+}
+
+}  // namespace
+
+std::vector<VisibleFace> visible_planar_faces(const sim::Scene& scene, const std::string& camera,
+                                              const sim::DepthFrame& frame,
+                                              const VisibleSurfaceCriteria& crit) {
+  return faces_of(scene, camera, frame, label_stats(frame, crit.min_image_width_px), crit);
 }
 
 FaceMatch match_face(const VisibleFace& face, const std::vector<PlaneFit>& planes,
@@ -148,7 +155,8 @@ ViewReport check_view(const sim::Scene& scene, const std::string& camera,
   for (size_t i = 0; i < frame.label.size(); ++i) {
     if (frame.label[i] >= 0) ++by_primitive[frame.label[i]][rep.result.labels[i]];
   }
-  for (const auto& f : visible_planar_faces(scene, camera, frame, crit)) {
+  const auto acc = label_stats(frame, crit.min_image_width_px);
+  for (const auto& f : faces_of(scene, camera, frame, acc, crit)) {
     SurfaceCheck chk;
     chk.name = f.name;
     chk.range_m = f.centroid_C.norm();
@@ -169,7 +177,6 @@ ViewReport check_view(const sim::Scene& scene, const std::string& camera,
     rep.found += chk.found;
     rep.checks.push_back(chk);
   }
-  const auto acc = label_stats(frame, crit.min_image_width_px);
   for (const auto& cyl : sim::cylinder_surfaces(scene)) {
     const int l = cyl.object * kFacesPerObject + 0;
     const auto* vis = frame.visibility(cyl.object, 0);

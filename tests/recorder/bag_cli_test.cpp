@@ -2,13 +2,11 @@
 // types and counts from the index; a file cut short (as by SIGKILL) scanned up to where it stops,
 // exit 78 with the offset and what to run; recovered whole, with its index; a file that is no
 // MCAP at all refused with exit 78.
-#include <cstdio>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
-#include <memory>
 #include <string>
-
-#include <sys/wait.h>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -24,20 +22,14 @@ namespace mcap = afford::mcap;
 
 struct CliRun {
   int rc = -1;
-  std::string out;  // stdout and stderr
+  std::string out;  // stdout, then stderr unless stdout_only
 };
 
-// Runs afford with args; its stdout, and its stderr unless stdout_only.
-CliRun run(const std::string& args, bool stdout_only = false) {
-  CliRun r;
-  const std::string cmd = "timeout 60 " + afford::testing::bin("afford") + " " + args +
-                          (stdout_only ? " 2>/dev/null" : " 2>&1");
-  std::unique_ptr<FILE, int (*)(FILE*)> p(popen(cmd.c_str(), "r"), pclose);
-  char buf[4096];
-  for (size_t n; (n = fread(buf, 1, sizeof buf, p.get())) > 0;) r.out.append(buf, n);
-  const int status = pclose(p.release());
-  r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+// Runs `afford ARGS...` (bounded).
+CliRun afford_cli(std::vector<std::string> args, bool stdout_only = false) {
+  args.insert(args.begin(), afford::testing::bin("afford"));
+  const auto r = afford::testing::run(args, std::chrono::seconds(60));
+  return {r.exit_code, stdout_only ? r.out : r.out + r.err};
 }
 
 TEST(BagCli, InfoAndRecover) {
@@ -57,7 +49,7 @@ TEST(BagCli, InfoAndRecover) {
       if (i % 100 == 0) w.write({log, i, 1'000'000'000ull + 1'000'000ull * i, 0, "{}"});
     }
   }
-  const CliRun info = run("bag info --json " + file);
+  const CliRun info = afford_cli({"bag", "info", "--json", file});
   ASSERT_EQ(info.rc, 0) << info.out;
   const auto j = nlohmann::json::parse(info.out);
   EXPECT_TRUE(j["indexed"].get<bool>());
@@ -76,17 +68,17 @@ TEST(BagCli, InfoAndRecover) {
   const std::string cut = (dir / "cut.mcap").string();
   std::ofstream(cut, std::ios::binary)
       .write(bytes.data(), static_cast<std::streamsize>(bytes.size() * 2 / 3));
-  const CliRun cut_info = run("bag info " + cut);
+  const CliRun cut_info = afford_cli({"bag", "info", cut});
   EXPECT_EQ(cut_info.rc, 78) << cut_info.out;
   EXPECT_NE(cut_info.out.find("no index: scanned"), std::string::npos) << cut_info.out;
   EXPECT_NE(cut_info.out.find("offset"), std::string::npos) << cut_info.out;
   EXPECT_NE(cut_info.out.find("afford bag recover"), std::string::npos) << cut_info.out;
 
-  const CliRun scanned = run("bag info --json " + cut, /*stdout_only=*/true);
+  const CliRun scanned = afford_cli({"bag", "info", "--json", cut}, /*stdout_only=*/true);
   const int read_before_cut = nlohmann::json::parse(scanned.out)["messages"].get<int>();
-  const CliRun rec = run("bag recover " + cut);
+  const CliRun rec = afford_cli({"bag", "recover", cut});
   EXPECT_EQ(rec.rc, 0) << rec.out;
-  const CliRun fixed = run("bag info --json " + (dir / "cut.recovered.mcap").string());
+  const CliRun fixed = afford_cli({"bag", "info", "--json", (dir / "cut.recovered.mcap").string()});
   ASSERT_EQ(fixed.rc, 0) << fixed.out;
   const auto f = nlohmann::json::parse(fixed.out);
   EXPECT_TRUE(f["indexed"].get<bool>());
@@ -97,14 +89,14 @@ TEST(BagCli, InfoAndRecover) {
   EXPECT_EQ(f["channels"][0]["type"], "afford::msg::Wrench");
 
   std::ofstream(dir / "text.mcap") << "not a recording\n";
-  const CliRun text = run("bag info " + (dir / "text.mcap").string());
+  const CliRun text = afford_cli({"bag", "info", (dir / "text.mcap").string()});
   EXPECT_EQ(text.rc, 78) << text.out;
   EXPECT_NE(text.out.find("not an MCAP file"), std::string::npos) << text.out;
   // afford play refuses them before it starts DDS.
-  const CliRun play_text = run("play " + (dir / "text.mcap").string());
+  const CliRun play_text = afford_cli({"play", (dir / "text.mcap").string()});
   EXPECT_EQ(play_text.rc, 78) << play_text.out;
   EXPECT_NE(play_text.out.find("not an MCAP file"), std::string::npos) << play_text.out;
-  const CliRun bad_remap = run("play " + file + " --remap a=b");
+  const CliRun bad_remap = afford_cli({"play", file, "--remap", "a=b"});
   EXPECT_EQ(bad_remap.rc, 64) << bad_remap.out;
   EXPECT_NE(bad_remap.out.find("FROM:=TO"), std::string::npos) << bad_remap.out;
 }

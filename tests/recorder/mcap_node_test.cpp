@@ -2,12 +2,9 @@
 // library (npm @mcap/core, the one Foxglove uses), through its index and linearly with its CRC
 // checks, and holds what was written: the same topics and counts, schemas, chunk indexes, and the
 // same bytes in every message (an FNV-1a hash over them in log-time order).
-#include <array>
-#include <cstdio>
+#include <chrono>
 #include <filesystem>
 #include <map>
-#include <memory>
-#include <optional>
 #include <sstream>
 #include <string>
 
@@ -29,20 +26,10 @@ uint32_t fnv1a(uint32_t h, const void* data, size_t n) {
   return h;
 }
 
-// Runs a command; its stdout, or nullopt when it failed.
-std::optional<std::string> output_of(const std::string& cmd) {
-  std::unique_ptr<FILE, int (*)(FILE*)> p(popen(cmd.c_str(), "r"), pclose);
-  if (!p) return std::nullopt;
-  std::string out;
-  std::array<char, 4096> buf{};
-  for (size_t n; (n = fread(buf.data(), 1, buf.size(), p.get())) > 0;) out.append(buf.data(), n);
-  if (pclose(p.release()) != 0) return std::nullopt;
-  return out;
-}
-
 TEST(McapNode, TheEcosystemsReaderReadsWhatWasWritten) {
   const std::string web = AFFORD_VIEWER_WEB;
-  if (!fs::exists(web + "/node_modules/@mcap/core") || !output_of("node --version"))
+  if (!fs::exists(web + "/node_modules/@mcap/core") ||
+      afford::testing::run({"node", "--version"}, std::chrono::seconds(10)).exit_code != 0)
     GTEST_SKIP() << "no node or no " << web << "/node_modules (scripts/install-deps.sh: npm ci)";
   const afford::testing::TempDir tmp("mcap_node");
   const fs::path& dir = tmp.path();
@@ -74,15 +61,15 @@ TEST(McapNode, TheEcosystemsReaderReadsWhatWasWritten) {
     w.close();
     chunks = w.statistics().chunk_count;
   }
-  const auto out =
-      output_of("timeout 60 env AFFORD_VIEWER_WEB=" + web + " node " +
-                std::string(AFFORD_TESTS_DIR) + "/recorder/mcap_read.mjs " + file + " 2>&1");
-  ASSERT_TRUE(out.has_value()) << "node could not read the file";
-  std::istringstream lines(*out);
+  const auto node = afford::testing::run(
+      {"node", std::string(AFFORD_TESTS_DIR) + "/recorder/mcap_read.mjs", file},
+      std::chrono::seconds(60), {{"AFFORD_VIEWER_WEB", web}});
+  ASSERT_EQ(node.exit_code, 0) << "node could not read the file: " << node.err;
+  std::istringstream lines(node.out);
   int ways = 0;
   for (std::string line; std::getline(lines, line);) {
     const auto j = nlohmann::json::parse(line, nullptr, false);
-    ASSERT_FALSE(j.is_discarded()) << *out;
+    ASSERT_FALSE(j.is_discarded()) << node.out;
     ++ways;
     const std::string way = j["way"];
     EXPECT_EQ(j["counts"]["afford/ft/wrench"].get<int>(), counts["afford/ft/wrench"]) << way;
@@ -99,7 +86,7 @@ TEST(McapNode, TheEcosystemsReaderReadsWhatWasWritten) {
       EXPECT_TRUE(j["done"].get<bool>());
     }
   }
-  EXPECT_EQ(ways, 2) << *out;
+  EXPECT_EQ(ways, 2) << node.out;
 }
 
 }  // namespace

@@ -6,7 +6,6 @@
 #include <limits>
 #include <numbers>
 #include <numeric>
-#include <optional>
 #include <unordered_map>
 
 #include <fmt/format.h>
@@ -113,20 +112,22 @@ void check_input(const Cloud& input, const Eigen::Vector3d& up_in) {
 }
 
 // The range of a point the segmentation uses (finite, not (0, 0, 0), within the range limits),
-// seen from the viewpoint; nullopt for any other.
-std::optional<float> usable_range(const Eigen::Vector3f& p, const Eigen::Vector3f& viewpoint_S,
-                                  const SegmentationParams& P) {
-  if (!perception::valid(p)) return std::nullopt;
+// seen from the viewpoint; NaN for any other. Without branches, as the validity pass sees every
+// pixel: a NaN or infinite coordinate fails both range comparisons, (0, 0, 0) is the invalid
+// marker.
+float usable_range(const Eigen::Vector3f& p, const Eigen::Vector3f& viewpoint_S,
+                   const SegmentationParams& P) {
+  const bool marker = (p.x() == 0.0f) & (p.y() == 0.0f) & (p.z() == 0.0f);
   const float r = (p - viewpoint_S).norm();
-  if (r < P.min_range_m || r > P.max_range_m) return std::nullopt;
-  return r;
+  const bool ok = !marker & (r >= P.min_range_m) & (r <= P.max_range_m);
+  return ok ? r : std::numeric_limits<float>::quiet_NaN();
 }
 
 // An unorganized cloud's usable points: its own, not the range image's pixels (a pixel may hold
 // an interpolated point: 460 of 400 input points were reported valid).
 int usable_points(const Cloud& c, const SegmentationParams& P) {
   return static_cast<int>(std::count_if(c.points_S.begin(), c.points_S.end(), [&](const auto& p) {
-    return usable_range(p, c.viewpoint_S, P).has_value();
+    return !std::isnan(usable_range(p, c.viewpoint_S, P));
   }));
 }
 
@@ -146,16 +147,12 @@ struct Segmenter::Scratch {
   int mark_valid(const Grid& g, const SegmentationParams& P) {
     valid.assign(g.N, 0);
     range.assign(g.N, 0.0f);
-    // usable_range without branches (this loop sees every pixel): a NaN or infinite coordinate
-    // fails both range comparisons, (0, 0, 0) is the invalid marker.
     const Eigen::Vector3f vp = g.cloud->viewpoint_S;
     const Eigen::Vector3f* pts = g.pts().data();
     int n_valid = 0;
     for (size_t i = 0; i < g.N; ++i) {
-      const Eigen::Vector3f& p = pts[i];
-      const bool marker = (p.x() == 0.0f) & (p.y() == 0.0f) & (p.z() == 0.0f);
-      const float r = (p - vp).norm();
-      const bool ok = !marker & (r >= P.min_range_m) & (r <= P.max_range_m);
+      const float r = usable_range(pts[i], vp, P);
+      const bool ok = !std::isnan(r);
       valid[i] = ok;
       range[i] = ok ? r : 0.0f;
       n_valid += ok;
